@@ -1,0 +1,1 @@
+# benchmarks (Google Benchmark); each prints figures that go into docs/

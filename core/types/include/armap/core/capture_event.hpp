@@ -1,0 +1,26 @@
+// One press of the touch pad's "capture" button: four lens images sharing one TST.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "armap/core/time.hpp"
+
+namespace armap {
+
+enum class CaptureStatus : std::uint8_t { kOk, kLensFailed, kTimeout };
+
+const char* to_string(CaptureStatus status);
+// Returns false (and leaves `out` alone) when `text` names no status.
+bool parse_capture_status(const std::string& text, CaptureStatus& out);
+
+struct CaptureEvent {
+  std::uint32_t capture_id = 0;  // wraps to the u8 of the CAN frames on the wire
+  TstUs tst_us = 0;              // shutter time from TS_CAM_FIRED
+  std::uint8_t lens_mask = 0;    // bit k = lens k fired
+  std::vector<std::string> files;  // bundle-relative image paths, lens order
+  CaptureStatus status = CaptureStatus::kOk;
+};
+
+}  // namespace armap

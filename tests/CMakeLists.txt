@@ -1,0 +1,2 @@
+# tests/ mirrors the source tree.
+add_subdirectory(core)

@@ -1,0 +1,2 @@
+armap_test(test_core_time SOURCES types/time_test.cpp DEPS armap_core)
+armap_test(test_core_pose SOURCES types/pose_test.cpp DEPS armap_core)

@@ -1,0 +1,1 @@
+# tools/: thin front ends (arguments, progress, output) over the libraries.
