@@ -1,0 +1,41 @@
+// Ray casting against a scene: Embree for the static mesh, analytic cylinders for the people.
+#pragma once
+
+#include <memory>
+
+#include <Eigen/Core>
+
+#include "armap/sim/people.hpp"
+#include "armap/sim/scene.hpp"
+
+namespace armap::sim {
+
+struct RayHit {
+  double range_m = 0.0;         // distance from the ray origin to the hit
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // unit, facing the ray
+  double reflectivity = 0.0;    // of the material hit
+  bool dynamic = false;         // hit a person
+};
+
+class RayCaster {
+ public:
+  // Builds the acceleration structure once (single-threaded Embree device, so results are
+  // identical run to run).
+  RayCaster(const Scene& scene, const PeopleModel& people);
+  ~RayCaster();
+  RayCaster(const RayCaster&) = delete;
+  RayCaster& operator=(const RayCaster&) = delete;
+
+  // First hit along origin + s * unit_dir for s in (0, max_range_m], with people at time t_s.
+  bool cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& unit_dir, double max_range_m,
+            double t_s, RayHit& hit) const;
+  // Static geometry only.
+  bool cast_static(const Eigen::Vector3d& origin, const Eigen::Vector3d& unit_dir,
+                   double max_range_m, RayHit& hit) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace armap::sim
