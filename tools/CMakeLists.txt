@@ -1,1 +1,3 @@
 # tools/: thin front ends (arguments, progress, output) over the libraries.
+armap_tool(armap-sim SOURCES armap-sim/main.cpp DEPS armap_sim_scan)
+armap_tool(armap-bundle SOURCES armap-bundle/main.cpp DEPS armap_bundle)

@@ -65,7 +65,18 @@ void BundleWriter::write_capture(const CaptureEvent& capture) {
   ++captures_written_;
 }
 
+void BundleWriter::register_file(const std::string& relative_path, std::uint64_t records) {
+  extra_files_[relative_path] = records;
+}
+
 void BundleWriter::refresh_manifest_stats() {
+  for (const auto& [rel, records] : extra_files_) {
+    const fs::path p = fs::path(dir_) / rel;
+    std::error_code ec;
+    const auto size = fs::file_size(p, ec);
+    if (ec) throw std::runtime_error(p.string() + ": registered in the manifest but cannot be read: " + ec.message());
+    manifest_.files[rel] = {static_cast<std::uint64_t>(size), records};
+  }
   manifest_.files[kLidarPcap] = {pcap_->bytes(), pcap_->records()};
   manifest_.files[kCanLog] = {can_->bytes(), can_->records()};
   manifest_.files[kImuXbus] = {imu_->bytes(), imu_messages_};

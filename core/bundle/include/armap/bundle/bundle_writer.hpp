@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <span>
 #include <string>
@@ -41,6 +42,9 @@ class BundleWriter {
   // hold (for the manifest's record count).
   void write_imu_bytes(std::span<const std::uint8_t> bytes, std::uint64_t messages);
   void write_capture(const CaptureEvent& capture);
+  // A further file the producer wrote into the bundle itself (ground truth, say): its size is
+  // taken at sync/close and listed in the manifest with `records`.
+  void register_file(const std::string& relative_path, std::uint64_t records);
 
   // Puts everything written so far on the disk (fsync of every stream and the manifest).
   void sync();
@@ -60,6 +64,7 @@ class BundleWriter {
   std::unique_ptr<io::CandumpWriter> can_;
   std::unique_ptr<AppendFile> imu_;
   std::unique_ptr<AppendFile> captures_;
+  std::map<std::string, std::uint64_t> extra_files_;  // relative path -> records
   std::uint64_t imu_messages_ = 0, captures_written_ = 0;
   bool have_host_time_ = false;
   bool closed_ = false;

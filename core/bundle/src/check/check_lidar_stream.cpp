@@ -1,0 +1,178 @@
+// lidar.pcap: nanosecond pcap of Ethernet/IPv4/UDP frames from the rig's lidars, each a 1248-byte
+// RS-16 MSOP or DIFOP payload on the port the rig gives it, in host-time order.
+#include <array>
+#include <cstring>
+#include <exception>
+#include <vector>
+
+#include "armap/bundle/bundle_layout.hpp"
+#include "armap/io/pcap_reader.hpp"
+#include "armap/io/udp_frame.hpp"
+#include "check_context.hpp"
+
+namespace armap::bundle::check {
+namespace {
+
+constexpr std::array<std::uint8_t, 8> kMsopMagic{0x55, 0xAA, 0x05, 0x0A, 0x5A, 0xA5, 0x50, 0xA0};
+constexpr std::array<std::uint8_t, 8> kDifopMagic{0xA5, 0xFF, 0x00, 0x5A, 0x11, 0x11, 0x55, 0x55};
+constexpr std::size_t kPayloadBytes = 1248;
+
+struct PerLidar {
+  std::array<std::uint8_t, 4> ip{};
+  std::uint64_t msop = 0, difop = 0, index_gaps = 0, bad_blocks = 0;
+  bool have_index = false;
+  std::uint32_t last_index = 0;
+  HostNs last_difop_host = 0;
+  bool have_difop = false;
+  HostNs max_difop_gap_ns = 0;
+  std::uint64_t unsynced = 0;
+  TstUs first_header_tst = 0, last_header_tst = 0;
+};
+
+bool magic_is(std::span<const std::uint8_t> p, const std::array<std::uint8_t, 8>& magic) {
+  return p.size() >= 8 && std::memcmp(p.data(), magic.data(), 8) == 0;
+}
+
+// MSOP bytes 20..29 (sensors.md §1.2): year-2000, month, day, h, m, s, ms BE, µs BE.
+bool header_time(std::span<const std::uint8_t> p, std::size_t at, TstUs& out, int& year) {
+  UtcDateTime u;
+  u.year = 2000 + p[at];
+  u.month = p[at + 1];
+  u.day = p[at + 2];
+  u.hour = p[at + 3];
+  u.minute = p[at + 4];
+  u.second = p[at + 5];
+  const int ms = (p[at + 6] << 8) | p[at + 7];
+  const int us = (p[at + 8] << 8) | p[at + 9];
+  year = u.year;
+  if (u.month < 1 || u.month > 12 || u.day < 1 || u.day > 31 || u.hour > 23 || u.minute > 59 || u.second > 60 ||
+      ms > 999 || us > 999) {
+    return false;
+  }
+  u.microsecond = ms * 1000 + us;
+  out = tst_from_utc(u);
+  return true;
+}
+
+}  // namespace
+
+void check_lidar_stream(CheckContext& ctx) {
+  StreamCount& count = ctx.streams[kLidarPcap];
+  std::vector<PerLidar> lidars(ctx.rig.lidars.size());
+  for (std::size_t i = 0; i < lidars.size(); ++i) io::parse_ipv4(ctx.rig.lidars[i].lidar_ip, lidars[i].ip);
+  std::uint64_t foreign = 0;
+  bool have_prev = false;
+  HostNs prev = 0;
+  try {
+    io::PcapReader reader(ctx.path(kLidarPcap));
+    if (!reader.nanosecond()) ctx.report.error("pcap-format", "lidar.pcap has microsecond timestamps; the bundle format uses nanoseconds");
+    if (reader.linktype() != 1) ctx.report.error("pcap-format", "lidar.pcap link type " + std::to_string(reader.linktype()) + ", expected 1 (Ethernet)");
+    io::PcapRecord rec;
+    while (reader.next(rec)) {
+      const std::string where = std::string(kLidarPcap) + " record " + std::to_string(reader.records()) + ": ";
+      if (!have_prev) ctx.lidar_first_host_ns = rec.host_ns;
+      if (have_prev && rec.host_ns < prev) ctx.report.error("pcap-order", where + "host time goes backwards");
+      have_prev = true;
+      prev = rec.host_ns;
+      ctx.lidar_last_host_ns = rec.host_ns;
+      io::UdpView udp;
+      const char* why = nullptr;
+      if (!io::parse_udp_frame(rec.data, reader.linktype(), udp, &why)) {
+        ctx.report.error("pcap-frame", where + "not an IPv4/UDP frame: " + (why ? why : "?"));
+        continue;
+      }
+      int index = -1;
+      bool difop = false;
+      for (std::size_t i = 0; i < lidars.size(); ++i) {
+        if (udp.src.ip != lidars[i].ip) continue;
+        const auto& l = ctx.rig.lidars[i];
+        if (udp.dst.port == l.msop_port || udp.dst.port == l.difop_port) {
+          index = static_cast<int>(i);
+          difop = udp.dst.port == l.difop_port;
+          std::array<std::uint8_t, 4> host{};
+          io::parse_ipv4(l.host_ip, host);
+          if (udp.dst.ip != host) ctx.report.error("pcap-addr", where + "sent to " + io::format_ipv4(udp.dst.ip) + ", the rig's host is " + l.host_ip);
+          if (udp.src.port != udp.dst.port) ctx.report.error("pcap-addr", where + "source port differs from destination port (rig.md: they are equal)");
+        }
+      }
+      if (index < 0) {
+        ++foreign;
+        ctx.report.error("pcap-foreign", where + "datagram " + io::format_ipv4(udp.src.ip) + ":" + std::to_string(udp.src.port) +
+                                             " -> port " + std::to_string(udp.dst.port) + " matches no lidar of the rig");
+        continue;
+      }
+      PerLidar& L = lidars[static_cast<std::size_t>(index)];
+      const auto p = udp.payload;
+      if (p.size() != kPayloadBytes) {
+        ctx.report.error("pcap-length", where + "payload of " + std::to_string(p.size()) + " bytes, RS-16 sends 1248");
+        continue;
+      }
+      if (difop) {
+        if (!magic_is(p, kDifopMagic) || p[1246] != 0x0F || p[1247] != 0xF0) {
+          ctx.report.error("difop", where + "DIFOP port carries a payload without DIFOP magic/tail");
+          continue;
+        }
+        ++L.difop;
+        if (L.have_difop) L.max_difop_gap_ns = std::max(L.max_difop_gap_ns, rec.host_ns - L.last_difop_host);
+        L.have_difop = true;
+        L.last_difop_host = rec.host_ns;
+        // byte 357: bit0 PPS valid, bit1 GPRMC valid, bit2 synced (sensors.md §1.5)
+        if ((p[357] & 0x07) != 0x07) ++L.unsynced;
+      } else {
+        if (!magic_is(p, kMsopMagic) || p[1246] != 0x00 || p[1247] != 0xFF) {
+          ctx.report.error("msop", where + "MSOP port carries a payload without MSOP magic/tail");
+          continue;
+        }
+        for (int b = 0; b < 12; ++b) {
+          const std::size_t at = 42 + 100 * static_cast<std::size_t>(b);
+          const int az = (p[at + 2] << 8) | p[at + 3];
+          if (p[at] != 0xFF || p[at + 1] != 0xEE || az > 35999) ++L.bad_blocks;
+        }
+        const std::uint32_t idx = (static_cast<std::uint32_t>(p[1242]) << 24) | (static_cast<std::uint32_t>(p[1243]) << 16) |
+                                  (static_cast<std::uint32_t>(p[1244]) << 8) | p[1245];
+        if (L.have_index && idx != L.last_index + 1) L.index_gaps += idx - L.last_index - 1;
+        L.have_index = true;
+        L.last_index = idx;
+        TstUs t = 0;
+        int year = 0;
+        if (!header_time(p, 20, t, year)) {
+          ctx.report.error("msop-time", where + "MSOP header time is not a valid date");
+        } else {
+          if (L.msop == 0) L.first_header_tst = t;
+          L.last_header_tst = t;
+        }
+        ++L.msop;
+      }
+    }
+    count.records = reader.records();
+    count.truncated_tail_bytes = reader.truncated_tail_bytes();
+  } catch (const std::exception& e) {
+    ctx.report.error("pcap-parse", e.what());
+  }
+  const double span_s = static_cast<double>(ctx.lidar_last_host_ns - ctx.lidar_first_host_ns) * 1e-9;
+  ctx.report.figure("pcap records", fmt_count(count.records));
+  for (std::size_t i = 0; i < lidars.size(); ++i) {
+    const PerLidar& L = lidars[i];
+    const std::string id = ctx.rig.lidars[i].id;
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%llu MSOP (%.1f/s, %llu points), %llu DIFOP (largest gap %.0f ms)",
+                  static_cast<unsigned long long>(L.msop), span_s > 0 ? L.msop / span_s : 0.0,
+                  static_cast<unsigned long long>(L.msop * 384), static_cast<unsigned long long>(L.difop),
+                  static_cast<double>(L.max_difop_gap_ns) * 1e-6);
+    ctx.report.figure(id, buf);
+    if (L.msop == 0) ctx.report.error("lidar-missing", id + ": no MSOP packets in lidar.pcap");
+    if (L.difop == 0) ctx.report.error("lidar-missing", id + ": no DIFOP packets (the drivers need its vertical angles)");
+    if (L.bad_blocks > 0) ctx.report.error("msop", id + ": " + fmt_count(L.bad_blocks) + " data blocks without FF EE flag or with azimuth > 35999");
+    if (L.index_gaps > 0) ctx.report.warning("lidar-loss", id + ": " + fmt_count(L.index_gaps) + " MSOP packets missing (index gaps)");
+    if (L.have_difop && L.max_difop_gap_ns > 250'000'000) ctx.report.warning("difop-gap", id + ": DIFOP gap above 250 ms (sent every 100 ms)");
+    if (L.unsynced > 0) ctx.report.warning("lidar-sync", id + ": " + fmt_count(L.unsynced) + " DIFOPs report the lidar not synced to PPS/GPRMC");
+    if (ctx.last_pps_tst_us > 0 && L.msop > 0 &&
+        (L.first_header_tst < ctx.first_pps_tst_us - 2 * kUsPerSecond || L.last_header_tst > ctx.last_pps_tst_us + 2 * kUsPerSecond)) {
+      ctx.report.error("lidar-time", id + ": MSOP header times (" + format_iso8601(L.first_header_tst) + " .. " +
+                                         format_iso8601(L.last_header_tst) + ") lie outside the time server's PPS span");
+    }
+  }
+  if (foreign > 0) ctx.report.figure("foreign datagrams", fmt_count(foreign));
+}
+
+}  // namespace armap::bundle::check

@@ -1,0 +1,377 @@
+#include "armap/sim/scan_simulation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+#include "armap/bundle/bundle_layout.hpp"
+#include "armap/bundle/bundle_writer.hpp"
+#include "armap/config/rig_config.hpp"
+#include "armap/io/ply.hpp"
+#include "armap/io/tum.hpp"
+#include "armap/io/udp_frame.hpp"
+#include "armap/io/xbus_stream.hpp"
+#include "armap/sim/host_clock_model.hpp"
+#include "armap/sim/mti3_simulator.hpp"
+#include "armap/sim/operator_trajectory.hpp"
+#include "armap/sim/people.hpp"
+#include "armap/sim/random.hpp"
+#include "armap/sim/ray_caster.hpp"
+#include "armap/sim/rs16_simulator.hpp"
+#include "armap/sim/scene.hpp"
+#include "armap/sim/surface_sampler.hpp"
+#include "armap/sim/time_server_simulator.hpp"
+#include "true_rig.hpp"
+
+namespace armap::sim {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kGtTrajectoryHz = 200.0;
+constexpr double kDynamicTrackHz = 10.0;
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot open");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// map frame (rig.md): z up, origin and yaw at the first pose; roll and pitch stay gravity-aligned.
+Pose3d map_from_world(const OperatorTrajectory& trajectory) {
+  const Pose3d first = trajectory.pose(0.0);
+  const double yaw = first.rpy().z();
+  return Pose3d::from_xyz_rpy(first.translation(), 0.0, 0.0, yaw).inverse();
+}
+
+// The session starts on a fixed day (UTC) at a time that depends on the seed and is not on a
+// whole second, so nothing downstream can rely on t = 0 being a PPS edge.
+TstUs session_start_tst(std::uint64_t seed) {
+  UtcDateTime start{2026, 5, 12, 9, 30, 0, 0};
+  return tst_from_utc(start) + static_cast<TstUs>(seed % 997) * 3'600'000 + 370'123;
+}
+
+std::array<std::uint8_t, 4> ip_or_throw(const std::string& text, const std::string& what) {
+  std::array<std::uint8_t, 4> ip{};
+  if (!io::parse_ipv4(text, ip)) throw std::runtime_error(what + ": not an IPv4 address: " + text);
+  return ip;
+}
+
+Rs16SimConfig lidar_config(const config::RigConfig& nominal, const config::RigConfig& truth, std::size_t index,
+                           Random& rng) {
+  const auto& nom = nominal.lidars[index];
+  Rs16SimConfig c;
+  c.lidar_index = static_cast<std::uint8_t>(index);
+  c.T_base_lidar_true = truth.lidars[index].T_base_lidar;
+  for (int k = 0; k < 16; ++k) {
+    // Per-unit calibration differs from nominal by a few hundredths of a degree (sensors.md §1.4).
+    const double nominal_deg = nom.nominal_vertical_angles_rad[static_cast<std::size_t>(k)] * 180.0 / kPi;
+    c.vertical_angles_deg[static_cast<std::size_t>(k)] = nominal_deg + 0.03 * std::clamp(rng.normal(), -2.0, 2.0);
+  }
+  c.rpm = nom.rpm;
+  c.azimuth_phase_deg = rng.uniform(0.0, 360.0);
+  c.range_min_m = nom.range_min_m;
+  c.range_max_m = nom.range_max_m;
+  c.temperature_c = rng.uniform(38.0, 52.0);
+  c.difop.rpm = static_cast<std::uint16_t>(nom.rpm);
+  c.difop.lidar_ip = ip_or_throw(nom.lidar_ip, "lidars[" + std::to_string(index) + "].lidar_ip");
+  c.difop.host_ip = ip_or_throw(nom.host_ip, "lidars[" + std::to_string(index) + "].host_ip");
+  c.difop.mac = {0x40, 0x2c, 0x76, 0x10, static_cast<std::uint8_t>(rng.below(256)), static_cast<std::uint8_t>(index)};
+  c.difop.msop_port = nom.msop_port;
+  c.difop.difop_port = nom.difop_port;
+  for (auto& b : c.difop.serial_number) b = static_cast<std::uint8_t>(rng.below(256));
+  c.difop.return_mode = nom.return_mode == config::ReturnMode::kDual ? 0x00
+                        : nom.return_mode == config::ReturnMode::kLast ? 0x02 : 0x01;
+  c.difop.real_time_rpm = nom.rpm;
+  c.difop.vertical_angles_deg = c.vertical_angles_deg;
+  return c;
+}
+
+io::CanLogRecord to_log_record(const CanWireFrame& f, HostNs host_ns, const std::string& interface) {
+  io::CanLogRecord r;
+  r.host_ns = host_ns;
+  r.interface = interface;
+  r.can_id = f.id;
+  r.extended = false;
+  r.rtr = false;
+  r.dlc = f.dlc;
+  r.data = f.data;
+  return r;
+}
+
+void write_dynamic_tracks(const std::string& path, const PeopleModel& people, const Pose3d& T_map_world,
+                          double duration_s, TstUs tst_origin_us) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path + ": cannot create");
+  const double map_yaw = T_map_world.rpy().z();
+  for (std::size_t i = 0; i < people.size(); ++i) {
+    const PersonSpec& spec = people.spec(i);
+    nlohmann::json j;
+    j["id"] = spec.id;
+    j["kind"] = "person";
+    j["shape"] = {{"type", "cylinder"}, {"radius_m", spec.radius_m}, {"height_m", spec.height_m}};
+    j["frame"] = "map";
+    j["track_fields"] = {"t", "x", "y", "z", "yaw"};  // t: TST seconds; x y z: base of the cylinder
+    nlohmann::json track = nlohmann::json::array();
+    const auto n = static_cast<long>(std::floor(duration_s * kDynamicTrackHz));
+    for (long k = 0; k <= n; ++k) {
+      const double t = static_cast<double>(k) / kDynamicTrackHz;
+      const PersonState s = people.state(i, t);
+      const Eigen::Vector3d p = T_map_world * Eigen::Vector3d(s.xy.x(), s.xy.y(), 0.0);
+      const double t_tst = static_cast<double>(tst_origin_us + seconds_to_tst(t)) * 1e-6;
+      track.push_back({t_tst, p.x(), p.y(), p.z(), std::remainder(s.heading_rad + map_yaw, 2 * kPi)});
+    }
+    j["track"] = track;
+    out << j.dump() << "\n";
+  }
+  if (!out) throw std::runtime_error(path + ": write failed");
+}
+
+}  // namespace
+
+std::string default_rig_path() {
+  if (const char* env = std::getenv("ARMAP_RIG")) return env;
+  return ARMAP_DEFAULT_RIG_PATH;
+}
+
+ScanSimulationSummary run_scan_simulation(const ScanSimulationOptions& opt) {
+  const auto t_start = Clock::now();
+  if (opt.out_dir.empty()) throw std::runtime_error("armap-sim: no output folder given");
+  if (!(opt.duration_s > 0.0) || opt.duration_s > 3600.0) {
+    throw std::runtime_error("armap-sim: duration must be in (0, 3600] s, got " + std::to_string(opt.duration_s));
+  }
+  ScanSimulationSummary sum;
+  sum.seed = opt.seed;
+  sum.duration_s = opt.duration_s;
+
+  // --- world -----------------------------------------------------------------------------------
+  const std::string rig_path = opt.rig_path.empty() ? default_rig_path() : opt.rig_path;
+  const std::string rig_text = read_text(rig_path);
+  const config::RigConfig rig = config::parse_rig_config(rig_text, rig_path);
+  if (rig.lidars.size() != 2) throw std::runtime_error(rig_path + ": the simulator models the two-lidar rig of rig.md");
+  const std::string scene_file = opt.scene.find('/') != std::string::npos || opt.scene.ends_with(".yaml")
+                                     ? opt.scene : scene_path(opt.scene);
+  const Scene scene = load_scene(scene_file);
+  sum.scene = scene.name;
+  const PeopleModel people(scene.people);
+  const RayCaster caster(scene, people);
+  const OperatorTrajectory trajectory(scene, opt.seed, opt.duration_s);
+  Random rig_rng(opt.seed, "mounting");
+  const config::RigConfig truth = perturb_mountings(rig, MountingError{}, rig_rng);
+  const TstUs tst0 = session_start_tst(opt.seed);
+  const TstUs tst_end = tst0 + seconds_to_tst(opt.duration_s);
+  sum.tst_origin_us = tst0;
+  const Pose3d T_map_world = map_from_world(trajectory);
+  sum.seconds_world_setup = seconds_since(t_start);
+
+  bundle::BundleWriterOptions wopt;
+  wopt.software_version = std::string("armap-sim ") + ARMAP_VERSION_STRING;
+  wopt.rig_yaml = rig_text;
+  wopt.rig_source = rig_path;
+  wopt.extra["producer"] = "armap-sim";
+  wopt.extra["simulation"] = {{"scene", scene.name}, {"seed", opt.seed}, {"duration_s", opt.duration_s}};
+  bundle::BundleWriter writer(opt.out_dir, wopt);
+
+  Random host_rng(opt.seed, "host-clock");
+  HostClockConfig host_cfg;
+  host_cfg.offset_s = host_rng.uniform(-0.5, 0.5);
+  host_cfg.drift_ppm = host_rng.uniform(-20.0, 20.0);
+  HostClockModel host_clock(host_cfg, tst0, opt.seed);
+
+  // --- time server, captures, IMU --------------------------------------------------------------
+  const auto t_imu = Clock::now();
+  std::vector<CaptureRequest> requests;
+  std::uint32_t next_capture_id = 1;
+  for (const StopInterval& stop : trajectory.stops()) {
+    // The operator presses "capture" about a second after coming to a halt, if the stop is long
+    // enough for the four exposures.
+    const double t_press = stop.t_begin_s + 0.8;
+    if (stop.t_end_s - stop.t_begin_s < 1.5 || t_press >= opt.duration_s - 0.1) continue;
+    CaptureRequest r;
+    r.capture_id = static_cast<std::uint8_t>(next_capture_id++ & 0xFF);
+    r.trigger_tst_us = tst0 + seconds_to_tst(t_press);
+    r.lens_mask = 0x0F;
+    requests.push_back(r);
+  }
+  TimeServerSimConfig ts_cfg;
+  ts_cfg.id_pps = rig.time_server.ids.pps;
+  ts_cfg.id_imu_pulse = rig.time_server.ids.imu_pulse;
+  ts_cfg.id_cam_fired = rig.time_server.ids.cam_fired;
+  ts_cfg.id_status = rig.time_server.ids.status;
+  ts_cfg.id_cam_trigger = rig.time_server.ids.cam_trigger;
+  ts_cfg.imu_pulse_hz = rig.time_server.imu_pulse_hz;
+  ts_cfg.frame_loss_probability = opt.can_loss_probability;
+  Random ts_rng(opt.seed, "time-server-config");
+  ts_cfg.pulse_seq_at_start = static_cast<std::uint32_t>(ts_rng.next_u64());
+  ts_cfg.uptime_at_start_s = static_cast<std::uint32_t>(ts_rng.uniform(120.0, 7200.0));
+  const TimeServerOutput ts = simulate_time_server(ts_cfg, tst0, tst_end, requests, opt.seed);
+
+  // CAN log: what the host saw, in the order it saw it.
+  std::vector<io::CanLogRecord> can_records;
+  can_records.reserve(ts.frames.size());
+  std::size_t first_logged_pulse = ts.imu_pulse_tst_us.size();
+  std::size_t pulse_index = 0;
+  for (const CanWireFrame& f : ts.frames) {
+    const bool is_pulse = !f.host_to_ts && f.id == ts_cfg.id_imu_pulse;
+    if (f.host_to_ts) {
+      // candump logs the host's own frames when they are sent.
+      can_records.push_back(to_log_record(f, host_clock.host_at(f.tst_us), rig.time_server.can_interface));
+    } else if (!f.lost) {
+      can_records.push_back(to_log_record(f, host_clock.can_receive(f.tst_us), rig.time_server.can_interface));
+      if (is_pulse && first_logged_pulse == ts.imu_pulse_tst_us.size()) first_logged_pulse = pulse_index;
+    } else {
+      ++sum.can_frames_lost;
+    }
+    if (is_pulse) ++pulse_index;
+  }
+  std::stable_sort(can_records.begin(), can_records.end(),
+                   [](const io::CanLogRecord& a, const io::CanLogRecord& b) { return a.host_ns < b.host_ns; });
+  for (const auto& r : can_records) writer.write_can(r);
+  sum.can_frames_logged = can_records.size();
+
+  // The recorder starts imu.xbus with the answer to the first pulse it logged
+  // (imu_pulse_pairing.hpp), so the IMU stream begins there.
+  Mti3SimConfig imu_cfg;
+  Random imu_cfg_rng(opt.seed, "imu-config");
+  imu_cfg.clock_drift_ppm = imu_cfg_rng.uniform(-150.0, 150.0);
+  imu_cfg.sample_time_fine_at_start = static_cast<std::uint32_t>(imu_cfg_rng.next_u64());
+  imu_cfg.packet_counter_at_start = static_cast<std::uint16_t>(imu_cfg_rng.below(65536));
+  imu_cfg.garbage_bursts_per_minute = opt.imu_garbage_bursts_per_minute;
+  imu_cfg.corrupt_messages = opt.imu_corrupt_messages;
+  imu_cfg.yaw_offset_rad = imu_cfg_rng.uniform(-kPi, kPi);
+  imu_cfg.baud = rig.imu.baud;
+  Mti3Simulator imu(imu_cfg, trajectory, opt.seed);
+  const std::vector<TstUs> imu_pulses(ts.imu_pulse_tst_us.begin() + static_cast<long>(first_logged_pulse),
+                                      ts.imu_pulse_tst_us.end());
+  io::XbusFramer framer;
+  io::XbusMessage msg;
+  imu.run(imu_pulses, tst0, [&](const SerialChunk& chunk) {
+    framer.push(chunk.bytes);
+    std::uint64_t messages = 0;
+    while (framer.next(msg)) ++messages;
+    writer.write_imu_bytes(chunk.bytes, messages);
+    sum.imu_messages += messages;
+  });
+  sum.imu_repeats = imu.repeats();
+  sum.imu_skips = imu.skips();
+
+  for (std::size_t i = 0; i < requests.size() && i < ts.cam_fired_tst_us.size(); ++i) {
+    CaptureEvent e;
+    e.capture_id = requests[i].capture_id;
+    e.tst_us = ts.cam_fired_tst_us[i];
+    e.lens_mask = requests[i].lens_mask;
+    e.status = CaptureStatus::kOk;  // lens images are rendered by a later simulator stage
+    writer.write_capture(e);
+    ++sum.captures;
+  }
+  sum.seconds_imu_can = seconds_since(t_imu);
+
+  // --- lidars ----------------------------------------------------------------------------------
+  const auto t_lidar = Clock::now();
+  Random lidar_cfg_rng(opt.seed, "lidar-config");
+  std::vector<Rs16Simulator> lidars;
+  std::vector<io::UdpEndpoint> src_msop, src_difop, dst_msop, dst_difop;
+  lidars.reserve(2);
+  for (std::size_t i = 0; i < 2; ++i) {
+    const Rs16SimConfig cfg = lidar_config(rig, truth, i, lidar_cfg_rng);
+    lidars.emplace_back(cfg, trajectory, caster, opt.seed * 1000003u + i);
+    const auto& l = rig.lidars[i];
+    src_msop.push_back({cfg.difop.lidar_ip, l.msop_port});
+    dst_msop.push_back({cfg.difop.host_ip, l.msop_port});
+    src_difop.push_back({cfg.difop.lidar_ip, l.difop_port});
+    dst_difop.push_back({cfg.difop.host_ip, l.difop_port});
+  }
+  std::vector<LidarDatagram> batch;
+  std::uint16_t ip_id[2] = {0, 0};
+  const double chunk_s = 1.0;
+  for (double t = 0.0; t < opt.duration_s; t += chunk_s) {
+    const double t1 = std::min(opt.duration_s, t + chunk_s);
+    batch.clear();
+    for (auto& lidar : lidars) lidar.run(t, t1, tst0, [&](const LidarDatagram& d) { batch.push_back(d); });
+    std::stable_sort(batch.begin(), batch.end(), [](const LidarDatagram& a, const LidarDatagram& b) {
+      return a.sent_tst_us < b.sent_tst_us;
+    });
+    for (const LidarDatagram& d : batch) {
+      const std::size_t i = d.lidar_index;
+      const auto frame = io::build_udp_frame(d.is_difop ? src_difop[i] : src_msop[i],
+                                             d.is_difop ? dst_difop[i] : dst_msop[i], d.payload, ip_id[i]++);
+      writer.write_lidar_frame(host_clock.udp_receive(d.sent_tst_us), frame);
+      ++(d.is_difop ? sum.difop_packets : sum.msop_packets)[i];
+    }
+    if (opt.progress) opt.progress(t1, opt.duration_s);
+  }
+  for (const auto& lidar : lidars) sum.rays_cast += lidar.rays_cast();
+  sum.seconds_lidar = seconds_since(t_lidar);
+
+  // --- ground truth ----------------------------------------------------------------------------
+  const auto t_gt = Clock::now();
+  const fs::path root(opt.out_dir);
+  fs::create_directories(root / bundle::kGroundTruthDir);
+  {
+    std::vector<io::TumPose> poses;
+    const auto n = static_cast<long>(std::floor(opt.duration_s * kGtTrajectoryHz));
+    poses.reserve(static_cast<std::size_t>(n) + 1);
+    for (long k = 0; k <= n; ++k) {
+      const double t = static_cast<double>(k) / kGtTrajectoryHz;
+      poses.push_back({static_cast<double>(tst0 + seconds_to_tst(t)) * 1e-6, T_map_world * trajectory.pose(t)});
+    }
+    io::write_tum((root / bundle::kGtTrajectory).string(), poses);
+    sum.gt_poses = poses.size();
+    writer.register_file(bundle::kGtTrajectory, poses.size());
+  }
+  {
+    std::ofstream out(root / bundle::kGtExtrinsics);
+    out << "# True mounting of every sensor in this simulated session (the manifest's rig holds the\n"
+           "# nominal one). Same schema as firmware_config/rig.yaml.\n"
+        << config::emit_rig_yaml(truth);
+    if (!out) throw std::runtime_error((root / bundle::kGtExtrinsics).string() + ": write failed");
+    out.close();
+    writer.register_file(bundle::kGtExtrinsics, 1);
+  }
+  write_dynamic_tracks((root / bundle::kGtDynamic).string(), people, T_map_world, opt.duration_s, tst0);
+  writer.register_file(bundle::kGtDynamic, people.size());
+  if (opt.write_map) {
+    const SurfaceSamples samples = sample_surfaces(scene, opt.map_spacing_m);
+    io::PointCloud cloud;
+    cloud.points.reserve(samples.points.size());
+    cloud.normals.reserve(samples.normals.size());
+    const Eigen::Matrix3f R = T_map_world.rotation_matrix().cast<float>();
+    const Eigen::Vector3f tr = T_map_world.translation().cast<float>();
+    for (std::size_t k = 0; k < samples.points.size(); ++k) {
+      cloud.points.push_back(R * samples.points[k] + tr);
+      cloud.normals.push_back(R * samples.normals[k]);
+    }
+    io::write_ply((root / bundle::kGtMap).string(), cloud, io::PlyFormat::kBinaryLittleEndian);
+    sum.gt_map_points = cloud.points.size();
+    writer.register_file(bundle::kGtMap, cloud.points.size());
+  }
+  sum.seconds_ground_truth = seconds_since(t_gt);
+
+  writer.close();
+  const auto& files = writer.manifest().files;
+  auto bytes_of = [&](const char* f) { return files.count(f) ? files.at(f).bytes : 0; };
+  sum.lidar_pcap_bytes = bytes_of(bundle::kLidarPcap);
+  sum.imu_bytes = bytes_of(bundle::kImuXbus);
+  sum.can_log_bytes = bytes_of(bundle::kCanLog);
+  sum.map_bytes = bytes_of(bundle::kGtMap);
+  sum.seconds_total = seconds_since(t_start);
+  return sum;
+}
+
+}  // namespace armap::sim
