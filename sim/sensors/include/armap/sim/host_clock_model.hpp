@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <climits>
 
 #include "armap/core/time.hpp"
 #include "armap/sim/random.hpp"
@@ -22,14 +23,22 @@ class HostClockModel {
   HostClockModel(const HostClockConfig& config, TstUs tst_origin_us, std::uint64_t seed);
   // Host realtime (ns) that corresponds to the TST instant, without latency.
   HostNs host_at(TstUs tst_us) const;
-  // Host receive time of a datagram / CAN frame that was on the wire at tst_us.
+  // Host receive time of a datagram / CAN frame that was on the wire at tst_us: host_at(tst_us)
+  // + fixed latency + exponential jitter (mean *_jitter_us). Call in wire order per link (all
+  // datagrams of both lidars sorted by sent_tst_us, they share one NIC; CAN frames in bus order):
+  // a NIC or CAN controller hands frames over in the order they arrived, so a receive time is
+  // never earlier than the previous one on the same link; a sample whose jitter would put it
+  // before its predecessor is delivered right after it instead (same nanosecond).
   HostNs udp_receive(TstUs tst_us);
   HostNs can_receive(TstUs tst_us);
 
  private:
+  HostNs receive(TstUs tst_us, double latency_us, double jitter_us, Random& rng, HostNs& last_ns);
+
   HostClockConfig config_;
   TstUs tst_origin_us_;
   Random udp_rng_, can_rng_;
+  HostNs last_udp_ns_ = INT64_MIN, last_can_ns_ = INT64_MIN;
 };
 
 }  // namespace armap::sim

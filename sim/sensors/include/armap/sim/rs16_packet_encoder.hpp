@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <string_view>
 
 #include "armap/core/time.hpp"
 
@@ -50,6 +51,7 @@ struct Rs16DifopContent {
   double real_time_rpm = 600.0;     // bytes 373..374 = rpm * 6
   std::array<double, 16> vertical_angles_deg{};  // by laser index; 0..7 negative, 8..15 positive
   std::string gprmc;                // up to 86 ASCII bytes
+  double temperature_c = 45.0;      // written into the diagnostic temperatures (bytes 362..365)
 };
 
 std::array<std::uint8_t, kRs16PacketBytes> encode_msop(const Rs16MsopContent& content);
@@ -58,5 +60,17 @@ std::array<std::uint8_t, kRs16PacketBytes> encode_difop(const Rs16DifopContent& 
 // "$GPRMC,hhmmss.00,A,...,ddmmyy,..*CS" for the second that starts at tst_us (what the time
 // server sends the lidars), with a valid NMEA checksum.
 std::string make_gprmc(TstUs tst_us);
+
+// NMEA 0183 checksum: XOR of the characters between '$' and '*' (both excluded).
+std::uint8_t nmea_checksum(std::string_view sentence);
+
+// The 2-byte temperature field of MSOP bytes 38..39 in rs_driver's parseTempInLe format
+// (sensors.md §1.2): byte0 bits 7..3 = low 5 bits, byte1 bit 7 = sign, bits 6..0 = high 7 bits,
+// 0.0625 degC per LSB (sign and magnitude). 69.3 degC -> A8 22 as on the real unit.
+std::array<std::uint8_t, 2> encode_rs16_temperature(double temperature_c);
+
+// The 10-byte RSTimestampYMD of MSOP bytes 20..29 and DIFOP 303..312: year-2000, month, day,
+// hour, minute, second, ms u16 BE, us u16 BE, in UTC from TST (armap::utc_from_tst).
+std::array<std::uint8_t, 10> encode_rs16_time(TstUs tst_us);
 
 }  // namespace armap::sim

@@ -1,0 +1,36 @@
+// The two small RS-16 field encodings shared by MSOP and DIFOP (sensors.md §1.2, §1.5).
+#include <algorithm>
+#include <cmath>
+
+#include "armap/sim/rs16_packet_encoder.hpp"
+#include "byte_writer.hpp"
+
+namespace armap::sim {
+
+std::array<std::uint8_t, 2> encode_rs16_temperature(double temperature_c) {
+  // Sign and magnitude in 1/16 degC, 12 bits of magnitude (rs_driver parseTempInLe, ros_rslidar
+  // computeTemperature): byte0 = low 5 bits << 3, byte1 = sign << 7 | high 7 bits.
+  const long magnitude = std::lround(std::fabs(temperature_c) / 0.0625);
+  const auto m = static_cast<std::uint32_t>(std::min(magnitude, 4095L));
+  std::array<std::uint8_t, 2> out{};
+  out[0] = static_cast<std::uint8_t>((m & 0x1Fu) << 3);
+  out[1] = static_cast<std::uint8_t>(((m >> 5) & 0x7Fu) | (temperature_c < 0.0 ? 0x80u : 0x00u));
+  return out;
+}
+
+std::array<std::uint8_t, 10> encode_rs16_time(TstUs tst_us) {
+  // UTC via the exact civil-date conversion, never mktime (rs_driver issue #29, sensors.md §1.6).
+  const UtcDateTime utc = utc_from_tst(tst_us);
+  std::array<std::uint8_t, 10> out{};
+  out[0] = static_cast<std::uint8_t>(utc.year - 2000);
+  out[1] = static_cast<std::uint8_t>(utc.month);
+  out[2] = static_cast<std::uint8_t>(utc.day);
+  out[3] = static_cast<std::uint8_t>(utc.hour);
+  out[4] = static_cast<std::uint8_t>(utc.minute);
+  out[5] = static_cast<std::uint8_t>(utc.second);
+  detail::put_u16_be(&out[6], static_cast<std::uint16_t>(utc.microsecond / 1000));
+  detail::put_u16_be(&out[8], static_cast<std::uint16_t>(utc.microsecond % 1000));
+  return out;
+}
+
+}  // namespace armap::sim
