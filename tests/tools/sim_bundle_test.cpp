@@ -1,0 +1,221 @@
+// armap-sim and armap-bundle as a user runs them: a simulated bundle validates, is the same byte
+// for byte for the same seed, opens in the standard tools (capinfos, tshark, log2asc), and the
+// checker catches violations planted in copies of it.
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <regex>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "armap/bundle/bundle_layout.hpp"
+#include "armap/bundle/bundle_reader.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Run {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+Run run(const std::string& command) {
+  Run r;
+  FILE* p = ::popen((command + " 2>&1").c_str(), "r");
+  if (p == nullptr) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
+  const int status = ::pclose(p);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+bool have_tool(const std::string& name) { return run("command -v " + name).exit_code == 0; }
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+fs::path work_dir() {
+  static const fs::path dir = [] {
+    const fs::path d = fs::temp_directory_path() / ("armap_tools_test_" + std::to_string(::getpid()));
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+std::string simulate(const std::string& name, int seed, double duration_s, const std::string& extra = "--no-map") {
+  const fs::path out = work_dir() / name;
+  if (fs::exists(out / "manifest.json")) return out.string();
+  const Run r = run(std::string(ARMAP_SIM_EXE) + " --scene office --seed " + std::to_string(seed) + " --duration " +
+                    std::to_string(duration_s) + " --out " + out.string() + " --quiet " + extra);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  return out.string();
+}
+
+Run check(const std::string& dir, const std::string& extra = "") {
+  return run(std::string(ARMAP_BUNDLE_EXE) + " check " + dir + " " + extra);
+}
+
+fs::path copy_bundle(const std::string& from, const std::string& name) {
+  const fs::path to = work_dir() / name;
+  fs::remove_all(to);
+  fs::copy(from, to, fs::copy_options::recursive);
+  return to;
+}
+
+TEST(SimBundle, SimulatedOfficeValidatesWithGroundTruth) {
+  const std::string dir = simulate("office_map", 2, 6.0, "--map-spacing 0.05");
+  const Run r = check(dir);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("OK: 0 errors"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("truth map"), std::string::npos) << r.output;
+  for (const char* f : {armap::bundle::kGtTrajectory, armap::bundle::kGtMap, armap::bundle::kGtExtrinsics,
+                        armap::bundle::kGtDynamic, armap::bundle::kCapturesJsonl}) {
+    EXPECT_TRUE(fs::exists(fs::path(dir) / f)) << f;
+  }
+}
+
+TEST(SimBundle, SameSeedSameBytesOtherSeedOtherBytes) {
+  const std::string a = simulate("det_a", 5, 4.0);
+  const std::string b = simulate("det_b", 5, 4.0);
+  const std::string c = simulate("det_c", 6, 4.0);
+  for (const char* f : {armap::bundle::kLidarPcap, armap::bundle::kImuXbus, armap::bundle::kCanLog,
+                        armap::bundle::kCapturesJsonl, armap::bundle::kGtTrajectory, armap::bundle::kGtExtrinsics,
+                        armap::bundle::kGtDynamic}) {
+    const std::string fa = slurp(fs::path(a) / f);
+    EXPECT_FALSE(fa.empty()) << f;
+    EXPECT_TRUE(fa == slurp(fs::path(b) / f)) << f << " differs between two runs with seed 5";
+  }
+  EXPECT_FALSE(slurp(fs::path(a) / armap::bundle::kLidarPcap) == slurp(fs::path(c) / armap::bundle::kLidarPcap));
+  EXPECT_FALSE(slurp(fs::path(a) / armap::bundle::kImuXbus) == slurp(fs::path(c) / armap::bundle::kImuXbus));
+}
+
+TEST(SimBundle, CapinfosAndTsharkReadThePcapAtAbout1500PacketsPerSecond) {
+  if (!have_tool("capinfos") || !have_tool("tshark")) GTEST_SKIP() << "capinfos/tshark not installed (Debian tshark)";
+  const std::string dir = simulate("tools", 3, 5.0);
+  const std::string pcap = (fs::path(dir) / armap::bundle::kLidarPcap).string();
+  const Run info = run("capinfos -M -c -x -T " + pcap);
+  ASSERT_EQ(info.exit_code, 0) << info.output;
+  // -T: tab-separated table, second line holds the values: file, packets, rate.
+  std::istringstream lines(info.output);
+  std::string header, values;
+  std::getline(lines, header);
+  std::getline(lines, values);
+  std::istringstream cols(values);
+  std::string file, packets, rate;
+  std::getline(cols, file, '\t');
+  std::getline(cols, packets, '\t');
+  std::getline(cols, rate, '\t');
+  const double pps = std::stod(rate);
+  EXPECT_GT(pps, 1450.0) << info.output;
+  EXPECT_LT(pps, 1560.0) << info.output;
+  EXPECT_GT(std::stoll(packets), 7000);
+  const Run ts = run("tshark -n -r " + pcap + " -c 20 -T fields -e ip.src -e udp.dstport -e udp.length");
+  ASSERT_EQ(ts.exit_code, 0) << ts.output;
+  EXPECT_NE(ts.output.find("192.168.1.200\t6699\t1256"), std::string::npos) << ts.output;  // 1248 + 8
+  const Run errs = run("tshark -n -r " + pcap + " -Y 'udp.length != 1256 || !udp' -T fields -e frame.number");
+  ASSERT_EQ(errs.exit_code, 0);
+  EXPECT_TRUE(errs.output.empty()) << "frames that are not 1248-byte UDP datagrams: " << errs.output;
+}
+
+TEST(SimBundle, Log2ascReadsTheCanLog) {
+  if (!have_tool("log2asc")) GTEST_SKIP() << "log2asc not installed (Debian can-utils)";
+  const std::string dir = simulate("tools", 3, 5.0);
+  const fs::path log = fs::path(dir) / armap::bundle::kCanLog;
+  const Run r = run("log2asc -I " + log.string() + " can0");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::size_t frames = 0, input_lines = 0;
+  std::istringstream out(r.output);
+  std::string line;
+  const std::regex frame_line(R"(^\s*[0-9]+\.[0-9]+ 1\s+[0-9A-F]+\s+(Rx|Tx)\s+d \d)");
+  while (std::getline(out, line)) frames += std::regex_search(line, frame_line) ? 1 : 0;
+  std::istringstream in(slurp(log));
+  while (std::getline(in, line)) ++input_lines;
+  EXPECT_EQ(frames, input_lines) << r.output.substr(0, 2000);
+  EXPECT_GT(frames, 500u);
+}
+
+TEST(SimBundle, CheckerCatchesPlantedViolations) {
+  const std::string good = simulate("tools", 3, 5.0);
+  ASSERT_EQ(check(good).exit_code, 0) << check(good).output;
+
+  {  // a damaged MSOP magic in the middle of the capture
+    const fs::path d = copy_bundle(good, "bad_magic");
+    std::fstream f(d / armap::bundle::kLidarPcap, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(24 + 100 * (16 + 1290) + 16 + 42);  // record 100's payload start
+    f.put('\x00');
+    f.close();
+    const Run r = check(d.string());
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("MSOP magic"), std::string::npos) << r.output;
+  }
+  {  // a cleanly closed bundle must not end mid-record
+    const fs::path d = copy_bundle(good, "cut_can");
+    fs::resize_file(d / armap::bundle::kCanLog, fs::file_size(d / armap::bundle::kCanLog) - 5);
+    const Run r = check(d.string());
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("can.log ends in an incomplete record"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("bytes"), std::string::npos) << r.output;
+  }
+  {  // bytes appended after the session: the manifest no longer matches
+    const fs::path d = copy_bundle(good, "grown");
+    std::ofstream(d / armap::bundle::kImuXbus, std::ios::app | std::ios::binary) << "\xFA\xFF\x36";
+    const Run r = check(d.string());
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("manifest.json says imu.xbus has"), std::string::npos) << r.output;
+  }
+  {  // the wrong rig: the datagrams match no lidar
+    const fs::path d = copy_bundle(good, "other_rig");
+    const char* src = std::getenv("ARMAP_SOURCE_DIR");
+    std::string rig = slurp(fs::path(src ? src : ".") / "firmware_config/rig.yaml");
+    rig = std::regex_replace(rig, std::regex("msop_port: 6699"), "msop_port: 6701");
+    std::ofstream(d / "other_rig.yaml") << rig;
+    const Run r = check(d.string(), "--rig " + (d / "other_rig.yaml").string());
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("matches no lidar of the rig"), std::string::npos) << r.output;
+  }
+  {  // no manifest
+    const fs::path d = copy_bundle(good, "no_manifest");
+    fs::remove(d / armap::bundle::kManifest);
+    const Run r = check(d.string());
+    EXPECT_EQ(r.exit_code, 1) << r.output;
+    EXPECT_NE(r.output.find("manifest.json is missing"), std::string::npos) << r.output;
+  }
+}
+
+TEST(SimBundle, ReaderMergesTheSimulatedStreamsInHostTimeOrder) {
+  const std::string dir = simulate("tools", 3, 5.0);
+  armap::bundle::BundleReader reader(dir);
+  armap::bundle::BundleRecord r;
+  armap::HostNs last = 0;
+  std::uint64_t imu = 0, imu_paired = 0, lidar = 0, can = 0;
+  while (reader.next(r)) {
+    ASSERT_GE(r.host_ns, last);
+    last = r.host_ns;
+    if (r.kind == armap::bundle::StreamKind::kImu) {
+      ++imu;
+      imu_paired += r.imu.paired ? 1 : 0;
+    }
+    lidar += r.kind == armap::bundle::StreamKind::kLidar ? 1 : 0;
+    can += r.kind == armap::bundle::StreamKind::kCan ? 1 : 0;
+  }
+  EXPECT_GT(lidar, 7000u);
+  EXPECT_GT(can, 500u);
+  EXPECT_GT(imu, 480u);
+  EXPECT_GE(imu_paired + 2, imu);  // all but a message past the last logged pulse
+}
+
+}  // namespace
