@@ -160,7 +160,7 @@ TEST(SimBundle, CheckerCatchesPlantedViolations) {
     f.close();
     const Run r = check(d.string());
     EXPECT_EQ(r.exit_code, 1) << r.output;
-    EXPECT_NE(r.output.find("MSOP magic"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("magic/tail"), std::string::npos) << r.output;
   }
   {  // a cleanly closed bundle must not end mid-record
     const fs::path d = copy_bundle(good, "cut_can");
