@@ -39,6 +39,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kGtTrajectoryHz = 200.0;
 constexpr double kDynamicTrackHz = 10.0;
+constexpr const char* kGtSimulation = "ground_truth/simulation.json";
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) {
@@ -286,10 +287,12 @@ ScanSimulationSummary run_scan_simulation(const ScanSimulationOptions& opt) {
   const auto t_lidar = Clock::now();
   Random lidar_cfg_rng(opt.seed, "lidar-config");
   std::vector<Rs16Simulator> lidars;
+  std::vector<Rs16SimConfig> lidar_configs;
   std::vector<io::UdpEndpoint> src_msop, src_difop, dst_msop, dst_difop;
   lidars.reserve(2);
   for (std::size_t i = 0; i < 2; ++i) {
     const Rs16SimConfig cfg = lidar_config(rig, truth, i, lidar_cfg_rng);
+    lidar_configs.push_back(cfg);
     lidars.emplace_back(cfg, trajectory, caster, opt.seed * 1000003u + i);
     const auto& l = rig.lidars[i];
     src_msop.push_back({cfg.difop.lidar_ip, l.msop_port});
@@ -343,6 +346,37 @@ ScanSimulationSummary run_scan_simulation(const ScanSimulationOptions& opt) {
     if (!out) throw std::runtime_error((root / bundle::kGtExtrinsics).string() + ": write failed");
     out.close();
     writer.register_file(bundle::kGtExtrinsics, 1);
+  }
+  {
+    // What no device tells: the clocks' true offsets and rates and each lidar's calibration, so
+    // time-sync and calibration code can be scored against them.
+    nlohmann::json sim;
+    sim["scene"] = scene.name;
+    sim["seed"] = opt.seed;
+    sim["duration_s"] = opt.duration_s;
+    sim["tst_origin_us"] = tst0;
+    sim["host_clock"] = {{"offset_s", host_cfg.offset_s}, {"drift_ppm", host_cfg.drift_ppm}};
+    sim["imu"] = {{"clock_drift_ppm", imu_cfg.clock_drift_ppm},
+                  {"sample_time_fine_at_start", imu_cfg.sample_time_fine_at_start},
+                  {"packet_counter_at_start", imu_cfg.packet_counter_at_start},
+                  {"yaw_offset_rad", imu_cfg.yaw_offset_rad},
+                  {"first_answered_pulse_index", first_logged_pulse},
+                  {"repeats", sum.imu_repeats},
+                  {"skips", sum.imu_skips}};
+    nlohmann::json lidar_truth = nlohmann::json::array();
+    for (const auto& c : lidar_configs) {
+      lidar_truth.push_back({{"id", rig.lidars[c.lidar_index].id},
+                             {"azimuth_phase_deg", c.azimuth_phase_deg},
+                             {"vertical_angles_deg", c.vertical_angles_deg},
+                             {"range_noise_sigma_m", c.range_noise_sigma_m}});
+    }
+    sim["lidars"] = lidar_truth;
+    sim["time_server"] = {{"pulse_seq_at_start", ts_cfg.pulse_seq_at_start}, {"can_frames_lost", sum.can_frames_lost}};
+    std::ofstream out(root / kGtSimulation);
+    out << sim.dump(2) << "\n";
+    if (!out) throw std::runtime_error((root / kGtSimulation).string() + ": write failed");
+    out.close();
+    writer.register_file(kGtSimulation, 1);
   }
   write_dynamic_tracks((root / bundle::kGtDynamic).string(), people, T_map_world, opt.duration_s, tst0);
   writer.register_file(bundle::kGtDynamic, people.size());
