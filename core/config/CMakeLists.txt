@@ -1,1 +1,11 @@
-# filled in by its owner
+# armap_config: the rig file (firmware_config/rig.yaml) loader and emitter.
+# yaml-cpp stays private: the public API is plain structs, so users need no YAML headers.
+armap_library(armap_config
+  SOURCES
+    src/rig_config.cpp
+    src/rig_config_loader.cpp
+    src/rig_config_emitter.cpp
+    src/scalar_text.cpp
+    src/yaml_reader.cpp
+  DEPS armap_core
+  PRIVATE_DEPS yaml-cpp)

@@ -8,8 +8,10 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "armap/core/pose.hpp"
@@ -130,5 +132,7 @@ RigConfig parse_rig_config(const std::string& yaml_text, const std::string& sour
 std::string emit_rig_yaml(const RigConfig& rig);
 
 const char* to_string(ReturnMode mode);
+// Inverse of to_string(): "strongest" | "last" | "dual", or nullopt.
+std::optional<ReturnMode> return_mode_from_string(std::string_view text);
 
 }  // namespace armap::config
