@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
@@ -36,7 +37,7 @@ class OperatorTrajectory {
   double duration_s() const { return duration_s_; }
   // T_world_base at t_s seconds after the start (t in [0, duration]; clamped outside).
   Pose3d pose(double t_s) const;
-  // Pose plus derivatives (central differences on the smooth pose function).
+  // Pose plus derivatives (central differences, h = 1 ms, on the smooth pose function).
   Kinematics kinematics(double t_s) const;
   // Where the operator stands still (camera captures happen inside these).
   const std::vector<StopInterval>& stops() const { return stops_; }
@@ -44,18 +45,11 @@ class OperatorTrajectory {
   double distance_m(double t_s) const;
 
  private:
-  struct PathSample;
-  // Implementation state is private to operator_trajectory.cpp.
+  // Path, speed profile and gait live in operator_trajectory.cpp; shared so copies are cheap.
+  struct Impl;
+  std::shared_ptr<const Impl> impl_;
   double duration_s_ = 0.0;
   std::vector<StopInterval> stops_;
-  std::vector<double> control_x_, control_y_;  // B-spline control points
-  std::vector<double> arc_u_, arc_s_;          // arc-length table of the path
-  std::vector<double> prof_t_, prof_s_;        // time -> distance profile (tabulated, smooth)
-  double total_length_m_ = 0.0;
-  double base_height_m_ = 1.3;
-  // Gait parameters
-  double step_length_m_ = 0.7, bob_amp_m_ = 0.02, sway_amp_m_ = 0.015, yaw_amp_rad_ = 0.03;
-  double roll_amp_rad_ = 0.015, pitch_amp_rad_ = 0.012, phase0_ = 0.0, cruise_speed_ = 1.2;
 };
 
 }  // namespace armap::sim

@@ -35,6 +35,7 @@ struct PersonSpec {
   double speed_m_s = 1.0;
   std::vector<Eigen::Vector2d> path;  // walked forth and back, starting at path[0]
   double start_delay_s = 0.0;         // stands at path[0] until then
+  double reflectivity = 25.0;         // clothing, RS-16 scale
 };
 
 struct RouteWaypoint {
@@ -48,10 +49,30 @@ struct RouteSpec {
   bool loop_back_to_start = true;        // after the last waypoint, walk to the first and repeat
 };
 
+// A solid the scene was built from, kept so the surface sampler can drop surface points that lie
+// inside another solid (the floor under a cabinet, a wall's side where another wall abuts it).
+// prism: the convex footprint {p : n_k . p <= d_k} extruded over [z_min, z_max];
+// cylinder: a vertical disc (centre, radius) extruded; ellipsoid: centre and radii.
+struct Occluder {
+  enum class Kind : std::uint8_t { prism, cylinder, ellipsoid };
+  Kind kind = Kind::prism;
+  std::vector<Eigen::Vector3d> half_planes;  // prism: (n_x, n_y, d), n unit
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  Eigen::Vector3d radii = Eigen::Vector3d::Zero();  // cylinder: x; ellipsoid: all three
+  double z_min = 0.0, z_max = 0.0;
+  Eigen::Vector2d xy_min = Eigen::Vector2d::Zero(), xy_max = Eigen::Vector2d::Zero();  // footprint box
+};
+
 struct Scene {
   std::string name;
+  // Bounding box of the static mesh.
   Eigen::Vector3d bounds_min = Eigen::Vector3d::Zero();
   Eigen::Vector3d bounds_max = Eigen::Vector3d::Zero();
+  // The space a scanner inside the scene can see (the scene file's `interior`): surfaces facing
+  // out of it (the outside of the outer walls, the top of the ceiling) are left out of the map.
+  Eigen::Vector3d interior_min = Eigen::Vector3d::Zero();
+  Eigen::Vector3d interior_max = Eigen::Vector3d::Zero();
+  std::vector<Occluder> occluders;
   std::vector<Material> materials;
   StaticMesh mesh;
   std::vector<PersonSpec> people;
