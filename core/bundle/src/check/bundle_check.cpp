@@ -92,7 +92,7 @@ CheckReport check_bundle(const std::string& dir, const CheckOptions& options) {
     report.error("layout", dir + ": not a directory");
     return report;
   }
-  check::CheckContext ctx{dir, {}, std::nullopt, report};
+  check::CheckContext ctx(dir, report);
   const fs::path root(dir);
   if (fs::exists(root / kManifest)) {
     try {

@@ -7,7 +7,8 @@
 
 #include "armap/bundle/bundle_layout.hpp"
 #include "armap/bundle/imu_pulse_pairing.hpp"
-#include "armap/io/candump.hpp"
+#include "armap/io/candump_reader.hpp"
+#include "armap/io/candump_writer.hpp"
 #include "check_context.hpp"
 
 namespace armap::bundle::check {

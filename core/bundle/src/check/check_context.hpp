@@ -6,6 +6,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "armap/bundle/bundle_check.hpp"
@@ -22,6 +23,8 @@ struct StreamCount {
 };
 
 struct CheckContext {
+  CheckContext(std::string bundle_dir, CheckReport& out) : dir(std::move(bundle_dir)), report(out) {}
+
   std::string dir;
   config::RigConfig rig;
   std::optional<Manifest> manifest;

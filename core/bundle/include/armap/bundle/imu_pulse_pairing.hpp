@@ -18,7 +18,8 @@
 #include <string>
 
 #include "armap/core/time.hpp"
-#include "armap/io/candump.hpp"
+#include "armap/io/candump_reader.hpp"
+#include "armap/io/candump_writer.hpp"
 
 namespace armap::bundle {
 
