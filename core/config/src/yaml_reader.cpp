@@ -43,10 +43,6 @@ void ReadContext::fail(int line, std::string_view path, std::string_view message
                        std::string(path.empty() ? "(top level)" : path) + ": " + std::string(message));
 }
 
-void ReadContext::note_missing(std::string message) {
-  if (!pending_missing_) pending_missing_ = std::move(message);
-}
-
 YAML::Node parse_document(const std::string& text, const ReadContext& context) {
   std::vector<YAML::Node> documents;
   try {
@@ -77,7 +73,7 @@ NodeReader NodeReader::absent(std::string path, int line, ReadContext& context) 
 }
 
 void NodeReader::throw_if_missing_pending() const {
-  if (context_->pending_missing()) throw RigConfigError(*context_->pending_missing());
+  if (const MapReader* map = context_->pending_missing()) throw RigConfigError(map->missing_message(true));
 }
 
 void NodeReader::fail(std::string_view expected) const {
@@ -229,13 +225,11 @@ NodeReader MapReader::required(std::string_view key) {
     const int line = entry.value.IsNull() ? entry.key_line : line_of(entry.value.Mark());
     return NodeReader(entry.value, child_path(key), line, self_.context());
   }
-  const std::string path = child_path(key);
   if (!missing_key_) {
     missing_key_ = std::string(key);
-    self_.context().note_missing(self_.context().source() + ":" + std::to_string(line()) + ": " + path +
-                                 ": missing key");
+    self_.context().note_missing(this);
   }
-  return NodeReader::absent(path, line(), self_.context());
+  return NodeReader::absent(child_path(key), line(), self_.context());
 }
 
 void MapReader::forbid(std::string_view key, std::string_view why) const {
@@ -265,7 +259,21 @@ void MapReader::finish() {
     }
     self_.context().fail(entry.key_line, child_path(entry.key), message);
   }
-  if (missing_key_) self_.context().fail(line(), child_path(*missing_key_), "missing key");
+  if (missing_key_) throw RigConfigError(missing_message(false));
+}
+
+std::string MapReader::missing_message(bool early) const {
+  std::string message = self_.context().source() + ":" + std::to_string(line()) + ": " + child_path(*missing_key_) +
+                        ": missing key";
+  if (early) {
+    for (const Entry& entry : entries_) {
+      if (!entry.consumed && edit_distance(entry.key, *missing_key_) <= 2) {
+        message += " (is \"" + entry.key + "\" at line " + std::to_string(entry.key_line) + " a misspelling?)";
+        break;
+      }
+    }
+  }
+  return message;
 }
 
 // ---------------------------------------------------------------------------------------------

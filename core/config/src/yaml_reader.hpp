@@ -12,7 +12,8 @@
 // returns an "absent" reader whose conversions yield harmless placeholders (the lower bound, "",
 // an empty list, zeros), and the map reports the missing key in finish(), after its unknown keys.
 // Any other failure while a missing key is pending reports the missing key instead, so a
-// placeholder can never surface as a bogus range or duplicate error.
+// placeholder can never surface as a bogus range or duplicate error; that early report names a
+// nearby unread key as a possible misspelling, since it cannot yet know which keys are unknown.
 #pragma once
 
 #include <cstdint>
@@ -21,6 +22,7 @@
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
@@ -28,6 +30,8 @@
 namespace armap::config::detail {
 
 // What all readers of one document share: the file name for messages and the first missing key.
+class MapReader;
+
 class ReadContext {
  public:
   explicit ReadContext(std::string source) : source_(std::move(source)) {}
@@ -36,20 +40,24 @@ class ReadContext {
   // Throws RigConfigError "SOURCE:LINE: PATH: message" (PATH "(top level)" for the root).
   [[noreturn]] void fail(int line, std::string_view path, std::string_view message) const;
 
-  // The first missing key of the document, formatted, until its map reports it.
-  void note_missing(std::string message);
-  const std::optional<std::string>& pending_missing() const { return pending_missing_; }
+  // The map holding the document's first missing key, until that map reports it. The map is
+  // alive meanwhile: it reports in finish(), and a destroyed map forgets itself.
+  void note_missing(const MapReader* map) {
+    if (pending_missing_ == nullptr) pending_missing_ = map;
+  }
+  void forget_missing(const MapReader* map) {
+    if (pending_missing_ == map) pending_missing_ = nullptr;
+  }
+  const MapReader* pending_missing() const { return pending_missing_; }
 
  private:
   std::string source_;
-  std::optional<std::string> pending_missing_;
+  const MapReader* pending_missing_ = nullptr;
 };
 
 // Parses `text` (one YAML document). Syntax errors become "SOURCE:LINE: YAML syntax error: ...".
 // An empty document (nothing but comments) gives a Null node whose line is 1.
 YAML::Node parse_document(const std::string& text, const ReadContext& context);
-
-class MapReader;
 
 class NodeReader {
  public:
@@ -68,8 +76,10 @@ class NodeReader {
   [[noreturn]] void fail(std::string_view expected) const;
   // "PATH: <message>", for errors that are not about this value's type or range.
   [[noreturn]] void fail_message(std::string_view message) const;
+  // fail(expected) unless `ok`. Ignored on an absent reader: its placeholder means nothing, and
+  // the missing key is reported by its map.
   void expect(bool ok, std::string_view expected) const {
-    if (!ok) fail(expected);
+    if (!ok && present_) fail(expected);
   }
 
   // Decimal or 0x-hex integer in [lo, hi]; `expected` replaces "an integer in lo..hi" in messages.
@@ -113,6 +123,10 @@ class MapReader {
  public:
   // `self` must hold a map, or be absent (then every key is absent and nothing is reported).
   explicit MapReader(const NodeReader& self);
+  // Not copyable or movable: the ReadContext may point at it (as_map relies on guaranteed elision).
+  MapReader(const MapReader&) = delete;
+  MapReader& operator=(const MapReader&) = delete;
+  ~MapReader() { self_.context().forget_missing(this); }
 
   const std::string& path() const { return self_.path(); }
   int line() const { return self_.line(); }
@@ -124,6 +138,9 @@ class MapReader {
   void forbid(std::string_view key, std::string_view why) const;
   // Reports the first key nobody asked for (with a did-you-mean), then the first missing key.
   void finish();
+  // "SOURCE:LINE: PATH.key: missing key" for the first missing key; `early` (reported before the
+  // whole map was read) adds a nearby unread key as a possible misspelling.
+  std::string missing_message(bool early) const;
 
  private:
   struct Entry {

@@ -2,6 +2,10 @@
 //
 // Each test changes one thing in the real firmware_config/rig.yaml and checks the whole message,
 // so the file, the line and the key path are all pinned down.
+#include <algorithm>
+#include <typeinfo>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include "armap/config/rig_config.hpp"
@@ -112,6 +116,21 @@ TEST(RigConfigErrors, MissingKeyIsNotMistakenForATypoOfItsNeighbour) {
                             "{fy: 930.0, cx: 1152.0, cy: 1920.0, k1: 0.02, k2: -0.01, k3: 0.003, k4: -0.0005}\n"
                             "      T_base_cam: {xyz: [0.0, 0.0, 0.55], rpy_deg: [-90.0, 0.0, 0.0]}");
   EXPECT_EQ(m.error, at(line_of(m.text, "{fy: 930.0")) + "camera.lenses[1].intrinsics.fx: missing key");
+}
+
+TEST(RigConfigErrors, MissingKeyWinsOverChecksThatDependOnIt) {
+  // Without width the principal point check (0 < cx < width) cannot be judged; the missing key
+  // is the error, not a bogus "cx outside the image".
+  const Mutation m = mutate("    - id: cam0\n      width: 2304\n", "    - id: cam0\n");
+  EXPECT_EQ(m.error, at(line_of(m.text, "- id: cam0")) + "camera.lenses[0].width: missing key");
+}
+
+TEST(RigConfigErrors, MisspeltKeyThatOtherChecksDependOn) {
+  // The typo is noticed while the lens is still being read (by the cx check), so the message is
+  // the missing key with the likely misspelling named.
+  const Mutation m = mutate("    - id: cam0\n      width: 2304\n", "    - id: cam0\n      widht: 2304\n");
+  EXPECT_EQ(m.error, at(line_of(m.text, "- id: cam0")) + "camera.lenses[0].width: missing key (is \"widht\" at line " +
+                         std::to_string(line_of(m.text, "widht")) + " a misspelling?)");
 }
 
 TEST(RigConfigErrors, EmptyValueIsNotAValue) {
@@ -406,6 +425,36 @@ TEST(RigConfigErrors, SecondYamlDocument) {
   const std::string text = real_rig_text() + "---\nformat_version: 1\n";
   EXPECT_EQ(parse_error(text), at(line_of(text, "---") + 1) +
                                    "(top level): expected one YAML document, got a second one here");
+}
+
+// Robustness: deleting any one line or cutting the file anywhere never crashes or escapes as
+// another exception type, and every message starts with a line inside the file.
+void expect_positioned_error_or_accept(const std::string& text, const std::string& what) {
+  const int lines = static_cast<int>(std::count(text.begin(), text.end(), '\n')) + 1;
+  try {
+    parse_rig_config(text, "rig.yaml");
+  } catch (const RigConfigError& e) {
+    const std::string message = e.what();
+    ASSERT_EQ(message.rfind("rig.yaml:", 0), 0u) << what << ": " << message;
+    const int line = std::stoi(message.substr(9));
+    EXPECT_GE(line, 1) << what << ": " << message;
+    EXPECT_LE(line, lines) << what << ": " << message;
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << what << ": escaped as " << typeid(e).name() << ": " << e.what();
+  }
+}
+
+TEST(RigConfigErrors, EveryLineDeletedOrCutGivesAPositionedError) {
+  const std::string text = real_rig_text();
+  std::vector<std::size_t> starts = {0};
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '\n') starts.push_back(i + 1);
+  }
+  for (std::size_t k = 0; k + 1 < starts.size(); ++k) {
+    const std::string deleted = text.substr(0, starts[k]) + text.substr(starts[k + 1]);
+    expect_positioned_error_or_accept(deleted, "without line " + std::to_string(k + 1));
+    expect_positioned_error_or_accept(text.substr(0, starts[k]), "cut before line " + std::to_string(k + 1));
+  }
 }
 
 TEST(RigConfigErrors, SourceNameIsUsedInMessages) {
