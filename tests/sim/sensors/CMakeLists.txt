@@ -1,5 +1,8 @@
-# tests for sim/sensors
+# tests for sim/sensors (label `sensors`: ctest -L sensors, or -R sensors)
 armap_test(sim_sensors_rs16_packet_encoder_test SOURCES rs16_packet_encoder_test.cpp DEPS armap_sim_sensors LABELS sensors)
+armap_test(sim_sensors_mtdata2_test SOURCES mtdata2_encoder_test.cpp DEPS armap_sim_sensors LABELS sensors)
 armap_test(sim_sensors_time_server_test SOURCES time_server_simulator_test.cpp DEPS armap_sim_sensors LABELS sensors)
 armap_test(sim_sensors_host_clock_test SOURCES host_clock_model_test.cpp DEPS armap_sim_sensors LABELS sensors)
-armap_test(sim_sensors_mtdata2_test SOURCES mtdata2_encoder_test.cpp DEPS armap_sim_sensors LABELS sensors)
+armap_test(sim_sensors_mti3_test SOURCES mti3_simulator_test.cpp DEPS armap_sim_sensors LABELS sensors)
+armap_test(sim_sensors_rs16_real_capture_test SOURCES rs16_real_capture_test.cpp DEPS armap_sim_sensors LABELS sensors)
+armap_test(sim_sensors_rs16_ground_truth_test SOURCES rs16_ground_truth_test.cpp DEPS armap_sim_sensors LABELS sensors)
