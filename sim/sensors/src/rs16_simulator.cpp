@@ -63,6 +63,11 @@ Rs16Simulator::Rs16Simulator(const Rs16SimConfig& config, const OperatorTrajecto
     channel_offset_us_[c] = c < 16 ? kRs16LaserSpacingUs * static_cast<double>(c)
                                    : kRs16SequenceBOffsetUs + kRs16LaserSpacingUs * static_cast<double>(c - 16);
   }
+  const double deg_per_us = 6.0 * config_.rpm * 1e-6;
+  for (std::size_t c = 0; c < kRs16ChannelsPerBlock; ++c) {
+    turn_cos_[c] = std::cos(deg_per_us * channel_offset_us_[c] * kDegToRad);
+    turn_sin_[c] = std::sin(deg_per_us * channel_offset_us_[c] * kDegToRad);
+  }
   const double last_firing_us = kRs16BlockDurationUs * (kRs16BlocksPerPacket - 1) + channel_offset_us_.back();
   send_after_header_us_ = std::llround(last_firing_us + config_.send_delay_us);
 }
@@ -127,12 +132,16 @@ void Rs16Simulator::emit_msop(std::int64_t k, TstUs tst_origin_us,
     if (az_centi < 0) az_centi += 36000;
     block.azimuth_centideg = static_cast<std::uint16_t>(az_centi);
 
+    // Each laser's azimuth is the block's plus the head's turn until its firing: one sin/cos per
+    // block, the per-channel turn comes from the table (angle addition, exact to rounding).
+    const double block_az_rad = std::fmod(block_az_deg, 360.0) * kDegToRad;
+    const double cb = std::cos(block_az_rad), sb = std::sin(block_az_rad);
     for (std::size_t c = 0; c < static_cast<std::size_t>(kRs16ChannelsPerBlock); ++c) {
       const std::size_t laser = c % 16;
       const double offset_us = config_.fault_all_lasers_at_block_start ? 0.0 : channel_offset_us_[c];
       const double fire_rel_us = block_rel_us + offset_us;
-      const double az_rad = std::fmod(config_.azimuth_phase_deg + deg_per_us * fire_rel_us, 360.0) * kDegToRad;
-      const double ca = std::cos(az_rad), sa = std::sin(az_rad);
+      const double ca = config_.fault_all_lasers_at_block_start ? cb : cb * turn_cos_[c] - sb * turn_sin_[c];
+      const double sa = config_.fault_all_lasers_at_block_start ? sb : sb * turn_cos_[c] + cb * turn_sin_[c];
       // Lidar frame (sensors.md §1.4): lens centre on the rotating head, azimuth clockwise.
       const Eigen::Vector3d origin_l(kRs16LensOffsetM * ca, -kRs16LensOffsetM * sa, 0.0);
       const Eigen::Vector3d dir_l(cos_vertical_[laser] * ca, -cos_vertical_[laser] * sa, sin_vertical_[laser]);
@@ -152,8 +161,10 @@ void Rs16Simulator::emit_msop(std::int64_t k, TstUs tst_origin_us,
       }
       const double cos_incidence = std::clamp(-hit.normal.dot(dir_w), 0.0, 1.0);
       const double reflectivity = hit.reflectivity * (0.3 + 0.7 * cos_incidence);
-      const double d_max = config_.range_max_m * std::sqrt(std::max(reflectivity, 0.01) / kRangeSpecReflectivity);
-      const double fade = std::min(1.0, std::pow(hit.range_m / d_max, 8));
+      // (d / d_max)^8 with d_max^2 = range_max^2 * r / 20, without pow or sqrt.
+      const double q = hit.range_m * hit.range_m * kRangeSpecReflectivity /
+                       (config_.range_max_m * config_.range_max_m * std::max(reflectivity, 0.01));
+      const double fade = std::min(1.0, (q * q) * (q * q));
       const double p_drop = config_.dropout_probability + (1.0 - config_.dropout_probability) * fade;
       const double range_m = hit.range_m + config_.range_noise_sigma_m * rng.normal();
       if (rng.chance(p_drop) || range_m < config_.range_min_m || range_m > config_.range_max_m) {

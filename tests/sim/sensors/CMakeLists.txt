@@ -6,3 +6,4 @@ armap_test(sim_sensors_host_clock_test SOURCES host_clock_model_test.cpp DEPS ar
 armap_test(sim_sensors_mti3_test SOURCES mti3_simulator_test.cpp DEPS armap_sim_sensors LABELS sensors)
 armap_test(sim_sensors_rs16_real_capture_test SOURCES rs16_real_capture_test.cpp DEPS armap_sim_sensors LABELS sensors)
 armap_test(sim_sensors_rs16_ground_truth_test SOURCES rs16_ground_truth_test.cpp DEPS armap_sim_sensors LABELS sensors)
+armap_test(sim_sensors_determinism_test SOURCES determinism_test.cpp DEPS armap_sim_sensors LABELS sensors)

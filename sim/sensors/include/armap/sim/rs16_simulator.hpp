@@ -97,6 +97,7 @@ class Rs16Simulator {
   std::uint64_t rays_cast_ = 0, returns_ = 0;
   std::array<double, 16> cos_vertical_{}, sin_vertical_{};
   std::array<double, kRs16ChannelsPerBlock> channel_offset_us_{};
+  std::array<double, kRs16ChannelsPerBlock> turn_cos_{}, turn_sin_{};  // head turn at each channel
   std::int64_t send_after_header_us_ = 0;
 };
 
