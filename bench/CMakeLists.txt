@@ -1,4 +1,7 @@
 # benchmarks (Google Benchmark); each prints figures that go into docs/
+# Ray casting throughput of the simulated world (rays/s, one core) on the built-in scenes.
+add_executable(raycast_bench raycast_bench.cpp)
+target_link_libraries(raycast_bench PRIVATE armap_warnings armap_sim_world benchmark::benchmark)
 # RS-16 simulator throughput, both lidars on the office scene (packets/s, points/s, per-point cost).
 add_executable(lidar_sim_bench lidar_sim_bench.cpp)
 target_link_libraries(lidar_sim_bench PRIVATE armap_warnings armap_sim_sensors benchmark::benchmark)

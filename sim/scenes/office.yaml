@@ -3,8 +3,9 @@
 # Plan (y up): offices along the south (y 0..6.5) and north (y 16.5..23) outer walls; between
 # them a ring corridor (2.5 m wide, centre lines y = 7.75 and 15.25, x = 5.25 and 39.75) around
 # two meeting-room blocks, split by a cross corridor at x = 22.5. The route walks the west ring
-# first (a 49.5 m loop, closed at ~50 s), then goes through south office 2 (in by one door, out
-# by the other), round the east ring, through north office 3 and across meeting room B.
+# first (a 49.5 m loop, closed at ~55 s), then goes through south office 2 (in by one door, out
+# by the other), round the east ring, through north office 3 and across meeting room B, and
+# comes back to the start heading the way it left (144 m a lap).
 #
 # Walls are centred on their polylines; doors the route uses are 1.4 m wide so a walker on the
 # door's axis keeps 0.7 m to the jambs.
@@ -149,20 +150,19 @@ route:
   cruise_speed_m_s: 1.2
   loop_back_to_start: true
   waypoints:
-    - [8, 7.75]
-    - [22.5, 7.75]
-    - {xy: [22.5, 11.5], stop_s: 4}
-    - [22.5, 15.25]
-    - {xy: [9, 15.25], stop_s: 4}
-    - [5.25, 15.25]
+    - {xy: [20, 7.75], stop_s: 4}   # start (and each lap's end): a stand for the IMU and a capture
     - [5.25, 7.75]
-    - [8, 7.75]            # west loop closed (49.5 m)
-    - [10.5, 7.75]
-    - [10.5, 4.5]          # into office S2 by its west door
+    - {xy: [5.25, 11.5], stop_s: 4}
+    - [5.25, 15.25]
+    - {xy: [18, 15.25], stop_s: 4}
+    - [22.5, 15.25]
+    - [22.5, 7.75]         # west loop closes passing the start again (49.5 m)
+    - [16.5, 7.75]
+    - [16.5, 4.5]          # into office S2 by its east door
     - {xy: [13.5, 4.5], stop_s: 4}
-    - [16.5, 4.5]
-    - [16.5, 7.75]         # out by its east door
-    - {xy: [33, 7.75], stop_s: 3}
+    - [10.5, 4.5]
+    - [10.5, 7.75]         # out by its west door
+    - {xy: [28, 7.75], stop_s: 3}
     - [39.75, 7.75]
     - {xy: [39.75, 13], stop_s: 4}
     - [39.75, 15.25]
@@ -174,7 +174,6 @@ route:
     - [28, 15.25]
     - {xy: [28, 11.5], stop_s: 4}   # across meeting room B
     - [28, 7.75]
-    - {xy: [15, 7.75], stop_s: 3}
 
 people:
   - {id: walker_south, radius_m: 0.25, height_m: 1.78, speed_m_s: 1.3, path: [[6, 7.3], [38, 7.3]]}

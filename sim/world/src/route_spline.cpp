@@ -3,12 +3,23 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace armap::sim {
 
 RouteSpline::RouteSpline(const std::vector<Eigen::Vector2d>& polygon, bool closed, double spacing_m)
     : closed_(closed) {
   if (polygon.size() < 2) throw std::invalid_argument("a route needs at least 2 waypoints");
+  // A spline cannot turn on the spot: a route doubling back would make a cusp (infinite yaw
+  // rate), so sharp reversals are an authoring error.
+  const std::size_t n_poly = polygon.size();
+  for (std::size_t i = 0; i < n_poly; ++i) {
+    if (!closed && (i == 0 || i + 1 == n_poly)) continue;
+    const Eigen::Vector2d in = polygon[i] - polygon[(i + n_poly - 1) % n_poly];
+    const Eigen::Vector2d out = polygon[(i + 1) % n_poly] - polygon[i];
+    if (in.norm() > 1e-6 && out.norm() > 1e-6 && in.normalized().dot(out.normalized()) < -0.8)
+      throw std::invalid_argument("route turns back on itself (more than ~145 deg) at waypoint " + std::to_string(i));
+  }
   std::vector<Eigen::Vector2d> pts;
   std::vector<long> vertex_knot;  // control index (= knot) of each polygon vertex
   const std::size_t n_edges = closed ? polygon.size() : polygon.size() - 1;

@@ -8,6 +8,7 @@
 
 #include "armap/sim/scene.hpp"
 #include "mesh_builder.hpp"
+#include "route_spline.hpp"
 #include "yaml_fields.hpp"
 
 namespace armap::sim {
@@ -224,6 +225,13 @@ class SceneFileParser {
       scene_.route.waypoints.push_back(w);
     }
     if (scene_.route.waypoints.size() < 2) r.fail("waypoints", "expected at least 2 waypoints");
+    std::vector<Eigen::Vector2d> polygon;
+    for (const auto& w : scene_.route.waypoints) polygon.push_back(w.xy);
+    try {
+      RouteSpline(polygon, scene_.route.loop_back_to_start);
+    } catch (const std::invalid_argument& e) {
+      r.fail("waypoints", e.what());
+    }
   }
 
   void parse_person(const YamlFields& p) {

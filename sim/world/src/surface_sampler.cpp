@@ -1,7 +1,96 @@
 #include "armap/sim/surface_sampler.hpp"
 
-namespace armap::sim {
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
 
-SurfaceSamples sample_surfaces(const Scene&, double) { return {}; }
+#include <Eigen/Geometry>
+
+#include "surface_visibility.hpp"
+
+namespace armap::sim {
+namespace {
+
+Eigen::Vector3d vertex(const StaticMesh& mesh, int i) { return mesh.vertices[static_cast<std::size_t>(i)].cast<double>(); }
+
+// Triangles i, i+1 as MeshBuilder writes a planar parallelogram (a, b, c, d): (a, b, c), (a, c, d).
+bool parallelogram_at(const StaticMesh& mesh, std::size_t i) {
+  if (i + 1 >= mesh.triangles.size()) return false;
+  const Eigen::Vector3i& t0 = mesh.triangles[i];
+  const Eigen::Vector3i& t1 = mesh.triangles[i + 1];
+  if (t0[0] != t1[0] || t0[2] != t1[1]) return false;
+  const Eigen::Vector3d a = vertex(mesh, t0[0]), b = vertex(mesh, t0[1]), c = vertex(mesh, t0[2]),
+                        d = vertex(mesh, t1[2]);
+  return (a + c - b - d).norm() < 1e-4 * std::max(1.0, (c - a).norm());
+}
+
+class Sampler {
+ public:
+  Sampler(const Scene& scene, double spacing_m, SurfaceSamples& out)
+      : visibility_(scene), spacing_(spacing_m), out_(out) {}
+
+  // A cell-centred grid: every point of the parallelogram is within half a cell diagonal
+  // (< spacing) of a sample, and neighbouring faces' samples never coincide.
+  void parallelogram(const Eigen::Vector3d& a, const Eigen::Vector3d& e1, const Eigen::Vector3d& e2,
+                     const Eigen::Vector3d& n) {
+    const long n1 = cells(e1.norm()), n2 = cells(e2.norm());
+    for (long j = 0; j < n2; ++j)
+      for (long i = 0; i < n1; ++i)
+        emit(a + (static_cast<double>(i) + 0.5) / static_cast<double>(n1) * e1 +
+                 (static_cast<double>(j) + 0.5) / static_cast<double>(n2) * e2,
+             n);
+  }
+
+  // Split into k^2 similar sub-triangles with edges <= spacing, one sample at each centroid
+  // (within 0.58 spacing of every point of its sub-triangle).
+  void triangle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                const Eigen::Vector3d& n) {
+    const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+    const long k = cells(longest);
+    const Eigen::Vector3d u = (b - a) / static_cast<double>(k), v = (c - a) / static_cast<double>(k);
+    for (long i = 0; i < k; ++i)
+      for (long j = 0; i + j < k; ++j) {
+        const Eigen::Vector3d p = a + static_cast<double>(i) * u + static_cast<double>(j) * v;
+        emit(p + (u + v) / 3.0, n);                                   // upright sub-triangle
+        if (i + j + 1 < k) emit(p + 2.0 * (u + v) / 3.0, n);         // inverted one beside it
+      }
+  }
+
+ private:
+  long cells(double length_m) const { return std::max(1L, static_cast<long>(std::ceil(length_m / spacing_ - 1e-9))); }
+  void emit(const Eigen::Vector3d& p, const Eigen::Vector3d& n) {
+    if (!visibility_.visible(p, n)) return;
+    out_.points.push_back(p.cast<float>());
+    out_.normals.push_back(n.cast<float>());
+  }
+
+  SurfaceVisibility visibility_;
+  double spacing_;
+  SurfaceSamples& out_;
+};
+
+}  // namespace
+
+SurfaceSamples sample_surfaces(const Scene& scene, double spacing_m) {
+  if (!(spacing_m > 0.0)) throw std::invalid_argument("sample_surfaces: spacing must be positive");
+  SurfaceSamples out;
+  Sampler sampler(scene, spacing_m, out);
+  const StaticMesh& mesh = scene.mesh;
+  auto visible = [&](std::size_t i) { return i >= mesh.triangle_visible.size() || mesh.triangle_visible[i] != 0; };
+  for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+    const Eigen::Vector3i& t = mesh.triangles[i];
+    const Eigen::Vector3d a = vertex(mesh, t[0]), b = vertex(mesh, t[1]), c = vertex(mesh, t[2]);
+    const Eigen::Vector3d cross = (b - a).cross(c - a);
+    if (cross.norm() <= 0.0) continue;
+    const Eigen::Vector3d n = cross.normalized();
+    if (parallelogram_at(mesh, i)) {
+      if (visible(i) || visible(i + 1)) sampler.parallelogram(a, b - a, vertex(mesh, mesh.triangles[i + 1][2]) - a, n);
+      ++i;
+      continue;
+    }
+    if (visible(i)) sampler.triangle(a, b, c, n);
+  }
+  return out;
+}
 
 }  // namespace armap::sim

@@ -1,2 +1,7 @@
 # tests for sim/world
 armap_test(sim_world_scene_loader_test SOURCES scene_loader_test.cpp DEPS armap_sim_world)
+armap_test(sim_world_ray_caster_test SOURCES ray_caster_test.cpp DEPS armap_sim_world)
+armap_test(sim_world_people_test SOURCES people_test.cpp DEPS armap_sim_world)
+armap_test(sim_world_operator_trajectory_test SOURCES operator_trajectory_test.cpp DEPS armap_sim_world)
+armap_test(sim_world_scene_clearance_test SOURCES scene_clearance_test.cpp DEPS armap_sim_world)
+armap_test(sim_world_surface_sampler_test SOURCES surface_sampler_test.cpp DEPS armap_sim_world)

@@ -1,6 +1,8 @@
 // Ray casting against a scene: Embree for the static mesh, analytic cylinders for the people.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <memory>
 
 #include <Eigen/Core>
@@ -32,9 +34,18 @@ class RayCaster {
   // Static geometry only.
   bool cast_static(const Eigen::Vector3d& origin, const Eigen::Vector3d& unit_dir,
                    double max_range_m, RayHit& hit) const;
+  // n rays from one origin (a lidar firing), ray i at time t_s[i]: the same hits as cast() for
+  // each (to float rounding of Embree's own test), ~2.5x faster (Embree 16-ray packets).
+  // got[i] = 1 where hits[i] is set.
+  void cast_fan(const Eigen::Vector3d& origin, const Eigen::Vector3d* unit_dirs, const double* t_s,
+                std::size_t n, double max_range_m, RayHit* hits, std::uint8_t* got) const;
+  // The same, static geometry only.
+  void cast_static_fan(const Eigen::Vector3d& origin, const Eigen::Vector3d* unit_dirs, std::size_t n,
+                       double max_range_m, RayHit* hits, std::uint8_t* got) const;
 
  private:
   struct Impl;
+  static void build_geometry(Impl& impl, const Scene& scene);
   std::unique_ptr<Impl> impl_;
 };
 
