@@ -40,6 +40,7 @@ struct Stats {
   std::map<int, int> block_step, header_step_us, packets_per_rotation;
   bool index_plus_one = true, flags_ok = true, tails_ok = true;
   std::size_t no_return = 0, zero_distance = 0, channels = 0;
+  std::map<int, std::size_t> no_return_reflectivity;
 };
 
 Stats msop_stats(const std::vector<Packet>& msop) {
@@ -54,6 +55,7 @@ Stats msop_stats(const std::vector<Packet>& msop) {
       for (int c = 0; c < 32; ++c) {
         const std::uint16_t d = be16(blk + 4 + 3 * c);
         s.no_return += d == 0xFFFF;
+        if (d == 0xFFFF) ++s.no_return_reflectivity[blk[6 + 3 * c]];
         s.zero_distance += d == 0;
         ++s.channels;
       }
@@ -127,6 +129,14 @@ TEST_F(Rs16RealCapture, MsopTimingAndCounters) {
     EXPECT_TRUE(st->index_plus_one);
     EXPECT_EQ(st->zero_distance, 0u);
     EXPECT_GT(st->no_return, 0u) << "0xFFFF marks no return";
+    // ... with a small noise-floor reflectivity, 1 the most common value.
+    std::size_t small = 0, ones = 0;
+    for (const auto& [v, n] : st->no_return_reflectivity) {
+      if (v >= 1 && v <= 20) small += n;
+      if (v == 1) ones = n;
+    }
+    EXPECT_GT(static_cast<double>(small), 0.99 * static_cast<double>(st->no_return));
+    EXPECT_GT(static_cast<double>(ones), 0.4 * static_cast<double>(st->no_return));
     // Block-to-block azimuth step 0.40 deg (+-0.01 from rounding), mostly exactly 40.
     for (const auto& [step, n] : st->block_step) {
       EXPECT_GE(step, 39);

@@ -80,6 +80,15 @@ class Mti3Simulator {
   // pulse. The corrupt_messages messages are chosen, seeded and uniformly, among the pulses of the
   // first call; each has one payload byte replaced by a different value, so only its checksum
   // fails while its framing stays intact.
+  // StatusWord: bit 0 self test ok, bit 1 orientation valid, bit 21 SyncIn marker (the output was
+  // triggered by a SYNC_IN pulse, xsstatusflag.h); no GNSS, clock-bias, clipping or filter-mode
+  // bits (an MTi-3 AHRS at walking dynamics sets none of them).
+  // Samples: SampleTimeFine = sample_time_fine_at_start + n * 10000 / internal_rate_hz for
+  // internal sample n (n = 0 at the grid point at or before t = 0); its true time is where the
+  // IMU clock reads n / internal_rate_hz; the quaternion is Rz(yaw_offset) * R_world_base * noise,
+  // acceleration the base-frame specific force + bias + noise, rate of turn omega_base + bias +
+  // noise, all evaluated at that true time. A repeated sample is resent bit for bit (only the
+  // PacketCounter advances).
   void run(const std::vector<TstUs>& pulse_tst_us, TstUs tst_origin_us,
            const std::function<void(const SerialChunk&)>& sink);
   // Messages that resent the previous message's sample.

@@ -19,7 +19,8 @@ struct LidarDatagram {
 
 // One classic CAN frame (11-bit id) on the time-server bus.
 struct CanWireFrame {
-  TstUs tst_us = 0;            // when it was on the bus, time-server time
+  TstUs tst_us = 0;            // when it was on the bus, time-server time: the end of the frame
+                               // (the instant a receiving controller has it; simulate_time_server)
   std::uint16_t id = 0;
   std::uint8_t dlc = 0;
   std::array<std::uint8_t, 8> data{};
