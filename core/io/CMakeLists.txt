@@ -1,1 +1,25 @@
-# filled in by its owner
+# armap_io: the file formats of a capture bundle and of the mapper's products (capture-bundle.md):
+# pcap + Ethernet/IPv4/UDP frames, candump logs, raw Xbus streams, TUM trajectories, PLY, PCD.
+armap_library(armap_io
+  SOURCES
+    src/io_error.cpp
+    src/file_handle.cpp
+    src/buffered_reader.cpp
+    src/pcap_reader.cpp
+    src/pcap_writer.cpp
+    src/udp_frame.cpp
+    src/candump_line.cpp
+    src/candump_reader.cpp
+    src/candump_writer.cpp
+    src/xbus_message.cpp
+    src/xbus_framer.cpp
+    src/xbus_file_reader.cpp
+    src/tum_reader.cpp
+    src/tum_writer.cpp
+    src/point_cloud.cpp
+    src/cloud_fields.cpp
+    src/ply_reader.cpp
+    src/ply_writer.cpp
+    src/pcd_reader.cpp
+    src/pcd_writer.cpp
+  DEPS armap_core Eigen3::Eigen)

@@ -1,0 +1,262 @@
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "armap/io/io_error.hpp"
+#include "armap/io/pcd.hpp"
+#include "buffered_reader.hpp"
+#include "cloud_fields.hpp"
+#include "scalar_type.hpp"
+#include "text_format.hpp"
+#include "text_tokens.hpp"
+
+namespace armap::io {
+
+namespace {
+
+using detail::CloudField;
+using detail::ScalarType;
+
+constexpr std::size_t kMaxHeaderLine = 1 << 16;  // FIELDS lines of wide descriptors (e.g. FPFH) are long
+
+struct Field {
+  std::string name;
+  std::size_t size = 0;
+  char type = 0;
+  std::uint64_t count = 1;
+  ScalarType scalar = ScalarType::kF32;
+  CloudField role = CloudField::kIgnore;
+  std::size_t offset = 0;
+};
+
+std::optional<ScalarType> pcd_type(char type, std::size_t size) {
+  switch (type) {
+    case 'F':
+      if (size == 4) return ScalarType::kF32;
+      if (size == 8) return ScalarType::kF64;
+      return std::nullopt;
+    case 'I':
+      if (size == 1) return ScalarType::kI8;
+      if (size == 2) return ScalarType::kI16;
+      if (size == 4) return ScalarType::kI32;
+      if (size == 8) return ScalarType::kI64;
+      return std::nullopt;
+    case 'U':
+      if (size == 1) return ScalarType::kU8;
+      if (size == 2) return ScalarType::kU16;
+      if (size == 4) return ScalarType::kU32;
+      if (size == 8) return ScalarType::kU64;
+      return std::nullopt;
+    default:
+      return std::nullopt;
+  }
+}
+
+class PcdReader {
+ public:
+  explicit PcdReader(const std::string& path)
+      : path_(path), in_(FileHandle(path, FileHandle::Mode::kRead), std::size_t{1} << 20) {}
+
+  PointCloud read() {
+    read_header();
+    if (binary_) {
+      read_binary();
+    } else {
+      read_ascii();
+    }
+    return builder_.take();
+  }
+
+ private:
+  [[noreturn]] void header_error(const std::string& what) { throw IoError::at_line(path_, line_, what); }
+
+  std::uint64_t header_count(std::string_view what) {
+    std::uint64_t n = 0;
+    if (tokens_.size() != 2 || !detail::parse_u64(tokens_[1], n)) {
+      header_error("expected '" + std::string(what) + " <non-negative integer>'");
+    }
+    return n;
+  }
+
+  void read_header() {
+    if (in_.file().size() == 0) throw IoError(path_, "empty file (not a PCD file)");
+    std::vector<std::string> size_text, type_text, count_text;  // tokens_ is reused per line
+    std::optional<std::uint64_t> width, height, points;
+    bool have_fields = false;
+    std::string_view line;
+    for (;;) {
+      const detail::LineStatus status = in_.next_line(line, kMaxHeaderLine);
+      if (status == detail::LineStatus::kTooLong) throw IoError::at_line(path_, line_ + 1, "header line longer than 64 KiB");
+      if (status != detail::LineStatus::kLine) {
+        throw IoError::at_line(path_, line_ + 1, "file ends inside the header (no DATA line)");
+      }
+      ++line_;
+      detail::split_blanks(line, tokens_);
+      if (tokens_.empty() || tokens_[0].front() == '#') continue;
+      const std::string_view key = tokens_[0];
+      auto rest = [&](std::vector<std::string>& out) {
+        out.assign(tokens_.begin() + 1, tokens_.end());
+      };
+      if (key == "VERSION" || key == "VIEWPOINT") {
+        continue;  // the viewpoint is metadata; points are stored in the cloud's own frame
+      } else if (key == "FIELDS" || key == "COLUMNS") {
+        if (tokens_.size() < 2) header_error("FIELDS lists no field");
+        fields_.clear();
+        for (std::size_t i = 1; i < tokens_.size(); ++i) fields_.push_back(Field{std::string(tokens_[i])});
+        have_fields = true;
+      } else if (key == "SIZE") {
+        rest(size_text);
+      } else if (key == "TYPE") {
+        rest(type_text);
+      } else if (key == "COUNT") {
+        rest(count_text);
+      } else if (key == "WIDTH") {
+        width = header_count("WIDTH");
+      } else if (key == "HEIGHT") {
+        height = header_count("HEIGHT");
+      } else if (key == "POINTS") {
+        points = header_count("POINTS");
+      } else if (key == "DATA") {
+        if (tokens_.size() != 2) header_error("expected 'DATA ascii|binary'");
+        if (tokens_[1] == "ascii") {
+          binary_ = false;
+        } else if (tokens_[1] == "binary") {
+          binary_ = true;
+        } else if (tokens_[1] == "binary_compressed") {
+          header_error("DATA binary_compressed is not supported (convert with pcl_convert_pcd_ascii_binary <in> <out> 1)");
+        } else {
+          header_error("unknown DATA format " + detail::quoted(tokens_[1]));
+        }
+        break;
+      } else {
+        header_error("unknown header keyword " + detail::quoted(key));
+      }
+    }
+    if (!have_fields) header_error("header has no FIELDS line");
+    if (size_text.size() != fields_.size()) {
+      header_error("SIZE has " + std::to_string(size_text.size()) + " entries for " + std::to_string(fields_.size()) + " fields");
+    }
+    if (type_text.size() != fields_.size()) {
+      header_error("TYPE has " + std::to_string(type_text.size()) + " entries for " + std::to_string(fields_.size()) + " fields");
+    }
+    if (!count_text.empty() && count_text.size() != fields_.size()) {
+      header_error("COUNT has " + std::to_string(count_text.size()) + " entries for " + std::to_string(fields_.size()) + " fields");
+    }
+    std::size_t offset = 0;
+    for (std::size_t i = 0; i < fields_.size(); ++i) {
+      Field& f = fields_[i];
+      std::uint64_t size = 0;
+      if (!detail::parse_u64(size_text[i], size) || type_text[i].size() != 1) {
+        header_error("field '" + f.name + "': bad SIZE/TYPE");
+      }
+      const auto scalar = pcd_type(type_text[i][0], static_cast<std::size_t>(size));
+      if (!scalar) {
+        header_error("field '" + f.name + "': unsupported TYPE " + type_text[i] + " with SIZE " + size_text[i]);
+      }
+      f.scalar = *scalar;
+      f.size = static_cast<std::size_t>(size);
+      f.type = type_text[i][0];
+      // A count that big cannot describe a real point; it would only overflow the stride.
+      if (!count_text.empty() && (!detail::parse_u64(count_text[i], f.count) || f.count == 0 || f.count > 1'000'000)) {
+        header_error("field '" + f.name + "': COUNT must be 1..1000000");
+      }
+      f.offset = offset;
+      offset += f.size * static_cast<std::size_t>(f.count);
+      f.role = f.count == 1 ? detail::cloud_field_for(f.name, f.type == 'F') : CloudField::kIgnore;
+      if (std::string why = builder_.declare(f.role, f.name); !why.empty()) header_error(why);
+      values_per_point_ += static_cast<std::size_t>(f.count);
+    }
+    stride_ = offset;
+    if (std::string why = builder_.finish_declaration(); !why.empty()) header_error("cloud has " + why);
+    if (points && width && height && *points != *width * *height) {
+      header_error("POINTS " + std::to_string(*points) + " is not WIDTH x HEIGHT = " + std::to_string(*width) + " x " +
+                   std::to_string(*height));
+    }
+    if (points) {
+      points_ = *points;
+    } else if (width) {
+      points_ = *width * height.value_or(1);
+    } else {
+      header_error("header has neither POINTS nor WIDTH");
+    }
+  }
+
+  std::uint64_t bytes_left() { return in_.file().size() - std::min(in_.file().size(), in_.offset()); }
+
+  [[noreturn]] void truncated(std::uint64_t complete) {
+    throw IoError(path_, std::string(binary_ ? "binary" : "ascii") + " data truncated: " + std::to_string(complete) +
+                             " of " + std::to_string(points_) + " points complete");
+  }
+
+  void commit(std::uint64_t index) {
+    if (std::string why = builder_.commit(); !why.empty()) {
+      throw IoError(path_, "point " + std::to_string(index) + ": " + why);
+    }
+  }
+
+  void read_binary() {
+    const std::uint64_t possible = bytes_left() / stride_;
+    // Checked before allocating, so a header that lies about POINTS costs nothing.
+    if (points_ > possible) truncated(possible);
+    builder_.reserve(static_cast<std::size_t>(points_));
+    std::vector<std::uint8_t> record(stride_);
+    for (std::uint64_t i = 0; i < points_; ++i) {
+      if (in_.read(record.data(), stride_) != stride_) truncated(i);
+      for (const Field& f : fields_) {
+        if (f.role != CloudField::kIgnore) {
+          builder_.set(f.role, detail::load_scalar(f.scalar, record.data() + f.offset, false));
+        }
+      }
+      commit(i);
+    }
+  }
+
+  void read_ascii() {
+    // Each value takes at least two characters ("0 " or "0\n").
+    builder_.reserve(static_cast<std::size_t>(std::min(points_, bytes_left() / (2 * values_per_point_))));
+    std::string_view line;
+    for (std::uint64_t i = 0; i < points_;) {
+      const detail::LineStatus s = in_.next_line(line, kMaxHeaderLine);
+      if (s == detail::LineStatus::kEnd) truncated(i);
+      if (s == detail::LineStatus::kTooLong) throw IoError::at_line(path_, line_ + 1, "line longer than 64 KiB");
+      ++line_;
+      detail::split_blanks(line, tokens_);
+      if (tokens_.empty()) continue;
+      if (tokens_.size() != values_per_point_) {
+        throw IoError::at_line(path_, line_, "point " + std::to_string(i) + ": " + std::to_string(tokens_.size()) +
+                                                 " values, the header declares " + std::to_string(values_per_point_));
+      }
+      std::size_t t = 0;
+      for (const Field& f : fields_) {
+        if (f.role != CloudField::kIgnore) {
+          double d = 0;
+          if (!detail::parse_double(tokens_[t], d)) {
+            throw IoError::at_line(path_, line_, "point " + std::to_string(i) + ": field '" + f.name + "': " +
+                                                     detail::quoted(tokens_[t]) + " is not a number");
+          }
+          builder_.set(f.role, d);
+        }
+        t += static_cast<std::size_t>(f.count);
+      }
+      commit(i);
+      ++i;
+    }
+  }
+
+  std::string path_;
+  detail::BufferedReader in_;
+  std::vector<std::string_view> tokens_;
+  std::vector<Field> fields_;
+  detail::CloudBuilder builder_;
+  std::size_t stride_ = 0;
+  std::size_t values_per_point_ = 0;
+  std::uint64_t points_ = 0;
+  std::uint64_t line_ = 0;
+  bool binary_ = false;
+};
+
+}  // namespace
+
+PointCloud read_pcd(const std::string& path) { return PcdReader(path).read(); }
+
+}  // namespace armap::io

@@ -1,0 +1,22 @@
+#include "armap/io/point_cloud.hpp"
+
+namespace armap::io {
+
+namespace {
+void check(std::string& out, std::size_t n, std::size_t points, const char* what) {
+  if (out.empty() && n != 0 && n != points) {
+    out = std::to_string(n) + " " + what + " for " + std::to_string(points) + " points";
+  }
+}
+}  // namespace
+
+std::string point_cloud_problem(const PointCloud& c) {
+  std::string why;
+  check(why, c.normals.size(), c.points.size(), "normals");
+  check(why, c.intensity.size(), c.points.size(), "intensity values");
+  check(why, c.ring.size(), c.points.size(), "ring values");
+  check(why, c.time_s.size(), c.points.size(), "time values");
+  return why;
+}
+
+}  // namespace armap::io

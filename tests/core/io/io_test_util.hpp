@@ -1,0 +1,94 @@
+// Helpers shared by the armap_io tests: a scratch directory, whole-file I/O, the real-data folder.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace armap::io::test {
+
+// A fresh directory per test, removed afterwards.
+class TempDir {
+ public:
+  TempDir() {
+    std::string tmpl = (std::filesystem::temp_directory_path() / "armap-io-XXXXXX").string();
+    if (::mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
+    dir_ = tmpl;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(dir_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+
+ private:
+  std::filesystem::path dir_;
+};
+
+inline void write_file(const std::string& path, const std::vector<std::uint8_t>& bytes) {
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  f.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  if (!f) throw std::runtime_error("cannot write " + path);
+}
+
+inline void write_text(const std::string& path, const std::string& text) {
+  write_file(path, std::vector<std::uint8_t>(text.begin(), text.end()));
+}
+
+inline std::vector<std::uint8_t> read_file(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw std::runtime_error("cannot read " + path);
+  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+}
+
+inline std::string read_text(const std::string& path) {
+  const auto b = read_file(path);
+  return {b.begin(), b.end()};
+}
+
+// The real third-party data (ARMAP_SHARED_DATA, set by armap_test), or "" when unavailable.
+inline std::string shared_data(const std::string& relative) {
+  const char* root = std::getenv("ARMAP_SHARED_DATA");
+  if (root == nullptr || *root == '\0') return {};
+  const std::filesystem::path p = std::filesystem::path(root) / relative;
+  return std::filesystem::exists(p) ? p.string() : std::string();
+}
+
+#define ARMAP_REQUIRE_SHARED(var, relative)                                                        \
+  const std::string var = ::armap::io::test::shared_data(relative);                                \
+  if (var.empty()) GTEST_SKIP() << "real data " << (relative)                                      \
+                                << " not found (set ARMAP_SHARED_DATA to shared/data/real)"
+
+inline std::vector<std::uint8_t> random_bytes(std::mt19937_64& rng, std::size_t n) {
+  std::vector<std::uint8_t> v(n);
+  for (auto& b : v) b = static_cast<std::uint8_t>(rng());
+  return v;
+}
+
+// Runs a command, returning its exit status and standard output.
+inline int run_command(const std::string& command, std::string& out) {
+  out.clear();
+  FILE* p = ::popen(command.c_str(), "r");
+  if (p == nullptr) return -1;
+  char buf[4096];
+  std::size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  const int status = ::pclose(p);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+inline bool have_program(const std::string& name) {
+  std::string out;
+  return run_command("command -v " + name + " 2>/dev/null", out) == 0 && !out.empty();
+}
+
+}  // namespace armap::io::test

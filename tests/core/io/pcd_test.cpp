@@ -1,0 +1,295 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "armap/io/byte_order.hpp"
+#include "armap/io/io_error.hpp"
+#include "armap/io/pcd.hpp"
+#include "io_test_util.hpp"
+
+namespace armap::io {
+namespace {
+
+using Bytes = std::vector<std::uint8_t>;
+
+PointCloud sample_cloud(std::size_t n, bool all_fields) {
+  std::mt19937 rng(static_cast<unsigned>(n + 1));
+  std::uniform_real_distribution<float> u(-80.f, 80.f);
+  PointCloud c;
+  for (std::size_t i = 0; i < n; ++i) {
+    c.points.emplace_back(u(rng), u(rng), u(rng));
+    if (all_fields) {
+      c.normals.push_back(Eigen::Vector3f(u(rng), u(rng), 1.f).normalized());
+      c.intensity.push_back(static_cast<float>(i % 256));
+      c.ring.push_back(static_cast<std::uint16_t>(i % 16));
+      c.time_s.push_back(static_cast<double>(i) * 55.5e-6);
+    }
+  }
+  return c;
+}
+
+void expect_equal(const PointCloud& a, const PointCloud& b) {
+  ASSERT_EQ(a.points.size(), b.points.size());
+  for (std::size_t i = 0; i < a.points.size(); ++i) ASSERT_EQ(a.points[i], b.points[i]) << i;
+  EXPECT_EQ(a.normals, b.normals);
+  EXPECT_EQ(a.intensity, b.intensity);
+  EXPECT_EQ(a.ring, b.ring);
+  EXPECT_EQ(a.time_s, b.time_s);
+}
+
+std::string error_of(const std::string& path) {
+  try {
+    read_pcd(path);
+  } catch (const IoError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+Bytes with_header(const std::string& header, const Bytes& body) {
+  Bytes b(header.begin(), header.end());
+  b.insert(b.end(), body.begin(), body.end());
+  return b;
+}
+
+std::string xyz_header(const std::string& data, std::uint64_t points) {
+  return "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH " + std::to_string(points) +
+         "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " + std::to_string(points) + "\nDATA " + data + "\n";
+}
+
+TEST(Pcd, RoundTripBinaryAndAscii) {
+  test::TempDir dir;
+  for (auto format : {PcdFormat::kBinary, PcdFormat::kAscii}) {
+    for (bool all : {false, true}) {
+      const PointCloud in = sample_cloud(2000, all);
+      const std::string path = dir.path("c.pcd");
+      write_pcd(path, in, format);
+      expect_equal(read_pcd(path), in);
+    }
+  }
+}
+
+TEST(Pcd, WrittenHeaderAndLayout) {
+  test::TempDir dir;
+  const std::string path = dir.path("c.pcd");
+  PointCloud c;
+  c.points = {{1.f, 2.f, 3.f}};
+  c.normals = {{0.f, 0.f, 1.f}};
+  c.intensity = {9.f};
+  c.ring = {3};
+  c.time_s = {0.25};
+  write_pcd(path, c);
+  const std::string header =
+      "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\n"
+      "FIELDS x y z normal_x normal_y normal_z intensity ring t\n"
+      "SIZE 4 4 4 4 4 4 4 2 8\nTYPE F F F F F F F U F\nCOUNT 1 1 1 1 1 1 1 1 1\n"
+      "WIDTH 1\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA binary\n";
+  const Bytes b = test::read_file(path);
+  ASSERT_EQ(b.size(), header.size() + 7 * 4 + 2 + 8);
+  EXPECT_EQ(std::string(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(header.size())), header);
+  const std::uint8_t* d = b.data() + header.size();
+  EXPECT_EQ(load_le_f32(d + 20), 1.f);  // normal_z
+  EXPECT_EQ(load_le16(d + 28), 3);
+  EXPECT_EQ(load_le_f64(d + 30), 0.25);
+  write_pcd(path, c, PcdFormat::kAscii);
+  const std::string text = test::read_text(path);
+  EXPECT_EQ(text.substr(text.find("DATA")), "DATA ascii\n1 2 3 0 0 1 9 3 0.25\n");
+}
+
+TEST(Pcd, WriterRefusesInconsistentClouds) {
+  test::TempDir dir;
+  PointCloud c = sample_cloud(4, false);
+  c.ring = {1, 2};
+  EXPECT_THROW(write_pcd(dir.path("x.pcd"), c), IoError);
+}
+
+TEST(Pcd, SkipsUnknownAndMultiCountFieldsInAnyOrder) {
+  test::TempDir dir;
+  const std::string path = dir.path("f.pcd");
+  const std::string header =
+      "# comment\nVERSION 0.7\nFIELDS rgb z _ x fpfh y intensity ring\nSIZE 4 8 1 4 4 4 1 2\nTYPE U F U F F F U U\n"
+      "COUNT 1 1 3 1 2 1 1 1\nWIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA binary\n";
+  Bytes body;
+  for (int p = 0; p < 2; ++p) {
+    std::uint8_t b[8];
+    store_le32(b, 0xFFFFFFFF);
+    body.insert(body.end(), b, b + 4);  // rgb
+    store_le_f64(b, 10.0 + p);
+    body.insert(body.end(), b, b + 8);  // z (double)
+    body.insert(body.end(), {7, 7, 7});  // padding
+    store_le_f32(b, -1.f);
+    body.insert(body.end(), b, b + 4);  // x
+    body.insert(body.end(), 8, 0xEE);   // fpfh[2]
+    store_le_f32(b, 0.5f);
+    body.insert(body.end(), b, b + 4);  // y
+    body.push_back(200);                // intensity (uchar)
+    store_le16(b, static_cast<std::uint16_t>(15 - p));
+    body.insert(body.end(), b, b + 2);  // ring
+  }
+  test::write_file(path, with_header(header, body));
+  const PointCloud c = read_pcd(path);
+  ASSERT_EQ(c.size(), 2U);
+  EXPECT_EQ(c.points[1], Eigen::Vector3f(-1.f, 0.5f, 11.f));
+  EXPECT_EQ(c.intensity, (std::vector<float>{200.f, 200.f}));
+  EXPECT_EQ(c.ring, (std::vector<std::uint16_t>{15, 14}));
+
+  test::write_text(path,
+                   "FIELDS x y z normal_x normal_y normal_z hist t\nSIZE 4 4 4 4 4 4 4 8\nTYPE F F F F F F F F\n"
+                   "COUNT 1 1 1 1 1 1 3 1\nWIDTH 2\nHEIGHT 2\nPOINTS 4\nDATA ascii\n"
+                   "1 2 3 0 0 1 9 9 9 0.5\nnan nan nan nan nan nan 0 0 0 0\n\n1 1 1 1 0 0 1 2 3 1e-6\n0 0 0 0 1 0 0 0 0 -1\n");
+  const PointCloud o = read_pcd(path);  // organised 2x2 with a NaN point, kept as stored
+  ASSERT_EQ(o.size(), 4U);
+  EXPECT_TRUE(std::isnan(o.points[1].x()));
+  EXPECT_EQ(o.normals[3], Eigen::Vector3f(0.f, 1.f, 0.f));
+  EXPECT_EQ(o.time_s, (std::vector<double>{0.5, 0.0, 1e-6, -1.0}));
+}
+
+TEST(PcdHostile, HeaderErrors) {
+  test::TempDir dir;
+  const std::string path = dir.path("h.pcd");
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"", "h.pcd: empty file (not a PCD file)"},
+      {"VERSION .7\nWIDTH 1\n", "h.pcd:3: file ends inside the header (no DATA line)"},
+      {"DATA ascii\n", "h.pcd:1: header has no FIELDS line"},
+      {"FIELDS\n", "h.pcd:1: FIELDS lists no field"},
+      {"FIELDS x y z\nSIZE 4 4\nTYPE F F F\nPOINTS 1\nDATA ascii\n", "h.pcd:5: SIZE has 2 entries for 3 fields"},
+      {"FIELDS x y z\nSIZE 4 4 4\nTYPE F F\nPOINTS 1\nDATA ascii\n", "h.pcd:5: TYPE has 2 entries for 3 fields"},
+      {"FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1\nPOINTS 1\nDATA ascii\n", "h.pcd:6: COUNT has 2 entries"},
+      {"FIELDS x y z\nSIZE 4 4 2\nTYPE F F F\nPOINTS 1\nDATA ascii\n", "h.pcd:5: field 'z': unsupported TYPE F with SIZE 2"},
+      {"FIELDS x y z\nSIZE 4 4 4\nTYPE F F X\nPOINTS 1\nDATA ascii\n", "field 'z': unsupported TYPE X with SIZE 4"},
+      {"FIELDS x y z\nSIZE 4 4 4\nTYPE F F FF\nPOINTS 1\nDATA ascii\n", "field 'z': bad SIZE/TYPE"},
+      {"FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 0\nPOINTS 1\nDATA ascii\n", "field 'z': COUNT must be 1..1000000"},
+      {"FIELDS x y q\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nDATA ascii\n", "h.pcd:5: cloud has no x, y and z fields"},
+      {"FIELDS x y z x\nSIZE 4 4 4 4\nTYPE F F F F\nPOINTS 1\nDATA ascii\n", "field 'x' given twice"},
+      {"FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 2\nPOINTS 3\nDATA ascii\n",
+       "h.pcd:7: POINTS 3 is not WIDTH x HEIGHT = 2 x 2"},
+      {"FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nDATA ascii\n", "h.pcd:4: header has neither POINTS nor WIDTH"},
+      {"FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS -1\nDATA ascii\n", "h.pcd:4: expected 'POINTS <non-negative integer>'"},
+      {"FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nDATA zipped\n", "h.pcd:5: unknown DATA format 'zipped'"},
+      {"FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nDATA binary_compressed\n",
+       "h.pcd:5: DATA binary_compressed is not supported"},
+      {"FIELDS x y z\nCOLOR red\n", "h.pcd:2: unknown header keyword 'COLOR'"},
+  };
+  for (const auto& [text, expected] : cases) {
+    test::write_text(path, text);
+    const std::string e = error_of(path);
+    EXPECT_NE(e.find(expected), std::string::npos) << "got:    " << e << "\nwanted: " << expected;
+    EXPECT_EQ(e.rfind(dir.path(""), 0), 0U) << e;
+  }
+}
+
+TEST(PcdHostile, DataShorterThanPoints) {
+  test::TempDir dir;
+  const std::string path = dir.path("d.pcd");
+  test::write_file(path, with_header(xyz_header("binary", 100), Bytes(12 * 42 + 7, 0)));
+  EXPECT_EQ(error_of(path), path + ": binary data truncated: 42 of 100 points complete");
+  test::write_file(path, with_header(xyz_header("binary", 4'000'000'000'000'000'000ULL), Bytes(12, 0)));
+  EXPECT_EQ(error_of(path), path + ": binary data truncated: 1 of 4000000000000000000 points complete");
+  test::write_text(path, xyz_header("ascii", 3) + "1 2 3\n4 5 6\n");
+  EXPECT_EQ(error_of(path), path + ": ascii data truncated: 2 of 3 points complete");
+  test::write_text(path, xyz_header("ascii", 1) + "1 2\n");
+  EXPECT_EQ(error_of(path), path + ":11: point 0: 2 values, the header declares 3");
+  test::write_text(path, xyz_header("ascii", 1) + "1 2 x\n");
+  EXPECT_EQ(error_of(path), path + ":11: point 0: field 'z': 'x' is not a number");
+}
+
+void check_real_pcd(const std::string& path, std::size_t points, const Eigen::Vector3f& first, float first_intensity,
+                    int first_ring) {
+  const PointCloud c = read_pcd(path);
+  ASSERT_EQ(c.size(), points);
+  EXPECT_EQ(point_cloud_problem(c), "");
+  EXPECT_NEAR((c.points[0] - first).norm(), 0.f, 1e-6f) << c.points[0].transpose();
+  ASSERT_EQ(c.intensity.size(), points);
+  EXPECT_EQ(c.intensity[0], first_intensity);
+  EXPECT_TRUE(c.normals.empty());
+  // nebula's uint32 time_stamp has no agreed unit across versions: deliberately not mapped.
+  EXPECT_TRUE(c.time_s.empty());
+  if (first_ring < 0) {
+    EXPECT_TRUE(c.ring.empty());
+  } else {
+    ASSERT_EQ(c.ring.size(), points);
+    EXPECT_EQ(c.ring[0], first_ring);
+    EXPECT_LE(*std::max_element(c.ring.begin(), c.ring.end()), 15);  // 16-beam sensors: channels 0..15
+  }
+  for (const auto& p : c.points) ASSERT_TRUE(p.allFinite());
+}
+
+// tier4/nebula's decoded RS-Helios-16P scans: ascii, fields x y z intensity return_type channel
+// azimuth elevation distance time_stamp; first values copied from the files' first data lines.
+TEST(PcdRealData, Helios16pNebulaAscii) {
+  ARMAP_REQUIRE_SHARED(a, "helios16p-nebula/1691031766781547066.pcd");
+  check_real_pcd(a, 15258, {0.2484042f, -0.0056487122f, 0.041202806f}, 4.f, 13);
+  ARMAP_REQUIRE_SHARED(b, "helios16p-nebula/1691031766880833506.pcd");
+  check_real_pcd(b, 15795, {0.27652666f, -0.015790271f, 0.037861794f}, 5.f, 12);
+  ARMAP_REQUIRE_SHARED(c, "helios16p-nebula/1691031766980937333.pcd");
+  check_real_pcd(c, 15786, {0.28885338f, -0.016541122f, 0.039793521f}, 5.f, 12);
+  ARMAP_REQUIRE_SHARED(d, "helios16p-nebula/1691031767081713313.pcd");
+  check_real_pcd(d, 15708, {0.29378295f, -0.016860768f, 0.04056621f}, 5.f, 12);
+}
+
+// nebula's VLP-16 decoder ground truth: binary, 32-byte records. Every point is compared with a
+// decode done here by hand from the documented layout (x y z F4, intensity U1, return_type U1,
+// channel U2, ...), so the generic field walker is checked against the fixed layout.
+TEST(PcdRealData, Vlp16NebulaBinary) {
+  ARMAP_REQUIRE_SHARED(path, "vlp16-nebula/1673400472138016708.pcd");
+  check_real_pcd(path, 14831, {0.96583873f, -0.0052257418f, 0.016859025f}, 100.f, 8);
+  const Bytes raw = test::read_file(path);
+  const std::string marker = "DATA binary\n";
+  const auto at = std::search(raw.begin(), raw.end(), marker.begin(), marker.end()) - raw.begin() +
+                  static_cast<std::ptrdiff_t>(marker.size());
+  ASSERT_EQ(raw.size() - static_cast<std::size_t>(at), 14831U * 32U);
+  const PointCloud c = read_pcd(path);
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const std::uint8_t* r = raw.data() + at + i * 32;
+    ASSERT_EQ(c.points[i], Eigen::Vector3f(load_le_f32(r), load_le_f32(r + 4), load_le_f32(r + 8))) << i;
+    ASSERT_EQ(c.intensity[i], r[12]);
+    ASSERT_EQ(c.ring[i], load_le16(r + 14));
+  }
+}
+
+// koide3/fast_gicp's scan pair: binary x y z intensity, all float.
+TEST(PcdRealData, FastGicpScanPairBinary) {
+  ARMAP_REQUIRE_SHARED(a, "scanpair-fast-gicp/251370668.pcd");
+  check_real_pcd(a, 69088, {0.0031398917f, 2.570035f, -1.5241568f}, 68.f, -1);
+  ARMAP_REQUIRE_SHARED(b, "scanpair-fast-gicp/251371071.pcd");
+  const PointCloud c = read_pcd(b);
+  EXPECT_EQ(c.size(), 69792U);
+}
+
+TEST(PcdHostile, RandomInputNeverCrashes) {
+  test::TempDir dir;
+  const std::string path = dir.path("r.pcd");
+  std::mt19937_64 rng(31);
+  int clean = 0, errors = 0;
+  for (int i = 0; i < 2000; ++i) {
+    Bytes b;
+    if (i % 4 == 0) {
+      b = test::random_bytes(rng, rng() % 400);
+    } else {
+      const bool ascii = i % 4 == 1;
+      const std::string h = xyz_header(ascii ? "ascii" : "binary", 1 + rng() % 5);
+      b.assign(h.begin(), h.end());
+      if (rng() % 3 == 0) b[rng() % b.size()] = static_cast<std::uint8_t>(rng());
+      Bytes body = test::random_bytes(rng, rng() % 80);
+      if (ascii) {
+        for (auto& ch : body) ch = static_cast<std::uint8_t>("0123456789 .-\nnae"[ch % 17]);
+      }
+      b.insert(b.end(), body.begin(), body.end());
+    }
+    test::write_file(path, b);
+    try {
+      const PointCloud c = read_pcd(path);
+      ASSERT_EQ(point_cloud_problem(c), "");
+      ++clean;
+    } catch (const IoError&) {
+      ++errors;
+    }
+  }
+  EXPECT_GT(clean, 50);
+  EXPECT_GT(errors, 100);
+}
+
+}  // namespace
+}  // namespace armap::io
