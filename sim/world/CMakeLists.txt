@@ -11,6 +11,7 @@ armap_library(armap_sim_world
     src/ray_caster.cpp
     src/people.cpp
     src/route_spline.cpp
+    src/corner_pace.cpp
     src/speed_profile.cpp
     src/operator_trajectory.cpp
     src/surface_sampler.cpp

@@ -125,7 +125,7 @@ void MeshBuilder::add_cylinder(const Eigen::Vector2d& centre_xy, double radius_m
 
 void MeshBuilder::add_ellipsoid(const Eigen::Vector3d& centre, const Eigen::Vector3d& radii_m,
                                 std::uint16_t material) {
-  // Icosahedron, then each triangle split in four until the edges are ~0.25 m on the ellipsoid.
+  // Icosahedron, then each triangle split in four until the edges are <= 0.4 m on the ellipsoid (crowns are not smooth anyway).
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
   std::vector<Eigen::Vector3d> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
                                     {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
@@ -138,7 +138,7 @@ void MeshBuilder::add_ellipsoid(const Eigen::Vector3d& centre, const Eigen::Vect
   const double r_max = radii_m.maxCoeff();
   int levels = 0;
   double unit_edge = 1.05;  // icosahedron edge on the unit sphere
-  while (unit_edge * r_max > 0.25 && levels < 5) {
+  while (unit_edge * r_max > 0.4 && levels < 5) {
     unit_edge /= 2.0;
     ++levels;
   }

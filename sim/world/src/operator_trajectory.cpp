@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "armap/sim/random.hpp"
+#include "corner_pace.hpp"
 #include "route_spline.hpp"
 #include "speed_profile.hpp"
 
@@ -16,6 +17,8 @@ constexpr double kGravity = 9.80665;
 // Time to reach cruise speed from rest (and back): people take ~2-3 steps to get going.
 constexpr double kRampS = 1.8;
 constexpr double kDerivativeStepS = 1e-3;
+// Lateral acceleration people accept when turning while walking (they slow down for more).
+constexpr double kTurnLateralAccelM_S2 = 0.9;
 
 }  // namespace
 
@@ -33,14 +36,26 @@ struct GaitParameters {
 
 struct OperatorTrajectory::Impl {
   RouteSpline path;
+  CornerPace pace;       // the profile runs on pace distance sigma, slower in turns
   SpeedProfile profile;
   GaitParameters gait;
   double base_height_m = 1.3;
   double cruise_m_s = 1.2;
 
+  // Distance along the unrolled path and speed along it at t.
+  void walk(double t_s, double& s, double& v) const {
+    double sigma = 0.0, sigma_rate = 0.0;
+    profile.evaluate(t_s, sigma, sigma_rate);
+    const double lap_sigma = pace.lap_sigma();
+    const double lap = path.closed() ? std::floor(sigma / lap_sigma) : 0.0;
+    const double s_in_lap = pace.s_of_sigma(sigma - lap * lap_sigma);
+    s = lap * path.length_m() + s_in_lap;
+    v = sigma_rate / pace.weight(s_in_lap);
+  }
+
   Pose3d pose_at(double t_s) const {
     double s = 0.0, v = 0.0;
-    profile.evaluate(t_s, s, v);
+    walk(t_s, s, v);
     Eigen::Vector2d p, tangent;
     path.evaluate(s, p, tangent);
     const double scale = v / cruise_m_s;
@@ -66,6 +81,7 @@ OperatorTrajectory::OperatorTrajectory(const Scene& scene, std::uint64_t seed, d
   std::vector<Eigen::Vector2d> polygon;
   for (const auto& w : route.waypoints) polygon.push_back(w.xy);
   impl->path = RouteSpline(polygon, route.loop_back_to_start);
+  impl->pace = CornerPace(impl->path, route.cruise_speed_m_s, kTurnLateralAccelM_S2);
   impl->base_height_m = scene.base_height_m;
   impl->cruise_m_s = route.cruise_speed_m_s;
 
@@ -84,8 +100,9 @@ OperatorTrajectory::OperatorTrajectory(const Scene& scene, std::uint64_t seed, d
   g.phase_roll = g.phase_sway + rng.uniform(-0.4, 0.4);
   g.phase_pitch = g.phase_bob + rng.uniform(-0.5, 0.5);
 
-  // Standing points along the unrolled route, lap after lap until past the duration.
-  const double lap_m = impl->path.length_m();
+  // Standing points along the unrolled route (in pace distance), lap after lap until past the
+  // duration.
+  const double lap_m = impl->pace.lap_sigma();
   std::vector<RestPoint> rests;
   auto add_rest = [&rests](RestPoint r) {
     // Two stops at one spot are one longer stop (a leg needs a length).
@@ -103,7 +120,7 @@ OperatorTrajectory::OperatorTrajectory(const Scene& scene, std::uint64_t seed, d
   for (int lap = 0; lap < laps; ++lap) {
     for (std::size_t i = 1; i < route.waypoints.size(); ++i)
       if (route.waypoints[i].stop_s > 0.0)
-        add_rest({lap * lap_m + impl->path.vertex_arc_m(i), route.waypoints[i].stop_s, static_cast<int>(i)});
+        add_rest({lap * lap_m + impl->pace.sigma_of_s(impl->path.vertex_arc_m(i)), route.waypoints[i].stop_s, static_cast<int>(i)});
     if (route.loop_back_to_start) {
       // Back at the start: stop there again only if waypoint 0 asks for it; the last lap's end
       // is always a rest so the profile is finite.
@@ -133,7 +150,7 @@ Pose3d OperatorTrajectory::pose(double t_s) const { return impl_->pose_at(std::c
 
 double OperatorTrajectory::distance_m(double t_s) const {
   double s = 0.0, v = 0.0;
-  impl_->profile.evaluate(std::clamp(t_s, 0.0, duration_s_), s, v);
+  impl_->walk(std::clamp(t_s, 0.0, duration_s_), s, v);
   return s;
 }
 

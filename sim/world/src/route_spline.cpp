@@ -75,6 +75,27 @@ Eigen::Vector2d RouteSpline::derivative_u(double u) const {
   return d0 * control(j - 1) + d1 * control(j) + d2 * control(j + 1) + d3 * control(j + 2);
 }
 
+Eigen::Vector2d RouteSpline::second_derivative_u(double u) const {
+  const long j = std::clamp(static_cast<long>(std::floor(u)), 0L, static_cast<long>(segments_) - 1);
+  const double t = u - static_cast<double>(j);
+  return (1 - t) * control(j - 1) + (3 * t - 2) * control(j) + (1 - 3 * t) * control(j + 1) + t * control(j + 2);
+}
+
+double RouteSpline::wrap(double s_m) const {
+  if (closed_) {
+    s_m = std::fmod(s_m, length_m_);
+    return s_m < 0.0 ? s_m + length_m_ : s_m;
+  }
+  return std::clamp(s_m, 0.0, length_m_);
+}
+
+double RouteSpline::curvature(double s_m) const {
+  const double u = u_of_s(wrap(s_m));
+  const Eigen::Vector2d d1 = derivative_u(u), d2 = second_derivative_u(u);
+  const double speed = d1.norm();
+  return speed > 0.0 ? std::abs(d1.x() * d2.y() - d1.y() * d2.x()) / (speed * speed * speed) : 0.0;
+}
+
 double RouteSpline::arc_between(double u0, double u1) const {
   // 5-point Gauss-Legendre; |B'| is smooth on a sub-step, so this is exact to ~1e-12 m.
   static constexpr double x[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831,
@@ -107,13 +128,7 @@ double RouteSpline::u_of_s(double s_m) const {
 }
 
 void RouteSpline::evaluate(double s_m, Eigen::Vector2d& point, Eigen::Vector2d& tangent) const {
-  if (closed_) {
-    s_m = std::fmod(s_m, length_m_);
-    if (s_m < 0.0) s_m += length_m_;
-  } else {
-    s_m = std::clamp(s_m, 0.0, length_m_);
-  }
-  const double u = u_of_s(s_m);
+  const double u = u_of_s(wrap(s_m));
   point = position_u(u);
   tangent = derivative_u(u).normalized();
 }

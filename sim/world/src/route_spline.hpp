@@ -24,6 +24,8 @@ class RouteSpline {
 
   // Point and unit tangent at arc length s (wrapped for a closed path, clamped otherwise).
   void evaluate(double s_m, Eigen::Vector2d& point, Eigen::Vector2d& tangent) const;
+  // Unsigned curvature (1/m) at arc length s.
+  double curvature(double s_m) const;
   Eigen::Vector2d point(double s_m) const {
     Eigen::Vector2d p, t;
     evaluate(s_m, p, t);
@@ -35,6 +37,8 @@ class RouteSpline {
   Eigen::Vector2d control(long i) const;
   Eigen::Vector2d position_u(double u) const;
   Eigen::Vector2d derivative_u(double u) const;
+  Eigen::Vector2d second_derivative_u(double u) const;
+  double wrap(double s_m) const;
   double arc_between(double u0, double u1) const;  // Gauss-Legendre
   double u_of_s(double s_m) const;
 

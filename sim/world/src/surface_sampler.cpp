@@ -57,7 +57,8 @@ class Sampler {
   }
 
  private:
-  long cells(double length_m) const { return std::max(1L, static_cast<long>(std::ceil(length_m / spacing_ - 1e-9))); }
+  // Float vertices make a 0.8 m edge 0.80000001 m: without the slack it would get an extra row.
+  long cells(double length_m) const { return std::max(1L, static_cast<long>(std::ceil(length_m / spacing_ - 1e-4))); }
   void emit(const Eigen::Vector3d& p, const Eigen::Vector3d& n) {
     if (!visibility_.visible(p, n)) return;
     out_.points.push_back(p.cast<float>());

@@ -128,7 +128,8 @@ TEST(RayCaster, CylinderMatchesFacetedPrismAndCircle) {
   for (int i = 0; i < 3000; ++i) {
     const double az = rng.uniform(0.0, 2.0 * kPi), dist = rng.uniform(0.6, 8.0);
     const Eigen::Vector3d o(c.x() + dist * std::cos(az), c.y() + dist * std::sin(az), rng.uniform(0.2, 2.8));
-    const Eigen::Vector3d target(c.x() + rng.uniform(-0.25, 0.25), c.y() + rng.uniform(-0.25, 0.25), rng.uniform(0.3, 2.7));
+    const double ta = rng.uniform(0.0, 2.0 * kPi), tr = rng.uniform(0.0, 0.25);  // inside the polygon
+    const Eigen::Vector3d target(c.x() + tr * std::cos(ta), c.y() + tr * std::sin(ta), rng.uniform(0.3, 2.7));
     const Eigen::Vector3d d = (target - o).normalized();
     // Convex prism: entry is the latest entering side plane.
     double t_in = 0.0, t_out = std::numeric_limits<double>::infinity();
@@ -167,7 +168,8 @@ TEST(RayCaster, WalkingPersonMatchesAnalyticCylinder) {
     const double t = rng.uniform(0.0, 3.0);
     const Eigen::Vector2d centre(5.0 + t, 0.0);
     const bool from_above = i % 4 == 0;
-    const Eigen::Vector3d o(rng.uniform(0.0, 2.0), rng.uniform(-2, 2), from_above ? 2.5 : rng.uniform(0.2, 1.6));
+    const Eigen::Vector3d o = from_above ? Eigen::Vector3d(centre.x() + rng.uniform(-1.5, 1.5), rng.uniform(-1.5, 1.5), 2.5)
+                                         : Eigen::Vector3d(rng.uniform(0.0, 2.0), rng.uniform(-2, 2), rng.uniform(0.2, 1.6));
     const Eigen::Vector3d target(centre.x() + rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(0.0, 1.7));
     const Eigen::Vector3d d = (target - o).normalized();
     // Independent reference: entry into the infinite cylinder, then the top disc.

@@ -21,12 +21,14 @@ inline std::string write_temp_scene(const std::string& name, const std::string& 
 
 // A scene header with one material and a route, to which tests append geometry.
 inline std::string minimal_scene(const std::string& geometry, const std::string& extra = "") {
+  // An open two-point route: a closed one would double back on itself.
   return "name: t\n"
          "materials:\n"
          "  - {name: m, reflectivity: 42}\n"
          "geometry:\n" +
          geometry +
          "route:\n"
+         "  loop_back_to_start: false\n"
          "  waypoints: [[0, 0], [1, 0]]\n" +
          extra;
 }

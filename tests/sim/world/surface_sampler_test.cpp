@@ -52,7 +52,7 @@ std::string box_on_floor() {
                      "geometry:\n"
                      "  - slab: {min: [-2, -1.5], max: [2, 1.5], z_m: [-0.2, 0.0], material: m}\n"
                      "  - box: {centre: [0.2, 0.1], size_m: [2.0, 1.0, 0.8], material: m}\n"
-                     "route:\n  waypoints: [[0, 0], [1, 0]]\n");
+                     "route:\n  loop_back_to_start: false\n  waypoints: [[0, 0], [1, 0]]\n");
 }
 
 TEST(SurfaceSampler, BoxSamplesLieOnTheMeshAndCoverIt) {
@@ -117,7 +117,7 @@ TEST(SurfaceSampler, SkipsFacesHiddenInsideJoinedWalls) {
                        "geometry:\n"
                        "  - wall: {points: [[-3, 0], [3, 0], [3, 3]], thickness_m: 0.2, height_m: 3, material: m}\n"
                        "  - wall: {points: [[0, 0], [0, -3]], thickness_m: 0.2, height_m: 3, material: m}\n"
-                       "route:\n  waypoints: [[0, 1], [1, 1]]\n"));
+                       "route:\n  loop_back_to_start: false\n  waypoints: [[0, 1], [1, 1]]\n"));
   const SurfaceSamples s = sample_surfaces(scene, 0.05);
   ASSERT_GT(s.points.size(), 1000u);
   for (const auto& pf : s.points) {
