@@ -136,6 +136,9 @@ bool parse_candump_line(std::string_view line, CanLogRecord& out, std::string* w
   if (interface.empty()) return fail(why, "missing interface name and frame");
   if (interface.size() > kMaxInterfaceName) return fail(why, "interface name longer than 15 characters");
   if (interface.find('#') != std::string_view::npos) return fail(why, "missing interface name before the frame");
+  for (char c : interface) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F) return fail(why, "control character in the interface name");
+  }
   while (i < line.size() && is_blank(line[i])) ++i;
   const std::size_t frame_start = i;
   while (i < line.size() && !is_blank(line[i])) ++i;

@@ -79,7 +79,8 @@ class PcdReader {
   }
 
   void read_header() {
-    if (in_.file().size() == 0) throw IoError(path_, "empty file (not a PCD file)");
+    file_size_ = in_.file().size();
+    if (file_size_ == 0) throw IoError(path_, "empty file (not a PCD file)");
     std::vector<std::string> size_text, type_text, count_text;  // tokens_ is reused per line
     std::optional<std::uint64_t> width, height, points;
     bool have_fields = false;
@@ -181,7 +182,7 @@ class PcdReader {
     }
   }
 
-  std::uint64_t bytes_left() { return in_.file().size() - std::min(in_.file().size(), in_.offset()); }
+  std::uint64_t bytes_left() const { return file_size_ - std::min(file_size_, in_.offset()); }
 
   [[noreturn]] void truncated(std::uint64_t complete) {
     throw IoError(path_, std::string(binary_ ? "binary" : "ascii") + " data truncated: " + std::to_string(complete) +
@@ -198,8 +199,9 @@ class PcdReader {
     const std::uint64_t possible = bytes_left() / stride_;
     // Checked before allocating, so a header that lies about POINTS costs nothing.
     if (points_ > possible) truncated(possible);
+    if (points_ == 0) return;
     builder_.reserve(static_cast<std::size_t>(points_));
-    std::vector<std::uint8_t> record(stride_);
+    std::vector<std::uint8_t> record(stride_);  // no larger than the file, checked above
     for (std::uint64_t i = 0; i < points_; ++i) {
       if (in_.read(record.data(), stride_) != stride_) truncated(i);
       for (const Field& f : fields_) {
@@ -252,6 +254,7 @@ class PcdReader {
   std::size_t values_per_point_ = 0;
   std::uint64_t points_ = 0;
   std::uint64_t line_ = 0;
+  std::uint64_t file_size_ = 0;
   bool binary_ = false;
 };
 

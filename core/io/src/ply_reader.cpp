@@ -103,7 +103,8 @@ class PlyReader {
   [[noreturn]] void header_error(const std::string& what) { throw IoError::at_line(path_, line_, what); }
 
   void read_header() {
-    if (in_.file().size() == 0) throw IoError(path_, "empty file (not a PLY file)");
+    file_size_ = in_.file().size();
+    if (file_size_ == 0) throw IoError(path_, "empty file (not a PLY file)");
     std::string_view line;
     bool have_format = false;
     for (;;) {
@@ -177,7 +178,7 @@ class PlyReader {
     if (!have_format) throw IoError::at_line(path_, line_, "header has no 'format' line");
   }
 
-  std::uint64_t bytes_left() { return in_.file().size() - std::min(in_.file().size(), in_.offset()); }
+  std::uint64_t bytes_left() const { return file_size_ - std::min(file_size_, in_.offset()); }
 
   [[noreturn]] void truncated(const Element& e, std::uint64_t complete) {
     const char* kind = encoding_ == Encoding::kAscii ? "ascii" : "binary";
@@ -263,8 +264,9 @@ class PlyReader {
     const std::uint64_t possible = bytes_left() / stride;
     // Checked before anything is allocated, so a header claiming 2^60 vertices costs nothing.
     if (v.count > possible) truncated(v, possible);
+    if (v.count == 0) return;
     builder_.reserve(static_cast<std::size_t>(v.count));
-    std::vector<std::uint8_t> record(stride);
+    std::vector<std::uint8_t> record(stride);  // no larger than the file, checked above
     for (std::uint64_t i = 0; i < v.count; ++i) {
       if (in_.read(record.data(), stride) != stride) truncated(v, i);
       for (const Property& p : v.props) {
@@ -325,6 +327,7 @@ class PlyReader {
   detail::CloudBuilder builder_;
   Encoding encoding_ = Encoding::kAscii;
   std::uint64_t line_ = 0;
+  std::uint64_t file_size_ = 0;
 };
 
 }  // namespace

@@ -17,6 +17,7 @@ XbusFramer::XbusFramer(std::size_t max_payload) : max_payload_(std::min(max_payl
 
 void XbusFramer::discard(std::size_t n) {
   buf_.erase(buf_.begin(), buf_.begin() + static_cast<std::ptrdiff_t>(n));
+  sums_.erase(sums_.begin(), sums_.begin() + static_cast<std::ptrdiff_t>(n));
   base_ += n;
   head_ -= n;
 }
@@ -27,6 +28,11 @@ void XbusFramer::push(std::span<const std::uint8_t> bytes) {
   // and the buffer's capacity settles at about one push plus one message.
   if (head_ != 0 && head_ >= buf_.size() / 2) discard(head_);
   buf_.insert(buf_.end(), bytes.begin(), bytes.end());
+  std::uint8_t sum = sums_.back();
+  for (std::uint8_t b : bytes) {
+    sum = static_cast<std::uint8_t>(sum + b);
+    sums_.push_back(sum);
+  }
 }
 
 void XbusFramer::finish() { finished_ = true; }
@@ -74,9 +80,7 @@ bool XbusFramer::next(XbusMessage& out) {
     }
 
     const std::size_t total = header + len + 1;
-    std::uint8_t sum = 0;
-    for (std::size_t i = p + 1; i < p + total; ++i) sum = static_cast<std::uint8_t>(sum + data[i]);
-    if (sum != 0) {
+    if (sums_[p + total] != sums_[p + 1]) {  // bytes after the preamble must sum to 0 mod 256
       ++bad_checksums_;
       if (!tail_start_) ++garbage_bytes_;
       ++head_;

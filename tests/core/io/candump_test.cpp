@@ -129,6 +129,7 @@ TEST(CandumpLine, MalformedLinesSayWhy) {
       {t + "20000004#R", "error frame with the RTR flag"},
       {t + "080#1122_9", "len8_dlc"},
       {t + "080#00 extra", "unexpected text after the frame"},
+      {"(1700000000.123456) ca\x01n0 080#00", "control character in the interface name"},
   };
   for (const auto& [line, reason] : cases) {
     CanLogRecord out = frame(42, 0x1, {9});

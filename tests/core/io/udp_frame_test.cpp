@@ -72,6 +72,17 @@ TEST(UdpFrame, Ipv4HeaderChecksumKnownVector) {
   EXPECT_FALSE(ipv4_header_checksum_ok(bad));
 }
 
+// The whole frame for a 5-byte payload, computed byte by byte by an independent Python script
+// (struct.pack and RFC 1071 folding), so a shared mistake in our own checksum helpers shows.
+TEST(UdpFrame, MatchesAnIndependentlyComputedFrame) {
+  const std::vector<std::uint8_t> expected{
+      0x02, 0x00, 0xc0, 0xa8, 0x01, 0x66, 0x02, 0x00, 0xc0, 0xa8, 0x01, 0xc8, 0x08, 0x00, 0x45, 0x00,
+      0x00, 0x21, 0x12, 0x34, 0x00, 0x00, 0x40, 0x11, 0xe4, 0x19, 0xc0, 0xa8, 0x01, 0xc8, 0xc0, 0xa8,
+      0x01, 0x66, 0x1a, 0x2b, 0x1a, 0x2b, 0x00, 0x0d, 0x08, 0x2b, 0x61, 0x72, 0x6d, 0x61, 0x70};
+  const std::vector<std::uint8_t> payload{'a', 'r', 'm', 'a', 'p'};
+  EXPECT_EQ(build_udp_frame(kLidarH, kHost, payload, 0x1234), expected);
+}
+
 TEST(UdpFrame, ParseInvertsBuildAndChecksumsVerify) {
   for (std::size_t n : {0UL, 1UL, 2UL, 17UL, 1248UL, kMaxUdpPayload}) {
     const auto payload = payload_of(n);

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <numeric>
 #include <random>
 
@@ -234,6 +235,21 @@ TEST(XbusFramer, RandomStreamsAccountForEveryByte) {
     total_messages += f.messages.size();
   }
   EXPECT_GT(total_messages, 1000U);
+}
+
+// Dense false preambles claiming long (but plausible) extended lengths: with per-candidate summing
+// this took 0.8 s per MB (measured); with running sums it is ~6 ms per MB. The 2 s bound for 1 MB
+// leaves a wide margin for sanitizer builds and a loaded CI machine while still catching a
+// return to quadratic behaviour.
+TEST(XbusFramer, DenseFalsePreamblesStayLinear) {
+  Bytes evil;
+  for (int i = 0; i < 1'000'000 / 6; ++i) evil.insert(evil.end(), {0xFA, 0xFF, 0x36, 0xFF, 0x1F, 0xF0});
+  const auto start = std::chrono::steady_clock::now();
+  const Framed f = frame_all(evil, 4096);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_TRUE(f.messages.empty());
+  EXPECT_EQ(f.garbage + f.tail, evil.size());
+  EXPECT_LT(seconds, 2.0);
 }
 
 TEST(XbusFileReader, TruncatedTailAtEveryCut) {

@@ -45,6 +45,9 @@ class XbusFramer {
 
   std::size_t max_payload_;
   std::vector<std::uint8_t> buf_;
+  // sums_[i] = (buf_[0] + ... + buf_[i-1]) mod 256, so any candidate's checksum is one
+  // subtraction: dense false preambles with long claimed lengths cost O(1) each, not O(length).
+  std::vector<std::uint8_t> sums_{0};
   std::size_t head_ = 0;     // first unexamined byte in buf_
   std::uint64_t base_ = 0;   // stream offset of buf_[0]
   bool finished_ = false;
