@@ -26,8 +26,10 @@ bool parallelogram_at(const StaticMesh& mesh, std::size_t i) {
 
 class Sampler {
  public:
-  Sampler(const Scene& scene, double spacing_m, SurfaceSamples& out)
+  // Counting only when out is null.
+  Sampler(const Scene& scene, double spacing_m, SurfaceSamples* out)
       : visibility_(scene), spacing_(spacing_m), out_(out) {}
+  std::size_t count() const { return count_; }
 
   // A cell-centred grid: every point of the parallelogram is within half a cell diagonal
   // (< spacing) of a sample, and neighbouring faces' samples never coincide.
@@ -61,21 +63,23 @@ class Sampler {
   long cells(double length_m) const { return std::max(1L, static_cast<long>(std::ceil(length_m / spacing_ - 1e-4))); }
   void emit(const Eigen::Vector3d& p, const Eigen::Vector3d& n) {
     if (!visibility_.visible(p, n)) return;
-    out_.points.push_back(p.cast<float>());
-    out_.normals.push_back(n.cast<float>());
+    ++count_;
+    if (out_ == nullptr) return;
+    out_->points.push_back(p.cast<float>());
+    out_->normals.push_back(n.cast<float>());
   }
 
   SurfaceVisibility visibility_;
   double spacing_;
-  SurfaceSamples& out_;
+  SurfaceSamples* out_;
+  std::size_t count_ = 0;
 };
 
-}  // namespace
-
-SurfaceSamples sample_surfaces(const Scene& scene, double spacing_m) {
+// Walks the visible faces; after each face, hands the buffer to `flush` (which may empty it).
+template <typename Flush>
+std::size_t walk_faces(const Scene& scene, double spacing_m, SurfaceSamples* buffer, Flush&& flush) {
   if (!(spacing_m > 0.0)) throw std::invalid_argument("sample_surfaces: spacing must be positive");
-  SurfaceSamples out;
-  Sampler sampler(scene, spacing_m, out);
+  Sampler sampler(scene, spacing_m, buffer);
   const StaticMesh& mesh = scene.mesh;
   auto visible = [&](std::size_t i) { return i >= mesh.triangle_visible.size() || mesh.triangle_visible[i] != 0; };
   for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
@@ -87,11 +91,36 @@ SurfaceSamples sample_surfaces(const Scene& scene, double spacing_m) {
     if (parallelogram_at(mesh, i)) {
       if (visible(i) || visible(i + 1)) sampler.parallelogram(a, b - a, vertex(mesh, mesh.triangles[i + 1][2]) - a, n);
       ++i;
-      continue;
+    } else if (visible(i)) {
+      sampler.triangle(a, b, c, n);
     }
-    if (visible(i)) sampler.triangle(a, b, c, n);
+    flush(false);
   }
+  flush(true);
+  return sampler.count();
+}
+
+}  // namespace
+
+SurfaceSamples sample_surfaces(const Scene& scene, double spacing_m) {
+  SurfaceSamples out;
+  walk_faces(scene, spacing_m, &out, [](bool) {});
   return out;
+}
+
+void sample_surfaces_chunked(const Scene& scene, double spacing_m, std::size_t chunk_points,
+                             const std::function<void(const SurfaceSamples& chunk)>& sink) {
+  SurfaceSamples buffer;
+  walk_faces(scene, spacing_m, &buffer, [&](bool last) {
+    if (buffer.points.empty() || (!last && buffer.points.size() < chunk_points)) return;
+    sink(buffer);
+    buffer.points.clear();
+    buffer.normals.clear();
+  });
+}
+
+std::size_t count_surface_samples(const Scene& scene, double spacing_m) {
+  return walk_faces(scene, spacing_m, nullptr, [](bool) {});
 }
 
 }  // namespace armap::sim

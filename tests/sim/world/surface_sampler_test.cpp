@@ -150,3 +150,26 @@ TEST(SurfaceSampler, BuiltInScenesStayWithinSize) {
 
 }  // namespace
 }  // namespace armap::sim
+
+namespace armap::sim {
+namespace {
+
+TEST(SurfaceSampler, ChunkedAndCountedAgreeWithTheWhole) {
+  const Scene scene = load_scene(scene_path("office"));
+  const SurfaceSamples whole = sample_surfaces(scene, 0.1);
+  EXPECT_EQ(count_surface_samples(scene, 0.1), whole.points.size());
+  std::size_t at = 0, chunks = 0;
+  sample_surfaces_chunked(scene, 0.1, 50000, [&](const SurfaceSamples& chunk) {
+    ASSERT_EQ(chunk.points.size(), chunk.normals.size());
+    for (std::size_t i = 0; i < chunk.points.size(); ++i, ++at) {
+      ASSERT_EQ(chunk.points[i], whole.points[at]);
+      ASSERT_EQ(chunk.normals[i], whole.normals[at]);
+    }
+    ++chunks;
+  });
+  EXPECT_EQ(at, whole.points.size());
+  EXPECT_GT(chunks, 3u);
+}
+
+}  // namespace
+}  // namespace armap::sim
