@@ -8,7 +8,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -22,13 +21,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Run {
+struct CommandResult {
   int exit_code = -1;
   std::string output;  // stdout and stderr
 };
 
-Run run(const std::string& command) {
-  Run r;
+CommandResult run(const std::string& command) {
+  CommandResult r;
   FILE* p = ::popen((command + " 2>&1").c_str(), "r");
   if (p == nullptr) return r;
   std::array<char, 4096> buf{};
@@ -43,7 +42,9 @@ bool have_tool(const std::string& name) { return run("command -v " + name).exit_
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
 }
 
 fs::path work_dir() {
@@ -59,13 +60,13 @@ fs::path work_dir() {
 std::string simulate(const std::string& name, int seed, double duration_s, const std::string& extra = "--no-map") {
   const fs::path out = work_dir() / name;
   if (fs::exists(out / "manifest.json")) return out.string();
-  const Run r = run(std::string(ARMAP_SIM_EXE) + " --scene office --seed " + std::to_string(seed) + " --duration " +
+  const CommandResult r = run(std::string(ARMAP_SIM_EXE) + " --scene office --seed " + std::to_string(seed) + " --duration " +
                     std::to_string(duration_s) + " --out " + out.string() + " --quiet " + extra);
   EXPECT_EQ(r.exit_code, 0) << r.output;
   return out.string();
 }
 
-Run check(const std::string& dir, const std::string& extra = "") {
+CommandResult check(const std::string& dir, const std::string& extra = "") {
   return run(std::string(ARMAP_BUNDLE_EXE) + " check " + dir + " " + extra);
 }
 
@@ -78,7 +79,7 @@ fs::path copy_bundle(const std::string& from, const std::string& name) {
 
 TEST(SimBundle, SimulatedOfficeValidatesWithGroundTruth) {
   const std::string dir = simulate("office_map", 2, 6.0, "--map-spacing 0.05");
-  const Run r = check(dir);
+  const CommandResult r = check(dir);
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("OK: 0 errors"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("truth map"), std::string::npos) << r.output;
@@ -107,7 +108,7 @@ TEST(SimBundle, CapinfosAndTsharkReadThePcapAtAbout1500PacketsPerSecond) {
   if (!have_tool("capinfos") || !have_tool("tshark")) GTEST_SKIP() << "capinfos/tshark not installed (Debian tshark)";
   const std::string dir = simulate("tools", 3, 5.0);
   const std::string pcap = (fs::path(dir) / armap::bundle::kLidarPcap).string();
-  const Run info = run("capinfos -M -c -x -T " + pcap);
+  const CommandResult info = run("capinfos -M -c -x -T " + pcap);
   ASSERT_EQ(info.exit_code, 0) << info.output;
   // -T: tab-separated table, second line holds the values: file, packets, rate.
   std::istringstream lines(info.output);
@@ -123,10 +124,10 @@ TEST(SimBundle, CapinfosAndTsharkReadThePcapAtAbout1500PacketsPerSecond) {
   EXPECT_GT(pps, 1450.0) << info.output;
   EXPECT_LT(pps, 1560.0) << info.output;
   EXPECT_GT(std::stoll(packets), 7000);
-  const Run ts = run("tshark -n -r " + pcap + " -c 20 -T fields -e ip.src -e udp.dstport -e udp.length");
+  const CommandResult ts = run("tshark -n -r " + pcap + " -c 20 -T fields -e ip.src -e udp.dstport -e udp.length");
   ASSERT_EQ(ts.exit_code, 0) << ts.output;
   EXPECT_NE(ts.output.find("192.168.1.200\t6699\t1256"), std::string::npos) << ts.output;  // 1248 + 8
-  const Run errs = run("tshark -n -r " + pcap + " -Y 'udp.length != 1256 || !udp' -T fields -e frame.number");
+  const CommandResult errs = run("tshark -n -r " + pcap + " -Y 'udp.length != 1256 || !udp' -T fields -e frame.number");
   ASSERT_EQ(errs.exit_code, 0);
   EXPECT_TRUE(errs.output.empty()) << "frames that are not 1248-byte UDP datagrams: " << errs.output;
 }
@@ -135,7 +136,7 @@ TEST(SimBundle, Log2ascReadsTheCanLog) {
   if (!have_tool("log2asc")) GTEST_SKIP() << "log2asc not installed (Debian can-utils)";
   const std::string dir = simulate("tools", 3, 5.0);
   const fs::path log = fs::path(dir) / armap::bundle::kCanLog;
-  const Run r = run("log2asc -I " + log.string() + " can0");
+  const CommandResult r = run("log2asc -I " + log.string() + " can0");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   std::size_t frames = 0, input_lines = 0;
   std::istringstream out(r.output);
@@ -158,14 +159,14 @@ TEST(SimBundle, CheckerCatchesPlantedViolations) {
     f.seekp(24 + 100 * (16 + 1290) + 16 + 42);  // record 100's payload start
     f.put('\x00');
     f.close();
-    const Run r = check(d.string());
+    const CommandResult r = check(d.string());
     EXPECT_EQ(r.exit_code, 1) << r.output;
     EXPECT_NE(r.output.find("magic/tail"), std::string::npos) << r.output;
   }
   {  // a cleanly closed bundle must not end mid-record
     const fs::path d = copy_bundle(good, "cut_can");
     fs::resize_file(d / armap::bundle::kCanLog, fs::file_size(d / armap::bundle::kCanLog) - 5);
-    const Run r = check(d.string());
+    const CommandResult r = check(d.string());
     EXPECT_EQ(r.exit_code, 1) << r.output;
     EXPECT_NE(r.output.find("can.log ends in an incomplete record"), std::string::npos) << r.output;
     EXPECT_NE(r.output.find("bytes"), std::string::npos) << r.output;
@@ -173,7 +174,7 @@ TEST(SimBundle, CheckerCatchesPlantedViolations) {
   {  // bytes appended after the session: the manifest no longer matches
     const fs::path d = copy_bundle(good, "grown");
     std::ofstream(d / armap::bundle::kImuXbus, std::ios::app | std::ios::binary) << "\xFA\xFF\x36";
-    const Run r = check(d.string());
+    const CommandResult r = check(d.string());
     EXPECT_EQ(r.exit_code, 1) << r.output;
     EXPECT_NE(r.output.find("manifest.json says imu.xbus has"), std::string::npos) << r.output;
   }
@@ -183,14 +184,14 @@ TEST(SimBundle, CheckerCatchesPlantedViolations) {
     std::string rig = slurp(fs::path(src ? src : ".") / "firmware_config/rig.yaml");
     rig = std::regex_replace(rig, std::regex("msop_port: 6699"), "msop_port: 6701");
     std::ofstream(d / "other_rig.yaml") << rig;
-    const Run r = check(d.string(), "--rig " + (d / "other_rig.yaml").string());
+    const CommandResult r = check(d.string(), "--rig " + (d / "other_rig.yaml").string());
     EXPECT_EQ(r.exit_code, 1) << r.output;
     EXPECT_NE(r.output.find("matches no lidar of the rig"), std::string::npos) << r.output;
   }
   {  // no manifest
     const fs::path d = copy_bundle(good, "no_manifest");
     fs::remove(d / armap::bundle::kManifest);
-    const Run r = check(d.string());
+    const CommandResult r = check(d.string());
     EXPECT_EQ(r.exit_code, 1) << r.output;
     EXPECT_NE(r.output.find("manifest.json is missing"), std::string::npos) << r.output;
   }

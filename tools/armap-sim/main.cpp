@@ -1,5 +1,7 @@
 // armap-sim: writes a capture bundle of a synthetic scan, with ground truth.
 //   armap-sim --scene NAME --seed N --duration S --out DIR [--rig FILE] [--no-map]
+#include <unistd.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -67,7 +69,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "armap-sim: %s\n%s", e.what(), kUsage);
     return 2;
   }
-  if (!quiet) {
+  // Progress only on a terminal: in logs and pipes a carriage-return counter is noise.
+  const bool show_progress = !quiet && ::isatty(STDERR_FILENO) == 1;
+  if (show_progress) {
     opt.progress = [last = -1](double t, double total) mutable {
       const int pct = static_cast<int>(100.0 * t / total);
       if (pct / 10 != last / 10) {
@@ -78,7 +82,7 @@ int main(int argc, char** argv) {
   }
   try {
     const auto summary = armap::sim::run_scan_simulation(opt);
-    if (!quiet) std::fprintf(stderr, "\n");
+    if (show_progress) std::fprintf(stderr, "\n");
     print_summary(summary, opt.out_dir);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "\narmap-sim: %s\n", e.what());

@@ -1,6 +1,7 @@
 #include "armap/bundle/bundle_reader.hpp"
 
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
 
 #include "armap/bundle/bundle_layout.hpp"
@@ -28,6 +29,24 @@ std::optional<std::uint16_t> packet_counter_of(const std::vector<std::uint8_t>& 
     pos += 3 + size;
   }
   return std::nullopt;
+}
+
+// MTData2 headers (FA FF 36) in the first `end` bytes of the file: messages that were sent, and
+// so answered pulses, but did not survive the line. The bad-checksum counter cannot tell this:
+// it also counts false preambles (a PacketCounter of 0xFFFA holds an FA).
+std::uint64_t mtdata2_headers_before(const std::string& path, std::uint64_t end) {
+  if (end < 3) return 0;
+  std::ifstream in(path, std::ios::binary);
+  std::vector<char> bytes(static_cast<std::size_t>(end));
+  in.read(bytes.data(), static_cast<std::streamsize>(end));
+  std::uint64_t n = 0;
+  for (std::size_t i = 0; i + 2 < static_cast<std::size_t>(in.gcount()); ++i) {
+    if (static_cast<std::uint8_t>(bytes[i]) == 0xFA && static_cast<std::uint8_t>(bytes[i + 1]) == 0xFF &&
+        static_cast<std::uint8_t>(bytes[i + 2]) == kMidMtData2) {
+      ++n;
+    }
+  }
+  return n;
 }
 
 }  // namespace
@@ -86,7 +105,8 @@ BundleReader::BundleReader(const std::string& dir, const BundleOpenOptions& opti
   }
   heads_->pcap = std::make_unique<io::PcapReader>((root / kLidarPcap).string());
   heads_->can = std::make_unique<io::CandumpReader>((root / kCanLog).string());
-  heads_->imu = std::make_unique<io::XbusFileReader>((root / kImuXbus).string());
+  imu_path_ = (root / kImuXbus).string();
+  heads_->imu = std::make_unique<io::XbusFileReader>(imu_path_);
   heads_->pulses = std::make_unique<PulseTimeline>((root / kCanLog).string(), rig_.time_server.ids.imu_pulse,
                                                    rig_.time_server.imu_pulse_hz);
 }
@@ -164,7 +184,7 @@ bool BundleReader::fill_imu_head() {
         if (const auto s0 = h.pulses->first_seq()) {
           h.s0 = *s0;
           // Corrupt messages before the first good one still answered pulses.
-          const std::uint64_t corrupt_before = h.imu->bad_checksums();
+          const std::uint64_t corrupt_before = mtdata2_headers_before(imu_path_, r.imu.message.stream_offset);
           h.pc_base = pcu >= corrupt_before ? pcu - corrupt_before : 0;
         }
       }

@@ -87,6 +87,7 @@ class BundleReader {
   bool fill_imu_head();
 
   std::string dir_;
+  std::string imu_path_;
   config::RigConfig rig_;
   std::optional<Manifest> manifest_;
   std::vector<CaptureEvent> captures_;

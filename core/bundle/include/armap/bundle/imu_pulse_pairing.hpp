@@ -7,7 +7,7 @@
 //     seq = s0 + (pc - pc0)            (both unwrapped)
 // where s0 is the first pulse sequence number in can.log and pc0 the PacketCounter of the first
 // message in imu.xbus (a corrupt first message still counts: the first good message's counter
-// minus the corrupt messages before it). Lost pulse frames are bridged by interpolating between
+// minus the MTData2 headers, FA FF 36, in the bytes before it). Lost pulse frames are bridged by interpolating between
 // the neighbouring pulses' host times; the pulse numbers carry the timeline through the gap.
 #pragma once
 
