@@ -150,11 +150,11 @@ route:
   cruise_speed_m_s: 1.2
   loop_back_to_start: true
   waypoints:
-    - {xy: [20, 7.75], stop_s: 4}   # start (and each lap's end): a stand for the IMU and a capture
+    - {xy: [20, 7.75], stop_s: 3}   # start (and each lap's end): a stand for the IMU and a capture
     - [5.25, 7.75]
-    - {xy: [5.25, 11.5], stop_s: 4}
+    - {xy: [5.25, 11.5], stop_s: 3}
     - [5.25, 15.25]
-    - {xy: [18, 15.25], stop_s: 4}
+    - {xy: [18, 15.25], stop_s: 3}
     - [22.5, 15.25]
     - [22.5, 7.75]         # west loop closes passing the start again (49.5 m)
     - [16.5, 7.75]

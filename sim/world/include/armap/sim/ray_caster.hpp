@@ -22,7 +22,8 @@ struct RayHit {
 class RayCaster {
  public:
   // Builds the acceleration structure once (single-threaded Embree device, so results are
-  // identical run to run).
+  // identical run to run). The scene is copied in; `people` must outlive the caster.
+  // cast() and cast_fan() are const and safe to call from several threads at once.
   RayCaster(const Scene& scene, const PeopleModel& people);
   ~RayCaster();
   RayCaster(const RayCaster&) = delete;
