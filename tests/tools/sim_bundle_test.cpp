@@ -26,9 +26,10 @@ struct CommandResult {
   std::string output;  // stdout and stderr
 };
 
-CommandResult run(const std::string& command) {
+// stdout and stderr together, or stdout alone (tshark warns on stderr when run as root).
+CommandResult run(const std::string& command, bool with_stderr = true) {
   CommandResult r;
-  FILE* p = ::popen((command + " 2>&1").c_str(), "r");
+  FILE* p = ::popen((command + (with_stderr ? " 2>&1" : " 2>/dev/null")).c_str(), "r");
   if (p == nullptr) return r;
   std::array<char, 4096> buf{};
   std::size_t n = 0;
@@ -47,14 +48,22 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
+// One scratch folder per test process, removed when the process ends.
+struct ScratchDir {
+  fs::path path;
+  ScratchDir() : path(fs::temp_directory_path() / ("armap_tools_test_" + std::to_string(::getpid()))) {
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+
 fs::path work_dir() {
-  static const fs::path dir = [] {
-    const fs::path d = fs::temp_directory_path() / ("armap_tools_test_" + std::to_string(::getpid()));
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-  }();
-  return dir;
+  static const ScratchDir dir;
+  return dir.path;
 }
 
 std::string simulate(const std::string& name, int seed, double duration_s, const std::string& extra = "--no-map") {
@@ -124,10 +133,10 @@ TEST(SimBundle, CapinfosAndTsharkReadThePcapAtAbout1500PacketsPerSecond) {
   EXPECT_GT(pps, 1450.0) << info.output;
   EXPECT_LT(pps, 1560.0) << info.output;
   EXPECT_GT(std::stoll(packets), 7000);
-  const CommandResult ts = run("tshark -n -r " + pcap + " -c 20 -T fields -e ip.src -e udp.dstport -e udp.length");
+  const CommandResult ts = run("tshark -n -r " + pcap + " -c 20 -T fields -e ip.src -e udp.dstport -e udp.length", false);
   ASSERT_EQ(ts.exit_code, 0) << ts.output;
   EXPECT_NE(ts.output.find("192.168.1.200\t6699\t1256"), std::string::npos) << ts.output;  // 1248 + 8
-  const CommandResult errs = run("tshark -n -r " + pcap + " -Y 'udp.length != 1256 || !udp' -T fields -e frame.number");
+  const CommandResult errs = run("tshark -n -r " + pcap + " -Y 'udp.length != 1256 || !udp' -T fields -e frame.number", false);
   ASSERT_EQ(errs.exit_code, 0);
   EXPECT_TRUE(errs.output.empty()) << "frames that are not 1248-byte UDP datagrams: " << errs.output;
 }

@@ -4,6 +4,7 @@
 #include <cstring>
 #include <exception>
 #include <map>
+#include <vector>
 
 #include "armap/bundle/bundle_layout.hpp"
 #include "armap/bundle/imu_pulse_pairing.hpp"
@@ -20,6 +21,20 @@ std::uint32_t u32_le(const std::array<std::uint8_t, 8>& d, int at) {
 }
 std::uint64_t u64_le(const std::array<std::uint8_t, 8>& d) {
   return static_cast<std::uint64_t>(u32_le(d, 0)) | (static_cast<std::uint64_t>(u32_le(d, 4)) << 32);
+}
+
+struct PendingFired {
+  std::uint8_t capture_id;
+  std::uint32_t us;
+  HostNs host_ns;
+};
+
+// TST of an event stamped "µs since the last PPS edge": the reference PPS's TST plus the whole
+// seconds between that PPS and the event's own PPS, counted on the host clock (which bridges lost
+// PPS frames, and events before the first PPS of the log), plus the offset.
+TstUs fired_tst(TstUs pps_tst, HostNs pps_host_ns, std::uint32_t us, HostNs event_host_ns) {
+  const double secs = static_cast<double>(event_host_ns - pps_host_ns) * 1e-9 - us * 1e-6;
+  return pps_tst + static_cast<TstUs>(std::llround(secs)) * kUsPerSecond + us;
 }
 
 std::string hex_id(std::uint32_t id) {
@@ -44,6 +59,7 @@ void check_can_stream(CheckContext& ctx) {
   HostNs last_pps_host = 0, prev_host = 0;
   std::uint64_t status_frames = 0, locked_frames = 0;
   std::map<std::uint8_t, HostNs> open_triggers;
+  std::vector<PendingFired> pending_fired;
   std::uint64_t triggers = 0;
   try {
     io::CandumpReader reader(ctx.path(kCanLog));
@@ -92,6 +108,10 @@ void check_can_stream(CheckContext& ctx) {
         last_pps_tst = tst;
         last_pps_host = r.host_ns;
         have_pps = true;
+        for (const PendingFired& f : pending_fired) {
+          ctx.cam_fired.emplace_back(f.capture_id, fired_tst(tst, r.host_ns, f.us, f.host_ns));
+        }
+        pending_fired.clear();
       } else if (r.can_id == ids.imu_pulse) {
         const std::uint64_t seq = pulse_unwrap.unwrap(u32_le(r.data, 0));
         const std::uint32_t us = u32_le(r.data, 4);
@@ -107,12 +127,11 @@ void check_can_stream(CheckContext& ctx) {
         const std::uint32_t us = u32_le(r.data, 4);
         if (us > 999999) ctx.report.error("can-us", where + "TS_CAM_FIRED µs since PPS " + std::to_string(us) + " > 999999");
         if (!have_pps) {
-          ctx.report.warning("can-fired", where + "TS_CAM_FIRED before any TS_PPS: its TST cannot be known");
+          // Fired before the first logged PPS (the recording began mid-second): resolved against
+          // the first PPS once it comes.
+          pending_fired.push_back({r.data[0], us, r.host_ns});
         } else {
-          // Bridge lost PPS frames by the host clock: the whole seconds since the last PPS seen.
-          const double secs = static_cast<double>(r.host_ns - last_pps_host) * 1e-9 - us * 1e-6;
-          const auto k = static_cast<TstUs>(std::llround(secs));
-          ctx.cam_fired.emplace_back(r.data[0], last_pps_tst + k * kUsPerSecond + us);
+          ctx.cam_fired.emplace_back(r.data[0], fired_tst(last_pps_tst, last_pps_host, us, r.host_ns));
         }
         open_triggers.erase(r.data[0]);
       } else if (r.can_id == ids.status) {
@@ -131,6 +150,7 @@ void check_can_stream(CheckContext& ctx) {
   for (const auto& [id, host] : open_triggers) {
     ctx.report.warning("can-trigger", "HOST_CAM_TRIGGER for capture " + std::to_string(id) + " has no TS_CAM_FIRED answer");
   }
+  if (!pending_fired.empty()) ctx.report.warning("can-fired", "TS_CAM_FIRED frames with no TS_PPS in the log: their TST cannot be known");
   if (have_pulse) ctx.imu_pulse_span = last_pulse - first_pulse + 1;
   if (pulse_gaps > 0) ctx.report.warning("can-loss", std::to_string(pulse_gaps) + " TS_IMU_PULSE frames missing (sequence gaps)");
   if (pps_gaps > 0) ctx.report.warning("can-loss", std::to_string(pps_gaps) + " TS_PPS frames missing");
