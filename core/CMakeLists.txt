@@ -3,7 +3,4 @@
 add_subdirectory(types)    # armap_core: time, SE(3), points, scans, IMU samples, capture events
 add_subdirectory(io)       # armap_io: pcap, candump, Xbus stream, TUM, PLY, PCD
 add_subdirectory(config)   # armap_config: the rig file (firmware_config/rig.yaml) loader
-# TEMPORARY while the libraries land in parallel: build the bundle layer only once its inputs exist.
-if(TARGET armap_io AND TARGET armap_config)
-  add_subdirectory(bundle)   # armap_bundle: capture bundle reader, writer, manifest, checker
-endif()
+add_subdirectory(bundle)   # armap_bundle: capture bundle reader, writer, manifest, checker

@@ -5,6 +5,4 @@ add_library(armap_sim_common INTERFACE)
 target_include_directories(armap_sim_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common/include)
 add_subdirectory(world)
 add_subdirectory(sensors)
-if(TARGET armap_sim_world AND TARGET armap_sim_sensors AND TARGET armap_bundle)  # TEMPORARY guard
-  add_subdirectory(scan)
-endif()
+add_subdirectory(scan)     # one whole session written as a capture bundle
