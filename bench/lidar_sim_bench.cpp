@@ -45,8 +45,8 @@ Rs16SimConfig lidar(int i) {
   const double d = 3.14159265358979323846 / 180.0;
   Rs16SimConfig c;
   c.lidar_index = static_cast<std::uint8_t>(i);
-  c.T_base_lidar_true = i == 0 ? Pose3d::from_xyz_rpy({0.05, 0, 0.35}, 0, 0, 0)
-                               : Pose3d::from_xyz_rpy({0.12, 0, 0.20}, 0, 25 * d, 0);
+  c.T_base_lidar_true =
+      i == 0 ? Pose3d::from_xyz_rpy({0.05, 0, 0.35}, 0, 0, 0) : Pose3d::from_xyz_rpy({0.12, 0, 0.20}, 0, 25 * d, 0);
   c.vertical_angles_deg = rs16_unit_vertical_angles_deg(10 + static_cast<std::uint64_t>(i));
   c.azimuth_phase_deg = 90.0 * i;
   return c;
@@ -70,7 +70,8 @@ void BM_TwoLidarsOffice(benchmark::State& state) {
   const auto points = static_cast<double>(a.rays_cast() + b.rays_cast());
   state.counters["packets/s"] = benchmark::Counter(static_cast<double>(packets), benchmark::Counter::kIsRate);
   state.counters["points/s"] = benchmark::Counter(points, benchmark::Counter::kIsRate);
-  state.counters["sim_s/wall_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["sim_s/wall_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["returns_%"] = 100.0 * static_cast<double>(a.returns() + b.returns()) / points;
 }
 BENCHMARK(BM_TwoLidarsOffice)->Unit(benchmark::kMillisecond)->MinTime(5.0);
@@ -89,7 +90,8 @@ void BM_RayCastOnly(benchmark::State& state) {
       const double a = f * 0.2 * d2r;
       for (int l = 0; l < 16; ++l) {
         const double v = c.vertical_angles_deg[static_cast<std::size_t>(l)] * d2r;
-        const Eigen::Vector3d dir = T.rotation() * Eigen::Vector3d(std::cos(v) * std::cos(a), -std::cos(v) * std::sin(a), std::sin(v));
+        const Eigen::Vector3d dir =
+            T.rotation() * Eigen::Vector3d(std::cos(v) * std::cos(a), -std::cos(v) * std::sin(a), std::sin(v));
         RayHit hit;
         benchmark::DoNotOptimize(w.caster->cast(T.translation(), dir, 150.0, t, hit));
         ++rays;
@@ -111,7 +113,8 @@ void BM_EncodeMsop(benchmark::State& state) {
     auto p = encode_msop(c);
     benchmark::DoNotOptimize(p);
   }
-  state.counters["packets/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["packets/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_EncodeMsop);
 

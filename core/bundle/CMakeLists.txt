@@ -6,6 +6,7 @@ armap_library(armap_bundle
     src/bundle_writer.cpp
     src/imu_pulse_pairing.cpp
     src/bundle_reader.cpp
+    src/bundle_recovery.cpp
     src/check/bundle_check.cpp
     src/check/check_can_stream.cpp
     src/check/check_lidar_stream.cpp

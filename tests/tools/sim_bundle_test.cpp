@@ -69,8 +69,9 @@ fs::path work_dir() {
 std::string simulate(const std::string& name, int seed, double duration_s, const std::string& extra = "--no-map") {
   const fs::path out = work_dir() / name;
   if (fs::exists(out / "manifest.json")) return out.string();
-  const CommandResult r = run(std::string(ARMAP_SIM_EXE) + " --scene office --seed " + std::to_string(seed) + " --duration " +
-                    std::to_string(duration_s) + " --out " + out.string() + " --quiet " + extra);
+  const CommandResult r =
+      run(std::string(ARMAP_SIM_EXE) + " --scene office --seed " + std::to_string(seed) + " --duration " +
+          std::to_string(duration_s) + " --out " + out.string() + " --quiet " + extra);
   EXPECT_EQ(r.exit_code, 0) << r.output;
   return out.string();
 }
@@ -102,9 +103,9 @@ TEST(SimBundle, SameSeedSameBytesOtherSeedOtherBytes) {
   const std::string a = simulate("det_a", 5, 4.0);
   const std::string b = simulate("det_b", 5, 4.0);
   const std::string c = simulate("det_c", 6, 4.0);
-  for (const char* f : {armap::bundle::kLidarPcap, armap::bundle::kImuXbus, armap::bundle::kCanLog,
-                        armap::bundle::kCapturesJsonl, armap::bundle::kGtTrajectory, armap::bundle::kGtExtrinsics,
-                        armap::bundle::kGtDynamic}) {
+  for (const char* f :
+       {armap::bundle::kLidarPcap, armap::bundle::kImuXbus, armap::bundle::kCanLog, armap::bundle::kCapturesJsonl,
+        armap::bundle::kGtTrajectory, armap::bundle::kGtExtrinsics, armap::bundle::kGtDynamic}) {
     const std::string fa = slurp(fs::path(a) / f);
     EXPECT_FALSE(fa.empty()) << f;
     EXPECT_TRUE(fa == slurp(fs::path(b) / f)) << f << " differs between two runs with seed 5";
@@ -133,10 +134,12 @@ TEST(SimBundle, CapinfosAndTsharkReadThePcapAtAbout1500PacketsPerSecond) {
   EXPECT_GT(pps, 1450.0) << info.output;
   EXPECT_LT(pps, 1560.0) << info.output;
   EXPECT_GT(std::stoll(packets), 7000);
-  const CommandResult ts = run("tshark -n -r " + pcap + " -c 20 -T fields -e ip.src -e udp.dstport -e udp.length", false);
+  const CommandResult ts =
+      run("tshark -n -r " + pcap + " -c 20 -T fields -e ip.src -e udp.dstport -e udp.length", false);
   ASSERT_EQ(ts.exit_code, 0) << ts.output;
   EXPECT_NE(ts.output.find("192.168.1.200\t6699\t1256"), std::string::npos) << ts.output;  // 1248 + 8
-  const CommandResult errs = run("tshark -n -r " + pcap + " -Y 'udp.length != 1256 || !udp' -T fields -e frame.number", false);
+  const CommandResult errs =
+      run("tshark -n -r " + pcap + " -Y 'udp.length != 1256 || !udp' -T fields -e frame.number", false);
   ASSERT_EQ(errs.exit_code, 0);
   EXPECT_TRUE(errs.output.empty()) << "frames that are not 1248-byte UDP datagrams: " << errs.output;
 }

@@ -1,23 +1,28 @@
 // armap-bundle: inspects capture bundles.
 //   armap-bundle check DIR [--rig FILE] [--allow-open]   validate against the bundle spec
 //   armap-bundle info DIR                                what the manifest says
+//   armap-bundle recover DIR [--rig FILE]                close a bundle cut off mid-recording
 #include <cstdio>
 #include <exception>
 #include <string>
 
+#include "../common/cli_args.hpp"
 #include "armap/bundle/bundle_check.hpp"
 #include "armap/bundle/bundle_layout.hpp"
+#include "armap/bundle/bundle_recovery.hpp"
 #include "armap/bundle/manifest.hpp"
-#include "../common/cli_args.hpp"
 
 namespace {
 
 constexpr const char* kUsage =
     "usage: armap-bundle check DIR [--rig FILE] [--allow-open]\n"
     "       armap-bundle info DIR\n"
+    "       armap-bundle recover DIR [--rig FILE]\n"
     "  check   validates every stream of the bundle against capture-bundle.md and the rig, prints\n"
     "          what it counted and exits 1 on any violation\n"
-    "  info    prints the manifest: software, closing state, time span and per-file counts\n";
+    "  info    prints the manifest: software, closing state, time span and per-file counts\n"
+    "  recover rewrites the manifest of a bundle whose recording was cut off (state 'recording')\n"
+    "          with the records really there and state 'recovered'; the streams are not touched\n";
 
 int run_check(const std::string& dir, const armap::bundle::CheckOptions& options) {
   const armap::bundle::CheckReport report = armap::bundle::check_bundle(dir, options);
@@ -30,8 +35,21 @@ int run_check(const std::string& dir, const armap::bundle::CheckOptions& options
                 kind[0] == 'E' ? "errors" : "warnings", kind.substr(2).c_str());
   }
   std::printf("%s: %llu errors, %llu warnings\n", report.ok() ? "OK" : "INVALID",
-              static_cast<unsigned long long>(report.error_count()), static_cast<unsigned long long>(report.warning_count()));
+              static_cast<unsigned long long>(report.error_count()),
+              static_cast<unsigned long long>(report.warning_count()));
   return report.ok() ? 0 : 1;
+}
+
+int run_recover(const std::string& dir, const std::string& rig_path) {
+  armap::bundle::BundleOpenOptions options;
+  options.rig_path = rig_path;
+  const auto result = armap::bundle::recover_bundle(dir, options);
+  std::printf("recovered %s\n", dir.c_str());
+  for (const auto& t : result.tails) {
+    std::printf("  %-24s %10llu complete records, %llu bytes of incomplete tail left in place\n", t.file.c_str(),
+                static_cast<unsigned long long>(t.records), static_cast<unsigned long long>(t.truncated_tail_bytes));
+  }
+  return 0;
 }
 
 int run_info(const std::string& dir) {
@@ -65,6 +83,7 @@ int main(int argc, char** argv) {
     if (pos.size() != 2) throw std::runtime_error("expected a command and a bundle folder");
     if (pos[0] == "check") return run_check(pos[1], options);
     if (pos[0] == "info") return run_info(pos[1]);
+    if (pos[0] == "recover") return run_recover(pos[1], options.rig_path);
     throw std::runtime_error("unknown command '" + pos[0] + "'");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "armap-bundle: %s\n%s", e.what(), kUsage);

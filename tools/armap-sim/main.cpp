@@ -7,8 +7,8 @@
 #include <exception>
 #include <string>
 
-#include "armap/sim/scan_simulation.hpp"
 #include "../common/cli_args.hpp"
+#include "armap/sim/scan_simulation.hpp"
 
 namespace {
 
@@ -25,7 +25,8 @@ constexpr const char* kUsage =
 void print_summary(const armap::sim::ScanSimulationSummary& s, const std::string& out) {
   const double mib = 1024.0 * 1024.0;
   std::printf("bundle      %s\n", out.c_str());
-  std::printf("scene       %s, seed %llu, %.1f s\n", s.scene.c_str(), static_cast<unsigned long long>(s.seed), s.duration_s);
+  std::printf("scene       %s, seed %llu, %.1f s\n", s.scene.c_str(), static_cast<unsigned long long>(s.seed),
+              s.duration_s);
   for (int i = 0; i < 2; ++i) {
     std::printf("lidar %d     %llu MSOP + %llu DIFOP packets (%.1f packets/s)\n", i,
                 static_cast<unsigned long long>(s.msop_packets[i]), static_cast<unsigned long long>(s.difop_packets[i]),
@@ -34,8 +35,8 @@ void print_summary(const armap::sim::ScanSimulationSummary& s, const std::string
   std::printf("imu         %llu MTData2 messages (%llu repeated, %llu skipped samples)\n",
               static_cast<unsigned long long>(s.imu_messages), static_cast<unsigned long long>(s.imu_repeats),
               static_cast<unsigned long long>(s.imu_skips));
-  std::printf("can         %llu frames logged, %llu lost on the way\n", static_cast<unsigned long long>(s.can_frames_logged),
-              static_cast<unsigned long long>(s.can_frames_lost));
+  std::printf("can         %llu frames logged, %llu lost on the way\n",
+              static_cast<unsigned long long>(s.can_frames_logged), static_cast<unsigned long long>(s.can_frames_lost));
   std::printf("captures    %llu\n", static_cast<unsigned long long>(s.captures));
   std::printf("truth       %llu poses, %llu map points\n", static_cast<unsigned long long>(s.gt_poses),
               static_cast<unsigned long long>(s.gt_map_points));

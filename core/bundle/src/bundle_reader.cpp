@@ -53,9 +53,12 @@ std::uint64_t mtdata2_headers_before(const std::string& path, std::uint64_t end)
 
 const char* to_string(StreamKind kind) {
   switch (kind) {
-    case StreamKind::kLidar: return "lidar";
-    case StreamKind::kCan: return "can";
-    case StreamKind::kImu: return "imu";
+    case StreamKind::kLidar:
+      return "lidar";
+    case StreamKind::kCan:
+      return "can";
+    case StreamKind::kImu:
+      return "imu";
   }
   return "unknown";
 }
@@ -78,7 +81,7 @@ struct BundleReader::Heads {
   // IMU pairing state
   bool pairing_started = false;
   std::uint64_t s0 = 0;
-  std::optional<std::uint64_t> pc_base;   // unwrapped PacketCounter that answers pulse s0
+  std::optional<std::uint64_t> pc_base;  // unwrapped PacketCounter that answers pulse s0
   CounterUnwrapper pc_unwrap{16};
   std::uint64_t bad_checksums_at_first_good = 0;
   HostNs last_imu_host_ns = 0;

@@ -39,7 +39,8 @@ CaptureEvent parse_capture_line(const std::string& line, std::size_t line_number
   e.capture_id = static_cast<std::uint32_t>(need_uint("capture_id", 0xFFFFFFFFu));
   e.tst_us = static_cast<TstUs>(need_uint("tst_us", static_cast<std::uint64_t>(INT64_MAX)));
   e.lens_mask = static_cast<std::uint8_t>(need_uint("lens_mask", 0xFF));
-  if (!j.contains("files") || !j["files"].is_array()) throw CapturesLogError(where + "files: expected an array of strings");
+  if (!j.contains("files") || !j["files"].is_array())
+    throw CapturesLogError(where + "files: expected an array of strings");
   for (const auto& f : j["files"]) {
     if (!f.is_string()) throw CapturesLogError(where + "files: expected an array of strings");
     e.files.push_back(f.get<std::string>());

@@ -45,9 +45,12 @@ void write_all_or_throw(int fd, const std::string& data, const std::string& path
 
 const char* to_string(ClosingState state) {
   switch (state) {
-    case ClosingState::kRecording: return "recording";
-    case ClosingState::kClean: return "clean";
-    case ClosingState::kRecovered: return "recovered";
+    case ClosingState::kRecording:
+      return "recording";
+    case ClosingState::kClean:
+      return "clean";
+    case ClosingState::kRecovered:
+      return "recovered";
   }
   return "unknown";
 }
@@ -93,10 +96,11 @@ Manifest manifest_from_json(const nlohmann::json& j) {
       known = true;
     }
   }
-  if (!known) throw ManifestError("manifest: closing_state: expected clean, recovered or recording, got '" + state + "'");
+  if (!known)
+    throw ManifestError("manifest: closing_state: expected clean, recovered or recording, got '" + state + "'");
   m.extra = j;
-  for (const char* k : {"format_version", "software_version", "rig_yaml", "rig_source", "start_host_ns",
-                        "end_host_ns", "files", "closing_state"}) {
+  for (const char* k : {"format_version", "software_version", "rig_yaml", "rig_source", "start_host_ns", "end_host_ns",
+                        "files", "closing_state"}) {
     m.extra.erase(k);
   }
   return m;

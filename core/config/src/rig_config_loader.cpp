@@ -84,9 +84,7 @@ std::string read_ipv4(const NodeReader& node) {
   return node.node().Scalar();
 }
 
-std::uint16_t read_udp_port(const NodeReader& node) {
-  return static_cast<std::uint16_t>(node.as_int(1, 65535));
-}
+std::uint16_t read_udp_port(const NodeReader& node) { return static_cast<std::uint16_t>(node.as_int(1, 65535)); }
 
 double read_positive(const NodeReader& node) {
   const double value = node.as_double();
@@ -126,8 +124,7 @@ LidarConfig read_lidar(const NodeReader& node, LoadState& state) {
     const NodeReader difop = m.required("difop_port");
     c.difop_port = read_udp_port(difop);
     // The drivers bind one socket per port; a shared port would mix MSOP and DIFOP datagrams.
-    difop.expect(c.difop_port != c.msop_port,
-                 "a port other than msop_port (" + std::to_string(c.msop_port) + ")");
+    difop.expect(c.difop_port != c.msop_port, "a port other than msop_port (" + std::to_string(c.msop_port) + ")");
     state.udp_ports.claim(msop, std::to_string(c.msop_port));
     state.udp_ports.claim(difop, std::to_string(c.difop_port));
 
@@ -138,9 +135,9 @@ LidarConfig read_lidar(const NodeReader& node, LoadState& state) {
                      "a number greater than range_min_m (" + detail::format_number(c.range_min_m) + ")");
 
     c.scan_cut_azimuth_rad = deg_to_rad(m.required("scan_cut_azimuth_deg").as_double(0.0, 360.0));
-    const std::vector<double> vertical = m.required("nominal_vertical_angles_deg")
-                                             .as_numbers(16, -kMaxVerticalAngleDeg, kMaxVerticalAngleDeg,
-                                                         "angles in degrees, one per laser");
+    const std::vector<double> vertical =
+        m.required("nominal_vertical_angles_deg")
+            .as_numbers(16, -kMaxVerticalAngleDeg, kMaxVerticalAngleDeg, "angles in degrees, one per laser");
     for (std::size_t i = 0; i < c.nominal_vertical_angles_rad.size(); ++i) {
       c.nominal_vertical_angles_rad[i] = deg_to_rad(vertical[i]);
     }
@@ -191,8 +188,8 @@ ImuConfig read_imu(const NodeReader& node, LoadState& state) {
     c.model = m.required("model").as_one_of({"MTi-3"});
     c.device = m.required("device").as_string();
     // The MTi's SetBaudrate codes (sensors.md §2.3) from 9600 to 921600 bit/s.
-    c.baud = static_cast<int>(m.required("baud").as_int_in(
-        {9600, 14400, 19200, 28800, 38400, 57600, 76800, 115200, 230400, 460800, 921600}));
+    c.baud = static_cast<int>(
+        m.required("baud").as_int_in({9600, 14400, 19200, 28800, 38400, 57600, 76800, 115200, 230400, 460800, 921600}));
     const NodeReader rate = m.required("output_rate_hz");
     c.output_rate_hz = static_cast<int>(rate.as_int(1, 1000));
     state.imu_output_rate = rate;
@@ -214,7 +211,8 @@ KannalaBrandt read_intrinsics(const NodeReader& node, int width, int height) {
     k.fy = read_positive(m.required("fy"));
     const NodeReader cx = m.required("cx");
     k.cx = cx.as_double();
-    cx.expect(k.cx > 0.0 && k.cx < width, "a principal point inside the image (0 < cx < " + std::to_string(width) + ")");
+    cx.expect(k.cx > 0.0 && k.cx < width,
+              "a principal point inside the image (0 < cx < " + std::to_string(width) + ")");
     const NodeReader cy = m.required("cy");
     k.cy = cy.as_double();
     cy.expect(k.cy > 0.0 && k.cy < height,
@@ -233,8 +231,7 @@ LensConfig read_lens(const NodeReader& node, LoadState& state) {
     LensConfig c;
     c.id = read_sensor_id(m.required("id"), state);
     c.width = static_cast<int>(m.required("width").as_int(1, 65535, "a positive image width in pixels (1..65535)"));
-    c.height =
-        static_cast<int>(m.required("height").as_int(1, 65535, "a positive image height in pixels (1..65535)"));
+    c.height = static_cast<int>(m.required("height").as_int(1, 65535, "a positive image height in pixels (1..65535)"));
     c.model = m.required("model").as_one_of({"kannala_brandt"});
     c.intrinsics = read_intrinsics(m.required("intrinsics"), c.width, c.height);
     c.T_base_cam = read_pose(m.required("T_base_cam"));
@@ -306,8 +303,9 @@ DaemonConfig read_daemon(const NodeReader& node) {
 
 RigConfig read_rig(const NodeReader& root) {
   if (!root.node().IsMap()) {
-    const std::string expected = "a map of the rig sections (format_version, rig_name, lidars, imu, camera, "
-                                 "time_server, daemon)";
+    const std::string expected =
+        "a map of the rig sections (format_version, rig_name, lidars, imu, camera, "
+        "time_server, daemon)";
     if (root.node().IsNull()) root.fail_message("expected " + expected + ", got an empty file");
     root.fail(expected);
   }
@@ -328,9 +326,9 @@ RigConfig read_rig(const NodeReader& root) {
   });
   // With SendLatest the MTi-3 sends one message per pulse, so the two rates are one quantity.
   if (state.imu_output_rate && rig.imu.output_rate_hz != rig.time_server.imu_pulse_hz) {
-    state.imu_output_rate->fail("the time server's pulse rate (time_server.imu_pulse_hz = " +
-                                std::to_string(rig.time_server.imu_pulse_hz) +
-                                "): with SendLatest the MTi-3 sends one message per pulse");
+    state.imu_output_rate->fail(
+        "the time server's pulse rate (time_server.imu_pulse_hz = " + std::to_string(rig.time_server.imu_pulse_hz) +
+        "): with SendLatest the MTi-3 sends one message per pulse");
   }
   return rig;
 }

@@ -27,8 +27,8 @@ bool equals_ignore_case(std::string_view a, std::string_view b) {
 
 // Words a YAML 1.1 or 1.2 reader turns into null or a boolean when written plain.
 bool is_reserved_word(std::string_view text) {
-  static constexpr std::array<std::string_view, 11> kWords = {"~",   "null", "true", "false", "yes", "no",
-                                                              "on",  "off",  "y",    "n",     "nan"};
+  static constexpr std::array<std::string_view, 11> kWords = {"~",  "null", "true", "false", "yes", "no",
+                                                              "on", "off",  "y",    "n",     "nan"};
   for (std::string_view word : kWords) {
     if (equals_ignore_case(text, word)) return true;
   }
@@ -44,10 +44,9 @@ bool is_plain_safe(char c) {
 // Shortest round-trip text of `value` with `precision` significant digits (0 = shortest exact).
 std::string to_chars_text(double value, int precision) {
   std::array<char, 64> buf{};
-  const auto result = precision > 0
-                          ? std::to_chars(buf.data(), buf.data() + buf.size(), value, std::chars_format::general,
-                                          precision)
-                          : std::to_chars(buf.data(), buf.data() + buf.size(), value);
+  const auto result =
+      precision > 0 ? std::to_chars(buf.data(), buf.data() + buf.size(), value, std::chars_format::general, precision)
+                    : std::to_chars(buf.data(), buf.data() + buf.size(), value);
   return {buf.data(), result.ptr};
 }
 
@@ -105,9 +104,8 @@ std::string format_double(double value) {
   // Plain decimals where people read them ("-0.0005", "150.0"), exponents only for the extremes;
   // both forms are the shortest text that reads back to the same double.
   const double magnitude = std::abs(value);
-  std::string text = (magnitude == 0.0 || (magnitude >= 1e-4 && magnitude < 1e15))
-                         ? to_chars_text_fixed(value)
-                         : to_chars_text(value, 0);
+  std::string text = (magnitude == 0.0 || (magnitude >= 1e-4 && magnitude < 1e15)) ? to_chars_text_fixed(value)
+                                                                                   : to_chars_text(value, 0);
   const std::size_t e = text.find('e');
   const std::string_view mantissa = std::string_view(text).substr(0, e);
   if (mantissa.find('.') == std::string_view::npos) {

@@ -39,8 +39,8 @@ std::string join(const std::vector<T>& items, std::string_view separator) {
 // ReadContext
 
 void ReadContext::fail(int line, std::string_view path, std::string_view message) const {
-  throw RigConfigError(source_ + ":" + std::to_string(line) + ": " +
-                       std::string(path.empty() ? "(top level)" : path) + ": " + std::string(message));
+  throw RigConfigError(source_ + ":" + std::to_string(line) + ": " + std::string(path.empty() ? "(top level)" : path) +
+                       ": " + std::string(message));
 }
 
 YAML::Node parse_document(const std::string& text, const ReadContext& context) {
@@ -48,9 +48,8 @@ YAML::Node parse_document(const std::string& text, const ReadContext& context) {
   try {
     documents = YAML::LoadAll(text);
   } catch (const YAML::Exception& e) {
-    throw RigConfigError(context.source() + ":" + std::to_string(line_of(e.mark)) +
-                         ": YAML syntax error: " + e.msg + " (column " + std::to_string(std::max(e.mark.column, 0) + 1) +
-                         ")");
+    throw RigConfigError(context.source() + ":" + std::to_string(line_of(e.mark)) + ": YAML syntax error: " + e.msg +
+                         " (column " + std::to_string(std::max(e.mark.column, 0) + 1) + ")");
   }
   if (documents.empty()) return YAML::Node(YAML::NodeType::Null);
   if (documents.size() > 1) {
@@ -153,12 +152,10 @@ std::string NodeReader::as_one_of(std::initializer_list<std::string_view> allowe
   fail(names.size() == 1 ? names.front() : "one of " + join(names, " | "));
 }
 
-std::vector<NodeReader> NodeReader::as_list(std::size_t min_items, std::size_t max_items,
-                                            std::string_view what) const {
+std::vector<NodeReader> NodeReader::as_list(std::size_t min_items, std::size_t max_items, std::string_view what) const {
   if (!present_) return {};
-  const std::string count = min_items == max_items
-                                ? std::to_string(min_items)
-                                : std::to_string(min_items) + " to " + std::to_string(max_items);
+  const std::string count = min_items == max_items ? std::to_string(min_items)
+                                                   : std::to_string(min_items) + " to " + std::to_string(max_items);
   if (!node_.IsSequence()) fail("a list of " + count + " " + std::string(what));
   if (node_.size() < min_items || node_.size() > max_items) {
     fail_message("expected a list of " + count + " " + std::string(what) + ", got " + std::to_string(node_.size()) +
@@ -263,8 +260,8 @@ void MapReader::finish() {
 }
 
 std::string MapReader::missing_message(bool early) const {
-  std::string message = self_.context().source() + ":" + std::to_string(line()) + ": " + child_path(*missing_key_) +
-                        ": missing key";
+  std::string message =
+      self_.context().source() + ":" + std::to_string(line()) + ": " + child_path(*missing_key_) + ": missing key";
   if (early) {
     for (const Entry& entry : entries_) {
       if (!entry.consumed && edit_distance(entry.key, *missing_key_) <= 2) {

@@ -32,7 +32,8 @@ bool CandumpReader::next(CanLogRecord& out) {
       return false;
     case detail::LineStatus::kTooLong:
       done_ = true;
-      throw IoError::at_line(path_, line_ + 1, "line longer than " + std::to_string(kMaxLine) + " bytes (not a candump log?)");
+      throw IoError::at_line(path_, line_ + 1,
+                             "line longer than " + std::to_string(kMaxLine) + " bytes (not a candump log?)");
     case detail::LineStatus::kLine:
       break;
   }

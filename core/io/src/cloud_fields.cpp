@@ -32,8 +32,8 @@ std::string CloudBuilder::finish_declaration() {
   if (!present_[idx(CloudField::kX)] || !present_[idx(CloudField::kY)] || !present_[idx(CloudField::kZ)]) {
     return "no x, y and z fields";
   }
-  const int normals = int{present_[idx(CloudField::kNx)]} + int{present_[idx(CloudField::kNy)]} +
-                      int{present_[idx(CloudField::kNz)]};
+  const int normals =
+      int{present_[idx(CloudField::kNx)]} + int{present_[idx(CloudField::kNy)]} + int{present_[idx(CloudField::kNz)]};
   if (normals != 0 && normals != 3) return "normal given only partly (need all of nx ny nz)";
   normals_ = normals == 3;
   return {};
@@ -61,7 +61,8 @@ std::string CloudBuilder::commit() {
                                 static_cast<float>(v[idx(CloudField::kNy)]),
                                 static_cast<float>(v[idx(CloudField::kNz)]));
   }
-  if (present_[idx(CloudField::kIntensity)]) cloud_.intensity.push_back(static_cast<float>(v[idx(CloudField::kIntensity)]));
+  if (present_[idx(CloudField::kIntensity)])
+    cloud_.intensity.push_back(static_cast<float>(v[idx(CloudField::kIntensity)]));
   if (present_[idx(CloudField::kTime)]) cloud_.time_s.push_back(v[idx(CloudField::kTime)]);
   return {};
 }

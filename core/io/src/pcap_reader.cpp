@@ -26,8 +26,9 @@ PcapReader::PcapReader(const std::string& path) : path_(path) {
     } else if (magic == kPcapMagicMicroSwapped || magic == kPcapMagicNanoSwapped) {
       swapped_ = true;
     } else if (magic == kPcapngMagic) {
-      throw IoError(path, "at byte 0: pcapng file (magic 0x0a0d0d0a); only classic pcap is supported "
-                          "(convert with: editcap -F pcap in.pcapng out.pcap)");
+      throw IoError(path,
+                    "at byte 0: pcapng file (magic 0x0a0d0d0a); only classic pcap is supported "
+                    "(convert with: editcap -F pcap in.pcapng out.pcap)");
     } else {
       throw IoError(path, "at byte 0: not a pcap file: magic " + hex(magic, 8) +
                               " (expected a1b2c3d4 or a1b23c4d in either byte order)");

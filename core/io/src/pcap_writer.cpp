@@ -8,8 +8,7 @@
 
 namespace armap::io {
 
-PcapWriter::PcapWriter(const std::string& path, std::uint32_t linktype, std::uint32_t snaplen)
-    : snaplen_(snaplen) {
+PcapWriter::PcapWriter(const std::string& path, std::uint32_t linktype, std::uint32_t snaplen) : snaplen_(snaplen) {
   if (snaplen == 0 || snaplen > kPcapMaxSnaplen) {
     throw IoError(path, "snaplen " + std::to_string(snaplen) + " outside 1..262144");
   }

@@ -87,7 +87,8 @@ class PcdReader {
     std::string_view line;
     for (;;) {
       const detail::LineStatus status = in_.next_line(line, kMaxHeaderLine);
-      if (status == detail::LineStatus::kTooLong) throw IoError::at_line(path_, line_ + 1, "header line longer than 64 KiB");
+      if (status == detail::LineStatus::kTooLong)
+        throw IoError::at_line(path_, line_ + 1, "header line longer than 64 KiB");
       if (status != detail::LineStatus::kLine) {
         throw IoError::at_line(path_, line_ + 1, "file ends inside the header (no DATA line)");
       }
@@ -95,9 +96,7 @@ class PcdReader {
       detail::split_blanks(line, tokens_);
       if (tokens_.empty() || tokens_[0].front() == '#') continue;
       const std::string_view key = tokens_[0];
-      auto rest = [&](std::vector<std::string>& out) {
-        out.assign(tokens_.begin() + 1, tokens_.end());
-      };
+      auto rest = [&](std::vector<std::string>& out) { out.assign(tokens_.begin() + 1, tokens_.end()); };
       if (key == "VERSION" || key == "VIEWPOINT") {
         continue;  // the viewpoint is metadata; points are stored in the cloud's own frame
       } else if (key == "FIELDS" || key == "COLUMNS") {
@@ -124,7 +123,8 @@ class PcdReader {
         } else if (tokens_[1] == "binary") {
           binary_ = true;
         } else if (tokens_[1] == "binary_compressed") {
-          header_error("DATA binary_compressed is not supported (convert with pcl_convert_pcd_ascii_binary <in> <out> 1)");
+          header_error(
+              "DATA binary_compressed is not supported (convert with pcl_convert_pcd_ascii_binary <in> <out> 1)");
         } else {
           header_error("unknown DATA format " + detail::quoted(tokens_[1]));
         }
@@ -135,13 +135,16 @@ class PcdReader {
     }
     if (!have_fields) header_error("header has no FIELDS line");
     if (size_text.size() != fields_.size()) {
-      header_error("SIZE has " + std::to_string(size_text.size()) + " entries for " + std::to_string(fields_.size()) + " fields");
+      header_error("SIZE has " + std::to_string(size_text.size()) + " entries for " + std::to_string(fields_.size()) +
+                   " fields");
     }
     if (type_text.size() != fields_.size()) {
-      header_error("TYPE has " + std::to_string(type_text.size()) + " entries for " + std::to_string(fields_.size()) + " fields");
+      header_error("TYPE has " + std::to_string(type_text.size()) + " entries for " + std::to_string(fields_.size()) +
+                   " fields");
     }
     if (!count_text.empty() && count_text.size() != fields_.size()) {
-      header_error("COUNT has " + std::to_string(count_text.size()) + " entries for " + std::to_string(fields_.size()) + " fields");
+      header_error("COUNT has " + std::to_string(count_text.size()) + " entries for " + std::to_string(fields_.size()) +
+                   " fields");
     }
     std::size_t offset = 0;
     for (std::size_t i = 0; i < fields_.size(); ++i) {
@@ -225,16 +228,18 @@ class PcdReader {
       detail::split_blanks(line, tokens_);
       if (tokens_.empty()) continue;
       if (tokens_.size() != values_per_point_) {
-        throw IoError::at_line(path_, line_, "point " + std::to_string(i) + ": " + std::to_string(tokens_.size()) +
-                                                 " values, the header declares " + std::to_string(values_per_point_));
+        throw IoError::at_line(path_, line_,
+                               "point " + std::to_string(i) + ": " + std::to_string(tokens_.size()) +
+                                   " values, the header declares " + std::to_string(values_per_point_));
       }
       std::size_t t = 0;
       for (const Field& f : fields_) {
         if (f.role != CloudField::kIgnore) {
           double d = 0;
           if (!detail::parse_double(tokens_[t], d)) {
-            throw IoError::at_line(path_, line_, "point " + std::to_string(i) + ": field '" + f.name + "': " +
-                                                     detail::quoted(tokens_[t]) + " is not a number");
+            throw IoError::at_line(path_, line_,
+                                   "point " + std::to_string(i) + ": field '" + f.name +
+                                       "': " + detail::quoted(tokens_[t]) + " is not a number");
           }
           builder_.set(f.role, d);
         }

@@ -182,8 +182,8 @@ class PlyReader {
 
   [[noreturn]] void truncated(const Element& e, std::uint64_t complete) {
     const char* kind = encoding_ == Encoding::kAscii ? "ascii" : "binary";
-    throw IoError(path_, std::string(kind) + " data of element '" + e.name + "' truncated: " +
-                             std::to_string(complete) + " of " + std::to_string(e.count) + " " +
+    throw IoError(path_, std::string(kind) + " data of element '" + e.name +
+                             "' truncated: " + std::to_string(complete) + " of " + std::to_string(e.count) + " " +
                              (e.name == "vertex" ? "vertices" : "elements") + " complete");
   }
 
@@ -270,7 +270,8 @@ class PlyReader {
     for (std::uint64_t i = 0; i < v.count; ++i) {
       if (in_.read(record.data(), stride) != stride) truncated(v, i);
       for (const Property& p : v.props) {
-        if (p.field != CloudField::kIgnore) builder_.set(p.field, detail::load_scalar(p.type, record.data() + p.offset, big));
+        if (p.field != CloudField::kIgnore)
+          builder_.set(p.field, detail::load_scalar(p.type, record.data() + p.offset, big));
       }
       commit(i);
     }
@@ -290,12 +291,14 @@ class PlyReader {
       std::size_t t = 0;
       auto value = [&](const Property& p) {
         if (t >= tokens_.size()) {
-          throw IoError::at_line(path_, line_, "vertex " + std::to_string(i) + ": fewer values than the header's properties");
+          throw IoError::at_line(path_, line_,
+                                 "vertex " + std::to_string(i) + ": fewer values than the header's properties");
         }
         double d = 0;
         if (!detail::parse_double(tokens_[t], d)) {
-          throw IoError::at_line(path_, line_, "vertex " + std::to_string(i) + ": property '" + p.name + "': " +
-                                                   detail::quoted(tokens_[t]) + " is not a number");
+          throw IoError::at_line(path_, line_,
+                                 "vertex " + std::to_string(i) + ": property '" + p.name +
+                                     "': " + detail::quoted(tokens_[t]) + " is not a number");
         }
         ++t;
         return d;
@@ -313,7 +316,8 @@ class PlyReader {
         }
       }
       if (t != tokens_.size()) {
-        throw IoError::at_line(path_, line_, "vertex " + std::to_string(i) + ": more values than the header's properties");
+        throw IoError::at_line(path_, line_,
+                               "vertex " + std::to_string(i) + ": more values than the header's properties");
       }
       commit(i);
       ++i;

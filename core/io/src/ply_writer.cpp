@@ -11,7 +11,9 @@ void write_ply(const std::string& path, const PointCloud& c, PlyFormat format) {
   const bool time = !c.time_s.empty();
   std::string& h = out.text();
   h += "ply\nformat ";
-  h += format == PlyFormat::kAscii ? "ascii" : format == PlyFormat::kBinaryBigEndian ? "binary_big_endian" : "binary_little_endian";
+  h += format == PlyFormat::kAscii             ? "ascii"
+       : format == PlyFormat::kBinaryBigEndian ? "binary_big_endian"
+                                               : "binary_little_endian";
   h += " 1.0\ncomment written by armap\nelement vertex " + std::to_string(c.size()) + "\n";
   h += "property float x\nproperty float y\nproperty float z\n";
   if (normals) h += "property float nx\nproperty float ny\nproperty float nz\n";

@@ -64,7 +64,8 @@ bool TumReader::next(TumPose& out) {
     if (status == detail::LineStatus::kEnd) break;
     if (status == detail::LineStatus::kTooLong) {
       done_ = true;
-      throw IoError::at_line(path_, line_ + 1, "line longer than " + std::to_string(kMaxLine) + " bytes (not a TUM file?)");
+      throw IoError::at_line(path_, line_ + 1,
+                             "line longer than " + std::to_string(kMaxLine) + " bytes (not a TUM file?)");
     }
     ++line_;
     const LineKind kind = parse_line(line, tokens_, out, why);

@@ -44,8 +44,7 @@ std::uint16_t internet_checksum_sum(std::span<const std::uint8_t> bytes, std::ui
 }
 
 void build_udp_frame_into(std::vector<std::uint8_t>& out, const UdpEndpoint& src, const UdpEndpoint& dst,
-                          std::span<const std::uint8_t> payload, std::uint16_t ip_id,
-                          const UdpFrameOptions& options) {
+                          std::span<const std::uint8_t> payload, std::uint16_t ip_id, const UdpFrameOptions& options) {
   if (payload.size() > kMaxUdpPayload) {
     throw std::length_error("build_udp_frame: payload of " + std::to_string(payload.size()) +
                             " bytes exceeds the IPv4 maximum of 65507");
@@ -92,8 +91,7 @@ std::vector<std::uint8_t> build_udp_frame(const UdpEndpoint& src, const UdpEndpo
   return out;
 }
 
-bool parse_udp_frame(std::span<const std::uint8_t> frame, std::uint32_t linktype, UdpView& out,
-                     const char** why) {
+bool parse_udp_frame(std::span<const std::uint8_t> frame, std::uint32_t linktype, UdpView& out, const char** why) {
   const std::uint8_t* p = frame.data();
   std::size_t n = frame.size();
   out.vlan_id.reset();

@@ -37,9 +37,7 @@ void XbusFramer::push(std::span<const std::uint8_t> bytes) {
 
 void XbusFramer::finish() { finished_ = true; }
 
-std::uint64_t XbusFramer::truncated_tail_bytes() const {
-  return tail_start_ ? stream_bytes() - *tail_start_ : 0;
-}
+std::uint64_t XbusFramer::truncated_tail_bytes() const { return tail_start_ ? stream_bytes() - *tail_start_ : 0; }
 
 bool XbusFramer::next(XbusMessage& out) {
   for (;;) {
@@ -47,7 +45,8 @@ bool XbusFramer::next(XbusMessage& out) {
     if (head_ >= size) return false;
     const std::uint8_t* data = buf_.data();
     const void* pre = std::memchr(data + head_, kXbusPreamble, size - head_);
-    const std::size_t p = pre == nullptr ? size : static_cast<std::size_t>(static_cast<const std::uint8_t*>(pre) - data);
+    const std::size_t p =
+        pre == nullptr ? size : static_cast<std::size_t>(static_cast<const std::uint8_t*>(pre) - data);
     // Bytes skipped while a possible tail is pending are settled when a message proves them garbage.
     if (!tail_start_) garbage_bytes_ += p - head_;
     head_ = p;

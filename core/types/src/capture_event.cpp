@@ -4,9 +4,12 @@ namespace armap {
 
 const char* to_string(CaptureStatus status) {
   switch (status) {
-    case CaptureStatus::kOk: return "ok";
-    case CaptureStatus::kLensFailed: return "lens_failed";
-    case CaptureStatus::kTimeout: return "timeout";
+    case CaptureStatus::kOk:
+      return "ok";
+    case CaptureStatus::kLensFailed:
+      return "lens_failed";
+    case CaptureStatus::kTimeout:
+      return "timeout";
   }
   return "unknown";
 }

@@ -55,8 +55,7 @@ UtcDateTime utc_from_tst(TstUs tst_us) {
 }
 
 TstUs tst_from_utc(const UtcDateTime& utc) {
-  const std::int64_t days = days_from_civil(utc.year, static_cast<unsigned>(utc.month),
-                                            static_cast<unsigned>(utc.day));
+  const std::int64_t days = days_from_civil(utc.year, static_cast<unsigned>(utc.month), static_cast<unsigned>(utc.day));
   const std::int64_t secs = days * 86400 + utc.hour * 3600 + utc.minute * 60 + utc.second;
   return secs * kUsPerSecond + utc.microsecond;
 }
@@ -64,8 +63,8 @@ TstUs tst_from_utc(const UtcDateTime& utc) {
 std::string format_iso8601(TstUs tst_us) {
   const UtcDateTime u = utc_from_tst(tst_us);
   char buf[40];
-  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%06dZ", u.year, u.month, u.day,
-                u.hour, u.minute, u.second, u.microsecond);
+  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%06dZ", u.year, u.month, u.day, u.hour, u.minute,
+                u.second, u.microsecond);
   return buf;
 }
 

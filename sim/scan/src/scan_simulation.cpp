@@ -42,9 +42,7 @@ constexpr double kDynamicTrackHz = 10.0;
 constexpr const char* kGtSimulation = "ground_truth/simulation.json";
 
 using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 std::string read_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -97,8 +95,9 @@ Rs16SimConfig lidar_config(const config::RigConfig& nominal, const config::RigCo
   c.difop.msop_port = nom.msop_port;
   c.difop.difop_port = nom.difop_port;
   for (auto& b : c.difop.serial_number) b = static_cast<std::uint8_t>(rng.below(256));
-  c.difop.return_mode = nom.return_mode == config::ReturnMode::kDual ? 0x00
-                        : nom.return_mode == config::ReturnMode::kLast ? 0x02 : 0x01;
+  c.difop.return_mode = nom.return_mode == config::ReturnMode::kDual   ? 0x00
+                        : nom.return_mode == config::ReturnMode::kLast ? 0x02
+                                                                       : 0x01;
   c.difop.real_time_rpm = nom.rpm;
   c.difop.vertical_angles_deg = c.vertical_angles_deg;
   return c;
@@ -166,8 +165,8 @@ ScanSimulationSummary run_scan_simulation(const ScanSimulationOptions& opt) {
   const std::string rig_text = read_text(rig_path);
   const config::RigConfig rig = config::parse_rig_config(rig_text, rig_path);
   if (rig.lidars.size() != 2) throw std::runtime_error(rig_path + ": the simulator models the two-lidar rig of rig.md");
-  const std::string scene_file = opt.scene.find('/') != std::string::npos || opt.scene.ends_with(".yaml")
-                                     ? opt.scene : scene_path(opt.scene);
+  const std::string scene_file =
+      opt.scene.find('/') != std::string::npos || opt.scene.ends_with(".yaml") ? opt.scene : scene_path(opt.scene);
   const Scene scene = load_scene(scene_file);
   sum.scene = scene.name;
   const PeopleModel people(scene.people);
@@ -307,9 +306,8 @@ ScanSimulationSummary run_scan_simulation(const ScanSimulationOptions& opt) {
     const double t1 = std::min(opt.duration_s, t + chunk_s);
     batch.clear();
     for (auto& lidar : lidars) lidar.run(t, t1, tst0, [&](const LidarDatagram& d) { batch.push_back(d); });
-    std::stable_sort(batch.begin(), batch.end(), [](const LidarDatagram& a, const LidarDatagram& b) {
-      return a.sent_tst_us < b.sent_tst_us;
-    });
+    std::stable_sort(batch.begin(), batch.end(),
+                     [](const LidarDatagram& a, const LidarDatagram& b) { return a.sent_tst_us < b.sent_tst_us; });
     for (const LidarDatagram& d : batch) {
       const std::size_t i = d.lidar_index;
       const auto frame = io::build_udp_frame(d.is_difop ? src_difop[i] : src_msop[i],

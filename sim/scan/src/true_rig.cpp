@@ -19,7 +19,8 @@ Pose3d perturb(const Pose3d& nominal, double t_sigma, double r_sigma, Random& rn
 config::RigConfig perturb_mountings(const config::RigConfig& nominal, const MountingError& error, Random& rng) {
   config::RigConfig rig = nominal;
   for (auto& lidar : rig.lidars) {
-    lidar.T_base_lidar = perturb(lidar.T_base_lidar, error.lidar_translation_sigma_m, error.lidar_rotation_sigma_rad, rng);
+    lidar.T_base_lidar =
+        perturb(lidar.T_base_lidar, error.lidar_translation_sigma_m, error.lidar_rotation_sigma_rad, rng);
   }
   for (auto& lens : rig.camera.lenses) {
     lens.T_base_cam = perturb(lens.T_base_cam, error.lens_translation_sigma_m, error.lens_rotation_sigma_rad, rng);

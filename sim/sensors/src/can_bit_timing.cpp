@@ -9,11 +9,11 @@ namespace {
 std::vector<int> stuffed_region_bits(std::uint16_t id, std::uint8_t dlc, const std::uint8_t* data) {
   std::vector<int> bits;
   bits.reserve(34 + 8 * dlc);
-  bits.push_back(0);                                        // SOF (dominant)
+  bits.push_back(0);  // SOF (dominant)
   for (int i = 10; i >= 0; --i) bits.push_back((id >> i) & 1);
-  bits.push_back(0);                                        // RTR: data frame
-  bits.push_back(0);                                        // IDE: standard id
-  bits.push_back(0);                                        // r0
+  bits.push_back(0);  // RTR: data frame
+  bits.push_back(0);  // IDE: standard id
+  bits.push_back(0);  // r0
   for (int i = 3; i >= 0; --i) bits.push_back((dlc >> i) & 1);
   for (int b = 0; b < dlc; ++b)
     for (int i = 7; i >= 0; --i) bits.push_back((data[b] >> i) & 1);

@@ -19,8 +19,7 @@ std::string make_gprmc(TstUs tst_us) {
   // geodetic reference); speed 0, course empty, mode A (autonomous, NMEA 2.3).
   const UtcDateTime utc = utc_from_tst(tst_us);
   char body[96];
-  std::snprintf(body, sizeof body,
-                "$GPRMC,%02d%02d%02d.00,A,4807.03800,N,01131.00000,E,0.000,,%02d%02d%02d,,,A",
+  std::snprintf(body, sizeof body, "$GPRMC,%02d%02d%02d.00,A,4807.03800,N,01131.00000,E,0.000,,%02d%02d%02d,,,A",
                 utc.hour, utc.minute, utc.second, utc.day, utc.month, utc.year % 100);
   std::string sentence(body);
   char tail[8];

@@ -16,12 +16,12 @@ HostNs HostClockModel::host_at(TstUs tst_us) const {
   // host = TST(origin) + offset + elapsed * (1 + drift): the elapsed part stays in integers, only
   // the small drift correction goes through a double (exact to well under 1 ns for days).
   const std::int64_t elapsed_ns = (tst_us - tst_origin_us_) * 1000;
-  const auto drift_ns = static_cast<std::int64_t>(std::llround(static_cast<double>(elapsed_ns) * config_.drift_ppm * 1e-6));
+  const auto drift_ns =
+      static_cast<std::int64_t>(std::llround(static_cast<double>(elapsed_ns) * config_.drift_ppm * 1e-6));
   return tst_origin_us_ * 1000 + seconds_to_host(config_.offset_s) + elapsed_ns + drift_ns;
 }
 
-HostNs HostClockModel::receive(TstUs tst_us, double latency_us, double jitter_us, Random& rng,
-                               HostNs& last_ns) {
+HostNs HostClockModel::receive(TstUs tst_us, double latency_us, double jitter_us, Random& rng, HostNs& last_ns) {
   const double u = rng.uniform();
   const double jitter = -jitter_us * std::log1p(-u);  // exponential, mean jitter_us
   const HostNs t = host_at(tst_us) + static_cast<HostNs>(std::llround((latency_us + jitter) * 1000.0));

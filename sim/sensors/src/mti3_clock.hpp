@@ -10,8 +10,7 @@ namespace armap::sim::detail {
 class ImuClock {
  public:
   ImuClock() = default;
-  ImuClock(double tau0_s, double drift_ppm, double wander_ppm, double wander_period_s,
-           double wander_phase_rad);
+  ImuClock(double tau0_s, double drift_ppm, double wander_ppm, double wander_period_s, double wander_phase_rad);
   double tau(double t_s) const;
   // The trajectory time at which the IMU clock reads tau_s (Newton on the monotonic tau(t)).
   double t_of_tau(double tau_s) const;

@@ -28,8 +28,7 @@ std::array<float, 3> to_float3(const Eigen::Vector3d& v) {
 
 }  // namespace
 
-Mti3Simulator::Mti3Simulator(const Mti3SimConfig& config, const OperatorTrajectory& trajectory,
-                             std::uint64_t seed)
+Mti3Simulator::Mti3Simulator(const Mti3SimConfig& config, const OperatorTrajectory& trajectory, std::uint64_t seed)
     : config_(config), trajectory_(trajectory), rng_(seed, "mti3") {
   // Turn-on biases, then the clock's wander; the phase is set at the first pulse (start()).
   gyro_bias_ = normal3(rng_, config_.noise.gyro_bias_sigma);
@@ -50,8 +49,8 @@ void Mti3Simulator::start(const std::vector<TstUs>& pulse_tst_us, TstUs tst_orig
   }
   if (!pulse_tst_us.empty()) {
     const double t0 = static_cast<double>(pulse_tst_us.front() - tst_origin_us) * 1e-6;
-    const detail::ImuClock no_phase(0.0, config_.clock_drift_ppm, config_.clock_wander_ppm,
-                                    wander_period_s_, wander_phase_rad_);
+    const detail::ImuClock no_phase(0.0, config_.clock_drift_ppm, config_.clock_wander_ppm, wander_period_s_,
+                                    wander_phase_rad_);
     const double samples_at_t0 = no_phase.advance(t0) / period_s;
     double frac = target_fraction - (samples_at_t0 - std::floor(samples_at_t0));
     frac -= std::floor(frac);
@@ -83,8 +82,8 @@ void Mti3Simulator::run(const std::vector<TstUs>& pulse_tst_us, TstUs tst_origin
                         const std::function<void(const SerialChunk&)>& sink) {
   if (!started_) start(pulse_tst_us, tst_origin_us);
   const double period_s = 1.0 / config_.internal_rate_hz;
-  const detail::ImuClock clock(tau0_s_, config_.clock_drift_ppm, config_.clock_wander_ppm,
-                               wander_period_s_, wander_phase_rad_);
+  const detail::ImuClock clock(tau0_s_, config_.clock_drift_ppm, config_.clock_wander_ppm, wander_period_s_,
+                               wander_phase_rad_);
   const double byte_us = 1e6 * kBitsPerUartByte / config_.baud;
   const double white_gyro = config_.noise.gyro_noise_density * std::sqrt(config_.internal_rate_hz);
   const double white_accel = config_.noise.accel_noise_density * std::sqrt(config_.internal_rate_hz);
@@ -108,8 +107,8 @@ void Mti3Simulator::run(const std::vector<TstUs>& pulse_tst_us, TstUs tst_origin
       // The sample's true time, and what the IMU estimated then.
       const double t_s = clock.t_of_tau(static_cast<double>(index) * period_s);
       const Kinematics k = trajectory_.kinematics(t_s);
-      Eigen::Quaterniond q = yaw_ref * k.T_world_base.rotation() *
-                             so3_exp(normal3(rng_, config_.noise.orientation_noise_rad));
+      Eigen::Quaterniond q =
+          yaw_ref * k.T_world_base.rotation() * so3_exp(normal3(rng_, config_.noise.orientation_noise_rad));
       q.normalize();
       if (q.w() < 0) q.coeffs() = -q.coeffs();
       const Eigen::Vector3d acc = k.specific_force_base + accel_bias_ + normal3(rng_, white_accel);
@@ -118,8 +117,8 @@ void Mti3Simulator::run(const std::vector<TstUs>& pulse_tst_us, TstUs tst_origin
       s.sample_time_fine = static_cast<std::uint32_t>(
           config_.sample_time_fine_at_start +
           static_cast<std::uint64_t>(std::llround(static_cast<double>(index) * period_s * kSampleTimeFineHz)));
-      s.quaternion_wxyz = {static_cast<float>(q.w()), static_cast<float>(q.x()),
-                           static_cast<float>(q.y()), static_cast<float>(q.z())};
+      s.quaternion_wxyz = {static_cast<float>(q.w()), static_cast<float>(q.x()), static_cast<float>(q.y()),
+                           static_cast<float>(q.z())};
       s.acceleration_m_s2 = to_float3(acc);
       s.rate_of_turn_rad_s = to_float3(gyro);
       // Self test passed, filter valid, and the SyncIn marker: this output was made by a pulse

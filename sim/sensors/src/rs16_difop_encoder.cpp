@@ -16,19 +16,18 @@ constexpr std::uint8_t kDifopMagic[8] = {0xA5, 0xFF, 0x00, 0x5A, 0x11, 0x11, 0x5
 
 // Constant bytes copied from the real unit's DIFOP, by offset.
 constexpr std::uint8_t kCorStaticBase[] = {0x01, 0xFE, 0x00, 0x00};  // 36: + phase lock angle 0
-constexpr std::uint8_t kIntensityScaleMode[] = {0x33, 0xC1};        // 290, 291 (MAN16)
-constexpr std::uint8_t kZeroCali[] = {0x00, 0x37};                  // 298
-constexpr std::uint8_t kSwVersion[] = {0xFF, 0xFF};                 // 301
+constexpr std::uint8_t kIntensityScaleMode[] = {0x33, 0xC1};         // 290, 291 (MAN16)
+constexpr std::uint8_t kZeroCali[] = {0x00, 0x37};                   // 298
+constexpr std::uint8_t kSwVersion[] = {0xFF, 0xFF};                  // 301
 // 313: status (currents and voltages, MAN16 STATUS 313..330; 331..341 reserved = 0).
 constexpr std::uint8_t kStatus[] = {0x0F, 0xE2, 0x80, 0x09, 0xC9, 0xC0, 0x06, 0x9C, 0x16,
                                     0xA0, 0x27, 0xEB, 0x3A, 0x93, 0x48, 0x32, 0x53, 0xE1};
-constexpr std::uint8_t kDiagTemperatures12[] = {0x1E, 0x80, 0x1C, 0xC0};  // 358
+constexpr std::uint8_t kDiagTemperatures12[] = {0x1E, 0x80, 0x1C, 0xC0};                  // 358
 constexpr std::uint8_t kDiagTemperature5[] = {0x90, 0xE1, 0x30, 0x61, 0x30, 0x51, 0x01};  // 366
 constexpr std::uint8_t kDiagTail[] = {0x00, 0x02, 0x6E, 0x5F, 0x00, 0x00, 0x00};          // 375
 
 template <std::size_t N>
-void put_bytes(std::array<std::uint8_t, kRs16PacketBytes>& out, std::size_t offset,
-               const std::uint8_t (&bytes)[N]) {
+void put_bytes(std::array<std::uint8_t, kRs16PacketBytes>& out, std::size_t offset, const std::uint8_t (&bytes)[N]) {
   std::memcpy(out.data() + offset, bytes, N);
 }
 
@@ -44,7 +43,7 @@ constexpr std::size_t kRealTimeRpmOffset = 373;
 constexpr std::size_t kGprmcOffset = 382, kGprmcBytes = 86;
 constexpr std::size_t kCorStaticOffset = 468, kCorStaticEnd = 1165;  // 41 x (16 x 0x02, 0x00)
 constexpr std::size_t kVerticalAnglesOffset = 1165;
-constexpr std::size_t kReserved4Offset = 1213, kTailOffset = 1246;    // reserved4 = 0xFF
+constexpr std::size_t kReserved4Offset = 1213, kTailOffset = 1246;  // reserved4 = 0xFF
 // Same value as the MSOP's bytes 40..41 (see rs16_msop_encoder.cpp).
 constexpr double kSecondTemperatureAboveC = 2.5;
 
@@ -86,8 +85,7 @@ std::array<std::uint8_t, kRs16PacketBytes> encode_difop(const Rs16DifopContent& 
   detail::put_u16_be(&out[kFovStartOffset], content.fov_start_centideg);
   detail::put_u16_be(&out[kFovEndOffset], content.fov_end_centideg);
   std::copy(content.top_firmware.begin(), content.top_firmware.end(), out.begin() + kTopFirmwareOffset);
-  std::copy(content.bottom_firmware.begin(), content.bottom_firmware.end(),
-            out.begin() + kBottomFirmwareOffset);
+  std::copy(content.bottom_firmware.begin(), content.bottom_firmware.end(), out.begin() + kBottomFirmwareOffset);
   std::copy(content.serial_number.begin(), content.serial_number.end(), out.begin() + kSerialNumberOffset);
   out[kReturnModeOffset] = content.return_mode;
   const auto time = encode_rs16_time(content.time_tst_us);

@@ -10,7 +10,7 @@ namespace {
 
 constexpr std::uint8_t kMsopMagic[8] = {0x55, 0xAA, 0x05, 0x0A, 0x5A, 0xA5, 0x50, 0xA0};
 constexpr std::size_t kTimeOffset = 20;
-constexpr std::size_t kLidarTypeOffset = 30;   // "LiDAR model" byte, 0x01 on the real RS-16
+constexpr std::size_t kLidarTypeOffset = 30;  // "LiDAR model" byte, 0x01 on the real RS-16
 constexpr std::size_t kTemperatureOffset = 38;
 constexpr std::size_t kSecondTemperatureOffset = 40;
 constexpr std::size_t kFirstBlockOffset = 42;

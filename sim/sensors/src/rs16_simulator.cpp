@@ -47,8 +47,8 @@ std::array<double, 16> rs16_unit_vertical_angles_deg(std::uint64_t seed, double 
   return out;
 }
 
-Rs16Simulator::Rs16Simulator(const Rs16SimConfig& config, const OperatorTrajectory& trajectory,
-                             const RayCaster& caster, std::uint64_t seed)
+Rs16Simulator::Rs16Simulator(const Rs16SimConfig& config, const OperatorTrajectory& trajectory, const RayCaster& caster,
+                             std::uint64_t seed)
     : config_(config),
       trajectory_(trajectory),
       caster_(caster),
@@ -80,12 +80,15 @@ void Rs16Simulator::run(double t_begin_s, double t_end_s, TstUs tst_origin_us,
                         const std::function<void(const LidarDatagram&)>& sink) {
   const std::int64_t begin_us = seconds_to_tst(t_begin_s), end_us = seconds_to_tst(t_end_s);
   std::int64_t k = std::max<std::int64_t>(
-      0, static_cast<std::int64_t>(std::floor(static_cast<double>(begin_us - send_after_header_us_) / kRs16PacketPeriodUs)) - 1);
+      0, static_cast<std::int64_t>(
+             std::floor(static_cast<double>(begin_us - send_after_header_us_) / kRs16PacketPeriodUs)) -
+             1);
   while (msop_send_us(k) < begin_us) ++k;
   auto difop_send_us = [&](std::int64_t j) {
     return seconds_to_tst(config_.difop_phase_s + 0.1 * static_cast<double>(j));
   };
-  std::int64_t j = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor((t_begin_s - config_.difop_phase_s) / 0.1)) - 1);
+  std::int64_t j =
+      std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor((t_begin_s - config_.difop_phase_s) / 0.1)) - 1);
   while (difop_send_us(j) < begin_us) ++j;
   // Merge the two streams by send time.
   for (;;) {

@@ -26,7 +26,7 @@ struct Pending {
   TstUs due_us = 0;
   std::uint64_t order = 0;  // creation order, the last tie-breaker
   CanWireFrame frame;
-  int capture_index = -1;   // HOST_CAM_TRIGGER: which request
+  int capture_index = -1;  // HOST_CAM_TRIGGER: which request
 };
 
 // Arbitration: lowest id first, then the one due first.
@@ -44,17 +44,16 @@ std::uint64_t frame_key(std::uint16_t id, TstUs due_us) {
 
 }  // namespace
 
-TimeServerOutput simulate_time_server(const TimeServerSimConfig& config, TstUs tst_begin_us,
-                                      TstUs tst_end_us, const std::vector<CaptureRequest>& captures,
-                                      std::uint64_t seed) {
+TimeServerOutput simulate_time_server(const TimeServerSimConfig& config, TstUs tst_begin_us, TstUs tst_end_us,
+                                      const std::vector<CaptureRequest>& captures, std::uint64_t seed) {
   if (config.imu_pulse_hz <= 0 || kUsPerSecond % config.imu_pulse_hz != 0)
     throw std::invalid_argument("simulate_time_server: imu_pulse_hz must divide 1e6");
   const std::int64_t pulse_period_us = kUsPerSecond / config.imu_pulse_hz;
   TimeServerOutput out;
   std::vector<Pending> due;  // every frame known in advance, sorted by due time below
   std::uint64_t order = 0;
-  auto add = [&](TstUs due_us, std::uint16_t id, std::uint8_t dlc, const std::uint8_t* data,
-                 bool host_to_ts, int capture_index) {
+  auto add = [&](TstUs due_us, std::uint16_t id, std::uint8_t dlc, const std::uint8_t* data, bool host_to_ts,
+                 int capture_index) {
     Pending p;
     p.due_us = due_us;
     p.order = order++;
@@ -67,8 +66,7 @@ TimeServerOutput simulate_time_server(const TimeServerSimConfig& config, TstUs t
   };
 
   // PPS and status at each whole second in the window.
-  for (std::int64_t s = floor_div(tst_begin_us + kUsPerSecond - 1, kUsPerSecond);
-       s * kUsPerSecond < tst_end_us; ++s) {
+  for (std::int64_t s = floor_div(tst_begin_us + kUsPerSecond - 1, kUsPerSecond); s * kUsPerSecond < tst_end_us; ++s) {
     const TstUs edge_us = s * kUsPerSecond;
     std::uint8_t pps[8];
     detail::put_u64_le(pps, static_cast<std::uint64_t>(edge_us));
@@ -76,15 +74,15 @@ TimeServerOutput simulate_time_server(const TimeServerSimConfig& config, TstUs t
     std::uint8_t status[8] = {};
     status[0] = kStatusGnssLocked | kStatusLidarPpsOut | kStatusCameraReady;
     status[1] = config.satellites;
-    const auto uptime_s = config.uptime_at_start_s +
-                          static_cast<std::uint32_t>(floor_div(edge_us - tst_begin_us, kUsPerSecond));
+    const auto uptime_s =
+        config.uptime_at_start_s + static_cast<std::uint32_t>(floor_div(edge_us - tst_begin_us, kUsPerSecond));
     detail::put_u32_le(status + 4, uptime_s);
     add(edge_us, config.id_status, 8, status, false, -1);
   }
   // IMU pulses on the PPS grid.
   std::uint32_t seq = config.pulse_seq_at_start;
-  for (TstUs p = floor_div(tst_begin_us + pulse_period_us - 1, pulse_period_us) * pulse_period_us;
-       p < tst_end_us; p += pulse_period_us, ++seq) {
+  for (TstUs p = floor_div(tst_begin_us + pulse_period_us - 1, pulse_period_us) * pulse_period_us; p < tst_end_us;
+       p += pulse_period_us, ++seq) {
     out.imu_pulse_tst_us.push_back(p);
     std::uint8_t data[8];
     detail::put_u32_le(data, seq);
@@ -103,8 +101,7 @@ TimeServerOutput simulate_time_server(const TimeServerSimConfig& config, TstUs t
     const std::uint8_t data[2] = {c.capture_id, c.lens_mask};
     add(c.trigger_tst_us, config.id_cam_trigger, 2, data, true, static_cast<int>(i));
   }
-  std::stable_sort(due.begin(), due.end(),
-                   [](const Pending& a, const Pending& b) { return a.due_us < b.due_us; });
+  std::stable_sort(due.begin(), due.end(), [](const Pending& a, const Pending& b) { return a.due_us < b.due_us; });
 
   // The bus: whenever it is free, the waiting frame that wins arbitration goes out.
   std::priority_queue<Pending, std::vector<Pending>, LosesArbitration> waiting;
@@ -134,7 +131,8 @@ TimeServerOutput simulate_time_server(const TimeServerSimConfig& config, TstUs t
       std::uint8_t data[8] = {};
       data[0] = c.capture_id;
       data[1] = c.lens_mask;
-      detail::put_u32_le(data + 4, static_cast<std::uint32_t>(fire_us - floor_div(fire_us, kUsPerSecond) * kUsPerSecond));
+      detail::put_u32_le(data + 4,
+                         static_cast<std::uint32_t>(fire_us - floor_div(fire_us, kUsPerSecond) * kUsPerSecond));
       Pending fired;
       fired.due_us = fire_us;
       fired.order = order++;

@@ -24,8 +24,10 @@ CornerPace::CornerPace(const RouteSpline& path, double cruise_m_s, double latera
     double sum = 0.0, wsum = 0.0;
     for (int j = -reach; j <= reach; ++j) {
       int idx = k + j;
-      if (closed_) idx = ((idx % n) + n) % n;
-      else if (idx < 0 || idx >= n) continue;
+      if (closed_)
+        idx = ((idx % n) + n) % n;
+      else if (idx < 0 || idx >= n)
+        continue;
       const double g = std::exp(-0.5 * std::pow(j * h / sigma_m, 2));
       sum += g * raw[static_cast<std::size_t>(idx)];
       wsum += g;
@@ -53,7 +55,8 @@ double CornerPace::weight(double s_m) const {
   const long j = std::clamp(static_cast<long>(std::floor(x)), 0L, static_cast<long>(segments_) - 1);
   const double t = x - static_cast<double>(j), t2 = t * t, t3 = t2 * t;
   return ((1 - t) * (1 - t) * (1 - t) * coefficient(j - 1) + (3 * t3 - 6 * t2 + 4) * coefficient(j) +
-          (-3 * t3 + 3 * t2 + 3 * t + 1) * coefficient(j + 1) + t3 * coefficient(j + 2)) / 6.0;
+          (-3 * t3 + 3 * t2 + 3 * t + 1) * coefficient(j + 1) + t3 * coefficient(j + 2)) /
+         6.0;
 }
 
 double CornerPace::sigma_of_s(double s_m) const {
@@ -74,7 +77,8 @@ double CornerPace::s_of_sigma(double sigma) const {
   sigma = std::clamp(sigma, 0.0, lap_sigma());
   const double h = length_m_ / segments_;
   const auto it = std::upper_bound(sigma_.begin(), sigma_.end(), sigma);
-  const std::size_t k = std::clamp<std::size_t>(static_cast<std::size_t>(it - sigma_.begin()), 1, sigma_.size() - 1) - 1;
+  const std::size_t k =
+      std::clamp<std::size_t>(static_cast<std::size_t>(it - sigma_.begin()), 1, sigma_.size() - 1) - 1;
   const double span = sigma_[k + 1] - sigma_[k];
   double s = (static_cast<double>(k) + (span > 0.0 ? (sigma - sigma_[k]) / span : 0.0)) * h;
   // Newton; w >= 1 and smooth, so 3-4 steps reach rounding.

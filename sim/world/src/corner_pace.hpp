@@ -17,7 +17,7 @@ class CornerPace {
   CornerPace(const RouteSpline& path, double cruise_m_s, double lateral_accel_m_s2);
 
   double lap_sigma() const { return sigma_.back(); }
-  double weight(double s_m) const;     // w(s), s within [0, lap length]
+  double weight(double s_m) const;  // w(s), s within [0, lap length]
   double sigma_of_s(double s_m) const;
   double s_of_sigma(double sigma) const;
 

@@ -21,8 +21,8 @@ Eigen::Vector3d at_z(const Eigen::Vector2d& xy, double z) { return {xy.x(), xy.y
 
 }  // namespace
 
-void MeshBuilder::add_triangle(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                               const Eigen::Vector3d& c, std::uint16_t material) {
+void MeshBuilder::add_triangle(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                               std::uint16_t material) {
   StaticMesh& mesh = scene_.mesh;
   const int base = static_cast<int>(mesh.vertices.size());
   mesh.vertices.push_back(a.cast<float>());
@@ -32,9 +32,8 @@ void MeshBuilder::add_triangle(const Eigen::Vector3d& a, const Eigen::Vector3d& 
   mesh.triangle_material.push_back(material);
 }
 
-void MeshBuilder::add_quad(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                           const Eigen::Vector3d& c, const Eigen::Vector3d& d,
-                           std::uint16_t material) {
+void MeshBuilder::add_quad(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                           const Eigen::Vector3d& d, std::uint16_t material) {
   // Shared corners are stored once so the surface sampler can recognise the quad (a, b, c, d)
   // as the two triangles (a, b, c), (a, c, d).
   StaticMesh& mesh = scene_.mesh;
@@ -46,8 +45,7 @@ void MeshBuilder::add_quad(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
   mesh.triangle_material.push_back(material);
 }
 
-void MeshBuilder::add_prism_occluder(const std::vector<Eigen::Vector2d>& ccw, double z_min,
-                                     double z_max) {
+void MeshBuilder::add_prism_occluder(const std::vector<Eigen::Vector2d>& ccw, double z_min, double z_max) {
   Occluder occ;
   occ.kind = Occluder::Kind::prism;
   occ.z_min = z_min;
@@ -67,14 +65,14 @@ void MeshBuilder::add_prism_occluder(const std::vector<Eigen::Vector2d>& ccw, do
   scene_.occluders.push_back(std::move(occ));
 }
 
-void MeshBuilder::add_box(const Eigen::Vector2d& centre_xy, double base_z_m,
-                          const Eigen::Vector3d& size_m, double yaw_rad, std::uint16_t material) {
+void MeshBuilder::add_box(const Eigen::Vector2d& centre_xy, double base_z_m, const Eigen::Vector3d& size_m,
+                          double yaw_rad, std::uint16_t material) {
   const Eigen::Vector2d ux(std::cos(yaw_rad), std::sin(yaw_rad));
   const Eigen::Vector2d uy(-ux.y(), ux.x());
   const Eigen::Vector2d hx = 0.5 * size_m.x() * ux, hy = 0.5 * size_m.y() * uy;
   // Footprint counter-clockwise.
-  const std::vector<Eigen::Vector2d> f = {centre_xy - hx - hy, centre_xy + hx - hy,
-                                          centre_xy + hx + hy, centre_xy - hx + hy};
+  const std::vector<Eigen::Vector2d> f = {centre_xy - hx - hy, centre_xy + hx - hy, centre_xy + hx + hy,
+                                          centre_xy - hx + hy};
   const double z0 = base_z_m, z1 = base_z_m + size_m.z();
   for (int i = 0; i < 4; ++i) {
     const Eigen::Vector2d& p = f[static_cast<std::size_t>(i)];
@@ -94,8 +92,8 @@ int MeshBuilder::cylinder_sides(double radius_m) {
   return n;
 }
 
-void MeshBuilder::add_cylinder(const Eigen::Vector2d& centre_xy, double radius_m, double z_min_m,
-                               double z_max_m, std::uint16_t material) {
+void MeshBuilder::add_cylinder(const Eigen::Vector2d& centre_xy, double radius_m, double z_min_m, double z_max_m,
+                               std::uint16_t material) {
   const int n = cylinder_sides(radius_m);
   const double r_vertex = 2.0 * radius_m / (1.0 + std::cos(kPi / n));
   std::vector<Eigen::Vector2d> ring(static_cast<std::size_t>(n));
@@ -123,13 +121,12 @@ void MeshBuilder::add_cylinder(const Eigen::Vector2d& centre_xy, double radius_m
   scene_.occluders.push_back(std::move(occ));
 }
 
-void MeshBuilder::add_ellipsoid(const Eigen::Vector3d& centre, const Eigen::Vector3d& radii_m,
-                                std::uint16_t material) {
-  // Icosahedron, then each triangle split in four until the edges are <= 0.4 m on the ellipsoid (crowns are not smooth anyway).
+void MeshBuilder::add_ellipsoid(const Eigen::Vector3d& centre, const Eigen::Vector3d& radii_m, std::uint16_t material) {
+  // Icosahedron, then each triangle split in four until the edges are <= 0.4 m on the ellipsoid (crowns are not smooth
+  // anyway).
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  std::vector<Eigen::Vector3d> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
-                                    {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
-                                    {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  std::vector<Eigen::Vector3d> v = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                                    {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
   for (auto& p : v) p.normalize();
   std::vector<std::array<int, 3>> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
                                        {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
@@ -165,9 +162,7 @@ void MeshBuilder::add_ellipsoid(const Eigen::Vector3d& centre, const Eigen::Vect
     f = std::move(next);
   }
   for (const auto& tri : f) {
-    auto p = [&](int i) -> Eigen::Vector3d {
-      return centre + v[static_cast<std::size_t>(i)].cwiseProduct(radii_m);
-    };
+    auto p = [&](int i) -> Eigen::Vector3d { return centre + v[static_cast<std::size_t>(i)].cwiseProduct(radii_m); };
     add_triangle(p(tri[0]), p(tri[1]), p(tri[2]), material);
   }
   Occluder occ;
@@ -197,11 +192,13 @@ void MeshBuilder::finish() {
     // A triangle is dropped only if no probe on it is visible; the sampler tests every sample
     // of the triangles kept, so partly hidden faces lose just their hidden part.
     bool any_visible = false;
-    const std::array<Eigen::Vector3d, 7> probes = {
-        centroid, a + 0.01 * (centroid - a), b + 0.01 * (centroid - b), c + 0.01 * (centroid - c),
-        0.5 * (a + b) + 0.01 * (centroid - 0.5 * (a + b)),
-        0.5 * (b + c) + 0.01 * (centroid - 0.5 * (b + c)),
-        0.5 * (c + a) + 0.01 * (centroid - 0.5 * (c + a))};
+    const std::array<Eigen::Vector3d, 7> probes = {centroid,
+                                                   a + 0.01 * (centroid - a),
+                                                   b + 0.01 * (centroid - b),
+                                                   c + 0.01 * (centroid - c),
+                                                   0.5 * (a + b) + 0.01 * (centroid - 0.5 * (a + b)),
+                                                   0.5 * (b + c) + 0.01 * (centroid - 0.5 * (b + c)),
+                                                   0.5 * (c + a) + 0.01 * (centroid - 0.5 * (c + a))};
     for (const auto& p : probes) any_visible = any_visible || visibility.visible(p, n);
     mesh.triangle_visible[i] = any_visible ? 1 : 0;
   }

@@ -36,7 +36,7 @@ struct GaitParameters {
 
 struct OperatorTrajectory::Impl {
   RouteSpline path;
-  CornerPace pace;       // the profile runs on pace distance sigma, slower in turns
+  CornerPace pace;  // the profile runs on pace distance sigma, slower in turns
   SpeedProfile profile;
   GaitParameters gait;
   double base_height_m = 1.3;
@@ -60,11 +60,11 @@ struct OperatorTrajectory::Impl {
     path.evaluate(s, p, tangent);
     const double scale = v / cruise_m_s;
     const double step_phase = 2.0 * kPi * s / gait.step_length_m;  // one cycle per step
-    const double stride_phase = 0.5 * step_phase;                    // one cycle per two steps
+    const double stride_phase = 0.5 * step_phase;                  // one cycle per two steps
     const double bob = scale * gait.bob_m * std::cos(step_phase + gait.phase_bob);
     const double sway = scale * gait.sway_m * std::sin(stride_phase + gait.phase_sway);
-    const double yaw = std::atan2(tangent.y(), tangent.x()) +
-                       scale * gait.yaw_rad * std::sin(stride_phase + gait.phase_yaw);
+    const double yaw =
+        std::atan2(tangent.y(), tangent.x()) + scale * gait.yaw_rad * std::sin(stride_phase + gait.phase_yaw);
     const double roll = scale * gait.roll_rad * std::sin(stride_phase + gait.phase_roll);
     const double pitch = scale * gait.pitch_rad * std::sin(step_phase + gait.phase_pitch);
     const Eigen::Vector2d left(-tangent.y(), tangent.x());
@@ -120,7 +120,8 @@ OperatorTrajectory::OperatorTrajectory(const Scene& scene, std::uint64_t seed, d
   for (int lap = 0; lap < laps; ++lap) {
     for (std::size_t i = 1; i < route.waypoints.size(); ++i)
       if (route.waypoints[i].stop_s > 0.0)
-        add_rest({lap * lap_m + impl->pace.sigma_of_s(impl->path.vertex_arc_m(i)), route.waypoints[i].stop_s, static_cast<int>(i)});
+        add_rest({lap * lap_m + impl->pace.sigma_of_s(impl->path.vertex_arc_m(i)), route.waypoints[i].stop_s,
+                  static_cast<int>(i)});
     if (route.loop_back_to_start) {
       // Back at the start: stop there again only if waypoint 0 asks for it; the last lap's end
       // is always a rest so the profile is finite.
@@ -163,8 +164,7 @@ Kinematics OperatorTrajectory::kinematics(double t_s) const {
   Kinematics k;
   k.T_world_base = now;
   k.velocity_world = (after.translation() - before.translation()) / (2.0 * h);
-  const Eigen::Vector3d accel_world =
-      (after.translation() - 2.0 * now.translation() + before.translation()) / (h * h);
+  const Eigen::Vector3d accel_world = (after.translation() - 2.0 * now.translation() + before.translation()) / (h * h);
   k.omega_base = so3_log(before.rotation().conjugate() * after.rotation()) / (2.0 * h);
   k.specific_force_base = now.rotation().conjugate() * (accel_world - Eigen::Vector3d(0.0, 0.0, -kGravity));
   return k;

@@ -30,8 +30,8 @@ struct PersonCylinder {
 
   // First entry into the cylinder (side or top; a ray starting inside it sees nothing, as a
   // sensor cannot be inside a person) closer than max_range_m.
-  bool intersect(const Eigen::Vector2d& centre, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-                 double max_range_m, double& range_m, Eigen::Vector3d& normal) const {
+  bool intersect(const Eigen::Vector2d& centre, const Eigen::Vector3d& o, const Eigen::Vector3d& d, double max_range_m,
+                 double& range_m, Eigen::Vector3d& normal) const {
     const double px = o.x() - centre.x(), py = o.y() - centre.y();
     const double r2 = radius_m * radius_m;
     const double c = px * px + py * py - r2;
@@ -77,8 +77,8 @@ struct RaySegment2d {
     return {o.head<2>().cwiseMin(e.head<2>()), o.head<2>().cwiseMax(e.head<2>()), std::min(o.z(), e.z())};
   }
   bool may_reach(const PersonCylinder& c) const {
-    return z_lo <= c.height_m && lo.x() <= c.reach_max.x() && hi.x() >= c.reach_min.x() &&
-           lo.y() <= c.reach_max.y() && hi.y() >= c.reach_min.y();
+    return z_lo <= c.height_m && lo.x() <= c.reach_max.x() && hi.x() >= c.reach_min.x() && lo.y() <= c.reach_max.y() &&
+           hi.y() >= c.reach_min.y();
   }
 };
 

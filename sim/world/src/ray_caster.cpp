@@ -56,8 +56,8 @@ struct RayCaster::Impl {
   }
 
   // Up to 16 rays from one origin with one Embree packet (lidar firings are that coherent).
-  void intersect_static16(const Eigen::Vector3d& o, const Eigen::Vector3d* d, std::size_t n,
-                          double max_range_m, RayHit* hits, std::uint8_t* got) const {
+  void intersect_static16(const Eigen::Vector3d& o, const Eigen::Vector3d* d, std::size_t n, double max_range_m,
+                          RayHit* hits, std::uint8_t* got) const {
     alignas(64) RTCRayHit16 rh;
     alignas(64) int valid[16];
     RTCIntersectContext context;
@@ -91,8 +91,8 @@ struct RayCaster::Impl {
     }
   }
 
-  bool finish_hit(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double max_range_m, unsigned prim,
-                  float t_embree, RayHit& hit) const {
+  bool finish_hit(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double max_range_m, unsigned prim, float t_embree,
+                  RayHit& hit) const {
     const TrianglePlane& pl = planes[prim];
     const double denom = pl.normal.dot(d);
     double range = static_cast<double>(t_embree);
@@ -106,8 +106,8 @@ struct RayCaster::Impl {
   }
 
   // People in front of the static hit (if found) or within max_range_m; updates hit.
-  bool intersect_people(const Eigen::Vector3d& origin, const Eigen::Vector3d& unit_dir, double max_range_m,
-                        double t_s, bool found, RayHit& hit) const {
+  bool intersect_people(const Eigen::Vector3d& origin, const Eigen::Vector3d& unit_dir, double max_range_m, double t_s,
+                        bool found, RayHit& hit) const {
     if (cylinders.empty()) return found;
     const double limit_m = found ? hit.range_m : max_range_m;
     const RaySegment2d seg = RaySegment2d::make(origin, unit_dir, limit_m);
@@ -141,8 +141,7 @@ struct RayCaster::Impl {
     return true;
   }
 
-  bool intersect_static(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double max_range_m,
-                        RayHit& hit) const {
+  bool intersect_static(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double max_range_m, RayHit& hit) const {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     RTCRayHit rh;
@@ -194,8 +193,8 @@ void RayCaster::build_geometry(Impl& m, const Scene& scene) {
                                                           3 * sizeof(float), mesh.vertices.size()));
     for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
       for (int k = 0; k < 3; ++k) v[3 * i + static_cast<std::size_t>(k)] = mesh.vertices[i][k];
-    auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-        geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), mesh.triangles.size()));
+    auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                               3 * sizeof(unsigned), mesh.triangles.size()));
     std::copy(triangles.begin(), triangles.end(), idx);
     rtcCommitGeometry(geom);
     rtcAttachGeometry(m.scene, geom);
@@ -223,13 +222,13 @@ RayCaster::RayCaster(const Scene& scene, const PeopleModel& people) : impl_(std:
 
 RayCaster::~RayCaster() = default;
 
-bool RayCaster::cast_static(const Eigen::Vector3d& origin, const Eigen::Vector3d& unit_dir,
-                            double max_range_m, RayHit& hit) const {
+bool RayCaster::cast_static(const Eigen::Vector3d& origin, const Eigen::Vector3d& unit_dir, double max_range_m,
+                            RayHit& hit) const {
   return impl_->intersect_static(origin, unit_dir, max_range_m, hit);
 }
 
-bool RayCaster::cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& unit_dir, double max_range_m,
-                     double t_s, RayHit& hit) const {
+bool RayCaster::cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& unit_dir, double max_range_m, double t_s,
+                     RayHit& hit) const {
   const bool found = impl_->intersect_static(origin, unit_dir, max_range_m, hit);
   return impl_->intersect_people(origin, unit_dir, max_range_m, t_s, found, hit);
 }

@@ -7,8 +7,7 @@
 
 namespace armap::sim {
 
-RouteSpline::RouteSpline(const std::vector<Eigen::Vector2d>& polygon, bool closed, double spacing_m)
-    : closed_(closed) {
+RouteSpline::RouteSpline(const std::vector<Eigen::Vector2d>& polygon, bool closed, double spacing_m) : closed_(closed) {
   if (polygon.size() < 2) throw std::invalid_argument("a route needs at least 2 waypoints");
   // A spline cannot turn on the spot: a route doubling back would make a cusp (infinite yaw
   // rate), so sharp reversals are an authoring error.
@@ -100,8 +99,8 @@ double RouteSpline::arc_between(double u0, double u1) const {
   // 5-point Gauss-Legendre; |B'| is smooth on a sub-step, so this is exact to ~1e-12 m.
   static constexpr double x[5] = {-0.9061798459386640, -0.5384693101056831, 0.0, 0.5384693101056831,
                                   0.9061798459386640};
-  static constexpr double w[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889,
-                                  0.4786286704993665, 0.2369268850561891};
+  static constexpr double w[5] = {0.2369268850561891, 0.4786286704993665, 0.5688888888888889, 0.4786286704993665,
+                                  0.2369268850561891};
   const double half = 0.5 * (u1 - u0), mid = 0.5 * (u0 + u1);
   double sum = 0.0;
   for (int i = 0; i < 5; ++i) sum += w[i] * derivative_u(mid + half * x[i]).norm();
@@ -112,7 +111,8 @@ double RouteSpline::u_of_s(double s_m) const {
   // Table lookup, then Newton on s(u) = s_m (converges to rounding in 2-3 steps, so u(s) is a
   // smooth function and the poses have no kinks at table entries).
   const auto it = std::upper_bound(table_s_.begin(), table_s_.end(), s_m);
-  const std::size_t k = std::clamp<std::size_t>(static_cast<std::size_t>(it - table_s_.begin()), 1, table_s_.size() - 1) - 1;
+  const std::size_t k =
+      std::clamp<std::size_t>(static_cast<std::size_t>(it - table_s_.begin()), 1, table_s_.size() - 1) - 1;
   const double u_k = static_cast<double>(k) / kSubsteps;
   const double ds = table_s_[k + 1] - table_s_[k];
   double u = u_k + (ds > 0.0 ? (s_m - table_s_[k]) / ds : 0.0) / kSubsteps;

@@ -172,8 +172,8 @@ class SceneFileParser {
 
   // A trunk (cylinder) with a crown (ellipsoid) whose bottom overlaps the trunk's top.
   void tree(const YamlFields& f) {
-    f.only({"centre", "trunk_radius_m", "trunk_height_m", "crown_radii_m", "trunk_material",
-            "crown_material", "array"});
+    f.only(
+        {"centre", "trunk_radius_m", "trunk_height_m", "crown_radii_m", "trunk_material", "crown_material", "array"});
     const Eigen::Vector2d c = f.vec2("centre");
     const double r = positive(f, "trunk_radius_m"), h = positive(f, "trunk_height_m");
     const Eigen::Vector3d crown = f.vec3("crown_radii_m");

@@ -29,8 +29,7 @@ double wobble_integral(double x, int n) {
 
 }  // namespace
 
-SpeedProfile::SpeedProfile(const std::vector<RestPoint>& rests, double cruise_m_s, double ramp_s,
-                           std::uint64_t seed) {
+SpeedProfile::SpeedProfile(const std::vector<RestPoint>& rests, double cruise_m_s, double ramp_s, std::uint64_t seed) {
   Random rng(seed, "operator_speed");
   double t = rests.empty() ? 0.0 : rests.front().rest_s;
   for (std::size_t i = 0; i + 1 < rests.size(); ++i) {
@@ -59,8 +58,8 @@ void SpeedProfile::evaluate(double t_s, double& s_m, double& v_m_s) const {
     return;
   }
   // Last leg starting at or before t.
-  const auto it = std::upper_bound(legs_.begin(), legs_.end(), t_s,
-                                   [](double t, const Leg& l) { return t < l.t_start_s; });
+  const auto it =
+      std::upper_bound(legs_.begin(), legs_.end(), t_s, [](double t, const Leg& l) { return t < l.t_start_s; });
   const Leg& leg = *(it - 1);
   const double tau = t_s - leg.t_start_s;
   if (tau >= leg.duration_s) {

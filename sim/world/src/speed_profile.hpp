@@ -10,8 +10,8 @@
 namespace armap::sim {
 
 struct RestPoint {
-  double s_m = 0.0;       // distance along the (unrolled) route
-  double rest_s = 0.0;    // how long the operator stands there
+  double s_m = 0.0;     // distance along the (unrolled) route
+  double rest_s = 0.0;  // how long the operator stands there
   int waypoint_index = -1;
 };
 
@@ -22,7 +22,7 @@ class SpeedProfile {
     double duration_s = 0.0;
     double s_start_m = 0.0, length_m = 0.0;
     double cruise_m_s = 0.0, ramp_s = 0.0;
-    double wobble = 0.0;     // relative speed wobble amplitude
+    double wobble = 0.0;  // relative speed wobble amplitude
     int wobble_cycles = 1;
   };
 

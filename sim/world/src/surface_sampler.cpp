@@ -11,7 +11,9 @@
 namespace armap::sim {
 namespace {
 
-Eigen::Vector3d vertex(const StaticMesh& mesh, int i) { return mesh.vertices[static_cast<std::size_t>(i)].cast<double>(); }
+Eigen::Vector3d vertex(const StaticMesh& mesh, int i) {
+  return mesh.vertices[static_cast<std::size_t>(i)].cast<double>();
+}
 
 // Triangles i, i+1 as MeshBuilder writes a planar parallelogram (a, b, c, d): (a, b, c), (a, c, d).
 bool parallelogram_at(const StaticMesh& mesh, std::size_t i) {
@@ -53,8 +55,8 @@ class Sampler {
     for (long i = 0; i < k; ++i)
       for (long j = 0; i + j < k; ++j) {
         const Eigen::Vector3d p = a + static_cast<double>(i) * u + static_cast<double>(j) * v;
-        emit(p + (u + v) / 3.0, n);                                   // upright sub-triangle
-        if (i + j + 1 < k) emit(p + 2.0 * (u + v) / 3.0, n);         // inverted one beside it
+        emit(p + (u + v) / 3.0, n);                           // upright sub-triangle
+        if (i + j + 1 < k) emit(p + 2.0 * (u + v) / 3.0, n);  // inverted one beside it
       }
   }
 

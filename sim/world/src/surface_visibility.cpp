@@ -24,8 +24,7 @@ bool inside(const Occluder& o, const Eigen::Vector3d& q) {
 
 }  // namespace
 
-SurfaceVisibility::SurfaceVisibility(const Scene& scene)
-    : scene_(scene), max_up_face_z_m_(scene.base_height_m + 0.5) {
+SurfaceVisibility::SurfaceVisibility(const Scene& scene) : scene_(scene), max_up_face_z_m_(scene.base_height_m + 0.5) {
   if (scene.occluders.empty()) return;
   Eigen::Vector2d lo = scene.occluders.front().xy_min, hi = scene.occluders.front().xy_max;
   for (const auto& o : scene.occluders) {
@@ -46,8 +45,8 @@ SurfaceVisibility::SurfaceVisibility(const Scene& scene)
     const int y1 = static_cast<int>(std::floor((o.xy_max.y() - lo.y()) / cell_m_));
     for (int y = std::max(0, y0); y <= std::min(ny_ - 1, y1); ++y)
       for (int x = std::max(0, x0); x <= std::min(nx_ - 1, x1); ++x)
-        cells[static_cast<std::size_t>(y) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(x)]
-            .push_back(static_cast<std::uint32_t>(i));
+        cells[static_cast<std::size_t>(y) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(x)].push_back(
+            static_cast<std::uint32_t>(i));
   }
   cell_begin_.reserve(cells.size() + 1);
   cell_begin_.push_back(0);
@@ -70,8 +69,7 @@ bool SurfaceVisibility::inside_solid(const Eigen::Vector3d& q) const {
 
 bool SurfaceVisibility::visible(const Eigen::Vector3d& p, const Eigen::Vector3d& n) const {
   const Eigen::Vector3d q = p + probe_offset_m * n;
-  if ((q.array() < scene_.interior_min.array()).any() || (q.array() > scene_.interior_max.array()).any())
-    return false;
+  if ((q.array() < scene_.interior_min.array()).any() || (q.array() > scene_.interior_max.array()).any()) return false;
   if (n.z() > 0.5 && p.z() > max_up_face_z_m_) return false;
   return !inside_solid(q);
 }

@@ -16,8 +16,7 @@ Eigen::Vector2d left_of(const Eigen::Vector2d& d) { return {-d.y(), d.x()}; }
 
 // Offset corner at joint P between a segment with direction a and one with direction b, on the
 // side of the left normals scaled by half_t (negative half_t: the right side).
-Eigen::Vector2d mitre(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-                      double half_t) {
+Eigen::Vector2d mitre(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b, double half_t) {
   const Eigen::Vector2d na = left_of(a), nb = left_of(b);
   const double c = 1.0 + na.dot(nb);
   if (c < 0.05) throw std::invalid_argument("wall turns back on itself (joint sharper than ~18 deg)");

@@ -44,8 +44,7 @@ void YamlFields::fail(const YAML::Node& at, const std::string& key, const std::s
 void YamlFields::only(std::initializer_list<const char*> allowed) const {
   for (auto it = node_.begin(); it != node_.end(); ++it) {
     const std::string key = it->first.as<std::string>();
-    const bool known = std::any_of(allowed.begin(), allowed.end(),
-                                   [&](const char* a) { return key == a; });
+    const bool known = std::any_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; });
     if (!known) fail(it->first, key, "unknown key (expected one of: " + join(allowed) + ")");
   }
 }
@@ -57,9 +56,7 @@ YAML::Node YamlFields::require(const char* key) const {
 }
 
 double YamlFields::number(const char* key) const { return as_number(*this, require(key), key); }
-double YamlFields::number(const char* key, double fallback) const {
-  return has(key) ? number(key) : fallback;
-}
+double YamlFields::number(const char* key, double fallback) const { return has(key) ? number(key) : fallback; }
 
 bool YamlFields::flag(const char* key, bool fallback) const {
   if (!has(key)) return fallback;

@@ -1,3 +1,4 @@
 armap_test(test_bundle_manifest SOURCES manifest_test.cpp DEPS armap_bundle)
 armap_test(test_bundle_captures_log SOURCES captures_log_test.cpp DEPS armap_bundle)
 armap_test(test_bundle_reader SOURCES bundle_reader_test.cpp DEPS armap_bundle)
+armap_test(test_bundle_recovery SOURCES bundle_recovery_test.cpp DEPS armap_bundle)

@@ -20,7 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr HostNs kT0 = 1'778'578'200'000'000'000;  // host realtime of the first PPS
-constexpr std::uint64_t kFirstSeq = 0xFFFFFFF0u;    // wraps during the test
+constexpr std::uint64_t kFirstSeq = 0xFFFFFFF0u;   // wraps during the test
 
 std::string rig_text() {
   const char* src = std::getenv("ARMAP_SOURCE_DIR");
@@ -51,10 +51,18 @@ io::CanLogRecord can_frame(HostNs host, std::uint16_t id, std::uint64_t a, std::
 }
 
 std::vector<std::uint8_t> mtdata2(std::uint16_t counter, std::uint32_t stf) {
-  const std::vector<std::uint8_t> payload = {0x10, 0x20, 2, static_cast<std::uint8_t>(counter >> 8),
-                                             static_cast<std::uint8_t>(counter), 0x10, 0x60, 4,
-                                             static_cast<std::uint8_t>(stf >> 24), static_cast<std::uint8_t>(stf >> 16),
-                                             static_cast<std::uint8_t>(stf >> 8), static_cast<std::uint8_t>(stf)};
+  const std::vector<std::uint8_t> payload = {0x10,
+                                             0x20,
+                                             2,
+                                             static_cast<std::uint8_t>(counter >> 8),
+                                             static_cast<std::uint8_t>(counter),
+                                             0x10,
+                                             0x60,
+                                             4,
+                                             static_cast<std::uint8_t>(stf >> 24),
+                                             static_cast<std::uint8_t>(stf >> 16),
+                                             static_cast<std::uint8_t>(stf >> 8),
+                                             static_cast<std::uint8_t>(stf)};
   return io::xbus_encode(0x36, payload);
 }
 
@@ -70,7 +78,9 @@ void write_bundle(const fs::path& dir, int corrupt) {
   w.write_can(can_frame(kT0, 0x080, 1'778'578'200'000'000ULL, 0, true));
   for (int n = 0; n < 30; ++n) {
     const HostNs host = kT0 + 300'000 + n * 10'000'000LL;
-    if (n != 3) w.write_can(can_frame(host, 0x081, static_cast<std::uint32_t>(kFirstSeq + n), static_cast<std::uint32_t>(n * 10000), false));
+    if (n != 3)
+      w.write_can(can_frame(host, 0x081, static_cast<std::uint32_t>(kFirstSeq + n),
+                            static_cast<std::uint32_t>(n * 10000), false));
     auto bytes = mtdata2(static_cast<std::uint16_t>(65530 + n), 1000u + 100u * static_cast<std::uint32_t>(n));
     if (n == corrupt) bytes[6] ^= 0x40;
     w.write_imu_bytes(bytes, n == corrupt ? 0 : 1);
@@ -145,7 +155,7 @@ TEST(BundleReader, TruncatedStreamsReadToTheirLastCompleteRecord) {
   const auto pcap = dir / kLidarPcap;
   const auto can = dir / kCanLog;
   fs::resize_file(pcap, fs::file_size(pcap) - 100);  // the last datagram loses 100 bytes
-  fs::resize_file(can, fs::file_size(can) - 7);       // the last line loses its end
+  fs::resize_file(can, fs::file_size(can) - 7);      // the last line loses its end
   BundleReader reader(dir.string());
   BundleRecord r;
   int lidar = 0, can_frames = 0;

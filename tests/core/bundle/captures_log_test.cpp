@@ -11,7 +11,8 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string temp_file(const std::string& name) {
-  return (fs::temp_directory_path() / ("armap_captures_" + name + "_" + std::to_string(::getpid()) + ".jsonl")).string();
+  return (fs::temp_directory_path() / ("armap_captures_" + name + "_" + std::to_string(::getpid()) + ".jsonl"))
+      .string();
 }
 
 CaptureEvent event(std::uint32_t id) {

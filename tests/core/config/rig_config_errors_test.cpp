@@ -55,7 +55,8 @@ TEST(RigConfigErrors, UnknownTopLevelKeyWithoutNearKeyListsKnownKeys) {
 
 TEST(RigConfigErrors, UnknownNestedKeySuggestsNearest) {
   const Mutation m = mutate("msop_port: 6700", "msop_prot: 6700");
-  EXPECT_EQ(m.error, at(line_of(m.text, "msop_prot")) + "lidars[1].msop_prot: unknown key, did you mean \"msop_port\"?");
+  EXPECT_EQ(m.error,
+            at(line_of(m.text, "msop_prot")) + "lidars[1].msop_prot: unknown key, did you mean \"msop_port\"?");
 }
 
 TEST(RigConfigErrors, UnknownKeyDeepInsideImuSync) {
@@ -111,10 +112,11 @@ TEST(RigConfigErrors, MissingKeyInImuSync) {
 
 TEST(RigConfigErrors, MissingKeyIsNotMistakenForATypoOfItsNeighbour) {
   // fx is missing and fy (edit distance 1) is present: fy is a known key, not a misspelt fx.
-  const Mutation m = mutate("{fx: 930.0, fy: 930.0, cx: 1152.0, cy: 1920.0, k1: 0.02, k2: -0.01, k3: 0.003, k4: -0.0005}\n"
-                            "      T_base_cam: {xyz: [0.0, 0.0, 0.55], rpy_deg: [-90.0, 0.0, 0.0]}",
-                            "{fy: 930.0, cx: 1152.0, cy: 1920.0, k1: 0.02, k2: -0.01, k3: 0.003, k4: -0.0005}\n"
-                            "      T_base_cam: {xyz: [0.0, 0.0, 0.55], rpy_deg: [-90.0, 0.0, 0.0]}");
+  const Mutation m = mutate(
+      "{fx: 930.0, fy: 930.0, cx: 1152.0, cy: 1920.0, k1: 0.02, k2: -0.01, k3: 0.003, k4: -0.0005}\n"
+      "      T_base_cam: {xyz: [0.0, 0.0, 0.55], rpy_deg: [-90.0, 0.0, 0.0]}",
+      "{fy: 930.0, cx: 1152.0, cy: 1920.0, k1: 0.02, k2: -0.01, k3: 0.003, k4: -0.0005}\n"
+      "      T_base_cam: {xyz: [0.0, 0.0, 0.55], rpy_deg: [-90.0, 0.0, 0.0]}");
   EXPECT_EQ(m.error, at(line_of(m.text, "{fy: 930.0")) + "camera.lenses[1].intrinsics.fx: missing key");
 }
 
@@ -134,8 +136,10 @@ TEST(RigConfigErrors, MisspeltKeyThatOtherChecksDependOn) {
 }
 
 TEST(RigConfigErrors, EmptyValueIsNotAValue) {
-  const Mutation m = mutate("rpm: 600\n    return_mode: strongest        #", "rpm:\n    return_mode: strongest        #");
-  EXPECT_EQ(m.error, at(line_of(m.text, "rpm:\n")) + "lidars[0].rpm: expected one of 300, 600, 1200, got an empty value");
+  const Mutation m =
+      mutate("rpm: 600\n    return_mode: strongest        #", "rpm:\n    return_mode: strongest        #");
+  EXPECT_EQ(m.error,
+            at(line_of(m.text, "rpm:\n")) + "lidars[0].rpm: expected one of 300, 600, 1200, got an empty value");
 }
 
 // ---- wrong types --------------------------------------------------------------------------------
@@ -153,9 +157,10 @@ TEST(RigConfigErrors, QuotedNumberIsAString) {
 }
 
 TEST(RigConfigErrors, MapForList) {
-  const Mutation m = mutate("nominal_vertical_angles_deg: [-15, -13, -11, -9, -7, -5, -3, -1, 15, 13, 11, 9, 7, 5, 3, 1]\n"
-                            "    T_base_lidar:\n      xyz: [0.05",
-                            "nominal_vertical_angles_deg: {laser0: -15}\n    T_base_lidar:\n      xyz: [0.05");
+  const Mutation m = mutate(
+      "nominal_vertical_angles_deg: [-15, -13, -11, -9, -7, -5, -3, -1, 15, 13, 11, 9, 7, 5, 3, 1]\n"
+      "    T_base_lidar:\n      xyz: [0.05",
+      "nominal_vertical_angles_deg: {laser0: -15}\n    T_base_lidar:\n      xyz: [0.05");
   EXPECT_EQ(m.error, at(line_of(m.text, "{laser0")) +
                          "lidars[0].nominal_vertical_angles_deg: expected a list of 16 angles in degrees, one per "
                          "laser, got a map");
@@ -174,37 +179,41 @@ TEST(RigConfigErrors, ListForString) {
 }
 
 TEST(RigConfigErrors, ScalarForMap) {
-  const Mutation m = mutate("  T_base_imu:\n    xyz: [0.0, 0.0, 0.0]\n    rpy_deg: [0.0, 0.0, 0.0]\n",
-                            "  T_base_imu: identity\n");
+  const Mutation m =
+      mutate("  T_base_imu:\n    xyz: [0.0, 0.0, 0.0]\n    rpy_deg: [0.0, 0.0, 0.0]\n", "  T_base_imu: identity\n");
   EXPECT_EQ(m.error, at(line_of(m.text, "T_base_imu")) + "imu.T_base_imu: expected a map, got \"identity\"");
 }
 
 TEST(RigConfigErrors, LeadingZeroIntegerIsAmbiguous) {
   const Mutation m = mutate("delay_us: 0", "delay_us: 0100");
-  EXPECT_EQ(m.error, at(line_of(m.text, "delay_us")) + "imu.sync.delay_us: expected an integer in 0..6000000, got \"0100\"");
+  EXPECT_EQ(m.error,
+            at(line_of(m.text, "delay_us")) + "imu.sync.delay_us: expected an integer in 0..6000000, got \"0100\"");
 }
 
 // ---- out of range and enumerations ---------------------------------------------------------------
 
 TEST(RigConfigErrors, PortOutOfRange) {
   const Mutation m = mutate("msop_port: 6700", "msop_port: 66000");
-  EXPECT_EQ(m.error, at(line_of(m.text, "66000")) + "lidars[1].msop_port: expected an integer in 1..65535, got \"66000\"");
+  EXPECT_EQ(m.error,
+            at(line_of(m.text, "66000")) + "lidars[1].msop_port: expected an integer in 1..65535, got \"66000\"");
 }
 
 TEST(RigConfigErrors, VerticalAngleOutOfRange) {
-  const Mutation m = mutate("nominal_vertical_angles_deg: [-15, -13, -11, -9, -7, -5, -3, -1, 15, 13, 11, 9, 7, 5, 3, 1]\n"
-                            "    T_base_lidar:\n      xyz: [0.12",
-                            "nominal_vertical_angles_deg: [-15, -13, -11, -45, -7, -5, -3, -1, 15, 13, 11, 9, 7, 5, 3, 1]\n"
-                            "    T_base_lidar:\n      xyz: [0.12");
+  const Mutation m = mutate(
+      "nominal_vertical_angles_deg: [-15, -13, -11, -9, -7, -5, -3, -1, 15, 13, 11, 9, 7, 5, 3, 1]\n"
+      "    T_base_lidar:\n      xyz: [0.12",
+      "nominal_vertical_angles_deg: [-15, -13, -11, -45, -7, -5, -3, -1, 15, 13, 11, 9, 7, 5, 3, 1]\n"
+      "    T_base_lidar:\n      xyz: [0.12");
   EXPECT_EQ(m.error, at(line_of(m.text, "-45")) +
                          "lidars[1].nominal_vertical_angles_deg[3]: expected a number in -30..30, got \"-45\"");
 }
 
 TEST(RigConfigErrors, FifteenVerticalAngles) {
-  const Mutation m = mutate("nominal_vertical_angles_deg: [-15, -13, -11, -9, -7, -5, -3, -1, 15, 13, 11, 9, 7, 5, 3, 1]\n"
-                            "    T_base_lidar:\n      xyz: [0.12",
-                            "nominal_vertical_angles_deg: [-15, -13, -11, -9, -7, -5, -3, -1, 15, 13, 11, 9, 7, 5, 3]\n"
-                            "    T_base_lidar:\n      xyz: [0.12");
+  const Mutation m = mutate(
+      "nominal_vertical_angles_deg: [-15, -13, -11, -9, -7, -5, -3, -1, 15, 13, 11, 9, 7, 5, 3, 1]\n"
+      "    T_base_lidar:\n      xyz: [0.12",
+      "nominal_vertical_angles_deg: [-15, -13, -11, -9, -7, -5, -3, -1, 15, 13, 11, 9, 7, 5, 3]\n"
+      "    T_base_lidar:\n      xyz: [0.12");
   EXPECT_EQ(m.error, at(line_of(m.text, "5, 3]")) +
                          "lidars[1].nominal_vertical_angles_deg: expected a list of 16 angles in degrees, one per "
                          "laser, got 15 items");
@@ -264,19 +273,21 @@ TEST(RigConfigErrors, ImuRateMustMatchThePulse) {
 }
 
 TEST(RigConfigErrors, NonPositiveFocalLength) {
-  const Mutation m = mutate("{fx: 930.0, fy: 930.0, cx: 1152.0, cy: 1920.0, k1: 0.02, k2: -0.01, k3: 0.003, k4: -0.0005}\n"
-                            "      T_base_cam: {xyz: [0.0, 0.0, 0.55], rpy_deg: [-90.0, 0.0, 90.0]}",
-                            "{fx: 930.0, fy: -930.0, cx: 1152.0, cy: 1920.0, k1: 0.02, k2: -0.01, k3: 0.003, k4: -0.0005}\n"
-                            "      T_base_cam: {xyz: [0.0, 0.0, 0.55], rpy_deg: [-90.0, 0.0, 90.0]}");
+  const Mutation m = mutate(
+      "{fx: 930.0, fy: 930.0, cx: 1152.0, cy: 1920.0, k1: 0.02, k2: -0.01, k3: 0.003, k4: -0.0005}\n"
+      "      T_base_cam: {xyz: [0.0, 0.0, 0.55], rpy_deg: [-90.0, 0.0, 90.0]}",
+      "{fx: 930.0, fy: -930.0, cx: 1152.0, cy: 1920.0, k1: 0.02, k2: -0.01, k3: 0.003, k4: -0.0005}\n"
+      "      T_base_cam: {xyz: [0.0, 0.0, 0.55], rpy_deg: [-90.0, 0.0, 90.0]}");
   EXPECT_EQ(m.error, at(line_of(m.text, "fy: -930.0")) +
                          "camera.lenses[2].intrinsics.fy: expected a positive number, got \"-930.0\"");
 }
 
 TEST(RigConfigErrors, PrincipalPointOutsideTheImage) {
-  const Mutation m = mutate("{fx: 930.0, fy: 930.0, cx: 1152.0, cy: 1920.0, k1: 0.02, k2: -0.01, k3: 0.003, k4: -0.0005}\n"
-                            "      T_base_cam: {xyz: [0.0, 0.0, 0.55], rpy_deg: [-90.0, 0.0, 180.0]}",
-                            "{fx: 930.0, fy: 930.0, cx: 1152.0, cy: 3920.0, k1: 0.02, k2: -0.01, k3: 0.003, k4: -0.0005}\n"
-                            "      T_base_cam: {xyz: [0.0, 0.0, 0.55], rpy_deg: [-90.0, 0.0, 180.0]}");
+  const Mutation m = mutate(
+      "{fx: 930.0, fy: 930.0, cx: 1152.0, cy: 1920.0, k1: 0.02, k2: -0.01, k3: 0.003, k4: -0.0005}\n"
+      "      T_base_cam: {xyz: [0.0, 0.0, 0.55], rpy_deg: [-90.0, 0.0, 180.0]}",
+      "{fx: 930.0, fy: 930.0, cx: 1152.0, cy: 3920.0, k1: 0.02, k2: -0.01, k3: 0.003, k4: -0.0005}\n"
+      "      T_base_cam: {xyz: [0.0, 0.0, 0.55], rpy_deg: [-90.0, 0.0, 180.0]}");
   EXPECT_EQ(m.error, at(line_of(m.text, "cy: 3920.0")) +
                          "camera.lenses[3].intrinsics.cy: expected a principal point inside the image (0 < cy < "
                          "3840), got \"3920.0\"");
@@ -309,7 +320,8 @@ TEST(RigConfigErrors, WrongFormatVersion) {
 // ---- IP addresses ---------------------------------------------------------------------------------
 
 TEST(RigConfigErrors, BadIpAddresses) {
-  for (const std::string bad : {"192.168.1", "192.168.1.256", "192.168.01.1", "192.168.1.1.5", "lidar.local", "192.168..1"}) {
+  for (const std::string bad :
+       {"192.168.1", "192.168.1.256", "192.168.01.1", "192.168.1.1.5", "lidar.local", "192.168..1"}) {
     SCOPED_TRACE(bad);
     const Mutation m = mutate("lidar_ip: 192.168.1.201", "lidar_ip: " + bad);
     EXPECT_EQ(m.error, at(line_of(m.text, "lidar_ip: " + bad + "\n")) +
@@ -322,30 +334,35 @@ TEST(RigConfigErrors, BadIpAddresses) {
 
 TEST(RigConfigErrors, DuplicateLidarId) {
   const Mutation m = mutate("- id: lidar_t", "- id: lidar_h");
-  EXPECT_EQ(m.error, at(line_of(m.text, "- id: lidar_h\n    model: RS-16\n    rpm: 600\n    return_mode: strongest\n")) +
-                         "lidars[1].id: expected a unique sensor id, but \"lidar_h\" is already used by lidars[0].id "
-                         "at line " + std::to_string(line_of(real_rig_text(), "- id: lidar_h")));
+  EXPECT_EQ(m.error,
+            at(line_of(m.text, "- id: lidar_h\n    model: RS-16\n    rpm: 600\n    return_mode: strongest\n")) +
+                "lidars[1].id: expected a unique sensor id, but \"lidar_h\" is already used by lidars[0].id "
+                "at line " +
+                std::to_string(line_of(real_rig_text(), "- id: lidar_h")));
 }
 
 TEST(RigConfigErrors, LensIdThatIsALidarId) {
   const Mutation m = mutate("- id: cam2", "- id: lidar_t");
   EXPECT_EQ(m.error, at(line_of(m.text, "    - id: lidar_t")) +
                          "camera.lenses[2].id: expected a unique sensor id, but \"lidar_t\" is already used by "
-                         "lidars[1].id at line " + std::to_string(line_of(m.text, "  - id: lidar_t\n    model")));
+                         "lidars[1].id at line " +
+                         std::to_string(line_of(m.text, "  - id: lidar_t\n    model")));
 }
 
 TEST(RigConfigErrors, TwoLidarsOnOnePort) {
   const Mutation m = mutate("msop_port: 6700", "msop_port: 6699");
   EXPECT_EQ(m.error, at(line_of(m.text, "msop_port: 6699\n")) +
                          "lidars[1].msop_port: expected a unique UDP port, but 6699 is already used by "
-                         "lidars[0].msop_port at line " + std::to_string(line_of(m.text, "msop_port: 6699               #")));
+                         "lidars[0].msop_port at line " +
+                         std::to_string(line_of(m.text, "msop_port: 6699               #")));
 }
 
 TEST(RigConfigErrors, DifopOfOneLidarOnMsopOfTheOther) {
   const Mutation m = mutate("difop_port: 7789", "difop_port: 6699");
   EXPECT_EQ(m.error, at(line_of(m.text, "difop_port: 6699")) +
                          "lidars[1].difop_port: expected a unique UDP port, but 6699 is already used by "
-                         "lidars[0].msop_port at line " + std::to_string(line_of(m.text, "msop_port: 6699")));
+                         "lidars[0].msop_port at line " +
+                         std::to_string(line_of(m.text, "msop_port: 6699")));
 }
 
 TEST(RigConfigErrors, MsopEqualsDifop) {
@@ -358,14 +375,16 @@ TEST(RigConfigErrors, DuplicateCanId) {
   const Mutation m = mutate("status: 0x083", "status: 0x080");
   EXPECT_EQ(m.error, at(line_of(m.text, "status: 0x080")) +
                          "time_server.ids.status: expected a unique CAN id, but 0x080 is already used by "
-                         "time_server.ids.pps at line " + std::to_string(line_of(m.text, "pps: 0x080")));
+                         "time_server.ids.pps at line " +
+                         std::to_string(line_of(m.text, "pps: 0x080")));
 }
 
 TEST(RigConfigErrors, DuplicateImuDataId) {
   const Mutation m = mutate("{name: Acceleration, data_id: 0x4020", "{name: Acceleration, data_id: 0x2010");
   EXPECT_EQ(m.error, at(line_of(m.text, "Acceleration")) +
                          "imu.outputs[3].data_id: expected a unique data id, but 0x2010 is already used by "
-                         "imu.outputs[2].data_id at line " + std::to_string(line_of(m.text, "Quaternion")));
+                         "imu.outputs[2].data_id at line " +
+                         std::to_string(line_of(m.text, "Quaternion")));
 }
 
 // ---- hex ------------------------------------------------------------------------------------------
@@ -423,8 +442,8 @@ TEST(RigConfigErrors, FileThatIsAScalar) {
 
 TEST(RigConfigErrors, SecondYamlDocument) {
   const std::string text = real_rig_text() + "---\nformat_version: 1\n";
-  EXPECT_EQ(parse_error(text), at(line_of(text, "---") + 1) +
-                                   "(top level): expected one YAML document, got a second one here");
+  EXPECT_EQ(parse_error(text),
+            at(line_of(text, "---") + 1) + "(top level): expected one YAML document, got a second one here");
 }
 
 // Robustness: deleting any one line or cutting the file anywhere never crashes or escapes as

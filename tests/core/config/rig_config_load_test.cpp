@@ -34,8 +34,8 @@ class RealRig : public ::testing::Test {
 RigConfig* RealRig::rig_ = nullptr;
 
 void expect_vector_near(const Eigen::Vector3d& actual, const Eigen::Vector3d& expected, double tolerance) {
-  EXPECT_LT((actual - expected).norm(), tolerance) << "actual " << actual.transpose() << ", expected "
-                                                   << expected.transpose();
+  EXPECT_LT((actual - expected).norm(), tolerance)
+      << "actual " << actual.transpose() << ", expected " << expected.transpose();
 }
 
 TEST_F(RealRig, TopLevel) {
@@ -56,7 +56,7 @@ TEST_F(RealRig, LidarsMatchRigMd) {
   EXPECT_EQ(t.id, "lidar_t");
   for (const LidarConfig* l : {&h, &t}) {
     EXPECT_EQ(l->model, "RS-16");
-    EXPECT_EQ(l->rpm, 600);  // 10 Hz
+    EXPECT_EQ(l->rpm, 600);                             // 10 Hz
     EXPECT_EQ(l->return_mode, ReturnMode::kStrongest);  // single return
     EXPECT_EQ(l->host_ip, "192.168.1.102");
     EXPECT_DOUBLE_EQ(l->range_min_m, 0.4);
@@ -208,7 +208,8 @@ TEST(LoadRigConfig, DirectoryNamesTheFile) {
 
 TEST(LoadRigConfig, UnreadableFileNamesTheFile) {
   const std::string path =
-      (std::filesystem::temp_directory_path() / ("armap_rig_unreadable_" + std::to_string(getpid()) + ".yaml")).string();
+      (std::filesystem::temp_directory_path() / ("armap_rig_unreadable_" + std::to_string(getpid()) + ".yaml"))
+          .string();
   { std::ofstream(path) << testing::real_rig_text(); }
   ASSERT_EQ(::chmod(path.c_str(), 0), 0);
   if (::access(path.c_str(), R_OK) == 0) {

@@ -177,8 +177,9 @@ class RandomRig {
   // Strings that need quoting in YAML are mixed in on purpose.
   std::string pick_string() {
     static const std::vector<std::string> kStrings = {
-        "backpack-01", "rig with spaces", "123", "yes", "null", "a: b", "#hash", "quote\"inside",
-        "back\\slash", "ünïcode", "-dash", "0x10", "~", "1.5", "[bracket", "tab\there", "/srv/scans", "trailing "};
+        "backpack-01",   "rig with spaces", "123",        "yes",      "null", "a: b", "#hash",
+        "quote\"inside", "back\\slash",     "ünïcode",    "-dash",    "0x10", "~",    "1.5",
+        "[bracket",      "tab\there",       "/srv/scans", "trailing "};
     return kStrings[static_cast<std::size_t>(uniform_int(0, static_cast<int>(kStrings.size()) - 1))] +
            (uniform_int(0, 1) ? std::to_string(next_id_++) : "");
   }
@@ -227,7 +228,8 @@ class RandomRig {
       c.outputs.push_back({pick_string(), static_cast<std::uint16_t>((i << 8) | uniform_int(0, 255)),
                            static_cast<std::uint16_t>(uniform_int(1, 0xFFFF))});
     }
-    c.sync.polarity = std::array<const char*, 3>{"rising", "falling", "both"}[static_cast<std::size_t>(uniform_int(0, 2))];
+    c.sync.polarity =
+        std::array<const char*, 3>{"rising", "falling", "both"}[static_cast<std::size_t>(uniform_int(0, 2))];
     c.sync.delay_us = static_cast<std::uint32_t>(100 * uniform_int(0, 60000));
     c.sample_time_fine_hz = uniform_int(1, 1'000'000);
     c.T_base_imu = pose();
@@ -248,9 +250,9 @@ class RandomRig {
       lens.width = uniform_int(2, 65535);
       lens.height = uniform_int(2, 65535);
       lens.model = "kannala_brandt";
-      lens.intrinsics = {uniform(1e-3, 1e4), uniform(1e-3, 1e4), uniform(0.5, lens.width - 0.5),
-                         uniform(0.5, lens.height - 0.5), uniform(-1, 1),   uniform(-1, 1),
-                         uniform(-1e-3, 1e-3),         uniform(-1e-6, 1e-6)};
+      lens.intrinsics = {
+          uniform(1e-3, 1e4), uniform(1e-3, 1e4), uniform(0.5, lens.width - 0.5), uniform(0.5, lens.height - 0.5),
+          uniform(-1, 1),     uniform(-1, 1),     uniform(-1e-3, 1e-3),           uniform(-1e-6, 1e-6)};
       lens.T_base_cam = pose();
       c.lenses.push_back(lens);
     }

@@ -20,8 +20,8 @@ TEST(ScalarText, Integers) {
   EXPECT_EQ(parse_int("0x080"), 0x80);
   EXPECT_EQ(parse_int("0XE020"), 0xE020);
   EXPECT_EQ(parse_int("0x2e1a"), 0x2e1a);
-  for (const char* bad : {"", "-", "010", "0x", "0x08G", "-0x10", "1.0", "1e3", "12a", " 1", "1_000", "0o17",
-                          "99999999999999999999"}) {
+  for (const char* bad :
+       {"", "-", "010", "0x", "0x08G", "-0x10", "1.0", "1e3", "12a", " 1", "1_000", "0o17", "99999999999999999999"}) {
     EXPECT_EQ(parse_int(bad), std::nullopt) << bad;
   }
 }

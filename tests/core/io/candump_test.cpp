@@ -29,9 +29,11 @@ bool same(const CanLogRecord& a, const CanLogRecord& b) {
 }
 
 TEST(CandumpLine, FormatsExactlyAsCandumpL) {
-  EXPECT_EQ(format_candump_line(frame(1'700'000'000'123'456'000, 0x080, {0x00, 0x11, 0x22, 0x33, 0x44, 0x55, 0x66, 0x77})),
-            "(1700000000.123456) can0 080#0011223344556677");
-  EXPECT_EQ(format_candump_line(frame(1'700'000'000'000'001'000, 0x090, {0xab, 0x0c})), "(1700000000.000001) can0 090#AB0C");
+  EXPECT_EQ(
+      format_candump_line(frame(1'700'000'000'123'456'000, 0x080, {0x00, 0x11, 0x22, 0x33, 0x44, 0x55, 0x66, 0x77})),
+      "(1700000000.123456) can0 080#0011223344556677");
+  EXPECT_EQ(format_candump_line(frame(1'700'000'000'000'001'000, 0x090, {0xab, 0x0c})),
+            "(1700000000.000001) can0 090#AB0C");
   EXPECT_EQ(format_candump_line(frame(0, 0x7FF, {})), "(0000000000.000000) can0 7FF#");
   EXPECT_EQ(format_candump_line(frame(5'000, 0x12345678, {0xde, 0xad, 0xbe, 0xef}, true)),
             "(0000000000.000005) can0 12345678#DEADBEEF");
@@ -157,7 +159,8 @@ TEST(CandumpLine, FormatRefusesRecordsCandumpCouldNotWrite) {
   EXPECT_THROW(format_candump_line(bad([](CanLogRecord& r) { r.dlc = 9; })), std::invalid_argument);
   EXPECT_THROW(format_candump_line(bad([](CanLogRecord& r) { r.interface.clear(); })), std::invalid_argument);
   EXPECT_THROW(format_candump_line(bad([](CanLogRecord& r) { r.interface = "can 0"; })), std::invalid_argument);
-  EXPECT_THROW(format_candump_line(bad([](CanLogRecord& r) { r.interface = "sixteen_chars_xx"; })), std::invalid_argument);
+  EXPECT_THROW(format_candump_line(bad([](CanLogRecord& r) { r.interface = "sixteen_chars_xx"; })),
+               std::invalid_argument);
 }
 
 std::vector<CanLogRecord> random_records(std::mt19937_64& rng, std::size_t n) {
@@ -242,7 +245,8 @@ TEST(CandumpFile, TruncatedTailIsReportedExactlyAtEveryCut) {
     while (r.next(rec)) ++got;
     const std::size_t last_nl = n == 0 ? std::string::npos : text.rfind('\n', n - 1);
     const std::size_t complete_end = last_nl == std::string::npos ? 0 : last_nl + 1;
-    const auto expected = static_cast<std::uint64_t>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(n), '\n'));
+    const auto expected =
+        static_cast<std::uint64_t>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(n), '\n'));
     EXPECT_EQ(got, expected) << "cut at " << n;
     EXPECT_EQ(r.truncated_tail_bytes(), n - complete_end) << "cut at " << n;
   }

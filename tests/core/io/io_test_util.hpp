@@ -63,10 +63,10 @@ inline std::string shared_data(const std::string& relative) {
   return std::filesystem::exists(p) ? p.string() : std::string();
 }
 
-#define ARMAP_REQUIRE_SHARED(var, relative)                                                        \
-  const std::string var = ::armap::io::test::shared_data(relative);                                \
-  if (var.empty()) GTEST_SKIP() << "real data " << (relative)                                      \
-                                << " not found (set ARMAP_SHARED_DATA to shared/data/real)"
+#define ARMAP_REQUIRE_SHARED(var, relative)                         \
+  const std::string var = ::armap::io::test::shared_data(relative); \
+  if (var.empty())                                                  \
+  GTEST_SKIP() << "real data " << (relative) << " not found (set ARMAP_SHARED_DATA to shared/data/real)"
 
 inline std::vector<std::uint8_t> random_bytes(std::mt19937_64& rng, std::size_t n) {
   std::vector<std::uint8_t> v(n);

@@ -46,8 +46,7 @@ struct PcapBytes {
     u32(snaplen);
     u32(linktype);
   }
-  void record(std::uint32_t sec, std::uint32_t frac, std::uint32_t caplen, std::uint32_t orig,
-              std::size_t data_bytes) {
+  void record(std::uint32_t sec, std::uint32_t frac, std::uint32_t caplen, std::uint32_t orig, std::size_t data_bytes) {
     u32(sec);
     u32(frac);
     u32(caplen);
@@ -63,7 +62,7 @@ TEST(PcapWriter, GlobalHeaderIsNanosecondLittleEndianClassicPcap) {
     PcapWriter w(path, kLinktypeEthernet, 65535);
     EXPECT_EQ(w.bytes(), 24U);
   }
-  const std::vector<std::uint8_t> expected{0x4d, 0x3c, 0xb2, 0xa1, 2, 0, 4, 0, 0, 0, 0, 0,
+  const std::vector<std::uint8_t> expected{0x4d, 0x3c, 0xb2, 0xa1, 2,    0,    4, 0, 0, 0, 0, 0,
                                            0,    0,    0,    0,    0xff, 0xff, 0, 0, 1, 0, 0, 0};
   EXPECT_EQ(test::read_file(path), expected);
 }
@@ -117,7 +116,8 @@ TEST(PcapRoundTrip, RecordsComeBackUnchanged) {
   const std::string path = dir.path("a.pcap");
   std::vector<std::pair<HostNs, std::vector<std::uint8_t>>> in;
   for (int i = 0; i < 50; ++i) {
-    in.emplace_back(1'700'000'000'000'000'000 + i * 1'333'777, frame_of(static_cast<std::size_t>(i * 31 % 1300), static_cast<std::uint8_t>(i)));
+    in.emplace_back(1'700'000'000'000'000'000 + i * 1'333'777,
+                    frame_of(static_cast<std::size_t>(i * 31 % 1300), static_cast<std::uint8_t>(i)));
   }
   // An empty frame at the epoch is legal; it goes first because at the very end it would be
   // indistinguishable from a zero-filled tail (see AnAllZeroRecordFollowedByDataIsARecord).
@@ -155,7 +155,8 @@ TEST(PcapRoundTrip, LibpcapReadsOurFilesAtNanosecondPrecision) {
   {
     PcapWriter w(path);
     for (int i = 0; i < 20; ++i) {
-      frames.push_back(build_udp_frame(src, dst, frame_of(1248, static_cast<std::uint8_t>(i)), static_cast<std::uint16_t>(i)));
+      frames.push_back(
+          build_udp_frame(src, dst, frame_of(1248, static_cast<std::uint8_t>(i)), static_cast<std::uint16_t>(i)));
       times.push_back(1'700'000'000'000'000'001 + i * 1'333'333);
       w.write(times.back(), frames.back());
     }
@@ -318,7 +319,9 @@ TEST(PcapHostile, WrongMagic) {
   PcapBytes f;
   f.header(0x12345678, 65535, 1);
   test::write_file(path, f.bytes);
-  EXPECT_EQ(error_of(path), path + ": at byte 0: not a pcap file: magic 0x12345678 (expected a1b2c3d4 or a1b23c4d in either byte order)");
+  EXPECT_EQ(
+      error_of(path),
+      path + ": at byte 0: not a pcap file: magic 0x12345678 (expected a1b2c3d4 or a1b23c4d in either byte order)");
 }
 
 TEST(PcapHostile, PcapngIsNamed) {
@@ -336,7 +339,8 @@ TEST(PcapHostile, TruncatedGlobalHeaderAtEveryLength) {
   PcapBytes f;
   f.header(kPcapMagicNano, 65535, 1);
   for (std::size_t n = 1; n < 24; ++n) {
-    test::write_file(path, std::vector<std::uint8_t>(f.bytes.begin(), f.bytes.begin() + static_cast<std::ptrdiff_t>(n)));
+    test::write_file(path,
+                     std::vector<std::uint8_t>(f.bytes.begin(), f.bytes.begin() + static_cast<std::ptrdiff_t>(n)));
     EXPECT_EQ(error_of(path), path + ": truncated global header: " + std::to_string(n) + " of 24 bytes");
   }
 }
@@ -406,7 +410,10 @@ TEST(PcapHostile, CaplenAbove256KiBEvenWithUnlimitedSnaplen) {
   f.header(kPcapMagicNano, 0, 1);  // snaplen 0 = "unlimited" to libpcap
   f.record(1, 0, 262145, 262145, 0);
   test::write_file(path, f.bytes);
-  EXPECT_EQ(error_of(path), path + ": record 1 at byte 24: caplen 262145 exceeds the 262144-byte maximum of any pcap (corrupt record header)");
+  EXPECT_EQ(
+      error_of(path),
+      path +
+          ": record 1 at byte 24: caplen 262145 exceeds the 262144-byte maximum of any pcap (corrupt record header)");
   // 0xFFFFFFFF: what a desynchronised header typically shows; must not try to allocate 4 GiB.
   PcapBytes g;
   g.header(kPcapMagicMicro, 0xFFFFFFFF, 1);

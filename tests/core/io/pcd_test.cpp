@@ -117,7 +117,7 @@ TEST(Pcd, SkipsUnknownAndMultiCountFieldsInAnyOrder) {
     store_le32(b, 0xFFFFFFFF);
     body.insert(body.end(), b, b + 4);  // rgb
     store_le_f64(b, 10.0 + p);
-    body.insert(body.end(), b, b + 8);  // z (double)
+    body.insert(body.end(), b, b + 8);   // z (double)
     body.insert(body.end(), {7, 7, 7});  // padding
     store_le_f32(b, -1.f);
     body.insert(body.end(), b, b + 4);  // x
@@ -135,10 +135,11 @@ TEST(Pcd, SkipsUnknownAndMultiCountFieldsInAnyOrder) {
   EXPECT_EQ(c.intensity, (std::vector<float>{200.f, 200.f}));
   EXPECT_EQ(c.ring, (std::vector<std::uint16_t>{15, 14}));
 
-  test::write_text(path,
-                   "FIELDS x y z normal_x normal_y normal_z hist t\nSIZE 4 4 4 4 4 4 4 8\nTYPE F F F F F F F F\n"
-                   "COUNT 1 1 1 1 1 1 3 1\nWIDTH 2\nHEIGHT 2\nPOINTS 4\nDATA ascii\n"
-                   "1 2 3 0 0 1 9 9 9 0.5\nnan nan nan nan nan nan 0 0 0 0\n\n1 1 1 1 0 0 1 2 3 1e-6\n0 0 0 0 1 0 0 0 0 -1\n");
+  test::write_text(
+      path,
+      "FIELDS x y z normal_x normal_y normal_z hist t\nSIZE 4 4 4 4 4 4 4 8\nTYPE F F F F F F F F\n"
+      "COUNT 1 1 1 1 1 1 3 1\nWIDTH 2\nHEIGHT 2\nPOINTS 4\nDATA ascii\n"
+      "1 2 3 0 0 1 9 9 9 0.5\nnan nan nan nan nan nan 0 0 0 0\n\n1 1 1 1 0 0 1 2 3 1e-6\n0 0 0 0 1 0 0 0 0 -1\n");
   const PointCloud o = read_pcd(path);  // organised 2x2 with a NaN point, kept as stored
   ASSERT_EQ(o.size(), 4U);
   EXPECT_TRUE(std::isnan(o.points[1].x()));
@@ -157,16 +158,19 @@ TEST(PcdHostile, HeaderErrors) {
       {"FIELDS x y z\nSIZE 4 4\nTYPE F F F\nPOINTS 1\nDATA ascii\n", "h.pcd:5: SIZE has 2 entries for 3 fields"},
       {"FIELDS x y z\nSIZE 4 4 4\nTYPE F F\nPOINTS 1\nDATA ascii\n", "h.pcd:5: TYPE has 2 entries for 3 fields"},
       {"FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1\nPOINTS 1\nDATA ascii\n", "h.pcd:6: COUNT has 2 entries"},
-      {"FIELDS x y z\nSIZE 4 4 2\nTYPE F F F\nPOINTS 1\nDATA ascii\n", "h.pcd:5: field 'z': unsupported TYPE F with SIZE 2"},
+      {"FIELDS x y z\nSIZE 4 4 2\nTYPE F F F\nPOINTS 1\nDATA ascii\n",
+       "h.pcd:5: field 'z': unsupported TYPE F with SIZE 2"},
       {"FIELDS x y z\nSIZE 4 4 4\nTYPE F F X\nPOINTS 1\nDATA ascii\n", "field 'z': unsupported TYPE X with SIZE 4"},
       {"FIELDS x y z\nSIZE 4 4 4\nTYPE F F FF\nPOINTS 1\nDATA ascii\n", "field 'z': bad SIZE/TYPE"},
-      {"FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 0\nPOINTS 1\nDATA ascii\n", "field 'z': COUNT must be 1..1000000"},
+      {"FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 0\nPOINTS 1\nDATA ascii\n",
+       "field 'z': COUNT must be 1..1000000"},
       {"FIELDS x y q\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nDATA ascii\n", "h.pcd:5: cloud has no x, y and z fields"},
       {"FIELDS x y z x\nSIZE 4 4 4 4\nTYPE F F F F\nPOINTS 1\nDATA ascii\n", "field 'x' given twice"},
       {"FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 2\nPOINTS 3\nDATA ascii\n",
        "h.pcd:7: POINTS 3 is not WIDTH x HEIGHT = 2 x 2"},
       {"FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nDATA ascii\n", "h.pcd:4: header has neither POINTS nor WIDTH"},
-      {"FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS -1\nDATA ascii\n", "h.pcd:4: expected 'POINTS <non-negative integer>'"},
+      {"FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS -1\nDATA ascii\n",
+       "h.pcd:4: expected 'POINTS <non-negative integer>'"},
       {"FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nDATA zipped\n", "h.pcd:5: unknown DATA format 'zipped'"},
       {"FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nDATA binary_compressed\n",
        "h.pcd:5: DATA binary_compressed is not supported"},

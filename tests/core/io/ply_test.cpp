@@ -276,11 +276,14 @@ TEST(PlyHostile, VertexCountLargerThanTheData) {
   test::TempDir dir;
   const std::string path = dir.path("lie.ply");
   const std::string xyz = "property float x\nproperty float y\nproperty float z\nend_header\n";
-  test::write_file(path, with_header("ply\nformat binary_little_endian 1.0\nelement vertex 1000\n" + xyz, Bytes(12 * 10 + 5, 0)));
+  test::write_file(
+      path, with_header("ply\nformat binary_little_endian 1.0\nelement vertex 1000\n" + xyz, Bytes(12 * 10 + 5, 0)));
   EXPECT_EQ(error_of(path), path + ": binary data of element 'vertex' truncated: 10 of 1000 vertices complete");
   // A count near 2^64 must fail on arithmetic, not on an allocation of exabytes.
-  test::write_file(path, with_header("ply\nformat binary_big_endian 1.0\nelement vertex 18446744073709551615\n" + xyz, Bytes(24, 0)));
-  EXPECT_EQ(error_of(path), path + ": binary data of element 'vertex' truncated: 2 of 18446744073709551615 vertices complete");
+  test::write_file(path, with_header("ply\nformat binary_big_endian 1.0\nelement vertex 18446744073709551615\n" + xyz,
+                                     Bytes(24, 0)));
+  EXPECT_EQ(error_of(path),
+            path + ": binary data of element 'vertex' truncated: 2 of 18446744073709551615 vertices complete");
   test::write_text(path, "ply\nformat ascii 1.0\nelement vertex 3\n" + xyz + "1 2 3\n4 5 6\n");
   EXPECT_EQ(error_of(path), path + ": ascii data of element 'vertex' truncated: 2 of 3 vertices complete");
   test::write_text(path, "ply\nformat ascii 1.0\nelement vertex 1000000000000\n" + xyz + "1 2 3\n");
@@ -290,20 +293,23 @@ TEST(PlyHostile, VertexCountLargerThanTheData) {
 TEST(PlyHostile, ElementBeforeTheVerticesShorterThanDeclared) {
   test::TempDir dir;
   const std::string path = dir.path("lie.ply");
-  test::write_file(path, with_header("ply\nformat binary_little_endian 1.0\nelement camera 1000000\nproperty double f\n"
-                                     "element vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n",
-                                     Bytes(100, 0)));
+  test::write_file(path,
+                   with_header("ply\nformat binary_little_endian 1.0\nelement camera 1000000\nproperty double f\n"
+                               "element vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n",
+                               Bytes(100, 0)));
   EXPECT_EQ(error_of(path), path + ": binary data of element 'camera' truncated: 12 of 1000000 elements complete");
-  test::write_file(path, with_header("ply\nformat binary_little_endian 1.0\nelement meta 5\nproperty list uchar int v\n"
-                                     "element vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n",
-                                     Bytes{1, 0, 0, 0, 0, 200}));  // the second list claims 200 ints
+  test::write_file(path,
+                   with_header("ply\nformat binary_little_endian 1.0\nelement meta 5\nproperty list uchar int v\n"
+                               "element vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n",
+                               Bytes{1, 0, 0, 0, 0, 200}));  // the second list claims 200 ints
   EXPECT_EQ(error_of(path), path + ": binary data of element 'meta' truncated: 1 of 5 elements complete");
 }
 
 TEST(PlyHostile, BadAsciiValues) {
   test::TempDir dir;
   const std::string path = dir.path("v.ply");
-  const std::string h = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n";
+  const std::string h =
+      "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n";
   test::write_text(path, h + "end_header\n1 2\n");
   EXPECT_EQ(error_of(path), path + ":8: vertex 0: fewer values than the header's properties");
   test::write_text(path, h + "end_header\n1 2 3 4\n");

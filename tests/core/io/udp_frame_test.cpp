@@ -42,8 +42,10 @@ TEST(UdpFrame, LayoutOfABuiltFrame) {
   const auto f = build_udp_frame(kLidarH, kHost, payload, 0x1234);
   ASSERT_EQ(f.size(), 14U + 20U + 8U + 1248U);
   // Locally administered unicast MACs derived from the IPs.
-  EXPECT_EQ(std::vector<std::uint8_t>(f.begin(), f.begin() + 6), (std::vector<std::uint8_t>{0x02, 0, 192, 168, 1, 102}));
-  EXPECT_EQ(std::vector<std::uint8_t>(f.begin() + 6, f.begin() + 12), (std::vector<std::uint8_t>{0x02, 0, 192, 168, 1, 200}));
+  EXPECT_EQ(std::vector<std::uint8_t>(f.begin(), f.begin() + 6),
+            (std::vector<std::uint8_t>{0x02, 0, 192, 168, 1, 102}));
+  EXPECT_EQ(std::vector<std::uint8_t>(f.begin() + 6, f.begin() + 12),
+            (std::vector<std::uint8_t>{0x02, 0, 192, 168, 1, 200}));
   EXPECT_EQ(load_be16(f.data() + 12), 0x0800);
   EXPECT_EQ(f[14], 0x45);
   EXPECT_EQ(load_be16(f.data() + 16), 20 + 8 + 1248);
@@ -75,10 +77,10 @@ TEST(UdpFrame, Ipv4HeaderChecksumKnownVector) {
 // The whole frame for a 5-byte payload, computed byte by byte by an independent Python script
 // (struct.pack and RFC 1071 folding), so a shared mistake in our own checksum helpers shows.
 TEST(UdpFrame, MatchesAnIndependentlyComputedFrame) {
-  const std::vector<std::uint8_t> expected{
-      0x02, 0x00, 0xc0, 0xa8, 0x01, 0x66, 0x02, 0x00, 0xc0, 0xa8, 0x01, 0xc8, 0x08, 0x00, 0x45, 0x00,
-      0x00, 0x21, 0x12, 0x34, 0x00, 0x00, 0x40, 0x11, 0xe4, 0x19, 0xc0, 0xa8, 0x01, 0xc8, 0xc0, 0xa8,
-      0x01, 0x66, 0x1a, 0x2b, 0x1a, 0x2b, 0x00, 0x0d, 0x08, 0x2b, 0x61, 0x72, 0x6d, 0x61, 0x70};
+  const std::vector<std::uint8_t> expected{0x02, 0x00, 0xc0, 0xa8, 0x01, 0x66, 0x02, 0x00, 0xc0, 0xa8, 0x01, 0xc8,
+                                           0x08, 0x00, 0x45, 0x00, 0x00, 0x21, 0x12, 0x34, 0x00, 0x00, 0x40, 0x11,
+                                           0xe4, 0x19, 0xc0, 0xa8, 0x01, 0xc8, 0xc0, 0xa8, 0x01, 0x66, 0x1a, 0x2b,
+                                           0x1a, 0x2b, 0x00, 0x0d, 0x08, 0x2b, 0x61, 0x72, 0x6d, 0x61, 0x70};
   const std::vector<std::uint8_t> payload{'a', 'r', 'm', 'a', 'p'};
   EXPECT_EQ(build_udp_frame(kLidarH, kHost, payload, 0x1234), expected);
 }
@@ -270,13 +272,15 @@ TEST(UdpFrame, WiresharkAgreesOnChecksumsAndFields) {
   {
     PcapWriter w(path);
     for (std::size_t n : {0UL, 1UL, 1248UL, 1249UL}) {
-      w.write(1'700'000'000'000'000'000 + static_cast<HostNs>(n), build_udp_frame(kLidarH, kHost, payload_of(n), static_cast<std::uint16_t>(n)));
+      w.write(1'700'000'000'000'000'000 + static_cast<HostNs>(n),
+              build_udp_frame(kLidarH, kHost, payload_of(n), static_cast<std::uint16_t>(n)));
     }
   }
   std::string out;
   const int rc = test::run_command(
-      "tshark -r '" + path + "' -o ip.check_checksum:TRUE -o udp.check_checksum:TRUE -T fields "
-      "-e ip.src -e ip.dst -e udp.srcport -e udp.length -e ip.checksum.status -e udp.checksum.status 2>/dev/null",
+      "tshark -r '" + path +
+          "' -o ip.check_checksum:TRUE -o udp.check_checksum:TRUE -T fields "
+          "-e ip.src -e ip.dst -e udp.srcport -e udp.length -e ip.checksum.status -e udp.checksum.status 2>/dev/null",
       out);
   ASSERT_EQ(rc, 0);
   EXPECT_EQ(out,

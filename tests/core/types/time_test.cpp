@@ -9,8 +9,8 @@ namespace {
 
 TEST(Time, UtcRoundTripMatchesTimegm) {
   // Compare against the C library's timegm on a spread of instants, leap days included.
-  for (std::int64_t secs : {0LL, 951782400LL /*2000-02-29*/, 1483228800LL /*2017-01-01*/,
-                            1778578200LL, 4102444800LL /*2100-01-01*/, 1709164800LL}) {
+  for (std::int64_t secs : {0LL, 951782400LL /*2000-02-29*/, 1483228800LL /*2017-01-01*/, 1778578200LL,
+                            4102444800LL /*2100-01-01*/, 1709164800LL}) {
     const TstUs tst = secs * kUsPerSecond + 123456;
     const UtcDateTime u = utc_from_tst(tst);
     std::tm tm{};
@@ -35,9 +35,7 @@ TEST(Time, NegativeTimesFloorCorrectly) {
   EXPECT_EQ(u.microsecond, 999999);
 }
 
-TEST(Time, Iso8601) {
-  EXPECT_EQ(format_iso8601(1483228800LL * kUsPerSecond + 5), "2017-01-01T00:00:00.000005Z");
-}
+TEST(Time, Iso8601) { EXPECT_EQ(format_iso8601(1483228800LL * kUsPerSecond + 5), "2017-01-01T00:00:00.000005Z"); }
 
 TEST(Time, SecondConversionsRound) {
   EXPECT_EQ(seconds_to_tst(1.0000005), 1000001);

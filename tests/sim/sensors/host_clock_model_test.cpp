@@ -57,7 +57,8 @@ TEST(HostClock, DeliveryIsInOrderPerLink) {
 }
 
 TEST(HostClock, SameSeedSameTimes) {
-  HostClockModel a(HostClockConfig{}, kOrigin, 42), b(HostClockConfig{}, kOrigin, 42), c(HostClockConfig{}, kOrigin, 43);
+  HostClockModel a(HostClockConfig{}, kOrigin, 42), b(HostClockConfig{}, kOrigin, 42),
+      c(HostClockConfig{}, kOrigin, 43);
   bool differs = false;
   for (int i = 0; i < 100; ++i) {
     const HostNs x = a.udp_receive(kOrigin + i * 1000);

@@ -93,7 +93,9 @@ TEST(MtData2, LayoutMatchesRealXsensStream) {
       sizes[pk.data_id] = pk.size;
       if (pk.data_id == 0x1020) {
         const std::uint16_t c = be16(pk.data);
-        if (!first) { EXPECT_EQ(c, static_cast<std::uint16_t>(last_counter + 1)); }
+        if (!first) {
+          EXPECT_EQ(c, static_cast<std::uint16_t>(last_counter + 1));
+        }
         last_counter = c;
         first = false;
       }

@@ -32,17 +32,34 @@ bool decode(const test::XbusMessage& m, Decoded& d) {
   if (m.mid != 0x36 || !test::parse_mtdata2(m.payload, packets)) return false;
   int seen = 0;
   for (const auto& p : packets) {
-    auto v3 = [&](const std::uint8_t* b) {
-      return Eigen::Vector3d(bef32(b), bef32(b + 4), bef32(b + 8));
-    };
+    auto v3 = [&](const std::uint8_t* b) { return Eigen::Vector3d(bef32(b), bef32(b + 4), bef32(b + 8)); };
     switch (p.data_id) {
-      case 0x1020: d.counter = be16(p.data); ++seen; break;
-      case 0x1060: d.stf = be32(p.data); ++seen; break;
-      case 0x2010: d.q = Eigen::Quaterniond(bef32(p.data), bef32(p.data + 4), bef32(p.data + 8), bef32(p.data + 12)); ++seen; break;
-      case 0x4020: d.acc = v3(p.data); ++seen; break;
-      case 0x8020: d.gyro = v3(p.data); ++seen; break;
-      case 0xE020: d.status = be32(p.data); ++seen; break;
-      default: return false;
+      case 0x1020:
+        d.counter = be16(p.data);
+        ++seen;
+        break;
+      case 0x1060:
+        d.stf = be32(p.data);
+        ++seen;
+        break;
+      case 0x2010:
+        d.q = Eigen::Quaterniond(bef32(p.data), bef32(p.data + 4), bef32(p.data + 8), bef32(p.data + 12));
+        ++seen;
+        break;
+      case 0x4020:
+        d.acc = v3(p.data);
+        ++seen;
+        break;
+      case 0x8020:
+        d.gyro = v3(p.data);
+        ++seen;
+        break;
+      case 0xE020:
+        d.status = be32(p.data);
+        ++seen;
+        break;
+      default:
+        return false;
     }
   }
   return seen == 6;
@@ -55,7 +72,8 @@ struct SimRun {
 
 SimRun simulate(Mti3Simulator& sim, double seconds) {
   TimeServerSimConfig ts;
-  const TimeServerOutput t = simulate_time_server(ts, test::kTestOrigin, test::kTestOrigin + seconds_to_tst(seconds), {}, 3);
+  const TimeServerOutput t =
+      simulate_time_server(ts, test::kTestOrigin, test::kTestOrigin + seconds_to_tst(seconds), {}, 3);
   SimRun r;
   sim.run(t.imu_pulse_tst_us, test::kTestOrigin, [&](const SerialChunk& c) {
     r.chunks.push_back(c);
@@ -168,8 +186,10 @@ void expect_slips_match(Mti3Simulator& sim, double seconds, bool expect_skips) {
       EXPECT_EQ(d.counter, static_cast<std::uint16_t>(last_counter + 1));
       const std::uint32_t step = d.stf - last_stf;  // wraps like the device's counter
       EXPECT_EQ(step % 100, 0u);
-      if (step == 0) ++repeats;
-      else skips += step / 100 - 1;
+      if (step == 0)
+        ++repeats;
+      else
+        skips += step / 100 - 1;
     }
     have = true;
     last_stf = d.stf;
@@ -205,13 +225,17 @@ TEST_F(Mti3Test, ChunkedRunEqualsOneRun) {
   Mti3SimConfig c;
   c.garbage_bursts_per_minute = 30;
   TimeServerSimConfig ts;
-  const auto pulses = simulate_time_server(ts, test::kTestOrigin, test::kTestOrigin + 10'000'000, {}, 1).imu_pulse_tst_us;
+  const auto pulses =
+      simulate_time_server(ts, test::kTestOrigin, test::kTestOrigin + 10'000'000, {}, 1).imu_pulse_tst_us;
   Mti3Simulator one(c, *world_->trajectory, 9), two(c, *world_->trajectory, 9);
   std::vector<std::uint8_t> a, b;
-  one.run(pulses, test::kTestOrigin, [&](const SerialChunk& ch) { a.insert(a.end(), ch.bytes.begin(), ch.bytes.end()); });
+  one.run(pulses, test::kTestOrigin,
+          [&](const SerialChunk& ch) { a.insert(a.end(), ch.bytes.begin(), ch.bytes.end()); });
   const std::vector<TstUs> first(pulses.begin(), pulses.begin() + 400), second(pulses.begin() + 400, pulses.end());
-  two.run(first, test::kTestOrigin, [&](const SerialChunk& ch) { b.insert(b.end(), ch.bytes.begin(), ch.bytes.end()); });
-  two.run(second, test::kTestOrigin, [&](const SerialChunk& ch) { b.insert(b.end(), ch.bytes.begin(), ch.bytes.end()); });
+  two.run(first, test::kTestOrigin,
+          [&](const SerialChunk& ch) { b.insert(b.end(), ch.bytes.begin(), ch.bytes.end()); });
+  two.run(second, test::kTestOrigin,
+          [&](const SerialChunk& ch) { b.insert(b.end(), ch.bytes.begin(), ch.bytes.end()); });
   EXPECT_EQ(a, b);
 }
 

@@ -37,7 +37,7 @@ std::int64_t header_tst_us(const std::uint8_t* t) {
 }
 
 struct DecodedPoint {
-  double t_s = 0;        // firing time, seconds after the run's t = 0
+  double t_s = 0;  // firing time, seconds after the run's t = 0
   double range_m = 0;
   Eigen::Vector3d lens_l, point_l;  // lidar frame
 };
@@ -79,7 +79,8 @@ std::vector<DecodedPoint> decode(const std::vector<std::vector<std::uint8_t>>& m
         pt.t_s = (t_blk_us + offset_us) * 1e-6;
         pt.range_m = d * 0.005;
         pt.lens_l = Eigen::Vector3d(kRx * std::cos(a), -kRx * std::sin(a), 0.0);
-        pt.point_l = pt.lens_l + pt.range_m * Eigen::Vector3d(std::cos(w) * std::cos(a), -std::cos(w) * std::sin(a), std::sin(w));
+        pt.point_l = pt.lens_l +
+                     pt.range_m * Eigen::Vector3d(std::cos(w) * std::cos(a), -std::cos(w) * std::sin(a), std::sin(w));
         out.push_back(pt);
       }
     }
@@ -104,7 +105,8 @@ struct Residuals {
     return v[v.size() / 2];
   }
   double fraction_within(double m) const {
-    return static_cast<double>(std::count_if(static_abs_m.begin(), static_abs_m.end(), [&](double r) { return r < m; })) /
+    return static_cast<double>(
+               std::count_if(static_abs_m.begin(), static_abs_m.end(), [&](double r) { return r < m; })) /
            static_cast<double>(static_abs_m.size());
   }
   double mean() const {
@@ -179,10 +181,11 @@ TEST_F(Rs16GroundTruth, PointsLieOnTheTrueSurfaces) {
     ASSERT_GT(r.static_abs_m.size(), 20000u) << "lidar " << lidar;
     EXPECT_LT(r.median(), 0.01) << "lidar " << lidar;
     EXPECT_GT(r.fraction_within(0.05), 0.95) << "lidar " << lidar;
-    std::printf("lidar %d at t=%.2f s: %zu returns, %zu on people, median |residual| %.2f mm, "
-                "within 5 cm %.2f %%, within 2 cm %.2f %%\n",
-                lidar, t0_, r.returns, r.people, r.median() * 1e3, 100 * r.fraction_within(0.05),
-                100 * r.fraction_within(0.02));
+    std::printf(
+        "lidar %d at t=%.2f s: %zu returns, %zu on people, median |residual| %.2f mm, "
+        "within 5 cm %.2f %%, within 2 cm %.2f %%\n",
+        lidar, t0_, r.returns, r.people, r.median() * 1e3, 100 * r.fraction_within(0.05),
+        100 * r.fraction_within(0.02));
   }
   const Residuals h = simulate_and_check(0, false), t = simulate_and_check(1, false);
   EXPECT_GT(h.people + t.people, 0u) << "people hits exist and are excluded from the static check";
@@ -196,8 +199,9 @@ TEST_F(Rs16GroundTruth, PointsLieOnTheTrueSurfaces) {
 TEST_F(Rs16GroundTruth, NoiseFreePointsAreExactToTheQuantisation) {
   for (int lidar : {0, 1}) {
     const Residuals r = simulate_and_check(lidar, false, 0.0);
-    std::printf("lidar %d without noise: median |residual| %.2f mm, within 3 mm %.2f %%, 1 cm %.2f %%, 5 cm %.2f %%\n", lidar,
-                r.median() * 1e3, 100 * r.fraction_within(0.003), 100 * r.fraction_within(0.01), 100 * r.fraction_within(0.05));
+    std::printf("lidar %d without noise: median |residual| %.2f mm, within 3 mm %.2f %%, 1 cm %.2f %%, 5 cm %.2f %%\n",
+                lidar, r.median() * 1e3, 100 * r.fraction_within(0.003), 100 * r.fraction_within(0.01),
+                100 * r.fraction_within(0.05));
     EXPECT_LT(r.median(), 0.0016) << "lidar " << lidar;
     EXPECT_GT(r.fraction_within(0.003), 0.97) << "lidar " << lidar;
     EXPECT_GT(r.fraction_within(0.01), 0.995) << "lidar " << lidar;
@@ -207,10 +211,10 @@ TEST_F(Rs16GroundTruth, NoiseFreePointsAreExactToTheQuantisation) {
 TEST_F(Rs16GroundTruth, WrongFiringTimesAreCaught) {
   for (int lidar : {0, 1}) {
     const Residuals good = simulate_and_check(lidar, false), bad = simulate_and_check(lidar, true);
-    std::printf("lidar %d: mean |residual| %.2f mm right timing, %.2f mm all lasers at block start; "
-                "within 1 cm %.1f %% vs %.1f %%\n",
-                lidar, good.mean() * 1e3, bad.mean() * 1e3, 100 * good.fraction_within(0.01),
-                100 * bad.fraction_within(0.01));
+    std::printf(
+        "lidar %d: mean |residual| %.2f mm right timing, %.2f mm all lasers at block start; "
+        "within 1 cm %.1f %% vs %.1f %%\n",
+        lidar, good.mean() * 1e3, bad.mean() * 1e3, 100 * good.fraction_within(0.01), 100 * bad.fraction_within(0.01));
     EXPECT_GT(bad.mean(), 1.3 * good.mean()) << "lidar " << lidar;
     EXPECT_LT(bad.fraction_within(0.01), good.fraction_within(0.01) - 0.03) << "lidar " << lidar;
   }

@@ -81,8 +81,10 @@ class Rs16RealCapture : public ::testing::Test {
     const auto file = path.empty() ? std::nullopt : test::read_file(path);
     if (!file) GTEST_SKIP() << "real RS-16 capture not found (set ARMAP_SHARED_DATA): " << path;
     for (auto& u : test::read_pcap_udp(*file)) {
-      if (has_magic(u.payload, kMsopMagic)) real_.msop.push_back(std::move(u.payload));
-      else if (has_magic(u.payload, kDifopMagic)) real_.difop.push_back(std::move(u.payload));
+      if (has_magic(u.payload, kMsopMagic))
+        real_.msop.push_back(std::move(u.payload));
+      else if (has_magic(u.payload, kDifopMagic))
+        real_.difop.push_back(std::move(u.payload));
     }
     world_ = test::make_world("office", 30.0);
     if (!world_) GTEST_SKIP() << "office scene not found";
@@ -182,11 +184,11 @@ TEST_F(Rs16RealCapture, DifopLayoutAndRate) {
   EXPECT_EQ(be16(&s[26]), 6699);
   EXPECT_EQ(be16(&s[28]), 7788);
   EXPECT_EQ(be16(&s[30]), 7788);
-  EXPECT_EQ(be16(&s[8]), be16(&r[8]));                      // rpm 600
-  EXPECT_EQ(be16(&s[373]) / 6.0, 600.0);                      // real-time rpm
+  EXPECT_EQ(be16(&s[8]), be16(&r[8]));    // rpm 600
+  EXPECT_EQ(be16(&s[373]) / 6.0, 600.0);  // real-time rpm
   EXPECT_NEAR(be16(&r[373]) / 6.0, 600.0, 1.0);
-  EXPECT_EQ(s[300], r[300]);                                  // single return
-  EXPECT_EQ(s[357], 0x07);                                    // synced (the real one was not: 0)
+  EXPECT_EQ(s[300], r[300]);  // single return
+  EXPECT_EQ(s[357], 0x07);    // synced (the real one was not: 0)
   // Every other byte is what the real unit sends: differences only in fields we set or in
   // readings that vary on the real unit itself.
   std::set<int> varies_on_real_unit;
@@ -197,10 +199,9 @@ TEST_F(Rs16RealCapture, DifopLayoutAndRate) {
   auto in = [](int i, int begin, int end) { return i >= begin && i < end; };
   for (int i = 0; i < 1248; ++i) {
     if (s[i] == r[i] || varies_on_real_unit.count(i)) continue;
-    const bool field = in(i, 10, 32) /*ip, mac, ports*/ || in(i, 45, 50) /*bottom fw*/ ||
-                       in(i, 292, 298) /*sn*/ || in(i, 303, 313) /*time*/ || i == 357 /*gps*/ ||
-                       in(i, 362, 366) /*temperatures*/ || in(i, 373, 375) /*rpm*/ ||
-                       in(i, 382, 468) /*gprmc*/ || in(i, 1165, 1213) /*angles*/;
+    const bool field = in(i, 10, 32) /*ip, mac, ports*/ || in(i, 45, 50) /*bottom fw*/ || in(i, 292, 298) /*sn*/ ||
+                       in(i, 303, 313) /*time*/ || i == 357 /*gps*/ || in(i, 362, 366) /*temperatures*/ ||
+                       in(i, 373, 375) /*rpm*/ || in(i, 382, 468) /*gprmc*/ || in(i, 1165, 1213) /*angles*/;
     EXPECT_TRUE(field) << "DIFOP byte " << i << " differs from the real unit";
   }
   // One DIFOP every 100 ms: the real UTC ms field steps by 100; ours too, and so do send times.

@@ -26,8 +26,7 @@ struct SimWorld {
 };
 
 // nullptr when the scene file is missing (the caller skips).
-inline std::unique_ptr<SimWorld> make_world(const std::string& scene_name, double duration_s,
-                                            std::uint64_t seed = 7) {
+inline std::unique_ptr<SimWorld> make_world(const std::string& scene_name, double duration_s, std::uint64_t seed = 7) {
   const std::string path = scene_path(scene_name);
   if (!std::filesystem::exists(path)) return nullptr;
   auto w = std::make_unique<SimWorld>();

@@ -2,8 +2,8 @@
 #pragma once
 
 #include <cstdint>
-#include <cstring>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <optional>
@@ -24,9 +24,7 @@ inline std::uint32_t le32(const std::uint8_t* p) {
   return static_cast<std::uint32_t>(p[3]) << 24 | static_cast<std::uint32_t>(p[2]) << 16 |
          static_cast<std::uint32_t>(p[1]) << 8 | p[0];
 }
-inline std::uint64_t le64(const std::uint8_t* p) {
-  return static_cast<std::uint64_t>(le32(p + 4)) << 32 | le32(p);
-}
+inline std::uint64_t le64(const std::uint8_t* p) { return static_cast<std::uint64_t>(le32(p + 4)) << 32 | le32(p); }
 inline float bef32(const std::uint8_t* p) {
   const std::uint32_t bits = be32(p);
   float f = 0;

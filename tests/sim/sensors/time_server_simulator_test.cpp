@@ -51,7 +51,9 @@ TEST(TimeServer, FramesPerRigMd) {
     if (f.id == 0x080) {
       const TstUs edge = static_cast<TstUs>(le64(f.data.data()));
       EXPECT_EQ(edge % kUsPerSecond, 0);
-      if (last_pps >= 0) { EXPECT_EQ(edge - last_pps, kUsPerSecond); }
+      if (last_pps >= 0) {
+        EXPECT_EQ(edge - last_pps, kUsPerSecond);
+      }
       EXPECT_GT(f.tst_us, edge);
       EXPECT_LT(f.tst_us, edge + 300) << "PPS goes out first, right at the edge";
       last_pps = edge;
@@ -59,7 +61,9 @@ TEST(TimeServer, FramesPerRigMd) {
     } else if (f.id == 0x081) {
       ASSERT_GE(last_pps, 0) << "a pulse before the first PPS of the run";
       const std::uint32_t seq = le32(f.data.data()), us = le32(f.data.data() + 4);
-      if (pulses > 0) { EXPECT_EQ(seq, static_cast<std::uint32_t>(last_seq + 1)); }
+      if (pulses > 0) {
+        EXPECT_EQ(seq, static_cast<std::uint32_t>(last_seq + 1));
+      }
       last_seq = seq;
       EXPECT_EQ(us % 10000, 0u);
       EXPECT_LT(us, 1'000'000u);
@@ -72,8 +76,11 @@ TEST(TimeServer, FramesPerRigMd) {
       EXPECT_EQ(f.data[2], 0);
       EXPECT_EQ(f.data[3], 0);
       const std::uint32_t up = le32(f.data.data() + 4);
-      if (status > 0) { EXPECT_EQ(up, last_uptime + 1); }
-      else { EXPECT_EQ(up, 600u); }
+      if (status > 0) {
+        EXPECT_EQ(up, last_uptime + 1);
+      } else {
+        EXPECT_EQ(up, 600u);
+      }
       last_uptime = up;
       ++status;
     } else {
@@ -110,18 +117,16 @@ TEST(TimeServer, CameraTriggerAndFired) {
   const TimeServerOutput out = simulate_time_server(c, kStart, kStart + 8 * kUsPerSecond, req, 9);
   ASSERT_EQ(out.cam_fired_tst_us.size(), 3u);
   for (std::size_t k = 0; k < req.size(); ++k) {
-    auto trig = std::find_if(out.frames.begin(), out.frames.end(), [&](const CanWireFrame& f) {
-      return f.id == 0x090 && f.data[0] == req[k].capture_id;
-    });
+    auto trig = std::find_if(out.frames.begin(), out.frames.end(),
+                             [&](const CanWireFrame& f) { return f.id == 0x090 && f.data[0] == req[k].capture_id; });
     ASSERT_NE(trig, out.frames.end());
     EXPECT_TRUE(trig->host_to_ts);
     EXPECT_FALSE(trig->lost);
     EXPECT_EQ(trig->dlc, 2);
     EXPECT_EQ(trig->data[1], req[k].lens_mask);
     EXPECT_GE(trig->tst_us, req[k].trigger_tst_us);
-    auto fired = std::find_if(trig, out.frames.end(), [&](const CanWireFrame& f) {
-      return f.id == 0x082 && f.data[0] == req[k].capture_id;
-    });
+    auto fired = std::find_if(trig, out.frames.end(),
+                              [&](const CanWireFrame& f) { return f.id == 0x082 && f.data[0] == req[k].capture_id; });
     ASSERT_NE(fired, out.frames.end());
     EXPECT_EQ(fired->data[1], req[k].lens_mask);
     EXPECT_EQ(fired->data[2], 0);

@@ -115,7 +115,8 @@ TEST_P(Trajectory, GyroIntegratesToTheOrientationChange) {
     const double h = 0.001;
     Eigen::Quaterniond q = traj.pose(t0).rotation();
     // Midpoint rule on the body rate.
-    for (double t = t0; t < t0 + 10.0 - 1e-9; t += h) q = (q * so3_exp(traj.kinematics(t + 0.5 * h).omega_base * h)).normalized();
+    for (double t = t0; t < t0 + 10.0 - 1e-9; t += h)
+      q = (q * so3_exp(traj.kinematics(t + 0.5 * h).omega_base * h)).normalized();
     const double err_deg = rotation_angle_between(q, traj.pose(t0 + 10.0).rotation()) * 180.0 / kPi;
     EXPECT_LT(err_deg, 0.1) << "t0 = " << t0;
   }

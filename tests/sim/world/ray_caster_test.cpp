@@ -30,7 +30,8 @@ struct World {
   Scene scene;
   PeopleModel people;
   RayCaster caster;
-  explicit World(const std::string& yaml_path) : scene(load_scene(yaml_path)), people(scene.people), caster(scene, people) {}
+  explicit World(const std::string& yaml_path)
+      : scene(load_scene(yaml_path)), people(scene.people), caster(scene, people) {}
 };
 
 TEST(RayCaster, PlaneMatchesAnalytic) {
@@ -84,14 +85,16 @@ double box_entry(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen
 
 TEST(RayCaster, RotatedBoxMatchesAnalytic) {
   World w(test::write_temp_scene(
-      "box", test::minimal_scene("  - box: {centre: [3, 1], size_m: [2, 1.5, 1.2], base_z_m: 0.4, yaw_deg: 30, material: m}\n")));
+      "box", test::minimal_scene(
+                 "  - box: {centre: [3, 1], size_m: [2, 1.5, 1.2], base_z_m: 0.4, yaw_deg: 30, material: m}\n")));
   const Eigen::Vector3d centre(3, 1, 1.0), half(1.0, 0.75, 0.6);
   Random rng(2);
   int hits = 0;
   for (int i = 0; i < 3000; ++i) {
     const Eigen::Vector3d o(rng.uniform(-3, 0), rng.uniform(-3, 4), rng.uniform(0.0, 2.5));
     // Aim near the box so most rays hit, some graze past.
-    const Eigen::Vector3d target = centre + Eigen::Vector3d(rng.uniform(-1.5, 1.5), rng.uniform(-1.5, 1.5), rng.uniform(-0.8, 0.8));
+    const Eigen::Vector3d target =
+        centre + Eigen::Vector3d(rng.uniform(-1.5, 1.5), rng.uniform(-1.5, 1.5), rng.uniform(-0.8, 0.8));
     const Eigen::Vector3d d = (target - o).normalized();
     Eigen::Vector3d n_expected;
     const double expected = box_entry(o, d, centre, half, 30.0 * kPi / 180.0, n_expected);
@@ -140,8 +143,10 @@ TEST(RayCaster, CylinderMatchesFacetedPrismAndCircle) {
       const double denom = nrm.dot(d), dist_o = offset - nrm.dot(o);
       if (std::abs(denom) < 1e-15) continue;
       const double t = dist_o / denom;
-      if (denom < 0) t_in = std::max(t_in, t);
-      else t_out = std::min(t_out, t);
+      if (denom < 0)
+        t_in = std::max(t_in, t);
+      else
+        t_out = std::min(t_out, t);
     }
     ASSERT_LT(t_in, t_out);  // aimed inside the inscribed circle: always a hit
     RayHit hit;
@@ -168,8 +173,9 @@ TEST(RayCaster, WalkingPersonMatchesAnalyticCylinder) {
     const double t = rng.uniform(0.0, 3.0);
     const Eigen::Vector2d centre(5.0 + t, 0.0);
     const bool from_above = i % 4 == 0;
-    const Eigen::Vector3d o = from_above ? Eigen::Vector3d(centre.x() + rng.uniform(-1.5, 1.5), rng.uniform(-1.5, 1.5), 2.5)
-                                         : Eigen::Vector3d(rng.uniform(0.0, 2.0), rng.uniform(-2, 2), rng.uniform(0.2, 1.6));
+    const Eigen::Vector3d o = from_above
+                                  ? Eigen::Vector3d(centre.x() + rng.uniform(-1.5, 1.5), rng.uniform(-1.5, 1.5), 2.5)
+                                  : Eigen::Vector3d(rng.uniform(0.0, 2.0), rng.uniform(-2, 2), rng.uniform(0.2, 1.6));
     const Eigen::Vector3d target(centre.x() + rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(0.0, 1.7));
     const Eigen::Vector3d d = (target - o).normalized();
     // Independent reference: entry into the infinite cylinder, then the top disc.
@@ -215,8 +221,8 @@ TEST(RayCaster, WalkingPersonMatchesAnalyticCylinder) {
 }
 
 TEST(RayCaster, MaxRangeIsHonoured) {
-  World w(test::write_temp_scene(
-      "range", test::minimal_scene("  - box: {centre: [10, 0], size_m: [1, 10, 3], material: m}\n")));
+  World w(test::write_temp_scene("range",
+                                 test::minimal_scene("  - box: {centre: [10, 0], size_m: [1, 10, 3], material: m}\n")));
   RayHit hit;
   EXPECT_FALSE(w.caster.cast({0, 0, 1}, {1, 0, 0}, 9.49, 0.0, hit));
   ASSERT_TRUE(w.caster.cast({0, 0, 1}, {1, 0, 0}, 9.51, 0.0, hit));

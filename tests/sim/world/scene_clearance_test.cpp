@@ -63,7 +63,8 @@ TEST_P(SceneClearance, RouteKeepsHalfAMetreFromStaticGeometry) {
   // The base stays inside the interior.
   for (double t = 0.0; t <= traj.duration_s(); t += 1.0) {
     const Eigen::Vector3d p = traj.pose(t).translation();
-    EXPECT_TRUE((p.array() > scene_.interior_min.array()).all() && (p.array() < scene_.interior_max.array()).all()) << t;
+    EXPECT_TRUE((p.array() > scene_.interior_min.array()).all() && (p.array() < scene_.interior_max.array()).all())
+        << t;
   }
 }
 

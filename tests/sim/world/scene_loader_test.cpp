@@ -43,32 +43,32 @@ TEST(SceneLoader, UnknownKeyNamesFileLineAndKey) {
 }
 
 TEST(SceneLoader, MissingKeyNamesFileLineAndKey) {
-  const std::string path =
-      test::write_temp_scene("missing_key", test::minimal_scene("  - cylinder: {centre: [0, 0], height_m: 2, material: m}\n"));
+  const std::string path = test::write_temp_scene(
+      "missing_key", test::minimal_scene("  - cylinder: {centre: [0, 0], height_m: 2, material: m}\n"));
   const std::string err = load_error(path);
   EXPECT_NE(err.find(path + ":5:"), std::string::npos) << err;
   EXPECT_NE(err.find("geometry[0].cylinder.radius_m: missing key"), std::string::npos) << err;
 }
 
 TEST(SceneLoader, BadTypeNamesFileLineAndKey) {
-  const std::string path = test::write_temp_scene(
-      "bad_type", test::minimal_scene("  - box:\n"
-                                      "      centre: [0, 0]\n"
-                                      "      size_m: [1, one, 1]\n"
-                                      "      material: m\n"));
+  const std::string path = test::write_temp_scene("bad_type", test::minimal_scene("  - box:\n"
+                                                                                  "      centre: [0, 0]\n"
+                                                                                  "      size_m: [1, one, 1]\n"
+                                                                                  "      material: m\n"));
   const std::string err = load_error(path);
   EXPECT_NE(err.find(path + ":7:"), std::string::npos) << err;
   EXPECT_NE(err.find("geometry[0].box.size_m: expected a number"), std::string::npos) << err;
 }
 
 TEST(SceneLoader, UnknownMaterialAndPrimitive) {
-  EXPECT_NE(load_error(test::write_temp_scene(
-                "bad_mat", test::minimal_scene("  - box: {centre: [0, 0], size_m: [1, 1, 1], material: gold}\n")))
-                .find("unknown material 'gold'"),
-            std::string::npos);
-  EXPECT_NE(load_error(test::write_temp_scene("bad_prim", test::minimal_scene("  - cone: {}\n")))
-                .find("unknown primitive"),
-            std::string::npos);
+  EXPECT_NE(
+      load_error(test::write_temp_scene(
+                     "bad_mat", test::minimal_scene("  - box: {centre: [0, 0], size_m: [1, 1, 1], material: gold}\n")))
+          .find("unknown material 'gold'"),
+      std::string::npos);
+  EXPECT_NE(
+      load_error(test::write_temp_scene("bad_prim", test::minimal_scene("  - cone: {}\n"))).find("unknown primitive"),
+      std::string::npos);
 }
 
 TEST(SceneLoader, OpeningOutsideItsSegmentIsRejected) {

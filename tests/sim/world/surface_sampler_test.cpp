@@ -37,7 +37,8 @@ class SampleGrid {
  private:
   Eigen::Vector3i cell(const Eigen::Vector3d& p) const { return (p / cell_).array().floor().cast<int>(); }
   static long long pack(const Eigen::Vector3i& c) {
-    return (static_cast<long long>(c.x() + 100000) << 40) ^ (static_cast<long long>(c.y() + 100000) << 20) ^ (c.z() + 100000);
+    return (static_cast<long long>(c.x() + 100000) << 40) ^ (static_cast<long long>(c.y() + 100000) << 20) ^
+           (c.z() + 100000);
   }
   long long key(const Eigen::Vector3d& p) const { return pack(cell(p)); }
   const std::vector<Eigen::Vector3f>& pts_;
@@ -48,11 +49,12 @@ class SampleGrid {
 // A 2 x 1 x 0.8 box on a 4 x 3 floor; interior up to 3 m.
 std::string box_on_floor() {
   return test::write_temp_scene(
-      "sampler_box", "name: t\ninterior: {min: [-2, -1.5, 0], max: [2, 1.5, 3]}\nmaterials: [{name: m, reflectivity: 1}]\n"
-                     "geometry:\n"
-                     "  - slab: {min: [-2, -1.5], max: [2, 1.5], z_m: [-0.2, 0.0], material: m}\n"
-                     "  - box: {centre: [0.2, 0.1], size_m: [2.0, 1.0, 0.8], material: m}\n"
-                     "route:\n  loop_back_to_start: false\n  waypoints: [[0, 0], [1, 0]]\n");
+      "sampler_box",
+      "name: t\ninterior: {min: [-2, -1.5, 0], max: [2, 1.5, 3]}\nmaterials: [{name: m, reflectivity: 1}]\n"
+      "geometry:\n"
+      "  - slab: {min: [-2, -1.5], max: [2, 1.5], z_m: [-0.2, 0.0], material: m}\n"
+      "  - box: {centre: [0.2, 0.1], size_m: [2.0, 1.0, 0.8], material: m}\n"
+      "route:\n  loop_back_to_start: false\n  waypoints: [[0, 0], [1, 0]]\n");
 }
 
 TEST(SurfaceSampler, BoxSamplesLieOnTheMeshAndCoverIt) {
@@ -96,11 +98,21 @@ TEST(SurfaceSampler, BoxSamplesLieOnTheMeshAndCoverIt) {
   for (int i = 0; i < 20000; ++i) {
     Eigen::Vector3d q;
     switch (i % 6) {
-      case 0: q << rng.uniform(-0.8, 1.2), rng.uniform(-0.4, 0.6), 0.8; break;   // top
-      case 1: q << -0.8, rng.uniform(-0.4, 0.6), rng.uniform(0.0, 0.8); break;   // sides
-      case 2: q << 1.2, rng.uniform(-0.4, 0.6), rng.uniform(0.0, 0.8); break;
-      case 3: q << rng.uniform(-0.8, 1.2), -0.4, rng.uniform(0.0, 0.8); break;
-      case 4: q << rng.uniform(-0.8, 1.2), 0.6, rng.uniform(0.0, 0.8); break;
+      case 0:
+        q << rng.uniform(-0.8, 1.2), rng.uniform(-0.4, 0.6), 0.8;
+        break;  // top
+      case 1:
+        q << -0.8, rng.uniform(-0.4, 0.6), rng.uniform(0.0, 0.8);
+        break;  // sides
+      case 2:
+        q << 1.2, rng.uniform(-0.4, 0.6), rng.uniform(0.0, 0.8);
+        break;
+      case 3:
+        q << rng.uniform(-0.8, 1.2), -0.4, rng.uniform(0.0, 0.8);
+        break;
+      case 4:
+        q << rng.uniform(-0.8, 1.2), 0.6, rng.uniform(0.0, 0.8);
+        break;
       default:
         do q << rng.uniform(-2, 2), rng.uniform(-1.5, 1.5), 0.0;
         while (q.x() > -0.8 && q.x() < 1.2 && q.y() > -0.4 && q.y() < 0.6);
@@ -113,11 +125,12 @@ TEST(SurfaceSampler, BoxSamplesLieOnTheMeshAndCoverIt) {
 TEST(SurfaceSampler, SkipsFacesHiddenInsideJoinedWalls) {
   // An L of two walls meeting at a mitred corner and a third wall abutting the first (T).
   const Scene scene = load_scene(test::write_temp_scene(
-      "sampler_walls", "name: t\ninterior: {min: [-5, -5, 0], max: [5, 5, 3]}\nmaterials: [{name: m, reflectivity: 1}]\n"
-                       "geometry:\n"
-                       "  - wall: {points: [[-3, 0], [3, 0], [3, 3]], thickness_m: 0.2, height_m: 3, material: m}\n"
-                       "  - wall: {points: [[0, 0], [0, -3]], thickness_m: 0.2, height_m: 3, material: m}\n"
-                       "route:\n  loop_back_to_start: false\n  waypoints: [[0, 1], [1, 1]]\n"));
+      "sampler_walls",
+      "name: t\ninterior: {min: [-5, -5, 0], max: [5, 5, 3]}\nmaterials: [{name: m, reflectivity: 1}]\n"
+      "geometry:\n"
+      "  - wall: {points: [[-3, 0], [3, 0], [3, 3]], thickness_m: 0.2, height_m: 3, material: m}\n"
+      "  - wall: {points: [[0, 0], [0, -3]], thickness_m: 0.2, height_m: 3, material: m}\n"
+      "route:\n  loop_back_to_start: false\n  waypoints: [[0, 1], [1, 1]]\n"));
   const SurfaceSamples s = sample_surfaces(scene, 0.05);
   ASSERT_GT(s.points.size(), 1000u);
   for (const auto& pf : s.points) {
@@ -138,7 +151,8 @@ TEST(SurfaceSampler, SkipsFacesHiddenInsideJoinedWalls) {
 
 TEST(SurfaceSampler, BuiltInScenesStayWithinSize) {
   // Counting at 10 cm and scaling by (10 / 2)^2 estimates the 2 cm map.
-  for (const auto& [name, max_points_2cm] : {std::pair{"office", 15e6}, std::pair{"campus", 40e6}, std::pair{"outdoor", 40e6}}) {
+  for (const auto& [name, max_points_2cm] :
+       {std::pair{"office", 15e6}, std::pair{"campus", 40e6}, std::pair{"outdoor", 40e6}}) {
     const Scene scene = load_scene(scene_path(name));
     const SurfaceSamples s = sample_surfaces(scene, 0.1);
     const double estimate_2cm = static_cast<double>(s.points.size()) * 25.0;

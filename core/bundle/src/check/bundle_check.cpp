@@ -57,7 +57,8 @@ void check_manifest_counts(CheckContext& ctx) {
     }
   }
   for (const char* stream : {kLidarPcap, kCanLog, kImuXbus}) {
-    if (!ctx.manifest->files.count(stream)) ctx.report.error("manifest-file", std::string("manifest.json does not list ") + stream);
+    if (!ctx.manifest->files.count(stream))
+      ctx.report.error("manifest-file", std::string("manifest.json does not list ") + stream);
   }
 }
 
@@ -78,8 +79,10 @@ void check_clock_overlap(CheckContext& ctx) {
   // lidar.pcap and can.log share the host's realtime clock, so their spans must overlap.
   if (ctx.lidar_last_host_ns == 0 || ctx.can_last_host_ns == 0) return;
   const HostNs slack = 2 * kNsPerSecond;
-  if (ctx.lidar_first_host_ns > ctx.can_last_host_ns + slack || ctx.can_first_host_ns > ctx.lidar_last_host_ns + slack) {
-    ctx.report.error("clock", "lidar.pcap and can.log cover disjoint host-time spans: they were not stamped by one clock");
+  if (ctx.lidar_first_host_ns > ctx.can_last_host_ns + slack ||
+      ctx.can_first_host_ns > ctx.lidar_last_host_ns + slack) {
+    ctx.report.error("clock",
+                     "lidar.pcap and can.log cover disjoint host-time spans: they were not stamped by one clock");
   }
 }
 
@@ -111,8 +114,9 @@ CheckReport check_bundle(const std::string& dir, const CheckOptions& options) {
     report.figure("closing state", to_string(ctx.manifest->closing_state));
     report.figure("software", ctx.manifest->software_version);
     if (ctx.manifest->closing_state == ClosingState::kRecording && !options.allow_open) {
-      report.error("manifest", "manifest.json: closing_state is 'recording': the bundle was never closed "
-                               "(run `armap-bundle recover` or pass --allow-open)");
+      report.error("manifest",
+                   "manifest.json: closing_state is 'recording': the bundle was never closed "
+                   "(run `armap-bundle recover` or pass --allow-open)");
     }
     ctx.tails_allowed = ctx.manifest->closing_state != ClosingState::kClean;
   }

@@ -48,8 +48,11 @@ std::string hex_id(std::uint32_t id) {
 void check_can_stream(CheckContext& ctx) {
   const auto& ids = ctx.rig.time_server.ids;
   const std::map<std::uint32_t, std::pair<const char*, int>> expected_dlc = {
-      {ids.pps, {"TS_PPS", 8}},       {ids.imu_pulse, {"TS_IMU_PULSE", 8}}, {ids.cam_fired, {"TS_CAM_FIRED", 8}},
-      {ids.status, {"TS_STATUS", 8}}, {ids.cam_trigger, {"HOST_CAM_TRIGGER", 2}}};
+      {ids.pps, {"TS_PPS", 8}},
+      {ids.imu_pulse, {"TS_IMU_PULSE", 8}},
+      {ids.cam_fired, {"TS_CAM_FIRED", 8}},
+      {ids.status, {"TS_STATUS", 8}},
+      {ids.cam_trigger, {"HOST_CAM_TRIGGER", 2}}};
   std::map<std::uint32_t, std::uint64_t> per_id;
   StreamCount& count = ctx.streams[kCanLog];
   CounterUnwrapper pulse_unwrap(32);
@@ -78,7 +81,8 @@ void check_can_stream(CheckContext& ctx) {
                                           ctx.rig.time_server.can_interface + "'");
       }
       if (r.extended || r.rtr) {
-        ctx.report.error("can-kind", where + "extended or remote frame; the time server sends classic 11-bit data frames");
+        ctx.report.error("can-kind",
+                         where + "extended or remote frame; the time server sends classic 11-bit data frames");
         continue;
       }
       const auto it = expected_dlc.find(r.can_id);
@@ -97,7 +101,8 @@ void check_can_stream(CheckContext& ctx) {
         if (have_pps) {
           const TstUs step = tst - last_pps_tst;
           if (step <= 0 || step % kUsPerSecond != 0) {
-            ctx.report.error("can-pps", where + "TS_PPS steps by " + std::to_string(step) + " µs (expected whole seconds)");
+            ctx.report.error("can-pps",
+                             where + "TS_PPS steps by " + std::to_string(step) + " µs (expected whole seconds)");
           } else if (step > kUsPerSecond) {
             pps_gaps += static_cast<std::uint64_t>(step / kUsPerSecond - 1);
           }
@@ -115,7 +120,8 @@ void check_can_stream(CheckContext& ctx) {
       } else if (r.can_id == ids.imu_pulse) {
         const std::uint64_t seq = pulse_unwrap.unwrap(u32_le(r.data, 0));
         const std::uint32_t us = u32_le(r.data, 4);
-        if (us > 999999) ctx.report.error("can-us", where + "TS_IMU_PULSE µs since PPS " + std::to_string(us) + " > 999999");
+        if (us > 999999)
+          ctx.report.error("can-us", where + "TS_IMU_PULSE µs since PPS " + std::to_string(us) + " > 999999");
         const auto period_us = static_cast<std::uint32_t>(kUsPerSecond / std::max(1, ctx.rig.time_server.imu_pulse_hz));
         if (us % period_us != 0) ++off_phase;
         if (have_pulse && seq != last_pulse + 1) pulse_gaps += seq - last_pulse - 1;
@@ -125,7 +131,8 @@ void check_can_stream(CheckContext& ctx) {
         ++ctx.imu_pulses_logged;
       } else if (r.can_id == ids.cam_fired) {
         const std::uint32_t us = u32_le(r.data, 4);
-        if (us > 999999) ctx.report.error("can-us", where + "TS_CAM_FIRED µs since PPS " + std::to_string(us) + " > 999999");
+        if (us > 999999)
+          ctx.report.error("can-us", where + "TS_CAM_FIRED µs since PPS " + std::to_string(us) + " > 999999");
         if (!have_pps) {
           // Fired before the first logged PPS (the recording began mid-second): resolved against
           // the first PPS once it comes.
@@ -148,13 +155,17 @@ void check_can_stream(CheckContext& ctx) {
     ctx.report.error("can-parse", e.what());
   }
   for (const auto& [id, host] : open_triggers) {
-    ctx.report.warning("can-trigger", "HOST_CAM_TRIGGER for capture " + std::to_string(id) + " has no TS_CAM_FIRED answer");
+    ctx.report.warning("can-trigger",
+                       "HOST_CAM_TRIGGER for capture " + std::to_string(id) + " has no TS_CAM_FIRED answer");
   }
-  if (!pending_fired.empty()) ctx.report.warning("can-fired", "TS_CAM_FIRED frames with no TS_PPS in the log: their TST cannot be known");
+  if (!pending_fired.empty())
+    ctx.report.warning("can-fired", "TS_CAM_FIRED frames with no TS_PPS in the log: their TST cannot be known");
   if (have_pulse) ctx.imu_pulse_span = last_pulse - first_pulse + 1;
-  if (pulse_gaps > 0) ctx.report.warning("can-loss", std::to_string(pulse_gaps) + " TS_IMU_PULSE frames missing (sequence gaps)");
+  if (pulse_gaps > 0)
+    ctx.report.warning("can-loss", std::to_string(pulse_gaps) + " TS_IMU_PULSE frames missing (sequence gaps)");
   if (pps_gaps > 0) ctx.report.warning("can-loss", std::to_string(pps_gaps) + " TS_PPS frames missing");
-  if (off_phase > 0) ctx.report.warning("can-phase", std::to_string(off_phase) + " TS_IMU_PULSE frames not on the pulse grid");
+  if (off_phase > 0)
+    ctx.report.warning("can-phase", std::to_string(off_phase) + " TS_IMU_PULSE frames not on the pulse grid");
   if (!have_pps) ctx.report.error("can-pps", "can.log holds no TS_PPS frame");
   if (!have_pulse) ctx.report.error("can-pulse", "can.log holds no TS_IMU_PULSE frame");
   const double span_s = static_cast<double>(ctx.can_last_host_ns - ctx.can_first_host_ns) * 1e-9;
@@ -166,7 +177,8 @@ void check_can_stream(CheckContext& ctx) {
     ctx.report.figure(std::string("can ") + it.first, buf);
   }
   ctx.report.figure("can lost pulses", fmt_count(pulse_gaps));
-  if (status_frames > 0) ctx.report.figure("gnss locked", fmt_count(locked_frames) + " of " + fmt_count(status_frames) + " status frames");
+  if (status_frames > 0)
+    ctx.report.figure("gnss locked", fmt_count(locked_frames) + " of " + fmt_count(status_frames) + " status frames");
   ctx.report.figure("camera triggers", fmt_count(triggers));
 }
 

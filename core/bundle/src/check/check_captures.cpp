@@ -37,7 +37,8 @@ void check_captures(CheckContext& ctx) {
       if (id == static_cast<std::uint8_t>(c.capture_id & 0xFF) && std::llabs(tst - c.tst_us) <= 1) confirmed = true;
     }
     if (!confirmed) {
-      ctx.report.error("capture-time", who + ": no TS_CAM_FIRED frame in can.log confirms its TST " + format_iso8601(c.tst_us));
+      ctx.report.error("capture-time",
+                       who + ": no TS_CAM_FIRED frame in can.log confirms its TST " + format_iso8601(c.tst_us));
     }
   }
   ctx.report.figure("captures", fmt_count(log.captures.size()) + " (" + fmt_count(images) + " images)");

@@ -36,7 +36,7 @@ struct CheckContext {
   HostNs lidar_first_host_ns = 0, lidar_last_host_ns = 0;
   HostNs can_first_host_ns = 0, can_last_host_ns = 0;
   std::uint64_t imu_pulses_logged = 0, imu_pulse_span = 0;  // frames seen, last-first+1 (unwrapped)
-  std::vector<std::pair<std::uint8_t, TstUs>> cam_fired;     // capture id, TST of the shutter
+  std::vector<std::pair<std::uint8_t, TstUs>> cam_fired;    // capture id, TST of the shutter
   TstUs first_pps_tst_us = 0, last_pps_tst_us = 0;
   std::uint64_t imu_messages = 0;
 

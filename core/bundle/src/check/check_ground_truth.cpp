@@ -33,7 +33,8 @@ void check_trajectory(CheckContext& ctx) {
   for (std::size_t i = 1; i < poses.size(); ++i) {
     const double dt = poses[i].t_s - poses[i - 1].t_s;
     if (!(dt > 0)) {
-      ctx.report.error("gt-trajectory", "ground_truth/trajectory.tum: time does not increase at line " + std::to_string(i + 1));
+      ctx.report.error("gt-trajectory",
+                       "ground_truth/trajectory.tum: time does not increase at line " + std::to_string(i + 1));
       return;
     }
     dts.push_back(dt);
@@ -41,11 +42,15 @@ void check_trajectory(CheckContext& ctx) {
   std::nth_element(dts.begin(), dts.begin() + static_cast<long>(dts.size() / 2), dts.end());
   const double rate = 1.0 / dts[dts.size() / 2];
   char buf[96];
-  std::snprintf(buf, sizeof buf, "%zu poses at %.0f Hz over %.1f s", poses.size(), rate, poses.back().t_s - poses.front().t_s);
+  std::snprintf(buf, sizeof buf, "%zu poses at %.0f Hz over %.1f s", poses.size(), rate,
+                poses.back().t_s - poses.front().t_s);
   ctx.report.figure("truth trajectory", buf);
-  if (rate < 199.0) ctx.report.error("gt-trajectory", std::string("ground_truth/trajectory.tum: ") + buf + ", the format asks for 200 Hz or better");
+  if (rate < 199.0)
+    ctx.report.error("gt-trajectory",
+                     std::string("ground_truth/trajectory.tum: ") + buf + ", the format asks for 200 Hz or better");
   if (ctx.last_pps_tst_us > 0) {
-    const double t0 = static_cast<double>(ctx.first_pps_tst_us) * 1e-6, t1 = static_cast<double>(ctx.last_pps_tst_us) * 1e-6;
+    const double t0 = static_cast<double>(ctx.first_pps_tst_us) * 1e-6,
+                 t1 = static_cast<double>(ctx.last_pps_tst_us) * 1e-6;
     if (poses.front().t_s > t0 || poses.back().t_s < t1) {
       ctx.report.error("gt-trajectory", "ground_truth/trajectory.tum does not cover the time server's PPS span");
     }
@@ -75,7 +80,8 @@ void check_extrinsics(CheckContext& ctx) {
   try {
     const config::RigConfig truth = config::load_rig_config(ctx.path(kGtExtrinsics));
     if (truth.lidars.size() != ctx.rig.lidars.size()) {
-      ctx.report.error("gt-extrinsics", "ground_truth/extrinsics.yaml describes a different number of lidars than the rig");
+      ctx.report.error("gt-extrinsics",
+                       "ground_truth/extrinsics.yaml describes a different number of lidars than the rig");
       return;
     }
     for (std::size_t i = 0; i < truth.lidars.size(); ++i) {
@@ -104,7 +110,8 @@ void check_dynamic(CheckContext& ctx) {
     try {
       const auto j = nlohmann::json::parse(line);
       if (!j.contains("id") || !j.contains("shape") || !j.contains("track") || !j["track"].is_array()) {
-        ctx.report.error("gt-dynamic", "ground_truth/dynamic.jsonl:" + std::to_string(n) + ": expected id, shape and track");
+        ctx.report.error("gt-dynamic",
+                         "ground_truth/dynamic.jsonl:" + std::to_string(n) + ": expected id, shape and track");
         continue;
       }
       samples += j["track"].size();

@@ -75,11 +75,15 @@ void check_imu_stream(CheckContext& ctx) {
   ctx.report.figure("imu garbage bytes", fmt_count(garbage));
   if (mtdata2 == 0) ctx.report.error("imu-empty", "imu.xbus holds no MTData2 message");
   if (missing_fields > 0) {
-    ctx.report.error("imu-fields", fmt_count(missing_fields) +
-                                       " MTData2 messages lack PacketCounter (0x1020) or SampleTimeFine (0x1060), or their packets do not add up");
+    ctx.report.error(
+        "imu-fields",
+        fmt_count(missing_fields) +
+            " MTData2 messages lack PacketCounter (0x1020) or SampleTimeFine (0x1060), or their packets do not add up");
   }
-  if (counter_gaps > 0) ctx.report.warning("imu-gaps", fmt_count(counter_gaps) + " MTData2 PacketCounter values skipped");
-  if (errors_from_device > 0) ctx.report.warning("imu-error", fmt_count(errors_from_device) + " Error (0x42) messages from the device");
+  if (counter_gaps > 0)
+    ctx.report.warning("imu-gaps", fmt_count(counter_gaps) + " MTData2 PacketCounter values skipped");
+  if (errors_from_device > 0)
+    ctx.report.warning("imu-error", fmt_count(errors_from_device) + " Error (0x42) messages from the device");
   // SendLatest: one message per pulse. Messages lost to bad checksums still answered a pulse.
   if (ctx.imu_pulse_span > 0 && mtdata2 > 0) {
     const std::uint64_t answered = mtdata2 + bad_checksums;

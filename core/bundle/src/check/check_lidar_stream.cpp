@@ -65,8 +65,11 @@ void check_lidar_stream(CheckContext& ctx) {
   HostNs prev = 0;
   try {
     io::PcapReader reader(ctx.path(kLidarPcap));
-    if (!reader.nanosecond()) ctx.report.error("pcap-format", "lidar.pcap has microsecond timestamps; the bundle format uses nanoseconds");
-    if (reader.linktype() != 1) ctx.report.error("pcap-format", "lidar.pcap link type " + std::to_string(reader.linktype()) + ", expected 1 (Ethernet)");
+    if (!reader.nanosecond())
+      ctx.report.error("pcap-format", "lidar.pcap has microsecond timestamps; the bundle format uses nanoseconds");
+    if (reader.linktype() != 1)
+      ctx.report.error("pcap-format",
+                       "lidar.pcap link type " + std::to_string(reader.linktype()) + ", expected 1 (Ethernet)");
     io::PcapRecord rec;
     while (reader.next(rec)) {
       const std::string where = std::string(kLidarPcap) + " record " + std::to_string(reader.records()) + ": ";
@@ -91,14 +94,18 @@ void check_lidar_stream(CheckContext& ctx) {
           difop = udp.dst.port == l.difop_port;
           std::array<std::uint8_t, 4> host{};
           io::parse_ipv4(l.host_ip, host);
-          if (udp.dst.ip != host) ctx.report.error("pcap-addr", where + "sent to " + io::format_ipv4(udp.dst.ip) + ", the rig's host is " + l.host_ip);
-          if (udp.src.port != udp.dst.port) ctx.report.error("pcap-addr", where + "source port differs from destination port (rig.md: they are equal)");
+          if (udp.dst.ip != host)
+            ctx.report.error("pcap-addr",
+                             where + "sent to " + io::format_ipv4(udp.dst.ip) + ", the rig's host is " + l.host_ip);
+          if (udp.src.port != udp.dst.port)
+            ctx.report.error("pcap-addr", where + "source port differs from destination port (rig.md: they are equal)");
         }
       }
       if (index < 0) {
         ++foreign;
-        ctx.report.error("pcap-foreign", where + "datagram " + io::format_ipv4(udp.src.ip) + ":" + std::to_string(udp.src.port) +
-                                             " -> port " + std::to_string(udp.dst.port) + " matches no lidar of the rig");
+        ctx.report.error("pcap-foreign", where + "datagram " + io::format_ipv4(udp.src.ip) + ":" +
+                                             std::to_string(udp.src.port) + " -> port " + std::to_string(udp.dst.port) +
+                                             " matches no lidar of the rig");
         continue;
       }
       PerLidar& L = lidars[static_cast<std::size_t>(index)];
@@ -128,7 +135,8 @@ void check_lidar_stream(CheckContext& ctx) {
           const int az = (p[at + 2] << 8) | p[at + 3];
           if (p[at] != 0xFF || p[at + 1] != 0xEE || az > 35999) ++L.bad_blocks;
         }
-        const std::uint32_t idx = (static_cast<std::uint32_t>(p[1242]) << 24) | (static_cast<std::uint32_t>(p[1243]) << 16) |
+        const std::uint32_t idx = (static_cast<std::uint32_t>(p[1242]) << 24) |
+                                  (static_cast<std::uint32_t>(p[1243]) << 16) |
                                   (static_cast<std::uint32_t>(p[1244]) << 8) | p[1245];
         if (L.have_index && idx != L.last_index + 1) L.index_gaps += idx - L.last_index - 1;
         L.have_index = true;
@@ -161,15 +169,24 @@ void check_lidar_stream(CheckContext& ctx) {
                   static_cast<double>(L.max_difop_gap_ns) * 1e-6);
     ctx.report.figure(id, buf);
     if (L.msop == 0) ctx.report.error("lidar-missing", id + ": no MSOP packets in lidar.pcap");
-    if (L.difop == 0) ctx.report.error("lidar-missing", id + ": no DIFOP packets (the drivers need its vertical angles)");
-    if (L.bad_blocks > 0) ctx.report.error("msop", id + ": " + fmt_count(L.bad_blocks) + " data blocks without FF EE flag or with azimuth > 35999");
-    if (L.index_gaps > 0) ctx.report.warning("lidar-loss", id + ": " + fmt_count(L.index_gaps) + " MSOP packets missing (index gaps)");
-    if (L.have_difop && L.max_difop_gap_ns > 250'000'000) ctx.report.warning("difop-gap", id + ": DIFOP gap above 250 ms (sent every 100 ms)");
-    if (L.unsynced > 0) ctx.report.warning("lidar-sync", id + ": " + fmt_count(L.unsynced) + " DIFOPs report the lidar not synced to PPS/GPRMC");
+    if (L.difop == 0)
+      ctx.report.error("lidar-missing", id + ": no DIFOP packets (the drivers need its vertical angles)");
+    if (L.bad_blocks > 0)
+      ctx.report.error("msop",
+                       id + ": " + fmt_count(L.bad_blocks) + " data blocks without FF EE flag or with azimuth > 35999");
+    if (L.index_gaps > 0)
+      ctx.report.warning("lidar-loss", id + ": " + fmt_count(L.index_gaps) + " MSOP packets missing (index gaps)");
+    if (L.have_difop && L.max_difop_gap_ns > 250'000'000)
+      ctx.report.warning("difop-gap", id + ": DIFOP gap above 250 ms (sent every 100 ms)");
+    if (L.unsynced > 0)
+      ctx.report.warning("lidar-sync",
+                         id + ": " + fmt_count(L.unsynced) + " DIFOPs report the lidar not synced to PPS/GPRMC");
     if (ctx.last_pps_tst_us > 0 && L.msop > 0 &&
-        (L.first_header_tst < ctx.first_pps_tst_us - 2 * kUsPerSecond || L.last_header_tst > ctx.last_pps_tst_us + 2 * kUsPerSecond)) {
+        (L.first_header_tst < ctx.first_pps_tst_us - 2 * kUsPerSecond ||
+         L.last_header_tst > ctx.last_pps_tst_us + 2 * kUsPerSecond)) {
       ctx.report.error("lidar-time", id + ": MSOP header times (" + format_iso8601(L.first_header_tst) + " .. " +
-                                         format_iso8601(L.last_header_tst) + ") lie outside the time server's PPS span");
+                                         format_iso8601(L.last_header_tst) +
+                                         ") lie outside the time server's PPS span");
     }
   }
   if (foreign > 0) ctx.report.figure("foreign datagrams", fmt_count(foreign));

@@ -29,8 +29,8 @@ enum class StreamKind : std::uint8_t { kLidar, kCan, kImu };
 const char* to_string(StreamKind kind);
 
 struct LidarRecord {
-  io::UdpView udp;          // valid until the next call of next()
-  int lidar_index = -1;     // index into rig().lidars, -1 if the addresses match no lidar
+  io::UdpView udp;       // valid until the next call of next()
+  int lidar_index = -1;  // index into rig().lidars, -1 if the addresses match no lidar
   bool is_difop = false;
 };
 

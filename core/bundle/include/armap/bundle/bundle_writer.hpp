@@ -21,9 +21,9 @@
 namespace armap::bundle {
 
 struct BundleWriterOptions {
-  std::string software_version;  // "armap-sim 0.1.0"
-  std::string rig_yaml;          // the rig file's text, copied into the manifest in full
-  std::string rig_source;        // its path
+  std::string software_version;                     // "armap-sim 0.1.0"
+  std::string rig_yaml;                             // the rig file's text, copied into the manifest in full
+  std::string rig_source;                           // its path
   nlohmann::json extra = nlohmann::json::object();  // producer-specific manifest fields
 };
 

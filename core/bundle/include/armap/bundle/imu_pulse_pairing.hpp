@@ -36,9 +36,9 @@ class CounterUnwrapper {
 };
 
 struct PulseTime {
-  std::uint64_t seq = 0;   // unwrapped pulse sequence number
+  std::uint64_t seq = 0;  // unwrapped pulse sequence number
   HostNs host_ns = 0;
-  bool logged = false;     // false: interpolated across lost frames
+  bool logged = false;  // false: interpolated across lost frames
 };
 
 // Reads TS_IMU_PULSE frames from can.log ahead of everything else and answers "when was pulse

@@ -35,10 +35,10 @@ struct FileStats {
 
 struct Manifest {
   int format_version = 0;
-  std::string software_version;   // "armap-sim 0.1.0", "armapd 0.1.0"
-  std::string rig_yaml;           // the rig file used, copied in full
-  std::string rig_source;         // where it was read from
-  HostNs start_host_ns = 0;       // host realtime of the first and last record
+  std::string software_version;  // "armap-sim 0.1.0", "armapd 0.1.0"
+  std::string rig_yaml;          // the rig file used, copied in full
+  std::string rig_source;        // where it was read from
+  HostNs start_host_ns = 0;      // host realtime of the first and last record
   HostNs end_host_ns = 0;
   std::map<std::string, FileStats> files;  // keyed by bundle-relative path
   ClosingState closing_state = ClosingState::kRecording;

@@ -26,13 +26,13 @@ class RigConfigError : public std::runtime_error {
 enum class ReturnMode : std::uint8_t { kStrongest, kLast, kDual };
 
 struct LidarConfig {
-  std::string id;                 // "lidar_h"
-  std::string model;              // "RS-16" (the only model the drivers accept)
-  int rpm = 600;                  // 300, 600 or 1200
+  std::string id;     // "lidar_h"
+  std::string model;  // "RS-16" (the only model the drivers accept)
+  int rpm = 600;      // 300, 600 or 1200
   ReturnMode return_mode = ReturnMode::kStrongest;
-  std::string lidar_ip;           // dotted quad, source of the datagrams
-  std::string host_ip;            // dotted quad, destination
-  std::uint16_t msop_port = 6699; // source port == destination port
+  std::string lidar_ip;            // dotted quad, source of the datagrams
+  std::string host_ip;             // dotted quad, destination
+  std::uint16_t msop_port = 6699;  // source port == destination port
   std::uint16_t difop_port = 7788;
   double range_min_m = 0.4;
   double range_max_m = 150.0;
@@ -42,22 +42,22 @@ struct LidarConfig {
 };
 
 struct ImuOutput {
-  std::string name;          // "RateOfTurn"
-  std::uint16_t data_id = 0; // 0x8020
-  std::uint16_t rate_hz = 0; // 0xFFFF = every packet
+  std::string name;           // "RateOfTurn"
+  std::uint16_t data_id = 0;  // 0x8020
+  std::uint16_t rate_hz = 0;  // 0xFFFF = every packet
 };
 
 struct ImuSyncConfig {
   std::string function = "send_latest";  // the only function an MTi-3 offers on In1
   std::string line = "in1";
-  std::string polarity = "rising";       // rising | falling | both
+  std::string polarity = "rising";  // rising | falling | both
   std::uint32_t delay_us = 0;
 };
 
 struct ImuConfig {
   std::string id;
-  std::string model;     // "MTi-3"
-  std::string device;    // "/dev/armap-imu"
+  std::string model;   // "MTi-3"
+  std::string device;  // "/dev/armap-imu"
   int baud = 115200;
   int output_rate_hz = 100;
   std::vector<ImuOutput> outputs;
@@ -72,12 +72,12 @@ struct KannalaBrandt {
 };
 
 struct LensConfig {
-  std::string id;        // "cam0"
+  std::string id;  // "cam0"
   int width = 0;
   int height = 0;
-  std::string model;     // "kannala_brandt"
+  std::string model;  // "kannala_brandt"
   KannalaBrandt intrinsics;
-  Pose3d T_base_cam;     // optical frame: z forward, x right, y down
+  Pose3d T_base_cam;  // optical frame: z forward, x right, y down
 };
 
 struct CameraConfig {

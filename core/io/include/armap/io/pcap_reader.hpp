@@ -24,7 +24,7 @@ class BufferedReader;
 }
 
 struct PcapRecord {
-  HostNs host_ns = 0;         // capture time (realtime clock in bundles)
+  HostNs host_ns = 0;          // capture time (realtime clock in bundles)
   std::uint32_t orig_len = 0;  // length on the wire; data.size() is the captured length
   std::vector<std::uint8_t> data;
 };

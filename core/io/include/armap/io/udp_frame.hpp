@@ -66,8 +66,7 @@ struct UdpView {
 // truncation, and fragments (not reassembled: lidars never fragment, so a fragment means a
 // foreign packet or a misconfigured MTU). Checksums are not required to be valid, because frames
 // captured on the sending host carry checksums its NIC had not computed yet.
-bool parse_udp_frame(std::span<const std::uint8_t> frame, std::uint32_t linktype, UdpView& out,
-                     const char** why);
+bool parse_udp_frame(std::span<const std::uint8_t> frame, std::uint32_t linktype, UdpView& out, const char** why);
 
 // RFC 1071 ones' complement sum folded to 16 bits, not inverted.
 std::uint16_t internet_checksum_sum(std::span<const std::uint8_t> bytes, std::uint32_t initial = 0);

@@ -48,8 +48,8 @@ class XbusFramer {
   // sums_[i] = (buf_[0] + ... + buf_[i-1]) mod 256, so any candidate's checksum is one
   // subtraction: dense false preambles with long claimed lengths cost O(1) each, not O(length).
   std::vector<std::uint8_t> sums_{0};
-  std::size_t head_ = 0;     // first unexamined byte in buf_
-  std::uint64_t base_ = 0;   // stream offset of buf_[0]
+  std::size_t head_ = 0;    // first unexamined byte in buf_
+  std::uint64_t base_ = 0;  // stream offset of buf_[0]
   bool finished_ = false;
   std::optional<std::uint64_t> tail_start_;  // stream offset where an incomplete message began
   std::uint64_t messages_ = 0;

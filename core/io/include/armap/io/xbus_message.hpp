@@ -31,5 +31,4 @@ std::vector<std::uint8_t> xbus_encode(std::uint8_t mid, std::span<const std::uin
 void xbus_encode_append(std::vector<std::uint8_t>& out, std::uint8_t mid, std::span<const std::uint8_t> payload,
                         std::uint8_t bus_id = kXbusMasterBusId);
 
-
 }  // namespace armap::io

@@ -16,9 +16,9 @@ const char* to_string(CaptureStatus status);
 bool parse_capture_status(const std::string& text, CaptureStatus& out);
 
 struct CaptureEvent {
-  std::uint32_t capture_id = 0;  // wraps to the u8 of the CAN frames on the wire
-  TstUs tst_us = 0;              // shutter time from TS_CAM_FIRED
-  std::uint8_t lens_mask = 0;    // bit k = lens k fired
+  std::uint32_t capture_id = 0;    // wraps to the u8 of the CAN frames on the wire
+  TstUs tst_us = 0;                // shutter time from TS_CAM_FIRED
+  std::uint8_t lens_mask = 0;      // bit k = lens k fired
   std::vector<std::string> files;  // bundle-relative image paths, lens order
   CaptureStatus status = CaptureStatus::kOk;
 };

@@ -14,8 +14,8 @@ struct ScanSimulationOptions {
   std::uint64_t seed = 1;
   double duration_s = 60.0;
   std::string out_dir;
-  std::string rig_path;          // the nominal rig file (copied into the manifest)
-  double map_spacing_m = 0.02;   // ground_truth/map.ply sampling
+  std::string rig_path;         // the nominal rig file (copied into the manifest)
+  double map_spacing_m = 0.02;  // ground_truth/map.ply sampling
   bool write_map = true;
   // Faults that make the bundle realistic; tests turn them up or off.
   double imu_garbage_bursts_per_minute = 1.0;

@@ -2,8 +2,8 @@
 // each link, which turn wire times into the host timestamps a recorder writes.
 #pragma once
 
-#include <cstdint>
 #include <climits>
+#include <cstdint>
 
 #include "armap/core/time.hpp"
 #include "armap/sim/random.hpp"
@@ -11,8 +11,8 @@
 namespace armap::sim {
 
 struct HostClockConfig {
-  double offset_s = 0.35;       // host realtime - TST at t = 0
-  double drift_ppm = 12.0;      // host clock rate error
+  double offset_s = 0.35;   // host realtime - TST at t = 0
+  double drift_ppm = 12.0;  // host clock rate error
   // Receive latencies: a fixed part plus an exponential tail (kernel, NIC, USB, CAN controller).
   double udp_latency_us = 80.0, udp_jitter_us = 40.0;
   double can_latency_us = 300.0, can_jitter_us = 150.0;

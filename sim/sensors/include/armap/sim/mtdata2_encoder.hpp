@@ -24,9 +24,9 @@ inline constexpr std::uint32_t kStatusSyncInMarker = 1u << 21;
 
 struct Mti3Sample {
   std::uint16_t packet_counter = 0;
-  std::uint32_t sample_time_fine = 0;            // 10 kHz ticks of the IMU clock
+  std::uint32_t sample_time_fine = 0;  // 10 kHz ticks of the IMU clock
   std::array<float, 4> quaternion_wxyz{1, 0, 0, 0};
-  std::array<float, 3> acceleration_m_s2{};      // specific force, sensor (base) frame
+  std::array<float, 3> acceleration_m_s2{};  // specific force, sensor (base) frame
   std::array<float, 3> rate_of_turn_rad_s{};
   std::uint32_t status_word = 0;
 };

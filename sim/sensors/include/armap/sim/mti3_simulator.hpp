@@ -28,47 +28,46 @@ struct Mti3NoiseModel {
   double accel_noise_density = 120e-6 * 9.80665;                       // m/s^2/sqrt(Hz)
   double accel_bias_sigma = 0.02;                                      // turn-on bias, m/s^2
   double accel_bias_walk = 1e-4;                                       // m/s^2/sqrt(s)
-  double orientation_noise_rad = 0.002;  // white, per axis, on the AHRS quaternion
+  double orientation_noise_rad = 0.002;                                // white, per axis, on the AHRS quaternion
 };
 
 struct Mti3SimConfig {
-  double internal_rate_hz = 100.0;     // internal estimation rate, on the IMU clock
+  double internal_rate_hz = 100.0;  // internal estimation rate, on the IMU clock
   // IMU clock vs TST. 100 ppm (a plain crystal's tolerance) slips one 10 ms sample every 100 s;
   // with the seeded phase below the first slip comes within the first ~5 s, so a 60-180 s run
   // has one or two. Positive: the IMU clock runs fast, samples skip; negative: they repeat.
   double clock_drift_ppm = 100.0;
-  double clock_wander_ppm = 2.0;       // slow sinusoidal change of the drift (period 300-900 s, seeded)
+  double clock_wander_ppm = 2.0;  // slow sinusoidal change of the drift (period 300-900 s, seeded)
   // The internal sample grid starts, at the first pulse, this close (fraction of a sample period,
   // times a seeded uniform factor) to the edge that the drift moves it across. < 0: phase uniform.
   double initial_phase_margin = 0.05;
   std::uint32_t sample_time_fine_at_start = 0;  // SampleTimeFine at t = 0 (wraps at 2^32)
   std::uint16_t packet_counter_at_start = 0;
-  double response_delay_us = 250.0;    // pulse edge -> first byte on the UART
-  int baud = 115200;                   // 8N1: 10 bits per byte
+  double response_delay_us = 250.0;        // pulse edge -> first byte on the UART
+  int baud = 115200;                       // 8N1: 10 bits per byte
   double garbage_bursts_per_minute = 0.0;  // random non-Xbus bytes between messages
   int corrupt_messages = 0;                // messages sent with one byte changed (bad checksum)
   Mti3NoiseModel noise;
-  double yaw_offset_rad = 0.0;         // AHRS heading reference vs world
+  double yaw_offset_rad = 0.0;  // AHRS heading reference vs world
 };
 
 // What the simulator knows about each message it sent (ground truth for tests and the bundle).
 struct Mti3MessageTruth {
   TstUs pulse_tst_us = 0;
-  TstUs start_tst_us = 0;          // first byte on the UART
+  TstUs start_tst_us = 0;  // first byte on the UART
   std::uint16_t packet_counter = 0;
   std::uint64_t sample_index = 0;  // internal sample number since t = 0
   std::uint32_t sample_time_fine = 0;
-  double sample_t_s = 0.0;         // trajectory time at which the internal sample was taken
-  bool repeated = false;           // same sample as the previous message
-  bool corrupted = false;          // sent with a bad checksum
+  double sample_t_s = 0.0;                               // trajectory time at which the internal sample was taken
+  bool repeated = false;                                 // same sample as the previous message
+  bool corrupted = false;                                // sent with a bad checksum
   Eigen::Vector3d gyro_bias = Eigen::Vector3d::Zero();   // rad/s, in this sample
   Eigen::Vector3d accel_bias = Eigen::Vector3d::Zero();  // m/s^2
 };
 
 class Mti3Simulator {
  public:
-  Mti3Simulator(const Mti3SimConfig& config, const OperatorTrajectory& trajectory,
-                std::uint64_t seed);
+  Mti3Simulator(const Mti3SimConfig& config, const OperatorTrajectory& trajectory, std::uint64_t seed);
   // One message per pulse, in pulse order: pulse_tst_us are the time server's pulse times and
   // tst_origin_us the TST of trajectory time 0. May be called again with the following pulses.
   //
@@ -113,10 +112,10 @@ class Mti3Simulator {
   Eigen::Vector3d gyro_bias_ = Eigen::Vector3d::Zero(), accel_bias_ = Eigen::Vector3d::Zero();
   bool started_ = false;
   double tau0_s_ = 0.0, wander_period_s_ = 600.0, wander_phase_rad_ = 0.0;
-  std::uint64_t bias_sample_index_ = 0;   // biases are those of this internal sample
+  std::uint64_t bias_sample_index_ = 0;  // biases are those of this internal sample
   bool have_last_sample_ = false;
   std::uint64_t last_sample_index_ = 0;
-  Mti3Sample last_sample_;                  // the latest sent sample, for repeats
+  Mti3Sample last_sample_;  // the latest sent sample, for repeats
   std::uint16_t packet_counter_ = 0;
   std::uint64_t messages_started_ = 0;
   std::vector<std::uint64_t> corrupt_ordinals_;  // sorted message ordinals to corrupt

@@ -28,7 +28,7 @@ struct Rs16Block {
 };
 
 struct Rs16MsopContent {
-  TstUs header_tst_us = 0;     // time of the first firing in the packet (MAN16 App. A)
+  TstUs header_tst_us = 0;  // time of the first firing in the packet (MAN16 App. A)
   double temperature_c = 45.0;
   std::uint32_t packet_index = 0;  // bytes 1242..1245, +1 per packet
   std::array<Rs16Block, kRs16BlocksPerPacket> blocks{};
@@ -45,13 +45,13 @@ struct Rs16DifopContent {
   std::array<std::uint8_t, 5> top_firmware{0x06, 0x30, 0x00, 0x54, 0x00};
   std::array<std::uint8_t, 5> bottom_firmware{0x08, 0x00, 0x0c, 0x02, 0xa0};
   std::array<std::uint8_t, 6> serial_number{};
-  std::uint8_t return_mode = 0x01;  // 0 dual, 1 strongest, 2 last
-  TstUs time_tst_us = 0;            // UTC_TIME field
-  std::uint8_t gps_status = 0x07;   // bit0 PPS valid, bit1 GPRMC valid, bit2 time synced
-  double real_time_rpm = 600.0;     // bytes 373..374 = rpm * 6
+  std::uint8_t return_mode = 0x01;               // 0 dual, 1 strongest, 2 last
+  TstUs time_tst_us = 0;                         // UTC_TIME field
+  std::uint8_t gps_status = 0x07;                // bit0 PPS valid, bit1 GPRMC valid, bit2 time synced
+  double real_time_rpm = 600.0;                  // bytes 373..374 = rpm * 6
   std::array<double, 16> vertical_angles_deg{};  // by laser index; 0..7 negative, 8..15 positive
-  std::string gprmc;                // up to 86 ASCII bytes
-  double temperature_c = 45.0;      // written into the diagnostic temperatures (bytes 362..365)
+  std::string gprmc;                             // up to 86 ASCII bytes
+  double temperature_c = 45.0;                   // written into the diagnostic temperatures (bytes 362..365)
 };
 
 std::array<std::uint8_t, kRs16PacketBytes> encode_msop(const Rs16MsopContent& content);

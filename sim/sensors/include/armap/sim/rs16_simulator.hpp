@@ -46,23 +46,23 @@ std::array<double, 16> rs16_unit_vertical_angles_deg(std::uint64_t seed, double 
 
 struct Rs16SimConfig {
   std::uint8_t lidar_index = 0;
-  Pose3d T_base_lidar_true;                   // true mounting (nominal + seeded error)
+  Pose3d T_base_lidar_true;                      // true mounting (nominal + seeded error)
   std::array<double, 16> vertical_angles_deg{};  // this unit's calibration (goes into DIFOP)
   double rpm = 600.0;
-  double azimuth_phase_deg = 0.0;             // azimuth at t = 0
-  double range_noise_sigma_m = 0.01;          // before the 5 mm quantisation
+  double azimuth_phase_deg = 0.0;     // azimuth at t = 0
+  double range_noise_sigma_m = 0.01;  // before the 5 mm quantisation
   double range_min_m = 0.4, range_max_m = 150.0;
   // Dropout: a return is lost with probability p0 + (1 - p0) * min(1, (d / d_max)^8), where
   // d_max = range_max_m * sqrt(r / 20) is how far a target of effective reflectivity r (material
   // x incidence factor, RS-16 scale; range_max is the datasheet's 150 m at 20 %) is still seen:
   // received power falls as r / d^2. Indoors only p0 matters; far dark or grazing surfaces fade.
-  double dropout_probability = 0.001;         // p0: random no-returns on top of misses
-  double reflectivity_noise_sigma = 1.5;      // on the reflectivity byte
+  double dropout_probability = 0.001;     // p0: random no-returns on top of misses
+  double reflectivity_noise_sigma = 1.5;  // on the reflectivity byte
   double temperature_c = 45.0;
-  double send_delay_us = 60.0;                // last firing of a packet -> datagram on the wire
-  std::uint32_t packet_index_at_start = 0;    // MSOP index of packet 0
-  double difop_phase_s = 0.0;                 // DIFOP j is sent at difop_phase_s + 0.1 j
-  Rs16DifopContent difop;                     // addresses, ports, firmware, serial number
+  double send_delay_us = 60.0;              // last firing of a packet -> datagram on the wire
+  std::uint32_t packet_index_at_start = 0;  // MSOP index of packet 0
+  double difop_phase_s = 0.0;               // DIFOP j is sent at difop_phase_s + 0.1 j
+  Rs16DifopContent difop;                   // addresses, ports, firmware, serial number
   // Test hook, off in every real use: all 32 channels of a block fire (and look) at the block's
   // first firing, so the ground-truth test can show that it notices wrong firing times.
   bool fault_all_lasers_at_block_start = false;
@@ -70,8 +70,8 @@ struct Rs16SimConfig {
 
 class Rs16Simulator {
  public:
-  Rs16Simulator(const Rs16SimConfig& config, const OperatorTrajectory& trajectory,
-                const RayCaster& caster, std::uint64_t seed);
+  Rs16Simulator(const Rs16SimConfig& config, const OperatorTrajectory& trajectory, const RayCaster& caster,
+                std::uint64_t seed);
   // Emits, in order of sending time, every MSOP and DIFOP datagram whose send time falls in
   // [t_begin_s, t_end_s) seconds after the start; tst_origin_us is the TST of t = 0.
   // Every packet draws its noise from a stream of its own (seed, packet number), so consecutive

@@ -13,13 +13,12 @@ namespace armap::sim {
 
 struct CaptureRequest {
   std::uint8_t capture_id = 0;
-  TstUs trigger_tst_us = 0;   // when the host's HOST_CAM_TRIGGER is on the bus
+  TstUs trigger_tst_us = 0;  // when the host's HOST_CAM_TRIGGER is on the bus
   std::uint8_t lens_mask = 0x0F;
 };
 
 struct TimeServerSimConfig {
-  std::uint16_t id_pps = 0x080, id_imu_pulse = 0x081, id_cam_fired = 0x082, id_status = 0x083,
-                id_cam_trigger = 0x090;
+  std::uint16_t id_pps = 0x080, id_imu_pulse = 0x081, id_cam_fired = 0x082, id_status = 0x083, id_cam_trigger = 0x090;
   int imu_pulse_hz = 100;
   std::uint32_t pulse_seq_at_start = 0;
   double frame_loss_probability = 0.001;  // per ts -> host frame
@@ -30,10 +29,10 @@ struct TimeServerSimConfig {
 };
 
 struct TimeServerOutput {
-  std::vector<CanWireFrame> frames;      // every frame on the bus, in bus order
-  std::vector<TstUs> imu_pulse_tst_us;   // every pulse edge (the IMU sees all, CAN may lose some)
-  std::vector<TstUs> cam_fired_tst_us;   // per capture request, in request order
-  std::uint64_t frames_lost = 0;         // frames with lost = true
+  std::vector<CanWireFrame> frames;     // every frame on the bus, in bus order
+  std::vector<TstUs> imu_pulse_tst_us;  // every pulse edge (the IMU sees all, CAN may lose some)
+  std::vector<TstUs> cam_fired_tst_us;  // per capture request, in request order
+  std::uint64_t frames_lost = 0;        // frames with lost = true
 };
 
 // Frames due in [tst_begin_us, tst_end_us); tst_begin_us need not be on a second.
@@ -50,8 +49,7 @@ struct TimeServerOutput {
 // others still get a cam_fired_tst_us entry, trigger + delay). Every random draw (loss per frame,
 // fire delay per capture) comes from a stream keyed on the seed and the frame's id and due time, so
 // the same frame gets the same fate whatever window it is simulated in.
-TimeServerOutput simulate_time_server(const TimeServerSimConfig& config, TstUs tst_begin_us,
-                                      TstUs tst_end_us, const std::vector<CaptureRequest>& captures,
-                                      std::uint64_t seed);
+TimeServerOutput simulate_time_server(const TimeServerSimConfig& config, TstUs tst_begin_us, TstUs tst_end_us,
+                                      const std::vector<CaptureRequest>& captures, std::uint64_t seed);
 
 }  // namespace armap::sim

@@ -18,9 +18,9 @@ namespace armap::sim {
 
 struct Kinematics {
   Pose3d T_world_base;
-  Eigen::Vector3d velocity_world = Eigen::Vector3d::Zero();        // m/s
-  Eigen::Vector3d omega_base = Eigen::Vector3d::Zero();            // rad/s, body frame (what a gyro reads)
-  Eigen::Vector3d specific_force_base = Eigen::Vector3d::Zero();   // m/s^2, body frame, R^T (a - g)
+  Eigen::Vector3d velocity_world = Eigen::Vector3d::Zero();       // m/s
+  Eigen::Vector3d omega_base = Eigen::Vector3d::Zero();           // rad/s, body frame (what a gyro reads)
+  Eigen::Vector3d specific_force_base = Eigen::Vector3d::Zero();  // m/s^2, body frame, R^T (a - g)
 };
 
 struct StopInterval {

@@ -21,8 +21,8 @@ struct Material {
 
 struct StaticMesh {
   std::vector<Eigen::Vector3f> vertices;
-  std::vector<Eigen::Vector3i> triangles;       // indices into vertices, counter-clockwise seen from outside
-  std::vector<std::uint16_t> triangle_material; // index into Scene::materials, one per triangle
+  std::vector<Eigen::Vector3i> triangles;        // indices into vertices, counter-clockwise seen from outside
+  std::vector<std::uint16_t> triangle_material;  // index into Scene::materials, one per triangle
   // Triangles whose samples belong in the ground-truth map (false for faces nobody can see, such
   // as the underside of a box standing on the floor).
   std::vector<std::uint8_t> triangle_visible;
@@ -40,13 +40,13 @@ struct PersonSpec {
 
 struct RouteWaypoint {
   Eigen::Vector2d xy = Eigen::Vector2d::Zero();
-  double stop_s = 0.0;      // > 0: the operator stops here this long (camera capture)
+  double stop_s = 0.0;  // > 0: the operator stops here this long (camera capture)
 };
 
 struct RouteSpec {
   std::vector<RouteWaypoint> waypoints;  // the operator's walk, revisiting places (loops)
   double cruise_speed_m_s = 1.2;
-  bool loop_back_to_start = true;        // after the last waypoint, walk to the first and repeat
+  bool loop_back_to_start = true;  // after the last waypoint, walk to the first and repeat
 };
 
 // A solid the scene was built from, kept so the surface sampler can drop surface points that lie
