@@ -25,6 +25,7 @@ pkg_check_modules(PCAP REQUIRED IMPORTED_TARGET libpcap)
 find_package(embree 3 REQUIRED)
 
 add_subdirectory(core)
+add_subdirectory(drivers)
 add_subdirectory(sim)
 add_subdirectory(tools)
 if(ARMAP_BUILD_TESTS)

@@ -5,3 +5,4 @@ target_link_libraries(raycast_bench PRIVATE armap_warnings armap_sim_world bench
 # RS-16 simulator throughput, both lidars on the office scene (packets/s, points/s, per-point cost).
 add_executable(lidar_sim_bench lidar_sim_bench.cpp)
 target_link_libraries(lidar_sim_bench PRIVATE armap_warnings armap_sim_sensors benchmark::benchmark)
+add_subdirectory(drivers)

@@ -1,0 +1,1 @@
+# Driver benchmarks, one file per driver (added by their owners below).

@@ -1,0 +1,5 @@
+add_subdirectory(net)
+add_subdirectory(robosense)
+add_subdirectory(xsens)
+add_subdirectory(timeserver)
+add_subdirectory(camera)

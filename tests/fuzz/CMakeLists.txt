@@ -1,0 +1,1 @@
+# libFuzzer targets and their corpora (see tests/fuzz/README.md)
