@@ -66,6 +66,23 @@ TstUs session_start_tst(std::uint64_t seed) {
   return tst_from_utc(start) + static_cast<TstUs>(seed % 997) * 3'600'000 + 370'123;
 }
 
+// A built-in scene by name, or a scene file by path; an unknown name lists the built-in ones.
+std::string resolve_scene(const std::string& scene) {
+  if (scene.find('/') != std::string::npos || scene.ends_with(".yaml")) return scene;
+  const std::string path = scene_path(scene);
+  if (fs::exists(path)) return path;
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(default_scene_dir(), ec)) {
+    if (entry.path().extension() == ".yaml") names.push_back(entry.path().stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+  throw std::runtime_error("unknown scene '" + scene + "' (built-in: " + list + " in " + default_scene_dir() +
+                           "; or give the path of a scene file)");
+}
+
 std::array<std::uint8_t, 4> ip_or_throw(const std::string& text, const std::string& what) {
   std::array<std::uint8_t, 4> ip{};
   if (!io::parse_ipv4(text, ip)) throw std::runtime_error(what + ": not an IPv4 address: " + text);
@@ -152,9 +169,9 @@ std::string default_rig_path() {
 
 ScanSimulationSummary run_scan_simulation(const ScanSimulationOptions& opt) {
   const auto t_start = Clock::now();
-  if (opt.out_dir.empty()) throw std::runtime_error("armap-sim: no output folder given");
+  if (opt.out_dir.empty()) throw std::runtime_error("no output folder given");
   if (!(opt.duration_s > 0.0) || opt.duration_s > 3600.0) {
-    throw std::runtime_error("armap-sim: duration must be in (0, 3600] s, got " + std::to_string(opt.duration_s));
+    throw std::runtime_error("duration must be in (0, 3600] s, got " + std::to_string(opt.duration_s));
   }
   ScanSimulationSummary sum;
   sum.seed = opt.seed;
@@ -165,8 +182,7 @@ ScanSimulationSummary run_scan_simulation(const ScanSimulationOptions& opt) {
   const std::string rig_text = read_text(rig_path);
   const config::RigConfig rig = config::parse_rig_config(rig_text, rig_path);
   if (rig.lidars.size() != 2) throw std::runtime_error(rig_path + ": the simulator models the two-lidar rig of rig.md");
-  const std::string scene_file =
-      opt.scene.find('/') != std::string::npos || opt.scene.ends_with(".yaml") ? opt.scene : scene_path(opt.scene);
+  const std::string scene_file = resolve_scene(opt.scene);
   const Scene scene = load_scene(scene_file);
   sum.scene = scene.name;
   const PeopleModel people(scene.people);

@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "bundle_test_util.hpp"
+
 #include "armap/bundle/bundle_layout.hpp"
 #include "armap/bundle/bundle_writer.hpp"
 #include "armap/io/udp_frame.hpp"
@@ -18,17 +20,10 @@ namespace armap::bundle {
 namespace {
 
 namespace fs = std::filesystem;
+using test::rig_text;
 
 constexpr HostNs kT0 = 1'778'578'200'000'000'000;  // host realtime of the first PPS
 constexpr std::uint64_t kFirstSeq = 0xFFFFFFF0u;   // wraps during the test
-
-std::string rig_text() {
-  const char* src = std::getenv("ARMAP_SOURCE_DIR");
-  std::ifstream in(std::string(src ? src : ".") + "/firmware_config/rig.yaml");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 fs::path fresh_dir(const std::string& name) {
   const fs::path p = fs::temp_directory_path() / ("armap_reader_" + name + "_" + std::to_string(::getpid()));

@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "bundle_test_util.hpp"
+
 #include "armap/bundle/bundle_check.hpp"
 #include "armap/bundle/bundle_layout.hpp"
 #include "armap/bundle/bundle_writer.hpp"
@@ -18,21 +20,8 @@ namespace armap::bundle {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string rig_text() {
-  const char* src = std::getenv("ARMAP_SOURCE_DIR");
-  std::ifstream in(std::string(src ? src : ".") + "/firmware_config/rig.yaml");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::string file_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using test::file_text;
+using test::rig_text;
 
 TEST(BundleRecovery, RewritesOnlyTheManifestWithWhatIsReallyThere) {
   const fs::path dir = fs::temp_directory_path() / ("armap_recovery_" + std::to_string(::getpid()));
