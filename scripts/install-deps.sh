@@ -7,7 +7,7 @@ packages=(
   # toolchain
   build-essential cmake ninja-build pkg-config clang lld libclang-rt-14-dev ccache python3
   # libraries
-  libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libpcap-dev libembree-dev
+  libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libpcap-dev libembree-dev libusb-1.0-0-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   # third-party tools the tests check our files with
