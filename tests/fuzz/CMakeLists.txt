@@ -1,1 +1,12 @@
-# libFuzzer targets and their corpora (see tests/fuzz/README.md)
+# libFuzzer targets and their corpora (see tests/fuzz/README.md). Every target also builds a
+# corpus regression runner, registered with ctest under the label fuzz-regression, in any build.
+option(ARMAP_FUZZ "Build the libFuzzer binaries (clang, with -DARMAP_SANITIZER=address,undefined)" OFF)
+include(ArmapFuzz)
+
+set(_fuzz_corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
+set(_fuzz_findings ${CMAKE_CURRENT_SOURCE_DIR}/findings)
+
+armap_fuzz_target(fuzz_pcap_reader SOURCES pcap_reader_fuzz.cpp DEPS armap_io CORPUS ${_fuzz_corpus}/pcap_reader)
+armap_fuzz_target(fuzz_candump SOURCES candump_fuzz.cpp DEPS armap_io CORPUS ${_fuzz_corpus}/candump
+                  FINDINGS ${_fuzz_findings}/candump)
+armap_fuzz_target(fuzz_xbus_framer SOURCES xbus_framer_fuzz.cpp DEPS armap_io CORPUS ${_fuzz_corpus}/xbus_framer)

@@ -1,0 +1,88 @@
+#!/usr/bin/env python3
+"""Writes the seed corpora of the fuzz targets (run once; the fuzzers then grow and -merge them).
+
+Seeds come only from data the repository may hold (tests/fuzz/README.md):
+  - pcap_reader: the first frames of a simulated lidar.pcap (armap-sim), and a cut-off copy;
+  - candump:     the first lines of a simulated can.log, and a cut-off copy;
+  - xbus_framer: a few real MTData2 messages from xsens-mtig710-einride (MIT, Copyright 2020
+                 Einride AB) and from a simulated imu.xbus, each with a chunk-size byte in front.
+The RS-16 washing-house capture has no licence: none of its bytes may be committed.
+
+usage: make_seed_corpora.py SIM_BUNDLE_DIR XSENS_EINRIDE_DIR OUT_CORPUS_DIR
+"""
+import os
+import struct
+import sys
+
+
+def pcap_frames(path, count, want):
+    with open(path, "rb") as f:
+        header = f.read(24)
+        frames = []
+        while len(frames) < count:
+            rh = f.read(16)
+            if len(rh) < 16:
+                break
+            caplen = struct.unpack("<I", rh[8:12])[0]
+            body = f.read(caplen)
+            dst_port = struct.unpack(">H", body[36:38])[0]
+            if want(dst_port):
+                frames.append(rh + body)
+        return header, frames
+
+
+def xbus_messages(data, count):
+    out, i = [], 0
+    while i + 4 < len(data) and len(out) < count:
+        if data[i] != 0xFA:
+            i += 1
+            continue
+        n, h = data[i + 3], 4
+        if n == 0xFF:
+            n, h = (data[i + 4] << 8) | data[i + 5], 6
+        msg = data[i:i + h + n + 1]
+        if sum(msg[1:]) % 256 == 0:
+            out.append(msg)
+            i += len(msg)
+        else:
+            i += 1
+    return out
+
+
+def write(path, data):
+    with open(path, "wb") as f:
+        f.write(data)
+
+
+def main():
+    sim, xsens, out = sys.argv[1:4]
+    for t in ("pcap_reader", "candump", "xbus_framer"):
+        os.makedirs(os.path.join(out, t), exist_ok=True)
+
+    header, msop = pcap_frames(os.path.join(sim, "lidar.pcap"), 2, lambda p: p in (6699, 6700))
+    _, difop = pcap_frames(os.path.join(sim, "lidar.pcap"), 1, lambda p: p in (7788, 7789))
+    whole = header + b"".join(msop + difop)
+    write(os.path.join(out, "pcap_reader", "seed-sim-msop-difop.pcap"), whole)
+    write(os.path.join(out, "pcap_reader", "seed-sim-cut-tail.pcap"), whole[:-700])
+
+    with open(os.path.join(sim, "can.log"), "rb") as f:
+        lines = f.read().split(b"\n")[:24]
+    log = b"\n".join(lines) + b"\n"
+    write(os.path.join(out, "candump", "seed-sim-can.log"), log)
+    write(os.path.join(out, "candump", "seed-sim-can-cut.log"), log[:-9])
+
+    for n in (1, 4):
+        with open(os.path.join(xsens, str(n), "output.bin"), "rb") as f:
+            msgs = xbus_messages(f.read(), 3)
+        write(os.path.join(out, "xbus_framer", f"seed-einride-{n}.bin"), bytes([63]) + b"".join(msgs))
+    with open(os.path.join(sim, "imu.xbus"), "rb") as f:
+        msgs = xbus_messages(f.read(), 4)
+    stream = b"".join(msgs)
+    write(os.path.join(out, "xbus_framer", "seed-sim-imu.bin"), bytes([0]) + stream)
+    # Garbage before a message and a message cut short: the framer's resync and tail paths.
+    write(os.path.join(out, "xbus_framer", "seed-sim-garbage-tail.bin"),
+          bytes([6]) + b"\x00\xfa\xff\x36" + stream[:-5])
+
+
+if __name__ == "__main__":
+    main()

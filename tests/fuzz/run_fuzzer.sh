@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Runs one libFuzzer target for a while, then merges what it found into its committed corpus.
+#   tests/fuzz/run_fuzzer.sh TARGET SECONDS [extra libFuzzer flags...]
+# TARGET is the corpus folder name (pcap_reader, candump, ...); the binary is
+# $ARMAP_FUZZ_BUILD/tests/fuzz/fuzz_TARGET (default build-fuzz, see README.md). The run's log and
+# any crash-* artifacts go to $ARMAP_FUZZ_WORK/TARGET (default /tmp/armap-fuzz/TARGET).
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+target=$1
+seconds=$2
+shift 2
+build=${ARMAP_FUZZ_BUILD:-$here/../../build-fuzz}
+work=${ARMAP_FUZZ_WORK:-/tmp/armap-fuzz}/$target
+corpus=$here/corpus/$target
+bin=$build/tests/fuzz/fuzz_$target
+[[ -x $bin ]] || { echo "run_fuzzer: $bin not built (see tests/fuzz/README.md)" >&2; exit 2; }
+mkdir -p "$work/grown"
+cd "$work"
+# One process (the machine's cores are shared); rss limit as the project's fuzz policy says.
+set +e
+"$bin" -max_total_time="$seconds" -rss_limit_mb=2048 -print_final_stats=1 "$@" \
+  "$work/grown" "$corpus" 2>&1 | tee "$work/run.log" | grep -E "^#[0-9]+.*(pulse|DONE)|ERROR|SUMMARY|stat::" || true
+status=${PIPESTATUS[0]}
+set -e
+# Minimise: keep only inputs that add coverage, into a fresh folder; copy it over the corpus after
+# looking at it (git diff --stat shows what changed).
+rm -rf "$work/merged"
+mkdir -p "$work/merged"
+"$bin" -merge=1 -rss_limit_mb=2048 "$work/merged" "$corpus" "$work/grown" > "$work/merge.log" 2>&1
+tail -1 "$work/merge.log"
+echo "run_fuzzer: $target exit status $status; merged corpus in $work/merged ($(ls "$work/merged" | wc -l) files, $(du -sk "$work/merged" | cut -f1) KiB)"
+exit "$status"
