@@ -1,1 +1,4 @@
 # tests of drivers/xsens
+armap_test(test_xsens_mtdata2_golden SOURCES mtdata2_golden_test.cpp DEPS armap_drivers_xsens)
+armap_test(test_xsens_mtdata2_hostile SOURCES mtdata2_hostile_test.cpp DEPS armap_drivers_xsens)
+armap_test(test_xsens_mtdata2_allocation SOURCES mtdata2_allocation_test.cpp counting_allocator.cpp DEPS armap_drivers_xsens)
