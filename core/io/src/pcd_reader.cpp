@@ -29,27 +29,12 @@ struct Field {
   std::size_t offset = 0;
 };
 
+// The scalar a TYPE letter and SIZE declare; nothing for other combinations (F with SIZE 2, U with SIZE 3).
 std::optional<ScalarType> pcd_type(char type, std::size_t size) {
-  switch (type) {
-    case 'F':
-      if (size == 4) return ScalarType::kF32;
-      if (size == 8) return ScalarType::kF64;
-      return std::nullopt;
-    case 'I':
-      if (size == 1) return ScalarType::kI8;
-      if (size == 2) return ScalarType::kI16;
-      if (size == 4) return ScalarType::kI32;
-      if (size == 8) return ScalarType::kI64;
-      return std::nullopt;
-    case 'U':
-      if (size == 1) return ScalarType::kU8;
-      if (size == 2) return ScalarType::kU16;
-      if (size == 4) return ScalarType::kU32;
-      if (size == 8) return ScalarType::kU64;
-      return std::nullopt;
-    default:
-      return std::nullopt;
+  for (const ScalarType t : detail::kScalarTypes) {
+    if (detail::pcd_type_letter(t) == type && detail::scalar_size(t) == size) return t;
   }
+  return std::nullopt;
 }
 
 class PcdReader {

@@ -50,14 +50,9 @@ struct Element {
 };
 
 std::optional<ScalarType> ply_type(std::string_view t) {
-  if (t == "char" || t == "int8") return ScalarType::kI8;
-  if (t == "uchar" || t == "uint8") return ScalarType::kU8;
-  if (t == "short" || t == "int16") return ScalarType::kI16;
-  if (t == "ushort" || t == "uint16") return ScalarType::kU16;
-  if (t == "int" || t == "int32") return ScalarType::kI32;
-  if (t == "uint" || t == "uint32") return ScalarType::kU32;
-  if (t == "float" || t == "float32") return ScalarType::kF32;
-  if (t == "double" || t == "float64") return ScalarType::kF64;
+  for (const detail::PlyTypeName& n : detail::kPlyTypeNames) {
+    if (t == n.name || t == n.alias) return n.type;
+  }
   return std::nullopt;
 }
 

@@ -34,6 +34,53 @@ constexpr std::size_t scalar_size(ScalarType t) {
 
 constexpr bool scalar_is_float(ScalarType t) { return t == ScalarType::kF32 || t == ScalarType::kF64; }
 
+inline constexpr ScalarType kScalarTypes[] = {ScalarType::kI8,  ScalarType::kU8,  ScalarType::kI16, ScalarType::kU16,
+                                              ScalarType::kI32, ScalarType::kU32, ScalarType::kI64, ScalarType::kU64,
+                                              ScalarType::kF32, ScalarType::kF64};
+
+// PCD's TYPE letter (PCL's PCD v0.7 format): F floating point, I signed, U unsigned integer; the
+// SIZE field says how wide.
+constexpr char pcd_type_letter(ScalarType t) {
+  switch (t) {
+    case ScalarType::kF32:
+    case ScalarType::kF64:
+      return 'F';
+    case ScalarType::kI8:
+    case ScalarType::kI16:
+    case ScalarType::kI32:
+    case ScalarType::kI64:
+      return 'I';
+    case ScalarType::kU8:
+    case ScalarType::kU16:
+    case ScalarType::kU32:
+    case ScalarType::kU64:
+      return 'U';
+  }
+  return '?';
+}
+
+// PLY's type names: the original name, which is what we write, and the sized alias other writers
+// use. PLY has no 64-bit integers.
+struct PlyTypeName {
+  std::string_view name;
+  std::string_view alias;
+  ScalarType type;
+};
+inline constexpr PlyTypeName kPlyTypeNames[] = {
+    {"char", "int8", ScalarType::kI8},      {"uchar", "uint8", ScalarType::kU8},
+    {"short", "int16", ScalarType::kI16},   {"ushort", "uint16", ScalarType::kU16},
+    {"int", "int32", ScalarType::kI32},     {"uint", "uint32", ScalarType::kU32},
+    {"float", "float32", ScalarType::kF32}, {"double", "float64", ScalarType::kF64},
+};
+
+// The name we write for t ("" for the 64-bit integers, which PLY cannot declare).
+constexpr std::string_view ply_type_name(ScalarType t) {
+  for (const PlyTypeName& n : kPlyTypeNames) {
+    if (n.type == t) return n.name;
+  }
+  return {};
+}
+
 // The value at p as a double (exact for every type but 64-bit integers above 2^53).
 inline double load_scalar(ScalarType t, const std::uint8_t* p, bool big_endian) {
   switch (t) {
