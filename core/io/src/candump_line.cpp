@@ -1,5 +1,6 @@
 #include "armap/io/candump_line.hpp"
 
+#include <limits>
 #include <stdexcept>
 
 namespace armap::io {
@@ -112,6 +113,10 @@ bool parse_candump_line(std::string_view line, CanLogRecord& out, std::string* w
     ++i;
   }
   if (i == sec_start) return fail(why, "timestamp: expected digits after '('");
+  // Host time is int64 nanoseconds: seconds past 9223372036 (the year 2262) do not fit.
+  if (sec > std::numeric_limits<std::int64_t>::max() / kNsPerSecond - 1) {
+    return fail(why, "timestamp seconds beyond 9223372035 (year 2262) do not fit int64 nanoseconds");
+  }
   if (i >= line.size() || line[i] != '.') return fail(why, "timestamp: expected '.' after the seconds");
   ++i;
   std::int64_t frac_ns = 0;

@@ -103,6 +103,7 @@ TEST(CandumpLine, MalformedLinesSayWhy) {
       {"1700000000.123456) can0 080#00", "expected '(' and a timestamp"},
       {"(abc.123456) can0 080#00", "expected digits after '('"},
       {"(1700000000123456) can0 080#00", "seconds have more than 10 digits"},
+      {"(9999999999.000000) can0 080#00", "do not fit int64 nanoseconds"},  // fuzz finding: overflowed
       {"(1700000000,123456) can0 080#00", "expected '.' after the seconds"},
       {"(1700000000.) can0 080#00", "expected digits after '.'"},
       {"(1700000000.123456 can0 080#00", "expected ')'"},
