@@ -18,6 +18,7 @@ armap_library(armap_io
     src/tum_writer.cpp
     src/point_cloud.cpp
     src/cloud_fields.cpp
+    src/cloud_writer.cpp
     src/ply_reader.cpp
     src/ply_writer.cpp
     src/pcd_reader.cpp

@@ -1,51 +1,61 @@
-// Internal: the buffered output both cloud writers use (one write call per MiB, not per value).
+// Internal: what both cloud writers share: which columns a cloud is written with, the per-point
+// rows in text or binary, and the buffered output (one write call per MiB, not per value).
 #pragma once
 
 #include <cstdint>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "armap/io/byte_order.hpp"
 #include "armap/io/file_handle.hpp"
-#include "armap/io/io_error.hpp"
 #include "armap/io/point_cloud.hpp"
-#include "text_format.hpp"
+#include "scalar_type.hpp"
 
 namespace armap::io::detail {
 
+// One value per point as it is written: its name in each format and its stored type.
+struct CloudColumn {
+  std::string_view pcd_name;  // PCL's names (normal_x ...)
+  std::string_view ply_name;  // the names PLY tools expect (nx ...)
+  ScalarType type;
+};
+
 class CloudOutput {
  public:
-  CloudOutput(const std::string& path, const PointCloud& cloud) {
-    if (std::string why = point_cloud_problem(cloud); !why.empty()) throw IoError(path, "cannot write cloud: " + why);
-    file_ = FileHandle(path, FileHandle::Mode::kCreate);
-    buf_.reserve(kFlushAt + 256);
-  }
+  // Checks the cloud before the file is created (a bad cloud leaves no file behind). `cloud` must
+  // outlive this object.
+  CloudOutput(const std::string& path, const PointCloud& cloud);
 
+  // The columns in the order every point stores them: x y z, then whichever of the normals,
+  // intensity, ring and time the cloud carries.
+  const std::vector<CloudColumn>& columns() const { return columns_; }
+
+  // The header goes here before write_points_and_close().
   std::string& text() { return buf_; }
-  void maybe_flush() {
-    if (buf_.size() >= kFlushAt) flush();
-  }
-  void flush() {
-    file_.write(buf_.data(), buf_.size());
-    buf_.clear();
-  }
-  void close() {
-    flush();
-    file_.close();
-  }
 
-  void f32(float v, bool big) { scalar<4>(big ? store_be32 : store_le32, std::bit_cast<std::uint32_t>(v)); }
-  void f64(double v, bool big) { scalar<8>(big ? store_be64 : store_le64, std::bit_cast<std::uint64_t>(v)); }
-  void u16(std::uint16_t v, bool big) { scalar<2>(big ? store_be16 : store_le16, v); }
+  // Appends every point in column order, as one text line of shortest round-trip numbers or as one
+  // packed binary record, and closes the file.
+  void write_points_and_close(bool ascii, bool big_endian);
 
  private:
-  template <std::size_t N, typename Store, typename T>
-  void scalar(Store store, T v) {
+  void ascii_row(std::size_t i);
+  void binary_row(std::size_t i, bool big_endian);
+  void f32(float v, bool big) { scalar<4>(big ? store_be_f32 : store_le_f32, v); }
+  void f64(double v, bool big) { scalar<8>(big ? store_be_f64 : store_le_f64, v); }
+  void u16(std::uint16_t v, bool big) { scalar<2>(big ? store_be16 : store_le16, v); }
+  template <std::size_t N, typename T>
+  void scalar(void (*store)(std::uint8_t*, T), T v) {
     std::uint8_t b[N];
     store(b, v);
     buf_.append(reinterpret_cast<const char*>(b), N);
   }
+  void flush();
 
   static constexpr std::size_t kFlushAt = std::size_t{1} << 20;
+  const PointCloud& cloud_;
+  bool normals_, intensity_, ring_, time_;  // columns_, ascii_row and binary_row follow these
+  std::vector<CloudColumn> columns_;
   FileHandle file_;
   std::string buf_;
 };
