@@ -2,10 +2,8 @@
 #include <string>
 #include <vector>
 
-#include "armap/io/io_error.hpp"
 #include "armap/io/pcd.hpp"
-#include "buffered_reader.hpp"
-#include "cloud_fields.hpp"
+#include "cloud_reader.hpp"
 #include "scalar_type.hpp"
 #include "text_format.hpp"
 #include "text_tokens.hpp"
@@ -37,10 +35,9 @@ std::optional<ScalarType> pcd_type(char type, std::size_t size) {
   return std::nullopt;
 }
 
-class PcdReader {
+class PcdReader : detail::CloudFileReader {
  public:
-  explicit PcdReader(const std::string& path)
-      : path_(path), in_(FileHandle(path, FileHandle::Mode::kRead), std::size_t{1} << 20) {}
+  explicit PcdReader(const std::string& path) : CloudFileReader(path, "point") {}
 
   PointCloud read() {
     read_header();
@@ -53,8 +50,6 @@ class PcdReader {
   }
 
  private:
-  [[noreturn]] void header_error(const std::string& what) { throw IoError::at_line(path_, line_, what); }
-
   std::uint64_t header_count(std::string_view what) {
     std::uint64_t n = 0;
     if (tokens_.size() != 2 || !detail::parse_u64(tokens_[1], n)) {
@@ -64,8 +59,7 @@ class PcdReader {
   }
 
   void read_header() {
-    file_size_ = in_.file().size();
-    if (file_size_ == 0) throw IoError(path_, "empty file (not a PCD file)");
+    start("PCD");
     std::vector<std::string> size_text, type_text, count_text;  // tokens_ is reused per line
     std::optional<std::uint64_t> width, height, points;
     bool have_fields = false;
@@ -170,17 +164,9 @@ class PcdReader {
     }
   }
 
-  std::uint64_t bytes_left() const { return file_size_ - std::min(file_size_, in_.offset()); }
-
   [[noreturn]] void truncated(std::uint64_t complete) {
     throw IoError(path_, std::string(binary_ ? "binary" : "ascii") + " data truncated: " + std::to_string(complete) +
                              " of " + std::to_string(points_) + " points complete");
-  }
-
-  void commit(std::uint64_t index) {
-    if (std::string why = builder_.commit(); !why.empty()) {
-      throw IoError(path_, "point " + std::to_string(index) + ": " + why);
-    }
   }
 
   void read_binary() {
@@ -235,16 +221,10 @@ class PcdReader {
     }
   }
 
-  std::string path_;
-  detail::BufferedReader in_;
-  std::vector<std::string_view> tokens_;
   std::vector<Field> fields_;
-  detail::CloudBuilder builder_;
   std::size_t stride_ = 0;
   std::size_t values_per_point_ = 0;
   std::uint64_t points_ = 0;
-  std::uint64_t line_ = 0;
-  std::uint64_t file_size_ = 0;
   bool binary_ = false;
 };
 

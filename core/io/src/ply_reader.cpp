@@ -2,10 +2,8 @@
 #include <string>
 #include <vector>
 
-#include "armap/io/io_error.hpp"
 #include "armap/io/ply.hpp"
-#include "buffered_reader.hpp"
-#include "cloud_fields.hpp"
+#include "cloud_reader.hpp"
 #include "scalar_type.hpp"
 #include "text_format.hpp"
 #include "text_tokens.hpp"
@@ -56,10 +54,9 @@ std::optional<ScalarType> ply_type(std::string_view t) {
   return std::nullopt;
 }
 
-class PlyReader {
+class PlyReader : detail::CloudFileReader {
  public:
-  explicit PlyReader(const std::string& path)
-      : path_(path), in_(FileHandle(path, FileHandle::Mode::kRead), std::size_t{1} << 20) {}
+  explicit PlyReader(const std::string& path) : CloudFileReader(path, "vertex") {}
 
   PointCloud read() {
     read_header();
@@ -95,11 +92,8 @@ class PlyReader {
   }
 
  private:
-  [[noreturn]] void header_error(const std::string& what) { throw IoError::at_line(path_, line_, what); }
-
   void read_header() {
-    file_size_ = in_.file().size();
-    if (file_size_ == 0) throw IoError(path_, "empty file (not a PLY file)");
+    start("PLY");
     std::string_view line;
     bool have_format = false;
     for (;;) {
@@ -173,8 +167,6 @@ class PlyReader {
     if (!have_format) throw IoError::at_line(path_, line_, "header has no 'format' line");
   }
 
-  std::uint64_t bytes_left() const { return file_size_ - std::min(file_size_, in_.offset()); }
-
   [[noreturn]] void truncated(const Element& e, std::uint64_t complete) {
     const char* kind = encoding_ == Encoding::kAscii ? "ascii" : "binary";
     throw IoError(path_, std::string(kind) + " data of element '" + e.name +
@@ -235,12 +227,6 @@ class PlyReader {
     }
     for (std::uint64_t i = 0; i < e.count; ++i) {
       if (!read_variable_instance(e, false)) truncated(e, i);
-    }
-  }
-
-  void commit(std::uint64_t index) {
-    if (std::string why = builder_.commit(); !why.empty()) {
-      throw IoError(path_, "vertex " + std::to_string(index) + ": " + why);
     }
   }
 
@@ -319,14 +305,8 @@ class PlyReader {
     }
   }
 
-  std::string path_;
-  detail::BufferedReader in_;
-  std::vector<std::string_view> tokens_;
   std::vector<Element> elements_;
-  detail::CloudBuilder builder_;
   Encoding encoding_ = Encoding::kAscii;
-  std::uint64_t line_ = 0;
-  std::uint64_t file_size_ = 0;
 };
 
 }  // namespace
