@@ -1,2 +1,6 @@
 # tests of drivers/timeserver
 armap_test(test_timeserver_codec SOURCES ts_codec_test.cpp DEPS armap_drivers_timeserver armap_sim_sensors)
+armap_test(test_timeserver_unix_transport SOURCES unix_can_transport_test.cpp DEPS armap_drivers_timeserver)
+armap_test(test_timeserver_socketcan SOURCES socketcan_transport_test.cpp DEPS armap_drivers_timeserver)
+armap_test(test_timeserver_can_log SOURCES can_log_frames_test.cpp DEPS armap_drivers_timeserver armap_sim_sensors)
+armap_test(test_timeserver_pps_offset SOURCES pps_offset_tst_test.cpp DEPS armap_drivers_timeserver armap_sim_sensors)

@@ -7,6 +7,8 @@
 // Addresses are file-system paths, or Linux abstract names written with a leading '@'. The socket
 // binds its own address (removing a stale socket file first) and sends to the peer's address on
 // every send, so either side may start first; while the peer is absent send() reports kWouldBlock.
+// A receiver holds at most net.unix.max_dgram_qlen datagrams (10 by default); a sender that runs
+// ahead of its reader sees kWouldBlock, never a silent drop (tested), so a replayer must retry.
 #pragma once
 
 #include <memory>
