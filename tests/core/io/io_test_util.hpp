@@ -1,16 +1,22 @@
-// Helpers shared by the armap_io tests: a scratch directory, whole-file I/O, the real-data folder.
+// Helpers shared by the armap_io tests: a scratch directory, whole-file I/O, the real-data folder,
+// the message a reader throws, and the sample cloud and comparison of the PLY and PCD tests.
 #pragma once
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
+
+#include "armap/io/io_error.hpp"
+#include "armap/io/point_cloud.hpp"
 
 namespace armap::io::test {
 
@@ -53,6 +59,54 @@ inline std::vector<std::uint8_t> read_file(const std::string& path) {
 inline std::string read_text(const std::string& path) {
   const auto b = read_file(path);
   return {b.begin(), b.end()};
+}
+
+// The bytes of a text header followed by a binary body.
+inline std::vector<std::uint8_t> with_header(const std::string& header, const std::vector<std::uint8_t>& body) {
+  std::vector<std::uint8_t> b(header.begin(), header.end());
+  b.insert(b.end(), body.begin(), body.end());
+  return b;
+}
+
+// The message of the IoError that read(path) throws, or "" when it reads the file cleanly.
+template <typename Read>
+std::string io_error_of(Read read, const std::string& path) {
+  try {
+    read(path);
+  } catch (const IoError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// n random points (seeded by n), with normals, intensity, ring and time when all_fields. Times are
+// epoch seconds with sub-microsecond parts and point 1 holds float extremes (denormal, -0, near
+// FLT_MAX), so a lossy text or binary path shows.
+inline PointCloud sample_cloud(std::size_t n, bool all_fields) {
+  std::mt19937 rng(static_cast<unsigned>(n));
+  std::uniform_real_distribution<float> u(-50.f, 50.f);
+  PointCloud c;
+  for (std::size_t i = 0; i < n; ++i) {
+    c.points.emplace_back(u(rng), u(rng), u(rng) * 1e-3f);
+    if (all_fields) {
+      c.normals.push_back(Eigen::Vector3f(u(rng), u(rng), u(rng)).normalized());
+      c.intensity.push_back(std::abs(u(rng)));
+      c.ring.push_back(static_cast<std::uint16_t>(i % 16));
+      c.time_s.push_back(1'700'000'000.0 + static_cast<double>(i) * 1.234567e-6);
+    }
+  }
+  if (n > 2) c.points[1] = Eigen::Vector3f(std::numeric_limits<float>::denorm_min(), -0.0f, 3.4e38f);
+  return c;
+}
+
+// Every field exactly equal: the cloud formats must keep floats bit for bit.
+inline void expect_equal(const PointCloud& a, const PointCloud& b) {
+  ASSERT_EQ(a.points.size(), b.points.size());
+  for (std::size_t i = 0; i < a.points.size(); ++i) ASSERT_EQ(a.points[i], b.points[i]) << i;
+  EXPECT_EQ(a.normals, b.normals);
+  EXPECT_EQ(a.intensity, b.intensity);
+  EXPECT_EQ(a.ring, b.ring);
+  EXPECT_EQ(a.time_s, b.time_s);
 }
 
 // The real third-party data (ARMAP_SHARED_DATA, set by armap_test), or "" when unavailable.

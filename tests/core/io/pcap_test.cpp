@@ -289,15 +289,14 @@ TEST(PcapReader, ReusesTheRecordBufferAfterWarmUp) {
 // --- hostile input ---------------------------------------------------------------------------
 
 std::string error_of(const std::string& path) {
-  try {
-    PcapReader r(path);
-    PcapRecord rec;
-    while (r.next(rec)) {
-    }
-  } catch (const IoError& e) {
-    return e.what();
-  }
-  return "";
+  return test::io_error_of(
+      [](const std::string& p) {
+        PcapReader r(p);
+        PcapRecord rec;
+        while (r.next(rec)) {
+        }
+      },
+      path);
 }
 
 TEST(PcapHostile, EmptyFile) {

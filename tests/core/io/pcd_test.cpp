@@ -14,45 +14,11 @@ namespace {
 
 using Bytes = std::vector<std::uint8_t>;
 
-PointCloud sample_cloud(std::size_t n, bool all_fields) {
-  std::mt19937 rng(static_cast<unsigned>(n + 1));
-  std::uniform_real_distribution<float> u(-80.f, 80.f);
-  PointCloud c;
-  for (std::size_t i = 0; i < n; ++i) {
-    c.points.emplace_back(u(rng), u(rng), u(rng));
-    if (all_fields) {
-      c.normals.push_back(Eigen::Vector3f(u(rng), u(rng), 1.f).normalized());
-      c.intensity.push_back(static_cast<float>(i % 256));
-      c.ring.push_back(static_cast<std::uint16_t>(i % 16));
-      c.time_s.push_back(static_cast<double>(i) * 55.5e-6);
-    }
-  }
-  return c;
-}
+using test::expect_equal;
+using test::sample_cloud;
+using test::with_header;
 
-void expect_equal(const PointCloud& a, const PointCloud& b) {
-  ASSERT_EQ(a.points.size(), b.points.size());
-  for (std::size_t i = 0; i < a.points.size(); ++i) ASSERT_EQ(a.points[i], b.points[i]) << i;
-  EXPECT_EQ(a.normals, b.normals);
-  EXPECT_EQ(a.intensity, b.intensity);
-  EXPECT_EQ(a.ring, b.ring);
-  EXPECT_EQ(a.time_s, b.time_s);
-}
-
-std::string error_of(const std::string& path) {
-  try {
-    read_pcd(path);
-  } catch (const IoError& e) {
-    return e.what();
-  }
-  return "";
-}
-
-Bytes with_header(const std::string& header, const Bytes& body) {
-  Bytes b(header.begin(), header.end());
-  b.insert(b.end(), body.begin(), body.end());
-  return b;
-}
+std::string error_of(const std::string& path) { return test::io_error_of(read_pcd, path); }
 
 std::string xyz_header(const std::string& data, std::uint64_t points) {
   return "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH " + std::to_string(points) +

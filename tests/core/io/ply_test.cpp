@@ -14,46 +14,11 @@ namespace {
 
 using Bytes = std::vector<std::uint8_t>;
 
-PointCloud sample_cloud(std::size_t n, bool all_fields) {
-  std::mt19937 rng(static_cast<unsigned>(n));
-  std::uniform_real_distribution<float> u(-50.f, 50.f);
-  PointCloud c;
-  for (std::size_t i = 0; i < n; ++i) {
-    c.points.emplace_back(u(rng), u(rng), u(rng) * 1e-3f);
-    if (all_fields) {
-      c.normals.push_back(Eigen::Vector3f(u(rng), u(rng), u(rng)).normalized());
-      c.intensity.push_back(std::abs(u(rng)));
-      c.ring.push_back(static_cast<std::uint16_t>(i % 16));
-      c.time_s.push_back(1'700'000'000.0 + static_cast<double>(i) * 1.234567e-6);
-    }
-  }
-  if (n > 2) c.points[1] = Eigen::Vector3f(std::numeric_limits<float>::denorm_min(), -0.0f, 3.4e38f);
-  return c;
-}
+using test::expect_equal;
+using test::sample_cloud;
+using test::with_header;
 
-void expect_equal(const PointCloud& a, const PointCloud& b) {
-  ASSERT_EQ(a.points.size(), b.points.size());
-  for (std::size_t i = 0; i < a.points.size(); ++i) ASSERT_EQ(a.points[i], b.points[i]) << i;
-  EXPECT_EQ(a.normals, b.normals);
-  EXPECT_EQ(a.intensity, b.intensity);
-  EXPECT_EQ(a.ring, b.ring);
-  EXPECT_EQ(a.time_s, b.time_s);
-}
-
-std::string error_of(const std::string& path) {
-  try {
-    read_ply(path);
-  } catch (const IoError& e) {
-    return e.what();
-  }
-  return "";
-}
-
-Bytes with_header(const std::string& header, const Bytes& body) {
-  Bytes b(header.begin(), header.end());
-  b.insert(b.end(), body.begin(), body.end());
-  return b;
-}
+std::string error_of(const std::string& path) { return test::io_error_of(read_ply, path); }
 
 TEST(Ply, RoundTripInEveryFormat) {
   test::TempDir dir;

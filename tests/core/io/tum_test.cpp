@@ -10,14 +10,7 @@
 namespace armap::io {
 namespace {
 
-std::string error_of(const std::string& path) {
-  try {
-    read_tum(path);
-  } catch (const IoError& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string error_of(const std::string& path) { return test::io_error_of(read_tum, path); }
 
 TumPose pose(double t, double x, double y, double z, const Eigen::Quaterniond& q) {
   return {t, Pose3d(q, Eigen::Vector3d(x, y, z))};
