@@ -1,0 +1,55 @@
+#include "armap/drivers/xsens/emulator/pseudo_terminal.hpp"
+
+#include <fcntl.h>
+#include <stdlib.h>
+#include <sys/stat.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <system_error>
+
+namespace armap::xsens::emulator {
+
+namespace {
+[[noreturn]] void fail(const std::string& what) { throw std::system_error(errno, std::generic_category(), what); }
+}  // namespace
+
+PseudoTerminal::PseudoTerminal(const std::string& link_path) : link_path_(link_path) {
+  master_ = ::posix_openpt(O_RDWR | O_NOCTTY | O_CLOEXEC);
+  if (master_ < 0) fail("posix_openpt");
+  char name[128];
+  if (::grantpt(master_) != 0 || ::unlockpt(master_) != 0 || ::ptsname_r(master_, name, sizeof name) != 0) {
+    const int err = errno;
+    ::close(master_);
+    errno = err;
+    fail("grantpt/unlockpt/ptsname");
+  }
+  slave_path_ = name;
+  ::fcntl(master_, F_SETFL, ::fcntl(master_, F_GETFL) | O_NONBLOCK);
+  slave_holder_ = ::open(name, O_RDWR | O_NOCTTY | O_CLOEXEC | O_NONBLOCK);
+  if (slave_holder_ < 0) fail("open " + slave_path_);
+  termios tio{};
+  ::tcgetattr(slave_holder_, &tio);
+  ::cfmakeraw(&tio);
+  ::tcsetattr(slave_holder_, TCSANOW, &tio);
+  const std::string tmp = link_path_ + ".new";
+  ::unlink(tmp.c_str());
+  if (::symlink(slave_path_.c_str(), tmp.c_str()) != 0) fail("symlink " + tmp);
+  if (::rename(tmp.c_str(), link_path_.c_str()) != 0) fail("rename " + tmp);
+}
+
+PseudoTerminal::~PseudoTerminal() {
+  // Unplugged: the name goes first (as udev removes it), then the line hangs up.
+  struct stat st {};
+  if (::lstat(link_path_.c_str(), &st) == 0 && S_ISLNK(st.st_mode)) {
+    char target[256];
+    const ssize_t n = ::readlink(link_path_.c_str(), target, sizeof target - 1);
+    if (n > 0 && std::string(target, static_cast<std::size_t>(n)) == slave_path_) ::unlink(link_path_.c_str());
+  }
+  if (slave_holder_ >= 0) ::close(slave_holder_);
+  if (master_ >= 0) ::close(master_);
+}
+
+}  // namespace armap::xsens::emulator
