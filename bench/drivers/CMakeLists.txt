@@ -1,1 +1,5 @@
 # Driver benchmarks, one file per driver (added by their owners below).
+# Xsens: Xbus framer + MTData2 parser throughput (MB/s, messages/s, allocations per message).
+add_executable(xsens_bench xsens_bench.cpp ${PROJECT_SOURCE_DIR}/tests/drivers/xsens/counting_allocator.cpp)
+target_link_libraries(xsens_bench PRIVATE armap_warnings armap_xsens_emulator benchmark::benchmark)
+target_compile_definitions(xsens_bench PRIVATE ARMAP_DEFAULT_SHARED_DATA="${ARMAP_SHARED_DATA}")
