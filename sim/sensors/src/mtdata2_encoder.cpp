@@ -1,8 +1,8 @@
 // MTData2 payload and Xbus framing (sensors.md §2.1, §2.4).
 #include "armap/sim/mtdata2_encoder.hpp"
 
+#include "armap/io/byte_order.hpp"
 #include "armap/sim/mti3_simulator.hpp"
-#include "byte_writer.hpp"
 
 namespace armap::sim {
 namespace {
@@ -15,14 +15,14 @@ void put_packet_header(std::vector<std::uint8_t>& out, std::uint16_t data_id, st
 
 void put_u32(std::vector<std::uint8_t>& out, std::uint32_t v) {
   std::uint8_t b[4];
-  detail::put_u32_be(b, v);
+  io::store_be32(b, v);
   out.insert(out.end(), b, b + 4);
 }
 
 void put_floats(std::vector<std::uint8_t>& out, const float* values, int n) {
   for (int i = 0; i < n; ++i) {
     std::uint8_t b[4];
-    detail::put_f32_be(b, values[i]);
+    io::store_be_f32(b, values[i]);
     out.insert(out.end(), b, b + 4);
   }
 }

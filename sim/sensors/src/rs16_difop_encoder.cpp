@@ -6,8 +6,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "armap/io/byte_order.hpp"
 #include "armap/sim/rs16_packet_encoder.hpp"
-#include "byte_writer.hpp"
 
 namespace armap::sim {
 namespace {
@@ -73,17 +73,17 @@ std::array<std::uint8_t, kRs16PacketBytes> encode_difop(const Rs16DifopContent& 
   }
   std::fill(out.begin() + kReserved4Offset, out.begin() + kTailOffset, std::uint8_t{0xFF});
 
-  detail::put_u16_be(&out[kRpmOffset], content.rpm);
+  io::store_be16(&out[kRpmOffset], content.rpm);
   std::copy(content.lidar_ip.begin(), content.lidar_ip.end(), out.begin() + kLidarIpOffset);
   std::copy(content.host_ip.begin(), content.host_ip.end(), out.begin() + kHostIpOffset);
   std::copy(content.mac.begin(), content.mac.end(), out.begin() + kMacOffset);
   // Source ports equal destination ports on this rig (rig.md), as on the real unit (2244, 2244).
-  detail::put_u16_be(&out[kMsopLocalPortOffset], content.msop_port);
-  detail::put_u16_be(&out[kMsopDestPortOffset], content.msop_port);
-  detail::put_u16_be(&out[kDifopLocalPortOffset], content.difop_port);
-  detail::put_u16_be(&out[kDifopDestPortOffset], content.difop_port);
-  detail::put_u16_be(&out[kFovStartOffset], content.fov_start_centideg);
-  detail::put_u16_be(&out[kFovEndOffset], content.fov_end_centideg);
+  io::store_be16(&out[kMsopLocalPortOffset], content.msop_port);
+  io::store_be16(&out[kMsopDestPortOffset], content.msop_port);
+  io::store_be16(&out[kDifopLocalPortOffset], content.difop_port);
+  io::store_be16(&out[kDifopDestPortOffset], content.difop_port);
+  io::store_be16(&out[kFovStartOffset], content.fov_start_centideg);
+  io::store_be16(&out[kFovEndOffset], content.fov_end_centideg);
   std::copy(content.top_firmware.begin(), content.top_firmware.end(), out.begin() + kTopFirmwareOffset);
   std::copy(content.bottom_firmware.begin(), content.bottom_firmware.end(), out.begin() + kBottomFirmwareOffset);
   std::copy(content.serial_number.begin(), content.serial_number.end(), out.begin() + kSerialNumberOffset);
@@ -95,14 +95,14 @@ std::array<std::uint8_t, kRs16PacketBytes> encode_difop(const Rs16DifopContent& 
   put_temperature_be(&out[kDiagTemperature4Offset], content.temperature_c + kSecondTemperatureAboveC);
   // MAN16 p.48: real-time rpm = (256 * b373 + b374) / 6.
   const long rpm6 = std::lround(content.real_time_rpm * 6.0);
-  detail::put_u16_be(&out[kRealTimeRpmOffset], static_cast<std::uint16_t>(std::clamp(rpm6, 0L, 65535L)));
+  io::store_be16(&out[kRealTimeRpmOffset], static_cast<std::uint16_t>(std::clamp(rpm6, 0L, 65535L)));
   const std::size_t n = std::min(content.gprmc.size(), kGprmcBytes);
   std::memcpy(&out[kGprmcOffset], content.gprmc.data(), n);  // zero padded like the real unit
   // 16 x 3-byte unsigned BE magnitudes in 0.0001 deg; the sign is implied by the laser index
   // (0..7 down, 8..15 up), as rs_driver and ros_rslidar read it.
   for (std::size_t i = 0; i < 16; ++i) {
     const long v = std::lround(std::fabs(content.vertical_angles_deg[i]) * 10000.0);
-    detail::put_u24_be(&out[kVerticalAnglesOffset + 3 * i], static_cast<std::uint32_t>(std::clamp(v, 0L, 0xFFFFFFL)));
+    io::store_be24(&out[kVerticalAnglesOffset + 3 * i], static_cast<std::uint32_t>(std::clamp(v, 0L, 0xFFFFFFL)));
   }
   out[kTailOffset] = 0x0F;
   out[kTailOffset + 1] = 0xF0;

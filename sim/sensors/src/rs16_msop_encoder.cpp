@@ -2,8 +2,8 @@
 #include <algorithm>
 #include <cstring>
 
+#include "armap/io/byte_order.hpp"
 #include "armap/sim/rs16_packet_encoder.hpp"
-#include "byte_writer.hpp"
 
 namespace armap::sim {
 namespace {
@@ -40,15 +40,15 @@ std::array<std::uint8_t, kRs16PacketBytes> encode_msop(const Rs16MsopContent& co
     const Rs16Block& src = content.blocks[static_cast<std::size_t>(b)];
     block[0] = 0xFF;
     block[1] = 0xEE;
-    detail::put_u16_be(block + 2, static_cast<std::uint16_t>(src.azimuth_centideg % 36000));
+    io::store_be16(block + 2, static_cast<std::uint16_t>(src.azimuth_centideg % 36000));
     for (int c = 0; c < kRs16ChannelsPerBlock; ++c) {
       std::uint8_t* ch = block + 4 + 3 * c;
       const Rs16Channel& channel = src.channels[static_cast<std::size_t>(c)];
-      detail::put_u16_be(ch, channel.distance);
+      io::store_be16(ch, channel.distance);
       ch[2] = channel.reflectivity;
     }
   }
-  detail::put_u32_be(out.data() + kIndexOffset, content.packet_index);
+  io::store_be32(out.data() + kIndexOffset, content.packet_index);
   out[kTailOffset] = 0x00;
   out[kTailOffset + 1] = 0xFF;
   return out;

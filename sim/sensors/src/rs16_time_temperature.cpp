@@ -2,8 +2,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "armap/io/byte_order.hpp"
 #include "armap/sim/rs16_packet_encoder.hpp"
-#include "byte_writer.hpp"
 
 namespace armap::sim {
 
@@ -28,8 +28,8 @@ std::array<std::uint8_t, 10> encode_rs16_time(TstUs tst_us) {
   out[3] = static_cast<std::uint8_t>(utc.hour);
   out[4] = static_cast<std::uint8_t>(utc.minute);
   out[5] = static_cast<std::uint8_t>(utc.second);
-  detail::put_u16_be(&out[6], static_cast<std::uint16_t>(utc.microsecond / 1000));
-  detail::put_u16_be(&out[8], static_cast<std::uint16_t>(utc.microsecond % 1000));
+  io::store_be16(&out[6], static_cast<std::uint16_t>(utc.microsecond / 1000));
+  io::store_be16(&out[8], static_cast<std::uint16_t>(utc.microsecond % 1000));
   return out;
 }
 

@@ -6,8 +6,8 @@
 #include <queue>
 #include <stdexcept>
 
+#include "armap/io/byte_order.hpp"
 #include "armap/sim/can_bit_timing.hpp"
-#include "byte_writer.hpp"
 
 namespace armap::sim {
 namespace {
@@ -69,14 +69,14 @@ TimeServerOutput simulate_time_server(const TimeServerSimConfig& config, TstUs t
   for (std::int64_t s = floor_div(tst_begin_us + kUsPerSecond - 1, kUsPerSecond); s * kUsPerSecond < tst_end_us; ++s) {
     const TstUs edge_us = s * kUsPerSecond;
     std::uint8_t pps[8];
-    detail::put_u64_le(pps, static_cast<std::uint64_t>(edge_us));
+    io::store_le64(pps, static_cast<std::uint64_t>(edge_us));
     add(edge_us, config.id_pps, 8, pps, false, -1);
     std::uint8_t status[8] = {};
     status[0] = kStatusGnssLocked | kStatusLidarPpsOut | kStatusCameraReady;
     status[1] = config.satellites;
     const auto uptime_s =
         config.uptime_at_start_s + static_cast<std::uint32_t>(floor_div(edge_us - tst_begin_us, kUsPerSecond));
-    detail::put_u32_le(status + 4, uptime_s);
+    io::store_le32(status + 4, uptime_s);
     add(edge_us, config.id_status, 8, status, false, -1);
   }
   // IMU pulses on the PPS grid.
@@ -85,8 +85,8 @@ TimeServerOutput simulate_time_server(const TimeServerSimConfig& config, TstUs t
        p += pulse_period_us, ++seq) {
     out.imu_pulse_tst_us.push_back(p);
     std::uint8_t data[8];
-    detail::put_u32_le(data, seq);
-    detail::put_u32_le(data + 4, static_cast<std::uint32_t>(p - floor_div(p, kUsPerSecond) * kUsPerSecond));
+    io::store_le32(data, seq);
+    io::store_le32(data + 4, static_cast<std::uint32_t>(p - floor_div(p, kUsPerSecond) * kUsPerSecond));
     add(p, config.id_imu_pulse, 8, data, false, -1);
   }
   // Camera triggers sent by the host.
@@ -131,8 +131,7 @@ TimeServerOutput simulate_time_server(const TimeServerSimConfig& config, TstUs t
       std::uint8_t data[8] = {};
       data[0] = c.capture_id;
       data[1] = c.lens_mask;
-      detail::put_u32_le(data + 4,
-                         static_cast<std::uint32_t>(fire_us - floor_div(fire_us, kUsPerSecond) * kUsPerSecond));
+      io::store_le32(data + 4, static_cast<std::uint32_t>(fire_us - floor_div(fire_us, kUsPerSecond) * kUsPerSecond));
       Pending fired;
       fired.due_us = fire_us;
       fired.order = order++;

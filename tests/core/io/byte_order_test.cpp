@@ -14,6 +14,7 @@ TEST(ByteOrder, LoadsMatchTheDefinitionOfEachByteOrder) {
   EXPECT_EQ(load_le16(b.data()), 0x0201);
   EXPECT_EQ(load_be16(b.data()), 0x0102);
   EXPECT_EQ(load_le32(b.data()), 0x04030201U);
+  EXPECT_EQ(load_be24(b.data()), 0x010203U);
   EXPECT_EQ(load_be32(b.data()), 0x01020304U);
   EXPECT_EQ(load_le64(b.data()), 0x0807060504030201ULL);
   EXPECT_EQ(load_be64(b.data()), 0x0102030405060708ULL);
@@ -22,6 +23,7 @@ TEST(ByteOrder, LoadsMatchTheDefinitionOfEachByteOrder) {
 TEST(ByteOrder, HighBitsDoNotSignExtend) {
   const std::array<std::uint8_t, 8> b{0xFF, 0xFE, 0xFD, 0xFC, 0xFB, 0xFA, 0xF9, 0xF8};
   EXPECT_EQ(load_le16(b.data()), 0xFEFF);
+  EXPECT_EQ(load_be24(b.data()), 0xFFFEFDU);
   EXPECT_EQ(load_be32(b.data()), 0xFFFEFDFCU);
   EXPECT_EQ(load_le64(b.data()), 0xF8F9FAFBFCFDFEFFULL);
 }
@@ -35,6 +37,11 @@ TEST(ByteOrder, StoresInvertLoadsAtUnalignedAddresses) {
   store_be32(buf.data() + 9, 0xA1B2C3D4U);
   EXPECT_EQ(buf[9], 0xA1);
   EXPECT_EQ(load_be32(buf.data() + 9), 0xA1B2C3D4U);
+  store_be24(buf.data() + 1, 0xFFA1B2C3U);  // only the low 24 bits are stored
+  EXPECT_EQ(buf[1], 0xA1);
+  EXPECT_EQ(buf[3], 0xC3);
+  EXPECT_EQ(buf[4], 0x55);  // untouched: the fourth byte of the le64 above
+  EXPECT_EQ(load_be24(buf.data() + 1), 0xA1B2C3U);
   store_be16(buf.data() + 13, 0xBEEF);
   store_le16(buf.data() + 15, 0xBEEF);
   EXPECT_EQ(buf[13], 0xBE);

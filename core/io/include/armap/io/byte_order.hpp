@@ -20,6 +20,11 @@ constexpr std::uint64_t load_le64(const std::uint8_t* p) {
   return static_cast<std::uint64_t>(load_le32(p)) | (static_cast<std::uint64_t>(load_le32(p + 4)) << 32);
 }
 constexpr std::uint16_t load_be16(const std::uint8_t* p) { return static_cast<std::uint16_t>((p[0] << 8) | p[1]); }
+// 24-bit fields exist on the wire (RS-16 DIFOP pitch angles, sensors.md §1.5): the low 24 bits.
+constexpr std::uint32_t load_be24(const std::uint8_t* p) {
+  return (static_cast<std::uint32_t>(p[0]) << 16) | (static_cast<std::uint32_t>(p[1]) << 8) |
+         static_cast<std::uint32_t>(p[2]);
+}
 constexpr std::uint32_t load_be32(const std::uint8_t* p) {
   return (static_cast<std::uint32_t>(p[0]) << 24) | (static_cast<std::uint32_t>(p[1]) << 16) |
          (static_cast<std::uint32_t>(p[2]) << 8) | static_cast<std::uint32_t>(p[3]);
@@ -41,6 +46,9 @@ constexpr void store_le64(std::uint8_t* p, std::uint64_t v) {
 constexpr void store_be16(std::uint8_t* p, std::uint16_t v) {
   p[0] = static_cast<std::uint8_t>(v >> 8);
   p[1] = static_cast<std::uint8_t>(v);
+}
+constexpr void store_be24(std::uint8_t* p, std::uint32_t v) {
+  for (int i = 0; i < 3; ++i) p[i] = static_cast<std::uint8_t>(v >> (8 * (2 - i)));
 }
 constexpr void store_be32(std::uint8_t* p, std::uint32_t v) {
   for (int i = 0; i < 4; ++i) p[i] = static_cast<std::uint8_t>(v >> (8 * (3 - i)));
