@@ -3,3 +3,6 @@
 add_executable(xsens_bench xsens_bench.cpp ${PROJECT_SOURCE_DIR}/tests/drivers/xsens/counting_allocator.cpp)
 target_link_libraries(xsens_bench PRIVATE armap_warnings armap_xsens_emulator benchmark::benchmark)
 target_compile_definitions(xsens_bench PRIVATE ARMAP_DEFAULT_SHARED_DATA="${ARMAP_SHARED_DATA}")
+# Time server: CAN frame decoding, µs-since-PPS -> TST per pulse, UNIX-socket transport (frames/s).
+add_executable(timeserver_bench timeserver_bench.cpp)
+target_link_libraries(timeserver_bench PRIVATE armap_warnings armap_drivers_timeserver benchmark::benchmark)
