@@ -10,3 +10,9 @@ armap_fuzz_target(fuzz_pcap_reader SOURCES pcap_reader_fuzz.cpp DEPS armap_io CO
 armap_fuzz_target(fuzz_candump SOURCES candump_fuzz.cpp DEPS armap_io CORPUS ${_fuzz_corpus}/candump
                   FINDINGS ${_fuzz_findings}/candump)
 armap_fuzz_target(fuzz_xbus_framer SOURCES xbus_framer_fuzz.cpp DEPS armap_io CORPUS ${_fuzz_corpus}/xbus_framer)
+
+# Decoders of the drivers layer.
+if(TARGET armap_drivers_xsens)
+  armap_fuzz_target(fuzz_mtdata2 SOURCES mtdata2_fuzz.cpp DEPS armap_drivers_xsens armap_io
+                    CORPUS ${_fuzz_corpus}/mtdata2)
+endif()

@@ -5,7 +5,9 @@ Seeds come only from data the repository may hold (tests/fuzz/README.md):
   - pcap_reader: the first frames of a simulated lidar.pcap (armap-sim), and a cut-off copy;
   - candump:     the first lines of a simulated can.log, and a cut-off copy;
   - xbus_framer: a few real MTData2 messages from xsens-mtig710-einride (MIT, Copyright 2020
-                 Einride AB) and from a simulated imu.xbus, each with a chunk-size byte in front.
+                 Einride AB) and from a simulated imu.xbus, each with a chunk-size byte in front;
+  - mtdata2:     the same streams with mode byte 1 (framed), and their first MTData2 payload
+                 alone with mode byte 0.
 The RS-16 washing-house capture has no licence: none of its bytes may be committed.
 
 usage: make_seed_corpora.py SIM_BUNDLE_DIR XSENS_EINRIDE_DIR OUT_CORPUS_DIR
@@ -56,7 +58,7 @@ def write(path, data):
 
 def main():
     sim, xsens, out = sys.argv[1:4]
-    for t in ("pcap_reader", "candump", "xbus_framer"):
+    for t in ("pcap_reader", "candump", "xbus_framer", "mtdata2"):
         os.makedirs(os.path.join(out, t), exist_ok=True)
 
     header, msop = pcap_frames(os.path.join(sim, "lidar.pcap"), 2, lambda p: p in (6699, 6700))
@@ -82,6 +84,16 @@ def main():
     # Garbage before a message and a message cut short: the framer's resync and tail paths.
     write(os.path.join(out, "xbus_framer", "seed-sim-garbage-tail.bin"),
           bytes([6]) + b"\x00\xfa\xff\x36" + stream[:-5])
+
+    for name in sorted(os.listdir(os.path.join(out, "xbus_framer"))):
+        with open(os.path.join(out, "xbus_framer", name), "rb") as f:
+            stream = f.read()[1:]
+        write(os.path.join(out, "mtdata2", name), b"\x01" + stream)
+        msgs = xbus_messages(stream, 1)
+        if msgs:
+            m = msgs[0]
+            h = 6 if m[3] == 0xFF else 4
+            write(os.path.join(out, "mtdata2", name.replace(".bin", "-payload.bin")), b"\x00" + m[h:-1])
 
 
 if __name__ == "__main__":

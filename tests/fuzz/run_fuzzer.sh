@@ -22,11 +22,11 @@ set +e
   "$work/grown" "$corpus" 2>&1 | tee "$work/run.log" | grep -E "^#[0-9]+.*(pulse|DONE)|ERROR|SUMMARY|stat::" || true
 status=${PIPESTATUS[0]}
 set -e
-# Minimise: keep only inputs that add coverage, into a fresh folder; copy it over the corpus after
-# looking at it (git diff --stat shows what changed).
+# Minimise: start from the committed corpus (its named seeds and reproducers stay) and add only the
+# grown inputs that bring new coverage; copy the result over the corpus after looking at it.
 rm -rf "$work/merged"
-mkdir -p "$work/merged"
-"$bin" -merge=1 -rss_limit_mb=2048 "$work/merged" "$corpus" "$work/grown" > "$work/merge.log" 2>&1
+cp -r "$corpus" "$work/merged"
+"$bin" -merge=1 -rss_limit_mb=2048 "$work/merged" "$work/grown" > "$work/merge.log" 2>&1
 tail -1 "$work/merge.log"
 echo "run_fuzzer: $target exit status $status; merged corpus in $work/merged ($(ls "$work/merged" | wc -l) files, $(du -sk "$work/merged" | cut -f1) KiB)"
 exit "$status"
