@@ -10,6 +10,7 @@ packages=(
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libpcap-dev libembree-dev libusb-1.0-0-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  libsqlite3-dev  # robosense foreign-lidar test reads the Helios-16P ROS 2 bag
   # third-party tools the tests check our files with
   can-utils tshark
 )

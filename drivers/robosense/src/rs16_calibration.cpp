@@ -1,6 +1,5 @@
 #include "armap/drivers/robosense/rs16_calibration.hpp"
 
-#include <algorithm>
 #include <numeric>
 
 namespace armap::robosense {
@@ -18,11 +17,18 @@ const char* to_string(AngleSource source) {
 }
 
 std::array<std::uint16_t, 16> rings_by_vertical_angle(const std::array<double, 16>& vertical_rad) {
+  // Insertion sort (stable): std::stable_sort takes a heap buffer, and this runs on every DIFOP.
   std::array<int, 16> order{};
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-    return vertical_rad[static_cast<std::size_t>(a)] < vertical_rad[static_cast<std::size_t>(b)];
-  });
+  for (std::size_t i = 1; i < order.size(); ++i) {
+    const int v = order[i];
+    std::size_t j = i;
+    for (; j > 0 && vertical_rad[static_cast<std::size_t>(v)] < vertical_rad[static_cast<std::size_t>(order[j - 1])];
+         --j) {
+      order[j] = order[j - 1];
+    }
+    order[j] = v;
+  }
   std::array<std::uint16_t, 16> ring{};
   for (std::size_t rank = 0; rank < 16; ++rank) {
     ring[static_cast<std::size_t>(order[rank])] = static_cast<std::uint16_t>(rank);

@@ -2,3 +2,10 @@
 armap_test(robosense_msop_packet_test SOURCES msop_packet_test.cpp DEPS armap_drivers_robosense)
 armap_test(robosense_difop_packet_test SOURCES difop_packet_test.cpp DEPS armap_drivers_robosense)
 armap_test(robosense_msop_decoder_test SOURCES msop_decoder_test.cpp DEPS armap_drivers_robosense)
+armap_test(robosense_real_capture_test SOURCES rs16_real_capture_test.cpp DEPS armap_drivers_robosense)
+# Reads the Helios-16P ROS 2 bag (sqlite); libsqlite3-dev is in scripts/install-deps.sh.
+find_package(SQLite3 REQUIRED)
+armap_test(robosense_foreign_lidar_test SOURCES foreign_lidar_test.cpp DEPS armap_drivers_robosense SQLite::SQLite3)
+armap_test(robosense_scan_assembler_test SOURCES scan_assembler_test.cpp DEPS armap_drivers_robosense)
+armap_test(robosense_stream_test SOURCES rs16_stream_test.cpp DEPS armap_drivers_robosense)
+armap_test(robosense_allocation_test SOURCES rs16_allocation_test.cpp DEPS armap_drivers_robosense)
