@@ -13,6 +13,7 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "armap/io/io_error.hpp"
@@ -126,6 +127,21 @@ inline std::vector<std::uint8_t> random_bytes(std::mt19937_64& rng, std::size_t 
   std::vector<std::uint8_t> v(n);
   for (auto& b : v) b = static_cast<std::uint8_t>(rng());
   return v;
+}
+
+// A damaged text-header file for the hostile-input tests: `header` with one byte overwritten one
+// time in three, then fewer than max_body random bytes, mapped onto `alphabet` unless it is empty
+// (so that a text body is mostly digits and separators).
+inline std::vector<std::uint8_t> damaged_file(std::mt19937_64& rng, const std::string& header, std::size_t max_body,
+                                              std::string_view alphabet) {
+  std::vector<std::uint8_t> b(header.begin(), header.end());
+  if (rng() % 3 == 0) b[rng() % b.size()] = static_cast<std::uint8_t>(rng());
+  std::vector<std::uint8_t> body = random_bytes(rng, rng() % max_body);
+  if (!alphabet.empty()) {
+    for (auto& ch : body) ch = static_cast<std::uint8_t>(alphabet[ch % alphabet.size()]);
+  }
+  b.insert(b.end(), body.begin(), body.end());
+  return b;
 }
 
 // Runs a command, returning its exit status and standard output.

@@ -240,13 +240,7 @@ TEST(PcdHostile, RandomInputNeverCrashes) {
     } else {
       const bool ascii = i % 4 == 1;
       const std::string h = xyz_header(ascii ? "ascii" : "binary", 1 + rng() % 5);
-      b.assign(h.begin(), h.end());
-      if (rng() % 3 == 0) b[rng() % b.size()] = static_cast<std::uint8_t>(rng());
-      Bytes body = test::random_bytes(rng, rng() % 80);
-      if (ascii) {
-        for (auto& ch : body) ch = static_cast<std::uint8_t>("0123456789 .-\nnae"[ch % 17]);
-      }
-      b.insert(b.end(), body.begin(), body.end());
+      b = test::damaged_file(rng, h, 80, ascii ? "0123456789 .-\nnae" : "");
     }
     test::write_file(path, b);
     try {

@@ -313,13 +313,7 @@ TEST(PlyHostile, RandomInputNeverCrashes) {
       b = test::random_bytes(rng, rng() % 400);
     } else {
       const std::string& h = headers[i % 2 == 1 ? 0 : rng() % headers.size()];
-      b.assign(h.begin(), h.end());
-      if (rng() % 3 == 0) b[rng() % b.size()] = static_cast<std::uint8_t>(rng());
-      Bytes body = test::random_bytes(rng, rng() % 200);
-      if (h.find("ascii") != std::string::npos) {
-        for (auto& c : body) c = static_cast<std::uint8_t>("0123456789 .-\n"[c % 14]);
-      }
-      b.insert(b.end(), body.begin(), body.end());
+      b = test::damaged_file(rng, h, 200, h.find("ascii") != std::string::npos ? "0123456789 .-\n" : "");
     }
     test::write_file(path, b);
     try {
