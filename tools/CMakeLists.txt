@@ -2,3 +2,4 @@
 armap_tool(armap-sim SOURCES armap-sim/main.cpp DEPS armap_sim_scan)
 armap_tool(armap-bundle SOURCES armap-bundle/main.cpp DEPS armap_bundle)
 armap_tool(armap-mti3-emulator SOURCES armap-mti3-emulator/main.cpp DEPS armap_xsens_emulator)
+armap_tool(armap-decode SOURCES armap-decode/main.cpp DEPS armap_drivers_robosense armap_bundle armap_io)
