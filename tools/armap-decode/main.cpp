@@ -65,7 +65,9 @@ class Decoder {
         }
         break;
       }
-      case rs::LidarDatagramKind::kOther: ++other_datagrams_; break;
+      case rs::LidarDatagramKind::kOther:
+        ++other_datagrams_;
+        break;
     }
     drain();
   }
@@ -143,9 +145,10 @@ class Decoder {
                   armap::format_iso8601(scan_.stamp_tst_us).c_str(), n, scan_.packets, scan_.lost_packets,
                   info_.first_azimuth_cdeg * 0.01, info_.last_azimuth_cdeg * 0.01,
                   scan_.complete ? "complete" : "PARTIAL",
-                  info_.ended_by_break ? " (break)" : (!info_.started_at_cut ? " (started mid-rotation)"
-                                                       : !info_.ended_at_cut ? " (ended mid-rotation)"
-                                                                             : ""));
+                  info_.ended_by_break ? " (break)"
+                                       : (!info_.started_at_cut ? " (started mid-rotation)"
+                                          : !info_.ended_at_cut ? " (ended mid-rotation)"
+                                                                : ""));
     }
     ++written_;
   }
