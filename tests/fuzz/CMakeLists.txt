@@ -16,3 +16,11 @@ if(TARGET armap_drivers_xsens)
   armap_fuzz_target(fuzz_mtdata2 SOURCES mtdata2_fuzz.cpp DEPS armap_drivers_xsens armap_io
                     CORPUS ${_fuzz_corpus}/mtdata2)
 endif()
+if(TARGET armap_drivers_robosense)
+  armap_fuzz_target(fuzz_rs16 SOURCES rs16_fuzz.cpp DEPS armap_drivers_robosense armap_config armap_io
+                    CORPUS ${_fuzz_corpus}/rs16)
+endif()
+if(TARGET armap_drivers_timeserver)
+  armap_fuzz_target(fuzz_ts_codec SOURCES ts_codec_fuzz.cpp DEPS armap_drivers_timeserver armap_io
+                    CORPUS ${_fuzz_corpus}/ts_codec)
+endif()

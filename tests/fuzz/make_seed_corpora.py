@@ -7,7 +7,9 @@ Seeds come only from data the repository may hold (tests/fuzz/README.md):
   - xbus_framer: a few real MTData2 messages from xsens-mtig710-einride (MIT, Copyright 2020
                  Einride AB) and from a simulated imu.xbus, each with a chunk-size byte in front;
   - mtdata2:     the same streams with mode byte 1 (framed), and their first MTData2 payload
-                 alone with mode byte 0.
+                 alone with mode byte 0;
+  - rs16:        simulated RS-16 packets: one MSOP, one DIFOP, and a DIFOP + 3 MSOP stream;
+  - ts_codec:    the simulated can.log lines as binary frames (mode 0) and as text (mode 1).
 The RS-16 washing-house capture has no licence: none of its bytes may be committed.
 
 usage: make_seed_corpora.py SIM_BUNDLE_DIR XSENS_EINRIDE_DIR OUT_CORPUS_DIR
@@ -58,7 +60,7 @@ def write(path, data):
 
 def main():
     sim, xsens, out = sys.argv[1:4]
-    for t in ("pcap_reader", "candump", "xbus_framer", "mtdata2"):
+    for t in ("pcap_reader", "candump", "xbus_framer", "mtdata2", "rs16", "ts_codec"):
         os.makedirs(os.path.join(out, t), exist_ok=True)
 
     header, msop = pcap_frames(os.path.join(sim, "lidar.pcap"), 2, lambda p: p in (6699, 6700))
@@ -72,6 +74,30 @@ def main():
     log = b"\n".join(lines) + b"\n"
     write(os.path.join(out, "candump", "seed-sim-can.log"), log)
     write(os.path.join(out, "candump", "seed-sim-can-cut.log"), log[:-9])
+
+    # ts_codec: "(sec.usec) can0 ID#DATA" -> can_id u32 LE, DLC, 8 data bytes.
+    binary = b""
+    for line in lines:
+        if not line:
+            continue
+        ident, data = line.split(b" ")[2].split(b"#")
+        payload = bytes.fromhex(data.decode())
+        binary += struct.pack("<IB", int(ident, 16), len(payload)) + payload.ljust(8, b"\x00")
+    write(os.path.join(out, "ts_codec", "seed-sim-frames.bin"), b"\x00" + binary)
+    write(os.path.join(out, "ts_codec", "seed-sim-can.log"), b"\x01" + log)
+
+    # rs16: payloads of lidar_h (MSOP 6699, DIFOP 7788); config byte: bits 5-6 = 1 (600 rpm),
+    # strongest return, low bits = mode (rs16_fuzz.cpp).
+    _, h_msop = pcap_frames(os.path.join(sim, "lidar.pcap"), 3, lambda p: p == 6699)
+    _, h_difop = pcap_frames(os.path.join(sim, "lidar.pcap"), 1, lambda p: p == 7788)
+    payload = lambda rec: rec[16 + 42:]
+    write(os.path.join(out, "rs16", "seed-sim-msop.bin"), bytes([0x20]) + payload(h_msop[0]))
+    write(os.path.join(out, "rs16", "seed-sim-difop.bin"), bytes([0x21]) + payload(h_difop[0]))
+    stream = b""
+    for kind, rec in [(1, h_difop[0])] + [(0, m) for m in h_msop]:
+        p = payload(rec)
+        stream += struct.pack("<BH", kind, len(p)) + p
+    write(os.path.join(out, "rs16", "seed-sim-stream.bin"), bytes([0x22]) + stream)
 
     for n in (1, 4):
         with open(os.path.join(xsens, str(n), "output.bin"), "rb") as f:
