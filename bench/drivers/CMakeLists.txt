@@ -6,3 +6,8 @@ target_compile_definitions(xsens_bench PRIVATE ARMAP_DEFAULT_SHARED_DATA="${ARMA
 # Time server: CAN frame decoding, µs-since-PPS -> TST per pulse, UNIX-socket transport (frames/s).
 add_executable(timeserver_bench timeserver_bench.cpp)
 target_link_libraries(timeserver_bench PRIVATE armap_warnings armap_drivers_timeserver benchmark::benchmark)
+# RoboSense RS-16: MSOP decode throughput (points/s, one core), stream with scan assembly, allocations per packet.
+add_executable(robosense_bench robosense_bench.cpp ${PROJECT_SOURCE_DIR}/tests/drivers/robosense/counting_allocator.cpp)
+target_include_directories(robosense_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/drivers/robosense)
+target_link_libraries(robosense_bench PRIVATE armap_warnings armap_drivers_robosense benchmark::benchmark)
+target_compile_definitions(robosense_bench PRIVATE ARMAP_DEFAULT_SHARED_DATA="${ARMAP_SHARED_DATA}")

@@ -3,29 +3,12 @@
 // scans recycled through take_scan().
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 #include <numbers>
 
 #include "armap/drivers/robosense/rs16_stream.hpp"
+#include "counting_allocator.hpp"
 #include "pcap_payloads.hpp"
 #include "rs16_test_packets.hpp"
-
-namespace {
-std::atomic<std::uint64_t> g_allocations{0};
-}
-
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace armap::robosense {
 namespace {
@@ -57,14 +40,14 @@ TEST(Rs16Allocation, SyntheticStreamSteadyStateAllocatesNothing) {
   std::uint64_t during = 0;
   std::size_t scans = 0;
   for (std::size_t i = 0; i < packets.size(); ++i) {
-    if (i == 75 * 5) during = g_allocations.load();  // after 5 rotations of warm-up
+    if (i == 75 * 5) during = test::allocation_count();  // after 5 rotations of warm-up
     if (i % 75 == 0) {
       ASSERT_TRUE(s.on_difop(difop).ok());
     }
     ASSERT_TRUE(s.on_msop(packets[i]).ok());
     while (s.take_scan(scan)) ++scans;
   }
-  const std::uint64_t allocations = g_allocations.load() - during;
+  const std::uint64_t allocations = test::allocation_count() - during;
   EXPECT_EQ(allocations, 0u) << "over " << 75 * 15 << " packets";
   EXPECT_GE(scans, 19u);
 }
@@ -78,7 +61,7 @@ TEST(Rs16Allocation, RealCaptureSteadyStateAllocatesNothing) {
   std::uint64_t before = 0;
   std::size_t msop = 0;
   for (const auto& d : datagrams) {
-    if (msop == 75 * 5 && before == 0) before = g_allocations.load();
+    if (msop == 75 * 5 && before == 0) before = test::allocation_count();
     if (d.dst_port == 2244) {
       ASSERT_TRUE(s.on_msop(d.payload).ok());
       ++msop;
@@ -88,7 +71,7 @@ TEST(Rs16Allocation, RealCaptureSteadyStateAllocatesNothing) {
     while (s.take_scan(scan)) {
     }
   }
-  EXPECT_EQ(g_allocations.load() - before, 0u) << "over " << msop - 75 * 5 << " packets";
+  EXPECT_EQ(test::allocation_count() - before, 0u) << "over " << msop - 75 * 5 << " packets";
 }
 
 }  // namespace
