@@ -74,7 +74,7 @@ void CanRecordSocket::prepare_batch(std::size_t n) {
     h = msghdr{};
     h.msg_iov = &iov_[i];
     h.msg_iovlen = 1;
-    h.msg_control = control_[i].data();
+    h.msg_control = control_[i].bytes;
     h.msg_controllen = kControlBytes;
     msgs_[i].msg_len = 0;
   }

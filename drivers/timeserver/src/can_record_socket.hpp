@@ -46,7 +46,12 @@ class CanRecordSocket {
   std::uint32_t last_drop_counter_ = 0;
   bool have_drop_counter_ = false;
   std::array<std::array<std::uint8_t, kSlotBytes>, kBatch> slots_{};
-  std::array<std::array<std::uint8_t, kControlBytes>, kBatch> control_{};
+  // cmsghdr must be aligned (CMSG_FIRSTHDR hands out the buffer start); UBSan caught the unaligned
+  // first version. alignas on the element also pads its size, so every element is aligned.
+  struct alignas(cmsghdr) ControlBuffer {
+    std::uint8_t bytes[kControlBytes];
+  };
+  std::array<ControlBuffer, kBatch> control_{};
   std::array<iovec, kBatch> iov_{};
   std::array<mmsghdr, kBatch> msgs_{};
 };

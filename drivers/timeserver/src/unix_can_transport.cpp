@@ -59,7 +59,12 @@ UnixCanTransport::UnixCanTransport(const UnixCanOptions& options) : options_(opt
     ::close(fd);
     throw std::system_error(e, std::generic_category(), who + ": bind");
   }
-  socket_ = std::make_unique<detail::CanRecordSocket>(fd, who);
+  try {
+    socket_ = std::make_unique<detail::CanRecordSocket>(fd, who);  // closes fd if it throws
+  } catch (...) {
+    if (!is_abstract(options_.local_address)) ::unlink(options_.local_address.c_str());
+    throw;
+  }
 }
 
 UnixCanTransport::~UnixCanTransport() {
