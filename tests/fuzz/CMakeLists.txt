@@ -4,23 +4,15 @@ option(ARMAP_FUZZ "Build the libFuzzer binaries (clang, with -DARMAP_SANITIZER=a
 include(ArmapFuzz)
 
 set(_fuzz_corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
-set(_fuzz_findings ${CMAKE_CURRENT_SOURCE_DIR}/findings)
 
 armap_fuzz_target(fuzz_pcap_reader SOURCES pcap_reader_fuzz.cpp DEPS armap_io CORPUS ${_fuzz_corpus}/pcap_reader)
-armap_fuzz_target(fuzz_candump SOURCES candump_fuzz.cpp DEPS armap_io CORPUS ${_fuzz_corpus}/candump
-                  FINDINGS ${_fuzz_findings}/candump)
+armap_fuzz_target(fuzz_candump SOURCES candump_fuzz.cpp DEPS armap_io CORPUS ${_fuzz_corpus}/candump)
 armap_fuzz_target(fuzz_xbus_framer SOURCES xbus_framer_fuzz.cpp DEPS armap_io CORPUS ${_fuzz_corpus}/xbus_framer)
 
 # Decoders of the drivers layer.
-if(TARGET armap_drivers_xsens)
-  armap_fuzz_target(fuzz_mtdata2 SOURCES mtdata2_fuzz.cpp DEPS armap_drivers_xsens armap_io
-                    CORPUS ${_fuzz_corpus}/mtdata2)
-endif()
-if(TARGET armap_drivers_robosense)
-  armap_fuzz_target(fuzz_rs16 SOURCES rs16_fuzz.cpp DEPS armap_drivers_robosense armap_config armap_io
-                    CORPUS ${_fuzz_corpus}/rs16)
-endif()
-if(TARGET armap_drivers_timeserver)
-  armap_fuzz_target(fuzz_ts_codec SOURCES ts_codec_fuzz.cpp DEPS armap_drivers_timeserver armap_io
-                    CORPUS ${_fuzz_corpus}/ts_codec)
-endif()
+armap_fuzz_target(fuzz_mtdata2 SOURCES mtdata2_fuzz.cpp DEPS armap_drivers_xsens armap_io
+                  CORPUS ${_fuzz_corpus}/mtdata2)
+armap_fuzz_target(fuzz_rs16 SOURCES rs16_fuzz.cpp DEPS armap_drivers_robosense armap_config armap_io
+                  CORPUS ${_fuzz_corpus}/rs16)
+armap_fuzz_target(fuzz_ts_codec SOURCES ts_codec_fuzz.cpp DEPS armap_drivers_timeserver armap_io
+                  CORPUS ${_fuzz_corpus}/ts_codec)

@@ -66,9 +66,6 @@ void fuzz_log(std::string_view text) {
     text = nl == std::string_view::npos ? std::string_view{} : text.substr(nl + 1);
     armap::io::CanLogRecord record;
     if (!armap::io::parse_candump_line(line, record, &why)) continue;
-    // Finding in core/io kept in tests/fuzz/findings/candump: seconds past 2^63 ns overflow in
-    // parse_candump_line itself; such lines are left to that target here.
-    if (record.host_ns < 0) continue;
     LoggedCanFrame logged;
     if (!from_can_log_record(record, rig_ids(), logged, &why)) {
       FUZZ_CHECK(!why.empty());
