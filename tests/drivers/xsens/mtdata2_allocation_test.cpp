@@ -47,10 +47,8 @@ TEST(Mtdata2Allocation, SteadyStateFramingAndParsingDoNotAllocate) {
   EXPECT_EQ(during, 0u) << "allocations in 1800 steady-state messages";
   // The counter sees allocations at all (so a zero above means something).
   const std::uint64_t before = testing::allocation_count();
-  {
-    std::vector<int> probe(10);
-    EXPECT_EQ(probe.size(), 10u);
-  }
+  // A direct call: clang may elide a new-expression or a vector's allocation, never this.
+  ::operator delete(::operator new(16));
   EXPECT_GE(testing::allocation_count() - before, 1u);
 }
 

@@ -75,6 +75,19 @@ TEST(Mti3Session, NormalDeviceIsConfiguredFromTheRigFileAndStreams) {
   EXPECT_EQ(rs.session.stats().framer_garbage_bytes, 0u);
 }
 
+TEST(Mti3Session, DeviceAlreadyMeasuringIsBroughtBackToConfig) {
+  TempDir dir;
+  const std::string link = (dir.path() / "armap-imu").string();
+  // Nobody answered its WakeUp: it measures with the factory outputs (quaternion + counter).
+  Mti3Emulator emu({.link_path = link, .generate_hz = 100, .wake_up_window = 0ms});
+  ASSERT_TRUE(emu.wait_for([](const Mti3Emulator& e) { return e.messages_sent() >= 10; }, 2s));
+  RecordingSession rs(rig_session_config(link));
+  ASSERT_TRUE(rs.run_until([&] { return rs.samples.size() >= 20; }, 5s)) << rs.log();
+  EXPECT_EQ(emu.applied_outputs(), rs.session.config().outputs);
+  EXPECT_EQ(rs.session.stats().opens, 1u);
+  expect_contiguous_counters(rs.samples);
+}
+
 TEST(Mti3Session, SilentDeviceTimesOutRetriesAndKeepsTrying) {
   TempDir dir;
   const std::string link = (dir.path() / "armap-imu").string();

@@ -40,11 +40,11 @@ struct Mti3EmulatorOptions {
   std::array<std::uint8_t, 3> firmware{1, 8, 2};
   std::uint32_t firmware_build = 37;
   std::uint32_t firmware_svn = 101500;
-  bool answers = true;                        // false: a device that never says anything
+  bool answers = true;                          // false: a device that never says anything
   std::optional<std::uint8_t> error_for_mid{};  // answer this request with Error instead
-  std::uint8_t error_code = 0x21;             // invalid parameter
-  std::size_t garbage_before_answers = 0;     // random bytes in front of every answer
-  std::size_t garbage_between_messages = 0;   // random bytes in front of every generated MTData2
+  std::uint8_t error_code = 0x21;               // invalid parameter
+  std::size_t garbage_before_answers = 0;       // random bytes in front of every answer
+  std::size_t garbage_between_messages = 0;     // random bytes in front of every generated MTData2
   // > 0: in measurement, generate a sample at this rate on the emulator's own clock (as if the
   // time server pulsed SYNC_IN at that rate). 0: only pulse() / the pulse schedule send.
   double generate_hz = 0;
