@@ -11,3 +11,6 @@ add_executable(robosense_bench robosense_bench.cpp ${PROJECT_SOURCE_DIR}/tests/d
 target_include_directories(robosense_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/drivers/robosense)
 target_link_libraries(robosense_bench PRIVATE armap_warnings armap_drivers_robosense benchmark::benchmark)
 target_compile_definitions(robosense_bench PRIVATE ARMAP_DEFAULT_SHARED_DATA="${ARMAP_SHARED_DATA}")
+# Net: PcapSource read rate and UdpSource loopback burst rate (datagrams/s, one core).
+add_executable(net_bench net_bench.cpp)
+target_link_libraries(net_bench PRIVATE armap_warnings armap_drivers_net benchmark::benchmark)
