@@ -225,7 +225,7 @@ TEST(MsopDecoder, HostileContentNeverGivesBadPoints) {
       for (const LidarPoint& p : r.points) {
         ++points;
         ASSERT_TRUE(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z));
-        const double range = std::hypot(p.x, p.y, p.z);
+        const double range = std::hypot(static_cast<double>(p.x), static_cast<double>(p.y), static_cast<double>(p.z));
         ASSERT_LE(range, 150.0 + kRx + 1e-3);
         ASSERT_GE(range, 0.4 - kRx - 1e-3);
         ASSERT_LE(std::abs(p.z), 150.0 * std::sin(15.01 * kDeg) + 1e-3);
@@ -246,11 +246,11 @@ TEST(MsopDecoder, RandomBuffers) {
   std::mt19937_64 rng(7);
   const MsopDecoder d = make_decoder();
   std::vector<std::uint8_t> b(1248);
+  const std::vector<std::uint8_t> valid = test::make_msop(0, 40, 0, 1);
   int accepted = 0;
   for (int iter = 0; iter < 200000; ++iter) {
     for (auto& x : b) x = static_cast<std::uint8_t>(rng());
-    if (iter % 4 == 0)
-      std::copy(test::make_msop(0, 40, 0, 1).begin(), test::make_msop(0, 40, 0, 1).begin() + 8, b.begin());
+    if (iter % 4 == 0) std::copy(valid.begin(), valid.begin() + 8, b.begin());  // right magic, random rest
     Decoded r = run(d, b);
     if (!r.check.ok()) {
       EXPECT_EQ(r.counts.points, 0u);

@@ -395,7 +395,8 @@ TEST_F(Rs16RealCapture, MatchesIndependentReferenceAndGoldenDigest) {
       const double range = std::hypot(r.x, r.y, r.z);
       // 0.005 deg of azimuth rounding at this range, plus float rounding.
       const double tol = range * 0.005 * kDeg + 1e-5 * (1 + range);
-      const double err = std::hypot(double{p.x} - r.x, double{p.y} - r.y, double{p.z} - r.z);
+      const double err =
+          std::hypot(static_cast<double>(p.x) - r.x, static_cast<double>(p.y) - r.y, static_cast<double>(p.z) - r.z);
       worst_m = std::max(worst_m, err);
       ASSERT_LE(err, tol) << k << " range " << range;
     }

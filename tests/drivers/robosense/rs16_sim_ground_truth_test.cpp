@@ -158,7 +158,7 @@ class Rs16SimGroundTruth : public ::testing::Test {
       const double stamp_s = static_cast<double>(s.stamp_tst_us) * 1e-6;
       for (const LidarPoint& pt : s.points) {
         if (++k % 7) continue;  // every 7th point is plenty for a median
-        const Eigen::Vector3d p(pt.x, pt.y, pt.z);
+        const Eigen::Vector3d p = Eigen::Vector3f(pt.x, pt.y, pt.z).cast<double>();
         const double t_s = static_cast<double>(s.stamp_tst_us * 1000 + pt.dt_ns) * 1e-9;
         r.per_point.push_back(residual(p, t_s));
         if (stamp_s > walk_start_s) r.at_stamp.push_back(residual(p, stamp_s));
