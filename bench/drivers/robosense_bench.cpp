@@ -174,8 +174,8 @@ void BM_Inspect(benchmark::State& state) {
 }
 BENCHMARK(BM_Inspect);
 
-// The synthetic stream loops over 40 turns; the header time and counter keep rising by rebuilding
-// nothing: each lap is fed as a fresh stream segment through a new Rs16Stream only at the start.
+// 40 turns of synthetic packets fed in a loop; at each wrap the header time and the counter jump
+// back, which the stream treats as a break (one partial scan per lap, no allocation either).
 void BM_Stream(benchmark::State& state) {
   static const auto packets = synthetic_packets(75 * 40);
   config::LidarConfig lidar;
@@ -221,11 +221,7 @@ void BM_Stream(benchmark::State& state) {
     while (stream->take_scan(scan)) points += scan.points.size();
     allocations += test::allocation_count() - before;
     ++n;
-    if (++i == packets.size()) {
-      // Time runs backwards at the lap boundary: the stream sees a break and closes the scan,
-      // which is the worst case (an extra partial scan per lap) and allocates nothing either.
-      i = 0;
-    }
+    if (++i == packets.size()) i = 0;
   }
   set_counters(state, n, points);
   state.counters["allocs/packet"] = static_cast<double>(allocations) / static_cast<double>(n);
