@@ -1,3 +1,4 @@
+add_subdirectory(support)
 # tests/ mirrors the source tree: tests/core/<lib>, tests/sim/<lib>, tests/tools, tests/hil.
 add_subdirectory(core)
 add_subdirectory(core/io)

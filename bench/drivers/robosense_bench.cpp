@@ -20,7 +20,7 @@
 #include "armap/drivers/robosense/rs16_stream.hpp"
 #include "armap/io/pcap_reader.hpp"
 #include "armap/io/udp_frame.hpp"
-#include "counting_allocator.hpp"  // tests/drivers/robosense: counts operator new
+#include "armap/test/counting_allocator.hpp"  // tests/support: counts operator new
 
 namespace {
 
@@ -216,10 +216,10 @@ void BM_Stream(benchmark::State& state) {
   std::uint64_t n = 0, points = 0, allocations = 0;
   std::size_t i = 0;
   for (auto _ : state) {
-    const std::uint64_t before = test::allocation_count();
+    const std::uint64_t before = ::armap::test::allocation_count();
     stream->on_msop(packets[i]);
     while (stream->take_scan(scan)) points += scan.points.size();
-    allocations += test::allocation_count() - before;
+    allocations += ::armap::test::allocation_count() - before;
     ++n;
     if (++i == packets.size()) i = 0;
   }

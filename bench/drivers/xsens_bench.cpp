@@ -10,12 +10,12 @@
 #include <fstream>
 #include <vector>
 
-#include "../../tests/drivers/xsens/counting_allocator.hpp"
 #include "armap/drivers/xsens/emulator/mtdata2_writer.hpp"
 #include "armap/drivers/xsens/imu_sample_from_mtdata2.hpp"
 #include "armap/drivers/xsens/mtdata2_parser.hpp"
 #include "armap/io/xbus_framer.hpp"
 #include "armap/io/xbus_message.hpp"
+#include "armap/test/counting_allocator.hpp"
 
 namespace {
 
@@ -66,7 +66,7 @@ void run(benchmark::State& state, const std::vector<std::uint8_t>& bytes) {
   std::uint64_t messages = 0, samples = 0, allocations = 0;
   bool warm = false;
   for (auto _ : state) {
-    const std::uint64_t before = testing::allocation_count();
+    const std::uint64_t before = ::armap::test::allocation_count();
     for (std::size_t off = 0; off < bytes.size(); off += 256) {
       framer.push(std::span(bytes).subspan(off, std::min<std::size_t>(256, bytes.size() - off)));
       while (framer.next(msg)) {
@@ -76,7 +76,7 @@ void run(benchmark::State& state, const std::vector<std::uint8_t>& bytes) {
         ++messages;
       }
     }
-    if (warm) allocations += testing::allocation_count() - before;
+    if (warm) allocations += ::armap::test::allocation_count() - before;
     warm = true;
   }
   benchmark::DoNotOptimize(sample);

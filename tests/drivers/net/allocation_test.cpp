@@ -11,16 +11,13 @@
 #include "armap/drivers/net/pcap_source.hpp"
 #include "armap/drivers/net/udp_source.hpp"
 #include "armap/io/pcap_writer.hpp"
+#include "armap/test/counting_allocator.hpp"
 #include "loopback_sender.hpp"
-
-namespace armap::net::test {
-extern std::uint64_t g_allocations;
-}
 
 namespace armap::net {
 namespace {
 
-using test::g_allocations;
+using ::armap::test::allocation_count;
 
 TEST(NoAllocationPerDatagram, UdpSource) {
   UdpBinding b;
@@ -35,10 +32,10 @@ TEST(NoAllocationPerDatagram, UdpSource) {
   sender.send_burst(source.local_endpoint(0).port, payloads);
   DatagramBatch batch(64, 1500);
 
-  const std::uint64_t before = g_allocations;
+  const std::uint64_t before = allocation_count();
   std::size_t received = 0;
   while (received < payloads.size() && source.wait_readable(1000)) received += source.next(batch);
-  const std::uint64_t allocations = g_allocations - before;
+  const std::uint64_t allocations = allocation_count() - before;
 
   ASSERT_EQ(received + source.stats(0).kernel_drops, payloads.size());
   EXPECT_EQ(allocations, 0U) << "allocations while receiving " << received << " datagrams";
@@ -58,16 +55,16 @@ TEST(NoAllocationPerDatagram, PcapSource) {
   UdpBinding b;
   b.label = "lidar_h/msop";
   b.port = 6699;
-  const std::uint64_t before_construction = g_allocations;
+  const std::uint64_t before_construction = allocation_count();
   PcapSource source(path, {{b}, false, false});
   DatagramBatch batch(64, 1500);
   // Construction allocates (reader buffer, record buffer): proof the counter is in effect.
-  ASSERT_GT(g_allocations, before_construction);
+  ASSERT_GT(allocation_count(), before_construction);
 
-  const std::uint64_t before = g_allocations;
+  const std::uint64_t before = allocation_count();
   std::size_t received = 0;
   while (source.next(batch) > 0) received += batch.size();
-  const std::uint64_t allocations = g_allocations - before;
+  const std::uint64_t allocations = allocation_count() - before;
 
   std::filesystem::remove(path);
   EXPECT_EQ(received, 1000U);

@@ -6,7 +6,7 @@
 #include <numbers>
 
 #include "armap/drivers/robosense/rs16_stream.hpp"
-#include "counting_allocator.hpp"
+#include "armap/test/counting_allocator.hpp"
 #include "pcap_payloads.hpp"
 #include "rs16_test_packets.hpp"
 
@@ -40,14 +40,14 @@ TEST(Rs16Allocation, SyntheticStreamSteadyStateAllocatesNothing) {
   std::uint64_t during = 0;
   std::size_t scans = 0;
   for (std::size_t i = 0; i < packets.size(); ++i) {
-    if (i == 75 * 5) during = test::allocation_count();  // after 5 rotations of warm-up
+    if (i == 75 * 5) during = ::armap::test::allocation_count();  // after 5 rotations of warm-up
     if (i % 75 == 0) {
       ASSERT_TRUE(s.on_difop(difop).ok());
     }
     ASSERT_TRUE(s.on_msop(packets[i]).ok());
     while (s.take_scan(scan)) ++scans;
   }
-  const std::uint64_t allocations = test::allocation_count() - during;
+  const std::uint64_t allocations = ::armap::test::allocation_count() - during;
   EXPECT_EQ(allocations, 0u) << "over " << 75 * 15 << " packets";
   EXPECT_GE(scans, 19u);
 }
@@ -61,7 +61,7 @@ TEST(Rs16Allocation, RealCaptureSteadyStateAllocatesNothing) {
   std::uint64_t before = 0;
   std::size_t msop = 0;
   for (const auto& d : datagrams) {
-    if (msop == 75 * 5 && before == 0) before = test::allocation_count();
+    if (msop == 75 * 5 && before == 0) before = ::armap::test::allocation_count();
     if (d.dst_port == 2244) {
       ASSERT_TRUE(s.on_msop(d.payload).ok());
       ++msop;
@@ -71,7 +71,7 @@ TEST(Rs16Allocation, RealCaptureSteadyStateAllocatesNothing) {
     while (s.take_scan(scan)) {
     }
   }
-  EXPECT_EQ(test::allocation_count() - before, 0u) << "over " << msop - 75 * 5 << " packets";
+  EXPECT_EQ(::armap::test::allocation_count() - before, 0u) << "over " << msop - 75 * 5 << " packets";
 }
 
 }  // namespace

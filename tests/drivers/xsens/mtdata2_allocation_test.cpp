@@ -10,7 +10,7 @@
 #include "armap/drivers/xsens/imu_sample_from_mtdata2.hpp"
 #include "armap/drivers/xsens/mtdata2_parser.hpp"
 #include "armap/io/xbus_framer.hpp"
-#include "counting_allocator.hpp"
+#include "armap/test/counting_allocator.hpp"
 
 namespace armap::xsens {
 namespace {
@@ -31,7 +31,7 @@ TEST(Mtdata2Allocation, SteadyStateFramingAndParsingDoNotAllocate) {
   std::uint64_t during = 0;
   // Chunks of 64 bytes, as a serial read would deliver them; the first pass warms the buffers.
   for (int pass = 0; pass < 20; ++pass) {
-    const std::uint64_t before = testing::allocation_count();
+    const std::uint64_t before = ::armap::test::allocation_count();
     for (std::size_t off = 0; off < bytes.size(); off += 64) {
       framer.push(std::span(bytes).subspan(off, std::min<std::size_t>(64, bytes.size() - off)));
       while (framer.next(msg)) {
@@ -41,15 +41,15 @@ TEST(Mtdata2Allocation, SteadyStateFramingAndParsingDoNotAllocate) {
         ++messages;
       }
     }
-    if (pass > 1) during += testing::allocation_count() - before;
+    if (pass > 1) during += ::armap::test::allocation_count() - before;
   }
   EXPECT_EQ(messages, 2000u);
   EXPECT_EQ(during, 0u) << "allocations in 1800 steady-state messages";
   // The counter sees allocations at all (so a zero above means something).
-  const std::uint64_t before = testing::allocation_count();
+  const std::uint64_t before = ::armap::test::allocation_count();
   // A direct call: clang may elide a new-expression or a vector's allocation, never this.
   ::operator delete(::operator new(16));
-  EXPECT_GE(testing::allocation_count() - before, 1u);
+  EXPECT_GE(::armap::test::allocation_count() - before, 1u);
 }
 
 }  // namespace

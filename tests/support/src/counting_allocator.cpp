@@ -1,16 +1,20 @@
-// Global operator new replaced by a counting one for net_allocation_test: "no allocation per
-// datagram after construction" is a property of the whole call, library internals included, so it
-// is measured, not assumed. Its own translation unit so no malloc/free pair is inlined away.
-#include <cstdint>
+#include "armap/test/counting_allocator.hpp"
+
+#include <atomic>
 #include <cstdlib>
 #include <new>
 
-namespace armap::net::test {
-std::uint64_t g_allocations = 0;
+namespace {
+std::atomic<std::uint64_t> g_allocations{0};
 }
 
+namespace armap::test {
+std::uint64_t allocation_count() { return g_allocations.load(std::memory_order_relaxed); }
+}  // namespace armap::test
+
+// new[] and the default nothrow forms call this one, so every operator new counts once.
 void* operator new(std::size_t n) {
-  ++armap::net::test::g_allocations;
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
   throw std::bad_alloc();
 }
