@@ -18,49 +18,20 @@
 
 #include "armap/io/io_error.hpp"
 #include "armap/io/point_cloud.hpp"
+#include "armap/test/file_bytes.hpp"
+#include "armap/test/scratch_dir.hpp"
 
 namespace armap::io::test {
 
 // A fresh directory per test, removed afterwards.
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (std::filesystem::temp_directory_path() / "armap-io-XXXXXX").string();
-    if (::mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    dir_ = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(dir_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
- private:
-  std::filesystem::path dir_;
+struct TempDir : ::armap::test::ScratchDir {
+  TempDir() : ScratchDir("armap-io") {}
 };
 
-inline void write_file(const std::string& path, const std::vector<std::uint8_t>& bytes) {
-  std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  f.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-  if (!f) throw std::runtime_error("cannot write " + path);
-}
-
-inline void write_text(const std::string& path, const std::string& text) {
-  write_file(path, std::vector<std::uint8_t>(text.begin(), text.end()));
-}
-
-inline std::vector<std::uint8_t> read_file(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw std::runtime_error("cannot read " + path);
-  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
-}
-
-inline std::string read_text(const std::string& path) {
-  const auto b = read_file(path);
-  return {b.begin(), b.end()};
-}
+using ::armap::test::read_file;
+using ::armap::test::read_text;
+using ::armap::test::write_file;
+using ::armap::test::write_text;
 
 // The bytes of a text header followed by a binary body.
 inline std::vector<std::uint8_t> with_header(const std::string& header, const std::vector<std::uint8_t>& body) {

@@ -1,5 +1,5 @@
 # tests of drivers/camera
-armap_test(test_camera_capture_sequence SOURCES capture_sequence_test.cpp DEPS armap_drivers_camera)
-armap_test(test_camera_directory_backend SOURCES directory_camera_backend_test.cpp DEPS armap_drivers_camera)
+armap_test(test_camera_capture_sequence SOURCES capture_sequence_test.cpp DEPS armap_test_support armap_drivers_camera)
+armap_test(test_camera_directory_backend SOURCES directory_camera_backend_test.cpp DEPS armap_test_support armap_drivers_camera)
 armap_test(test_camera_v4l2 SOURCES v4l2_camera_test.cpp DEPS armap_drivers_camera)
 armap_test(test_camera_usb SOURCES usb_camera_link_test.cpp DEPS armap_drivers_camera)

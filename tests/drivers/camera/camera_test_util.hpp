@@ -14,27 +14,16 @@
 
 #include "armap/drivers/timeserver/ts_codec.hpp"
 #include "armap/drivers/timeserver/unix_can_transport.hpp"
+#include "armap/test/file_bytes.hpp"
+#include "armap/test/scratch_dir.hpp"
 
 namespace armap::camera::test {
 
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (std::filesystem::temp_directory_path() / "armap-cam-XXXXXX").string();
-    if (::mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    dir_ = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(dir_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  std::string path(const std::string& name = "") const { return (dir_ / name).string(); }
-
- private:
-  std::filesystem::path dir_;
+struct TempDir : ::armap::test::ScratchDir {
+  TempDir() : ScratchDir("armap-cam") {}
 };
+
+using ::armap::test::write_file;
 
 // Bytes that pass for a JPEG by their first bytes (SOI, APP0) and differ per capture and lens.
 inline std::vector<std::uint8_t> fake_jpeg(std::uint32_t capture_id, int lens, std::size_t size = 4096) {
@@ -43,13 +32,6 @@ inline std::vector<std::uint8_t> fake_jpeg(std::uint32_t capture_id, int lens, s
   b[0] = 0xFF, b[1] = 0xD8, b[2] = 0xFF, b[3] = 0xE0;
   b[size - 2] = 0xFF, b[size - 1] = 0xD9;
   return b;
-}
-
-inline void write_bytes(const std::string& path, const std::vector<std::uint8_t>& bytes) {
-  std::filesystem::create_directories(std::filesystem::path(path).parent_path());
-  std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  f.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-  if (!f) throw std::runtime_error("cannot write " + path);
 }
 
 // The board's side of the bus: sends PPS when told, and answers each trigger per `mode`.

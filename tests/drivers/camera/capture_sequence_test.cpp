@@ -50,8 +50,7 @@ class CaptureSequenceTest : public ::testing::Test {
   void write_images(std::uint32_t capture_id, std::uint8_t lens_mask) {
     for (int k = 0; k < kLensCount; ++k) {
       if ((lens_mask >> k) & 1) {
-        test::write_bytes(dir_.path(lens_image_path(capture_id, k, ImageFormat::kJpeg)),
-                          test::fake_jpeg(capture_id, k));
+        test::write_file(dir_.path(lens_image_path(capture_id, k, ImageFormat::kJpeg)), test::fake_jpeg(capture_id, k));
       }
     }
   }
@@ -195,7 +194,7 @@ TEST_F(CaptureSequenceTest, AnswerWithAnotherIdDoesNotCount) {
 
 TEST_F(CaptureSequenceTest, MissingLensImageFailsThatLens) {
   write_images(1, 0x07);  // no lens3.jpg
-  test::write_bytes(dir_.path("camera/1/lens1.jpg"), {'n', 'o', 't', ' ', 'j', 'p', 'e', 'g'});
+  test::write_file(dir_.path("camera/1/lens1.jpg"), {'n', 'o', 't', ' ', 'j', 'p', 'e', 'g'});
   CaptureSequence seq(config_, host_, backend_, resolver_);
   send_pps(kT);
   pump(seq);

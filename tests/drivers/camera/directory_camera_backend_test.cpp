@@ -12,7 +12,7 @@ namespace {
 
 using test::fake_jpeg;
 using test::TempDir;
-using test::write_bytes;
+using test::write_file;
 
 std::vector<std::uint8_t> fake_png() {
   return {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n', 0, 0, 0, 13, 'I', 'H', 'D', 'R'};
@@ -39,7 +39,7 @@ TEST(ImageFormat, SniffedFromTheFirstBytes) {
 
 TEST(DirectoryCameraBackend, ServesEachLensOnePerPoll) {
   TempDir dir;
-  for (int k = 0; k < 4; ++k) write_bytes(dir.path("camera/7/lens" + std::to_string(k) + ".jpg"), fake_jpeg(7, k));
+  for (int k = 0; k < 4; ++k) write_file(dir.path("camera/7/lens" + std::to_string(k) + ".jpg"), fake_jpeg(7, k));
   DirectoryCameraBackend b(dir.path());
   LensFetch f;
   b.begin(7, 0x0F, 0, f);
@@ -55,8 +55,8 @@ TEST(DirectoryCameraBackend, ServesEachLensOnePerPoll) {
 
 TEST(DirectoryCameraBackend, PngAndPartialMasks) {
   TempDir dir;
-  write_bytes(dir.path("camera/3/lens1.png"), fake_png());
-  write_bytes(dir.path("camera/3/lens0.jpg"), fake_jpeg(3, 0));
+  write_file(dir.path("camera/3/lens1.png"), fake_png());
+  write_file(dir.path("camera/3/lens0.jpg"), fake_jpeg(3, 0));
   DirectoryCameraBackend b(dir.path());
   LensFetch f;
   b.begin(3, 0x02, 0, f);
@@ -68,9 +68,9 @@ TEST(DirectoryCameraBackend, PngAndPartialMasks) {
 
 TEST(DirectoryCameraBackend, BadLensImagesFailWithTheFileNamed) {
   TempDir dir;
-  write_bytes(dir.path("camera/9/lens0.jpg"), fake_jpeg(9, 0));
-  write_bytes(dir.path("camera/9/lens1.jpg"), {});
-  write_bytes(dir.path("camera/9/lens2.jpg"), fake_png());              // a PNG under a .jpg name
+  write_file(dir.path("camera/9/lens0.jpg"), fake_jpeg(9, 0));
+  write_file(dir.path("camera/9/lens1.jpg"), {});
+  write_file(dir.path("camera/9/lens2.jpg"), fake_png());               // a PNG under a .jpg name
   std::filesystem::create_directories(dir.path("camera/9/lens3.jpg"));  // a directory, not a file
   DirectoryCameraBackend b(dir.path());
   LensFetch f;
@@ -96,7 +96,7 @@ TEST(DirectoryCameraBackend, MissingCaptureFolderFailsEveryLens) {
 
 TEST(DirectoryCameraBackend, CancelStopsWork) {
   TempDir dir;
-  write_bytes(dir.path("camera/1/lens0.jpg"), fake_jpeg(1, 0));
+  write_file(dir.path("camera/1/lens0.jpg"), fake_jpeg(1, 0));
   DirectoryCameraBackend b(dir.path());
   LensFetch f;
   b.begin(1, 0x01, 0, f);

@@ -16,6 +16,7 @@
 #include "armap/io/io_error.hpp"
 #include "armap/io/pcap_reader.hpp"
 #include "armap/io/pcap_writer.hpp"
+#include "armap/test/scratch_dir.hpp"
 #include "loopback_sender.hpp"
 #include "received.hpp"
 
@@ -25,21 +26,8 @@ namespace {
 namespace fs = std::filesystem;
 using test::Received;
 
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (fs::temp_directory_path() / "armap-net-test-XXXXXX").string();
-    if (::mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
+struct TempDir : ::armap::test::ScratchDir {
+  TempDir() : ScratchDir("armap-net-test") {}
 };
 
 std::string env_or_empty(const char* name) {
@@ -84,7 +72,7 @@ TEST(PcapSource, YieldsTheSameDatagramsAsTheLiveSource) {
   ASSERT_EQ(received.size(), msop.size() + difop.size());
 
   TempDir dir;
-  const std::string path = (dir.path() / "lidar.pcap").string();
+  const std::string path = (dir.root() / "lidar.pcap").string();
   write_pcap(path, received);
 
   std::vector<UdpBinding> bindings = live.bindings();
@@ -115,9 +103,9 @@ TEST(PcapSource, ReadsASimulatedBundleWithTheRigBindings) {
   const fs::path sim = fs::path(build) / "tools" / "armap-sim";
   if (build.empty() || !fs::exists(sim)) GTEST_SKIP() << "armap-sim not built at " << sim;
   TempDir dir;
-  const fs::path bundle = dir.path() / "bundle";
+  const fs::path bundle = dir.root() / "bundle";
   const std::string cmd = sim.string() + " --scene office --seed 3 --duration 1 --no-map --quiet --out " +
-                          bundle.string() + " > " + (dir.path() / "sim.log").string() + " 2>&1";
+                          bundle.string() + " > " + (dir.root() / "sim.log").string() + " 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
 
   std::ifstream manifest_in(bundle / "manifest.json");
@@ -201,7 +189,7 @@ TEST(PcapSource, ReadsTheRealRs16Capture) {
 // UDP is counted with parse_udp_frame's reason.
 TEST(PcapSource, CountsWhatItSkips) {
   TempDir dir;
-  const std::string path = (dir.path() / "mixed.pcap").string();
+  const std::string path = (dir.root() / "mixed.pcap").string();
   {
     io::PcapWriter writer(path);
     const io::UdpEndpoint lidar{{192, 168, 1, 200}, 6699}, host{{192, 168, 1, 102}, 6699};
@@ -238,7 +226,7 @@ TEST(PcapSource, CountsWhatItSkips) {
 // datagram before it; a cut tail ends it cleanly with the tail counted.
 TEST(PcapSource, CorruptionEndsTheStreamWithAReasonAndKeepsWhatCameBefore) {
   TempDir dir;
-  const std::string path = (dir.path() / "bad.pcap").string();
+  const std::string path = (dir.root() / "bad.pcap").string();
   const io::UdpEndpoint lidar{{192, 168, 1, 200}, 6699}, host{{192, 168, 1, 102}, 6699};
   std::uint64_t second_record_at = 0;
   {
@@ -266,7 +254,7 @@ TEST(PcapSource, CorruptionEndsTheStreamWithAReasonAndKeepsWhatCameBefore) {
   // Cut 100 bytes into the last record: two datagrams, then a clean end.
   const auto size = fs::file_size(path);
   TempDir dir2;
-  const std::string cut = (dir2.path() / "cut.pcap").string();
+  const std::string cut = (dir2.root() / "cut.pcap").string();
   {
     io::PcapWriter writer(cut);
     writer.write(1'000, io::build_udp_frame(lidar, host, test::numbered_payload(1, 1248), 1));
@@ -280,13 +268,13 @@ TEST(PcapSource, CorruptionEndsTheStreamWithAReasonAndKeepsWhatCameBefore) {
   EXPECT_EQ(cut_source.truncated_tail_bytes(), 16U + 42U + 1248U - 100U);
   EXPECT_GT(size, 0U);
 
-  EXPECT_THROW(PcapSource((dir.path() / "missing.pcap").string()), io::IoError);
+  EXPECT_THROW(PcapSource((dir.root() / "missing.pcap").string()), io::IoError);
 }
 
 // A datagram larger than the batch slot: flagged truncated, prefix kept, counted.
 TEST(PcapSource, OversizedDatagramIsReportedTruncated) {
   TempDir dir;
-  const std::string path = (dir.path() / "big.pcap").string();
+  const std::string path = (dir.root() / "big.pcap").string();
   const auto big = test::numbered_payload(1, 4000);
   {
     io::PcapWriter writer(path);

@@ -10,25 +10,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "armap/test/scratch_dir.hpp"
+
 namespace armap::timeserver::test {
 
-class TempDir {
- public:
-  TempDir() {
-    std::string tmpl = (std::filesystem::temp_directory_path() / "armap-ts-XXXXXX").string();
-    if (::mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    dir_ = tmpl;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(dir_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
- private:
-  std::filesystem::path dir_;
+struct TempDir : ::armap::test::ScratchDir {
+  TempDir() : ScratchDir("armap-ts") {}
 };
 
 // A frame spelled out as on the wire: id (with SocketCAN flag bits), then the data bytes; the DLC

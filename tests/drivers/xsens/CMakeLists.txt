@@ -2,5 +2,5 @@
 armap_test(test_xsens_mtdata2_golden SOURCES mtdata2_golden_test.cpp DEPS armap_drivers_xsens)
 armap_test(test_xsens_mtdata2_hostile SOURCES mtdata2_hostile_test.cpp DEPS armap_drivers_xsens)
 armap_test(test_xsens_mtdata2_allocation SOURCES mtdata2_allocation_test.cpp DEPS armap_drivers_xsens armap_test_counting_allocator)
-armap_test(test_xsens_serial_port SOURCES serial_port_test.cpp DEPS armap_xsens_emulator)
-armap_test(test_xsens_session SOURCES mti3_session_test.cpp DEPS armap_xsens_emulator TIMEOUT 120)
+armap_test(test_xsens_serial_port SOURCES serial_port_test.cpp DEPS armap_test_support armap_xsens_emulator)
+armap_test(test_xsens_session SOURCES mti3_session_test.cpp DEPS armap_test_support armap_xsens_emulator TIMEOUT 120)

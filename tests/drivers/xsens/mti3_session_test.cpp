@@ -29,7 +29,7 @@ void expect_contiguous_counters(const std::vector<ImuSample>& samples) {
 
 TEST(Mti3Session, NormalDeviceIsConfiguredFromTheRigFileAndStreams) {
   TempDir dir;
-  const std::string link = (dir.path() / "armap-imu").string();
+  const std::string link = (dir.root() / "armap-imu").string();
   Mti3Emulator emu({.link_path = link, .generate_hz = 100});
   RecordingSession rs(rig_session_config(link));
 
@@ -77,7 +77,7 @@ TEST(Mti3Session, NormalDeviceIsConfiguredFromTheRigFileAndStreams) {
 
 TEST(Mti3Session, DeviceAlreadyMeasuringIsBroughtBackToConfig) {
   TempDir dir;
-  const std::string link = (dir.path() / "armap-imu").string();
+  const std::string link = (dir.root() / "armap-imu").string();
   // Nobody answered its WakeUp: it measures with the factory outputs (quaternion + counter).
   Mti3Emulator emu({.link_path = link, .generate_hz = 100, .wake_up_window = 0ms});
   ASSERT_TRUE(emu.wait_for([](const Mti3Emulator& e) { return e.messages_sent() >= 10; }, 2s));
@@ -90,7 +90,7 @@ TEST(Mti3Session, DeviceAlreadyMeasuringIsBroughtBackToConfig) {
 
 TEST(Mti3Session, SilentDeviceTimesOutRetriesAndKeepsTrying) {
   TempDir dir;
-  const std::string link = (dir.path() / "armap-imu").string();
+  const std::string link = (dir.root() / "armap-imu").string();
   Mti3Emulator emu({.link_path = link, .answers = false});
   auto config = rig_session_config(link);
   config.ack_timeout = 100ms;
@@ -112,7 +112,7 @@ TEST(Mti3Session, SilentDeviceTimesOutRetriesAndKeepsTrying) {
 
 TEST(Mti3Session, ErrorAnswerIsDecodedAndFailsThatRequest) {
   TempDir dir;
-  const std::string link = (dir.path() / "armap-imu").string();
+  const std::string link = (dir.root() / "armap-imu").string();
   Mti3Emulator emu({.link_path = link, .error_for_mid = mid::kSetOutputConfiguration, .error_code = 0x21});
   RecordingSession rs(rig_session_config(link));
 
@@ -131,7 +131,7 @@ TEST(Mti3Session, ErrorAnswerIsDecodedAndFailsThatRequest) {
 
 TEST(Mti3Session, GarbageBeforeAndAmongAnswersIsSkipped) {
   TempDir dir;
-  const std::string link = (dir.path() / "armap-imu").string();
+  const std::string link = (dir.root() / "armap-imu").string();
   Mti3Emulator emu(
       {.link_path = link, .garbage_before_answers = 40, .garbage_between_messages = 17, .generate_hz = 100, .seed = 7});
   RecordingSession rs(rig_session_config(link));
@@ -148,7 +148,7 @@ TEST(Mti3Session, GarbageBeforeAndAmongAnswersIsSkipped) {
 
 TEST(Mti3Session, UnplugAndReplugAreRecoveredWithoutRestartingTheSession) {
   TempDir dir;
-  const std::string link = (dir.path() / "armap-imu").string();
+  const std::string link = (dir.root() / "armap-imu").string();
   Mti3Emulator emu({.link_path = link, .generate_hz = 100});
   RecordingSession rs(rig_session_config(link));
   ASSERT_TRUE(rs.run_until([&] { return rs.samples.size() >= 20; }, 5s)) << rs.log();
@@ -177,7 +177,7 @@ TEST(Mti3Session, UnplugAndReplugAreRecoveredWithoutRestartingTheSession) {
 
 TEST(Mti3Session, RebootWhileMeasuringIsAnsweredAndReconfigured) {
   TempDir dir;
-  const std::string link = (dir.path() / "armap-imu").string();
+  const std::string link = (dir.root() / "armap-imu").string();
   Mti3Emulator emu({.link_path = link, .generate_hz = 100});
   RecordingSession rs(rig_session_config(link));
   ASSERT_TRUE(rs.run_until([&] { return rs.samples.size() >= 10; }, 5s)) << rs.log();
@@ -199,7 +199,7 @@ TEST(Mti3Session, RecordedBytesPacedByPulsesArriveExactly) {
   const std::vector<std::uint8_t> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 
   TempDir dir;
-  const std::string link = (dir.path() / "armap-imu").string();
+  const std::string link = (dir.root() / "armap-imu").string();
   Mti3Emulator emu({.link_path = link});
   emu.set_stream(bytes);
   RecordingSession rs(rig_session_config(link));
@@ -225,7 +225,7 @@ TEST(Mti3Session, RecordedBytesPacedByPulsesArriveExactly) {
 
 TEST(Mti3Session, SilenceWhileMeasuringIsReportedNotTreatedAsUnplug) {
   TempDir dir;
-  const std::string link = (dir.path() / "armap-imu").string();
+  const std::string link = (dir.root() / "armap-imu").string();
   Mti3Emulator emu({.link_path = link});  // sends only when pulsed
   auto config = rig_session_config(link);
   config.data_timeout = 200ms;

@@ -17,7 +17,7 @@ using testing::TempDir;
 
 TEST(SerialPort, OpensRawAt115200AndMovesBytesBothWays) {
   TempDir dir;
-  emulator::PseudoTerminal pty((dir.path() / "armap-imu").string());
+  emulator::PseudoTerminal pty((dir.root() / "armap-imu").string());
   std::string error;
   auto port = SerialPort::open(pty.link_path(), 115200, error);
   ASSERT_TRUE(port) << error;
@@ -53,7 +53,7 @@ TEST(SerialPort, OpensRawAt115200AndMovesBytesBothWays) {
 
 TEST(SerialPort, SecondOpenIsRefusedWhileTheFirstHoldsIt) {
   TempDir dir;
-  emulator::PseudoTerminal pty((dir.path() / "armap-imu").string());
+  emulator::PseudoTerminal pty((dir.root() / "armap-imu").string());
   std::string error;
   auto first = SerialPort::open(pty.link_path(), 115200, error);
   ASSERT_TRUE(first) << error;
@@ -67,9 +67,9 @@ TEST(SerialPort, SecondOpenIsRefusedWhileTheFirstHoldsIt) {
 TEST(SerialPort, ClearErrorsForMissingPathsNonTtysAndOddBauds) {
   TempDir dir;
   std::string error;
-  EXPECT_FALSE(SerialPort::open((dir.path() / "nothing").string(), 115200, error));
+  EXPECT_FALSE(SerialPort::open((dir.root() / "nothing").string(), 115200, error));
   EXPECT_NE(error.find("No such file or directory"), std::string::npos) << error;
-  const auto file = (dir.path() / "plain").string();
+  const auto file = (dir.root() / "plain").string();
   std::ofstream(file) << "x";
   EXPECT_FALSE(SerialPort::open(file, 115200, error));
   EXPECT_NE(error.find("not a tty"), std::string::npos) << error;
@@ -79,7 +79,7 @@ TEST(SerialPort, ClearErrorsForMissingPathsNonTtysAndOddBauds) {
 
 TEST(SerialPort, ClosingTheMasterIsAHangupAndTheNameGoes) {
   TempDir dir;
-  auto pty = std::make_unique<emulator::PseudoTerminal>((dir.path() / "armap-imu").string());
+  auto pty = std::make_unique<emulator::PseudoTerminal>((dir.root() / "armap-imu").string());
   std::string error;
   auto port = SerialPort::open(pty->link_path(), 115200, error);
   ASSERT_TRUE(port) << error;

@@ -12,20 +12,12 @@
 
 #include "armap/config/rig_config.hpp"
 #include "armap/drivers/xsens/mti3_session.hpp"
+#include "armap/test/scratch_dir.hpp"
 
 namespace armap::xsens::testing {
 
-class TempDir {
- public:
-  TempDir() {
-    char tmpl[] = "/tmp/armap-xsens-XXXXXX";
-    path_ = ::mkdtemp(tmpl);
-  }
-  ~TempDir() { std::filesystem::remove_all(path_); }
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
+struct TempDir : ::armap::test::ScratchDir {
+  TempDir() : ScratchDir("armap-xsens") {}
 };
 
 inline Mti3SessionConfig rig_session_config(const std::string& device_path) {
