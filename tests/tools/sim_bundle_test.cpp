@@ -16,6 +16,7 @@
 
 #include "armap/bundle/bundle_layout.hpp"
 #include "armap/bundle/bundle_reader.hpp"
+#include "armap/test/scratch_dir.hpp"
 
 namespace {
 
@@ -49,21 +50,9 @@ std::string slurp(const fs::path& p) {
 }
 
 // One scratch folder per test process, removed when the process ends.
-struct ScratchDir {
-  fs::path path;
-  ScratchDir() : path(fs::temp_directory_path() / ("armap_tools_test_" + std::to_string(::getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~ScratchDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
-
 fs::path work_dir() {
-  static const ScratchDir dir;
-  return dir.path;
+  static const armap::test::ScratchDir dir("armap_tools_test");
+  return dir.root();
 }
 
 std::string simulate(const std::string& name, int seed, double duration_s, const std::string& extra = "--no-map") {

@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <regex>
 
 #include <unistd.h>
@@ -16,6 +17,7 @@
 #include "armap/drivers/robosense/rs16_stream.hpp"
 #include "armap/io/pcd.hpp"
 #include "armap/io/ply.hpp"
+#include "armap/test/scratch_dir.hpp"
 #include "pcap_payloads.hpp"
 
 namespace armap::robosense {
@@ -47,12 +49,9 @@ class ArmapDecodeTool : public ::testing::Test {
   void SetUp() override {
     const char* bin = std::getenv("ARMAP_BINARY_DIR");
     if (!bin || !fs::exists(std::string(bin) + "/tools/armap-decode")) GTEST_SKIP() << "armap-decode not built";
-    tmp_ = fs::temp_directory_path() / ("armap_decode_test_" + std::to_string(::getpid()));
-    fs::remove_all(tmp_);
-    fs::create_directories(tmp_);
+    tmp_ = scratch_.emplace("armap_decode_test").root();
     rig_ = test::source_dir() + "/firmware_config/rig.yaml";
   }
-  void TearDown() override { fs::remove_all(tmp_); }
 
   std::size_t count(const fs::path& dir, const std::string& ext) const {
     std::size_t n = 0;
@@ -60,6 +59,7 @@ class ArmapDecodeTool : public ::testing::Test {
     return n;
   }
 
+  std::optional<armap::test::ScratchDir> scratch_;  // made once the tool is known to be built
   fs::path tmp_;
   std::string rig_;
 };
