@@ -30,7 +30,7 @@ void expect_contiguous_counters(const std::vector<ImuSample>& samples) {
 TEST(Mti3Session, NormalDeviceIsConfiguredFromTheRigFileAndStreams) {
   TempDir dir;
   const std::string link = (dir.root() / "armap-imu").string();
-  Mti3Emulator emu({.link_path = link, .generate_hz = 100});
+  Mti3Emulator emu({.link_path = link, .generate_hz = 100, .full_wait = 2000ms});
   RecordingSession rs(rig_session_config(link));
 
   ASSERT_TRUE(rs.run_until([&] { return rs.samples.size() >= 50; }, 5s)) << rs.log();
@@ -79,7 +79,7 @@ TEST(Mti3Session, DeviceAlreadyMeasuringIsBroughtBackToConfig) {
   TempDir dir;
   const std::string link = (dir.root() / "armap-imu").string();
   // Nobody answered its WakeUp: it measures with the factory outputs (quaternion + counter).
-  Mti3Emulator emu({.link_path = link, .generate_hz = 100, .wake_up_window = 0ms});
+  Mti3Emulator emu({.link_path = link, .generate_hz = 100, .wake_up_window = 0ms, .full_wait = 2000ms});
   ASSERT_TRUE(emu.wait_for([](const Mti3Emulator& e) { return e.messages_sent() >= 10; }, 2s));
   RecordingSession rs(rig_session_config(link));
   ASSERT_TRUE(rs.run_until([&] { return rs.samples.size() >= 20; }, 5s)) << rs.log();
@@ -132,8 +132,12 @@ TEST(Mti3Session, ErrorAnswerIsDecodedAndFailsThatRequest) {
 TEST(Mti3Session, GarbageBeforeAndAmongAnswersIsSkipped) {
   TempDir dir;
   const std::string link = (dir.root() / "armap-imu").string();
-  Mti3Emulator emu(
-      {.link_path = link, .garbage_before_answers = 40, .garbage_between_messages = 17, .generate_hz = 100, .seed = 7});
+  Mti3Emulator emu({.link_path = link,
+                    .garbage_before_answers = 40,
+                    .garbage_between_messages = 17,
+                    .generate_hz = 100,
+                    .seed = 7,
+                    .full_wait = 2000ms});
   RecordingSession rs(rig_session_config(link));
 
   ASSERT_TRUE(rs.run_until([&] { return rs.samples.size() >= 60; }, 5s)) << rs.log();
@@ -149,7 +153,7 @@ TEST(Mti3Session, GarbageBeforeAndAmongAnswersIsSkipped) {
 TEST(Mti3Session, UnplugAndReplugAreRecoveredWithoutRestartingTheSession) {
   TempDir dir;
   const std::string link = (dir.root() / "armap-imu").string();
-  Mti3Emulator emu({.link_path = link, .generate_hz = 100});
+  Mti3Emulator emu({.link_path = link, .generate_hz = 100, .full_wait = 2000ms});
   RecordingSession rs(rig_session_config(link));
   ASSERT_TRUE(rs.run_until([&] { return rs.samples.size() >= 20; }, 5s)) << rs.log();
 

@@ -398,12 +398,16 @@ void Mti3Emulator::send_generated() {
 void Mti3Emulator::write_bytes(std::span<const std::uint8_t> bytes, bool measurement) {
   if (!pty_) return;
   std::size_t done = 0;
+  const auto give_up = Clock::now() + options_.full_wait;
   while (done < bytes.size()) {
     const ssize_t n = ::write(pty_->master_fd(), bytes.data() + done, bytes.size() - done);
     if (n > 0) {
       done += static_cast<std::size_t>(n);
     } else if (n < 0 && errno == EINTR) {
       continue;
+    } else if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK) && Clock::now() < give_up) {
+      pollfd pfd{pty_->master_fd(), POLLOUT, 0};
+      ::poll(&pfd, 1, 10);  // wait for the reader, then try again
     } else {
       break;  // full (nobody reading): a UART drops what no one takes
     }

@@ -50,6 +50,10 @@ struct Mti3EmulatorOptions {
   double generate_hz = 0;
   std::chrono::milliseconds wake_up_window{500};  // after WakeUp, how long WakeUpAck is waited for
   std::uint32_t seed = 1;
+  // When the pty is full because the reader stalls, a UART simply loses what does not fit (0, the
+  // default). Tests that check every sample arrives give the reader this long before bytes drop,
+  // so a loaded machine's scheduling stall is not mistaken for a framing loss.
+  std::chrono::milliseconds full_wait{0};
 };
 
 enum class EmulatorState : std::uint8_t { kUnplugged, kWaking, kConfig, kMeasurement };
