@@ -84,9 +84,10 @@ void check_imu_stream(CheckContext& ctx) {
     ctx.report.warning("imu-gaps", fmt_count(counter_gaps) + " MTData2 PacketCounter values skipped");
   if (errors_from_device > 0)
     ctx.report.warning("imu-error", fmt_count(errors_from_device) + " Error (0x42) messages from the device");
-  // SendLatest: one message per pulse. Messages lost to bad checksums still answered a pulse.
+  // SendLatest: one message per pulse. A message lost on the line (bad checksum) still answered
+  // a pulse; its PacketCounter gap counts it (the bad-checksum count also holds false preambles).
   if (ctx.imu_pulse_span > 0 && mtdata2 > 0) {
-    const std::uint64_t answered = mtdata2 + bad_checksums;
+    const std::uint64_t answered = mtdata2 + counter_gaps;
     const double ratio = static_cast<double>(answered) / static_cast<double>(ctx.imu_pulse_span);
     char buf[96];
     std::snprintf(buf, sizeof buf, "%llu messages for %llu pulses (%.3f)", static_cast<unsigned long long>(answered),
