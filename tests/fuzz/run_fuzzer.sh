@@ -3,7 +3,8 @@
 #   tests/fuzz/run_fuzzer.sh TARGET SECONDS [extra libFuzzer flags...]
 # TARGET is the corpus folder name (pcap_reader, candump, ...); the binary is
 # $ARMAP_FUZZ_BUILD/tests/fuzz/fuzz_TARGET (default build-fuzz, see README.md). The run's log and
-# any crash-* artifacts go to $ARMAP_FUZZ_WORK/TARGET (default /tmp/armap-fuzz/TARGET).
+# any crash-* artifacts go to $ARMAP_FUZZ_WORK/TARGET (default /tmp/armap-fuzz/TARGET); inputs it
+# grew stay there (grown/) and are picked up again by the next run.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 target=$1
@@ -26,7 +27,11 @@ set -e
 # grown inputs that bring new coverage; copy the result over the corpus after looking at it.
 rm -rf "$work/merged"
 cp -r "$corpus" "$work/merged"
-"$bin" -merge=1 -rss_limit_mb=2048 "$work/merged" "$work/grown" > "$work/merge.log" 2>&1
+# ARMAP_FUZZ_MERGE_MAX_LEN cuts the added inputs to that many bytes (keeps the corpus small; compare
+# the "coverage edges" of merge.log with and without it before choosing).
+merge_len=()
+[[ -n ${ARMAP_FUZZ_MERGE_MAX_LEN:-} ]] && merge_len=(-max_len="$ARMAP_FUZZ_MERGE_MAX_LEN")
+"$bin" -merge=1 -rss_limit_mb=2048 "${merge_len[@]}" "$work/merged" "$work/grown" > "$work/merge.log" 2>&1
 tail -1 "$work/merge.log"
 echo "run_fuzzer: $target exit status $status; merged corpus in $work/merged ($(ls "$work/merged" | wc -l) files, $(du -sk "$work/merged" | cut -f1) KiB)"
 exit "$status"
