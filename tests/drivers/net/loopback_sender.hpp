@@ -4,6 +4,7 @@
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
+#include <sched.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -68,7 +69,31 @@ class LoopbackSender {
   io::UdpEndpoint endpoint() const { return {{127, 0, 0, 1}, port_}; }
 
   // Sends all payloads to 127.0.0.1:port with sendmmsg, 64 per call; returns how many went out.
+  // The calling thread is pinned to its current CPU for the burst: loopback delivers through the
+  // sending CPU's backlog, so a sender migrated mid-burst on a loaded machine can have the two
+  // CPUs' backlogs drained out of order. A lidar's datagrams arrive through one NIC queue, in
+  // order; pinning gives the test that same single path.
   std::size_t send_burst(std::uint16_t port, const std::vector<std::vector<std::uint8_t>>& payloads) {
+    cpu_set_t previous;
+    const bool pinned = ::sched_getaffinity(0, sizeof previous, &previous) == 0 && pin_to_current_cpu();
+    const std::size_t sent = send_all(port, payloads);
+    if (pinned) ::sched_setaffinity(0, sizeof previous, &previous);
+    return sent;
+  }
+
+  void send_one(std::uint16_t port, const std::vector<std::uint8_t>& payload) { send_burst(port, {payload}); }
+
+ private:
+  static bool pin_to_current_cpu() {
+    const int cpu = ::sched_getcpu();
+    if (cpu < 0) return false;
+    cpu_set_t one;
+    CPU_ZERO(&one);
+    CPU_SET(cpu, &one);
+    return ::sched_setaffinity(0, sizeof one, &one) == 0;
+  }
+
+  std::size_t send_all(std::uint16_t port, const std::vector<std::vector<std::uint8_t>>& payloads) {
     sockaddr_in dst = loopback(port);
     std::size_t sent = 0;
     while (sent < payloads.size()) {
@@ -94,9 +119,6 @@ class LoopbackSender {
     return sent;
   }
 
-  void send_one(std::uint16_t port, const std::vector<std::uint8_t>& payload) { send_burst(port, {payload}); }
-
- private:
   static sockaddr_in loopback(std::uint16_t port) {
     sockaddr_in sa{};
     sa.sin_family = AF_INET;

@@ -194,8 +194,11 @@ TEST(UdpSource, ReceiveBufferAboveRmemMaxWarns) {
   const ReceiveBufferReport& r = source.receive_buffer(0);
   EXPECT_FALSE(r.forced);
   EXPECT_TRUE(r.short_of_request());
-  // socket(7): the kernel doubles the (capped) value.
-  EXPECT_EQ(r.kernel_bytes, 2 * *rmem_max);
+  // socket(7): the kernel doubles the (capped) value. rmem_max is machine-wide, so compare only if
+  // nobody changed it while the socket was set up.
+  if (read_rmem_max() == rmem_max) {
+    EXPECT_EQ(r.kernel_bytes, 2 * *rmem_max);
+  }
   ASSERT_EQ(warnings.size(), 1U);
   EXPECT_EQ(source.warnings(), warnings);
   EXPECT_NE(warnings[0].find("lidar_h/msop"), std::string::npos) << warnings[0];
