@@ -6,6 +6,7 @@
 
 #include "armap/bundle/bundle_layout.hpp"
 #include "armap/bundle/captures_log.hpp"
+#include "armap/io/byte_order.hpp"
 
 namespace armap::bundle {
 
@@ -20,11 +21,11 @@ constexpr std::uint16_t kDataIdPacketCounter = 0x1020;
 std::optional<std::uint16_t> packet_counter_of(const std::vector<std::uint8_t>& payload) {
   std::size_t pos = 0;
   while (pos + 3 <= payload.size()) {
-    const auto id = static_cast<std::uint16_t>((payload[pos] << 8) | payload[pos + 1]);
+    const std::uint16_t id = io::load_be16(payload.data() + pos);
     const std::size_t size = payload[pos + 2];
     if (pos + 3 + size > payload.size()) return std::nullopt;
     if (id == kDataIdPacketCounter && size == 2) {
-      return static_cast<std::uint16_t>((payload[pos + 3] << 8) | payload[pos + 4]);
+      return io::load_be16(payload.data() + pos + 3);
     }
     pos += 3 + size;
   }

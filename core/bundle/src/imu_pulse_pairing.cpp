@@ -1,6 +1,6 @@
 #include "armap/bundle/imu_pulse_pairing.hpp"
 
-#include <cstring>
+#include "armap/io/byte_order.hpp"
 
 namespace armap::bundle {
 
@@ -28,8 +28,7 @@ bool PulseTimeline::read_next_pulse() {
   io::CanLogRecord rec;
   while (reader_->next(rec)) {
     if (rec.extended || rec.rtr || rec.can_id != pulse_id_ || rec.dlc != 8) continue;
-    std::uint32_t seq_raw = 0;
-    std::memcpy(&seq_raw, rec.data.data(), 4);  // little-endian payload (rig.md); host is LE
+    const std::uint32_t seq_raw = io::load_le32(rec.data.data());  // little-endian payload (rig.md)
     PulseTime p;
     p.seq = seq_unwrap_.unwrap(seq_raw);
     p.host_ns = rec.host_ns;

@@ -8,20 +8,13 @@
 
 #include "armap/bundle/bundle_layout.hpp"
 #include "armap/bundle/imu_pulse_pairing.hpp"
+#include "armap/io/byte_order.hpp"
 #include "armap/io/candump_reader.hpp"
 #include "armap/io/candump_writer.hpp"
 #include "check_context.hpp"
 
 namespace armap::bundle::check {
 namespace {
-
-std::uint32_t u32_le(const std::array<std::uint8_t, 8>& d, int at) {
-  return static_cast<std::uint32_t>(d[at]) | (static_cast<std::uint32_t>(d[at + 1]) << 8) |
-         (static_cast<std::uint32_t>(d[at + 2]) << 16) | (static_cast<std::uint32_t>(d[at + 3]) << 24);
-}
-std::uint64_t u64_le(const std::array<std::uint8_t, 8>& d) {
-  return static_cast<std::uint64_t>(u32_le(d, 0)) | (static_cast<std::uint64_t>(u32_le(d, 4)) << 32);
-}
 
 struct PendingFired {
   std::uint8_t capture_id;
@@ -97,7 +90,7 @@ void check_can_stream(CheckContext& ctx) {
         continue;
       }
       if (r.can_id == ids.pps) {
-        const auto tst = static_cast<TstUs>(u64_le(r.data));
+        const auto tst = static_cast<TstUs>(io::load_le64(r.data.data()));
         if (have_pps) {
           const TstUs step = tst - last_pps_tst;
           if (step <= 0 || step % kUsPerSecond != 0) {
@@ -118,8 +111,8 @@ void check_can_stream(CheckContext& ctx) {
         }
         pending_fired.clear();
       } else if (r.can_id == ids.imu_pulse) {
-        const std::uint64_t seq = pulse_unwrap.unwrap(u32_le(r.data, 0));
-        const std::uint32_t us = u32_le(r.data, 4);
+        const std::uint64_t seq = pulse_unwrap.unwrap(io::load_le32(r.data.data() + 0));
+        const std::uint32_t us = io::load_le32(r.data.data() + 4);
         if (us > 999999)
           ctx.report.error("can-us", where + "TS_IMU_PULSE µs since PPS " + std::to_string(us) + " > 999999");
         const auto period_us = static_cast<std::uint32_t>(kUsPerSecond / std::max(1, ctx.rig.time_server.imu_pulse_hz));
@@ -130,7 +123,7 @@ void check_can_stream(CheckContext& ctx) {
         have_pulse = true;
         ++ctx.imu_pulses_logged;
       } else if (r.can_id == ids.cam_fired) {
-        const std::uint32_t us = u32_le(r.data, 4);
+        const std::uint32_t us = io::load_le32(r.data.data() + 4);
         if (us > 999999)
           ctx.report.error("can-us", where + "TS_CAM_FIRED µs since PPS " + std::to_string(us) + " > 999999");
         if (!have_pps) {

@@ -5,6 +5,7 @@
 #include <map>
 
 #include "armap/bundle/bundle_layout.hpp"
+#include "armap/io/byte_order.hpp"
 #include "armap/io/xbus_stream.hpp"
 #include "check_context.hpp"
 
@@ -20,12 +21,12 @@ bool data_ids(const std::vector<std::uint8_t>& payload, std::map<std::uint16_t, 
   std::size_t pos = 0;
   bool have_counter = false;
   while (pos + 3 <= payload.size()) {
-    const auto id = static_cast<std::uint16_t>((payload[pos] << 8) | payload[pos + 1]);
+    const std::uint16_t id = io::load_be16(payload.data() + pos);
     const std::size_t size = payload[pos + 2];
     if (pos + 3 + size > payload.size()) return false;
     ids_out[id] = static_cast<std::uint16_t>(size);
     if (id == 0x1020 && size == 2) {
-      counter = static_cast<std::uint16_t>((payload[pos + 3] << 8) | payload[pos + 4]);
+      counter = io::load_be16(payload.data() + pos + 3);
       have_counter = true;
     }
     pos += 3 + size;

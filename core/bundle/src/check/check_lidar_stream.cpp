@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "armap/bundle/bundle_layout.hpp"
+#include "armap/io/byte_order.hpp"
 #include "armap/io/pcap_reader.hpp"
 #include "armap/io/udp_frame.hpp"
 #include "check_context.hpp"
@@ -42,8 +43,8 @@ bool header_time(std::span<const std::uint8_t> p, std::size_t at, TstUs& out, in
   u.hour = p[at + 3];
   u.minute = p[at + 4];
   u.second = p[at + 5];
-  const int ms = (p[at + 6] << 8) | p[at + 7];
-  const int us = (p[at + 8] << 8) | p[at + 9];
+  const int ms = io::load_be16(p.data() + at + 6);
+  const int us = io::load_be16(p.data() + at + 8);
   year = u.year;
   if (u.month < 1 || u.month > 12 || u.day < 1 || u.day > 31 || u.hour > 23 || u.minute > 59 || u.second > 60 ||
       ms > 999 || us > 999) {
@@ -132,12 +133,10 @@ void check_lidar_stream(CheckContext& ctx) {
         }
         for (int b = 0; b < 12; ++b) {
           const std::size_t at = 42 + 100 * static_cast<std::size_t>(b);
-          const int az = (p[at + 2] << 8) | p[at + 3];
+          const int az = io::load_be16(p.data() + at + 2);
           if (p[at] != 0xFF || p[at + 1] != 0xEE || az > 35999) ++L.bad_blocks;
         }
-        const std::uint32_t idx = (static_cast<std::uint32_t>(p[1242]) << 24) |
-                                  (static_cast<std::uint32_t>(p[1243]) << 16) |
-                                  (static_cast<std::uint32_t>(p[1244]) << 8) | p[1245];
+        const std::uint32_t idx = io::load_be32(p.data() + 1242);
         if (L.have_index && idx != L.last_index + 1) L.index_gaps += idx - L.last_index - 1;
         L.have_index = true;
         L.last_index = idx;
