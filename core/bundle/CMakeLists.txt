@@ -7,6 +7,7 @@ armap_library(armap_bundle
     src/imu_pulse_pairing.cpp
     src/bundle_reader.cpp
     src/bundle_recovery.cpp
+    src/lidar_addresses.cpp
     src/check/bundle_check.cpp
     src/check/check_can_stream.cpp
     src/check/check_lidar_stream.cpp

@@ -6,6 +6,7 @@
 
 #include "armap/bundle/bundle_layout.hpp"
 #include "armap/bundle/captures_log.hpp"
+#include "armap/bundle/lidar_addresses.hpp"
 #include "armap/io/byte_order.hpp"
 
 namespace armap::bundle {
@@ -69,6 +70,7 @@ struct BundleReader::Heads {
   std::unique_ptr<io::CandumpReader> can;
   std::unique_ptr<io::XbusFileReader> imu;
   std::unique_ptr<PulseTimeline> pulses;
+  std::unique_ptr<LidarAddresses> addresses;
 
   io::PcapRecord pcap_record;
   bool lidar_ready = false, lidar_done = false;
@@ -107,6 +109,7 @@ BundleReader::BundleReader(const std::string& dir, const BundleOpenOptions& opti
   for (const char* f : {kLidarPcap, kCanLog, kImuXbus}) {
     if (!fs::exists(root / f)) throw std::runtime_error(dir + ": " + f + " is missing");
   }
+  heads_->addresses = std::make_unique<LidarAddresses>(rig_);
   heads_->pcap = std::make_unique<io::PcapReader>((root / kLidarPcap).string());
   heads_->can = std::make_unique<io::CandumpReader>((root / kCanLog).string());
   imu_path_ = (root / kImuXbus).string();
@@ -132,19 +135,9 @@ bool BundleReader::fill_lidar_head() {
     r.kind = StreamKind::kLidar;
     r.host_ns = h.pcap_record.host_ns;
     r.lidar.udp = view;
-    r.lidar.lidar_index = -1;
-    r.lidar.is_difop = false;
-    for (std::size_t i = 0; i < rig_.lidars.size(); ++i) {
-      const auto& l = rig_.lidars[i];
-      std::array<std::uint8_t, 4> ip{};
-      if (!io::parse_ipv4(l.lidar_ip, ip) || ip != view.src.ip) continue;
-      if (view.dst.port == l.msop_port) {
-        r.lidar.lidar_index = static_cast<int>(i);
-      } else if (view.dst.port == l.difop_port) {
-        r.lidar.lidar_index = static_cast<int>(i);
-        r.lidar.is_difop = true;
-      }
-    }
+    const LidarMatch m = h.addresses->match(view);
+    r.lidar.lidar_index = m.lidar_index;
+    r.lidar.is_difop = m.is_difop;
     h.lidar_ready = true;
     return true;
   }

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "armap/bundle/bundle_layout.hpp"
+#include "armap/bundle/lidar_addresses.hpp"
 #include "armap/io/byte_order.hpp"
 #include "armap/io/pcap_reader.hpp"
 #include "armap/io/udp_frame.hpp"
@@ -19,7 +20,6 @@ constexpr std::array<std::uint8_t, 8> kDifopMagic{0xA5, 0xFF, 0x00, 0x5A, 0x11, 
 constexpr std::size_t kPayloadBytes = 1248;
 
 struct PerLidar {
-  std::array<std::uint8_t, 4> ip{};
   std::uint64_t msop = 0, difop = 0, index_gaps = 0, bad_blocks = 0;
   bool have_index = false;
   std::uint32_t last_index = 0;
@@ -60,7 +60,7 @@ bool header_time(std::span<const std::uint8_t> p, std::size_t at, TstUs& out, in
 void check_lidar_stream(CheckContext& ctx) {
   StreamCount& count = ctx.streams[kLidarPcap];
   std::vector<PerLidar> lidars(ctx.rig.lidars.size());
-  for (std::size_t i = 0; i < lidars.size(); ++i) io::parse_ipv4(ctx.rig.lidars[i].lidar_ip, lidars[i].ip);
+  const LidarAddresses addresses(ctx.rig);
   std::uint64_t foreign = 0;
   bool have_prev = false;
   HostNs prev = 0;
@@ -85,22 +85,16 @@ void check_lidar_stream(CheckContext& ctx) {
         ctx.report.error("pcap-frame", where + "not an IPv4/UDP frame: " + (why ? why : "?"));
         continue;
       }
-      int index = -1;
-      bool difop = false;
-      for (std::size_t i = 0; i < lidars.size(); ++i) {
-        if (udp.src.ip != lidars[i].ip) continue;
-        const auto& l = ctx.rig.lidars[i];
-        if (udp.dst.port == l.msop_port || udp.dst.port == l.difop_port) {
-          index = static_cast<int>(i);
-          difop = udp.dst.port == l.difop_port;
-          std::array<std::uint8_t, 4> host{};
-          io::parse_ipv4(l.host_ip, host);
-          if (udp.dst.ip != host)
-            ctx.report.error("pcap-addr",
-                             where + "sent to " + io::format_ipv4(udp.dst.ip) + ", the rig's host is " + l.host_ip);
-          if (udp.src.port != udp.dst.port)
-            ctx.report.error("pcap-addr", where + "source port differs from destination port (rig.md: they are equal)");
-        }
+      const LidarMatch m = addresses.match(udp);
+      const int index = m.lidar_index;
+      const bool difop = m.is_difop;
+      if (index >= 0) {
+        const auto& l = ctx.rig.lidars[static_cast<std::size_t>(index)];
+        if (udp.dst.ip != addresses.host_ip(static_cast<std::size_t>(index)))
+          ctx.report.error("pcap-addr",
+                           where + "sent to " + io::format_ipv4(udp.dst.ip) + ", the rig's host is " + l.host_ip);
+        if (udp.src.port != udp.dst.port)
+          ctx.report.error("pcap-addr", where + "source port differs from destination port (rig.md: they are equal)");
       }
       if (index < 0) {
         ++foreign;
