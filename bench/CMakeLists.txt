@@ -6,3 +6,6 @@ target_link_libraries(raycast_bench PRIVATE armap_warnings armap_sim_world bench
 add_executable(lidar_sim_bench lidar_sim_bench.cpp)
 target_link_libraries(lidar_sim_bench PRIVATE armap_warnings armap_sim_sensors benchmark::benchmark)
 add_subdirectory(drivers)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/odometry/CMakeLists.txt)
+  add_subdirectory(odometry)
+endif()
