@@ -1,0 +1,12 @@
+# armap_eval: trajectory metrics against ground truth (ATE with Umeyama alignment, KITTI drift,
+# evo-style RPE), matching evo's definitions so numbers can be checked with `evo_ape`/`evo_rpe`.
+armap_library(armap_eval
+  SOURCES
+    src/trajectory.cpp
+    src/umeyama.cpp
+    src/association.cpp
+    src/error_stats.cpp
+    src/ate.cpp
+    src/rpe.cpp
+  DEPS armap_core Eigen3::Eigen
+  PRIVATE_DEPS armap_io)
