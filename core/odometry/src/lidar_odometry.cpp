@@ -1,0 +1,257 @@
+#include "armap/odometry/lidar_odometry.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+namespace armap::odometry {
+namespace {
+
+constexpr double kGravity = 9.80665;
+
+int count_enabled_lidars(const config::RigConfig& rig, std::uint32_t mask) {
+  int n = 0;
+  for (std::size_t i = 0; i < rig.lidars.size() && i < 32; ++i) n += (mask >> i) & 1u;
+  return n;
+}
+
+void transform_all(const Pose3d& T, const std::vector<Eigen::Vector3f>& in, std::vector<Eigen::Vector3f>& out) {
+  const Eigen::Matrix3f r = T.rotation_matrix().cast<float>();
+  const Eigen::Vector3f t = T.translation().cast<float>();
+  out.resize(in.size());
+  for (std::size_t i = 0; i < in.size(); ++i) out[i] = r * in[i] + t;
+}
+
+bool pose_finite(const Pose3d& T) { return T.translation().allFinite() && T.rotation().coeffs().allFinite(); }
+
+}  // namespace
+
+LidarOdometry::LidarOdometry(const config::RigConfig& rig, const OdometryParams& params)
+    : rig_(rig),
+      params_(params),
+      extractor_(params.features),
+      map_(params.map),
+      registration_(params.registration),
+      bias_(params.gyro_bias) {}
+
+void LidarOdometry::add_imu(const ImuSample& sample) {
+  if (!params_.use_imu) return;
+  if (imu_.add(sample)) bias_.add(sample);
+}
+
+Pose3d LidarOdometry::initial_pose() const {
+  // Level the map with gravity: the specific force at rest points up. Yaw stays 0 (the map's x is
+  // the operator's first heading); without IMU the map starts in the base frame.
+  Eigen::Vector3d accel;
+  if (!params_.use_imu || !imu_.mean_accel(500'000, accel) || accel.norm() < 0.5 * kGravity ||
+      accel.norm() > 1.5 * kGravity) {
+    return Pose3d::identity();
+  }
+  const Eigen::Quaterniond level = Eigen::Quaterniond::FromTwoVectors(accel.normalized(), Eigen::Vector3d::UnitZ());
+  return Pose3d(level.normalized(), Eigen::Vector3d::Zero());
+}
+
+LidarOdometry::Prior LidarOdometry::predict(TstUs reference_tst_us) const {
+  Prior prior;
+  const double dt_s = static_cast<double>(reference_tst_us - last_stamp_tst_us_) * 1e-6;
+  if (params_.use_imu && imu_.covers(last_stamp_tst_us_, reference_tst_us)) {
+    prior.delta_rotation = imu_.rotation_between(last_stamp_tst_us_, reference_tst_us, bias_.bias());
+    prior.from_imu = true;
+  } else {
+    prior.delta_rotation = so3_exp(rate_rad_s_ * dt_s);
+  }
+  const Pose3d delta(prior.delta_rotation, velocity_m_s_ * dt_s);
+  prior.T_map_base = last_T_map_base_ * delta;
+  return prior;
+}
+
+SweepMotion LidarOdometry::motion_over(const Sweep& sweep, const Prior& prior, bool& imu_used) const {
+  if (!params_.deskew) {
+    imu_used = prior.from_imu;
+    return SweepMotion::constant(Eigen::Vector3d::Zero(), sweep.begin_tst_us, sweep.end_tst_us,
+                                 sweep.reference_tst_us, Eigen::Vector3d::Zero());
+  }
+  // The velocity predicted for this sweep, in base at its reference time.
+  const Eigen::Vector3d velocity_ref = prior.delta_rotation.conjugate() * velocity_m_s_;
+  if (params_.use_imu && imu_.covers(sweep.begin_tst_us, sweep.end_tst_us)) {
+    imu_used = true;
+    return SweepMotion::from_imu(imu_, bias_.bias(), sweep.begin_tst_us, sweep.end_tst_us, sweep.reference_tst_us,
+                                 velocity_ref);
+  }
+  imu_used = false;
+  return SweepMotion::constant(prior.delta_rotation.conjugate() * rate_rad_s_, sweep.begin_tst_us, sweep.end_tst_us,
+                               sweep.reference_tst_us, velocity_ref);
+}
+
+void LidarOdometry::extract_and_deskew(const Sweep& sweep, const SweepMotion& motion, OdometryResult& out) {
+  edges_base_.clear();
+  planars_base_.clear();
+  out.features = {};
+  out.deskewed.points.clear();
+  for (const Scan& scan : sweep.scans) {
+    const auto& T_base_lidar = rig_.lidars[scan.lidar_id].T_base_lidar;
+    // Features on the raw rotation in its lidar frame: neighbours on a ring are 55 µs apart, so
+    // the sweep's motion does not change c1, c2 or the filters; only the chosen points are moved.
+    extractor_.extract(scan, scan_features_);
+    const auto& c = scan_features_.counts;
+    out.features.points += c.points;
+    out.features.edges += c.edges;
+    out.features.planars += c.planars;
+    out.features.outliers += c.outliers;
+    out.features.depth_discontinuities += c.depth_discontinuities;
+    out.features.occluded += c.occluded;
+    out.features.invalid += c.invalid;
+    notify(Stage::kFeatures);
+
+    motion.deskew(scan_features_.edges, scan.stamp_tst_us, T_base_lidar, scratch_);
+    edges_base_.insert(edges_base_.end(), scratch_.begin(), scratch_.end());
+    motion.deskew(scan_features_.planars, scan.stamp_tst_us, T_base_lidar, scratch_);
+    planars_base_.insert(planars_base_.end(), scratch_.begin(), scratch_.end());
+    motion.deskew_points(scan.points, scan.stamp_tst_us, T_base_lidar, deskew_scratch_);
+    out.deskewed.points.insert(out.deskewed.points.end(), deskew_scratch_.begin(), deskew_scratch_.end());
+    notify(Stage::kDeskew);
+  }
+}
+
+void LidarOdometry::judge(const Prior& prior, int enabled_lidars, OdometryResult& out) {
+  const auto& reg = out.registration;
+  const int matches = reg.edge_matches + reg.planar_matches;
+  if (out.lidars < enabled_lidars) out.flags |= kFlagLidarMissing;
+  if (reg.degenerate) out.flags |= kFlagDegenerate;
+  if (!reg.converged) out.flags |= kFlagNotConverged;
+  if (matches < params_.health.min_matches) out.flags |= kFlagFewMatches;
+  if (reg.planar_rms_m > params_.health.max_planar_rms_m || reg.inlier_fraction < params_.health.min_inlier_fraction) {
+    out.flags |= kFlagHighResidual;
+  }
+  const Pose3d correction = prior.T_map_base.inverse() * reg.T_map_base;
+  const double jump_m = correction.translation().norm();
+  const double jump_rad = so3_log(correction.rotation()).norm();
+  const bool jump = jump_m > params_.health.jump_translation_m || jump_rad > params_.health.jump_rotation_rad;
+  const bool wild = jump_m > 2 * params_.health.jump_translation_m || jump_rad > 2 * params_.health.jump_rotation_rad;
+  if (jump) out.flags |= kFlagJump;
+
+  const bool rejected = !pose_finite(reg.T_map_base) || (out.flags & kFlagFewMatches) != 0 || wild ||
+                        ((out.flags & kFlagHighResidual) != 0 && jump);
+  if (rejected) {
+    out.health = Health::kLost;
+    out.T_map_base = prior.T_map_base;
+    return;
+  }
+  out.T_map_base = reg.T_map_base;
+  constexpr std::uint32_t kDegrading = kFlagNoImu | kFlagLidarMissing | kFlagIncompleteScan | kFlagDegenerate |
+                                       kFlagJump | kFlagHighResidual | kFlagNotConverged;
+  out.health = (out.flags & kDegrading) != 0 ? Health::kDegraded : Health::kTracking;
+}
+
+void LidarOdometry::update_map(const Pose3d& T_map_base) {
+  transform_all(T_map_base, edges_base_, edges_map_);
+  transform_all(T_map_base, planars_base_, planars_map_);
+  map_.insert_edges(edges_map_);
+  map_.insert_planars(planars_map_);
+  map_.crop(T_map_base.translation());
+}
+
+void LidarOdometry::process(const Sweep& sweep, OdometryResult& out) {
+  out = OdometryResult{};
+  out.stamp_tst_us = sweep.reference_tst_us;
+  out.deskewed.stamp_tst_us = sweep.reference_tst_us;
+  out.deskewed.frame = ScanFrame::kBase;
+  out.deskewed.lidar_id = sweep.scans.empty() ? 0 : sweep.scans.front().lidar_id;
+  out.deskewed.complete = true;
+  for (const Scan& s : sweep.scans) {
+    if (!s.complete || s.lost_packets > 0) out.flags |= kFlagIncompleteScan;
+    out.deskewed.packets += s.packets;
+    out.deskewed.lost_packets += s.lost_packets;
+    out.deskewed.complete = out.deskewed.complete && s.complete;
+  }
+  out.lidars = static_cast<int>(sweep.scans.size());
+  const int enabled = count_enabled_lidars(rig_, params_.lidar_mask);
+  imu_.prune(sweep.begin_tst_us);
+
+  Prior prior;
+  if (initialised_) {
+    prior = predict(sweep.reference_tst_us);
+  } else {
+    prior.T_map_base = initial_pose();
+  }
+  bool imu_used = false;
+  const SweepMotion motion = motion_over(sweep, prior, imu_used);
+  if (!imu_used) out.flags |= kFlagNoImu;
+  extract_and_deskew(sweep, motion, out);
+
+  if (!initialised_ || map_.empty()) {
+    out.flags |= kFlagFirstSweep;
+    out.T_map_base = prior.T_map_base;
+    out.health = out.lidars < enabled ? Health::kDegraded : Health::kTracking;
+    if (out.lidars < enabled) out.flags |= kFlagLidarMissing;
+    update_map(out.T_map_base);
+    notify(Stage::kMapUpdate);
+  } else {
+    out.registration = registration_.align(map_, edges_base_, planars_base_, prior.T_map_base);
+    notify(Stage::kRegistration);
+    judge(prior, enabled, out);
+    if (out.health == Health::kLost) {
+      if (++lost_in_row_ >= params_.health.lost_sweeps_before_reset) {
+        // A long lost stretch means the local map no longer matches what the lidars see (a door
+        // passed, a blocked view): restart it at the predicted pose rather than never recovering.
+        map_ = registration::FeatureMap(params_.map);
+        update_map(out.T_map_base);
+        out.flags |= kFlagMapReset;
+        lost_in_row_ = 0;
+      }
+    } else {
+      lost_in_row_ = 0;
+      update_map(out.T_map_base);
+    }
+    notify(Stage::kMapUpdate);
+  }
+
+  // Motion estimate for the next prior and de-skew.
+  if (initialised_) {
+    const double dt_s = static_cast<double>(sweep.reference_tst_us - last_stamp_tst_us_) * 1e-6;
+    if (dt_s > 1e-3) {
+      const Pose3d delta = last_T_map_base_.inverse() * out.T_map_base;
+      velocity_m_s_ = delta.rotation().conjugate() * (delta.translation() / dt_s);
+      rate_rad_s_ = so3_log(delta.rotation()) / dt_s;
+      const bool still = delta.translation().norm() < params_.health.still_translation_m &&
+                         so3_log(delta.rotation()).norm() < params_.health.still_rotation_rad;
+      bias_.set_lidar_still(still);
+    }
+  }
+  if (bias_.standing_still()) out.flags |= kFlagStandingStill;
+  initialised_ = true;
+  last_stamp_tst_us_ = sweep.reference_tst_us;
+  last_T_map_base_ = out.T_map_base;
+  out.velocity_m_s = velocity_m_s_;
+  out.gyro_bias_rad_s = bias_.bias();
+  out.map_edges = map_.edge_count();
+  out.map_planars = map_.planar_count();
+}
+
+const char* to_string(Health health) {
+  switch (health) {
+    case Health::kTracking:
+      return "tracking";
+    case Health::kDegraded:
+      return "degraded";
+    case Health::kLost:
+      return "lost";
+  }
+  return "?";
+}
+
+std::string describe_flags(std::uint32_t flags) {
+  static constexpr const char* kNames[] = {"no_imu",       "lidar_missing", "incomplete_scan", "degenerate",
+                                           "jump",         "few_matches",   "high_residual",   "not_converged",
+                                           "map_reset",    "first_sweep",   "standing_still"};
+  std::string s;
+  for (std::size_t bit = 0; bit < std::size(kNames); ++bit) {
+    if ((flags >> bit) & 1u) {
+      if (!s.empty()) s += ',';
+      s += kNames[bit];
+    }
+  }
+  return s;
+}
+
+}  // namespace armap::odometry

@@ -1,0 +1,3 @@
+armap_test(test_odometry_imu_buffer SOURCES imu_buffer_test.cpp DEPS armap_odometry)
+armap_test(test_odometry_sweep_assembler SOURCES sweep_assembler_test.cpp DEPS armap_odometry)
+armap_test(test_odometry_sweep_motion SOURCES sweep_motion_test.cpp DEPS armap_odometry)

@@ -1,0 +1,205 @@
+// armap-odom: lidar-inertial odometry over a capture bundle.
+//   armap-odom BUNDLE [--rig FILE] -o DIR [options]
+// Decodes the bundle through the drivers (IMU stamped from the CAN pulses), runs the odometry
+// sweep by sweep and writes DIR/trajectory.tum, DIR/sweeps.jsonl, DIR/scans/*.pcd and
+// DIR/summary.json (see core/odometry/include/armap/odometry/odometry_output.hpp).
+#include <array>
+#include <chrono>
+#include <cinttypes>
+#include <cstdio>
+#include <exception>
+#include <fstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "../common/cli_args.hpp"
+#include "armap/drivers/bundle_input/bundle_sensor_reader.hpp"
+#include "armap/odometry/odometry_front_end.hpp"
+#include "armap/odometry/odometry_output.hpp"
+#include "stage_timer.hpp"
+
+namespace {
+
+namespace odo = armap::odometry;
+
+constexpr const char* kUsage =
+    "usage: armap-odom BUNDLE [--rig FILE] -o DIR [options]\n"
+    "  BUNDLE             a capture bundle folder (rig from its manifest unless --rig)\n"
+    "  -o DIR             output folder (created): trajectory.tum, sweeps.jsonl, scans/, summary.json\n"
+    "  --lidars L         all (default) | horizontal (lidars[0] only) | a bit mask such as 1, 2, 3\n"
+    "  --no-imu           ignore the IMU (rotation prior and de-skew from the last sweep's motion)\n"
+    "  --no-deskew        take every point at the sweep's reference time (ablation)\n"
+    "  --no-curve-angle   features from c1 only, as in LOAM (ablation of paper eq. 2)\n"
+    "  --no-filters       no outlier / depth-discontinuity / occlusion filters (ablation of eq. 4)\n"
+    "  --no-scans         do not write scans/\n"
+    "  --scan-every N     keep every N-th de-skewed scan (default 1)\n"
+    "  --allow-nominal-angles  decode before the first DIFOP with the rig's nominal angles (warned)\n"
+    "  --quiet            no progress line\n"
+    "Exit status: 0 done, 1 bad arguments or unreadable input, 2 no sweep could be formed.\n";
+
+struct Options {
+  std::string bundle, out_dir, rig_path;
+  odo::OdometryParams params;
+  odo::OutputOptions output;
+  bool allow_nominal = false, quiet = false;
+};
+
+std::uint32_t parse_lidar_mask(const std::string& text) {
+  if (text == "all") return 0xFFFFFFFFu;
+  if (text == "horizontal") return 1u;
+  char* end = nullptr;
+  const unsigned long v = std::strtoul(text.c_str(), &end, 0);
+  if (end == text.c_str() || *end != '\0' || v == 0) {
+    throw std::runtime_error("--lidars: expected all, horizontal or a non-zero bit mask, got '" + text + "'");
+  }
+  return static_cast<std::uint32_t>(v);
+}
+
+Options parse(int argc, char** argv) {
+  armap::tools::CliArgs args(argc, argv, kUsage);
+  Options o;
+  o.out_dir = args.required("-o");
+  o.rig_path = args.value("--rig", "");
+  o.params.lidar_mask = parse_lidar_mask(args.value("--lidars", "all"));
+  o.params.use_imu = !args.flag("--no-imu");
+  o.params.deskew = !args.flag("--no-deskew");
+  o.params.features.use_curve_angle = !args.flag("--no-curve-angle");
+  o.params.features.use_filters = !args.flag("--no-filters");
+  o.output.write_scans = !args.flag("--no-scans");
+  o.output.scan_every = static_cast<std::uint32_t>(args.unsigned_value("--scan-every", 1));
+  o.allow_nominal = args.flag("--allow-nominal-angles");
+  o.quiet = args.flag("--quiet");
+  const auto pos = args.positional();
+  args.reject_unknown();
+  if (pos.size() != 1) throw std::runtime_error("expected exactly one BUNDLE folder");
+  o.bundle = pos[0];
+  return o;
+}
+
+struct Tally {
+  std::array<std::uint64_t, 3> health{};
+  std::uint64_t degenerate = 0, no_imu = 0, jumps = 0, resets = 0;
+  double first_t = 0, last_t = 0;
+  double path_m = 0;
+  bool have_last = false;
+  armap::Pose3d last_pose;
+
+  void add(const odo::OdometryResult& r) {
+    ++health[static_cast<std::size_t>(r.health)];
+    degenerate += (r.flags & odo::kFlagDegenerate) != 0;
+    no_imu += (r.flags & odo::kFlagNoImu) != 0;
+    jumps += (r.flags & odo::kFlagJump) != 0;
+    resets += (r.flags & odo::kFlagMapReset) != 0;
+    const double t = static_cast<double>(r.stamp_tst_us) * 1e-6;
+    if (!have_last) first_t = t;
+    if (have_last) path_m += (r.T_map_base.translation() - last_pose.translation()).norm();
+    last_t = t;
+    last_pose = r.T_map_base;
+    have_last = true;
+  }
+  std::uint64_t sweeps() const { return health[0] + health[1] + health[2]; }
+};
+
+int run(const Options& o) {
+  armap::bundle_input::BundleInputOptions in_options;
+  in_options.rig_path = o.rig_path;
+  in_options.allow_nominal_angles = o.allow_nominal;
+  armap::bundle_input::BundleSensorReader reader(o.bundle, in_options);
+  odo::OdometryFrontEnd front(reader.rig(), o.params);
+  odo::OdometryOutputWriter writer(o.out_dir, o.output);
+  armap::tools::StageTimer timer;
+  front.odometry().set_observer(&timer);
+  Tally tally;
+  odo::OdometryResult result;
+  auto last_progress = std::chrono::steady_clock::now();
+  const auto started = last_progress;
+
+  auto drain = [&] {
+    for (;;) {
+      timer.begin_sweep();
+      if (!front.poll(result)) break;
+      timer.end_sweep();
+      writer.write(result);
+      tally.add(result);
+    }
+  };
+
+  armap::bundle_input::SensorEvent event;
+  while (reader.next(event)) {
+    using Kind = armap::bundle_input::SensorEvent::Kind;
+    if (event.kind == Kind::kScan) {
+      front.add_scan(std::move(event.scan));
+    } else if (event.kind == Kind::kImu) {
+      front.add_imu(event.imu);
+    }
+    drain();
+    const auto now = std::chrono::steady_clock::now();
+    if (!o.quiet && now - last_progress > std::chrono::seconds(1)) {
+      std::fprintf(stderr, "\r%5.1f %%  %" PRIu64 " sweeps  %" PRIu64 " tracking  %" PRIu64 " degraded  %" PRIu64
+                           " lost   ",
+                   100.0 * reader.progress(), tally.sweeps(), tally.health[0], tally.health[1], tally.health[2]);
+      last_progress = now;
+    }
+  }
+  front.finish();
+  drain();
+  writer.close();
+  if (!o.quiet) std::fputc('\n', stderr);
+
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  const auto& ms = timer.sweep_ms();
+  double total_ms = 0;
+  for (double v : ms) total_ms += v;
+  const double n = ms.empty() ? 1.0 : static_cast<double>(ms.size());
+  const auto& stage = timer.stage_total_ms();
+  const auto& fc = front.counters();
+  const auto& imu = front.odometry().imu_counters();
+
+  std::printf("bundle      %s\n", o.bundle.c_str());
+  std::printf("sweeps      %" PRIu64 " over %.1f s of data, path %.1f m\n", tally.sweeps(),
+              tally.last_t - tally.first_t, tally.path_m);
+  std::printf("health      tracking %" PRIu64 ", degraded %" PRIu64 ", lost %" PRIu64
+              "  (degenerate %" PRIu64 ", no IMU %" PRIu64 ", jumps %" PRIu64 ", map resets %" PRIu64 ")\n",
+              tally.health[0], tally.health[1], tally.health[2], tally.degenerate, tally.no_imu, tally.jumps,
+              tally.resets);
+  std::printf("time/sweep  mean %.2f ms, p50 %.2f ms, p99 %.2f ms  (features %.2f, de-skew %.2f, "
+              "registration %.2f, map %.2f ms mean)\n",
+              total_ms / n, armap::tools::StageTimer::percentile(ms, 50), armap::tools::StageTimer::percentile(ms, 99),
+              stage[0] / n, stage[1] / n, stage[2] / n, stage[3] / n);
+  std::printf("input       %" PRIu64 " rotations (%" PRIu64 " masked), %" PRIu64 " IMU samples (%" PRIu64
+              " refused), %.1f s wall\n",
+              fc.scans_in, fc.scans_masked, fc.imu_in, imu.out_of_order + imu.non_finite, wall_s);
+
+  nlohmann::json summary;
+  summary["bundle"] = o.bundle;
+  summary["sweeps"] = tally.sweeps();
+  summary["duration_s"] = tally.last_t - tally.first_t;
+  summary["path_m"] = tally.path_m;
+  summary["health"] = {{"tracking", tally.health[0]}, {"degraded", tally.health[1]}, {"lost", tally.health[2]}};
+  summary["flags"] = {{"degenerate", tally.degenerate}, {"no_imu", tally.no_imu}, {"jump", tally.jumps},
+                      {"map_reset", tally.resets}};
+  summary["time_ms"] = {{"mean", total_ms / n},
+                        {"p50", armap::tools::StageTimer::percentile(ms, 50)},
+                        {"p99", armap::tools::StageTimer::percentile(ms, 99)},
+                        {"features", stage[0] / n},
+                        {"deskew", stage[1] / n},
+                        {"registration", stage[2] / n},
+                        {"map_update", stage[3] / n}};
+  summary["options"] = {{"lidar_mask", o.params.lidar_mask},      {"imu", o.params.use_imu},
+                        {"deskew", o.params.deskew},              {"curve_angle", o.params.features.use_curve_angle},
+                        {"filters", o.params.features.use_filters}};
+  std::ofstream(o.out_dir + "/summary.json") << summary.dump(2) << "\n";
+  return tally.sweeps() == 0 ? 2 : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(parse(argc, argv));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "armap-odom: %s\n", e.what());
+    return 1;
+  }
+}
