@@ -10,6 +10,9 @@ namespace armap::eval {
 namespace {
 
 constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+// Times are TST seconds near 1.8e9, where a double resolves 0.24 us: an interval counts as
+// reaching delta_s when it is short of it by less than 1 us (10 Hz stamps k/10 are not exact).
+constexpr double kTimeTolS = 1e-6;
 
 // E = (T_ref_i^-1 T_ref_j)^-1 (T_est_i^-1 T_est_j), the error of the estimated motion i -> j.
 Pose3d relative_error(const PosePair& i, const PosePair& j) {
@@ -67,7 +70,7 @@ RpeDeltaResult compute_rpe_delta(std::span<const PosePair> pairs, double delta_s
   std::size_t j = 0;
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     j = std::max(j, i + 1);
-    while (j < pairs.size() && pairs[j].t_s - pairs[i].t_s < delta_s) ++j;
+    while (j < pairs.size() && pairs[j].t_s - pairs[i].t_s < delta_s - kTimeTolS) ++j;
     if (j >= pairs.size()) break;
     if (pairs[j].t_s - pairs[i].t_s > 2.0 * delta_s) continue;
     errors.add(relative_error(pairs[i], pairs[j]));
