@@ -118,6 +118,26 @@ TEST(Drift, HandComputedFourPoses) {
   EXPECT_NEAR(f.translation_m.min, 0.0, 1e-12);
 }
 
+TEST(RpeDelta, HandComputedErrorIsExpressedInTheStartFrame) {
+  // Reference: 1 m forward along x, no turn. Estimate A: the same 1 m but ending turned 90 deg:
+  // E = (I, x 1)^-1 (Rz90, x 1) = (Rz90, 0), so no translation error and 90 deg rotation error.
+  // Estimate B: starts turned 90 deg and walks 1 m along its own forward axis (world y): its
+  // motion seen from its start is (I, x 1), identical to the reference, so no error at all.
+  const Pose3d ref_i;
+  const Pose3d ref_j(Eigen::Quaterniond::Identity(), Eigen::Vector3d(1, 0, 0));
+  const std::vector<PosePair> a{{0.0, Pose3d(), ref_i},
+                                {1.0, Pose3d(test::yaw(M_PI / 2), Eigen::Vector3d(1, 0, 0)), ref_j}};
+  const RpeDeltaResult ra = compute_rpe_delta_frames(a, 1);
+  EXPECT_NEAR(ra.translation_m.max, 0.0, 1e-12);
+  EXPECT_NEAR(ra.rotation_deg.max, 90.0, 1e-9);
+  const std::vector<PosePair> b{{0.0, Pose3d(test::yaw(M_PI / 2), Eigen::Vector3d::Zero()), ref_i},
+                                {1.0, Pose3d(test::yaw(M_PI / 2), Eigen::Vector3d(0, 1, 0)), ref_j}};
+  const RpeDeltaResult rb = compute_rpe_delta(b, 1.0);
+  EXPECT_EQ(rb.pairs, 1u);
+  EXPECT_NEAR(rb.translation_m.max, 0.0, 1e-12);
+  EXPECT_NEAR(rb.rotation_deg.max, 0.0, 1e-9);
+}
+
 TEST(Drift, PathShorterThanTheSegmentGivesNoSegments) {
   const auto ref = test::sample(0.0, 5.0, 10.0, straight);  // 6.25 m
   const RpeResult r = compute_drift(scaled_copy(ref, 1.01), 10.0);
