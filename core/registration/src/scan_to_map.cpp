@@ -16,7 +16,6 @@ struct Accumulator {
   Matrix6d H = Matrix6d::Zero();
   Vector6d g = Vector6d::Zero();
   double weight_sum = 0.0;
-  double range_sq_sum = 0.0;
   int matches = 0;
 
   // One scalar residual row: r = n . (p - c), J = [(a x n)^T, n^T] with a = R p_base.
@@ -44,6 +43,7 @@ void validate(const RegistrationParams& p) {
     throw std::invalid_argument("convergence thresholds >= 0");
   }
   if (!(p.degeneracy_eigenvalue >= 0.0)) throw std::invalid_argument("degeneracy_eigenvalue >= 0");
+  if (!(p.degeneracy_lever_arm_m > 0.0)) throw std::invalid_argument("degeneracy_lever_arm_m > 0");
   if (!(p.line_eigen_ratio >= 1.0)) throw std::invalid_argument("line_eigen_ratio >= 1");
   if (!(p.plane_max_distance_m > 0.0)) throw std::invalid_argument("plane_max_distance_m > 0");
   if (p.correspondence_every < 1) throw std::invalid_argument("correspondence_every >= 1");
@@ -127,7 +127,6 @@ RegistrationResult ScanToMapRegistration::align(const FeatureMap& map, std::span
       acc.add_row(a, m.u1, r1, w);
       acc.add_row(a, m.u2, r2, w);
       acc.weight_sum += w;
-      acc.range_sq_sum += a.squaredNorm();
       ++acc.matches;
       if (dist <= inlier_m) {
         edge_stats.sum_sq += dist * dist;
@@ -140,7 +139,6 @@ RegistrationResult ScanToMapRegistration::align(const FeatureMap& map, std::span
       const double w = robust_weight(params_.kernel, std::abs(r), params_.robust_scale_m);
       acc.add_row(a, m.normal, r, w);
       acc.weight_sum += w;
-      acc.range_sq_sum += a.squaredNorm();
       ++acc.matches;
       if (std::abs(r) <= inlier_m) {
         plane_stats.sum_sq += r * r;
@@ -163,10 +161,8 @@ RegistrationResult ScanToMapRegistration::align(const FeatureMap& map, std::span
       result.degenerate_directions = 6;
       return result;
     }
-    // Lever arm L: RMS range, floored at 1 m so a scan of points at the origin cannot blow up 1/L.
-    result.lever_arm_m = std::max(1.0, std::sqrt(acc.range_sq_sum / acc.matches));
     const RemappedStep step =
-        solve_remapped(acc.H, acc.g, acc.weight_sum, result.lever_arm_m, params_.degeneracy_eigenvalue);
+        solve_remapped(acc.H, acc.g, acc.weight_sum, params_.degeneracy_lever_arm_m, params_.degeneracy_eigenvalue);
     result.eigenvalues = step.eigenvalues;
     result.eigenvectors = step.eigenvectors;
     result.degenerate_directions = step.degenerate_directions;

@@ -5,7 +5,7 @@
 // Scale: raw eigenvalues grow with the number of matches and mix units (rotation rows carry the
 // lever arm, m/rad). The threshold is therefore applied to a normalised matrix
 //   H_n = S H S / sum(w),  S = diag(1/L, 1/L, 1/L, 1, 1, 1),
-// where L (m) is the RMS distance of the matched features from the base origin. H_n is the mean
+// where L (m) is a lever arm (RegistrationParams::degeneracy_lever_arm_m, 1 m). H_n is the mean
 // information per unit-weight match with rotation expressed as the displacement it causes at range L:
 // a point-to-plane match adds n n^T (trace 1) to its translation block, a point-to-line match (I - d d^T)
 // (trace 2). An eigenvalue of 0.05 means "constrained as much as 5 % of the matches could constrain it".

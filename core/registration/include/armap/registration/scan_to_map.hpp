@@ -24,14 +24,21 @@ namespace armap::registration {
 
 struct RegistrationParams {
   int max_iterations = 10;
-  int neighbours = 5;                           // LOAM's k
-  float max_correspondence_m = 1.0f;            // every neighbour must lie within this of the transformed feature
-  RobustKernel kernel = RobustKernel::kCauchy;  // chosen by measurement (README)
-  double robust_scale_m = 0.1;
+  int neighbours = 5;                 // LOAM's k
+  float max_correspondence_m = 1.0f;  // every neighbour must lie within this of the transformed feature
+  // Cauchy at 5 cm, measured against Huber and 2-20 cm (README): Cauchy has half Huber's rotation error
+  // with 30 % outliers; 5 cm leaves 1-2 cm sensor noise almost unweighted (w >= 0.86) while a corner
+  // mismatch 5 cm off gets half weight. 2 cm is slightly more accurate but needs up to 15 iterations.
+  RobustKernel kernel = RobustKernel::kCauchy;
+  double robust_scale_m = 0.05;
   double converged_rotation_rad = 1e-5, converged_translation_m = 1e-4;
   // Threshold on the eigenvalues of the normalised normal matrix (degeneracy.hpp). Measured in the
-  // README: a corridor's axis sits below 1e-4, well-constrained directions of a room above 0.02.
+  // README: a corridor's axis sits below 1e-4, the weakest direction of a room above 0.1.
   double degeneracy_eigenvalue = 0.005;
+  // L of the normalisation: a rotation is compared with the translation it causes at this range. 1 m,
+  // not the scan's mean range: a corridor's roll moves points by their distance from the axis (~1 m),
+  // and normalising by a 15 m mean range would flag that well-measured rotation as degenerate.
+  double degeneracy_lever_arm_m = 1.0;
   double line_eigen_ratio = 3.0;       // LOAM: largest neighbour eigenvalue > 3x the middle one
   double plane_max_distance_m = 0.05;  // every neighbour within this of the fitted plane
   int correspondence_every = 1;        // re-find correspondences every n-th iteration (measured: README)
@@ -52,7 +59,6 @@ struct RegistrationResult {
   double inlier_fraction = 0;                // inlier matches / finite input features
   Eigen::Matrix<double, 6, 1> eigenvalues = Eigen::Matrix<double, 6, 1>::Zero();       // normalised, ascending
   Eigen::Matrix<double, 6, 6> eigenvectors = Eigen::Matrix<double, 6, 6>::Identity();  // scaled coordinates
-  double lever_arm_m = 0;  // L of the normalisation: RMS range of the matched features
   bool degenerate = false;
   int degenerate_directions = 0;
   // J^T W J (rotation xyz rad, translation xyz m; see the perturbation above) for unit residual variance;

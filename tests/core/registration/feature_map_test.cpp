@@ -1,0 +1,95 @@
+#include "armap/registration/feature_map.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <vector>
+
+#include "synthetic_scene.hpp"
+
+namespace armap::registration {
+namespace {
+
+using testing::FeatureScene;
+
+std::vector<Eigen::Vector3f> within(const std::vector<Eigen::Vector3f>& pts, const Eigen::Vector3d& c, double r) {
+  std::vector<Eigen::Vector3f> out;
+  for (const auto& p : pts) {
+    if ((p.cast<double>() - c).norm() <= r) out.push_back(p);
+  }
+  return out;
+}
+
+TEST(FeatureMap, KeepsTheTwoClassesApart) {
+  FeatureMap map;
+  EXPECT_TRUE(map.empty());
+  const std::vector<Eigen::Vector3f> edges = {{0, 0, 0}, {0, 0, 0.5f}};
+  const std::vector<Eigen::Vector3f> planars = {{5, 5, 0}};
+  map.insert_edges(edges);
+  map.insert_planars(planars);
+  EXPECT_EQ(map.edge_count(), 2u);
+  EXPECT_EQ(map.planar_count(), 1u);
+  Eigen::Vector3f out[2];
+  EXPECT_EQ(map.nearest_edges({5, 5, 0}, 2, 1.0f, out), 0);
+  ASSERT_EQ(map.nearest_planars({5, 5, 0.1f}, 2, 1.0f, out), 1);
+  EXPECT_EQ(out[0], Eigen::Vector3f(5, 5, 0));
+  map.clear();
+  EXPECT_TRUE(map.empty());
+}
+
+// The memory requirement: once the operator has covered the area around him, the map must not
+// grow with the length of the walk. A 700 m walk through a row of identical rooms, each step inserting
+// what a 30 m sensor sees and cropping at the default 50 m radius: the peak footprint over the last
+// 350 m may not exceed the peak over the first 350 m (past the first 100 m, when the 50 m radius is
+// full) by more than 5 % (cells entering and leaving at the border differ by a fraction of a room).
+TEST(FeatureMap, MemoryStaysBoundedOverALongWalk) {
+  // 0.15 m grid: neither a multiple nor a divisor of the 0.2 m map spacing, so which grid points the
+  // spacing test keeps does not hinge on float rounding of exactly 0.2 m distances.
+  const FeatureScene building = testing::make_long_building(800.0, 0.15);
+  FeatureMap map;
+  std::size_t peak_bytes[2] = {0, 0}, peak_points[2] = {0, 0};
+  for (int step = 0; step <= 700; step += 2) {
+    const Eigen::Vector3d position(static_cast<double>(step) + 50.0, 0.0, 1.5);
+    map.insert_edges(within(building.edges_map, position, 30.0));
+    map.insert_planars(within(building.planars_map, position, 30.0));
+    map.crop(position);
+    if (step < 100) continue;
+    const int half = step < 400 ? 0 : 1;
+    peak_bytes[half] = std::max(peak_bytes[half], map.memory_bytes());
+    peak_points[half] = std::max(peak_points[half], map.planar_count() + map.edge_count());
+  }
+  ASSERT_GT(peak_points[0], 10000u);
+  EXPECT_LE(static_cast<double>(peak_points[1]), 1.05 * static_cast<double>(peak_points[0]));
+  EXPECT_LE(static_cast<double>(peak_bytes[1]), 1.05 * static_cast<double>(peak_bytes[0]));
+}
+
+TEST(FeatureMap, CropKeepsOnlyTheRadius) {
+  FeatureMapParams params;
+  params.radius_m = 10.0;
+  FeatureMap map(params);
+  const FeatureScene building = testing::make_long_building(100.0, 0.2);
+  map.insert_planars(building.planars_map);
+  map.insert_edges(building.edges_map);
+  map.crop(Eigen::Vector3d(50, 0, 1));
+  Eigen::Vector3f out[1];
+  for (const auto& p : building.planars_map) {
+    const double d = (p.cast<double>() - Eigen::Vector3d(50, 0, 1)).norm();
+    // A cell is kept by its centre: points up to half a cell diagonal (0.87 m) beyond the radius may stay.
+    if (d > 10.0 + 0.87) {
+      EXPECT_EQ(map.nearest_planars(p, 1, 0.01f, out), 0);
+    }
+  }
+  EXPECT_GT(map.planar_count(), 0u);
+}
+
+TEST(FeatureMap, RejectsInvalidParameters) {
+  FeatureMapParams p;
+  p.radius_m = -1.0;
+  EXPECT_THROW(FeatureMap{p}, std::invalid_argument);
+  p = {};
+  p.planar_voxel_m = 5.0;  // larger than a cell
+  EXPECT_THROW(FeatureMap{p}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace armap::registration

@@ -1,0 +1,124 @@
+#include "armap/registration/voxel_hash.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+namespace armap::registration {
+namespace {
+
+std::vector<Eigen::Vector3f> random_points(int n, float extent, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-extent, extent);
+  std::vector<Eigen::Vector3f> pts;
+  for (int i = 0; i < n; ++i) pts.emplace_back(u(rng), u(rng), u(rng));
+  return pts;
+}
+
+// Reference answer by brute force over what the hash actually stored.
+std::vector<float> brute_force_d2(const std::vector<Eigen::Vector3f>& stored, const Eigen::Vector3f& q, int k,
+                                  float max_dist) {
+  std::vector<float> d2;
+  for (const auto& p : stored) {
+    const float d = (p - q).squaredNorm();
+    if (d <= max_dist * max_dist) d2.push_back(d);
+  }
+  std::sort(d2.begin(), d2.end());
+  if (d2.size() > static_cast<std::size_t>(k)) d2.resize(static_cast<std::size_t>(k));
+  return d2;
+}
+
+TEST(VoxelHash, NearestAgreesWithBruteForceAcrossCellBorders) {
+  VoxelHashParams params;
+  params.min_point_spacing_m = 0.0;
+  params.max_points_per_cell = 100000;
+  VoxelHash hash(params);
+  const auto pts = random_points(20000, 5.0f, 1);
+  ASSERT_EQ(hash.insert(pts), pts.size());
+  const auto queries = random_points(500, 5.5f, 2);
+  std::vector<Eigen::Vector3f> out(8);
+  for (float max_dist : {0.2f, 0.5f, 1.0f, 1.9f}) {
+    for (const auto& q : queries) {
+      const int n = hash.nearest(q, 8, max_dist, out.data());
+      const auto expected = brute_force_d2(pts, q, 8, max_dist);
+      ASSERT_EQ(static_cast<std::size_t>(n), expected.size());
+      for (int i = 0; i < n; ++i)
+        EXPECT_FLOAT_EQ((out[static_cast<std::size_t>(i)] - q).squaredNorm(), expected[static_cast<std::size_t>(i)]);
+    }
+  }
+}
+
+TEST(VoxelHash, SpacingKeepsOnePointPerNeighbourhoodSoReobservingDoesNotGrow) {
+  VoxelHashParams params;
+  params.min_point_spacing_m = 0.1;
+  VoxelHash hash(params);
+  std::vector<Eigen::Vector3f> line;
+  for (int i = 0; i < 100; ++i) line.emplace_back(0.01f * static_cast<float>(i) + 0.005f, 0.5f, 0.5f);
+  const std::size_t first = hash.insert(line);
+  // 1 m of points 1 cm apart at 10 cm spacing: about one point per 10 cm.
+  EXPECT_GE(first, 9u);
+  EXPECT_LE(first, 11u);
+  EXPECT_EQ(hash.insert(line), 0u);
+  EXPECT_EQ(hash.point_count(), first);
+}
+
+TEST(VoxelHash, CapsPointsPerCell) {
+  VoxelHashParams params;
+  params.min_point_spacing_m = 0.0;
+  params.max_points_per_cell = 7;
+  VoxelHash hash(params);
+  const std::vector<Eigen::Vector3f> same_cell(50, Eigen::Vector3f(0.5f, 0.5f, 0.5f));
+  EXPECT_EQ(hash.insert(same_cell), 7u);
+  EXPECT_EQ(hash.cell_count(), 1u);
+}
+
+TEST(VoxelHash, IgnoresNonFiniteAndHugePointsAndQueries) {
+  VoxelHash hash;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  const std::vector<Eigen::Vector3f> bad = {{nan, 0, 0}, {0, inf, 0}, {0, 0, -inf}, {3e9f, 0, 0}, {1, 1, 1}};
+  EXPECT_EQ(hash.insert(bad), 1u);
+  Eigen::Vector3f out[5];
+  EXPECT_EQ(hash.nearest({nan, 1, 1}, 5, 1.0f, out), 0);
+  EXPECT_EQ(hash.nearest({1, 1, 1}, 5, nan, out), 0);
+  EXPECT_EQ(hash.nearest({1, 1, 1}, 0, 1.0f, out), 0);
+  EXPECT_EQ(hash.nearest({1, 1, 1}, -3, 1.0f, out), 0);
+  // A hostile radius is clamped to two cells, so the query stays bounded and still finds the point.
+  EXPECT_EQ(hash.nearest({1, 1, 1}, 5, 1e30f, out), 1);
+  EXPECT_EQ(hash.nearest({1e8f, 1, 1}, 5, 1e30f, out), 0);
+}
+
+TEST(VoxelHash, CropDropsFarCellsAndKeepsNearOnes) {
+  VoxelHashParams params;
+  params.min_point_spacing_m = 0.0;
+  VoxelHash hash(params);
+  const std::vector<Eigen::Vector3f> pts = {{0.5f, 0.5f, 0.5f}, {10.5f, 0.5f, 0.5f}, {-30.5f, 0.5f, 0.5f}};
+  hash.insert(pts);
+  const std::size_t before = hash.memory_bytes();
+  hash.crop(Eigen::Vector3d::Zero(), 11.0);
+  EXPECT_EQ(hash.point_count(), 2u);
+  EXPECT_EQ(hash.cell_count(), 2u);
+  EXPECT_LT(hash.memory_bytes(), before);
+  hash.crop(Eigen::Vector3d(100, 0, 0), 1.0);
+  EXPECT_TRUE(hash.empty());
+  EXPECT_THROW(hash.crop(Eigen::Vector3d(std::nan(""), 0, 0), 1.0), std::invalid_argument);
+}
+
+TEST(VoxelHash, RejectsInvalidParameters) {
+  VoxelHashParams p;
+  p.cell_size_m = 0.0;
+  EXPECT_THROW(VoxelHash{p}, std::invalid_argument);
+  p = {};
+  p.min_point_spacing_m = 2.0;
+  EXPECT_THROW(VoxelHash{p}, std::invalid_argument);
+  p = {};
+  p.max_points_per_cell = 0;
+  EXPECT_THROW(VoxelHash{p}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace armap::registration
