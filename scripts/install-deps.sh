@@ -13,6 +13,8 @@ packages=(
   libsqlite3-dev  # robosense foreign-lidar test reads the Helios-16P ROS 2 bag
   # third-party tools the tests check our files with
   can-utils tshark
+  # docs figures only (scripts/plot_topview.py); no build or test needs them
+  python3-numpy python3-matplotlib
 )
 
 missing=()
