@@ -1,0 +1,167 @@
+// armap-features: edge/planar features of every lidar rotation of a capture bundle, and with
+// --truth the ablation of paper fig. 8 scored against the simulator's ground truth.
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "../common/cli_args.hpp"
+#include "armap/bundle/bundle_reader.hpp"
+#include "armap/config/rig_config.hpp"
+#include "armap/drivers/robosense/rs16_stream.hpp"
+#include "armap/features/feature_ablation.hpp"
+#include "armap/features/feature_extractor.hpp"
+#include "armap/features/feature_scoring.hpp"
+#include "armap/features/surface_truth.hpp"
+#include "armap/io/ply.hpp"
+#include "armap/io/tum.hpp"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: armap-features BUNDLE [--truth] [--rig FILE] [--radius M] [--max-scans N]\n"
+    "  Decodes both lidars of BUNDLE and extracts features from every complete rotation.\n"
+    "  without --truth  features per scan with the default parameters (counts by class)\n"
+    "  --truth          runs the ablation configurations and scores each against\n"
+    "                   BUNDLE/ground_truth (trajectory.tum, extrinsics.yaml, map.ply)\n"
+    "  --radius M       ground-truth neighbourhood radius (default 0.155 m: 2.5 x 0.05 m map\n"
+    "                   spacing + 3 x 1 cm noise; use ~0.08 with --map-spacing 0.02)\n"
+    "  --alpha-planar A base alpha_p (default: FeatureParams)\n"
+    "  --max-scans N    stop after N rotations (all lidars together)\n";
+
+namespace af = armap::features;
+namespace rs = armap::robosense;
+
+struct Config {
+  std::string name;
+  af::FeatureExtractor extractor;
+  af::FeatureScore score;
+  af::FeatureCounts totals;
+};
+
+void add_counts(af::FeatureCounts& a, const af::FeatureCounts& b) {
+  a.points += b.points;
+  a.edges += b.edges;
+  a.planars += b.planars;
+  a.outliers += b.outliers;
+  a.depth_discontinuities += b.depth_discontinuities;
+  a.occluded += b.occluded;
+  a.invalid += b.invalid;
+}
+
+int run(armap::tools::CliArgs& args) {
+  const bool truth = args.flag("--truth");
+  armap::bundle::BundleOpenOptions bo;
+  bo.rig_path = args.value("--rig", "");
+  const double radius_m = args.double_value("--radius", af::SurfaceTruthParams{}.radius_m);
+  const unsigned long long max_scans = args.unsigned_value("--max-scans", ~0ULL);
+  af::FeatureParams base;
+  base.alpha_planar = args.double_value("--alpha-planar", base.alpha_planar);
+  const auto pos = args.positional();
+  args.reject_unknown();
+  if (pos.size() != 1) throw std::runtime_error("expected one BUNDLE argument");
+  const std::string dir = pos[0];
+
+  armap::bundle::BundleReader reader(dir, bo);
+  const armap::config::RigConfig& rig = reader.rig();
+  std::vector<armap::Pose3d> T_base_lidar;
+  for (const auto& l : rig.lidars) T_base_lidar.push_back(l.T_base_lidar);
+
+  std::unique_ptr<af::SurfaceTruth> surface;
+  std::unique_ptr<af::PoseTimeline> poses;
+  std::vector<Config> configs;
+  if (truth) {
+    const std::string gt = dir + "/ground_truth";
+    const armap::config::RigConfig true_rig = armap::config::load_rig_config(gt + "/extrinsics.yaml");
+    if (true_rig.lidars.size() != rig.lidars.size()) throw std::runtime_error("extrinsics.yaml: lidar count differs");
+    for (std::size_t i = 0; i < rig.lidars.size(); ++i) T_base_lidar[i] = true_rig.lidars[i].T_base_lidar;
+    poses = std::make_unique<af::PoseTimeline>(armap::io::read_tum(gt + "/trajectory.tum"));
+    std::fprintf(stderr, "reading %s/map.ply ...\n", gt.c_str());
+    armap::io::PointCloud map = armap::io::read_ply(gt + "/map.ply");
+    if (map.normals.size() != map.points.size()) throw std::runtime_error("map.ply has no normals");
+    af::SurfaceTruthParams sp;
+    sp.radius_m = radius_m;
+    surface = std::make_unique<af::SurfaceTruth>(map.points, map.normals, sp);
+    std::fprintf(stderr, "ground truth: %zu map samples, radius %.3f m\n", surface->size(), radius_m);
+    for (const auto& np : af::ablation_configurations(base))
+      configs.push_back({np.name, af::FeatureExtractor(np.params), {}, {}});
+  } else {
+    configs.push_back({"default", af::FeatureExtractor(base), {}, {}});
+  }
+
+  std::vector<std::unique_ptr<rs::Rs16Stream>> streams;
+  for (std::size_t i = 0; i < rig.lidars.size(); ++i) {
+    streams.push_back(std::make_unique<rs::Rs16Stream>(rig.lidars[i], static_cast<std::uint8_t>(i)));
+  }
+  armap::Scan scan;
+  af::ScanFeatures features;
+  std::uint64_t scans = 0, skipped = 0;
+  const auto drain = [&](std::size_t li) {
+    while (scans < max_scans && streams[li]->take_scan(scan)) {
+      if (!scan.complete) {
+        ++skipped;
+        continue;
+      }
+      ++scans;
+      for (Config& c : configs) {
+        c.extractor.extract(scan, features);
+        add_counts(c.totals, features.counts);
+        if (truth) af::score_scan_features(features, scan.stamp_tst_us, T_base_lidar[li], *poses, *surface, c.score);
+      }
+      if (scans % 50 == 0) std::fprintf(stderr, "\r%" PRIu64 " scans", scans);
+    }
+  };
+  armap::bundle::BundleRecord rec;
+  while (scans < max_scans && reader.next(rec)) {
+    if (rec.kind != armap::bundle::StreamKind::kLidar || rec.lidar.lidar_index < 0) continue;
+    const auto li = static_cast<std::size_t>(rec.lidar.lidar_index);
+    if (rec.lidar.is_difop) {
+      streams[li]->on_difop(rec.lidar.udp.payload);
+    } else {
+      streams[li]->on_msop(rec.lidar.udp.payload);
+    }
+    drain(li);
+  }
+  for (std::size_t li = 0; li < streams.size(); ++li) {
+    streams[li]->finish();
+    drain(li);
+  }
+  std::fprintf(stderr, "\r%" PRIu64 " complete scans (%" PRIu64 " partial skipped)\n", scans, skipped);
+  if (scans == 0) throw std::runtime_error("no complete lidar rotation decoded");
+
+  const double n = static_cast<double>(scans);
+  if (truth) {
+    std::printf("| configuration | edges/scan | planars/scan | false edges | false planars | edges w/o surface |\n");
+    std::printf("|---|---:|---:|---:|---:|---:|\n");
+    for (const Config& c : configs) {
+      const af::FeatureScore& s = c.score;
+      std::printf("| %s | %.0f | %.0f | %.1f %% | %.1f %% | %.1f %% |\n", c.name.c_str(), s.edges_per_scan(),
+                  s.planars_per_scan(), 100.0 * s.false_edge_fraction(), 100.0 * s.false_planar_fraction(),
+                  s.edges ? 100.0 * static_cast<double>(s.edges_no_surface) / static_cast<double>(s.edges) : 0.0);
+    }
+  } else {
+    const af::FeatureCounts& t = configs[0].totals;
+    std::printf("scans %" PRIu64
+                ", per scan: points %.0f, edges %.0f, planars %.0f, outliers %.0f, "
+                "depth discontinuities %.0f, occluded %.0f, invalid %.0f\n",
+                scans, t.points / n, t.edges / n, t.planars / n, t.outliers / n, t.depth_discontinuities / n,
+                t.occluded / n, t.invalid / n);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    armap::tools::CliArgs args(argc, argv, kUsage);
+    return run(args);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "armap-features: %s\n", e.what());
+    return 1;
+  }
+}
