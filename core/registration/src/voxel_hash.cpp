@@ -4,18 +4,22 @@
 #include <array>
 #include <cmath>
 #include <stdexcept>
+#include <tuple>
 
 namespace armap::registration {
 namespace {
 
 // Queries never ask for more neighbours than this (LOAM uses 5); it keeps the candidate list on the stack.
 constexpr int kMaxNeighbours = 64;
+// A ball of radius <= 2 cells around a point of the home cell lies within +-2 cells of it.
+constexpr int kReachCells = 2;
+constexpr std::size_t kInitialSlots = 1024;
 
 bool usable(const Eigen::Vector3f& p) {
   return p.allFinite() && p.cwiseAbs().maxCoeff() < VoxelHash::kMaxAbsCoordinateM;
 }
 
-// Squared distance from q to the axis-aligned box [lo, lo + size] along one axis.
+// Distance from q to the interval [lo, lo + size] along one axis.
 float axis_gap(float q, float lo, float size) {
   if (q < lo) return lo - q;
   if (q > lo + size) return q - (lo + size);
@@ -31,13 +35,34 @@ VoxelHash::VoxelHash(const VoxelHashParams& params) : params_(params) {
   if (!(params.min_point_spacing_m >= 0.0 && params.min_point_spacing_m <= params.cell_size_m)) {
     throw std::invalid_argument("VoxelHash: min_point_spacing_m must be in [0, cell_size_m]");
   }
-  if (params.max_points_per_cell < 1 || params.max_points_per_cell > 100000) {
-    throw std::invalid_argument("VoxelHash: max_points_per_cell must be in [1, 100000]");
+  if (params.max_points_per_cell < 1 || params.max_points_per_cell > 1000) {
+    throw std::invalid_argument("VoxelHash: max_points_per_cell must be in [1, 1000]");
   }
   cell_f_ = static_cast<float>(params.cell_size_m);
   inv_cell_ = 1.0f / cell_f_;
   const auto spacing = static_cast<float>(params.min_point_spacing_m);
   min_spacing_sq_ = spacing * spacing;
+  cap_ = static_cast<std::size_t>(params.max_points_per_cell);
+  slots_.assign(kInitialSlots, Slot{{0, 0, 0}, -1});
+  mask_ = kInitialSlots - 1;
+
+  for (int dx = -kReachCells; dx <= kReachCells; ++dx) {
+    for (int dy = -kReachCells; dy <= kReachCells; ++dy) {
+      for (int dz = -kReachCells; dz <= kReachCells; ++dz) {
+        auto beyond = [](int d) { return static_cast<float>(std::max(std::abs(d) - 1, 0)); };
+        const float lb =
+            cell_f_ * std::sqrt(beyond(dx) * beyond(dx) + beyond(dy) * beyond(dy) + beyond(dz) * beyond(dz));
+        offsets_.push_back({dx, dy, dz, lb});
+      }
+    }
+  }
+  // Home cell first, then by bound and closeness; the full tie-break makes the order (and so equal-
+  // distance answers) independent of the sort implementation.
+  std::sort(offsets_.begin(), offsets_.end(), [](const Offset& a, const Offset& b) {
+    const int la = std::abs(a.dx) + std::abs(a.dy) + std::abs(a.dz);
+    const int lb = std::abs(b.dx) + std::abs(b.dy) + std::abs(b.dz);
+    return std::tie(a.lower_bound_m, la, a.dx, a.dy, a.dz) < std::tie(b.lower_bound_m, lb, b.dx, b.dy, b.dz);
+  });
 }
 
 VoxelHash::Key VoxelHash::key_of(const Eigen::Vector3f& p) const {
@@ -46,20 +71,86 @@ VoxelHash::Key VoxelHash::key_of(const Eigen::Vector3f& p) const {
           static_cast<std::int32_t>(std::floor(p.z() * inv_cell_))};
 }
 
+std::size_t VoxelHash::slot_of(const Key& k) const {
+  // The spatial hash of Teschner et al. 2003 (KISS-ICP's), spread over the table by a Fibonacci multiply.
+  const std::uint32_t h = static_cast<std::uint32_t>(k.x) * 73856093u ^ static_cast<std::uint32_t>(k.y) * 19349669u ^
+                          static_cast<std::uint32_t>(k.z) * 83492791u;
+  const std::uint64_t m = static_cast<std::uint64_t>(h) * 0x9E3779B97F4A7C15ull;
+  return static_cast<std::size_t>(m ^ (m >> 32)) & mask_;
+}
+
+std::int32_t VoxelHash::find(const Key& k) const {
+  for (std::size_t i = slot_of(k);; i = (i + 1) & mask_) {
+    const Slot& s = slots_[i];
+    if (s.cell < 0) return -1;
+    if (s.key == k) return s.cell;
+  }
+}
+
+std::int32_t VoxelHash::find_or_add(const Key& k) {
+  if (2 * (live_cells_ + 1) > slots_.size()) grow_table();
+  std::size_t i = slot_of(k);
+  for (;; i = (i + 1) & mask_) {
+    if (slots_[i].cell < 0) break;
+    if (slots_[i].key == k) return slots_[i].cell;
+  }
+  std::int32_t cell;
+  if (!free_cells_.empty()) {
+    cell = free_cells_.back();
+    free_cells_.pop_back();
+  } else {
+    cell = static_cast<std::int32_t>(cells_.size());
+    cells_.push_back({});
+    points_.resize(points_.size() + cap_);
+  }
+  cells_[static_cast<std::size_t>(cell)] = {k, 0};
+  slots_[i] = {k, cell};
+  ++live_cells_;
+  return cell;
+}
+
+void VoxelHash::erase_slot(std::size_t hole) {
+  // Backward-shift deletion keeps every probe chain unbroken without tombstones.
+  slots_[hole].cell = -1;
+  for (std::size_t j = (hole + 1) & mask_; slots_[j].cell >= 0; j = (j + 1) & mask_) {
+    const std::size_t home = slot_of(slots_[j].key);
+    // The entry at j may fill the hole unless its home lies cyclically within (hole, j].
+    const bool stays = hole <= j ? (home > hole && home <= j) : (home > hole || home <= j);
+    if (stays) continue;
+    slots_[hole] = slots_[j];
+    slots_[j].cell = -1;
+    hole = j;
+  }
+}
+
+void VoxelHash::grow_table() {
+  std::vector<Slot> old(2 * slots_.size(), Slot{{0, 0, 0}, -1});
+  old.swap(slots_);
+  mask_ = slots_.size() - 1;
+  for (const Slot& s : old) {
+    if (s.cell < 0) continue;
+    std::size_t i = slot_of(s.key);
+    while (slots_[i].cell >= 0) i = (i + 1) & mask_;
+    slots_[i] = s;
+  }
+}
+
 std::size_t VoxelHash::insert(std::span<const Eigen::Vector3f> points) {
-  const auto cap = static_cast<std::size_t>(params_.max_points_per_cell);
   std::size_t stored = 0;
   for (const Eigen::Vector3f& p : points) {
     if (!usable(p)) continue;
-    auto& cell = cells_[key_of(p)];
-    if (cell.size() >= cap) continue;
+    const std::int32_t cell = find_or_add(key_of(p));
+    Cell& c = cells_[static_cast<std::size_t>(cell)];
+    const auto count = static_cast<std::size_t>(c.count);
+    if (count >= cap_) continue;
+    Eigen::Vector3f* pts = points_.data() + static_cast<std::size_t>(cell) * cap_;
     // One point per min_point_spacing_m neighbourhood: the map keeps the first observation, so
     // re-observing a surface every scan does not grow the map (the walk's memory bound).
-    const bool crowded = std::any_of(cell.begin(), cell.end(),
-                                     [&](const Eigen::Vector3f& s) { return (s - p).squaredNorm() < min_spacing_sq_; });
+    bool crowded = false;
+    for (std::size_t i = 0; i < count && !crowded; ++i) crowded = (pts[i] - p).squaredNorm() < min_spacing_sq_;
     if (crowded) continue;
-    if (cell.empty()) cell.reserve(std::min<std::size_t>(cap, 8));
-    cell.push_back(p);
+    pts[count] = p;
+    ++c.count;
     ++stored;
   }
   point_count_ += stored;
@@ -70,73 +161,67 @@ void VoxelHash::crop(const Eigen::Vector3d& center, double radius_m) {
   if (!center.allFinite() || !(radius_m >= 0.0)) {
     throw std::invalid_argument("VoxelHash::crop: centre must be finite and radius >= 0");
   }
-  const double half = 0.5 * params_.cell_size_m;
+  const double s = params_.cell_size_m;
   const double r_sq = radius_m * radius_m;
-  for (auto it = cells_.begin(); it != cells_.end();) {
-    const Eigen::Vector3d c(it->first.x * params_.cell_size_m + half, it->first.y * params_.cell_size_m + half,
-                            it->first.z * params_.cell_size_m + half);
-    if ((c - center).squaredNorm() > r_sq) {
-      point_count_ -= it->second.size();
-      it = cells_.erase(it);
-    } else {
-      ++it;
-    }
+  for (std::size_t cell = 0; cell < cells_.size(); ++cell) {
+    Cell& c = cells_[cell];
+    if (c.count < 0) continue;
+    const Eigen::Vector3d centre((c.key.x + 0.5) * s, (c.key.y + 0.5) * s, (c.key.z + 0.5) * s);
+    if ((centre - center).squaredNorm() <= r_sq) continue;
+    std::size_t i = slot_of(c.key);
+    while (slots_[i].cell != static_cast<std::int32_t>(cell)) i = (i + 1) & mask_;
+    erase_slot(i);
+    point_count_ -= static_cast<std::size_t>(c.count);
+    c.count = -1;
+    free_cells_.push_back(static_cast<std::int32_t>(cell));
+    --live_cells_;
   }
 }
 
 void VoxelHash::clear() {
+  std::fill(slots_.begin(), slots_.end(), Slot{{0, 0, 0}, -1});
   cells_.clear();
+  points_.clear();
+  free_cells_.clear();
+  live_cells_ = 0;
   point_count_ = 0;
 }
 
 int VoxelHash::nearest(const Eigen::Vector3f& q, int k, float max_dist_m, Eigen::Vector3f* out) const {
   k = std::min(k, kMaxNeighbours);
-  if (k <= 0 || cells_.empty() || !usable(q) || !(max_dist_m > 0.0f)) return 0;
-  // Two cells each side at most: 125 cells, which bounds the cost of a hostile max_dist_m.
-  const float radius = std::min(max_dist_m, 2.0f * cell_f_);
+  if (k <= 0 || live_cells_ == 0 || !usable(q) || !(max_dist_m > 0.0f)) return 0;
+  const float radius = std::min(max_dist_m, static_cast<float>(kReachCells) * cell_f_);
   std::array<float, kMaxNeighbours> best_d2;
   std::array<const Eigen::Vector3f*, kMaxNeighbours> best_p;
   int found = 0;
   float bound_d2 = radius * radius;
-
-  auto scan_cell = [&](const Key& key) {
-    const auto it = cells_.find(key);
-    if (it == cells_.end()) return;
-    for (const Eigen::Vector3f& s : it->second) {
-      const float d2 = (s - q).squaredNorm();
+  const Key home = key_of(q);
+  for (const Offset& o : offsets_) {
+    if (o.lower_bound_m * o.lower_bound_m > bound_d2) break;  // sorted: no later cell can do better
+    const Key key{home.x + o.dx, home.y + o.dy, home.z + o.dz};
+    const float gx = axis_gap(q.x(), static_cast<float>(key.x) * cell_f_, cell_f_);
+    const float gy = axis_gap(q.y(), static_cast<float>(key.y) * cell_f_, cell_f_);
+    const float gz = axis_gap(q.z(), static_cast<float>(key.z) * cell_f_, cell_f_);
+    if (gx * gx + gy * gy + gz * gz > bound_d2) continue;
+    const std::int32_t cell = find(key);
+    if (cell < 0) continue;
+    const Eigen::Vector3f* pts = points_of(cell);
+    const int count = cells_[static_cast<std::size_t>(cell)].count;
+    for (int j = 0; j < count; ++j) {
+      const float d2 = (pts[j] - q).squaredNorm();
       if (d2 > bound_d2) continue;
+      if (found == k && d2 >= best_d2[static_cast<std::size_t>(k - 1)]) continue;
       // Insertion into the sorted list; equal distances keep the earlier point first.
       int pos = found < k ? found : k - 1;
-      if (found == k && d2 >= best_d2[static_cast<std::size_t>(pos)]) continue;
       while (pos > 0 && best_d2[static_cast<std::size_t>(pos - 1)] > d2) {
         best_d2[static_cast<std::size_t>(pos)] = best_d2[static_cast<std::size_t>(pos - 1)];
         best_p[static_cast<std::size_t>(pos)] = best_p[static_cast<std::size_t>(pos - 1)];
         --pos;
       }
       best_d2[static_cast<std::size_t>(pos)] = d2;
-      best_p[static_cast<std::size_t>(pos)] = &s;
+      best_p[static_cast<std::size_t>(pos)] = &pts[j];
       if (found < k) ++found;
       if (found == k) bound_d2 = std::min(bound_d2, best_d2[static_cast<std::size_t>(k - 1)]);
-    }
-  };
-
-  const Key home = key_of(q);
-  scan_cell(home);
-  const Key lo = key_of(q - Eigen::Vector3f::Constant(radius));
-  const Key hi = key_of(q + Eigen::Vector3f::Constant(radius));
-  for (std::int32_t x = lo.x; x <= hi.x; ++x) {
-    const float gx = axis_gap(q.x(), static_cast<float>(x) * cell_f_, cell_f_);
-    if (gx * gx > bound_d2) continue;
-    for (std::int32_t y = lo.y; y <= hi.y; ++y) {
-      const float gy = axis_gap(q.y(), static_cast<float>(y) * cell_f_, cell_f_);
-      if (gx * gx + gy * gy > bound_d2) continue;
-      for (std::int32_t z = lo.z; z <= hi.z; ++z) {
-        const Key key{x, y, z};
-        if (key == home) continue;
-        const float gz = axis_gap(q.z(), static_cast<float>(z) * cell_f_, cell_f_);
-        if (gx * gx + gy * gy + gz * gz > bound_d2) continue;
-        scan_cell(key);
-      }
     }
   }
   for (int i = 0; i < found; ++i) out[i] = *best_p[static_cast<std::size_t>(i)];
@@ -144,16 +229,9 @@ int VoxelHash::nearest(const Eigen::Vector3f& q, int k, float max_dist_m, Eigen:
 }
 
 std::size_t VoxelHash::memory_bytes() const {
-  // libstdc++ layout: one pointer per bucket, one node per cell holding the key, the vector and the cached hash.
-  struct NodeModel {
-    void* next;
-    Key key;
-    std::vector<Eigen::Vector3f> points;
-    std::size_t hash;
-  };
-  std::size_t bytes = cells_.bucket_count() * sizeof(void*) + cells_.size() * sizeof(NodeModel);
-  for (const auto& [key, points] : cells_) bytes += points.capacity() * sizeof(Eigen::Vector3f);
-  return bytes;
+  return slots_.capacity() * sizeof(Slot) + cells_.capacity() * sizeof(Cell) +
+         points_.capacity() * sizeof(Eigen::Vector3f) + free_cells_.capacity() * sizeof(std::int32_t) +
+         offsets_.capacity() * sizeof(Offset);
 }
 
 }  // namespace armap::registration

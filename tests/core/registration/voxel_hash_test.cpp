@@ -35,7 +35,7 @@ std::vector<float> brute_force_d2(const std::vector<Eigen::Vector3f>& stored, co
 TEST(VoxelHash, NearestAgreesWithBruteForceAcrossCellBorders) {
   VoxelHashParams params;
   params.min_point_spacing_m = 0.0;
-  params.max_points_per_cell = 100000;
+  params.max_points_per_cell = 1000;
   VoxelHash hash(params);
   const auto pts = random_points(20000, 5.0f, 1);
   ASSERT_EQ(hash.insert(pts), pts.size());
@@ -98,14 +98,47 @@ TEST(VoxelHash, CropDropsFarCellsAndKeepsNearOnes) {
   VoxelHash hash(params);
   const std::vector<Eigen::Vector3f> pts = {{0.5f, 0.5f, 0.5f}, {10.5f, 0.5f, 0.5f}, {-30.5f, 0.5f, 0.5f}};
   hash.insert(pts);
-  const std::size_t before = hash.memory_bytes();
   hash.crop(Eigen::Vector3d::Zero(), 11.0);
   EXPECT_EQ(hash.point_count(), 2u);
   EXPECT_EQ(hash.cell_count(), 2u);
-  EXPECT_LT(hash.memory_bytes(), before);
+  // A cropped cell's storage is reused by the next new cell: the footprint does not grow.
+  const std::size_t after_crop = hash.memory_bytes();
+  const std::vector<Eigen::Vector3f> elsewhere = {{5.5f, 5.5f, 0.5f}};
+  hash.insert(elsewhere);
+  EXPECT_EQ(hash.memory_bytes(), after_crop);
+  EXPECT_EQ(hash.cell_count(), 3u);
   hash.crop(Eigen::Vector3d(100, 0, 0), 1.0);
   EXPECT_TRUE(hash.empty());
+  EXPECT_EQ(hash.cell_count(), 0u);
   EXPECT_THROW(hash.crop(Eigen::Vector3d(std::nan(""), 0, 0), 1.0), std::invalid_argument);
+}
+
+// Cropping deletes from the open-addressing table by backward shift; after many insert/crop rounds
+// every surviving point must still be found (a broken probe chain would hide some).
+TEST(VoxelHash, InsertAndCropRoundsKeepEveryLivePointFindable) {
+  VoxelHashParams params;
+  params.min_point_spacing_m = 0.0;
+  params.max_points_per_cell = 1000;
+  VoxelHash hash(params);
+  std::vector<Eigen::Vector3f> live;
+  auto cell_centre = [](const Eigen::Vector3f& p) {  // 1 m cells
+    return Eigen::Vector3d(std::floor(p.x()) + 0.5f, std::floor(p.y()) + 0.5f, std::floor(p.z()) + 0.5f);
+  };
+  for (int round = 0; round < 40; ++round) {
+    const Eigen::Vector3d centre(2.0 * round, 0.0, 0.0);
+    auto pts = random_points(500, 6.0f, 100u + static_cast<std::uint32_t>(round));
+    for (auto& p : pts) p += centre.cast<float>();
+    hash.insert(pts);
+    live.insert(live.end(), pts.begin(), pts.end());
+    hash.crop(centre, 8.0);
+    std::erase_if(live, [&](const Eigen::Vector3f& p) { return (cell_centre(p) - centre).norm() > 8.0; });
+  }
+  ASSERT_EQ(live.size(), hash.point_count());
+  Eigen::Vector3f out[1];
+  for (const auto& p : live) {
+    ASSERT_EQ(hash.nearest(p, 1, 0.001f, out), 1);
+    EXPECT_EQ(out[0], p);
+  }
 }
 
 TEST(VoxelHash, RejectsInvalidParameters) {
@@ -117,6 +150,8 @@ TEST(VoxelHash, RejectsInvalidParameters) {
   EXPECT_THROW(VoxelHash{p}, std::invalid_argument);
   p = {};
   p.max_points_per_cell = 0;
+  EXPECT_THROW(VoxelHash{p}, std::invalid_argument);
+  p.max_points_per_cell = 5000;
   EXPECT_THROW(VoxelHash{p}, std::invalid_argument);
 }
 

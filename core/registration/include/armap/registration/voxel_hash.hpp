@@ -1,15 +1,17 @@
 // A sparse voxel hash of 3-D points with bounded k-NN search, after KISS-ICP's VoxelHashMap.
 //
 // Why a hash and not a k-d tree: the local map changes every scan (new points in, far points out),
-// and a hash inserts and crops cell by cell without ever rebuilding the structure. A query visits
-// only the cells that overlap its search ball, and skips a cell as soon as the cell's box is farther
-// than the current k-th best distance.
+// and a hash inserts and crops cell by cell without ever rebuilding the structure.
+// Layout (measured in the README against std::unordered_map, which spent most of a query in bucket
+// division and node chasing): an open-addressing table (linear probing, power-of-two size, backward-
+// shift deletion) maps a cell index to a slot in one array of fixed-capacity cells, so a cell's points
+// are contiguous and a lookup is one probe in the common case. A query visits the neighbouring cells in
+// order of their smallest possible distance and stops as soon as that exceeds its k-th best distance.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 #include <span>
-#include <unordered_map>
 #include <vector>
 
 #include <Eigen/Core>
@@ -19,7 +21,7 @@ namespace armap::registration {
 struct VoxelHashParams {
   double cell_size_m = 1.0;          // search cell edge; a query ball spans at most 5 cells per axis
   double min_point_spacing_m = 0.1;  // a point closer than this to one already in its cell is dropped
-  int max_points_per_cell = 20;      // bounds memory and query cost in dense cells
+  int max_points_per_cell = 20;      // bounds memory and query cost in dense cells (<= 1000)
 };
 
 class VoxelHash {
@@ -27,25 +29,25 @@ class VoxelHash {
   explicit VoxelHash(const VoxelHashParams& params = {});
 
   // Adds finite points (|coordinate| < kMaxAbsCoordinateM); others are ignored. Returns how many
-  // were stored (the rest were too close to a stored point, in a full cell, or not finite).
+  // were stored (the rest were too close to a stored point, in a full cell, or not usable).
   std::size_t insert(std::span<const Eigen::Vector3f> points);
   // Drops every cell whose centre is farther than radius_m from center.
   void crop(const Eigen::Vector3d& center, double radius_m);
   void clear();
 
   // Up to k stored points within max_dist_m of q, nearest first (equal distances: the one met first,
-  // home cell first, then the others in index order, so the answer is deterministic).
-  // max_dist_m is clamped to 2 cell sizes. Returns the count written to out (size >= k).
+  // in a fixed cell order, so the answer is deterministic). max_dist_m is clamped to 2 cell sizes and
+  // k to 64. Returns the count written to out (which must hold k points).
   int nearest(const Eigen::Vector3f& q, int k, float max_dist_m, Eigen::Vector3f* out) const;
 
   std::size_t point_count() const { return point_count_; }
-  std::size_t cell_count() const { return cells_.size(); }
-  // Heap bytes held: hash buckets, nodes and point storage (capacity, not size).
+  std::size_t cell_count() const { return live_cells_; }
+  // Heap bytes held: the slot table and the cell storage (capacity, not size).
   std::size_t memory_bytes() const;
   bool empty() const { return point_count_ == 0; }
   const VoxelHashParams& params() const { return params_; }
 
-  // Beyond this the int32 cell index of a 5 cm cell would overflow; no local map is that large.
+  // Keeps every cell index far inside int32 for any allowed cell size; no local map is that large.
   static constexpr float kMaxAbsCoordinateM = 1.0e6f;
 
  private:
@@ -53,21 +55,41 @@ class VoxelHash {
     std::int32_t x, y, z;
     bool operator==(const Key&) const = default;
   };
-  struct KeyHash {
-    std::size_t operator()(const Key& k) const {
-      // The spatial hash of Teschner et al. 2003 (the one KISS-ICP uses): three large primes.
-      return static_cast<std::size_t>(static_cast<std::uint32_t>(k.x) * 73856093u ^
-                                      static_cast<std::uint32_t>(k.y) * 19349669u ^
-                                      static_cast<std::uint32_t>(k.z) * 83492791u);
-    }
+  struct Slot {
+    Key key;
+    std::int32_t cell;  // index into cells_, -1: empty
   };
+  struct Cell {
+    Key key;
+    std::int32_t count;  // points in use; -1: on the free list
+  };
+  struct Offset {
+    std::int32_t dx, dy, dz;
+    float lower_bound_m;  // smallest distance from any point of the home cell to this cell
+  };
+
   Key key_of(const Eigen::Vector3f& p) const;
+  std::size_t slot_of(const Key& k) const;
+  std::int32_t find(const Key& k) const;
+  std::int32_t find_or_add(const Key& k);
+  void erase_slot(std::size_t slot);
+  void grow_table();
+  const Eigen::Vector3f* points_of(std::int32_t cell) const {
+    return points_.data() + static_cast<std::size_t>(cell) * cap_;
+  }
 
   VoxelHashParams params_;
   float inv_cell_;
   float cell_f_;
   float min_spacing_sq_;
-  std::unordered_map<Key, std::vector<Eigen::Vector3f>, KeyHash> cells_;
+  std::size_t cap_;
+  std::vector<Slot> slots_;  // power-of-two size, at most half full
+  std::size_t mask_ = 0;
+  std::vector<Cell> cells_;
+  std::vector<Eigen::Vector3f> points_;  // cells_.size() * cap_
+  std::vector<std::int32_t> free_cells_;
+  std::vector<Offset> offsets_;  // neighbour cells within 2 cells, sorted by lower_bound_m
+  std::size_t live_cells_ = 0;
   std::size_t point_count_ = 0;
 };
 

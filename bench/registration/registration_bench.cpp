@@ -1,0 +1,171 @@
+// Scan-to-map registration cost on one core. The map: a row of seven furnished rooms (98 m), features
+// stored at the default spacing (~60k points, the size of a 50 m local map indoors). The scan: features
+// within 30 m of a pose in the middle, 1 cm noise, sub-sampled to 1,000 / 3,000 / 6,000 features
+// (about 7 % edges, as the feature extractor gives on RS-16 rooms).
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "armap/registration/scan_to_map.hpp"
+#include "synthetic_scene.hpp"
+
+namespace armap::registration {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+struct Fixture {
+  testing::FeatureScene map_scene = testing::make_long_building(98.0, 0.1, 0.0);
+  testing::FeatureScene scan_scene = testing::make_long_building(98.0, 0.1, 0.5);
+  Pose3d truth = Pose3d::from_xyz_rpy({49.0, 0.3, 1.4}, 0.01, -0.02, 0.4);
+  testing::FeatureScene full_scan = testing::observe(scan_scene, truth, 30.0, 0.01, 1, 3);
+
+  FeatureMap make_map(const FeatureMapParams& p = {}) const {
+    FeatureMap map(p);
+    map.insert_edges(map_scene.edges_map);
+    map.insert_planars(map_scene.planars_map);
+    return map;
+  }
+  // Every k-th feature so that about n remain.
+  testing::FeatureScene scan(int n) const {
+    const std::size_t total = full_scan.edges_map.size() + full_scan.planars_map.size();
+    const std::size_t stride = std::max<std::size_t>(1, total / static_cast<std::size_t>(n));
+    testing::FeatureScene s;
+    for (std::size_t i = 0; i < full_scan.edges_map.size(); i += stride) s.edges_map.push_back(full_scan.edges_map[i]);
+    for (std::size_t i = 0; i < full_scan.planars_map.size(); i += stride) {
+      s.planars_map.push_back(full_scan.planars_map[i]);
+    }
+    return s;
+  }
+  // The prior of a tracking odometry (IMU rotation + constant velocity): a few cm and a fraction of a degree.
+  Pose3d prior(double shift_m, double angle_deg) const {
+    return Pose3d(so3_exp(Eigen::Vector3d(0.3, -0.5, 1.0).normalized() * angle_deg * kDeg) * truth.rotation(),
+                  truth.translation() + shift_m * Eigen::Vector3d(1.0, 1.0, -0.5).normalized());
+  }
+};
+
+const Fixture& fixture() {
+  static const Fixture f;
+  return f;
+}
+
+void report_align(benchmark::State& state, const RegistrationResult& r, const Fixture& f) {
+  state.counters["iterations"] = r.iterations;
+  state.counters["matches"] = r.edge_matches + r.planar_matches;
+  state.counters["err_mm"] = 1e3 * (r.T_map_base.translation() - f.truth.translation()).norm();
+  state.counters["err_deg"] = rotation_angle_between(r.T_map_base.rotation(), f.truth.rotation()) / kDeg;
+}
+
+// Args: features, prior offset in cm (rotation: offset / 10 degrees), correspondence_every.
+void BM_Align(benchmark::State& state) {
+  const Fixture& f = fixture();
+  const FeatureMap map = f.make_map();
+  const testing::FeatureScene s = f.scan(static_cast<int>(state.range(0)));
+  const double offset_m = 0.01 * static_cast<double>(state.range(1));
+  RegistrationParams params;
+  params.correspondence_every = static_cast<int>(state.range(2));
+  ScanToMapRegistration reg(params);
+  const Pose3d prior = f.prior(offset_m, 10.0 * offset_m);
+  RegistrationResult r;
+  for (auto _ : state) {
+    r = reg.align(map, s.edges_map, s.planars_map, prior);
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["features"] = static_cast<double>(s.edges_map.size() + s.planars_map.size());
+  state.counters["map_points"] = static_cast<double>(map.edge_count() + map.planar_count());
+  report_align(state, r, f);
+}
+BENCHMARK(BM_Align)
+    ->Args({1000, 5, 1})
+    ->Args({3000, 5, 1})
+    ->Args({6000, 5, 1})
+    ->Args({3000, 30, 1})
+    ->Args({3000, 5, 2})
+    ->Args({6000, 5, 2})
+    ->Args({3000, 30, 2})
+    ->Unit(benchmark::kMillisecond);
+
+// ns per k = 5 query within 1 m, by hash cell size in cm.
+void BM_NearestPlanars(benchmark::State& state) {
+  const Fixture& f = fixture();
+  FeatureMapParams p;
+  p.cell_size_m = 0.01 * static_cast<double>(state.range(0));
+  const FeatureMap map = f.make_map(p);
+  std::vector<Eigen::Vector3f> queries;
+  for (const auto& q : f.scan(3000).planars_map) queries.push_back((f.truth * q.cast<double>()).cast<float>());
+  Eigen::Vector3f out[5];
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(map.nearest_planars(queries[i], 5, 1.0f, out));
+    if (++i == queries.size()) i = 0;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_NearestPlanars)->Arg(50)->Arg(100)->Arg(200);
+
+void BM_NearestEdges(benchmark::State& state) {
+  const Fixture& f = fixture();
+  FeatureMapParams p;
+  p.cell_size_m = 0.01 * static_cast<double>(state.range(0));
+  const FeatureMap map = f.make_map(p);
+  std::vector<Eigen::Vector3f> queries;
+  for (const auto& q : f.full_scan.edges_map) queries.push_back((f.truth * q.cast<double>()).cast<float>());
+  Eigen::Vector3f out[5];
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(map.nearest_edges(queries[i], 5, 1.0f, out));
+    if (++i == queries.size()) i = 0;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_NearestEdges)->Arg(50)->Arg(100)->Arg(200);
+
+// One scan's features (6,000, in the map frame) inserted and the map cropped, the operator walking
+// 0.1 m per scan (1 m/s at 10 Hz) through a long building, in steady state.
+void BM_InsertAndCropPerScan(benchmark::State& state) {
+  static const testing::FeatureScene building = testing::make_long_building(300.0, 0.1, 0.3);
+  FeatureMap map;
+  double x = 10.0;
+  std::vector<Eigen::Vector3f> edges, planars;
+  auto scan_at = [&](double pos_x) {
+    edges.clear();
+    planars.clear();
+    const Eigen::Vector3d c(pos_x, 0.0, 1.4);
+    // A slice of the building ahead of the operator stands in for one scan's features (~6,000).
+    for (std::size_t i = static_cast<std::size_t>(pos_x) % 7; i < building.planars_map.size(); i += 7) {
+      if ((building.planars_map[i].cast<double>() - c).norm() < 30.0) planars.push_back(building.planars_map[i]);
+      if (planars.size() >= 5600) break;
+    }
+    for (const auto& p : building.edges_map) {
+      if ((p.cast<double>() - c).norm() < 30.0) edges.push_back(p);
+      if (edges.size() >= 400) break;
+    }
+  };
+  for (int warm = 0; warm < 300; ++warm) {  // fill the 50 m radius first
+    scan_at(x);
+    map.insert_edges(edges);
+    map.insert_planars(planars);
+    map.crop(Eigen::Vector3d(x, 0, 1.4));
+    x += 0.1;
+  }
+  for (auto _ : state) {
+    state.PauseTiming();
+    scan_at(x);
+    state.ResumeTiming();
+    map.insert_edges(edges);
+    map.insert_planars(planars);
+    map.crop(Eigen::Vector3d(x, 0, 1.4));
+    x += 0.1;
+    if (x > 280.0) x = 10.0;
+  }
+  state.counters["map_points"] = static_cast<double>(map.edge_count() + map.planar_count());
+  state.counters["map_MB"] = static_cast<double>(map.memory_bytes()) / 1.0e6;
+}
+BENCHMARK(BM_InsertAndCropPerScan)->Unit(benchmark::kMicrosecond)->Iterations(2000);
+
+}  // namespace
+}  // namespace armap::registration
+
+BENCHMARK_MAIN();
