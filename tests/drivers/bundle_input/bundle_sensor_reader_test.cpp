@@ -211,7 +211,9 @@ TEST_F(BundleSensorReaderTest, ScansComeAtTenHertzPerLidarInHostOrder) {
       EXPECT_GE(st[i], tst0 - 100'000);
       EXPECT_LE(st[i], tst0 + seconds_to_tst(kDurationS));
       // Whole rotations start 100 ms apart: the motor's speed, within its 0.1 % regulation.
-      if (i > 1 && i + 1 < st.size()) EXPECT_NEAR(static_cast<double>(st[i] - st[i - 1]), 100'000.0, 150.0);
+      if (i > 1 && i + 1 < st.size()) {
+        EXPECT_NEAR(static_cast<double>(st[i] - st[i - 1]), 100'000.0, 150.0);
+      }
     }
     EXPECT_EQ(reader.stats().lidars[l].lost_packets, 0u);
   }
