@@ -53,19 +53,20 @@ const Fixture& fixture() {
 
 void report_align(benchmark::State& state, const RegistrationResult& r, const Fixture& f) {
   state.counters["iterations"] = r.iterations;
+  state.counters["searches"] = r.correspondence_searches;
   state.counters["matches"] = r.edge_matches + r.planar_matches;
   state.counters["err_mm"] = 1e3 * (r.T_map_base.translation() - f.truth.translation()).norm();
   state.counters["err_deg"] = rotation_angle_between(r.T_map_base.rotation(), f.truth.rotation()) / kDeg;
 }
 
-// Args: features, prior offset in cm (rotation: offset / 10 degrees), correspondence_every.
+// Args: features, prior offset in cm (rotation: offset / 10 degrees), search displacement in mm.
 void BM_Align(benchmark::State& state) {
   const Fixture& f = fixture();
   const FeatureMap map = f.make_map();
   const testing::FeatureScene s = f.scan(static_cast<int>(state.range(0)));
   const double offset_m = 0.01 * static_cast<double>(state.range(1));
   RegistrationParams params;
-  params.correspondence_every = static_cast<int>(state.range(2));
+  params.search_displacement_m = 0.001 * static_cast<double>(state.range(2));
   ScanToMapRegistration reg(params);
   const Pose3d prior = f.prior(offset_m, 10.0 * offset_m);
   RegistrationResult r;
@@ -78,13 +79,15 @@ void BM_Align(benchmark::State& state) {
   report_align(state, r, f);
 }
 BENCHMARK(BM_Align)
-    ->Args({1000, 5, 1})
-    ->Args({3000, 5, 1})
-    ->Args({6000, 5, 1})
-    ->Args({3000, 30, 1})
-    ->Args({3000, 5, 2})
-    ->Args({6000, 5, 2})
-    ->Args({3000, 30, 2})
+    ->Args({1000, 5, 50})
+    ->Args({3000, 5, 50})
+    ->Args({6000, 5, 50})
+    ->Args({3000, 30, 50})
+    ->Args({6000, 30, 50})
+    ->Args({3000, 5, 0})
+    ->Args({3000, 30, 0})
+    ->Args({3000, 5, 20})
+    ->Args({3000, 5, 100})
     ->Unit(benchmark::kMillisecond);
 
 // ns per k = 5 query within 1 m, by hash cell size in cm.

@@ -1,5 +1,6 @@
 #include "armap/registration/scan_to_map.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -46,7 +47,7 @@ void validate(const RegistrationParams& p) {
   if (!(p.degeneracy_lever_arm_m > 0.0)) throw std::invalid_argument("degeneracy_lever_arm_m > 0");
   if (!(p.line_eigen_ratio >= 1.0)) throw std::invalid_argument("line_eigen_ratio >= 1");
   if (!(p.plane_max_distance_m > 0.0)) throw std::invalid_argument("plane_max_distance_m > 0");
-  if (p.correspondence_every < 1) throw std::invalid_argument("correspondence_every >= 1");
+  if (!(p.search_displacement_m >= 0.0)) throw std::invalid_argument("search_displacement_m >= 0");
   if (p.min_matches < 6) throw std::invalid_argument("min_matches >= 6 (six degrees of freedom)");
   if (!(p.inlier_scales > 0.0)) throw std::invalid_argument("inlier_scales > 0");
 }
@@ -72,6 +73,7 @@ void ScanToMapRegistration::find_edges(const FeatureMap& map, std::span<const Ei
     if (n < params_.neighbours) continue;  // LOAM: all k neighbours or no match
     const auto line = fit_line(std::span(neighbours_.data(), static_cast<std::size_t>(n)), params_.line_eigen_ratio);
     if (!line) continue;
+    max_range_m_ = std::max(max_range_m_, static_cast<double>(edges[i].norm()));
     const Eigen::Vector3d u1 = perpendicular(line->direction);
     edge_matches_.push_back({static_cast<int>(i), line->point, u1, line->direction.cross(u1)});
   }
@@ -90,6 +92,7 @@ void ScanToMapRegistration::find_planes(const FeatureMap& map, std::span<const E
     const auto plane =
         fit_plane(std::span(neighbours_.data(), static_cast<std::size_t>(n)), params_.plane_max_distance_m);
     if (!plane) continue;
+    max_range_m_ = std::max(max_range_m_, static_cast<double>(planars[i].norm()));
     plane_matches_.push_back({static_cast<int>(i), plane->point, plane->normal});
   }
 }
@@ -109,10 +112,16 @@ RegistrationResult ScanToMapRegistration::align(const FeatureMap& map, std::span
 
   const double inlier_m = params_.inlier_scales * params_.robust_scale_m;
   Pose3d pose = initial_T_map_base;
+  bool search = true;
+  double moved_m = 0.0;  // bound on how far any matched feature moved since the last search
   for (int it = 0; it < params_.max_iterations; ++it) {
-    if (it % params_.correspondence_every == 0) {
+    if (search) {
+      max_range_m_ = 0.0;
       find_edges(map, edges_base, pose);
       find_planes(map, planars_base, pose);
+      ++result.correspondence_searches;
+      search = false;
+      moved_m = 0.0;
     }
     const Eigen::Matrix3d R = pose.rotation_matrix();
     const Eigen::Vector3d& t = pose.translation();
@@ -172,9 +181,17 @@ RegistrationResult ScanToMapRegistration::align(const FeatureMap& map, std::span
     const Eigen::Vector3d dt = step.delta.tail<3>();
     pose = Pose3d(so3_exp(dtheta) * pose.rotation(), pose.translation() + dt);
     result.T_map_base = pose;
+    moved_m += dt.norm() + dtheta.norm() * max_range_m_;
     if (dtheta.norm() < params_.converged_rotation_rad && dt.norm() < params_.converged_translation_m) {
-      result.converged = true;
-      break;
+      // Converged on these correspondences. If the features moved far since they were found, the
+      // matches at the solution may differ: search there once more, else done.
+      if (moved_m <= params_.search_displacement_m) {
+        result.converged = true;
+        break;
+      }
+      search = true;
+    } else if (moved_m > params_.search_displacement_m) {
+      search = true;
     }
   }
   return result;

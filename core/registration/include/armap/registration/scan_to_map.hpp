@@ -23,7 +23,7 @@
 namespace armap::registration {
 
 struct RegistrationParams {
-  int max_iterations = 10;
+  int max_iterations = 10;            // Gauss-Newton steps, searches included
   int neighbours = 5;                 // LOAM's k
   float max_correspondence_m = 1.0f;  // every neighbour must lie within this of the transformed feature
   // Cauchy at 5 cm, measured against Huber and 2-20 cm (README): Cauchy has half Huber's rotation error
@@ -41,7 +41,13 @@ struct RegistrationParams {
   double degeneracy_lever_arm_m = 1.0;
   double line_eigen_ratio = 3.0;       // LOAM: largest neighbour eigenvalue > 3x the middle one
   double plane_max_distance_m = 0.05;  // every neighbour within this of the fitted plane
-  int correspondence_every = 1;        // re-find correspondences every n-th iteration (measured: README)
+  // Correspondences are searched again once the features may have moved this far since the last
+  // search (|dt| + |dtheta| * farthest matched range, summed over steps), and at convergence if they
+  // moved farther than this since. Below it a feature's nearest map points stay on the same line or
+  // plane (map spacing 0.1-0.2 m), and the Gauss-Newton steps in between only re-linearise, at a tenth
+  // of a search's cost. Measured in the README: 2 searches instead of 4-10 for a tracking prior, same
+  // error. 0 searches at every step.
+  double search_displacement_m = 0.05;
   // Fewer matches than this and the solution is noise-driven: not converged, pose left at the prior.
   int min_matches = 20;
   // A match whose residual is below this many robust scales counts as an inlier in the statistics.
@@ -49,9 +55,10 @@ struct RegistrationParams {
 };
 
 struct RegistrationResult {
-  Pose3d T_map_base;  // refined (the initial pose when nothing could be matched)
-  int iterations = 0;
-  bool converged = false;  // the last step was below both convergence thresholds
+  Pose3d T_map_base;                // refined (the initial pose when nothing could be matched)
+  int iterations = 0;               // Gauss-Newton steps
+  int correspondence_searches = 0;  // k-NN + line / plane fitting passes (the expensive part)
+  bool converged = false;           // the last step was below both convergence thresholds
   // Statistics of the last linearisation (at the pose before the final step, which is below the
   // convergence thresholds when converged), so no extra correspondence pass is paid for them.
   int edge_matches = 0, planar_matches = 0;  // accepted correspondences (line / plane fit passed)
@@ -95,6 +102,7 @@ class ScanToMapRegistration {
   std::vector<Eigen::Vector3f> neighbours_;
   std::vector<EdgeMatch> edge_matches_;
   std::vector<PlaneMatch> plane_matches_;
+  double max_range_m_ = 0.0;  // farthest matched feature from the base origin, last search
 };
 
 }  // namespace armap::registration
