@@ -31,7 +31,12 @@ constexpr const char* kUsage =
     "  --radius M       ground-truth neighbourhood radius (default 0.155 m: 2.5 x 0.05 m map\n"
     "                   spacing + 3 x 1 cm noise; use ~0.08 with --map-spacing 0.02)\n"
     "  --alpha-planar A base alpha_p (default: FeatureParams)\n"
-    "  --max-scans N    stop after N rotations (all lidars together)\n";
+    "  --alpha-edge A   base alpha_e (default: FeatureParams)\n"
+    "  --min-range M    base min_range_m (default: FeatureParams)\n"
+    "  --min-edge-offset M  base min_edge_offset_m (default: FeatureParams)\n"
+    "  --max-scans N    stop after N rotations (all lidars together)\n"
+    "  --uncapped       no per-sector limit: every point eq. 3/4 accept is a feature (the\n"
+    "                   classification alone, as in the paper's fig. 8)\n";
 
 namespace af = armap::features;
 namespace rs = armap::robosense;
@@ -61,6 +66,10 @@ int run(armap::tools::CliArgs& args) {
   const unsigned long long max_scans = args.unsigned_value("--max-scans", ~0ULL);
   af::FeatureParams base;
   base.alpha_planar = args.double_value("--alpha-planar", base.alpha_planar);
+  base.alpha_edge = args.double_value("--alpha-edge", base.alpha_edge);
+  base.min_range_m = args.double_value("--min-range", base.min_range_m);
+  base.min_edge_offset_m = args.double_value("--min-edge-offset", base.min_edge_offset_m);
+  if (args.flag("--uncapped")) base.max_edges_per_sector = base.max_planars_per_sector = 1 << 30;
   const auto pos = args.positional();
   args.reject_unknown();
   if (pos.size() != 1) throw std::runtime_error("expected one BUNDLE argument");
@@ -135,13 +144,19 @@ int run(armap::tools::CliArgs& args) {
 
   const double n = static_cast<double>(scans);
   if (truth) {
-    std::printf("| configuration | edges/scan | planars/scan | false edges | false planars | edges w/o surface |\n");
-    std::printf("|---|---:|---:|---:|---:|---:|\n");
+    std::printf(
+        "| configuration | edges/scan | planars/scan | false edges | (on a plane / no surface) | false planars "
+        "| (on an edge / no surface) |\n");
+    std::printf("|---|---:|---:|---:|---:|---:|---:|\n");
     for (const Config& c : configs) {
       const af::FeatureScore& s = c.score;
-      std::printf("| %s | %.0f | %.0f | %.1f %% | %.1f %% | %.1f %% |\n", c.name.c_str(), s.edges_per_scan(),
-                  s.planars_per_scan(), 100.0 * s.false_edge_fraction(), 100.0 * s.false_planar_fraction(),
-                  s.edges ? 100.0 * static_cast<double>(s.edges_no_surface) / static_cast<double>(s.edges) : 0.0);
+      const auto pct = [](std::uint64_t part, std::uint64_t whole) {
+        return whole ? 100.0 * static_cast<double>(part) / static_cast<double>(whole) : 0.0;
+      };
+      std::printf("| %s | %.0f | %.0f | %.1f %% | %.1f / %.1f | %.1f %% | %.1f / %.1f |\n", c.name.c_str(),
+                  s.edges_per_scan(), s.planars_per_scan(), 100.0 * s.false_edge_fraction(),
+                  pct(s.edges_on_plane, s.edges), pct(s.edges_no_surface, s.edges), 100.0 * s.false_planar_fraction(),
+                  pct(s.planars_on_edge, s.planars), pct(s.planars_no_surface, s.planars));
     }
   } else {
     const af::FeatureCounts& t = configs[0].totals;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
@@ -22,10 +23,10 @@ void require(bool ok, const char* what) {
 
 bool finite_nonneg(double v) { return std::isfinite(v) && v >= 0.0; }
 
-float distance(const std::vector<float>& x, const std::vector<float>& y, const std::vector<float>& z, std::uint32_t a,
-               std::uint32_t b) {
+float distance2(const std::vector<float>& x, const std::vector<float>& y, const std::vector<float>& z, std::uint32_t a,
+                std::uint32_t b) {
   const float dx = x[a] - x[b], dy = y[a] - y[b], dz = z[a] - z[b];
-  return std::sqrt(dx * dx + dy * dy + dz * dz);
+  return dx * dx + dy * dy + dz * dz;
 }
 
 }  // namespace
@@ -56,6 +57,7 @@ FeatureExtractor::FeatureExtractor(const FeatureParams& params) : params_(params
   require(finite_nonneg(params.beta_edge_rad) && finite_nonneg(params.beta_planar_rad), "beta_* must be finite, >= 0");
   require(finite_nonneg(params.r1) && finite_nonneg(params.gamma1_m), "r1 and gamma1_m must be finite, >= 0");
   require(finite_nonneg(params.theta1_rad) && finite_nonneg(params.theta2_rad), "theta* must be finite, >= 0");
+  require(finite_nonneg(params.min_edge_offset_m), "min_edge_offset_m must be finite, >= 0");
   require(params.max_neighbour_gap_rad > 0.0 && std::isfinite(params.max_neighbour_gap_rad),
           "max_neighbour_gap_rad must be finite, > 0");
   require(std::isfinite(params.min_range_m) && std::isfinite(params.max_range_m) && params.min_range_m >= 0.0 &&
@@ -68,6 +70,8 @@ FeatureExtractor::FeatureExtractor(const FeatureParams& params) : params_(params
   gap_chord_ = chord_of(params.max_neighbour_gap_rad);
   theta1_chord_ = chord_of(params.theta1_rad);
   theta2_chord_ = chord_of(params.theta2_rad);
+  cos_beta_edge_ = std::cos(std::min(params.beta_edge_rad, std::numbers::pi));
+  cos_beta_planar_ = std::cos(std::min(params.beta_planar_rad, std::numbers::pi));
 }
 
 void FeatureExtractor::extract(const Scan& scan, ScanFeatures& out, std::vector<PointClass>* classes) {
@@ -135,8 +139,10 @@ void FeatureExtractor::order_by_ring(const Scan& scan) {
   };
   std::array<std::uint32_t, 2 * kMaxRings> count{};
   std::uint32_t valid = 0;
-  for (const LidarPoint& p : scan.points) {
-    const int b = bucket_of(p);
+  bucket_.resize(n_in);
+  for (std::size_t i = 0; i < n_in; ++i) {
+    const int b = bucket_of(scan.points[i]);
+    bucket_[i] = static_cast<std::int16_t>(b);
     if (b >= 0) {
       ++count[static_cast<std::size_t>(b)];
       ++valid;
@@ -147,7 +153,7 @@ void FeatureExtractor::order_by_ring(const Scan& scan) {
   order_.resize(valid);
   std::array<std::uint32_t, 2 * kMaxRings> fill{};
   for (std::size_t i = 0; i < n_in; ++i) {
-    const int b = bucket_of(scan.points[i]);
+    const int b = bucket_[i];
     if (b < 0) continue;
     const auto bu = static_cast<std::size_t>(b);
     order_[bucket_start_[bu] + fill[bu]++] = static_cast<std::uint32_t>(i);
@@ -172,7 +178,6 @@ void FeatureExtractor::order_by_ring(const Scan& scan) {
   sum_y_.resize(valid + 1);
   sum_z_.resize(valid + 1);
   c1_.resize(valid);
-  c2_.resize(valid);
   label_.assign(valid, PointClass::kUnused);
   candidate_.assign(valid, 0);
   blocked_.assign(valid, 0);
@@ -192,11 +197,9 @@ void FeatureExtractor::order_by_ring(const Scan& scan) {
 // Neighbour runs, c1 (eq. 1), c2 (eq. 2) and the eq. 3 candidates of one ring bucket [begin, end).
 void FeatureExtractor::score_run(const Scan& /*scan*/, std::uint32_t begin, std::uint32_t end) {
   for (std::uint32_t pos = begin; pos + 1 < end; ++pos) {
-    const float ax = x_[pos] / range_[pos], ay = y_[pos] / range_[pos], az = z_[pos] / range_[pos];
-    const float bx = x_[pos + 1] / range_[pos + 1], by = y_[pos + 1] / range_[pos + 1],
-                bz = z_[pos + 1] / range_[pos + 1];
-    const float dx = ax - bx, dy = ay - by, dz = az - bz;
-    ray_gap_chord_[pos] = std::sqrt(dx * dx + dy * dy + dz * dz);
+    const float dot =
+        (x_[pos] * x_[pos + 1] + y_[pos] * y_[pos + 1] + z_[pos] * z_[pos + 1]) / (range_[pos] * range_[pos + 1]);
+    ray_gap_chord_[pos] = std::sqrt(std::max(0.0f, 2.0f - 2.0f * dot));
   }
   ray_gap_chord_[end - 1] = std::numeric_limits<float>::infinity();
   std::uint32_t run_start = begin;
@@ -214,7 +217,6 @@ void FeatureExtractor::score_run(const Scan& /*scan*/, std::uint32_t begin, std:
   const double inv_k = 1.0 / static_cast<double>(k);
   for (std::uint32_t pos = begin; pos < end; ++pos) {
     c1_[pos] = std::numeric_limits<float>::quiet_NaN();
-    c2_[pos] = std::numeric_limits<float>::quiet_NaN();
     if (pos < run_begin_[pos] + k || pos + k >= run_end_[pos]) continue;  // neighbourhood cut by a gap or an end
     const double px = x_[pos], py = y_[pos], pz = z_[pos];
     // Sums over P_l = [pos-k, pos) and P_r = (pos, pos+k] from the prefix sums.
@@ -224,20 +226,20 @@ void FeatureExtractor::score_run(const Scan& /*scan*/, std::uint32_t begin, std:
                  rz = sum_z_[pos + k + 1] - sum_z_[pos + 1];
     const double two_k = 2.0 * static_cast<double>(k);
     const double sx = lx + rx - two_k * px, sy = ly + ry - two_k * py, sz = lz + rz - two_k * pz;
-    const double c1 = std::sqrt(sx * sx + sy * sy + sz * sz) / (two_k * static_cast<double>(range_[pos]));
+    const double mean_offset_m = std::sqrt(sx * sx + sy * sy + sz * sz) / two_k;
+    const double c1 = mean_offset_m / static_cast<double>(range_[pos]);
     const double vlx = lx * inv_k - px, vly = ly * inv_k - py, vlz = lz * inv_k - pz;
     const double vrx = rx * inv_k - px, vry = ry * inv_k - py, vrz = rz * inv_k - pz;
-    const double cx = vly * vrz - vlz * vry, cy = vlz * vrx - vlx * vrz, cz = vlx * vry - vly * vrx;
     const double dot = vlx * vrx + vly * vry + vlz * vrz;
     const double nl2 = vlx * vlx + vly * vly + vlz * vlz, nr2 = vrx * vrx + vry * vry + vrz * vrz;
     // Coincident neighbours have no direction: no curve angle, so no class (guards c2 against 0/0).
     if (!(nl2 > 1e-12 && nr2 > 1e-12)) continue;
-    const double c2 = std::atan2(std::sqrt(cx * cx + cy * cy + cz * cz), dot);
     c1_[pos] = static_cast<float>(c1);
-    c2_[pos] = static_cast<float>(c2);
-    const bool angle_edge = !params_.use_curve_angle || c2 < params_.beta_edge_rad;
-    const bool angle_planar = !params_.use_curve_angle || c2 > params_.beta_planar_rad;
-    if (c1 > params_.alpha_edge && angle_edge) {
+    // c2 (eq. 2) is compared through its cosine (monotonic on [0, pi]): no acos/atan2 per point.
+    const double cos_c2 = dot / std::sqrt(nl2 * nr2);
+    const bool angle_edge = !params_.use_curve_angle || cos_c2 > cos_beta_edge_;
+    const bool angle_planar = !params_.use_curve_angle || cos_c2 < cos_beta_planar_;
+    if (c1 > params_.alpha_edge && angle_edge && mean_offset_m > params_.min_edge_offset_m) {
       candidate_[pos] = 1;
     } else if (c1 < params_.alpha_planar && angle_planar) {
       candidate_[pos] = 2;
@@ -259,7 +261,8 @@ void FeatureExtractor::filter_run(std::uint32_t begin, std::uint32_t end) {
   for (std::uint32_t pos = begin + 1; pos + 1 < end; ++pos) {
     if (run_begin_[pos] == pos || run_end_[pos] == pos + 1) continue;
     const float limit = static_cast<float>(params_.r1) * range_[pos];
-    if (distance(x_, y_, z_, pos, pos - 1) > limit && distance(x_, y_, z_, pos, pos + 1) > limit) {
+    const float limit2 = limit * limit;
+    if (distance2(x_, y_, z_, pos, pos - 1) > limit2 && distance2(x_, y_, z_, pos, pos + 1) > limit2) {
       mark(pos, PointClass::kOutlier);
     }
   }
@@ -279,14 +282,15 @@ void FeatureExtractor::filter_run(std::uint32_t begin, std::uint32_t end) {
     }
   }
   // Occluded: returns missing inside the neighbourhood (consecutive rays more than theta2 apart).
+  // wide_prefix_[q - begin] counts wide pairs (p, p + 1) with p < q.
+  wide_prefix_.resize(end - begin + 1);
+  wide_prefix_[0] = 0;
+  for (std::uint32_t q = begin; q < end; ++q) {
+    wide_prefix_[q - begin + 1] = wide_prefix_[q - begin] + (ray_gap_chord_[q] > theta2_chord_ ? 1u : 0u);
+  }
   for (std::uint32_t pos = begin; pos < end; ++pos) {
     if (pos < run_begin_[pos] + k || pos + k >= run_end_[pos]) continue;  // never classified anyway
-    for (std::uint32_t q = pos - k; q < pos + k; ++q) {
-      if (ray_gap_chord_[q] > theta2_chord_) {
-        mark(pos, PointClass::kOccluded);
-        break;
-      }
-    }
+    if (wide_prefix_[pos + k - begin] != wide_prefix_[pos - k - begin]) mark(pos, PointClass::kOccluded);
   }
 }
 
@@ -303,22 +307,25 @@ void FeatureExtractor::select_run(std::uint32_t begin, std::uint32_t end) {
 
 void FeatureExtractor::pick_sector(std::uint32_t begin, std::uint32_t end, bool edges) {
   const std::uint8_t want = edges ? 1 : 2;
-  sector_.clear();
+  // Key = c1's bits (a non-negative float orders like its bit pattern), inverted for edges so
+  // the sharpest come first, then the position: one integer sort, ties broken by position.
+  sector_keys_.clear();
   for (std::uint32_t pos = begin; pos < end; ++pos) {
-    if (candidate_[pos] == want && label_[pos] == PointClass::kUnused) sector_.push_back(pos);
+    if (candidate_[pos] != want || label_[pos] != PointClass::kUnused) continue;
+    std::uint32_t bits = 0;
+    std::memcpy(&bits, &c1_[pos], sizeof bits);
+    if (edges) bits = ~bits;
+    sector_keys_.push_back((static_cast<std::uint64_t>(bits) << 32) | pos);
   }
-  // Strongest first: sharpest edges, flattest planars; equal scores by position.
-  std::sort(sector_.begin(), sector_.end(), [&](std::uint32_t a, std::uint32_t b) {
-    if (c1_[a] != c1_[b]) return edges ? c1_[a] > c1_[b] : c1_[a] < c1_[b];
-    return a < b;
-  });
+  std::sort(sector_keys_.begin(), sector_keys_.end());
   const int limit = edges ? params_.max_edges_per_sector : params_.max_planars_per_sector;
   const auto suppress =
       static_cast<std::uint32_t>(edges ? params_.edge_suppression_points : params_.planar_suppression_points);
   const std::uint8_t block_bit = edges ? 1 : 2;
   int taken = 0;
-  for (const std::uint32_t pos : sector_) {
+  for (const std::uint64_t key : sector_keys_) {
     if (taken >= limit) break;
+    const auto pos = static_cast<std::uint32_t>(key & 0xFFFFFFFFu);
     if (blocked_[pos] & block_bit) continue;
     label_[pos] = edges ? PointClass::kEdge : PointClass::kPlanar;
     ++taken;

@@ -71,7 +71,7 @@ SurfaceKind SurfaceTruth::classify(const Eigen::Vector3d& p_world) const {
   // sample farthest from that one. Edge if the second pass finds an angle beyond the threshold.
   const Eigen::Vector3f* seed = nullptr;
   const Eigen::Vector3f* far = nullptr;
-  float far_dot = 2.0f;
+  float far_dot = 1.0f;
   for (int pass = 0; pass < 2; ++pass) {
     float min_dot = 2.0f;
     const Eigen::Vector3f* arg = nullptr;
@@ -84,7 +84,7 @@ SurfaceKind SurfaceTruth::classify(const Eigen::Vector3d& p_world) const {
             if ((points_[i] - p).squaredNorm() > r2) continue;
             if (!seed) seed = &normals_[i];
             const Eigen::Vector3f& ref = pass == 0 ? *seed : *far;
-            const float d = ref.dot(normals_[i]);
+            const float d = std::fabs(ref.dot(normals_[i]));  // unsigned: mesh winding may flip a normal
             if (d < min_dot) {
               min_dot = d;
               arg = &normals_[i];

@@ -76,6 +76,22 @@ TEST(FeatureExtractor, CornerWithOneCentimetreNoiseStillFindsTheCorner) {
   EXPECT_TRUE(corner);
 }
 
+TEST(FeatureExtractor, RangeNoiseOnANearWallIsNotAnEdge) {
+  // A wall 1.5 m away with 1 cm range noise: c1 ~ 1.05 sigma / range = 0.007 per point, above
+  // alpha_e = 0.005 for half the points. The mean-offset floor (4 sigma = 4 cm) rejects them:
+  // a Gaussian exceeds 3.8 sigma with p = 1.4e-4, i.e. ~0.04 false edges expected in 300 points.
+  const World2d wall{{{1.5, -6, 1.5, 6}}, {}};
+  Scan scan = make_scan({});
+  add_ring(wall, -30.0, 30.0, scan.points, 0, 0.01, 11);
+  ScanFeatures f;
+  FeatureExtractor().extract(scan, f);
+  EXPECT_TRUE(f.edges.empty());
+  FeatureParams paper_only;
+  paper_only.min_edge_offset_m = 0.0;
+  FeatureExtractor(paper_only).extract(scan, f);
+  EXPECT_GT(f.edges.size(), 10u);  // the sector cap (6 x 4) bounds it from above
+}
+
 TEST(FeatureExtractor, IsolatedOutlierIsRejected) {
   const World2d wall{{{4, -6, 4, 6}}, {}};
   Scan scan = make_scan({});
@@ -306,6 +322,7 @@ TEST(FeatureExtractor, AtMostTheSectorLimitPerRingSector) {
   p.max_edges_per_sector = 2;
   p.max_planars_per_sector = 7;
   p.alpha_edge = 0.0;  // every point is an edge candidate: the limit decides
+  p.min_edge_offset_m = 0.0;
   ScanFeatures f;
   FeatureExtractor(p).extract(scan, f);
   EXPECT_EQ(f.edges.size(), 2u);

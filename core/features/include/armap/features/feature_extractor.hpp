@@ -56,6 +56,7 @@ class FeatureExtractor {
 
   FeatureParams params_;
   float gap_chord_ = 0, theta1_chord_ = 0, theta2_chord_ = 0;  // 2 sin(theta / 2), inf if theta >= pi
+  double cos_beta_edge_ = 0, cos_beta_planar_ = 0;
 
   // Per ordered position (order_[pos] = input index).
   std::vector<std::uint32_t> order_;
@@ -63,11 +64,13 @@ class FeatureExtractor {
   std::vector<float> ray_gap_chord_;                // chord between unit rays of pos and pos + 1
   std::vector<std::uint32_t> run_begin_, run_end_;  // neighbour run [begin, end) holding pos
   std::vector<double> sum_x_, sum_y_, sum_z_;       // prefix sums over the ring (size + 1)
-  std::vector<float> c1_, c2_;
+  std::vector<float> c1_;
   std::vector<PointClass> label_;
   std::vector<std::uint8_t> candidate_;  // 1 edge candidate, 2 planar candidate
   std::vector<std::uint8_t> blocked_;
-  std::vector<std::uint32_t> sector_;
+  std::vector<std::uint32_t> wide_prefix_;  // per ring bucket, for the occluded test
+  std::vector<std::uint64_t> sector_keys_;
+  std::vector<std::int16_t> bucket_;  // per input point, -1 invalid
   std::array<std::uint32_t, 2 * kMaxRings + 1> bucket_start_{};
 };
 

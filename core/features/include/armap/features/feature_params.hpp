@@ -36,6 +36,12 @@ inline constexpr double kTheta2Rad = 0.57 * 0.017453292519943295;
 struct FeatureParams {
   int neighbours_per_side = 5;                                             // |P_l| = |P_r|; P_n = P_l u P_r (eq. 1, 2)
   double alpha_edge = kPaperAlphaEdge, beta_edge_rad = kPaperBetaEdgeRad;  // eq. 3
+  // Also required of an edge: |sum_j (p_j - p_i)| / |P_n| (c1 without the division by |p_i|, the
+  // point's mean offset from its neighbours) above this. c1 alone divides range noise by the
+  // range, so within ~3 m a 1 cm-noise plane passes alpha_e (README: "Edge noise floor"). 0: off.
+  // 0.04 = 4 sigma of the simulated 1 cm range noise: measured false edges 79 % -> 6 % (office).
+  // Scale it with the sensor's range noise.
+  double min_edge_offset_m = 0.04;
   // The paper's alpha_p = 0.0002 leaves almost no planar points under 1 cm range noise (README:
   // "Planar threshold"); 0.002 is the measured value that keeps a few hundred per scan.
   double alpha_planar = 0.002, beta_planar_rad = kPaperBetaPlanarRad;

@@ -4,7 +4,8 @@
 // A query point is looked up in a voxel hash (voxel = radius, 27 voxels searched). Among the
 // ground-truth samples within the radius: none -> kNone (free space, a person, a far outlier);
 // two normals more than edge_angle_rad apart -> kEdge (the angle between the normals of the two
-// surfaces; the diameter of the normal set is approximated by two farthest-point passes, within a
+// surfaces, unsigned: the map's normals follow the mesh winding, and the two faces of a thin wall
+// are one plane for this purpose; the diameter of the normal set is approximated by two farthest-point passes, within a
 // factor 2 of the true one); otherwise kPlanar.
 #pragma once
 
