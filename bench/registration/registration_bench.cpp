@@ -90,6 +90,29 @@ BENCHMARK(BM_Align)
     ->Args({3000, 5, 100})
     ->Unit(benchmark::kMillisecond);
 
+// The same with a map accumulated the way the odometry builds it: surfaces sampled every 5 cm with
+// 1 cm noise, thinned by the spacing test (denser, randomly packed cells: ~110k points).
+void BM_AlignNoisyMap(benchmark::State& state) {
+  const Fixture& f = fixture();
+  static const testing::FeatureScene dense =
+      testing::observe(testing::make_long_building(98.0, 0.05, 0.0), Pose3d::identity(), 1.0e4, 0.01, 1, 5);
+  FeatureMap map;
+  map.insert_edges(dense.edges_map);
+  map.insert_planars(dense.planars_map);
+  const testing::FeatureScene s = f.scan(static_cast<int>(state.range(0)));
+  ScanToMapRegistration reg;
+  const Pose3d prior = f.prior(0.05, 0.5);
+  RegistrationResult r;
+  for (auto _ : state) {
+    r = reg.align(map, s.edges_map, s.planars_map, prior);
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["features"] = static_cast<double>(s.edges_map.size() + s.planars_map.size());
+  state.counters["map_points"] = static_cast<double>(map.edge_count() + map.planar_count());
+  report_align(state, r, f);
+}
+BENCHMARK(BM_AlignNoisyMap)->Arg(1000)->Arg(3000)->Arg(6000)->Unit(benchmark::kMillisecond);
+
 // ns per k = 5 query within 1 m, by hash cell size in cm.
 void BM_NearestPlanars(benchmark::State& state) {
   const Fixture& f = fixture();

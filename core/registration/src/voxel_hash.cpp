@@ -14,6 +14,7 @@ constexpr int kMaxNeighbours = 64;
 // A ball of radius <= 2 cells around a point of the home cell lies within +-2 cells of it.
 constexpr int kReachCells = 2;
 constexpr std::size_t kInitialSlots = 1024;
+constexpr std::size_t kMaxCellPoints = 1000;  // VoxelHashParams::max_points_per_cell limit
 
 bool usable(const Eigen::Vector3f& p) {
   return p.allFinite() && p.cwiseAbs().maxCoeff() < VoxelHash::kMaxAbsCoordinateM;
@@ -35,7 +36,7 @@ VoxelHash::VoxelHash(const VoxelHashParams& params) : params_(params) {
   if (!(params.min_point_spacing_m >= 0.0 && params.min_point_spacing_m <= params.cell_size_m)) {
     throw std::invalid_argument("VoxelHash: min_point_spacing_m must be in [0, cell_size_m]");
   }
-  if (params.max_points_per_cell < 1 || params.max_points_per_cell > 1000) {
+  if (params.max_points_per_cell < 1 || static_cast<std::size_t>(params.max_points_per_cell) > kMaxCellPoints) {
     throw std::invalid_argument("VoxelHash: max_points_per_cell must be in [1, 1000]");
   }
   cell_f_ = static_cast<float>(params.cell_size_m);
@@ -101,7 +102,9 @@ std::int32_t VoxelHash::find_or_add(const Key& k) {
   } else {
     cell = static_cast<std::int32_t>(cells_.size());
     cells_.push_back({});
-    points_.resize(points_.size() + cap_);
+    xs_.resize(xs_.size() + cap_);
+    ys_.resize(ys_.size() + cap_);
+    zs_.resize(zs_.size() + cap_);
   }
   cells_[static_cast<std::size_t>(cell)] = {k, 0};
   slots_[i] = {k, cell};
@@ -143,13 +146,21 @@ std::size_t VoxelHash::insert(std::span<const Eigen::Vector3f> points) {
     Cell& c = cells_[static_cast<std::size_t>(cell)];
     const auto count = static_cast<std::size_t>(c.count);
     if (count >= cap_) continue;
-    Eigen::Vector3f* pts = points_.data() + static_cast<std::size_t>(cell) * cap_;
+    const std::size_t base = base_of(cell);
+    const float* xs = xs_.data() + base;
+    const float* ys = ys_.data() + base;
+    const float* zs = zs_.data() + base;
     // One point per min_point_spacing_m neighbourhood: the map keeps the first observation, so
     // re-observing a surface every scan does not grow the map (the walk's memory bound).
-    bool crowded = false;
-    for (std::size_t i = 0; i < count && !crowded; ++i) crowded = (pts[i] - p).squaredNorm() < min_spacing_sq_;
-    if (crowded) continue;
-    pts[count] = p;
+    int crowded = 0;
+    for (std::size_t i = 0; i < count; ++i) {
+      const float dx = xs[i] - p.x(), dy = ys[i] - p.y(), dz = zs[i] - p.z();
+      crowded |= (dx * dx + dy * dy + dz * dz < min_spacing_sq_) ? 1 : 0;
+    }
+    if (crowded != 0) continue;
+    xs_[base + count] = p.x();
+    ys_[base + count] = p.y();
+    zs_[base + count] = p.z();
     ++c.count;
     ++stored;
   }
@@ -181,7 +192,9 @@ void VoxelHash::crop(const Eigen::Vector3d& center, double radius_m) {
 void VoxelHash::clear() {
   std::fill(slots_.begin(), slots_.end(), Slot{{0, 0, 0}, -1});
   cells_.clear();
-  points_.clear();
+  xs_.clear();
+  ys_.clear();
+  zs_.clear();
   free_cells_.clear();
   live_cells_ = 0;
   point_count_ = 0;
@@ -192,46 +205,70 @@ int VoxelHash::nearest(const Eigen::Vector3f& q, int k, float max_dist_m, Eigen:
   if (k <= 0 || live_cells_ == 0 || !usable(q) || !(max_dist_m > 0.0f)) return 0;
   const float radius = std::min(max_dist_m, static_cast<float>(kReachCells) * cell_f_);
   std::array<float, kMaxNeighbours> best_d2;
-  std::array<const Eigen::Vector3f*, kMaxNeighbours> best_p;
+  std::array<std::size_t, kMaxNeighbours> best_i;  // index into xs_, ys_, zs_
+  std::array<float, kMaxCellPoints> d2s;
   int found = 0;
   float bound_d2 = radius * radius;
   const Key home = key_of(q);
+  // Squared gap from q to the cells at offset -2..2 along each axis, once per query: the cell loop
+  // below then costs three loads per neighbour instead of three branches.
+  constexpr int kSpan = 2 * kReachCells + 1;
+  std::array<float, kSpan> gap_x, gap_y, gap_z;
+  for (int d = -kReachCells; d <= kReachCells; ++d) {
+    const auto i = static_cast<std::size_t>(d + kReachCells);
+    const float gx = axis_gap(q.x(), static_cast<float>(home.x + d) * cell_f_, cell_f_);
+    const float gy = axis_gap(q.y(), static_cast<float>(home.y + d) * cell_f_, cell_f_);
+    const float gz = axis_gap(q.z(), static_cast<float>(home.z + d) * cell_f_, cell_f_);
+    gap_x[i] = gx * gx;
+    gap_y[i] = gy * gy;
+    gap_z[i] = gz * gz;
+  }
   for (const Offset& o : offsets_) {
     if (o.lower_bound_m * o.lower_bound_m > bound_d2) break;  // sorted: no later cell can do better
+    const float g2 = gap_x[static_cast<std::size_t>(o.dx + kReachCells)] +
+                     gap_y[static_cast<std::size_t>(o.dy + kReachCells)] +
+                     gap_z[static_cast<std::size_t>(o.dz + kReachCells)];
+    if (g2 > bound_d2) continue;
     const Key key{home.x + o.dx, home.y + o.dy, home.z + o.dz};
-    const float gx = axis_gap(q.x(), static_cast<float>(key.x) * cell_f_, cell_f_);
-    const float gy = axis_gap(q.y(), static_cast<float>(key.y) * cell_f_, cell_f_);
-    const float gz = axis_gap(q.z(), static_cast<float>(key.z) * cell_f_, cell_f_);
-    if (gx * gx + gy * gy + gz * gz > bound_d2) continue;
     const std::int32_t cell = find(key);
     if (cell < 0) continue;
-    const Eigen::Vector3f* pts = points_of(cell);
-    const int count = cells_[static_cast<std::size_t>(cell)].count;
-    for (int j = 0; j < count; ++j) {
-      const float d2 = (pts[j] - q).squaredNorm();
+    const std::size_t base = base_of(cell);
+    const auto count = static_cast<std::size_t>(cells_[static_cast<std::size_t>(cell)].count);
+    const float* xs = xs_.data() + base;
+    const float* ys = ys_.data() + base;
+    const float* zs = zs_.data() + base;
+    for (std::size_t j = 0; j < count; ++j) {  // vectorised: no branch, no dependency between j
+      const float dx = xs[j] - q.x(), dy = ys[j] - q.y(), dz = zs[j] - q.z();
+      d2s[j] = dx * dx + dy * dy + dz * dz;
+    }
+    for (std::size_t j = 0; j < count; ++j) {
+      const float d2 = d2s[j];
       if (d2 > bound_d2) continue;
       if (found == k && d2 >= best_d2[static_cast<std::size_t>(k - 1)]) continue;
       // Insertion into the sorted list; equal distances keep the earlier point first.
       int pos = found < k ? found : k - 1;
       while (pos > 0 && best_d2[static_cast<std::size_t>(pos - 1)] > d2) {
         best_d2[static_cast<std::size_t>(pos)] = best_d2[static_cast<std::size_t>(pos - 1)];
-        best_p[static_cast<std::size_t>(pos)] = best_p[static_cast<std::size_t>(pos - 1)];
+        best_i[static_cast<std::size_t>(pos)] = best_i[static_cast<std::size_t>(pos - 1)];
         --pos;
       }
       best_d2[static_cast<std::size_t>(pos)] = d2;
-      best_p[static_cast<std::size_t>(pos)] = &pts[j];
+      best_i[static_cast<std::size_t>(pos)] = base + j;
       if (found < k) ++found;
       if (found == k) bound_d2 = std::min(bound_d2, best_d2[static_cast<std::size_t>(k - 1)]);
     }
   }
-  for (int i = 0; i < found; ++i) out[i] = *best_p[static_cast<std::size_t>(i)];
+  for (int i = 0; i < found; ++i) {
+    const std::size_t idx = best_i[static_cast<std::size_t>(i)];
+    out[i] = Eigen::Vector3f(xs_[idx], ys_[idx], zs_[idx]);
+  }
   return found;
 }
 
 std::size_t VoxelHash::memory_bytes() const {
   return slots_.capacity() * sizeof(Slot) + cells_.capacity() * sizeof(Cell) +
-         points_.capacity() * sizeof(Eigen::Vector3f) + free_cells_.capacity() * sizeof(std::int32_t) +
-         offsets_.capacity() * sizeof(Offset);
+         (xs_.capacity() + ys_.capacity() + zs_.capacity()) * sizeof(float) +
+         free_cells_.capacity() * sizeof(std::int32_t) + offsets_.capacity() * sizeof(Offset);
 }
 
 }  // namespace armap::registration
