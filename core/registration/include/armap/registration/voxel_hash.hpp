@@ -84,8 +84,9 @@ class VoxelHash {
   std::vector<Slot> slots_;  // power-of-two size, at most half full
   std::size_t mask_ = 0;
   std::vector<Cell> cells_;
-  // Coordinates as three arrays of cells_.size() * cap_ (structure of arrays): the distance loop over
-  // a cell then vectorises (SSE, 4 points per instruction); measured 1.5x faster per query than xyz.
+  // Coordinates as three arrays of cells_.size() * cap_ (structure of arrays), so the distance loop
+  // over a cell vectorises; measured within 3 % of xyz storage per query (the cost is in the selection
+  // and the cell visits), kept because it is no slower and 4 bytes a point smaller than padded xyz.
   std::vector<float> xs_, ys_, zs_;
   std::vector<std::int32_t> free_cells_;
   std::vector<Offset> offsets_;  // neighbour cells within 2 cells, sorted by lower_bound_m
