@@ -12,9 +12,9 @@
 namespace armap::registration {
 
 struct FeatureMapParams {
-  // Spacing of stored points (one per neighbourhood of this size). Measured in the README: with RS-16
-  // features at 0.1 m / 0.2 m the map holds ~60k points in a 50 m radius and the 5 nearest
-  // neighbours still lie within a few cm of a line / plane.
+  // Spacing of stored points (one per neighbourhood of this size). Measured in the README on a map
+  // accumulated with 1 cm noise: planar 0.2 m gave the best rotation (0.1 m: cells truncated by the cap,
+  // 0.3-0.4 m: 3x the rotation error); edge spacing 0.05-0.2 m made no difference.
   double edge_voxel_m = 0.1;
   double planar_voxel_m = 0.2;
   double radius_m = 50.0;  // crop(): cells whose centre is farther than this from the operator are dropped

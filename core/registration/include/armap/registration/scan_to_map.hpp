@@ -33,7 +33,8 @@ struct RegistrationParams {
   double robust_scale_m = 0.05;
   double converged_rotation_rad = 1e-5, converged_translation_m = 1e-4;
   // Threshold on the eigenvalues of the normalised normal matrix (degeneracy.hpp). Measured in the
-  // README: a corridor's axis sits below 1e-4, the weakest direction of a room above 0.1.
+  // README: a bare corridor's axis sits at 0.0015, one end wall 20 m away lifts it to 0.009, the
+  // weakest direction of a room is 0.17. Below 0.005, fewer than 1 match in 200 constrain it.
   double degeneracy_eigenvalue = 0.005;
   // L of the normalisation: a rotation is compared with the translation it causes at this range. 1 m,
   // not the scan's mean range: a corridor's roll moves points by their distance from the axis (~1 m),
