@@ -79,15 +79,16 @@ void BM_Align(benchmark::State& state) {
   report_align(state, r, f);
 }
 BENCHMARK(BM_Align)
-    ->Args({1000, 5, 50})
-    ->Args({3000, 5, 50})
-    ->Args({6000, 5, 50})
-    ->Args({3000, 30, 50})
-    ->Args({6000, 30, 50})
-    ->Args({3000, 5, 0})
-    ->Args({3000, 30, 0})
-    ->Args({3000, 5, 20})
+    ->Args({1000, 5, 100})
     ->Args({3000, 5, 100})
+    ->Args({6000, 5, 100})
+    ->Args({3000, 30, 100})
+    ->Args({6000, 30, 100})
+    ->Args({3000, 5, 0})
+    ->Args({3000, 5, 20})
+    ->Args({3000, 5, 50})
+    ->Args({3000, 30, 0})
+    ->Args({3000, 30, 50})
     ->Unit(benchmark::kMillisecond);
 
 // The same with a map accumulated the way the odometry builds it: surfaces sampled every 5 cm with
@@ -100,7 +101,9 @@ void BM_AlignNoisyMap(benchmark::State& state) {
   map.insert_edges(dense.edges_map);
   map.insert_planars(dense.planars_map);
   const testing::FeatureScene s = f.scan(static_cast<int>(state.range(0)));
-  ScanToMapRegistration reg;
+  RegistrationParams params;
+  params.search_displacement_m = 0.001 * static_cast<double>(state.range(1));
+  ScanToMapRegistration reg(params);
   const Pose3d prior = f.prior(0.05, 0.5);
   RegistrationResult r;
   for (auto _ : state) {
@@ -111,7 +114,15 @@ void BM_AlignNoisyMap(benchmark::State& state) {
   state.counters["map_points"] = static_cast<double>(map.edge_count() + map.planar_count());
   report_align(state, r, f);
 }
-BENCHMARK(BM_AlignNoisyMap)->Arg(1000)->Arg(3000)->Arg(6000)->Unit(benchmark::kMillisecond);
+// Args: features, search displacement in mm.
+BENCHMARK(BM_AlignNoisyMap)
+    ->Args({1000, 100})
+    ->Args({3000, 100})
+    ->Args({6000, 100})
+    ->Args({3000, 0})
+    ->Args({3000, 50})
+    ->Args({6000, 50})
+    ->Unit(benchmark::kMillisecond);
 
 // ns per k = 5 query within 1 m, by hash cell size in cm.
 void BM_NearestPlanars(benchmark::State& state) {

@@ -44,11 +44,11 @@ struct RegistrationParams {
   double plane_max_distance_m = 0.05;  // every neighbour within this of the fitted plane
   // Correspondences are searched again once the features may have moved this far since the last
   // search (|dt| + |dtheta| * farthest matched range, summed over steps), and at convergence if they
-  // moved farther than this since. Below it a feature's nearest map points stay on the same line or
-  // plane (map spacing 0.1-0.2 m), and the Gauss-Newton steps in between only re-linearise, at a tenth
-  // of a search's cost. Measured in the README: 2 searches instead of 4-10 for a tracking prior, same
-  // error. 0 searches at every step.
-  double search_displacement_m = 0.05;
+  // moved farther than this since. Half the planar map spacing: a feature's 5 nearest map points then
+  // stay mostly the same points on the same plane, and the Gauss-Newton steps in between only
+  // re-linearise, at a tenth of a search's cost. Measured in the README: 2 searches instead of 3 (5 cm)
+  // or 10 (every step) against a noisy map, same error. 0: search at every step.
+  double search_displacement_m = 0.1;
   // Fewer matches than this and the solution is noise-driven: not converged, pose left at the prior.
   int min_matches = 20;
   // A match whose residual is below this many robust scales counts as an inlier in the statistics.
