@@ -11,10 +11,12 @@
 namespace armap::features {
 namespace {
 
-// Chord between unit vectors an angle theta apart; comparing chords avoids an asin per pair.
-float chord_of(double theta_rad) {
+// Squared chord between unit vectors an angle theta apart (2 - 2 cos theta); comparing squared
+// chords avoids an asin and a sqrt per pair. Infinite when no pair of rays can be that far apart.
+float chord2_of(double theta_rad) {
   if (theta_rad >= std::numbers::pi) return std::numeric_limits<float>::infinity();
-  return static_cast<float>(2.0 * std::sin(0.5 * theta_rad));
+  const double chord = 2.0 * std::sin(0.5 * theta_rad);
+  return static_cast<float>(chord * chord);
 }
 
 void require(bool ok, const char* what) {
@@ -67,9 +69,9 @@ FeatureExtractor::FeatureExtractor(const FeatureParams& params) : params_(params
   require(params.max_edges_per_sector >= 0 && params.max_planars_per_sector >= 0, "max_*_per_sector must be >= 0");
   require(params.edge_suppression_points >= 0 && params.planar_suppression_points >= 0,
           "*_suppression_points must be >= 0");
-  gap_chord_ = chord_of(params.max_neighbour_gap_rad);
-  theta1_chord_ = chord_of(params.theta1_rad);
-  theta2_chord_ = chord_of(params.theta2_rad);
+  gap_chord2_ = chord2_of(params.max_neighbour_gap_rad);
+  theta1_chord2_ = chord2_of(params.theta1_rad);
+  theta2_chord2_ = chord2_of(params.theta2_rad);
   cos_beta_edge_ = std::cos(std::min(params.beta_edge_rad, std::numbers::pi));
   cos_beta_planar_ = std::cos(std::min(params.beta_planar_rad, std::numbers::pi));
 }
@@ -171,7 +173,8 @@ void FeatureExtractor::order_by_ring(const Scan& scan) {
   y_.resize(valid);
   z_.resize(valid);
   range_.resize(valid);
-  ray_gap_chord_.resize(valid);
+  inv_range_.resize(valid);
+  ray_gap_chord2_.resize(valid);
   run_begin_.resize(valid);
   run_end_.resize(valid);
   sum_x_.resize(valid + 1);
@@ -188,6 +191,7 @@ void FeatureExtractor::order_by_ring(const Scan& scan) {
     y_[pos] = p.y;
     z_[pos] = p.z;
     range_[pos] = std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z);
+    inv_range_[pos] = 1.0f / range_[pos];
     sum_x_[pos + 1] = sum_x_[pos] + static_cast<double>(p.x);
     sum_y_[pos + 1] = sum_y_[pos] + static_cast<double>(p.y);
     sum_z_[pos + 1] = sum_z_[pos] + static_cast<double>(p.z);
@@ -198,13 +202,13 @@ void FeatureExtractor::order_by_ring(const Scan& scan) {
 void FeatureExtractor::score_run(const Scan& /*scan*/, std::uint32_t begin, std::uint32_t end) {
   for (std::uint32_t pos = begin; pos + 1 < end; ++pos) {
     const float dot =
-        (x_[pos] * x_[pos + 1] + y_[pos] * y_[pos + 1] + z_[pos] * z_[pos + 1]) / (range_[pos] * range_[pos + 1]);
-    ray_gap_chord_[pos] = std::sqrt(std::max(0.0f, 2.0f - 2.0f * dot));
+        (x_[pos] * x_[pos + 1] + y_[pos] * y_[pos + 1] + z_[pos] * z_[pos + 1]) * inv_range_[pos] * inv_range_[pos + 1];
+    ray_gap_chord2_[pos] = std::max(0.0f, 2.0f - 2.0f * dot);
   }
-  ray_gap_chord_[end - 1] = std::numeric_limits<float>::infinity();
+  ray_gap_chord2_[end - 1] = std::numeric_limits<float>::infinity();
   std::uint32_t run_start = begin;
   for (std::uint32_t pos = begin; pos < end; ++pos) {
-    if (ray_gap_chord_[pos] > gap_chord_ || pos + 1 == end) {
+    if (ray_gap_chord2_[pos] > gap_chord2_ || pos + 1 == end) {
       for (std::uint32_t q = run_start; q <= pos; ++q) {
         run_begin_[q] = run_start;
         run_end_[q] = pos + 1;
@@ -213,36 +217,48 @@ void FeatureExtractor::score_run(const Scan& /*scan*/, std::uint32_t begin, std:
     }
   }
 
+  // Locals, not members, in the hot loop: the uint8 stores to candidate_ may alias anything, so
+  // the compiler would otherwise reload every parameter and vector pointer per point.
   const auto k = static_cast<std::uint32_t>(params_.neighbours_per_side);
-  const double inv_k = 1.0 / static_cast<double>(k);
+  const double inv_k = 1.0 / static_cast<double>(k), two_k = 2.0 * static_cast<double>(k);
+  const double inv_two_k2 = 1.0 / (two_k * two_k);
+  const double alpha_e2 = params_.alpha_edge * params_.alpha_edge,
+               alpha_p2 = params_.alpha_planar * params_.alpha_planar;
+  const double min_offset2 = params_.min_edge_offset_m * params_.min_edge_offset_m;
+  const bool use_angle = params_.use_curve_angle;
+  const double cos_be = cos_beta_edge_, cos_bp = cos_beta_planar_;
+  const float *x = x_.data(), *y = y_.data(), *z = z_.data(), *range = range_.data();
+  const double *sum_x = sum_x_.data(), *sum_y = sum_y_.data(), *sum_z = sum_z_.data();
+  const std::uint32_t *run_b = run_begin_.data(), *run_e = run_end_.data();
+  float* c1_out = c1_.data();
+  std::uint8_t* cand = candidate_.data();
   for (std::uint32_t pos = begin; pos < end; ++pos) {
-    c1_[pos] = std::numeric_limits<float>::quiet_NaN();
-    if (pos < run_begin_[pos] + k || pos + k >= run_end_[pos]) continue;  // neighbourhood cut by a gap or an end
-    const double px = x_[pos], py = y_[pos], pz = z_[pos];
+    if (pos < run_b[pos] + k || pos + k >= run_e[pos]) continue;  // neighbourhood cut by a gap or an end
+    const double px = x[pos], py = y[pos], pz = z[pos];
     // Sums over P_l = [pos-k, pos) and P_r = (pos, pos+k] from the prefix sums.
-    const double lx = sum_x_[pos] - sum_x_[pos - k], ly = sum_y_[pos] - sum_y_[pos - k],
-                 lz = sum_z_[pos] - sum_z_[pos - k];
-    const double rx = sum_x_[pos + k + 1] - sum_x_[pos + 1], ry = sum_y_[pos + k + 1] - sum_y_[pos + 1],
-                 rz = sum_z_[pos + k + 1] - sum_z_[pos + 1];
-    const double two_k = 2.0 * static_cast<double>(k);
+    const double lx = sum_x[pos] - sum_x[pos - k], ly = sum_y[pos] - sum_y[pos - k], lz = sum_z[pos] - sum_z[pos - k];
+    const double rx = sum_x[pos + k + 1] - sum_x[pos + 1], ry = sum_y[pos + k + 1] - sum_y[pos + 1],
+                 rz = sum_z[pos + k + 1] - sum_z[pos + 1];
     const double sx = lx + rx - two_k * px, sy = ly + ry - two_k * py, sz = lz + rz - two_k * pz;
-    const double mean_offset_m = std::sqrt(sx * sx + sy * sy + sz * sz) / two_k;
-    const double c1 = mean_offset_m / static_cast<double>(range_[pos]);
+    // Squared comparisons first: most points are neither candidate, and need no sqrt.
+    const double offset2 = (sx * sx + sy * sy + sz * sz) * inv_two_k2;  // mean offset^2, m^2
+    const double r = range[pos], r2 = r * r;
+    const bool edge_c1 = offset2 > alpha_e2 * r2 && offset2 > min_offset2;
+    const bool planar_c1 = offset2 < alpha_p2 * r2;
+    if (!edge_c1 && !planar_c1) continue;
     const double vlx = lx * inv_k - px, vly = ly * inv_k - py, vlz = lz * inv_k - pz;
     const double vrx = rx * inv_k - px, vry = ry * inv_k - py, vrz = rz * inv_k - pz;
     const double dot = vlx * vrx + vly * vry + vlz * vrz;
     const double nl2 = vlx * vlx + vly * vly + vlz * vlz, nr2 = vrx * vrx + vry * vry + vrz * vrz;
     // Coincident neighbours have no direction: no curve angle, so no class (guards c2 against 0/0).
     if (!(nl2 > 1e-12 && nr2 > 1e-12)) continue;
-    c1_[pos] = static_cast<float>(c1);
+    c1_out[pos] = static_cast<float>(std::sqrt(offset2) / r);
     // c2 (eq. 2) is compared through its cosine (monotonic on [0, pi]): no acos/atan2 per point.
     const double cos_c2 = dot / std::sqrt(nl2 * nr2);
-    const bool angle_edge = !params_.use_curve_angle || cos_c2 > cos_beta_edge_;
-    const bool angle_planar = !params_.use_curve_angle || cos_c2 < cos_beta_planar_;
-    if (c1 > params_.alpha_edge && angle_edge && mean_offset_m > params_.min_edge_offset_m) {
-      candidate_[pos] = 1;
-    } else if (c1 < params_.alpha_planar && angle_planar) {
-      candidate_[pos] = 2;
+    if (edge_c1 && (!use_angle || cos_c2 > cos_be)) {
+      cand[pos] = 1;
+    } else if (planar_c1 && (!use_angle || cos_c2 < cos_bp)) {
+      cand[pos] = 2;
     }
   }
 }
@@ -272,7 +288,7 @@ void FeatureExtractor::filter_run(std::uint32_t begin, std::uint32_t end) {
   for (std::uint32_t pos = begin; pos + 1 < end; ++pos) {
     if (run_end_[pos] == pos + 1) continue;  // a gap, not a neighbour
     if (std::fabs(range_[pos] - range_[pos + 1]) <= static_cast<float>(params_.gamma1_m)) continue;
-    if (!(ray_gap_chord_[pos] < theta1_chord_)) continue;
+    if (!(ray_gap_chord2_[pos] < theta1_chord2_)) continue;
     if (range_[pos] > range_[pos + 1]) {
       const std::uint32_t stop = pos >= run_begin_[pos] + k ? pos - k : run_begin_[pos];
       for (std::uint32_t q = pos + 1; q-- > stop;) mark(q, PointClass::kDepthDiscontinuity);
@@ -286,7 +302,7 @@ void FeatureExtractor::filter_run(std::uint32_t begin, std::uint32_t end) {
   wide_prefix_.resize(end - begin + 1);
   wide_prefix_[0] = 0;
   for (std::uint32_t q = begin; q < end; ++q) {
-    wide_prefix_[q - begin + 1] = wide_prefix_[q - begin] + (ray_gap_chord_[q] > theta2_chord_ ? 1u : 0u);
+    wide_prefix_[q - begin + 1] = wide_prefix_[q - begin] + (ray_gap_chord2_[q] > theta2_chord2_ ? 1u : 0u);
   }
   for (std::uint32_t pos = begin; pos < end; ++pos) {
     if (pos < run_begin_[pos] + k || pos + k >= run_end_[pos]) continue;  // never classified anyway
@@ -317,10 +333,18 @@ void FeatureExtractor::pick_sector(std::uint32_t begin, std::uint32_t end, bool 
     if (edges) bits = ~bits;
     sector_keys_.push_back((static_cast<std::uint64_t>(bits) << 32) | pos);
   }
-  std::sort(sector_keys_.begin(), sector_keys_.end());
   const int limit = edges ? params_.max_edges_per_sector : params_.max_planars_per_sector;
   const auto suppress =
       static_cast<std::uint32_t>(edges ? params_.edge_suppression_points : params_.planar_suppression_points);
+  // Only the best limit * (2 suppress + 1) keys can be taken: each taken key blocks at most
+  // 2 suppress others, so the picks are done before the scan passes that many keys.
+  const std::uint64_t needed = static_cast<std::uint64_t>(limit) * (2u * suppress + 1u);
+  if (needed < sector_keys_.size()) {
+    const auto cut = sector_keys_.begin() + static_cast<std::ptrdiff_t>(needed);
+    std::nth_element(sector_keys_.begin(), cut, sector_keys_.end());
+    sector_keys_.erase(cut, sector_keys_.end());
+  }
+  std::sort(sector_keys_.begin(), sector_keys_.end());
   const std::uint8_t block_bit = edges ? 1 : 2;
   int taken = 0;
   for (const std::uint64_t key : sector_keys_) {

@@ -9,6 +9,7 @@
 //   c1 = |sum_{j in P_n} (p_j - p_i)| / (|P_n| |p_i|)                              (eq. 1)
 //   c2 = angle(mean_l(p_l) - p_i, mean_r(p_r) - p_i)                                (eq. 2)
 //   edge: c1 > alpha_e and c2 < beta_e;  planar: c1 < alpha_p and c2 > beta_p     (eq. 3)
+//   and for an edge also |sum_j (p_j - p_i)| / |P_n| > min_edge_offset_m (the range-noise floor)
 //   filters (eq. 4), with the readings explained in feature_params.hpp:
 //     outlier:             |p_i - p_{i-1}| / |p_i| > r1 and |p_i - p_{i+1}| / |p_i| > r1
 //     depth discontinuity: two consecutive returns with | |p_k| - |p_k+1| | > gamma1 and rays
@@ -55,13 +56,13 @@ class FeatureExtractor {
   void pick_sector(std::uint32_t begin, std::uint32_t end, bool edges);
 
   FeatureParams params_;
-  float gap_chord_ = 0, theta1_chord_ = 0, theta2_chord_ = 0;  // 2 sin(theta / 2), inf if theta >= pi
+  float gap_chord2_ = 0, theta1_chord2_ = 0, theta2_chord2_ = 0;  // (2 sin(theta / 2))^2, inf if theta >= pi
   double cos_beta_edge_ = 0, cos_beta_planar_ = 0;
 
   // Per ordered position (order_[pos] = input index).
   std::vector<std::uint32_t> order_;
-  std::vector<float> x_, y_, z_, range_;
-  std::vector<float> ray_gap_chord_;                // chord between unit rays of pos and pos + 1
+  std::vector<float> x_, y_, z_, range_, inv_range_;
+  std::vector<float> ray_gap_chord2_;               // squared chord between the unit rays of pos, pos + 1
   std::vector<std::uint32_t> run_begin_, run_end_;  // neighbour run [begin, end) holding pos
   std::vector<double> sum_x_, sum_y_, sum_z_;       // prefix sums over the ring (size + 1)
   std::vector<float> c1_;
