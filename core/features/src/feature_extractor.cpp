@@ -89,7 +89,7 @@ void FeatureExtractor::extract(const Scan& scan, ScanFeatures& out, std::vector<
   for (std::size_t b = 0; b + 1 < bucket_start_.size(); ++b) {
     const std::uint32_t begin = bucket_start_[b], end = bucket_start_[b + 1];
     if (begin == end) continue;
-    score_run(scan, begin, end);
+    score_run(begin, end);
     if (params_.use_filters) filter_run(begin, end);
     select_run(begin, end);
   }
@@ -199,7 +199,7 @@ void FeatureExtractor::order_by_ring(const Scan& scan) {
 }
 
 // Neighbour runs, c1 (eq. 1), c2 (eq. 2) and the eq. 3 candidates of one ring bucket [begin, end).
-void FeatureExtractor::score_run(const Scan& /*scan*/, std::uint32_t begin, std::uint32_t end) {
+void FeatureExtractor::score_run(std::uint32_t begin, std::uint32_t end) {
   for (std::uint32_t pos = begin; pos + 1 < end; ++pos) {
     const float dot =
         (x_[pos] * x_[pos + 1] + y_[pos] * y_[pos + 1] + z_[pos] * z_[pos + 1]) * inv_range_[pos] * inv_range_[pos + 1];

@@ -50,7 +50,7 @@ class FeatureExtractor {
 
  private:
   void order_by_ring(const Scan& scan);
-  void score_run(const Scan& scan, std::uint32_t begin, std::uint32_t end);
+  void score_run(std::uint32_t begin, std::uint32_t end);
   void filter_run(std::uint32_t begin, std::uint32_t end);
   void select_run(std::uint32_t begin, std::uint32_t end);
   void pick_sector(std::uint32_t begin, std::uint32_t end, bool edges);

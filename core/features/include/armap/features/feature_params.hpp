@@ -42,8 +42,9 @@ struct FeatureParams {
   // 0.04 = 4 sigma of the simulated 1 cm range noise: measured false edges 79 % -> 6 % (office).
   // Scale it with the sensor's range noise.
   double min_edge_offset_m = 0.04;
-  // The paper's alpha_p = 0.0002 leaves almost no planar points under 1 cm range noise (README:
-  // "Planar threshold"); 0.002 is the measured value that keeps a few hundred per scan.
+  // The paper's alpha_p = 0.0002 passes a plane under 1 cm range noise only where the noise
+  // cancels: ~660 planars per lidar rotation (office, campus), picked by chance. 0.002 fills the
+  // sector quota (~3800) at the same or a lower false-planar rate (README: "Planar threshold").
   double alpha_planar = 0.002, beta_planar_rad = kPaperBetaPlanarRad;
   double r1 = kPaperR1, gamma1_m = kPaperGamma1M, theta1_rad = kTheta1Rad, theta2_rad = kTheta2Rad;  // eq. 4
   bool use_curve_angle = true;  // false: c1 only (plain LOAM), for the ablation
@@ -53,6 +54,9 @@ struct FeatureParams {
   // missing returns: 5 azimuth steps at 600 rpm); applies with and without the eq. 4 filters.
   double max_neighbour_gap_rad = 0.017453292519943295;
   int sectors_per_ring = 6;  // LOAM-style even spread: at most N features per sector
+  // Measured (README): with the noise floor the edge cap rarely binds (96 edges per office
+  // rotation of 384 possible); 40 planars a sector give ~3800 per rotation, well above the few
+  // hundred registration needs; the planar sort is the largest cost (20: -0.2 ms for two lidars).
   int max_edges_per_sector = 4, max_planars_per_sector = 40;
   // After a feature is taken, this many points on each side are not taken as the same kind
   // (LOAM's non-maximum suppression, so features spread along the ring).
