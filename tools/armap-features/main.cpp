@@ -23,7 +23,8 @@
 namespace {
 
 constexpr const char* kUsage =
-    "usage: armap-features BUNDLE [--truth] [--rig FILE] [--radius M] [--max-scans N]\n"
+    "usage: armap-features BUNDLE [--truth] [--uncapped] [--rig FILE] [--radius M] [--max-scans N]\n"
+    "                      [--alpha-edge A] [--alpha-planar A] [--min-edge-offset M] [--min-range M]\n"
     "  Decodes both lidars of BUNDLE and extracts features from every complete rotation.\n"
     "  without --truth  features per scan with the default parameters (counts by class)\n"
     "  --truth          runs the ablation configurations and scores each against\n"
