@@ -26,8 +26,8 @@ struct RegistrationParams {
   int max_iterations = 10;            // Gauss-Newton steps, searches included
   int neighbours = 5;                 // LOAM's k
   float max_correspondence_m = 1.0f;  // every neighbour must lie within this of the transformed feature
-  // Cauchy at 5 cm, measured against Huber and 2-20 cm (README): Cauchy has half Huber's rotation error
-  // with 30 % outliers; 5 cm leaves 1-2 cm sensor noise almost unweighted (w >= 0.86) while a corner
+  // Cauchy at 5 cm, measured against Huber and 2-20 cm (README): Cauchy has a third of Huber's rotation
+  // error with 30 % outliers; 5 cm leaves 1-2 cm sensor noise almost unweighted (w >= 0.86) while a corner
   // mismatch 5 cm off gets half weight. 2 cm is slightly more accurate but needs up to 15 iterations.
   RobustKernel kernel = RobustKernel::kCauchy;
   double robust_scale_m = 0.05;
