@@ -14,6 +14,8 @@ function(armap_tool name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE armap_warnings ${ARG_DEPS})
+  # Every tool in <build>/tools/, wherever it is declared, so scripts find them in one place.
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tools)
 endfunction()
 
 # armap_test(NAME SOURCES ... DEPS ... [LABELS ...]): one GTest binary per test file, as in

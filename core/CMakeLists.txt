@@ -4,9 +4,8 @@ add_subdirectory(types)    # armap_core: time, SE(3), points, scans, IMU samples
 add_subdirectory(io)       # armap_io: pcap, candump, Xbus stream, TUM, PLY, PCD
 add_subdirectory(config)   # armap_config: the rig file (firmware_config/rig.yaml) loader
 add_subdirectory(bundle)   # armap_bundle: capture bundle reader, writer, manifest, checker
-# Issue 4 (odometry). Guarded while the folders are being written; plain add_subdirectory once in.
-foreach(_armap_dir clock features registration odometry eval)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_armap_dir}/CMakeLists.txt)
-    add_subdirectory(${_armap_dir})
-  endif()
-endforeach()
+add_subdirectory(clock)         # armap_clock: TST stamps for the IMU's samples (SendLatest pulses + SampleTimeFine)
+add_subdirectory(features)      # armap_features: edge/planar features per ring (paper eq. 1-4)
+add_subdirectory(registration)  # armap_registration: local feature map, point-to-line/plane scan-to-map
+add_subdirectory(odometry)      # armap_odometry: de-skew, prior, health: the lidar-inertial odometry
+add_subdirectory(eval)          # armap_eval: ATE/RPE against ground truth (Umeyama)

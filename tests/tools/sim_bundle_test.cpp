@@ -16,31 +16,19 @@
 
 #include "armap/bundle/bundle_layout.hpp"
 #include "armap/bundle/bundle_reader.hpp"
+#include "armap/test/run_command.hpp"
 #include "armap/test/scratch_dir.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
+using armap::test::CommandResult;
+using armap::test::have_tool;
 
-// stdout and stderr together, or stdout alone (tshark warns on stderr when run as root).
 CommandResult run(const std::string& command, bool with_stderr = true) {
-  CommandResult r;
-  FILE* p = ::popen((command + (with_stderr ? " 2>&1" : " 2>/dev/null")).c_str(), "r");
-  if (p == nullptr) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  const int status = ::pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return armap::test::run_command(command, with_stderr);
 }
-
-bool have_tool(const std::string& name) { return run("command -v " + name).exit_code == 0; }
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

@@ -1,6 +1,7 @@
-// armap-odom: lidar-inertial odometry over a capture bundle.
+// armap-odom: lidar-inertial odometry over a capture bundle (or one lidar's bare pcap).
 //   armap-odom BUNDLE [--rig FILE] -o DIR [options]
-// Decodes the bundle through the drivers (IMU stamped from the CAN pulses), runs the odometry
+//   armap-odom FILE.pcap [--rig FILE] [--lidar ID] [--msop-port N] [--difop-port N] -o DIR [options]
+// Decodes the input through the drivers (IMU stamped from the CAN pulses), runs the odometry
 // sweep by sweep and writes DIR/trajectory.tum, DIR/sweeps.jsonl, DIR/scans/*.pcd and
 // DIR/summary.json (see core/odometry/include/armap/odometry/odometry_output.hpp).
 #include <array>
@@ -14,9 +15,9 @@
 #include <nlohmann/json.hpp>
 
 #include "../common/cli_args.hpp"
-#include "armap/drivers/bundle_input/bundle_sensor_reader.hpp"
 #include "armap/odometry/odometry_front_end.hpp"
 #include "armap/odometry/odometry_output.hpp"
+#include "sensor_input.hpp"
 #include "stage_timer.hpp"
 
 namespace {
@@ -24,8 +25,12 @@ namespace {
 namespace odo = armap::odometry;
 
 constexpr const char* kUsage =
-    "usage: armap-odom BUNDLE [--rig FILE] -o DIR [options]\n"
-    "  BUNDLE             a capture bundle folder (rig from its manifest unless --rig)\n"
+    "usage: armap-odom BUNDLE_OR_PCAP [--rig FILE] -o DIR [options]\n"
+    "  BUNDLE_OR_PCAP     a capture bundle folder (rig from its manifest unless --rig), or a pcap of\n"
+    "                     one lidar (rig from --rig, default firmware_config/rig.yaml; no IMU)\n"
+    "  --lidar ID         pcap: the rig lidar that recorded it (default: the first)\n"
+    "  --msop-port N      pcap: the MSOP port the unit sent to (default: the rig's)\n"
+    "  --difop-port N     pcap: the DIFOP port (default: the rig's)\n"
     "  -o DIR             output folder (created): trajectory.tum, sweeps.jsonl, scans/, summary.json\n"
     "  --lidars L         all (default) | horizontal (lidars[0] only) | a bit mask such as 1, 2, 3\n"
     "  --no-imu           ignore the IMU (rotation prior and de-skew from the last sweep's motion)\n"
@@ -39,10 +44,11 @@ constexpr const char* kUsage =
     "Exit status: 0 done, 1 bad arguments or unreadable input, 2 no sweep could be formed.\n";
 
 struct Options {
-  std::string bundle, out_dir, rig_path;
+  std::string bundle, out_dir;
+  armap::tools::SensorInputOptions input;
   odo::OdometryParams params;
   odo::OutputOptions output;
-  bool allow_nominal = false, quiet = false;
+  bool quiet = false;
 };
 
 std::uint32_t parse_lidar_mask(const std::string& text) {
@@ -60,7 +66,15 @@ Options parse(int argc, char** argv) {
   armap::tools::CliArgs args(argc, argv, kUsage);
   Options o;
   o.out_dir = args.required("-o");
-  o.rig_path = args.value("--rig", "");
+  o.input.rig_path = args.value("--rig", "");
+  o.input.lidar_id = args.value("--lidar", "");
+  auto port = [&args](const char* name) {
+    const auto v = args.unsigned_value(name, 0);
+    if (v > 65535) throw std::runtime_error(std::string(name) + ": expected a UDP port (1..65535)");
+    return v == 0 ? -1 : static_cast<int>(v);
+  };
+  o.input.msop_port = port("--msop-port");
+  o.input.difop_port = port("--difop-port");
   o.params.lidar_mask = parse_lidar_mask(args.value("--lidars", "all"));
   o.params.use_imu = !args.flag("--no-imu");
   o.params.deskew = !args.flag("--no-deskew");
@@ -68,11 +82,11 @@ Options parse(int argc, char** argv) {
   o.params.features.use_filters = !args.flag("--no-filters");
   o.output.write_scans = !args.flag("--no-scans");
   o.output.scan_every = static_cast<std::uint32_t>(args.unsigned_value("--scan-every", 1));
-  o.allow_nominal = args.flag("--allow-nominal-angles");
+  o.input.allow_nominal_angles = args.flag("--allow-nominal-angles");
   o.quiet = args.flag("--quiet");
   const auto pos = args.positional();
   args.reject_unknown();
-  if (pos.size() != 1) throw std::runtime_error("expected exactly one BUNDLE folder");
+  if (pos.size() != 1) throw std::runtime_error("expected exactly one BUNDLE folder or pcap file");
   o.bundle = pos[0];
   return o;
 }
@@ -101,11 +115,13 @@ struct Tally {
   std::uint64_t sweeps() const { return health[0] + health[1] + health[2]; }
 };
 
-int run(const Options& o) {
-  armap::bundle_input::BundleInputOptions in_options;
-  in_options.rig_path = o.rig_path;
-  in_options.allow_nominal_angles = o.allow_nominal;
-  armap::bundle_input::BundleSensorReader reader(o.bundle, in_options);
+int run(Options o) {
+  armap::tools::SensorInput reader(o.bundle, o.input);
+  if (reader.is_pcap()) {
+    // One lidar, no IMU: the odometry runs on that lidar's rotations alone.
+    o.params.use_imu = false;
+    o.params.lidar_mask = 1u << reader.pcap_lidar_index();
+  }
   odo::OdometryFrontEnd front(reader.rig(), o.params);
   odo::OdometryOutputWriter writer(o.out_dir, o.output);
   armap::tools::StageTimer timer;
@@ -190,7 +206,12 @@ int run(const Options& o) {
                         {"deskew", o.params.deskew},              {"curve_angle", o.params.features.use_curve_angle},
                         {"filters", o.params.features.use_filters}};
   std::ofstream(o.out_dir + "/summary.json") << summary.dump(2) << "\n";
-  return tally.sweeps() == 0 ? 2 : 0;
+  if (tally.sweeps() == 0) {
+    std::fprintf(stderr, "armap-odom: 0 sweeps: no lidar rotation was decoded from %s (%" PRIu64 " rotations)\n",
+                 o.bundle.c_str(), fc.scans_in);
+    return 2;
+  }
+  return 0;
 }
 
 }  // namespace

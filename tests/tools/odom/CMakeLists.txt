@@ -1,0 +1,6 @@
+# armap-odom end to end on simulated bundles (accuracy, determinism, bad inputs).
+armap_test(test_tools_odom_e2e SOURCES odom_e2e_test.cpp
+  DEPS armap_eval armap_io armap_test_support nlohmann_json::nlohmann_json TIMEOUT 1500 LABELS e2e)
+target_compile_definitions(test_tools_odom_e2e PRIVATE
+  ARMAP_SIM_EXE="$<TARGET_FILE:armap-sim>" ARMAP_ODOM_EXE="$<TARGET_FILE:armap-odom>")
+add_dependencies(test_tools_odom_e2e armap-sim armap-odom)

@@ -1,0 +1,36 @@
+// Where armap-odom's samples come from: a capture bundle (lidars, IMU stamped from the CAN pulses)
+// or a bare pcap of one lidar (no IMU: what third-party recordings usually are).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "armap/drivers/bundle_input/bundle_sensor_reader.hpp"
+#include "armap/drivers/bundle_input/pcap_scan_reader.hpp"
+
+namespace armap::tools {
+
+struct SensorInputOptions {
+  std::string rig_path;           // bundle: overrides the manifest's rig; pcap: the rig file
+  std::string lidar_id;           // pcap: which rig lidar recorded it (default: the first)
+  int msop_port = -1, difop_port = -1;  // pcap: ports the unit was configured with
+  bool allow_nominal_angles = false;
+};
+
+class SensorInput {
+ public:
+  SensorInput(const std::string& path, const SensorInputOptions& options);
+
+  bool is_pcap() const { return pcap_ != nullptr; }
+  int pcap_lidar_index() const { return pcap_lidar_index_; }
+  const config::RigConfig& rig() const;
+  bool next(bundle_input::SensorEvent& out);
+  double progress() const;
+
+ private:
+  std::unique_ptr<bundle_input::BundleSensorReader> bundle_;
+  std::unique_ptr<bundle_input::PcapScanReader> pcap_;
+  int pcap_lidar_index_ = 0;
+};
+
+}  // namespace armap::tools
