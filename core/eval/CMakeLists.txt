@@ -8,5 +8,7 @@ armap_library(armap_eval
     src/error_stats.cpp
     src/ate.cpp
     src/rpe.cpp
+    src/map_sharpness.cpp
+    src/odometry_map.cpp
   DEPS armap_core Eigen3::Eigen
   PRIVATE_DEPS armap_io)

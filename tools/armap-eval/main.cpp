@@ -14,12 +14,15 @@
 #include "armap/eval/rpe.hpp"
 #include "armap/io/tum.hpp"
 #include "report.hpp"
+#include "sharpness_command.hpp"
 
 namespace {
 
 constexpr const char* kUsage =
     "usage: armap-eval --ref REF.tum --est EST.tum [options]\n"
     "       armap-eval BUNDLE_DIR ODOM_DIR [options]\n"
+    "       armap-eval sharpness ODOM_DIR [--radius 0.15] [--ply OUT.ply]  (no ground truth needed;\n"
+    "                  see armap-eval sharpness --help)\n"
     "  (ref = BUNDLE_DIR/ground_truth/trajectory.tum, est = ODOM_DIR/trajectory.tum,\n"
     "   JSON to ODOM_DIR/eval.json unless --json is given)\n"
     "options:\n"
@@ -111,6 +114,7 @@ int run(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   try {
+    if (argc >= 2 && std::string(argv[1]) == "sharpness") return armap::tools::run_sharpness(argc - 1, argv + 1);
     return run(argc, argv);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "armap-eval: %s\n", e.what());
