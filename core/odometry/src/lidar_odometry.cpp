@@ -22,6 +22,10 @@ void transform_all(const Pose3d& T, const std::vector<Eigen::Vector3f>& in, std:
   for (std::size_t i = 0; i < in.size(); ++i) out[i] = r * in[i] + t;
 }
 
+// Flags that make a sweep degraded (the others are informational).
+constexpr std::uint32_t kDegradingFlags = kFlagNoImu | kFlagLidarMissing | kFlagIncompleteScan | kFlagDegenerate |
+                                          kFlagJump | kFlagHighResidual | kFlagNotConverged;
+
 bool pose_finite(const Pose3d& T) { return T.translation().allFinite() && T.rotation().coeffs().allFinite(); }
 
 }  // namespace
@@ -138,9 +142,7 @@ void LidarOdometry::judge(const Prior& prior, int enabled_lidars, OdometryResult
     return;
   }
   out.T_map_base = reg.T_map_base;
-  constexpr std::uint32_t kDegrading = kFlagNoImu | kFlagLidarMissing | kFlagIncompleteScan | kFlagDegenerate |
-                                       kFlagJump | kFlagHighResidual | kFlagNotConverged;
-  out.health = (out.flags & kDegrading) != 0 ? Health::kDegraded : Health::kTracking;
+  out.health = (out.flags & kDegradingFlags) != 0 ? Health::kDegraded : Health::kTracking;
 }
 
 void LidarOdometry::update_map(const Pose3d& T_map_base) {
@@ -182,8 +184,8 @@ void LidarOdometry::process(const Sweep& sweep, OdometryResult& out) {
   if (!initialised_ || map_.empty()) {
     out.flags |= kFlagFirstSweep;
     out.T_map_base = prior.T_map_base;
-    out.health = out.lidars < enabled ? Health::kDegraded : Health::kTracking;
     if (out.lidars < enabled) out.flags |= kFlagLidarMissing;
+    out.health = (out.flags & kDegradingFlags) != 0 ? Health::kDegraded : Health::kTracking;
     update_map(out.T_map_base);
     notify(Stage::kMapUpdate);
   } else {

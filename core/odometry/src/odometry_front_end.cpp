@@ -1,11 +1,34 @@
 #include "armap/odometry/odometry_front_end.hpp"
 
 #include <algorithm>
+#include <climits>
 
 namespace armap::odometry {
+namespace {
+
+TstUs rotation_period_us(const config::RigConfig& rig) {
+  const int rpm = rig.lidars.empty() ? 600 : rig.lidars.front().rpm;
+  return 60'000'000 / std::max(rpm, 1);
+}
+
+// Time between the first and the last point of the sweep's primary rotation.
+TstUs primary_span_us(const Sweep& sweep) {
+  if (sweep.scans.empty() || sweep.scans.front().points.empty()) return 0;
+  std::int32_t lo = INT32_MAX, hi = INT32_MIN;
+  for (const LidarPoint& p : sweep.scans.front().points) {
+    lo = std::min(lo, p.dt_ns);
+    hi = std::max(hi, p.dt_ns);
+  }
+  return (static_cast<TstUs>(hi) - lo) / 1000;
+}
+
+}  // namespace
 
 OdometryFrontEnd::OdometryFrontEnd(const config::RigConfig& rig, const OdometryParams& params)
-    : params_(params), odometry_(rig, params), assembler_(static_cast<int>(rig.lidars.size())) {}
+    : params_(params),
+      odometry_(rig, params),
+      rotation_period_us_(rotation_period_us(rig)),
+      assembler_(static_cast<int>(rig.lidars.size()), rotation_period_us_) {}
 
 void OdometryFrontEnd::add_scan(Scan scan) {
   ++counters_.scans_in;
@@ -27,6 +50,15 @@ bool OdometryFrontEnd::poll(OdometryResult& out) {
   while (assembler_.pop(sweep, finished_)) ready_.push_back(std::move(sweep));
   if (ready_.empty()) return false;
   const Sweep& next = ready_.front();
+  // A primary rotation cut to less than half a turn (the first or last of a recording, a long
+  // packet loss) constrains the pose in only part of the view: registered on its own it can pull
+  // the pose by decimetres (measured: the last 4 % of a rotation at the end of an office walk
+  // gave a 13 cm error). Such sweeps are skipped, counted, and their IMU samples still used.
+  if (primary_span_us(next) < rotation_period_us_ / 2) {
+    ready_.pop_front();
+    ++counters_.partial_sweeps_skipped;
+    return poll(out);
+  }
   const bool imu_ready = !params_.use_imu || odometry_.imu_newest_tst_us() >= next.end_tst_us;
   const bool waited_enough = newest_scan_tst_us_ > next.end_tst_us + params_.imu_wait_us;
   if (!imu_ready && !waited_enough && !finished_) return false;

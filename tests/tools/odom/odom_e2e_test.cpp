@@ -131,7 +131,15 @@ TEST(OdomE2e, CleanOfficeWalkIsWithinTheAccuracyBudget) {
   // 40 s at 10 Hz: every primary rotation becomes a sweep (the first and last may be partial).
   EXPECT_GE(r.sweeps.size(), 395u);
   EXPECT_EQ(count_health(r, "lost"), 0);
-  EXPECT_EQ(count_flag(r, "no_imu"), 0);
+  // The IMU's first sample arrives with the first pulse, after the first rotation began, and its
+  // stream ends with the recording, before the last rotation does: only the sweeps of the first
+  // and the last 0.3 s may lack it.
+  const double t0 = r.sweeps.front()["t"].get<double>(), t1 = r.sweeps.back()["t"].get<double>();
+  for (const auto& s : r.sweeps) {
+    if (s["t"].get<double>() > t0 + 0.3 && s["t"].get<double>() < t1 - 0.3) {
+      EXPECT_EQ(s["flags"].get<std::string>().find("no_imu"), std::string::npos) << s.dump();
+    }
+  }
   EXPECT_LT(r.ate.translation_m.rmse, 0.03) << r.command.output;
   EXPECT_GT(r.ate.pairs, 390u);
   expect_all_poses_finite(r);
@@ -220,20 +228,39 @@ TEST(OdomE2e, StandingStillForAMinuteNeitherDriftsNorLosesTrack) {
   ASSERT_EQ(r.command.exit_code, 0) << r.command.output;
   EXPECT_EQ(count_health(r, "lost"), 0);
   EXPECT_LT(r.ate.translation_m.rmse, 0.03);
-  // While standing, the estimate must stay put: the spread of the sweeps flagged standing_still.
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = -lo;
-  int still = 0;
+  // While standing, the estimate must stay put: the longest run of sweeps flagged standing_still.
   const auto poses = armap::io::read_tum((r.out / "trajectory.tum").string());
   ASSERT_EQ(poses.size(), r.sweeps.size());
-  for (std::size_t i = 0; i < poses.size(); ++i) {
-    if (r.sweeps[i]["flags"].get<std::string>().find("standing_still") == std::string::npos) continue;
-    ++still;
-    lo = lo.cwiseMin(poses[i].pose.translation());
-    hi = hi.cwiseMax(poses[i].pose.translation());
+  std::size_t best_begin = 0, best_len = 0;
+  for (std::size_t i = 0; i < poses.size();) {
+    std::size_t j = i;
+    while (j < poses.size() && r.sweeps[j]["flags"].get<std::string>().find("standing_still") != std::string::npos) ++j;
+    if (j - i > best_len) {
+      best_begin = i;
+      best_len = j - i;
+    }
+    i = j + 1;
   }
-  EXPECT_GT(still, 400);  // most of the 600 sweeps of the stop (the detector needs whole still windows)
-  // The operator sways ~1 cm while standing (sim gait model): allow 3 cm of spread in all.
-  EXPECT_LT((hi - lo).maxCoeff(), 0.03);
+  // Most of the 600 sweeps of the stop (the detector needs whole still windows).
+  EXPECT_GT(best_len, 500u);
+  // Compared with how much the operator really moved meanwhile (body sway of the gait model):
+  // the estimate may spread at most 1 cm more than the truth, in every axis.
+  std::vector<armap::eval::StampedPose> est_stop;
+  for (std::size_t i = best_begin; i < best_begin + best_len; ++i) est_stop.push_back({poses[i].t_s, poses[i].pose});
+  const auto ref = armap::eval::load_tum_trajectory((bundle / "ground_truth/trajectory.tum").string());
+  const auto stop_pairs = armap::eval::associate(est_stop, ref);
+  ASSERT_EQ(stop_pairs.size(), est_stop.size());
+  Eigen::Vector3d est_lo = Eigen::Vector3d::Constant(1e9), est_hi = -est_lo, ref_lo = est_lo, ref_hi = est_hi;
+  for (const auto& p : stop_pairs) {
+    est_lo = est_lo.cwiseMin(p.est.translation());
+    est_hi = est_hi.cwiseMax(p.est.translation());
+    ref_lo = ref_lo.cwiseMin(p.ref.translation());
+    ref_hi = ref_hi.cwiseMax(p.ref.translation());
+  }
+  const Eigen::Vector3d est_spread = est_hi - est_lo, ref_spread = ref_hi - ref_lo;
+  for (int axis = 0; axis < 3; ++axis) EXPECT_LT(est_spread[axis], ref_spread[axis] + 0.01) << axis;
+  std::printf("standing %zu sweeps: estimate spread %.4f %.4f %.4f m, truth %.4f %.4f %.4f m\n", best_len,
+              est_spread.x(), est_spread.y(), est_spread.z(), ref_spread.x(), ref_spread.y(), ref_spread.z());
   expect_all_poses_finite(r);
 }
 

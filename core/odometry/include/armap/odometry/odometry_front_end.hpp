@@ -20,6 +20,7 @@ struct FrontEndCounters {
   std::uint64_t imu_in = 0;
   std::uint64_t sweeps_out = 0;
   std::uint64_t sweeps_without_imu = 0;
+  std::uint64_t partial_sweeps_skipped = 0;  // primary rotation shorter than half a turn
 };
 
 class OdometryFrontEnd {
@@ -39,6 +40,7 @@ class OdometryFrontEnd {
  private:
   OdometryParams params_;
   LidarOdometry odometry_;
+  TstUs rotation_period_us_;
   SweepAssembler assembler_;
   std::deque<Sweep> ready_;
   TstUs newest_scan_tst_us_ = 0;
