@@ -23,4 +23,6 @@ armap_library(armap_io
     src/ply_writer.cpp
     src/pcd_reader.cpp
     src/pcd_writer.cpp
+    src/kitti_bin.cpp
+    src/kitti_rings.cpp
   DEPS armap_core Eigen3::Eigen)
