@@ -113,7 +113,7 @@ TEST(WashingHouseOdometry, TracksTheRealRs16CaptureWithoutImu) {
     max_angle_deg = std::max(max_angle_deg, Eigen::AngleAxisd(rel.rotation()).angle() * kRadToDeg);
     if (i > 0) path_m += (T.translation() - run.results[i - 1].T_map_base.translation()).norm();
     if ((r.flags & odometry::kFlagIncompleteScan) != 0) {
-      // The capture starts and ends mid-rotation: those two sweeps are partial and say so.
+      // The capture starts and ends mid-rotation: at most those two sweeps are partial, and flagged.
       ++partial;
       continue;
     }
