@@ -69,14 +69,15 @@ LidarOdometry::Prior LidarOdometry::predict(TstUs reference_tst_us) const {
   return prior;
 }
 
-SweepMotion LidarOdometry::motion_over(const Sweep& sweep, const Prior& prior, bool& imu_used) const {
+SweepMotion LidarOdometry::motion_over(const Sweep& sweep, const Prior& prior, const Eigen::Vector3d& velocity_last,
+                                       bool& imu_used) const {
   if (!params_.deskew) {
     imu_used = prior.from_imu;
     return SweepMotion::constant(Eigen::Vector3d::Zero(), sweep.begin_tst_us, sweep.end_tst_us,
                                  sweep.reference_tst_us, Eigen::Vector3d::Zero());
   }
-  // The velocity predicted for this sweep, in base at its reference time.
-  const Eigen::Vector3d velocity_ref = prior.delta_rotation.conjugate() * velocity_m_s_;
+  // The velocity for this sweep, in base at its reference time.
+  const Eigen::Vector3d velocity_ref = prior.delta_rotation.conjugate() * velocity_last;
   if (params_.use_imu && imu_.covers(sweep.begin_tst_us, sweep.end_tst_us)) {
     imu_used = true;
     return SweepMotion::from_imu(imu_, bias_.bias(), sweep.begin_tst_us, sweep.end_tst_us, sweep.reference_tst_us,
@@ -87,17 +88,14 @@ SweepMotion LidarOdometry::motion_over(const Sweep& sweep, const Prior& prior, b
                                sweep.reference_tst_us, velocity_ref);
 }
 
-void LidarOdometry::extract_and_deskew(const Sweep& sweep, const SweepMotion& motion, OdometryResult& out) {
-  edges_base_.clear();
-  planars_base_.clear();
+void LidarOdometry::extract_features(const Sweep& sweep, OdometryResult& out) {
   out.features = {};
-  out.deskewed.points.clear();
-  for (const Scan& scan : sweep.scans) {
-    const auto& T_base_lidar = rig_.lidars[scan.lidar_id].T_base_lidar;
+  if (scan_features_.size() < sweep.scans.size()) scan_features_.resize(sweep.scans.size());
+  for (std::size_t i = 0; i < sweep.scans.size(); ++i) {
     // Features on the raw rotation in its lidar frame: neighbours on a ring are 55 µs apart, so
     // the sweep's motion does not change c1, c2 or the filters; only the chosen points are moved.
-    extractor_.extract(scan, scan_features_);
-    const auto& c = scan_features_.counts;
+    extractor_.extract(sweep.scans[i], scan_features_[i]);
+    const auto& c = scan_features_[i].counts;
     out.features.points += c.points;
     out.features.edges += c.edges;
     out.features.planars += c.planars;
@@ -105,16 +103,38 @@ void LidarOdometry::extract_and_deskew(const Sweep& sweep, const SweepMotion& mo
     out.features.depth_discontinuities += c.depth_discontinuities;
     out.features.occluded += c.occluded;
     out.features.invalid += c.invalid;
-    notify(Stage::kFeatures);
-
-    motion.deskew(scan_features_.edges, scan.stamp_tst_us, T_base_lidar, scratch_);
-    edges_base_.insert(edges_base_.end(), scratch_.begin(), scratch_.end());
-    motion.deskew(scan_features_.planars, scan.stamp_tst_us, T_base_lidar, scratch_);
-    planars_base_.insert(planars_base_.end(), scratch_.begin(), scratch_.end());
-    motion.deskew_points(scan.points, scan.stamp_tst_us, T_base_lidar, deskew_scratch_);
-    out.deskewed.points.insert(out.deskewed.points.end(), deskew_scratch_.begin(), deskew_scratch_.end());
-    notify(Stage::kDeskew);
   }
+  notify(Stage::kFeatures);
+}
+
+void LidarOdometry::deskew_features(const Sweep& sweep, const SweepMotion& motion) {
+  edges_base_.clear();
+  planars_base_.clear();
+  for (std::size_t i = 0; i < sweep.scans.size(); ++i) {
+    const Scan& scan = sweep.scans[i];
+    const auto& T_base_lidar = rig_.lidars[scan.lidar_id].T_base_lidar;
+    motion.deskew(scan_features_[i].edges, scan.stamp_tst_us, T_base_lidar, scratch_);
+    edges_base_.insert(edges_base_.end(), scratch_.begin(), scratch_.end());
+    motion.deskew(scan_features_[i].planars, scan.stamp_tst_us, T_base_lidar, scratch_);
+    planars_base_.insert(planars_base_.end(), scratch_.begin(), scratch_.end());
+  }
+  notify(Stage::kDeskew);
+}
+
+void LidarOdometry::deskew_scan(const Sweep& sweep, const SweepMotion& motion, OdometryResult& out) {
+  out.deskewed.points.clear();
+  for (const Scan& scan : sweep.scans) {
+    motion.deskew_points(scan.points, scan.stamp_tst_us, rig_.lidars[scan.lidar_id].T_base_lidar, deskew_scratch_);
+    out.deskewed.points.insert(out.deskewed.points.end(), deskew_scratch_.begin(), deskew_scratch_.end());
+  }
+  notify(Stage::kDeskew);
+}
+
+Eigen::Vector3d LidarOdometry::velocity_at(const Pose3d& T_map_base, TstUs stamp_tst_us) const {
+  const double dt_s = static_cast<double>(stamp_tst_us - last_stamp_tst_us_) * 1e-6;
+  if (!initialised_ || dt_s < 1e-3) return velocity_m_s_;
+  const Pose3d delta = last_T_map_base_.inverse() * T_map_base;
+  return delta.rotation().conjugate() * (delta.translation() / dt_s);
 }
 
 void LidarOdometry::judge(const Prior& prior, int enabled_lidars, OdometryResult& out) {
@@ -177,9 +197,10 @@ void LidarOdometry::process(const Sweep& sweep, OdometryResult& out) {
     prior.T_map_base = initial_pose();
   }
   bool imu_used = false;
-  const SweepMotion motion = motion_over(sweep, prior, imu_used);
+  SweepMotion motion = motion_over(sweep, prior, velocity_m_s_, imu_used);
   if (!imu_used) out.flags |= kFlagNoImu;
-  extract_and_deskew(sweep, motion, out);
+  extract_features(sweep, out);
+  deskew_features(sweep, motion);
 
   if (!initialised_ || map_.empty()) {
     out.flags |= kFlagFirstSweep;
@@ -191,6 +212,20 @@ void LidarOdometry::process(const Sweep& sweep, OdometryResult& out) {
   } else {
     out.registration = registration_.align(map_, edges_base_, planars_base_, prior.T_map_base);
     notify(Stage::kRegistration);
+    // The sweep was de-skewed with the last sweep's velocity. When the registration says this
+    // sweep moved differently (the operator sped up, slowed down, stepped), de-skew again with the
+    // velocity it implies and refine from there: the skew of a 0.1 s rotation is velocity x 50 ms
+    // at its ends, so 0.3 m/s of change (the threshold, odometry_params.hpp) is 15 mm.
+    const Eigen::Vector3d velocity = velocity_at(out.registration.T_map_base, sweep.reference_tst_us);
+    const Eigen::Vector3d predicted = prior.delta_rotation.conjugate() * velocity_m_s_;
+    if (params_.deskew && out.registration.converged && velocity.allFinite() &&
+        (velocity - predicted).norm() > params_.redeskew_velocity_change_m_s) {
+      motion = motion_over(sweep, prior, prior.delta_rotation * velocity, imu_used);
+      deskew_features(sweep, motion);
+      out.registration = registration_.align(map_, edges_base_, planars_base_, out.registration.T_map_base);
+      notify(Stage::kRegistration);
+      out.redeskewed = true;
+    }
     judge(prior, enabled, out);
     if (out.health == Health::kLost) {
       if (++lost_in_row_ >= params_.health.lost_sweeps_before_reset) {
@@ -207,6 +242,8 @@ void LidarOdometry::process(const Sweep& sweep, OdometryResult& out) {
     }
     notify(Stage::kMapUpdate);
   }
+
+  deskew_scan(sweep, motion, out);
 
   // Motion estimate for the next prior and de-skew.
   if (initialised_) {

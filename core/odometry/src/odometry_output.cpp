@@ -38,6 +38,7 @@ std::string sweep_json_line(std::uint64_t index, const OdometryResult& r) {
   j["health"] = to_string(r.health);
   j["flags"] = describe_flags(r.flags);
   j["lidars"] = r.lidars;
+  j["redeskewed"] = r.redeskewed;
   j["points"] = r.features.points;
   j["edges"] = r.features.edges;
   j["planars"] = r.features.planars;

@@ -56,8 +56,14 @@ class LidarOdometry {
     bool from_imu = false;
   };
   Prior predict(TstUs reference_tst_us) const;
-  SweepMotion motion_over(const Sweep& sweep, const Prior& prior, bool& imu_used) const;
-  void extract_and_deskew(const Sweep& sweep, const SweepMotion& motion, OdometryResult& out);
+  // velocity_last: of base, in base at the last stamp (rotated into this sweep's frame here).
+  SweepMotion motion_over(const Sweep& sweep, const Prior& prior, const Eigen::Vector3d& velocity_last,
+                          bool& imu_used) const;
+  void extract_features(const Sweep& sweep, OdometryResult& out);
+  void deskew_features(const Sweep& sweep, const SweepMotion& motion);
+  void deskew_scan(const Sweep& sweep, const SweepMotion& motion, OdometryResult& out);
+  // Velocity of base (in base at stamp) if it were at T_map_base at stamp, from the last pose.
+  Eigen::Vector3d velocity_at(const Pose3d& T_map_base, TstUs stamp_tst_us) const;
   void judge(const Prior& prior, int enabled_lidars, OdometryResult& out);
   void update_map(const Pose3d& T_map_base);
   void notify(Stage stage) {
@@ -82,7 +88,7 @@ class LidarOdometry {
   int lost_in_row_ = 0;
 
   // Per-sweep buffers, reused.
-  features::ScanFeatures scan_features_;
+  std::vector<features::ScanFeatures> scan_features_;  // per scan of the sweep
   std::vector<LidarPoint> deskew_scratch_;
   std::vector<Eigen::Vector3f> edges_base_, planars_base_, scratch_;
   std::vector<Eigen::Vector3f> edges_map_, planars_map_;

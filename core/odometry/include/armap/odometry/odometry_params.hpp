@@ -38,6 +38,11 @@ struct OdometryParams {
   HealthParams health;
   bool use_imu = true;    // false: rotation prior and de-skew from the last sweep's motion only
   bool deskew = true;     // false: every point taken at the reference time (for the ablation)
+  // De-skew and register a second time when the registered velocity differs from the one the
+  // sweep was de-skewed with by more than this (0.3 m/s = 15 mm of skew at a rotation's ends).
+  // Measured on the office walk: 0.1 m/s fires on 60 % of the sweeps (the gait's speed swings) for
+  // no gain (ATE 11.6 against 11.2 mm) at +45 % time; 0.3 m/s fires on starts and stops only.
+  double redeskew_velocity_change_m_s = 0.3;
   std::uint32_t lidar_mask = 0xFFFFFFFFu;  // bit i: use rig lidar i (e.g. 1 = horizontal only)
   // How long (lidar time) a sweep waits for IMU samples to cover it before it runs without them.
   std::int64_t imu_wait_us = 300'000;
