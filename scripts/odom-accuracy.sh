@@ -33,7 +33,7 @@ evaluate="$build/tools/armap-eval"
 for exe in "$sim" "$odom" "$evaluate"; do
   [[ -x "$exe" ]] || { echo "odom-accuracy.sh: $exe not built (run scripts/build.sh)" >&2; exit 1; }
 done
-mkdir -p "$out"
+mkdir -p "$out/runs" "$out/bundles"
 
 bundle_of() {  # scene seed -> bundle dir (simulated once)
   local dir="$out/bundles/$1-seed$2-${duration}s"
