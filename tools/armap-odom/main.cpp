@@ -172,7 +172,10 @@ int run(Options o) {
   const auto& fc = front.counters();
   const auto& imu = front.odometry().imu_counters();
 
-  std::printf("bundle      %s\n", o.bundle.c_str());
+  std::printf("input       %s\n", o.bundle.c_str());
+  if (const std::string warning = reader.clock_warning(); !warning.empty()) {
+    std::printf("warning     %s\n", warning.c_str());
+  }
   std::printf("sweeps      %" PRIu64 " over %.1f s of data, path %.1f m\n", tally.sweeps(),
               tally.last_t - tally.first_t, tally.path_m);
   std::printf("health      tracking %" PRIu64 ", degraded %" PRIu64 ", lost %" PRIu64
@@ -183,7 +186,7 @@ int run(Options o) {
               "registration %.2f, map %.2f ms mean)\n",
               total_ms / n, armap::tools::StageTimer::percentile(ms, 50), armap::tools::StageTimer::percentile(ms, 99),
               stage[0] / n, stage[1] / n, stage[2] / n, stage[3] / n);
-  std::printf("input       %" PRIu64 " rotations (%" PRIu64 " masked), %" PRIu64 " IMU samples (%" PRIu64
+  std::printf("read        %" PRIu64 " rotations (%" PRIu64 " masked), %" PRIu64 " IMU samples (%" PRIu64
               " refused), %.1f s wall\n",
               fc.scans_in, fc.scans_masked, fc.imu_in, imu.out_of_order + imu.non_finite, wall_s);
 

@@ -37,6 +37,14 @@ const config::RigConfig& SensorInput::rig() const { return pcap_ ? pcap_->rig() 
 
 bool SensorInput::next(bundle_input::SensorEvent& out) { return pcap_ ? pcap_->next(out) : bundle_->next(out); }
 
+std::string SensorInput::clock_warning() const {
+  if (!pcap_) return {};
+  const auto status = pcap_->stream().clock_status();
+  if (status.state != robosense::LidarClockState::kNotSynced) return {};
+  return "lidar clock not synced (" + robosense::describe(status) +
+         "): trajectory.tum is in the lidar's free-running time, not TST";
+}
+
 double SensorInput::progress() const { return pcap_ ? pcap_->progress() : bundle_->progress(); }
 
 }  // namespace armap::tools

@@ -26,6 +26,9 @@ class SensorInput {
   const config::RigConfig& rig() const;
   bool next(bundle_input::SensorEvent& out);
   double progress() const;
+  // pcap input whose lidar never synced its clock: stamps are the lidar's own time, not TST (the
+  // trajectory is still consistent, but cannot be matched with other sensors). Empty otherwise.
+  std::string clock_warning() const;
 
  private:
   std::unique_ptr<bundle_input::BundleSensorReader> bundle_;
