@@ -80,6 +80,12 @@ for scene in $scenes; do
 done
 
 if [[ "$variants" == 1 ]]; then
+  header "Nominal lidar mounts (no refinement at the first stand)"
+  for scene in $scenes; do
+    for seed in $seeds; do
+      row "$scene-seed$seed-nominal-mounts" "$(bundle_of "$scene" "$seed")" --no-mount-refinement
+    done
+  done
   header "Variants on the office walks"
   for seed in $seeds; do
     b="$(bundle_of office "$seed")"

@@ -4,6 +4,7 @@ armap_library(armap_odometry
     src/gyro_bias_estimator.cpp
     src/sweep_motion.cpp
     src/sweep_assembler.cpp
+    src/lidar_mount_refinement.cpp
     src/lidar_odometry.cpp
     src/odometry_front_end.cpp
     src/odometry_output.cpp

@@ -26,6 +26,13 @@ void transform_all(const Pose3d& T, const std::vector<Eigen::Vector3f>& in, std:
 constexpr std::uint32_t kDegradingFlags = kFlagNoImu | kFlagLidarMissing | kFlagIncompleteScan | kFlagDegenerate |
                                           kFlagJump | kFlagHighResidual | kFlagNotConverged;
 
+// Mount refinement needs two enabled lidars.
+MountRefinementParams mount_params_for(const config::RigConfig& rig, const OdometryParams& params) {
+  MountRefinementParams p = params.mount_refinement;
+  if (count_enabled_lidars(rig, params.lidar_mask) != 2) p.enabled = false;
+  return p;
+}
+
 bool pose_finite(const Pose3d& T) { return T.translation().allFinite() && T.rotation().coeffs().allFinite(); }
 
 }  // namespace
@@ -36,7 +43,15 @@ LidarOdometry::LidarOdometry(const config::RigConfig& rig, const OdometryParams&
       extractor_(params.features),
       map_(params.map),
       registration_(params.registration),
-      bias_(params.gyro_bias) {}
+      bias_(params.gyro_bias),
+      mount_(mount_params_for(rig, params)) {
+  for (std::size_t i = 0; i < rig_.lidars.size() && i < 32; ++i) {
+    if ((params_.lidar_mask >> i) & 1u) {
+      lead_lidar_ = static_cast<int>(i);
+      break;
+    }
+  }
+}
 
 void LidarOdometry::add_imu(const ImuSample& sample) {
   if (!params_.use_imu) return;
@@ -110,15 +125,46 @@ void LidarOdometry::extract_features(const Sweep& sweep, OdometryResult& out) {
 void LidarOdometry::deskew_features(const Sweep& sweep, const SweepMotion& motion) {
   edges_base_.clear();
   planars_base_.clear();
+  other_edges_base_.clear();
+  other_planars_base_.clear();
+  // While the other lidars' mounts are being refined, only the lead lidar registers and builds the
+  // map; the others' features are kept apart for the refinement.
+  const bool lead_only = mount_.collecting();
   for (std::size_t i = 0; i < sweep.scans.size(); ++i) {
     const Scan& scan = sweep.scans[i];
     const auto& T_base_lidar = rig_.lidars[scan.lidar_id].T_base_lidar;
+    const bool apart = lead_only && scan.lidar_id != lead_lidar_;
+    auto& edges = apart ? other_edges_base_ : edges_base_;
+    auto& planars = apart ? other_planars_base_ : planars_base_;
     motion.deskew(scan_features_[i].edges, scan.stamp_tst_us, T_base_lidar, scratch_);
-    edges_base_.insert(edges_base_.end(), scratch_.begin(), scratch_.end());
+    edges.insert(edges.end(), scratch_.begin(), scratch_.end());
     motion.deskew(scan_features_[i].planars, scan.stamp_tst_us, T_base_lidar, scratch_);
-    planars_base_.insert(planars_base_.end(), scratch_.begin(), scratch_.end());
+    planars.insert(planars.end(), scratch_.begin(), scratch_.end());
   }
   notify(Stage::kDeskew);
+}
+
+void LidarOdometry::refine_mounts(const Sweep& sweep, bool still, OdometryResult& out) {
+  if (!mount_.collecting()) return;
+  if (first_stamp_tst_us_ == 0) first_stamp_tst_us_ = sweep.reference_tst_us;
+  int other = -1;
+  for (const Scan& s : sweep.scans) {
+    if (s.lidar_id == lead_lidar_) continue;
+    if (other >= 0 && other != s.lidar_id) return;  // one other lidar only (the rig has two)
+    other = s.lidar_id;
+  }
+  if (other >= 0) other_lidar_ = other;
+  const double elapsed_s = static_cast<double>(sweep.reference_tst_us - first_stamp_tst_us_) * 1e-6;
+  const bool still_with_both = still && other >= 0 && out.health != Health::kLost;
+  if (!mount_.add_sweep(still_with_both, elapsed_s, out.T_map_base, map_, other_edges_base_, other_planars_base_,
+                        params_.registration)) {
+    return;
+  }
+  if (mount_.result().state == MountRefinementState::kRefined && other_lidar_ >= 0) {
+    auto& T = rig_.lidars[static_cast<std::size_t>(other_lidar_)].T_base_lidar;
+    T = mount_.result().correction * T;
+  }
+  out.flags |= kFlagMountRefined;
 }
 
 void LidarOdometry::deskew_scan(const Sweep& sweep, const SweepMotion& motion, OdometryResult& out) {
@@ -246,17 +292,19 @@ void LidarOdometry::process(const Sweep& sweep, OdometryResult& out) {
   deskew_scan(sweep, motion, out);
 
   // Motion estimate for the next prior and de-skew.
+  bool still = false;
   if (initialised_) {
     const double dt_s = static_cast<double>(sweep.reference_tst_us - last_stamp_tst_us_) * 1e-6;
     if (dt_s > 1e-3) {
       const Pose3d delta = last_T_map_base_.inverse() * out.T_map_base;
       velocity_m_s_ = delta.rotation().conjugate() * (delta.translation() / dt_s);
       rate_rad_s_ = so3_log(delta.rotation()) / dt_s;
-      const bool still = delta.translation().norm() < params_.health.still_translation_m &&
-                         so3_log(delta.rotation()).norm() < params_.health.still_rotation_rad;
+      still = delta.translation().norm() < params_.health.still_translation_m &&
+              so3_log(delta.rotation()).norm() < params_.health.still_rotation_rad;
       bias_.set_lidar_still(still);
     }
   }
+  refine_mounts(sweep, still, out);
   if (bias_.standing_still()) out.flags |= kFlagStandingStill;
   initialised_ = true;
   last_stamp_tst_us_ = sweep.reference_tst_us;
@@ -282,7 +330,7 @@ const char* to_string(Health health) {
 std::string describe_flags(std::uint32_t flags) {
   static constexpr const char* kNames[] = {"no_imu",       "lidar_missing", "incomplete_scan", "degenerate",
                                            "jump",         "few_matches",   "high_residual",   "not_converged",
-                                           "map_reset",    "first_sweep",   "standing_still"};
+                                           "map_reset",    "first_sweep",   "standing_still",  "mount_refined"};
   std::string s;
   for (std::size_t bit = 0; bit < std::size(kNames); ++bit) {
     if ((flags >> bit) & 1u) {

@@ -15,6 +15,7 @@
 #include "armap/features/feature_extractor.hpp"
 #include "armap/odometry/gyro_bias_estimator.hpp"
 #include "armap/odometry/imu_buffer.hpp"
+#include "armap/odometry/lidar_mount_refinement.hpp"
 #include "armap/odometry/odometry_params.hpp"
 #include "armap/odometry/odometry_result.hpp"
 #include "armap/odometry/sweep_assembler.hpp"
@@ -48,6 +49,9 @@ class LidarOdometry {
   const ImuBufferCounters& imu_counters() const { return imu_.counters(); }
   std::uint64_t gyro_bias_updates() const { return bias_.updates(); }
   const OdometryParams& params() const { return params_; }
+  // The mount refinement's outcome, and the lidar mounts in use (refined or nominal).
+  const MountRefinementResult& mount_refinement() const { return mount_.result(); }
+  const config::RigConfig& rig() const { return rig_; }
 
  private:
   struct Prior {
@@ -62,6 +66,7 @@ class LidarOdometry {
   void extract_features(const Sweep& sweep, OdometryResult& out);
   void deskew_features(const Sweep& sweep, const SweepMotion& motion);
   void deskew_scan(const Sweep& sweep, const SweepMotion& motion, OdometryResult& out);
+  void refine_mounts(const Sweep& sweep, bool still, OdometryResult& out);
   // Velocity of base (in base at stamp) if it were at T_map_base at stamp, from the last pose.
   Eigen::Vector3d velocity_at(const Pose3d& T_map_base, TstUs stamp_tst_us) const;
   void judge(const Prior& prior, int enabled_lidars, OdometryResult& out);
@@ -78,6 +83,10 @@ class LidarOdometry {
   registration::ScanToMapRegistration registration_;
   ImuBuffer imu_;
   GyroBiasEstimator bias_;
+  LidarMountRefinement mount_;
+  int lead_lidar_ = 0;
+  int other_lidar_ = -1;
+  TstUs first_stamp_tst_us_ = 0;
   StageObserver* observer_ = nullptr;
 
   bool initialised_ = false;
@@ -92,6 +101,7 @@ class LidarOdometry {
   std::vector<LidarPoint> deskew_scratch_;
   std::vector<Eigen::Vector3f> edges_base_, planars_base_, scratch_;
   std::vector<Eigen::Vector3f> edges_map_, planars_map_;
+  std::vector<Eigen::Vector3f> other_edges_base_, other_planars_base_;  // during mount refinement
 };
 
 }  // namespace armap::odometry
