@@ -78,15 +78,16 @@ constexpr TstUs kT0 = 1'700'000'000'000'000;
 
 // One 0.1 s rotation of a lidar at the base origin starting at t_s (1800 azimuth columns, RS-16
 // elevations, columns 55.5 us apart).
-Scan rotation(const Motion& m, double t_s) {
+Scan rotation(const Motion& m, double t_s, const Pose3d& T_base_lidar = Pose3d::identity(), std::uint8_t lidar_id = 0) {
   Scan scan;
+  scan.lidar_id = lidar_id;
   scan.stamp_tst_us = kT0 + static_cast<TstUs>(std::llround(t_s * 1e6));
   scan.complete = true;
   scan.packets = 75;
   const double kElevDeg[16] = {-15, -13, -11, -9, -7, -5, -3, -1, 15, 13, 11, 9, 7, 5, 3, 1};
   for (int col = 0; col < 1800; ++col) {
     const std::int32_t dt_ns = col * 55'555;
-    const Pose3d T = m.at(t_s + dt_ns * 1e-9);
+    const Pose3d T = m.at(t_s + dt_ns * 1e-9) * T_base_lidar;
     const double az = col * 0.2 * M_PI / 180.0;
     for (int laser = 0; laser < 16; ++laser) {
       const double el = kElevDeg[laser] * M_PI / 180.0;
@@ -100,6 +101,7 @@ Scan rotation(const Motion& m, double t_s) {
       lp.z = static_cast<float>(p.z());
       lp.dt_ns = dt_ns;
       lp.ring = static_cast<std::uint16_t>(laser < 8 ? laser : 23 - laser);
+      lp.lidar_id = lidar_id;
       scan.points.push_back(lp);
     }
   }
@@ -221,6 +223,41 @@ TEST(LidarOdometry, LearnsTheGyroBiasWhileStandingStill) {
   int still = 0;
   for (const auto& res : r.results) still += (res.flags & kFlagStandingStill) != 0;
   EXPECT_GE(still, 10);
+}
+
+TEST(LidarOdometry, RefinesTheTiltedLidarsMountAtTheFirstStand) {
+  // Two lidars as on the rig (horizontal, and tilted 25 deg), the tilted one mounted 4 mm / 0.2 deg
+  // off its nominal pose; 3 s standing, then the walk.
+  config::RigConfig rig = one_lidar_rig();
+  rig.lidars.resize(2);
+  rig.lidars[1] = rig.lidars[0];
+  rig.lidars[1].id = "lidar_t";
+  rig.lidars[1].T_base_lidar = Pose3d::from_xyz_rpy({0.12, 0.0, -0.15}, 0.0, 25.0 * M_PI / 180.0, 0.0);
+  const Pose3d mount_error = Pose3d::from_xyz_rpy({0.004, -0.003, 0.002}, 0.0035, -0.002, 0.003);
+  const Pose3d true_mount = mount_error * rig.lidars[1].T_base_lidar;
+  Motion m;
+  m.start_s = 3.0;
+  OdometryFrontEnd front(rig, {});
+  OdometryResult out;
+  int next_imu = 0;
+  for (int k = 0; k < 40; ++k) {
+    for (; next_imu * 0.01 + 0.006 <= (k + 1) * 0.1; ++next_imu) front.add_imu(imu_at(m, next_imu * 0.01));
+    front.add_scan(rotation(m, k * 0.1));
+    front.add_scan(rotation(m, k * 0.1 + 0.037, true_mount, 1));
+    while (front.poll(out)) {
+    }
+  }
+  const auto& refinement = front.odometry().mount_refinement();
+  ASSERT_EQ(refinement.state, MountRefinementState::kRefined);
+  const Pose3d residual = front.odometry().rig().lidars[1].T_base_lidar * true_mount.inverse();
+  // The refinement must at least halve the translation error and quarter the rotation error
+  // (measured: 5.4 mm / 0.29 deg -> 2.1 mm / 0.05 deg; what remains is the lead lidar's map, one
+  // pose's worth of 16 rings, against which the tilted lidar's planes are matched).
+  EXPECT_LT(residual.translation().norm(), 0.5 * mount_error.translation().norm()) << residual.translation().transpose();
+  EXPECT_LT(so3_log(residual.rotation()).norm(), 0.25 * so3_log(mount_error.rotation()).norm());
+  std::printf("mount error %.2f mm / %.3f deg, after refinement %.2f mm / %.4f deg\n",
+              mount_error.translation().norm() * 1e3, so3_log(mount_error.rotation()).norm() * 180 / M_PI,
+              residual.translation().norm() * 1e3, so3_log(residual.rotation()).norm() * 180 / M_PI);
 }
 
 TEST(LidarOdometry, SameInputSameOutput) {
