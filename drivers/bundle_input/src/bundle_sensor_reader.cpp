@@ -1,5 +1,7 @@
 #include "armap/drivers/bundle_input/bundle_sensor_reader.hpp"
 
+#include "lidar_input_helpers.hpp"
+
 #include <algorithm>
 #include <filesystem>
 #include <variant>
@@ -16,8 +18,7 @@ namespace {
 constexpr std::uint8_t kMidMtData2 = 0x36;
 // pcap record header (16) + Ethernet (14) + IPv4 without options (20) + UDP (8): what a datagram
 // of the recorder's lidar.pcap costs beyond its payload; only for progress().
-constexpr std::uint64_t kPcapBytesPerDatagram = 16 + 14 + 20 + 8;
-constexpr std::uint64_t kPcapGlobalHeaderBytes = 24;
+constexpr std::uint64_t kFrameHeaderBytes = 14 + 20 + 8;  // Ethernet + IPv4 + UDP headers of a bundle frame
 
 bundle::BundleOpenOptions open_options(const BundleInputOptions& o) {
   bundle::BundleOpenOptions b;
@@ -49,19 +50,12 @@ BundleSensorReader::BundleSensorReader(const std::string& bundle_dir, const Bund
   captures_ = reader_.captures();
   std::stable_sort(captures_.begin(), captures_.end(),
                    [](const CaptureEvent& a, const CaptureEvent& b) { return a.tst_us < b.tst_us; });
-  std::error_code ec;
-  const auto size = std::filesystem::file_size(std::filesystem::path(bundle_dir) / bundle::kLidarPcap, ec);
-  pcap_size_bytes_ = ec ? 0 : static_cast<std::uint64_t>(size);
-  pcap_read_bytes_ = kPcapGlobalHeaderBytes;
+  progress_ = std::make_unique<detail::PcapProgress>(std::filesystem::path(bundle_dir) / bundle::kLidarPcap);
 }
 
 BundleSensorReader::~BundleSensorReader() = default;
 
-double BundleSensorReader::progress() const {
-  if (finished_) return 1.0;
-  if (pcap_size_bytes_ == 0) return 0.0;
-  return std::min(1.0, static_cast<double>(pcap_read_bytes_) / static_cast<double>(pcap_size_bytes_));
-}
+double BundleSensorReader::progress() const { return progress_->fraction(finished_); }
 
 void BundleSensorReader::take_scans(std::size_t lidar, HostNs host_ns) {
   robosense::Rs16Stream& stream = *lidars_[lidar];
@@ -90,7 +84,7 @@ void BundleSensorReader::queue_captures_up_to(TstUs tst_us, HostNs host_ns) {
 }
 
 void BundleSensorReader::on_lidar(const bundle::BundleRecord& r) {
-  pcap_read_bytes_ += kPcapBytesPerDatagram + r.lidar.udp.payload.size();
+  progress_->add_record(kFrameHeaderBytes + r.lidar.udp.payload.size());
   const int index = r.lidar.lidar_index;
   if (index < 0 || static_cast<std::size_t>(index) >= lidars_.size()) {
     ++stats_.lidar_unknown_datagrams;
@@ -190,19 +184,7 @@ void BundleSensorReader::on_imu(const bundle::BundleRecord& r) {
 
 void BundleSensorReader::refresh_stats() {
   for (std::size_t i = 0; i < lidars_.size(); ++i) {
-    const robosense::Rs16Counters& c = lidars_[i]->counters();
-    LidarInputStats& l = stats_.lidars[i];
-    l.scans_complete = c.scans_complete;
-    l.scans_incomplete = c.scans_incomplete;
-    l.points = c.points;
-    l.msop_accepted = c.msop_accepted;
-    l.msop_rejected = c.msop_rejected_total();
-    l.difop_accepted = c.difop_accepted;
-    l.difop_rejected = c.difop_rejected_total();
-    l.lost_packets = c.lost_packets;
-    l.nominal_angle_packets = c.nominal_angle_packets;
-    l.dropped_scans = lidars_[i]->dropped_scans();
-    l.using_nominal_angles = lidars_[i]->using_nominal_angles();
+    detail::copy_lidar_stats(*lidars_[i], stats_.lidars[i]);
   }
   stats_.imu_clock = imu_clock_.stats();
   stats_.pps = pps_.stats();

@@ -1,5 +1,7 @@
 #include "armap/drivers/bundle_input/pcap_scan_reader.hpp"
 
+#include "lidar_input_helpers.hpp"
+
 #include <algorithm>
 #include <filesystem>
 #include <stdexcept>
@@ -11,8 +13,6 @@ namespace armap::bundle_input {
 namespace {
 
 // pcap record header (16 bytes) + the captured frame: what a record costs in the file, for progress().
-constexpr std::uint64_t kPcapRecordHeaderBytes = 16;
-constexpr std::uint64_t kPcapGlobalHeaderBytes = 24;
 
 std::uint16_t checked_port(int port, const char* what) {
   if (port < 1 || port > 65535)
@@ -40,21 +40,14 @@ PcapScanReader::PcapScanReader(const std::string& pcap_path, const config::RigCo
   robosense::Rs16StreamOptions stream_options;
   stream_options.allow_nominal_angles = options.allow_nominal_angles;
   const auto index = static_cast<std::size_t>(options.lidar_index);
+  progress_ = std::make_unique<detail::PcapProgress>(pcap_path);
   stream_ =
       std::make_unique<robosense::Rs16Stream>(rig_.lidars[index], static_cast<std::uint8_t>(index), stream_options);
-  std::error_code ec;
-  const auto size = std::filesystem::file_size(pcap_path, ec);
-  file_size_bytes_ = ec ? 0 : static_cast<std::uint64_t>(size);
-  read_bytes_ = kPcapGlobalHeaderBytes;
 }
 
 PcapScanReader::~PcapScanReader() = default;
 
-double PcapScanReader::progress() const {
-  if (finished_) return 1.0;
-  if (file_size_bytes_ == 0) return 0.0;
-  return std::min(1.0, static_cast<double>(read_bytes_) / static_cast<double>(file_size_bytes_));
-}
+double PcapScanReader::progress() const { return progress_->fraction(finished_); }
 
 void PcapScanReader::take_scans(HostNs host_ns) {
   while (stream_->scans_ready() > 0) {
@@ -68,19 +61,7 @@ void PcapScanReader::take_scans(HostNs host_ns) {
 }
 
 void PcapScanReader::refresh_stats() {
-  const robosense::Rs16Counters& c = stream_->counters();
-  LidarInputStats& l = stats_.lidar;
-  l.scans_complete = c.scans_complete;
-  l.scans_incomplete = c.scans_incomplete;
-  l.points = c.points;
-  l.msop_accepted = c.msop_accepted;
-  l.msop_rejected = c.msop_rejected_total();
-  l.difop_accepted = c.difop_accepted;
-  l.difop_rejected = c.difop_rejected_total();
-  l.lost_packets = c.lost_packets;
-  l.nominal_angle_packets = c.nominal_angle_packets;
-  l.dropped_scans = stream_->dropped_scans();
-  l.using_nominal_angles = stream_->using_nominal_angles();
+  detail::copy_lidar_stats(*stream_, stats_.lidar);
   stats_.truncated_tail_bytes = pcap_.truncated_tail_bytes();
 }
 
@@ -90,7 +71,7 @@ bool PcapScanReader::next(SensorEvent& out) {
     if (finished_) return false;
     if (pcap_.next(record_)) {
       ++stats_.frames;
-      read_bytes_ += kPcapRecordHeaderBytes + record_.data.size();
+      progress_->add_record(record_.data.size());
       io::UdpView udp;
       if (!io::parse_udp_frame(record_.data, pcap_.linktype(), udp, nullptr)) {
         ++stats_.not_udp;

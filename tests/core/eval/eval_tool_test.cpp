@@ -11,6 +11,8 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#include "armap/test/run_command.hpp"
 #include <nlohmann/json.hpp>
 
 #include "armap/eval/trajectory.hpp"
@@ -24,22 +26,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
+using armap::test::CommandResult;
 
-CommandResult run_eval(const std::string& args) {
-  CommandResult r;
-  FILE* p = ::popen((std::string(ARMAP_EVAL_EXE) + " " + args + " 2>&1").c_str(), "r");
-  if (p == nullptr) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  const int status = ::pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+CommandResult run_eval(const std::string& args) { return armap::test::run_command(std::string(ARMAP_EVAL_EXE) + " " + args); }
 
 constexpr double kT0 = 1778578203.970122814;
 

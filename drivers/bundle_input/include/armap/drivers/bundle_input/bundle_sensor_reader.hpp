@@ -32,6 +32,10 @@
 
 namespace armap::bundle_input {
 
+namespace detail {
+class PcapProgress;
+}
+
 struct BundleInputOptions {
   std::string rig_path;  // overrides the rig in manifest.json
   bool allow_nominal_angles = false;
@@ -118,7 +122,7 @@ class BundleSensorReader {
   std::vector<CaptureEvent> captures_;  // TST order
   std::size_t next_capture_ = 0;
   bool finished_ = false;
-  std::uint64_t pcap_size_bytes_ = 0, pcap_read_bytes_ = 0;
+  std::unique_ptr<detail::PcapProgress> progress_;
   BundleInputStats stats_;
 };
 

@@ -68,7 +68,7 @@ class PcapScanReader {
   std::unique_ptr<robosense::Rs16Stream> stream_;
   std::deque<SensorEvent> ready_;
   bool finished_ = false;
-  std::uint64_t file_size_bytes_ = 0, read_bytes_ = 0;
+  std::unique_ptr<detail::PcapProgress> progress_;
   PcapScanStats stats_;
 };
 
