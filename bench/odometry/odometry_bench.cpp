@@ -110,8 +110,8 @@ void run_pass(benchmark::State& state, const armap::odometry::OdometryParams& pa
   }
   const double n = static_cast<double>(std::max<std::size_t>(sweeps, 1));
   state.counters["sweeps"] = static_cast<double>(sweeps) / static_cast<double>(state.iterations());
-  state.counters["points_per_sweep"] = static_cast<double>(rec.points) / static_cast<double>(rec.rotations) *
-                                       (params.lidar_mask == 1u ? 1.0 : 2.0);
+  state.counters["points_per_sweep"] =
+      static_cast<double>(rec.points) / static_cast<double>(rec.rotations) * (params.lidar_mask == 1u ? 1.0 : 2.0);
   state.counters["p50_ms"] = percentile(sweep_ms, 50);
   state.counters["p99_ms"] = percentile(sweep_ms, 99);
   state.counters["max_ms"] = percentile(sweep_ms, 100);

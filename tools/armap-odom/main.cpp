@@ -6,8 +6,8 @@
 // DIR/summary.json (see core/odometry/include/armap/odometry/odometry_output.hpp).
 #include <array>
 #include <chrono>
-#include <cmath>
 #include <cinttypes>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <fstream>
@@ -155,8 +155,8 @@ int run(Options o) {
     drain();
     const auto now = std::chrono::steady_clock::now();
     if (!o.quiet && now - last_progress > std::chrono::seconds(1)) {
-      std::fprintf(stderr, "\r%5.1f %%  %" PRIu64 " sweeps  %" PRIu64 " tracking  %" PRIu64 " degraded  %" PRIu64
-                           " lost   ",
+      std::fprintf(stderr,
+                   "\r%5.1f %%  %" PRIu64 " sweeps  %" PRIu64 " tracking  %" PRIu64 " degraded  %" PRIu64 " lost   ",
                    100.0 * reader.progress(), tally.sweeps(), tally.health[0], tally.health[1], tally.health[2]);
       last_progress = now;
     }
@@ -181,14 +181,15 @@ int run(Options o) {
   }
   std::printf("sweeps      %" PRIu64 " over %.1f s of data, path %.1f m\n", tally.sweeps(),
               tally.last_t - tally.first_t, tally.path_m);
-  std::printf("health      tracking %" PRIu64 ", degraded %" PRIu64 ", lost %" PRIu64
-              "  (degenerate %" PRIu64 ", no IMU %" PRIu64 ", jumps %" PRIu64 ", map resets %" PRIu64 ")\n",
+  std::printf("health      tracking %" PRIu64 ", degraded %" PRIu64 ", lost %" PRIu64 "  (degenerate %" PRIu64
+              ", no IMU %" PRIu64 ", jumps %" PRIu64 ", map resets %" PRIu64 ")\n",
               tally.health[0], tally.health[1], tally.health[2], tally.degenerate, tally.no_imu, tally.jumps,
               tally.resets);
-  std::printf("time/sweep  mean %.2f ms, p50 %.2f ms, p99 %.2f ms  (features %.2f, de-skew %.2f, "
-              "registration %.2f, map %.2f ms mean)\n",
-              total_ms / n, armap::tools::StageTimer::percentile(ms, 50), armap::tools::StageTimer::percentile(ms, 99),
-              stage[0] / n, stage[1] / n, stage[2] / n, stage[3] / n);
+  std::printf(
+      "time/sweep  mean %.2f ms, p50 %.2f ms, p99 %.2f ms  (features %.2f, de-skew %.2f, "
+      "registration %.2f, map %.2f ms mean)\n",
+      total_ms / n, armap::tools::StageTimer::percentile(ms, 50), armap::tools::StageTimer::percentile(ms, 99),
+      stage[0] / n, stage[1] / n, stage[2] / n, stage[3] / n);
   std::printf("read        %" PRIu64 " rotations (%" PRIu64 " masked), %" PRIu64 " IMU samples (%" PRIu64
               " refused), %.1f s wall\n",
               fc.scans_in, fc.scans_masked, fc.imu_in, imu.out_of_order + imu.non_finite, wall_s);
@@ -212,8 +213,8 @@ int run(Options o) {
   summary["duration_s"] = tally.last_t - tally.first_t;
   summary["path_m"] = tally.path_m;
   summary["health"] = {{"tracking", tally.health[0]}, {"degraded", tally.health[1]}, {"lost", tally.health[2]}};
-  summary["flags"] = {{"degenerate", tally.degenerate}, {"no_imu", tally.no_imu}, {"jump", tally.jumps},
-                      {"map_reset", tally.resets}};
+  summary["flags"] = {
+      {"degenerate", tally.degenerate}, {"no_imu", tally.no_imu}, {"jump", tally.jumps}, {"map_reset", tally.resets}};
   summary["time_ms"] = {{"mean", total_ms / n},
                         {"p50", armap::tools::StageTimer::percentile(ms, 50)},
                         {"p99", armap::tools::StageTimer::percentile(ms, 99)},
@@ -221,8 +222,10 @@ int run(Options o) {
                         {"deskew", stage[1] / n},
                         {"registration", stage[2] / n},
                         {"map_update", stage[3] / n}};
-  summary["options"] = {{"lidar_mask", o.params.lidar_mask},      {"imu", o.params.use_imu},
-                        {"deskew", o.params.deskew},              {"curve_angle", o.params.features.use_curve_angle},
+  summary["options"] = {{"lidar_mask", o.params.lidar_mask},
+                        {"imu", o.params.use_imu},
+                        {"deskew", o.params.deskew},
+                        {"curve_angle", o.params.features.use_curve_angle},
                         {"filters", o.params.features.use_filters}};
   std::ofstream(o.out_dir + "/summary.json") << summary.dump(2) << "\n";
   if (tally.sweeps() == 0) {

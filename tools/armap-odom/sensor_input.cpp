@@ -23,7 +23,8 @@ SensorInput::SensorInput(const std::string& path, const SensorInputOptions& opti
     for (std::size_t i = 0; i < rig.lidars.size(); ++i) {
       if (rig.lidars[i].id == options.lidar_id) pcap_lidar_index_ = static_cast<int>(i);
     }
-    if (pcap_lidar_index_ < 0) throw std::runtime_error("--lidar " + options.lidar_id + ": no such lidar in " + rig_path);
+    if (pcap_lidar_index_ < 0)
+      throw std::runtime_error("--lidar " + options.lidar_id + ": no such lidar in " + rig_path);
   }
   bundle_input::PcapScanOptions in;
   in.lidar_index = pcap_lidar_index_;

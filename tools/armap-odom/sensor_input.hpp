@@ -11,8 +11,8 @@
 namespace armap::tools {
 
 struct SensorInputOptions {
-  std::string rig_path;           // bundle: overrides the manifest's rig; pcap: the rig file
-  std::string lidar_id;           // pcap: which rig lidar recorded it (default: the first)
+  std::string rig_path;                 // bundle: overrides the manifest's rig; pcap: the rig file
+  std::string lidar_id;                 // pcap: which rig lidar recorded it (default: the first)
   int msop_port = -1, difop_port = -1;  // pcap: ports the unit was configured with
   bool allow_nominal_angles = false;
 };

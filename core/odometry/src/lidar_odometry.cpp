@@ -88,8 +88,8 @@ SweepMotion LidarOdometry::motion_over(const Sweep& sweep, const Prior& prior, c
                                        bool& imu_used) const {
   if (!params_.deskew) {
     imu_used = prior.from_imu;
-    return SweepMotion::constant(Eigen::Vector3d::Zero(), sweep.begin_tst_us, sweep.end_tst_us,
-                                 sweep.reference_tst_us, Eigen::Vector3d::Zero());
+    return SweepMotion::constant(Eigen::Vector3d::Zero(), sweep.begin_tst_us, sweep.end_tst_us, sweep.reference_tst_us,
+                                 Eigen::Vector3d::Zero());
   }
   // The velocity for this sweep, in base at its reference time.
   const Eigen::Vector3d velocity_ref = prior.delta_rotation.conjugate() * velocity_last;
@@ -328,9 +328,9 @@ const char* to_string(Health health) {
 }
 
 std::string describe_flags(std::uint32_t flags) {
-  static constexpr const char* kNames[] = {"no_imu",       "lidar_missing", "incomplete_scan", "degenerate",
-                                           "jump",         "few_matches",   "high_residual",   "not_converged",
-                                           "map_reset",    "first_sweep",   "standing_still",  "mount_refined"};
+  static constexpr const char* kNames[] = {"no_imu",    "lidar_missing", "incomplete_scan", "degenerate",
+                                           "jump",      "few_matches",   "high_residual",   "not_converged",
+                                           "map_reset", "first_sweep",   "standing_still",  "mount_refined"};
   std::string s;
   for (std::size_t bit = 0; bit < std::size(kNames); ++bit) {
     if ((flags >> bit) & 1u) {

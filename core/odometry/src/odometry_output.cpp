@@ -46,14 +46,10 @@ std::string sweep_json_line(std::uint64_t index, const OdometryResult& r) {
                    {"depth_discontinuity", r.features.depth_discontinuities},
                    {"occluded", r.features.occluded},
                    {"invalid", r.features.invalid}};
-  j["registration"] = {{"iterations", reg.iterations},
-                       {"converged", reg.converged},
-                       {"edge_matches", reg.edge_matches},
-                       {"planar_matches", reg.planar_matches},
-                       {"edge_rms_m", reg.edge_rms_m},
-                       {"planar_rms_m", reg.planar_rms_m},
-                       {"inlier_fraction", reg.inlier_fraction},
-                       {"degenerate_directions", reg.degenerate_directions},
+  j["registration"] = {{"iterations", reg.iterations},           {"converged", reg.converged},
+                       {"edge_matches", reg.edge_matches},       {"planar_matches", reg.planar_matches},
+                       {"edge_rms_m", reg.edge_rms_m},           {"planar_rms_m", reg.planar_rms_m},
+                       {"inlier_fraction", reg.inlier_fraction}, {"degenerate_directions", reg.degenerate_directions},
                        {"min_eigenvalue", reg.eigenvalues(0)}};
   j["velocity_m_s"] = vec3(r.velocity_m_s);
   j["gyro_bias_rad_s"] = vec3(r.gyro_bias_rad_s);

@@ -48,7 +48,7 @@ TEST(ImuBuffer, CoverageNeedsBracketingSamplesWithoutGaps) {
   for (int i = 15; i < 30; ++i) imu.add(sample_at(i * 10'000, Eigen::Vector3d::Zero()));  // 60 ms hole
   EXPECT_TRUE(imu.covers(0, 90'000));
   EXPECT_TRUE(imu.covers(150'000, 290'000));
-  EXPECT_FALSE(imu.covers(50'000, 200'000));  // across the hole
+  EXPECT_FALSE(imu.covers(50'000, 200'000));   // across the hole
   EXPECT_FALSE(imu.covers(150'000, 300'001));  // past the newest sample
   EXPECT_EQ(imu.counters().gaps, 1u);
 }

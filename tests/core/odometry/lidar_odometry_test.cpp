@@ -25,7 +25,8 @@ struct Box {
 // Distance along the unit ray (o, d) to the room's walls from inside, or to the pillar if nearer.
 double cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
   const Box room{{-6, -4, -1.5}, {8, 4, 1.6}};
-  const Box pillars[] = {{{2.0, 1.0, -1.5}, {2.4, 1.4, 1.6}}, {{-2.5, -2.2, -1.5}, {-2.2, -1.9, 1.6}},
+  const Box pillars[] = {{{2.0, 1.0, -1.5}, {2.4, 1.4, 1.6}},
+                         {{-2.5, -2.2, -1.5}, {-2.2, -1.9, 1.6}},
                          {{4.0, -3.0, -1.5}, {5.0, -2.5, 0.2}}};
   double t_exit = std::numeric_limits<double>::infinity();
   for (int a = 0; a < 3; ++a) {
@@ -53,8 +54,8 @@ double cast(const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
 // starts within about a second; an instant step of 1 m/s is not a motion a body makes) to a steady
 // walk along x while turning at a steady rate.
 struct Motion {
-  double speed = 1.0;      // m/s, along world x
-  double yaw_rate = 0.5;   // rad/s
+  double speed = 1.0;     // m/s, along world x
+  double yaw_rate = 0.5;  // rad/s
   double start_s = 0.0;
   double ramp_s = 1.0;
   // Fraction of the steady rate reached at t (raised cosine) and its integral (seconds at full rate).
@@ -120,7 +121,8 @@ ImuSample imu_at(const Motion& m, double t_s, const Eigen::Vector3d& bias = Eige
 
 config::RigConfig one_lidar_rig() {
   const char* src = std::getenv("ARMAP_SOURCE_DIR");
-  config::RigConfig rig = config::load_rig_config(std::string(src != nullptr ? src : ".") + "/firmware_config/rig.yaml");
+  config::RigConfig rig =
+      config::load_rig_config(std::string(src != nullptr ? src : ".") + "/firmware_config/rig.yaml");
   rig.lidars.resize(1);
   rig.lidars[0].T_base_lidar = Pose3d::identity();
   return rig;
@@ -135,7 +137,7 @@ struct OdomRun {
 // Feeds `seconds` of rotations and IMU samples (until imu_until_s) in arrival order: a rotation
 // arrives when it ends, an IMU sample 6 ms after it was taken.
 OdomRun run(const Motion& m, double seconds, const OdometryParams& params, double imu_until_s = 1e9,
-        const Eigen::Vector3d& gyro_bias = Eigen::Vector3d::Zero()) {
+            const Eigen::Vector3d& gyro_bias = Eigen::Vector3d::Zero()) {
   OdometryFrontEnd front(one_lidar_rig(), params);
   OdomRun r;
   OdometryResult out;
@@ -214,7 +216,7 @@ TEST(LidarOdometry, RunsOnWithoutTheImuAndSaysSo) {
 
 TEST(LidarOdometry, LearnsTheGyroBiasWhileStandingStill) {
   Motion m;
-  m.start_s = 3.0;  // three seconds standing, then walking
+  m.start_s = 3.0;                                   // three seconds standing, then walking
   const Eigen::Vector3d bias(0.003, -0.002, 0.004);  // rad/s: MTi-3 turn-on bias class
   const OdomRun r = run(m, 4.0, {}, 1e9, bias);
   ASSERT_FALSE(r.results.empty());
@@ -253,7 +255,8 @@ TEST(LidarOdometry, RefinesTheTiltedLidarsMountAtTheFirstStand) {
   // The refinement must at least halve the translation error and quarter the rotation error
   // (measured: 5.4 mm / 0.29 deg -> 2.1 mm / 0.05 deg; what remains is the lead lidar's map, one
   // pose's worth of 16 rings, against which the tilted lidar's planes are matched).
-  EXPECT_LT(residual.translation().norm(), 0.5 * mount_error.translation().norm()) << residual.translation().transpose();
+  EXPECT_LT(residual.translation().norm(), 0.5 * mount_error.translation().norm())
+      << residual.translation().transpose();
   EXPECT_LT(so3_log(residual.rotation()).norm(), 0.25 * so3_log(mount_error.rotation()).norm());
   std::printf("mount error %.2f mm / %.3f deg, after refinement %.2f mm / %.4f deg\n",
               mount_error.translation().norm() * 1e3, so3_log(mount_error.rotation()).norm() * 180 / M_PI,

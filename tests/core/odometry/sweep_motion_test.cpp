@@ -12,7 +12,7 @@ namespace {
 // (exp(w dt), v dt): each point of a fixed set of world points (in base at the reference time) is
 // measured at its own time. De-skew must give the points back.
 struct MovingSweep {
-  Eigen::Vector3d w{0.2, -0.1, 0.9};  // rad/s
+  Eigen::Vector3d w{0.2, -0.1, 0.9};   // rad/s
   Eigen::Vector3d v{1.4, 0.2, -0.05};  // m/s
   Pose3d T_base_lidar = Pose3d::from_xyz_rpy({0.12, 0.0, 0.2}, 0.0, 0.4363, 0.0);
   TstUs stamp_us = 5'000'000'000;
@@ -64,8 +64,8 @@ TEST(SweepMotion, GyroDeskewMatchesTheConstantRateModel) {
     sample.gyro_rad_s = s.w + Eigen::Vector3d(0.01, 0, 0);  // a known bias, removed below
     imu.add(sample);
   }
-  const auto m = SweepMotion::from_imu(imu, Eigen::Vector3d(0.01, 0, 0), s.stamp_us, s.stamp_us + 100'000,
-                                       s.reference_us, s.v);
+  const auto m =
+      SweepMotion::from_imu(imu, Eigen::Vector3d(0.01, 0, 0), s.stamp_us, s.stamp_us + 100'000, s.reference_us, s.v);
   std::vector<Eigen::Vector3f> out;
   m.deskew(s.points, s.stamp_us, s.T_base_lidar, out);
   EXPECT_LT(max_error(s, out), 2e-5);

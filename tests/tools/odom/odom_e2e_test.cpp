@@ -47,9 +47,9 @@ std::string source_dir() {
 fs::path simulate(const std::string& name, const std::string& scene, int seed, double duration_s) {
   const fs::path out = work_dir() / name;
   if (fs::exists(out / "manifest.json")) return out;
-  const CommandResult r = run_command(std::string(ARMAP_SIM_EXE) + " --scene " + scene + " --seed " +
-                                      std::to_string(seed) + " --duration " + std::to_string(duration_s) +
-                                      " --out " + out.string() + " --quiet --no-map");
+  const CommandResult r =
+      run_command(std::string(ARMAP_SIM_EXE) + " --scene " + scene + " --seed " + std::to_string(seed) +
+                  " --duration " + std::to_string(duration_s) + " --out " + out.string() + " --quiet --no-map");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   return out;
 }
@@ -74,8 +74,8 @@ struct OdomRun {
 OdomRun odom(const fs::path& bundle, const std::string& name, const std::string& options = "--no-scans") {
   OdomRun r;
   r.out = work_dir() / ("odom_" + name);
-  r.command = run_command(std::string(ARMAP_ODOM_EXE) + " " + bundle.string() + " -o " + r.out.string() +
-                          " --quiet " + options);
+  r.command = run_command(std::string(ARMAP_ODOM_EXE) + " " + bundle.string() + " -o " + r.out.string() + " --quiet " +
+                          options);
   if (r.command.exit_code != 0) return r;
   std::ifstream lines(r.out / "sweeps.jsonl");
   for (std::string line; std::getline(lines, line);) r.sweeps.push_back(nlohmann::json::parse(line));
@@ -266,10 +266,10 @@ TEST(OdomE2e, StandingStillForAMinuteNeitherDriftsNorLosesTrack) {
 
 TEST(OdomE2e, PersonWalkingRightInFrontDoesNotPullThePose) {
   // Someone walking 1-2 m ahead of the operator along the first corridor, at the same speed.
-  const fs::path scene = office_variant(
-      "person_ahead", "people:\n",
-      "people:\n  - {id: walker_ahead, radius_m: 0.25, height_m: 1.80, speed_m_s: 1.2, start_delay_s: 3,"
-      " path: [[18.6, 7.75], [5.25, 7.75]]}\n");
+  const fs::path scene =
+      office_variant("person_ahead", "people:\n",
+                     "people:\n  - {id: walker_ahead, radius_m: 0.25, height_m: 1.80, speed_m_s: 1.2, start_delay_s: 3,"
+                     " path: [[18.6, 7.75], [5.25, 7.75]]}\n");
   const fs::path bundle = simulate("person_ahead", scene.string(), 23, 30.0);
   const OdomRun r = odom(bundle, "person_ahead");
   ASSERT_EQ(r.command.exit_code, 0) << r.command.output;

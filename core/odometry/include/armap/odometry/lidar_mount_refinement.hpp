@@ -26,9 +26,9 @@ namespace armap::odometry {
 
 struct MountRefinementParams {
   bool enabled = true;
-  int map_sweeps = 5;        // still sweeps of the lead lidar alone before pooling starts
-  int pooled_sweeps = 15;    // still sweeps of the other lidar pooled for the estimate
-  double give_up_s = 10.0;   // no stand by then: keep the nominal mounts
+  int map_sweeps = 5;       // still sweeps of the lead lidar alone before pooling starts
+  int pooled_sweeps = 15;   // still sweeps of the other lidar pooled for the estimate
+  double give_up_s = 10.0;  // no stand by then: keep the nominal mounts
   // A correction beyond these is not a mounting tolerance but a failed estimate: refused.
   double max_translation_m = 0.03;
   double max_rotation_rad = 0.0175;  // 1 deg

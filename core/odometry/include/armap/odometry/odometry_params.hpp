@@ -38,8 +38,8 @@ struct OdometryParams {
   GyroBiasParams gyro_bias;
   HealthParams health;
   MountRefinementParams mount_refinement;
-  bool use_imu = true;    // false: rotation prior and de-skew from the last sweep's motion only
-  bool deskew = true;     // false: every point taken at the reference time (for the ablation)
+  bool use_imu = true;  // false: rotation prior and de-skew from the last sweep's motion only
+  bool deskew = true;   // false: every point taken at the reference time (for the ablation)
   // De-skew and register a second time when the registered velocity differs from the one the
   // sweep was de-skewed with by more than this (0.3 m/s = 15 mm of skew at a rotation's ends).
   // Measured on the office walk: 0.1 m/s fires on 60 % of the sweeps (the gait's speed swings) for

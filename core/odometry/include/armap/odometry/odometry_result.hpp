@@ -42,8 +42,8 @@ struct OdometryResult {
   Pose3d T_map_base;
   Health health = Health::kTracking;
   std::uint32_t flags = 0;
-  int lidars = 0;  // lidars that contributed
-  bool redeskewed = false;  // de-skewed and registered twice (the velocity changed during the sweep)
+  int lidars = 0;                    // lidars that contributed
+  bool redeskewed = false;           // de-skewed and registered twice (the velocity changed during the sweep)
   features::FeatureCounts features;  // summed over the sweep's lidars
   registration::RegistrationResult registration;
   Eigen::Vector3d velocity_m_s = Eigen::Vector3d::Zero();  // of base, in base at stamp

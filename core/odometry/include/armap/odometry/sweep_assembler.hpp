@@ -20,9 +20,9 @@
 namespace armap::odometry {
 
 struct Sweep {
-  std::vector<Scan> scans;  // primary first, each in its own lidar frame
-  TstUs begin_tst_us = 0;   // earliest point
-  TstUs end_tst_us = 0;     // latest point
+  std::vector<Scan> scans;     // primary first, each in its own lidar frame
+  TstUs begin_tst_us = 0;      // earliest point
+  TstUs end_tst_us = 0;        // latest point
   TstUs reference_tst_us = 0;  // middle of the primary rotation: the instant the sweep's pose is for
 };
 
