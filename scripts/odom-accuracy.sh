@@ -72,7 +72,7 @@ header() {
   echo "|---|---|---|---|---|---|---|---|---|"
 }
 
-header "Both lidars, IMU, paper features (${duration} s walks)"
+header "Defaults: both lidars, IMU, features, mount refinement (${duration} s walks)"
 for scene in $scenes; do
   for seed in $seeds; do
     row "$scene-seed$seed" "$(bundle_of "$scene" "$seed")"
