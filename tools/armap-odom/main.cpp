@@ -4,6 +4,8 @@
 // Decodes the input through the drivers (IMU stamped from the CAN pulses), runs the odometry
 // sweep by sweep and writes DIR/trajectory.tum, DIR/sweeps.jsonl, DIR/scans/*.pcd and
 // DIR/summary.json (see core/odometry/include/armap/odometry/odometry_output.hpp).
+#include <unistd.h>
+
 #include <array>
 #include <chrono>
 #include <cinttypes>
@@ -133,6 +135,7 @@ int run(Options o) {
   odo::OdometryResult result;
   auto last_progress = std::chrono::steady_clock::now();
   const auto started = last_progress;
+  const bool to_terminal = ::isatty(STDERR_FILENO) != 0;
 
   auto drain = [&] {
     for (;;) {
@@ -153,18 +156,20 @@ int run(Options o) {
       front.add_imu(event.imu);
     }
     drain();
+    // On a terminal the progress line is rewritten every second; into a log, a line every 10 s.
     const auto now = std::chrono::steady_clock::now();
-    if (!o.quiet && now - last_progress > std::chrono::seconds(1)) {
+    if (!o.quiet && now - last_progress > (to_terminal ? std::chrono::seconds(1) : std::chrono::seconds(10))) {
       std::fprintf(stderr,
-                   "\r%5.1f %%  %" PRIu64 " sweeps  %" PRIu64 " tracking  %" PRIu64 " degraded  %" PRIu64 " lost   ",
-                   100.0 * reader.progress(), tally.sweeps(), tally.health[0], tally.health[1], tally.health[2]);
+                   "%s%5.1f %%  %" PRIu64 " sweeps  %" PRIu64 " tracking  %" PRIu64 " degraded  %" PRIu64 " lost%s",
+                   to_terminal ? "\r" : "", 100.0 * reader.progress(), tally.sweeps(), tally.health[0], tally.health[1],
+                   tally.health[2], to_terminal ? "   " : "\n");
       last_progress = now;
     }
   }
   front.finish();
   drain();
   writer.close();
-  if (!o.quiet) std::fputc('\n', stderr);
+  if (!o.quiet && to_terminal) std::fputc('\n', stderr);
 
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   const auto& ms = timer.sweep_ms();
