@@ -124,39 +124,28 @@ BENCHMARK(BM_AlignNoisyMap)
     ->Args({6000, 50})
     ->Unit(benchmark::kMillisecond);
 
-// ns per k = 5 query within 1 m, by hash cell size in cm.
-void BM_NearestPlanars(benchmark::State& state) {
+// ns per k = 5 query within 1 m, by hash cell size in cm; one body for both point classes.
+enum class QueryClass { kPlanars, kEdges };
+void run_nearest(benchmark::State& state, QueryClass which) {
   const Fixture& f = fixture();
   FeatureMapParams p;
   p.cell_size_m = 0.01 * static_cast<double>(state.range(0));
   const FeatureMap map = f.make_map(p);
+  const auto& source = which == QueryClass::kPlanars ? f.scan(3000).planars_map : f.full_scan.edges_map;
   std::vector<Eigen::Vector3f> queries;
-  for (const auto& q : f.scan(3000).planars_map) queries.push_back((f.truth * q.cast<double>()).cast<float>());
+  for (const auto& q : source) queries.push_back((f.truth * q.cast<double>()).cast<float>());
   Eigen::Vector3f out[5];
   std::size_t i = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(map.nearest_planars(queries[i], 5, 1.0f, out));
+    benchmark::DoNotOptimize(which == QueryClass::kPlanars ? map.nearest_planars(queries[i], 5, 1.0f, out)
+                                                           : map.nearest_edges(queries[i], 5, 1.0f, out));
     if (++i == queries.size()) i = 0;
   }
   state.SetItemsProcessed(state.iterations());
 }
+void BM_NearestPlanars(benchmark::State& state) { run_nearest(state, QueryClass::kPlanars); }
+void BM_NearestEdges(benchmark::State& state) { run_nearest(state, QueryClass::kEdges); }
 BENCHMARK(BM_NearestPlanars)->Arg(50)->Arg(100)->Arg(200);
-
-void BM_NearestEdges(benchmark::State& state) {
-  const Fixture& f = fixture();
-  FeatureMapParams p;
-  p.cell_size_m = 0.01 * static_cast<double>(state.range(0));
-  const FeatureMap map = f.make_map(p);
-  std::vector<Eigen::Vector3f> queries;
-  for (const auto& q : f.full_scan.edges_map) queries.push_back((f.truth * q.cast<double>()).cast<float>());
-  Eigen::Vector3f out[5];
-  std::size_t i = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(map.nearest_edges(queries[i], 5, 1.0f, out));
-    if (++i == queries.size()) i = 0;
-  }
-  state.SetItemsProcessed(state.iterations());
-}
 BENCHMARK(BM_NearestEdges)->Arg(50)->Arg(100)->Arg(200);
 
 // One scan's features (6,000, in the map frame) inserted and the map cropped, the operator walking
