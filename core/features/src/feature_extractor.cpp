@@ -134,7 +134,7 @@ void FeatureExtractor::order_by_ring(const Scan& scan) {
   auto bucket_of = [&](const LidarPoint& p) -> int {
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) return -1;
     if (p.ring >= kMaxRings || p.return_index > 1) return -1;
-    const double x = p.x, y = p.y, z = p.z;
+    const double x = static_cast<double>(p.x), y = static_cast<double>(p.y), z = static_cast<double>(p.z);
     const double r2 = x * x + y * y + z * z;
     if (!(r2 >= min2 && r2 <= max2)) return -1;
     return 2 * p.ring + p.return_index;
@@ -234,7 +234,7 @@ void FeatureExtractor::score_run(std::uint32_t begin, std::uint32_t end) {
   std::uint8_t* cand = candidate_.data();
   for (std::uint32_t pos = begin; pos < end; ++pos) {
     if (pos < run_b[pos] + k || pos + k >= run_e[pos]) continue;  // neighbourhood cut by a gap or an end
-    const double px = x[pos], py = y[pos], pz = z[pos];
+    const double px = static_cast<double>(x[pos]), py = static_cast<double>(y[pos]), pz = static_cast<double>(z[pos]);
     // Sums over P_l = [pos-k, pos) and P_r = (pos, pos+k] from the prefix sums.
     const double lx = sum_x[pos] - sum_x[pos - k], ly = sum_y[pos] - sum_y[pos - k], lz = sum_z[pos] - sum_z[pos - k];
     const double rx = sum_x[pos + k + 1] - sum_x[pos + 1], ry = sum_y[pos + k + 1] - sum_y[pos + 1],
@@ -242,7 +242,7 @@ void FeatureExtractor::score_run(std::uint32_t begin, std::uint32_t end) {
     const double sx = lx + rx - two_k * px, sy = ly + ry - two_k * py, sz = lz + rz - two_k * pz;
     // Squared comparisons first: most points are neither candidate, and need no sqrt.
     const double offset2 = (sx * sx + sy * sy + sz * sz) * inv_two_k2;  // mean offset^2, m^2
-    const double r = range[pos], r2 = r * r;
+    const double r = static_cast<double>(range[pos]), r2 = r * r;
     const bool edge_c1 = offset2 > alpha_e2 * r2 && offset2 > min_offset2;
     const bool planar_c1 = offset2 < alpha_p2 * r2;
     if (!edge_c1 && !planar_c1) continue;

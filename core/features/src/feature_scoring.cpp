@@ -52,7 +52,7 @@ void score_scan_features(const ScanFeatures& features, TstUs stamp_tst_us, const
     const std::int64_t t_ns = stamp_tst_us * 1000 + p.dt_ns;
     Pose3d T_map_base;
     if (!truth_poses.at(static_cast<double>(t_ns) * 1e-9, T_map_base)) return false;
-    const Eigen::Vector3d p_lidar(p.x, p.y, p.z);
+    const Eigen::Vector3d p_lidar(static_cast<double>(p.x), static_cast<double>(p.y), static_cast<double>(p.z));
     kind = truth.classify(T_map_base * (T_base_lidar * p_lidar));
     return true;
   };

@@ -6,6 +6,8 @@
 #include <random>
 #include <vector>
 
+#include <limits>
+
 #include <gtest/gtest.h>
 
 #include "trajectory_fixtures.hpp"
@@ -48,7 +50,7 @@ TEST(ErrorStats, EmptyIsZeroCountAndNonFiniteIsAnError) {
   EXPECT_EQ(s.n, 0u);
   EXPECT_EQ(s.rmse, 0.0);
   EXPECT_THROW(error_stats({1.0, std::nan("")}), EvalError);
-  EXPECT_THROW(error_stats({INFINITY}), EvalError);
+  EXPECT_THROW(error_stats({std::numeric_limits<double>::infinity()}), EvalError);
 }
 
 TEST(Ate, RigidlyMovedCopyIsZeroAfterSe3Alignment) {

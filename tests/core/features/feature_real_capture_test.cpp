@@ -59,11 +59,11 @@ std::vector<Scan> decode_capture(const std::string& pcap, const std::string& rig
 double stacked_edges(const std::vector<LidarPoint>& edges, double shift_rad) {
   double stacked = 0;
   for (const LidarPoint& a : edges) {
-    const double az = std::atan2(double{a.y}, double{a.x}), ra = std::hypot(double{a.x}, double{a.y});
+    const double az = std::atan2(static_cast<double>(a.y), static_cast<double>(a.x)), ra = std::hypot(static_cast<double>(a.x), static_cast<double>(a.y));
     for (const LidarPoint& b : edges) {
       if (std::abs(static_cast<int>(a.ring) - static_cast<int>(b.ring)) != 1) continue;
-      const double d = std::remainder(std::atan2(double{b.y}, double{b.x}) + shift_rad - az, 2.0 * std::numbers::pi);
-      if (std::fabs(d) < std::numbers::pi / 180.0 && std::fabs(std::hypot(double{b.x}, double{b.y}) - ra) < 0.1 * ra) {
+      const double d = std::remainder(std::atan2(static_cast<double>(b.y), static_cast<double>(b.x)) + shift_rad - az, 2.0 * std::numbers::pi);
+      if (std::fabs(d) < std::numbers::pi / 180.0 && std::fabs(std::hypot(static_cast<double>(b.x), static_cast<double>(b.y)) - ra) < 0.1 * ra) {
         stacked += 1;
         break;
       }

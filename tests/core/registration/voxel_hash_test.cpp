@@ -122,7 +122,8 @@ TEST(VoxelHash, InsertAndCropRoundsKeepEveryLivePointFindable) {
   VoxelHash hash(params);
   std::vector<Eigen::Vector3f> live;
   auto cell_centre = [](const Eigen::Vector3f& p) {  // 1 m cells
-    return Eigen::Vector3d(std::floor(p.x()) + 0.5f, std::floor(p.y()) + 0.5f, std::floor(p.z()) + 0.5f);
+    return Eigen::Vector3d(static_cast<double>(std::floor(p.x()) + 0.5f), static_cast<double>(std::floor(p.y()) + 0.5f),
+                           static_cast<double>(std::floor(p.z()) + 0.5f));
   };
   for (int round = 0; round < 40; ++round) {
     const Eigen::Vector3d centre(2.0 * round, 0.0, 0.0);

@@ -83,7 +83,8 @@ std::vector<Eigen::Vector3f> map_points(const odometry::OdometryResult& r, const
   const Eigen::Matrix3d R = T_map_base.rotation().toRotationMatrix();
   const Eigen::Vector3d t = T_map_base.translation();
   for (const LidarPoint& p : r.deskewed.points) {
-    out.push_back((R * Eigen::Vector3d(p.x, p.y, p.z) + t).cast<float>());
+    out.push_back((R * Eigen::Vector3d(static_cast<double>(p.x), static_cast<double>(p.y), static_cast<double>(p.z)) + t)
+                      .cast<float>());
   }
   return out;
 }

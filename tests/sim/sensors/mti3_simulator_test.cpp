@@ -32,7 +32,10 @@ bool decode(const test::XbusMessage& m, Decoded& d) {
   if (m.mid != 0x36 || !test::parse_mtdata2(m.payload, packets)) return false;
   int seen = 0;
   for (const auto& p : packets) {
-    auto v3 = [&](const std::uint8_t* b) { return Eigen::Vector3d(bef32(b), bef32(b + 4), bef32(b + 8)); };
+    auto v3 = [&](const std::uint8_t* b) {
+      return Eigen::Vector3d(static_cast<double>(bef32(b)), static_cast<double>(bef32(b + 4)),
+                             static_cast<double>(bef32(b + 8)));
+    };
     switch (p.data_id) {
       case 0x1020:
         d.counter = be16(p.data);
@@ -43,7 +46,8 @@ bool decode(const test::XbusMessage& m, Decoded& d) {
         ++seen;
         break;
       case 0x2010:
-        d.q = Eigen::Quaterniond(bef32(p.data), bef32(p.data + 4), bef32(p.data + 8), bef32(p.data + 12));
+        d.q = Eigen::Quaterniond(static_cast<double>(bef32(p.data)), static_cast<double>(bef32(p.data + 4)),
+                                 static_cast<double>(bef32(p.data + 8)), static_cast<double>(bef32(p.data + 12)));
         ++seen;
         break;
       case 0x4020:
