@@ -1,7 +1,6 @@
 #include "armap/odometry/odometry_front_end.hpp"
 
 #include <algorithm>
-#include <climits>
 
 namespace armap::odometry {
 namespace {
@@ -9,17 +8,6 @@ namespace {
 TstUs rotation_period_us(const config::RigConfig& rig) {
   const int rpm = rig.lidars.empty() ? 600 : rig.lidars.front().rpm;
   return 60'000'000 / std::max(rpm, 1);
-}
-
-// Time between the first and the last point of the sweep's primary rotation.
-TstUs primary_span_us(const Sweep& sweep) {
-  if (sweep.scans.empty() || sweep.scans.front().points.empty()) return 0;
-  std::int32_t lo = INT32_MAX, hi = INT32_MIN;
-  for (const LidarPoint& p : sweep.scans.front().points) {
-    lo = std::min(lo, p.dt_ns);
-    hi = std::max(hi, p.dt_ns);
-  }
-  return (static_cast<TstUs>(hi) - lo) / 1000;
 }
 
 }  // namespace
@@ -54,7 +42,7 @@ bool OdometryFrontEnd::poll(OdometryResult& out) {
   // packet loss) constrains the pose in only part of the view: registered on its own it can pull
   // the pose by decimetres (measured: the last 4 % of a rotation at the end of an office walk
   // gave a 13 cm error). Such sweeps are skipped, counted, and their IMU samples still used.
-  if (primary_span_us(next) < rotation_period_us_ / 2) {
+  if (next.lead_span_us < rotation_period_us_ / 2) {
     ready_.pop_front();
     ++counters_.partial_sweeps_skipped;
     return poll(out);

@@ -24,6 +24,7 @@ struct Sweep {
   TstUs begin_tst_us = 0;      // earliest point
   TstUs end_tst_us = 0;        // latest point
   TstUs reference_tst_us = 0;  // middle of the primary rotation: the instant the sweep's pose is for
+  TstUs lead_span_us = 0;      // first to last point of the primary rotation
 };
 
 struct SweepAssemblerCounters {
@@ -44,15 +45,21 @@ class SweepAssembler {
   const SweepAssemblerCounters& counters() const { return counters_; }
 
  private:
-  static TstUs middle_tst_us(const Scan& scan);
-  static void span_of(const Scan& scan, TstUs& begin, TstUs& end);
-  bool settled(const Scan& primary) const;
+  // A rotation waiting for its sweep, with the time span of its points (computed once on arrival:
+  // a rotation holds ~29,000 points and the queue is asked about it on every IMU sample).
+  struct Pending {
+    Scan scan;
+    TstUs begin_tst_us = 0, end_tst_us = 0;
+    TstUs middle_tst_us() const { return begin_tst_us + (end_tst_us - begin_tst_us) / 2; }
+  };
+  static Pending pending_of(Scan scan);
+  bool settled(const Pending& primary) const;
   int primary_lidar(bool flush) const;
 
   int lidar_count_;
   TstUs period_us_;
-  std::vector<std::deque<Scan>> pending_;  // per lidar, arrival order
-  std::vector<TstUs> last_seen_middle_;    // per lidar, middle of the newest rotation received
+  std::vector<std::deque<Pending>> pending_;  // per lidar, arrival order
+  std::vector<TstUs> last_seen_middle_;       // per lidar, middle of the newest rotation received
   TstUs released_middle_ = 0;
   bool released_any_ = false;
   SweepAssemblerCounters counters_;
