@@ -51,7 +51,17 @@ const Fixture& fixture() {
   return f;
 }
 
-void report_align(benchmark::State& state, const RegistrationResult& r, const Fixture& f) {
+// Times align() of `scan` against `map` from `prior` and reports the figures every align bench shows.
+void time_align(benchmark::State& state, const FeatureMap& map, const testing::FeatureScene& scan, const Pose3d& prior,
+                const RegistrationParams& params, const Fixture& f) {
+  ScanToMapRegistration reg(params);
+  RegistrationResult r;
+  for (auto _ : state) {
+    r = reg.align(map, scan.edges_map, scan.planars_map, prior);
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["features"] = static_cast<double>(scan.edges_map.size() + scan.planars_map.size());
+  state.counters["map_points"] = static_cast<double>(map.edge_count() + map.planar_count());
   state.counters["iterations"] = r.iterations;
   state.counters["searches"] = r.correspondence_searches;
   state.counters["matches"] = r.edge_matches + r.planar_matches;
@@ -67,16 +77,7 @@ void BM_Align(benchmark::State& state) {
   const double offset_m = 0.01 * static_cast<double>(state.range(1));
   RegistrationParams params;
   params.search_displacement_m = 0.001 * static_cast<double>(state.range(2));
-  ScanToMapRegistration reg(params);
-  const Pose3d prior = f.prior(offset_m, 10.0 * offset_m);
-  RegistrationResult r;
-  for (auto _ : state) {
-    r = reg.align(map, s.edges_map, s.planars_map, prior);
-    benchmark::DoNotOptimize(r);
-  }
-  state.counters["features"] = static_cast<double>(s.edges_map.size() + s.planars_map.size());
-  state.counters["map_points"] = static_cast<double>(map.edge_count() + map.planar_count());
-  report_align(state, r, f);
+  time_align(state, map, s, f.prior(offset_m, 10.0 * offset_m), params, f);
 }
 BENCHMARK(BM_Align)
     ->Args({1000, 5, 100})
@@ -103,16 +104,7 @@ void BM_AlignNoisyMap(benchmark::State& state) {
   const testing::FeatureScene s = f.scan(static_cast<int>(state.range(0)));
   RegistrationParams params;
   params.search_displacement_m = 0.001 * static_cast<double>(state.range(1));
-  ScanToMapRegistration reg(params);
-  const Pose3d prior = f.prior(0.05, 0.5);
-  RegistrationResult r;
-  for (auto _ : state) {
-    r = reg.align(map, s.edges_map, s.planars_map, prior);
-    benchmark::DoNotOptimize(r);
-  }
-  state.counters["features"] = static_cast<double>(s.edges_map.size() + s.planars_map.size());
-  state.counters["map_points"] = static_cast<double>(map.edge_count() + map.planar_count());
-  report_align(state, r, f);
+  time_align(state, map, s, f.prior(0.05, 0.5), params, f);
 }
 // Args: features, search displacement in mm.
 BENCHMARK(BM_AlignNoisyMap)
