@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 
@@ -189,7 +190,10 @@ ScanSimulationSummary run_scan_simulation(const ScanSimulationOptions& opt) {
   const RayCaster caster(scene, people);
   const OperatorTrajectory trajectory(scene, opt.seed, opt.duration_s);
   Random rig_rng(opt.seed, "mounting");
-  const config::RigConfig truth = perturb_mountings(rig, MountingError{}, rig_rng);
+  MountingError mounting;
+  mounting.lidar_translation_sigma_m = opt.lidar_mount_sigma_m;
+  mounting.lidar_rotation_sigma_rad = opt.lidar_mount_sigma_deg * std::numbers::pi / 180.0;
+  const config::RigConfig truth = perturb_mountings(rig, mounting, rig_rng);
   const TstUs tst0 = session_start_tst(opt.seed);
   const TstUs tst_end = tst0 + seconds_to_tst(opt.duration_s);
   sum.tst_origin_us = tst0;

@@ -17,6 +17,11 @@ struct ScanSimulationOptions {
   std::string rig_path;         // the nominal rig file (copied into the manifest)
   double map_spacing_m = 0.02;  // ground_truth/map.ply sampling
   bool write_map = true;
+  // Spread of the lidars' true mounting about the rig file's nominal one (per axis, 1 sigma,
+  // clamped to 3 sigma); the seed picks the draw, so the same seed with twice the sigma has the
+  // same error twice as large.
+  double lidar_mount_sigma_m = 0.005;
+  double lidar_mount_sigma_deg = 0.15;
   // Faults that make the bundle realistic; tests turn them up or off.
   double imu_garbage_bursts_per_minute = 1.0;
   int imu_corrupt_messages = 1;
