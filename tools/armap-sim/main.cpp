@@ -20,7 +20,9 @@ constexpr const char* kUsage =
     "  --out       folder to write the bundle into (must not hold a bundle already)\n"
     "  --rig       nominal rig file (default firmware_config/rig.yaml)\n"
     "  --no-map    skip ground_truth/map.ply\n"
-    "  --map-spacing M  ground-truth map sample spacing in metres (default 0.02)\n";
+    "  --map-spacing M  ground-truth map sample spacing in metres (default 0.02)\n"
+    "  --mount-sigma-m M, --mount-sigma-deg D  spread of the lidars' true mounting about the\n"
+    "              nominal one, per axis (default 0.005 m, 0.15 deg)\n";
 
 void print_summary(const armap::sim::ScanSimulationSummary& s, const std::string& out) {
   const double mib = 1024.0 * 1024.0;
@@ -64,6 +66,14 @@ int main(int argc, char** argv) {
     opt.rig_path = args.value("--rig", "");
     opt.write_map = !args.flag("--no-map");
     opt.map_spacing_m = args.double_value("--map-spacing", 0.02);
+    opt.lidar_mount_sigma_m = args.double_value("--mount-sigma-m", opt.lidar_mount_sigma_m);
+    opt.lidar_mount_sigma_deg = args.double_value("--mount-sigma-deg", opt.lidar_mount_sigma_deg);
+    if (!(opt.lidar_mount_sigma_m >= 0.0 && opt.lidar_mount_sigma_m <= 0.05)) {
+      throw std::runtime_error("--mount-sigma-m: expected 0..0.05 m");
+    }
+    if (!(opt.lidar_mount_sigma_deg >= 0.0 && opt.lidar_mount_sigma_deg <= 2.0)) {
+      throw std::runtime_error("--mount-sigma-deg: expected 0..2 deg");
+    }
     quiet = args.flag("--quiet");
     args.reject_unknown();
   } catch (const std::exception& e) {
