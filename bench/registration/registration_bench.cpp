@@ -24,8 +24,8 @@ struct Fixture {
 
   FeatureMap make_map(const FeatureMapParams& p = {}) const {
     FeatureMap map(p);
-    map.insert_edges(map_scene.edges_map);
-    map.insert_planars(map_scene.planars_map);
+    map.insert(FeatureKind::kEdge, map_scene.edges_map);
+    map.insert(FeatureKind::kPlanar, map_scene.planars_map);
     return map;
   }
   // Every k-th feature so that about n remain.
@@ -61,7 +61,7 @@ void time_align(benchmark::State& state, const FeatureMap& map, const testing::F
     benchmark::DoNotOptimize(r);
   }
   state.counters["features"] = static_cast<double>(scan.edges_map.size() + scan.planars_map.size());
-  state.counters["map_points"] = static_cast<double>(map.edge_count() + map.planar_count());
+  state.counters["map_points"] = static_cast<double>(map.count(FeatureKind::kEdge) + map.count(FeatureKind::kPlanar));
   state.counters["iterations"] = r.iterations;
   state.counters["searches"] = r.correspondence_searches;
   state.counters["matches"] = r.edge_matches + r.planar_matches;
@@ -99,8 +99,8 @@ void BM_AlignNoisyMap(benchmark::State& state) {
   static const testing::FeatureScene dense =
       testing::observe(testing::make_long_building(98.0, 0.05, 0.0), Pose3d::identity(), 1.0e4, 0.01, 1, 5);
   FeatureMap map;
-  map.insert_edges(dense.edges_map);
-  map.insert_planars(dense.planars_map);
+  map.insert(FeatureKind::kEdge, dense.edges_map);
+  map.insert(FeatureKind::kPlanar, dense.planars_map);
   const testing::FeatureScene s = f.scan(static_cast<int>(state.range(0)));
   RegistrationParams params;
   params.search_displacement_m = 0.001 * static_cast<double>(state.range(1));
@@ -129,8 +129,8 @@ void run_nearest(benchmark::State& state, QueryClass which) {
   Eigen::Vector3f out[5];
   std::size_t i = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(which == QueryClass::kPlanars ? map.nearest_planars(queries[i], 5, 1.0f, out)
-                                                           : map.nearest_edges(queries[i], 5, 1.0f, out));
+    benchmark::DoNotOptimize(which == QueryClass::kPlanars ? map.nearest(FeatureKind::kPlanar, queries[i], 5, 1.0f, out)
+                                                           : map.nearest(FeatureKind::kEdge, queries[i], 5, 1.0f, out));
     if (++i == queries.size()) i = 0;
   }
   state.SetItemsProcessed(state.iterations());
@@ -163,8 +163,8 @@ void BM_InsertAndCropPerScan(benchmark::State& state) {
   };
   for (int warm = 0; warm < 300; ++warm) {  // fill the 50 m radius first
     scan_at(x);
-    map.insert_edges(edges);
-    map.insert_planars(planars);
+    map.insert(FeatureKind::kEdge, edges);
+    map.insert(FeatureKind::kPlanar, planars);
     map.crop(Eigen::Vector3d(x, 0, 1.4));
     x += 0.1;
   }
@@ -172,13 +172,13 @@ void BM_InsertAndCropPerScan(benchmark::State& state) {
     state.PauseTiming();
     scan_at(x);
     state.ResumeTiming();
-    map.insert_edges(edges);
-    map.insert_planars(planars);
+    map.insert(FeatureKind::kEdge, edges);
+    map.insert(FeatureKind::kPlanar, planars);
     map.crop(Eigen::Vector3d(x, 0, 1.4));
     x += 0.1;
     if (x > 280.0) x = 10.0;
   }
-  state.counters["map_points"] = static_cast<double>(map.edge_count() + map.planar_count());
+  state.counters["map_points"] = static_cast<double>(map.count(FeatureKind::kEdge) + map.count(FeatureKind::kPlanar));
   state.counters["map_MB"] = static_cast<double>(map.memory_bytes()) / 1.0e6;
 }
 BENCHMARK(BM_InsertAndCropPerScan)->Unit(benchmark::kMicrosecond)->Iterations(2000);

@@ -119,12 +119,17 @@ TEST(KittiPair, ScanToScanRegistrationMatchesGroundTruth) {
               f0.counts.edges, f0.counts.planars, f1.counts.points, f1.counts.edges, f1.counts.planars);
 
   registration::FeatureMap map;
-  map.insert_edges(f0.edges);
-  map.insert_planars(f0.planars);
+  map.insert(FeatureKind::kEdge, f0.edges);
+  map.insert(FeatureKind::kPlanar, f0.planars);
   registration::RegistrationParams rp;
   // From the identity the features start 0.86 m off and need 11 Gauss-Newton steps (measured);
   // the odometry's 10 assume its constant-velocity prior, a few cm off.
   rp.max_iterations = 30;
+  // And LOAM's matching (5 neighbours, 5 cm plane tolerance): the odometry's stricter default
+  // (8, 3 cm; core/registration/README.md "Correspondences") trades this 0.86 m basin for accuracy
+  // against a nearby prior. The default is checked from the constant-velocity prior below.
+  rp.match.neighbours = 5;
+  rp.match.plane_max_distance_m = 0.05;
   registration::ScanToMapRegistration reg(rp);
   // Constant-velocity-like prior: the ground-truth motion of the next frame pair (1 -> 2), what a
   // constant-velocity model would carry over from a neighbouring interval.
@@ -165,6 +170,16 @@ TEST(KittiPair, ScanToScanRegistrationMatchesGroundTruth) {
   const PairError e = error_of(results[0].T_map_base, gt01);
   EXPECT_LT(e.translation_m, 0.23);
   EXPECT_LT(e.rotation_deg, 0.3);
+  // The default matching from the constant-velocity prior lands on the same pose.
+  registration::RegistrationParams defaults;
+  defaults.max_iterations = 30;
+  const registration::RegistrationResult d = registration::ScanToMapRegistration(defaults).align(map, f1.edges, f1.planars, cv_prior);
+  const PairError to_loam = error_of(d.T_map_base, results[1].T_map_base);
+  std::printf("default matching vs LOAM's from the constant-velocity prior: %.4f m, %.4f deg\n",
+              to_loam.translation_m, to_loam.rotation_deg);
+  EXPECT_TRUE(d.converged);
+  EXPECT_LT(to_loam.translation_m, 0.01);
+  EXPECT_LT(to_loam.rotation_deg, 0.05);
 }
 
 }  // namespace

@@ -5,14 +5,14 @@
 namespace armap::registration {
 namespace {
 
-VoxelHashParams hash_params(const FeatureMapParams& p, double spacing_m, int max_points) {
+VoxelHashParams hash_params(const FeatureMapParams& p, FeatureKind kind) {
   if (!(p.radius_m > 0.0 && p.radius_m <= 1.0e4)) {
     throw std::invalid_argument("FeatureMap: radius_m must be in (0, 1e4] m");
   }
   VoxelHashParams h;
   h.cell_size_m = p.cell_size_m;
-  h.min_point_spacing_m = spacing_m;
-  h.max_points_per_cell = max_points;
+  h.min_point_spacing_m = kind == FeatureKind::kEdge ? p.edge_voxel_m : p.planar_voxel_m;
+  h.max_points_per_cell = kind == FeatureKind::kEdge ? p.max_edges_per_cell : p.max_planars_per_cell;
   return h;
 }
 
@@ -20,21 +20,23 @@ VoxelHashParams hash_params(const FeatureMapParams& p, double spacing_m, int max
 
 FeatureMap::FeatureMap(const FeatureMapParams& params)
     : params_(params),
-      edges_(hash_params(params, params.edge_voxel_m, params.max_edges_per_cell)),
-      planars_(hash_params(params, params.planar_voxel_m, params.max_planars_per_cell)) {}
+      hashes_{{VoxelHash(hash_params(params, FeatureKind::kEdge)),
+               VoxelHash(hash_params(params, FeatureKind::kPlanar))}} {}
 
-void FeatureMap::insert_edges(std::span<const Eigen::Vector3f> points_map) { edges_.insert(points_map); }
-
-void FeatureMap::insert_planars(std::span<const Eigen::Vector3f> points_map) { planars_.insert(points_map); }
+void FeatureMap::insert(FeatureKind kind, std::span<const Eigen::Vector3f> points_map) {
+  hashes_[kind].insert(points_map);
+}
 
 void FeatureMap::crop(const Eigen::Vector3d& center_map) {
-  edges_.crop(center_map, params_.radius_m);
-  planars_.crop(center_map, params_.radius_m);
+  for (auto& h : hashes_.of_kind) h.crop(center_map, params_.radius_m);
 }
 
 void FeatureMap::clear() {
-  edges_.clear();
-  planars_.clear();
+  for (auto& h : hashes_.of_kind) h.clear();
+}
+
+std::size_t FeatureMap::memory_bytes() const {
+  return hashes_[FeatureKind::kEdge].memory_bytes() + hashes_[FeatureKind::kPlanar].memory_bytes();
 }
 
 }  // namespace armap::registration

@@ -7,3 +7,4 @@ armap_test(test_registration_feature_map SOURCES feature_map_test.cpp DEPS armap
 armap_test(test_registration_local_geometry SOURCES local_geometry_test.cpp DEPS armap_registration)
 armap_test(test_registration_scan_to_map SOURCES scan_to_map_test.cpp DEPS armap_registration_test_scenes)
 armap_test(test_registration_degeneracy SOURCES degeneracy_test.cpp DEPS armap_registration_test_scenes)
+armap_test(test_registration_mount SOURCES mount_registration_test.cpp DEPS armap_registration_test_scenes)

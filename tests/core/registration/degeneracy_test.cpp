@@ -49,7 +49,7 @@ TEST(Corridor, TranslationAlongTheAxisIsFlaggedAndKeepsThePrior) {
   const testing::FeatureScene corridor_map = testing::make_corridor(80.0, 0.1, 0.0);
   const testing::FeatureScene corridor_scan = testing::make_corridor(80.0, 0.1, 0.5);
   FeatureMap map;
-  map.insert_planars(corridor_map.planars_map);
+  map.insert(FeatureKind::kPlanar, corridor_map.planars_map);
   const Pose3d truth = Pose3d::from_xyz_rpy({2.0, 0.1, 1.3}, 0.01, 0.02, 0.05);
   const testing::FeatureScene scan = testing::observe(corridor_scan, truth, 25.0, 0.0, 3, 1);
   const Pose3d prior(so3_exp(Eigen::Vector3d(1.0, -2.0, 3.0).normalized() * 3.0 * kDeg) * truth.rotation(),
@@ -75,8 +75,8 @@ TEST(Corridor, TranslationAlongTheAxisIsFlaggedAndKeepsThePrior) {
 TEST(Corridor, AWellConstrainedRoomIsNotDegenerate) {
   FeatureMap map;
   const testing::FeatureScene room = testing::make_room_with_box(0.1, 0.0);
-  map.insert_planars(room.planars_map);
-  map.insert_edges(room.edges_map);
+  map.insert(FeatureKind::kPlanar, room.planars_map);
+  map.insert(FeatureKind::kEdge, room.edges_map);
   const Pose3d truth = Pose3d::from_xyz_rpy({0.5, 0.5, 1.3}, 0.0, 0.0, 0.4);
   const testing::FeatureScene scan = testing::observe(testing::make_room_with_box(0.1, 0.5), truth, 30.0, 0.01, 3, 2);
   ScanToMapRegistration reg;

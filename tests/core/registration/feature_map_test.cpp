@@ -25,13 +25,13 @@ TEST(FeatureMap, KeepsTheTwoClassesApart) {
   EXPECT_TRUE(map.empty());
   const std::vector<Eigen::Vector3f> edges = {{0, 0, 0}, {0, 0, 0.5f}};
   const std::vector<Eigen::Vector3f> planars = {{5, 5, 0}};
-  map.insert_edges(edges);
-  map.insert_planars(planars);
-  EXPECT_EQ(map.edge_count(), 2u);
-  EXPECT_EQ(map.planar_count(), 1u);
+  map.insert(FeatureKind::kEdge, edges);
+  map.insert(FeatureKind::kPlanar, planars);
+  EXPECT_EQ(map.count(FeatureKind::kEdge), 2u);
+  EXPECT_EQ(map.count(FeatureKind::kPlanar), 1u);
   Eigen::Vector3f out[2];
-  EXPECT_EQ(map.nearest_edges({5, 5, 0}, 2, 1.0f, out), 0);
-  ASSERT_EQ(map.nearest_planars({5, 5, 0.1f}, 2, 1.0f, out), 1);
+  EXPECT_EQ(map.nearest(FeatureKind::kEdge, {5, 5, 0}, 2, 1.0f, out), 0);
+  ASSERT_EQ(map.nearest(FeatureKind::kPlanar, {5, 5, 0.1f}, 2, 1.0f, out), 1);
   EXPECT_EQ(out[0], Eigen::Vector3f(5, 5, 0));
   map.clear();
   EXPECT_TRUE(map.empty());
@@ -50,13 +50,13 @@ TEST(FeatureMap, MemoryStaysBoundedOverALongWalk) {
   std::size_t peak_bytes[2] = {0, 0}, peak_points[2] = {0, 0};
   for (int step = 0; step <= 700; step += 2) {
     const Eigen::Vector3d position(static_cast<double>(step) + 50.0, 0.0, 1.5);
-    map.insert_edges(within(building.edges_map, position, 30.0));
-    map.insert_planars(within(building.planars_map, position, 30.0));
+    map.insert(FeatureKind::kEdge, within(building.edges_map, position, 30.0));
+    map.insert(FeatureKind::kPlanar, within(building.planars_map, position, 30.0));
     map.crop(position);
     if (step < 100) continue;
     const int half = step < 400 ? 0 : 1;
     peak_bytes[half] = std::max(peak_bytes[half], map.memory_bytes());
-    peak_points[half] = std::max(peak_points[half], map.planar_count() + map.edge_count());
+    peak_points[half] = std::max(peak_points[half], map.count(FeatureKind::kPlanar) + map.count(FeatureKind::kEdge));
   }
   ASSERT_GT(peak_points[0], 10000u);
   EXPECT_LE(static_cast<double>(peak_points[1]), 1.05 * static_cast<double>(peak_points[0]));
@@ -68,18 +68,18 @@ TEST(FeatureMap, CropKeepsOnlyTheRadius) {
   params.radius_m = 10.0;
   FeatureMap map(params);
   const FeatureScene building = testing::make_long_building(100.0, 0.2);
-  map.insert_planars(building.planars_map);
-  map.insert_edges(building.edges_map);
+  map.insert(FeatureKind::kPlanar, building.planars_map);
+  map.insert(FeatureKind::kEdge, building.edges_map);
   map.crop(Eigen::Vector3d(50, 0, 1));
   Eigen::Vector3f out[1];
   for (const auto& p : building.planars_map) {
     const double d = (p.cast<double>() - Eigen::Vector3d(50, 0, 1)).norm();
     // A cell is kept by its centre: points up to half a cell diagonal (0.87 m) beyond the radius may stay.
     if (d > 10.0 + 0.87) {
-      EXPECT_EQ(map.nearest_planars(p, 1, 0.01f, out), 0);
+      EXPECT_EQ(map.nearest(FeatureKind::kPlanar, p, 1, 0.01f, out), 0);
     }
   }
-  EXPECT_GT(map.planar_count(), 0u);
+  EXPECT_GT(map.count(FeatureKind::kPlanar), 0u);
 }
 
 TEST(FeatureMap, RejectsInvalidParameters) {

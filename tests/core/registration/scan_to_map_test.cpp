@@ -19,8 +19,8 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 
 FeatureMap map_of(const FeatureScene& scene) {
   FeatureMap map;
-  map.insert_edges(scene.edges_map);
-  map.insert_planars(scene.planars_map);
+  map.insert(FeatureKind::kEdge, scene.edges_map);
+  map.insert(FeatureKind::kPlanar, scene.planars_map);
   return map;
 }
 
@@ -165,7 +165,7 @@ TEST(ScanToMap, RejectsANonFinitePriorAndInvalidParameters) {
   const Pose3d bad(Eigen::Quaterniond::Identity(), Eigen::Vector3d(std::nan(""), 0, 0));
   EXPECT_THROW(reg.align(map, {}, {}, bad), std::invalid_argument);
   RegistrationParams p;
-  p.neighbours = 2;
+  p.match.neighbours = 2;
   EXPECT_THROW(ScanToMapRegistration{p}, std::invalid_argument);
   p = {};
   p.robust_scale_m = 0.0;

@@ -1,7 +1,8 @@
-// Scan-to-map registration of LOAM (paper IV-B; Zhang & Singh 2014 sec. VI): each edge feature is
-// matched to the line through its nearest map edges, each planar feature to the plane through its
-// nearest map planar points; Gauss-Newton with IRLS robust weights on SE(3), with solution remapping
-// in degenerate directions (degeneracy.hpp).
+// Scan-to-map registration of LOAM (paper IV-B; Zhang & Singh 2014 sec. VI): each feature is matched
+// to the line or plane through its nearest map features (feature_matcher.hpp) and the pose is refined
+// by Gauss-Newton with IRLS robust weights on SE(3). Without a motion prior, directions the scan does
+// not constrain are held at the initial pose (solution remapping, degeneracy.hpp); with one, the scan
+// and the prior are weighed against each other.
 //
 // Perturbation (the order of every 6-vector and 6x6 matrix here): xi = (dtheta_xyz, dt_xyz),
 //   R <- so3_exp(dtheta) * R,   t <- t + dt,
@@ -14,45 +15,37 @@
 
 #include <Eigen/Core>
 
+#include "armap/core/feature_kind.hpp"
 #include "armap/core/pose.hpp"
 #include "armap/registration/degeneracy.hpp"
 #include "armap/registration/feature_map.hpp"
-#include "armap/registration/local_geometry.hpp"
+#include "armap/registration/feature_matcher.hpp"
 #include "armap/registration/robust_kernel.hpp"
 
 namespace armap::registration {
 
 struct RegistrationParams {
-  int max_iterations = 10;            // Gauss-Newton steps, searches included
-  int neighbours = 5;                 // LOAM's k
-  float max_correspondence_m = 1.0f;  // every neighbour must lie within this of the transformed feature
-  // Cauchy at 5 cm, measured against Huber and 2-20 cm (README): Cauchy has a third of Huber's rotation
-  // error with 30 % outliers; 5 cm leaves 1-2 cm sensor noise almost unweighted (w >= 0.86) while a corner
-  // mismatch 5 cm off gets half weight. 2 cm is slightly more accurate but needs up to 15 iterations.
+  MatchParams match;
+  int max_iterations = 10;  // Gauss-Newton steps, searches included
   RobustKernel kernel = RobustKernel::kCauchy;
-  double robust_scale_m = 0.05;
+  double robust_scale_m = 0.05;  // README: "Robust kernel and scale"
   double converged_rotation_rad = 1e-5, converged_translation_m = 1e-4;
-  // Threshold on the eigenvalues of the normalised normal matrix (degeneracy.hpp). Measured in the
-  // README: a bare corridor's axis sits at 0.0015, one end wall 20 m away lifts it to 0.009, the
-  // weakest direction of a room is 0.17. Below 0.005, fewer than 1 match in 200 constrain it.
+  double search_displacement_m = 0.1;  // search again once features may have moved this far (README)
+  int min_matches = 20;                // fewer: noise-driven, pose left at the initial one
+  double inlier_scales = 3.0;          // a residual below this many robust scales is an inlier
+  // Residual sigma of one match: weighs the scan against a motion prior (README: "Scan and prior").
+  double match_sigma_m = 0.025;
+  // A direction with less than this share of the scan's information is degenerate (degeneracy.hpp,
+  // README: "Degeneracy"); without a prior it is held at the initial pose.
   double degeneracy_eigenvalue = 0.005;
-  // L of the normalisation: a rotation is compared with the translation it causes at this range. 1 m,
-  // not the scan's mean range: a corridor's roll moves points by their distance from the axis (~1 m),
-  // and normalising by a 15 m mean range would flag that well-measured rotation as degenerate.
-  double degeneracy_lever_arm_m = 1.0;
-  double line_eigen_ratio = 3.0;       // LOAM: largest neighbour eigenvalue > 3x the middle one
-  double plane_max_distance_m = 0.05;  // every neighbour within this of the fitted plane
-  // Correspondences are searched again once the features may have moved this far since the last
-  // search (|dt| + |dtheta| * farthest matched range, summed over steps), and at convergence if they
-  // moved farther than this since. Half the planar map spacing: a feature's 5 nearest map points then
-  // stay mostly the same points on the same plane, and the Gauss-Newton steps in between only
-  // re-linearise, at a tenth of a search's cost. Measured in the README: 2 searches instead of 3 (5 cm)
-  // or 10 (every step) against a noisy map, same error. 0: search at every step.
-  double search_displacement_m = 0.1;
-  // Fewer matches than this and the solution is noise-driven: not converged, pose left at the prior.
-  int min_matches = 20;
-  // A match whose residual is below this many robust scales counts as an inlier in the statistics.
-  double inlier_scales = 3.0;
+  double degeneracy_lever_arm_m = 1.0;  // rotations count as the displacement they cause here
+};
+
+// What the motion model predicts for the pose: its mean and information (inverse covariance) in the
+// perturbation coordinates above.
+struct PosePrior {
+  Pose3d mean;
+  Matrix6d information = Matrix6d::Zero();
 };
 
 struct RegistrationResult {
@@ -65,13 +58,19 @@ struct RegistrationResult {
   int edge_matches = 0, planar_matches = 0;  // accepted correspondences (line / plane fit passed)
   double edge_rms_m = 0, planar_rms_m = 0;   // RMS residual of the inlier matches
   double inlier_fraction = 0;                // inlier matches / finite input features
-  Eigen::Matrix<double, 6, 1> eigenvalues = Eigen::Matrix<double, 6, 1>::Zero();       // normalised, ascending
-  Eigen::Matrix<double, 6, 6> eigenvectors = Eigen::Matrix<double, 6, 6>::Identity();  // scaled coordinates
+  // Spectrum of the normalised normal matrix (degeneracy.hpp): ascending; eigenvectors as columns in
+  // the scaled coordinates.
+  Vector6d eigenvalues = Vector6d::Zero();
+  Matrix6d eigenvectors = Matrix6d::Identity();
+  // The scan's own marginal uncertainty (per match_sigma_m): the largest 1-sigma over translation
+  // directions (m) and over rotation directions (rad), from the inverse of its information.
+  double translation_sigma_m = 0, rotation_sigma_rad = 0;
+  double translation_sigma_min_m = 0;  // the best-known translation direction's 1-sigma
   bool degenerate = false;
-  int degenerate_directions = 0;
-  // J^T W J (rotation xyz rad, translation xyz m; see the perturbation above) for unit residual variance;
-  // divide by sigma^2 of the residuals for an information matrix of the pose.
-  Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();
+  int degenerate_directions = 0;  // below degeneracy_eigenvalue (held at the initial pose without prior)
+  // J^T W J (rotation xyz rad, translation xyz m) for unit residual variance; divide by
+  // match_sigma_m^2 for the scan's information matrix of the pose.
+  Matrix6d information = Matrix6d::Zero();
 };
 
 class ScanToMapRegistration {
@@ -79,30 +78,25 @@ class ScanToMapRegistration {
   explicit ScanToMapRegistration(const RegistrationParams& params = {});
 
   // edges_base / planars_base: features in the base frame (non-finite points are ignored).
-  // Throws std::invalid_argument if the initial pose is not finite.
+  // Throws std::invalid_argument if the initial pose or the prior is not finite.
   RegistrationResult align(const FeatureMap& map, std::span<const Eigen::Vector3f> edges_base,
-                           std::span<const Eigen::Vector3f> planars_base, const Pose3d& initial_T_map_base);
+                           std::span<const Eigen::Vector3f> planars_base, const Pose3d& initial_T_map_base,
+                           const PosePrior* prior = nullptr);
 
   const RegistrationParams& params() const { return params_; }
 
  private:
-  struct EdgeMatch {
+  struct Match {
+    FeatureKind kind;
     int index;
-    Eigen::Vector3d point;   // on the line
-    Eigen::Vector3d u1, u2;  // orthonormal, perpendicular to the line: the two residual rows
+    Correspondence target;
   };
-  struct PlaneMatch {
-    int index;
-    Eigen::Vector3d point;
-    Eigen::Vector3d normal;
-  };
-  void find_edges(const FeatureMap& map, std::span<const Eigen::Vector3f> edges, const Pose3d& pose);
-  void find_planes(const FeatureMap& map, std::span<const Eigen::Vector3f> planars, const Pose3d& pose);
+  void search(const FeatureMap& map, const PerFeatureKind<std::span<const Eigen::Vector3f>>& features,
+              const Pose3d& pose);
 
   RegistrationParams params_;
-  std::vector<Eigen::Vector3f> neighbours_;
-  std::vector<EdgeMatch> edge_matches_;
-  std::vector<PlaneMatch> plane_matches_;
+  FeatureMatcher matcher_;
+  std::vector<Match> matches_;
   double max_range_m_ = 0.0;  // farthest matched feature from the base origin, last search
 };
 
