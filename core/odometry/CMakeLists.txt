@@ -2,9 +2,10 @@ armap_library(armap_odometry
   SOURCES
     src/imu_buffer.cpp
     src/gyro_bias_estimator.cpp
+    src/motion_filter.cpp
     src/sweep_motion.cpp
     src/sweep_assembler.cpp
-    src/lidar_mount_refinement.cpp
+    src/lidar_mount_calibration.cpp
     src/lidar_odometry.cpp
     src/odometry_front_end.cpp
     src/odometry_output.cpp

@@ -40,7 +40,7 @@ constexpr const char* kUsage =
     "  --no-deskew        take every point at the sweep's reference time (ablation)\n"
     "  --no-curve-angle   features from c1 only, as in LOAM (ablation of paper eq. 2)\n"
     "  --no-filters       no outlier / depth-discontinuity / occlusion filters (ablation of eq. 4)\n"
-    "  --no-mount-refinement  keep the rig file's nominal lidar mounts (no refinement at the first stand)\n"
+    "  --no-mount-calibration  keep the rig file's nominal lidar mounts (no calibration in the first seconds)\n"
     "  --no-scans         do not write scans/\n"
     "  --scan-every N     keep every N-th de-skewed scan (default 1)\n"
     "  --allow-nominal-angles  decode before the first DIFOP with the rig's nominal angles (warned)\n"
@@ -84,7 +84,7 @@ Options parse(int argc, char** argv) {
   o.params.deskew = !args.flag("--no-deskew");
   o.params.features.use_curve_angle = !args.flag("--no-curve-angle");
   o.params.features.use_filters = !args.flag("--no-filters");
-  o.params.mount_refinement.enabled = !args.flag("--no-mount-refinement");
+  o.params.mount_calibration.enabled = !args.flag("--no-mount-calibration");
   o.output.write_scans = !args.flag("--no-scans");
   o.output.scan_every = static_cast<std::uint32_t>(args.unsigned_value("--scan-every", 1));
   o.input.allow_nominal_angles = args.flag("--allow-nominal-angles");
@@ -199,18 +199,22 @@ int run(Options o) {
               " refused), %.1f s wall\n",
               fc.scans_in, fc.scans_masked, fc.imu_in, imu.out_of_order + imu.non_finite, wall_s);
 
-  const auto& mount = front.odometry().mount_refinement();
+  const auto& mount = front.odometry().mount_calibration();
   const Eigen::Vector3d mount_t_mm = mount.correction.translation() * 1e3;
   const Eigen::Vector3d mount_rpy_deg = mount.correction.rpy() * (180.0 / M_PI);
   std::printf("mounts      %s", odo::to_string(mount.state));
-  if (mount.state == odo::MountRefinementState::kRefined) {
+  if (mount.state == odo::MountCalibrationState::kCalibrated) {
     std::printf(": other lidar corrected by %.1f %.1f %.1f mm, roll %.3f pitch %.3f yaw %.3f deg", mount_t_mm.x(),
                 mount_t_mm.y(), mount_t_mm.z(), mount_rpy_deg.x(), mount_rpy_deg.y(), mount_rpy_deg.z());
   }
+  std::printf(" (after %.1f s, %d sweeps kept, %d attempts, %d directions unobserved)", mount.elapsed_s,
+              mount.kept_sweeps, mount.attempts, mount.unobserved_directions);
   std::printf("\n");
 
   nlohmann::json summary;
-  summary["mount_refinement"] = {{"state", odo::to_string(mount.state)},
+  summary["mount_calibration"] = {{"state", odo::to_string(mount.state)},
+                                  {"elapsed_s", mount.elapsed_s},
+                                  {"unobserved_directions", mount.unobserved_directions},
                                  {"translation_mm", {mount_t_mm.x(), mount_t_mm.y(), mount_t_mm.z()}},
                                  {"rpy_deg", {mount_rpy_deg.x(), mount_rpy_deg.y(), mount_rpy_deg.z()}}};
   summary["bundle"] = o.bundle;

@@ -26,9 +26,9 @@ void transform_all(const Pose3d& T, const std::vector<Eigen::Vector3f>& in, std:
 constexpr std::uint32_t kDegradingFlags = kFlagNoImu | kFlagLidarMissing | kFlagIncompleteScan | kFlagDegenerate |
                                           kFlagJump | kFlagHighResidual | kFlagNotConverged;
 
-// Mount refinement needs two enabled lidars.
-MountRefinementParams mount_params_for(const config::RigConfig& rig, const OdometryParams& params) {
-  MountRefinementParams p = params.mount_refinement;
+// Mount calibration needs two enabled lidars.
+MountCalibrationParams mount_params_for(const config::RigConfig& rig, const OdometryParams& params) {
+  MountCalibrationParams p = params.mount_calibration;
   if (count_enabled_lidars(rig, params.lidar_mask) != 2) p.enabled = false;
   return p;
 }
@@ -44,6 +44,7 @@ LidarOdometry::LidarOdometry(const config::RigConfig& rig, const OdometryParams&
       map_(params.map),
       registration_(params.registration),
       bias_(params.gyro_bias),
+      filter_(params.motion),
       mount_(mount_params_for(rig, params)) {
   for (std::size_t i = 0; i < rig_.lidars.size() && i < 32; ++i) {
     if ((params_.lidar_mask >> i) & 1u) {
@@ -70,33 +71,39 @@ Pose3d LidarOdometry::initial_pose() const {
   return Pose3d(level.normalized(), Eigen::Vector3d::Zero());
 }
 
-LidarOdometry::Prior LidarOdometry::predict(TstUs reference_tst_us) const {
+LidarOdometry::Prior LidarOdometry::predict(TstUs reference_tst_us) {
   Prior prior;
-  const double dt_s = static_cast<double>(reference_tst_us - last_stamp_tst_us_) * 1e-6;
-  if (params_.use_imu && imu_.covers(last_stamp_tst_us_, reference_tst_us)) {
-    prior.delta_rotation = imu_.rotation_between(last_stamp_tst_us_, reference_tst_us, bias_.bias());
-    prior.from_imu = true;
-  } else {
-    prior.delta_rotation = so3_exp(rate_rad_s_ * dt_s);
-  }
-  const Pose3d delta(prior.delta_rotation, velocity_m_s_ * dt_s);
-  prior.T_map_base = last_T_map_base_ * delta;
+  const bool imu_covers = params_.use_imu && imu_.covers(filter_.tst_us(), reference_tst_us);
+  // Without the IMU the rotation is extrapolated at the rate the last sweeps turned at.
+  if (!imu_covers) filter_.set_rate_base(rate_rad_s_);
+  prior.from_imu = filter_.predict(imu_covers ? &imu_ : nullptr, reference_tst_us);
+  prior.T_map_base = filter_.pose();
+  prior.delta_rotation = last_T_map_base_.rotation().conjugate() * prior.T_map_base.rotation();
+  prior.registration_prior.mean = prior.T_map_base;
+  prior.registration_prior.information = filter_.pose_covariance().inverse();
   return prior;
 }
 
-SweepMotion LidarOdometry::motion_over(const Sweep& sweep, const Prior& prior, const Eigen::Vector3d& velocity_last,
+Eigen::Matrix<double, 6, 6> LidarOdometry::scan_information(const registration::RegistrationResult& r) const {
+  const double s = params_.registration.match_sigma_m;
+  return r.information / (s * s);
+}
+
+registration::RegistrationResult LidarOdometry::register_sweep(const Prior& prior, const Pose3d& initial) {
+  return registration_.align(map_, edges_base_, planars_base_, initial, &prior.registration_prior);
+}
+
+SweepMotion LidarOdometry::motion_over(const Sweep& sweep, const Prior& prior, const Eigen::Vector3d& velocity_ref,
                                        bool& imu_used) const {
   if (!params_.deskew) {
     imu_used = prior.from_imu;
     return SweepMotion::constant(Eigen::Vector3d::Zero(), sweep.begin_tst_us, sweep.end_tst_us, sweep.reference_tst_us,
                                  Eigen::Vector3d::Zero());
   }
-  // The velocity for this sweep, in base at its reference time.
-  const Eigen::Vector3d velocity_ref = prior.delta_rotation.conjugate() * velocity_last;
   if (params_.use_imu && imu_.covers(sweep.begin_tst_us, sweep.end_tst_us)) {
     imu_used = true;
-    return SweepMotion::from_imu(imu_, bias_.bias(), sweep.begin_tst_us, sweep.end_tst_us, sweep.reference_tst_us,
-                                 velocity_ref);
+    return SweepMotion::from_imu(imu_, filter_.gyro_bias(), sweep.begin_tst_us, sweep.end_tst_us,
+                                 sweep.reference_tst_us, velocity_ref);
   }
   imu_used = false;
   return SweepMotion::constant(prior.delta_rotation.conjugate() * rate_rad_s_, sweep.begin_tst_us, sweep.end_tst_us,
@@ -127,8 +134,8 @@ void LidarOdometry::deskew_features(const Sweep& sweep, const SweepMotion& motio
   planars_base_.clear();
   other_edges_base_.clear();
   other_planars_base_.clear();
-  // While the other lidars' mounts are being refined, only the lead lidar registers and builds the
-  // map; the others' features are kept apart for the refinement.
+  // While the other lidar's mount is being calibrated, only the lead lidar registers and builds the
+  // map; the other's features are kept apart for the calibration.
   const bool lead_only = mount_.collecting();
   for (std::size_t i = 0; i < sweep.scans.size(); ++i) {
     const Scan& scan = sweep.scans[i];
@@ -144,7 +151,9 @@ void LidarOdometry::deskew_features(const Sweep& sweep, const SweepMotion& motio
   notify(Stage::kDeskew);
 }
 
-void LidarOdometry::refine_mounts(const Sweep& sweep, bool still, OdometryResult& out) {
+void LidarOdometry::end_of_input() { mount_.end_of_input(map_, params_.registration); }
+
+void LidarOdometry::calibrate_mount(const Sweep& sweep, OdometryResult& out) {
   if (!mount_.collecting()) return;
   if (first_stamp_tst_us_ == 0) first_stamp_tst_us_ = sweep.reference_tst_us;
   int other = -1;
@@ -155,16 +164,19 @@ void LidarOdometry::refine_mounts(const Sweep& sweep, bool still, OdometryResult
   }
   if (other >= 0) other_lidar_ = other;
   const double elapsed_s = static_cast<double>(sweep.reference_tst_us - first_stamp_tst_us_) * 1e-6;
-  const bool still_with_both = still && other >= 0 && out.health != Health::kLost;
-  if (!mount_.add_sweep(still_with_both, elapsed_s, out.T_map_base, map_, other_edges_base_, other_planars_base_,
+  // A sweep the lead lidar registered with confidence (a missing IMU is no reason to doubt it).
+  constexpr std::uint32_t kDoubtful = kFlagFirstSweep | kFlagJump | kFlagHighResidual | kFlagNotConverged |
+                                      kFlagFewMatches | kFlagIncompleteScan;
+  const bool tracked = out.health != Health::kLost && (out.flags & kDoubtful) == 0;
+  if (!mount_.add_sweep(elapsed_s, tracked, out.T_map_base, map_, other_edges_base_, other_planars_base_,
                         params_.registration)) {
     return;
   }
-  if (mount_.result().state == MountRefinementState::kRefined && other_lidar_ >= 0) {
+  if (mount_.result().state == MountCalibrationState::kCalibrated && other_lidar_ >= 0) {
     auto& T = rig_.lidars[static_cast<std::size_t>(other_lidar_)].T_base_lidar;
     T = mount_.result().correction * T;
   }
-  out.flags |= kFlagMountRefined;
+  out.flags |= kFlagMountCalibrated;
 }
 
 void LidarOdometry::deskew_scan(const Sweep& sweep, const SweepMotion& motion, OdometryResult& out) {
@@ -174,13 +186,6 @@ void LidarOdometry::deskew_scan(const Sweep& sweep, const SweepMotion& motion, O
     out.deskewed.points.insert(out.deskewed.points.end(), deskew_scratch_.begin(), deskew_scratch_.end());
   }
   notify(Stage::kDeskew);
-}
-
-Eigen::Vector3d LidarOdometry::velocity_at(const Pose3d& T_map_base, TstUs stamp_tst_us) const {
-  const double dt_s = static_cast<double>(stamp_tst_us - last_stamp_tst_us_) * 1e-6;
-  if (!initialised_ || dt_s < 1e-3) return velocity_m_s_;
-  const Pose3d delta = last_T_map_base_.inverse() * T_map_base;
-  return delta.rotation().conjugate() * (delta.translation() / dt_s);
 }
 
 void LidarOdometry::judge(const Prior& prior, int enabled_lidars, OdometryResult& out) {
@@ -214,8 +219,8 @@ void LidarOdometry::judge(const Prior& prior, int enabled_lidars, OdometryResult
 void LidarOdometry::update_map(const Pose3d& T_map_base) {
   transform_all(T_map_base, edges_base_, edges_map_);
   transform_all(T_map_base, planars_base_, planars_map_);
-  map_.insert_edges(edges_map_);
-  map_.insert_planars(planars_map_);
+  map_.insert(FeatureKind::kEdge, edges_map_);
+  map_.insert(FeatureKind::kPlanar, planars_map_);
   map_.crop(T_map_base.translation());
 }
 
@@ -241,9 +246,10 @@ void LidarOdometry::process(const Sweep& sweep, OdometryResult& out) {
     prior = predict(sweep.reference_tst_us);
   } else {
     prior.T_map_base = initial_pose();
+    filter_.initialise(prior.T_map_base, sweep.reference_tst_us);
   }
   bool imu_used = false;
-  SweepMotion motion = motion_over(sweep, prior, velocity_m_s_, imu_used);
+  SweepMotion motion = motion_over(sweep, prior, filter_.velocity_base(), imu_used);
   if (!imu_used) out.flags |= kFlagNoImu;
   extract_features(sweep, out);
   deskew_features(sweep, motion);
@@ -256,23 +262,29 @@ void LidarOdometry::process(const Sweep& sweep, OdometryResult& out) {
     update_map(out.T_map_base);
     notify(Stage::kMapUpdate);
   } else {
-    out.registration = registration_.align(map_, edges_base_, planars_base_, prior.T_map_base);
+    out.registration = register_sweep(prior, prior.T_map_base);
     notify(Stage::kRegistration);
-    // The sweep was de-skewed with the last sweep's velocity. When the registration says this
-    // sweep moved differently (the operator sped up, slowed down, stepped), de-skew again with the
+    // The sweep was de-skewed with the predicted velocity. When the registration says this sweep
+    // moved differently (the operator sped up, slowed down, stepped), de-skew again with the
     // velocity it implies and refine from there: the skew of a 0.1 s rotation is velocity x 50 ms
     // at its ends, so 0.3 m/s of change (the threshold, odometry_params.hpp) is 15 mm.
-    const Eigen::Vector3d velocity = velocity_at(out.registration.T_map_base, sweep.reference_tst_us);
-    const Eigen::Vector3d predicted = prior.delta_rotation.conjugate() * velocity_m_s_;
+    const Eigen::Vector3d predicted = filter_.velocity_base();
+    MotionFilter tentative = filter_;
+    if (pose_finite(out.registration.T_map_base)) {
+      tentative.update(out.registration.T_map_base, scan_information(out.registration));
+    }
+    const Eigen::Vector3d velocity =
+        out.registration.T_map_base.rotation().conjugate() * tentative.velocity_map();
     if (params_.deskew && out.registration.converged && velocity.allFinite() &&
         (velocity - predicted).norm() > params_.redeskew_velocity_change_m_s) {
-      motion = motion_over(sweep, prior, prior.delta_rotation * velocity, imu_used);
+      motion = motion_over(sweep, prior, velocity, imu_used);
       deskew_features(sweep, motion);
-      out.registration = registration_.align(map_, edges_base_, planars_base_, out.registration.T_map_base);
+      out.registration = register_sweep(prior, out.registration.T_map_base);
       notify(Stage::kRegistration);
       out.redeskewed = true;
     }
     judge(prior, enabled, out);
+    if (out.health != Health::kLost) filter_.update(out.T_map_base, scan_information(out.registration));
     if (out.health == Health::kLost) {
       if (++lost_in_row_ >= params_.health.lost_sweeps_before_reset) {
         // A long lost stretch means the local map no longer matches what the lidars see (a door
@@ -297,22 +309,28 @@ void LidarOdometry::process(const Sweep& sweep, OdometryResult& out) {
     const double dt_s = static_cast<double>(sweep.reference_tst_us - last_stamp_tst_us_) * 1e-6;
     if (dt_s > 1e-3) {
       const Pose3d delta = last_T_map_base_.inverse() * out.T_map_base;
-      velocity_m_s_ = delta.rotation().conjugate() * (delta.translation() / dt_s);
       rate_rad_s_ = so3_log(delta.rotation()) / dt_s;
+      if (!imu_used) {
+        // The filter's velocity needs the accelerometer; without it the registration's
+        // displacement is the velocity (constant-velocity model), as sure as a walk's 0.1 s.
+        const Eigen::Vector3d v_map = out.T_map_base.rotation() * (delta.translation() / dt_s);
+        filter_.set_velocity(v_map, params_.motion.walk_accel_m_s2_sqrt_hz * std::sqrt(dt_s));
+      }
+      velocity_m_s_ = filter_.velocity_base();
       still = delta.translation().norm() < params_.health.still_translation_m &&
               so3_log(delta.rotation()).norm() < params_.health.still_rotation_rad;
       bias_.set_lidar_still(still);
     }
   }
-  refine_mounts(sweep, still, out);
+  calibrate_mount(sweep, out);
   if (bias_.standing_still()) out.flags |= kFlagStandingStill;
   initialised_ = true;
   last_stamp_tst_us_ = sweep.reference_tst_us;
   last_T_map_base_ = out.T_map_base;
   out.velocity_m_s = velocity_m_s_;
-  out.gyro_bias_rad_s = bias_.bias();
-  out.map_edges = map_.edge_count();
-  out.map_planars = map_.planar_count();
+  out.gyro_bias_rad_s = filter_.gyro_bias();
+  out.map_edges = map_.count(FeatureKind::kEdge);
+  out.map_planars = map_.count(FeatureKind::kPlanar);
 }
 
 const char* to_string(Health health) {
@@ -330,7 +348,7 @@ const char* to_string(Health health) {
 std::string describe_flags(std::uint32_t flags) {
   static constexpr const char* kNames[] = {"no_imu",    "lidar_missing", "incomplete_scan", "degenerate",
                                            "jump",      "few_matches",   "high_residual",   "not_converged",
-                                           "map_reset", "first_sweep",   "standing_still",  "mount_refined"};
+                                           "map_reset", "first_sweep",   "standing_still",  "mount_calibrated"};
   std::string s;
   for (std::size_t bit = 0; bit < std::size(kNames); ++bit) {
     if ((flags >> bit) & 1u) {

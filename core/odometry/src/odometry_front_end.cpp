@@ -36,7 +36,10 @@ void OdometryFrontEnd::add_imu(const ImuSample& sample) {
 bool OdometryFrontEnd::poll(OdometryResult& out) {
   Sweep sweep;
   while (assembler_.pop(sweep, finished_)) ready_.push_back(std::move(sweep));
-  if (ready_.empty()) return false;
+  if (ready_.empty()) {
+    if (finished_) odometry_.end_of_input();
+    return false;
+  }
   const Sweep& next = ready_.front();
   // A primary rotation cut to less than half a turn (the first or last of a recording, a long
   // packet loss) constrains the pose in only part of the view: registered on its own it can pull

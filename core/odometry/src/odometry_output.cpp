@@ -50,7 +50,9 @@ std::string sweep_json_line(std::uint64_t index, const OdometryResult& r) {
                        {"edge_matches", reg.edge_matches},       {"planar_matches", reg.planar_matches},
                        {"edge_rms_m", reg.edge_rms_m},           {"planar_rms_m", reg.planar_rms_m},
                        {"inlier_fraction", reg.inlier_fraction}, {"degenerate_directions", reg.degenerate_directions},
-                       {"min_eigenvalue", reg.eigenvalues(0)}};
+                       {"scan_sigma", {{"translation_m", reg.translation_sigma_m},
+                                       {"translation_min_m", reg.translation_sigma_min_m},
+                                       {"rotation_deg", reg.rotation_sigma_rad * 180.0 / 3.141592653589793}}}};
   j["velocity_m_s"] = vec3(r.velocity_m_s);
   j["gyro_bias_rad_s"] = vec3(r.gyro_bias_rad_s);
   j["map"] = {{"edges", r.map_edges}, {"planars", r.map_planars}};

@@ -69,6 +69,12 @@ struct Motion {
     const double in_ramp = 0.5 * (s - ramp_s / M_PI * std::sin(M_PI * s / ramp_s));
     return in_ramp + std::max(0.0, t_s - start_s - ramp_s);
   }
+  // d(ramp)/dt: the walk's acceleration along x is speed * ramp_rate.
+  double ramp_rate(double t_s) const {
+    const double s = t_s - start_s;
+    if (s <= 0 || s >= ramp_s) return 0;
+    return 0.5 * M_PI / ramp_s * std::sin(M_PI * s / ramp_s);
+  }
   Pose3d at(double t_s) const {
     const double s = ramp_integral(t_s);
     return Pose3d(so3_exp(Eigen::Vector3d(0, 0, yaw_rate * s)), Eigen::Vector3d(-3 + speed * s, 0, 0));
@@ -113,9 +119,8 @@ ImuSample imu_at(const Motion& m, double t_s, const Eigen::Vector3d& bias = Eige
   ImuSample s;
   s.tst_us = kT0 + static_cast<TstUs>(std::llround(t_s * 1e6));
   s.gyro_rad_s = Eigen::Vector3d(0, 0, m.yaw_rate * m.ramp(t_s)) + bias;
-  // Gravity only: the ramp's 1.6 m/s^2 peak matters to nothing here but the levelling at the start,
-  // which averages the still part.
-  s.accel_m_s2 = m.at(t_s).rotation().conjugate() * Eigen::Vector3d(0, 0, kGravity);
+  // Specific force: the walk's acceleration along world x (the ramp) minus gravity, in base.
+  s.accel_m_s2 = m.at(t_s).rotation().conjugate() * Eigen::Vector3d(m.speed * m.ramp_rate(t_s), 0, kGravity);
   return s;
 }
 
@@ -227,40 +232,50 @@ TEST(LidarOdometry, LearnsTheGyroBiasWhileStandingStill) {
   EXPECT_GE(still, 10);
 }
 
-TEST(LidarOdometry, RefinesTheTiltedLidarsMountAtTheFirstStand) {
-  // Two lidars as on the rig (horizontal, and tilted 25 deg), the tilted one mounted 4 mm / 0.2 deg
-  // off its nominal pose; 3 s standing, then the walk.
+TEST(LidarOdometry, CalibratesTheTiltedLidarsMountWhileWalking) {
+  // Two lidars as on the rig (horizontal, and tilted 25 deg), the tilted one mounted 8 mm / 0.3 deg
+  // off its nominal pose (the size of a real backpack's error); the walk starts after half a
+  // second, too short a stand for any stand-time calibration.
   config::RigConfig rig = one_lidar_rig();
   rig.lidars.resize(2);
   rig.lidars[1] = rig.lidars[0];
   rig.lidars[1].id = "lidar_t";
   rig.lidars[1].T_base_lidar = Pose3d::from_xyz_rpy({0.12, 0.0, -0.15}, 0.0, 25.0 * M_PI / 180.0, 0.0);
-  const Pose3d mount_error = Pose3d::from_xyz_rpy({0.004, -0.003, 0.002}, 0.0035, -0.002, 0.003);
+  const Pose3d mount_error = Pose3d::from_xyz_rpy({0.005, -0.004, 0.004}, 0.003, -0.003, 0.0035);
   const Pose3d true_mount = mount_error * rig.lidars[1].T_base_lidar;
   Motion m;
-  m.start_s = 3.0;
-  OdometryFrontEnd front(rig, {});
+  m.start_s = 0.5;
+  OdometryParams params;
+  // The room is 14 m long: an 8 s walk, so every second sweep is kept and a solve is tried every 2 s.
+  params.mount_calibration.keep_every_sweeps = 2;
+  params.mount_calibration.attempt_every_s = 2.0;
+  params.mount_calibration.give_up_s = 7.5;
+  OdometryFrontEnd front(rig, params);
   OdometryResult out;
   int next_imu = 0;
-  for (int k = 0; k < 40; ++k) {
+  for (int k = 0; k < 80; ++k) {
     for (; next_imu * 0.01 + 0.006 <= (k + 1) * 0.1; ++next_imu) front.add_imu(imu_at(m, next_imu * 0.01));
     front.add_scan(rotation(m, k * 0.1));
     front.add_scan(rotation(m, k * 0.1 + 0.037, true_mount, 1));
     while (front.poll(out)) {
     }
   }
-  const auto& refinement = front.odometry().mount_refinement();
-  ASSERT_EQ(refinement.state, MountRefinementState::kRefined);
+  const auto& calibration = front.odometry().mount_calibration();
+  ASSERT_EQ(calibration.state, MountCalibrationState::kCalibrated);
   const Pose3d residual = front.odometry().rig().lidars[1].T_base_lidar * true_mount.inverse();
-  // The refinement must at least halve the translation error and quarter the rotation error
-  // (measured: 5.4 mm / 0.29 deg -> 2.1 mm / 0.05 deg; what remains is the lead lidar's map, one
-  // pose's worth of 16 rings, against which the tilted lidar's planes are matched).
+  // The tilted lidar is matched against the lead lidar's map built at the lead lidar's poses, so
+  // what remains is of the order of the lead lidar's own pose error in this room (up to 5 mm,
+  // LidarOdometry.FollowsAWalkingAndTurningLidarWithinTheBudget), worst along z, which only the
+  // far floor observes here (measured 7.55 mm / 0.315 deg -> 2.2 mm / 0.005 deg). At least half of
+  // the translation error and nine tenths of the rotation error must go.
   EXPECT_LT(residual.translation().norm(), 0.5 * mount_error.translation().norm())
       << residual.translation().transpose();
-  EXPECT_LT(so3_log(residual.rotation()).norm(), 0.25 * so3_log(mount_error.rotation()).norm());
-  std::printf("mount error %.2f mm / %.3f deg, after refinement %.2f mm / %.4f deg\n",
+  EXPECT_LT(so3_log(residual.rotation()).norm(), 0.1 * so3_log(mount_error.rotation()).norm());
+  EXPECT_EQ(calibration.unobserved_directions, 0);
+  std::printf("mount error %.2f mm / %.3f deg, calibrated after %.1f s: %.2f mm / %.4f deg\n",
               mount_error.translation().norm() * 1e3, so3_log(mount_error.rotation()).norm() * 180 / M_PI,
-              residual.translation().norm() * 1e3, so3_log(residual.rotation()).norm() * 180 / M_PI);
+              calibration.elapsed_s, residual.translation().norm() * 1e3,
+              so3_log(residual.rotation()).norm() * 180 / M_PI);
 }
 
 TEST(LidarOdometry, SameInputSameOutput) {

@@ -15,7 +15,8 @@
 #include "armap/features/feature_extractor.hpp"
 #include "armap/odometry/gyro_bias_estimator.hpp"
 #include "armap/odometry/imu_buffer.hpp"
-#include "armap/odometry/lidar_mount_refinement.hpp"
+#include "armap/odometry/lidar_mount_calibration.hpp"
+#include "armap/odometry/motion_filter.hpp"
 #include "armap/odometry/odometry_params.hpp"
 #include "armap/odometry/odometry_result.hpp"
 #include "armap/odometry/sweep_assembler.hpp"
@@ -43,14 +44,17 @@ class LidarOdometry {
 
   // `sweep.scans` in their lidar frames, `sweep.scans[i].lidar_id` indexing rig().lidars.
   void process(const Sweep& sweep, OdometryResult& out);
+  // The input ended: a mount calibration still collecting decides on what it has (reported only;
+  // the poses already out keep the mounts they were made with).
+  void end_of_input();
 
   void set_observer(StageObserver* observer) { observer_ = observer; }
   const registration::FeatureMap& map() const { return map_; }
   const ImuBufferCounters& imu_counters() const { return imu_.counters(); }
   std::uint64_t gyro_bias_updates() const { return bias_.updates(); }
   const OdometryParams& params() const { return params_; }
-  // The mount refinement's outcome, and the lidar mounts in use (refined or nominal).
-  const MountRefinementResult& mount_refinement() const { return mount_.result(); }
+  // The mount calibration's outcome, and the lidar mounts in use (calibrated or nominal).
+  const MountCalibrationResult& mount_calibration() const { return mount_.result(); }
   const config::RigConfig& rig() const { return rig_; }
 
  private:
@@ -58,17 +62,19 @@ class LidarOdometry {
     Pose3d T_map_base;
     Eigen::Quaterniond delta_rotation = Eigen::Quaterniond::Identity();  // since the last sweep
     bool from_imu = false;
+    registration::PosePrior registration_prior;  // the filter's pose and its information
   };
-  Prior predict(TstUs reference_tst_us) const;
-  // velocity_last: of base, in base at the last stamp (rotated into this sweep's frame here).
-  SweepMotion motion_over(const Sweep& sweep, const Prior& prior, const Eigen::Vector3d& velocity_last,
+  Prior predict(TstUs reference_tst_us);
+  // The registration's pose with the filter's prior, and the scan's own information about it.
+  registration::RegistrationResult register_sweep(const Prior& prior, const Pose3d& initial);
+  Eigen::Matrix<double, 6, 6> scan_information(const registration::RegistrationResult& r) const;
+  // velocity_ref: of base, in base at the sweep's reference time.
+  SweepMotion motion_over(const Sweep& sweep, const Prior& prior, const Eigen::Vector3d& velocity_ref,
                           bool& imu_used) const;
   void extract_features(const Sweep& sweep, OdometryResult& out);
   void deskew_features(const Sweep& sweep, const SweepMotion& motion);
   void deskew_scan(const Sweep& sweep, const SweepMotion& motion, OdometryResult& out);
-  void refine_mounts(const Sweep& sweep, bool still, OdometryResult& out);
-  // Velocity of base (in base at stamp) if it were at T_map_base at stamp, from the last pose.
-  Eigen::Vector3d velocity_at(const Pose3d& T_map_base, TstUs stamp_tst_us) const;
+  void calibrate_mount(const Sweep& sweep, OdometryResult& out);
   void judge(const Prior& prior, int enabled_lidars, OdometryResult& out);
   void update_map(const Pose3d& T_map_base);
   void notify(Stage stage) {
@@ -82,8 +88,9 @@ class LidarOdometry {
   registration::FeatureMap map_;
   registration::ScanToMapRegistration registration_;
   ImuBuffer imu_;
-  GyroBiasEstimator bias_;
-  LidarMountRefinement mount_;
+  GyroBiasEstimator bias_;  // stillness (and the bias learnt at stops, reported beside the filter's)
+  MotionFilter filter_;
+  LidarMountCalibration mount_;
   int lead_lidar_ = 0;
   int other_lidar_ = -1;
   TstUs first_stamp_tst_us_ = 0;
@@ -101,7 +108,7 @@ class LidarOdometry {
   std::vector<LidarPoint> deskew_scratch_;
   std::vector<Eigen::Vector3f> edges_base_, planars_base_, scratch_;
   std::vector<Eigen::Vector3f> edges_map_, planars_map_;
-  std::vector<Eigen::Vector3f> other_edges_base_, other_planars_base_;  // during mount refinement
+  std::vector<Eigen::Vector3f> other_edges_base_, other_planars_base_;  // during mount calibration
 };
 
 }  // namespace armap::odometry

@@ -6,7 +6,8 @@
 
 #include "armap/features/feature_params.hpp"
 #include "armap/odometry/gyro_bias_estimator.hpp"
-#include "armap/odometry/lidar_mount_refinement.hpp"
+#include "armap/odometry/lidar_mount_calibration.hpp"
+#include "armap/odometry/motion_filter.hpp"
 #include "armap/registration/feature_map.hpp"
 #include "armap/registration/scan_to_map.hpp"
 
@@ -37,7 +38,8 @@ struct OdometryParams {
   registration::RegistrationParams registration;
   GyroBiasParams gyro_bias;
   HealthParams health;
-  MountRefinementParams mount_refinement;
+  MountCalibrationParams mount_calibration;
+  MotionFilterParams motion;
   bool use_imu = true;  // false: rotation prior and de-skew from the last sweep's motion only
   bool deskew = true;   // false: every point taken at the reference time (for the ablation)
   // De-skew and register a second time when the registered velocity differs from the one the

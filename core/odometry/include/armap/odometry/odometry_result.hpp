@@ -33,7 +33,7 @@ enum OdometryFlag : std::uint32_t {
   kFlagMapReset = 1u << 8,        // the local map was rebuilt after a lost stretch
   kFlagFirstSweep = 1u << 9,      // map started here
   kFlagStandingStill = 1u << 10,  // informational: the gyro bias is being refreshed
-  kFlagMountRefined = 1u << 11,   // informational: the other lidar's mount was refined (or given up) here
+  kFlagMountCalibrated = 1u << 11,  // informational: the other lidar's mount calibration was decided here
 };
 std::string describe_flags(std::uint32_t flags);  // "no_imu,degenerate" ("" if none)
 

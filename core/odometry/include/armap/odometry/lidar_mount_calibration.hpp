@@ -1,0 +1,86 @@
+// Calibrates the mounting of the other lidar against the lead (horizontal) one during the first
+// seconds of a walk, standing or walking.
+//
+// The rig file holds the lidars' nominal mounting; a real backpack is off by about a centimetre and a
+// few tenths of a degree. Two lidars that disagree by that much make the registration settle on a
+// compromise that shifts with the scene, and the walk drifts (docs/odometry.md, "Mounts"). While
+// calibrating, only the lead lidar registers and builds the map; every few sweeps the other lidar's
+// features are kept with the base pose the lead lidar gave them, and from time to time all kept
+// sweeps are registered against the lead lidar's map for one mount correction
+// (registration/mount_registration.hpp). Walking gives the sweeps different viewpoints, so the
+// correction does not need a stand. It is accepted once the two halves of the kept sweeps (odd and
+// even) give the same correction within the agreement bounds, in every direction the sweeps observe;
+// directions that stay unobserved keep the nominal mount and are reported.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "armap/core/pose.hpp"
+#include "armap/registration/feature_map.hpp"
+#include "armap/registration/mount_registration.hpp"
+#include "armap/registration/scan_to_map.hpp"
+
+namespace armap::odometry {
+
+struct MountCalibrationParams {
+  bool enabled = true;
+  double attempt_every_s = 5.0;  // a solve on the kept sweeps this often
+  double give_up_s = 40.0;       // not agreed by then: keep the nominal mount (refused)
+  int keep_every_sweeps = 3;     // one sweep in this many is kept
+  int keep_every_planar = 4;     // and one planar feature in this many of it (edges: all)
+  int min_kept_sweeps = 20;
+  // The odd and even halves must agree this well (README: "Mount calibration").
+  double agree_translation_m = 0.004;
+  double agree_rotation_rad = 0.0009;  // 0.05 deg
+  // Beyond these it is not a mounting tolerance but a wrong rig file or a failed estimate: refused.
+  double max_translation_m = 0.05;
+  double max_rotation_rad = 0.035;  // 2 deg
+  int max_iterations = 30;
+  // Features match only map surfaces this close: a mounting error moves a point by centimetres, and
+  // a feature whose surface the lead lidar has not mapped must not borrow a neighbouring one.
+  float max_correspondence_m = 0.3f;
+};
+
+enum class MountCalibrationState : std::uint8_t { kCollecting, kCalibrated, kRefused, kSkipped };
+const char* to_string(MountCalibrationState state);
+
+struct MountCalibrationResult {
+  MountCalibrationState state = MountCalibrationState::kCollecting;
+  Pose3d correction;       // new T_base_lidar = correction * nominal T_base_lidar (base frame)
+  Pose3d disagreement;     // between the two halves' corrections (the last attempt)
+  int unobserved_directions = 0;  // held at the nominal mount
+  int kept_sweeps = 0;
+  double elapsed_s = 0;    // lidar time from the first sweep to the decision
+  int attempts = 0;
+  double planar_rms_m = 0;
+};
+
+class LidarMountCalibration {
+ public:
+  explicit LidarMountCalibration(const MountCalibrationParams& params = {});
+
+  bool collecting() const { return result_.state == MountCalibrationState::kCollecting; }
+  // One sweep while collecting: its stamp (s since the first sweep), whether the lead lidar tracked
+  // it, the base pose, the lead lidar's map, and the other lidar's features in base through its
+  // nominal mount. Returns true when the calibration is decided with this sweep.
+  bool add_sweep(double elapsed_s, bool tracked, const Pose3d& T_map_base, const registration::FeatureMap& lead_map,
+                 const std::vector<Eigen::Vector3f>& other_edges_base,
+                 const std::vector<Eigen::Vector3f>& other_planars_base,
+                 const registration::RegistrationParams& registration_params);
+  // The walk ended before a decision: decide on what was kept, as at the deadline.
+  void end_of_input(const registration::FeatureMap& lead_map, const registration::RegistrationParams& params);
+  const MountCalibrationResult& result() const { return result_; }
+
+ private:
+  bool attempt(const registration::FeatureMap& lead_map, const registration::RegistrationParams& params, bool last);
+  void finish(MountCalibrationState state);
+
+  MountCalibrationParams params_;
+  std::vector<registration::MountObservation> kept_;
+  int sweeps_seen_ = 0;
+  double next_attempt_s_ = 0;
+  MountCalibrationResult result_;
+};
+
+}  // namespace armap::odometry
