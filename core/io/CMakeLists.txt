@@ -4,6 +4,7 @@ armap_library(armap_io
   SOURCES
     src/io_error.cpp
     src/file_handle.cpp
+    src/dropped_tail.cpp
     src/buffered_reader.cpp
     src/pcap_reader.cpp
     src/pcap_writer.cpp

@@ -57,6 +57,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     FUZZ_CHECK(reader.records() >= records.size());
     FUZZ_CHECK(consumed + reader.truncated_tail_bytes() == size);
+    FUZZ_CHECK(reader.tail().empty() || reader.tail().offset == consumed);
+    FUZZ_CHECK(reader.tail().zero_bytes <= reader.tail().bytes);
   } catch (const IoError&) {
     return 0;  // corruption reported with a reason: the expected outcome for most inputs
   }

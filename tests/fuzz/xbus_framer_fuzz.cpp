@@ -7,7 +7,10 @@
 //     offsets only increase without overlapping;
 //   - the accounting is exact: message bytes + garbage + truncated tail == stream bytes;
 //   - the result does not depend on how the stream was chunked: pushing it whole gives the same
-//     messages and counters, and so does XbusFileReader on the stream as a file.
+//     messages and counters, and so does XbusFileReader on the stream as a file, except that the
+//     file reader also drops a zero fill ending the file (and a message it cut) as the tail: its
+//     tail then starts after the last message, no later than the framer's, and its accounting is
+//     as exact.
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -108,6 +111,20 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   from_file.garbage = reader.garbage_bytes();
   from_file.bad_checksums = reader.bad_checksums();
   from_file.tail = reader.truncated_tail_bytes();
-  FUZZ_CHECK(same(chunked, from_file));
+  const armap::io::DroppedTail& tail = reader.tail();
+  FUZZ_CHECK(tail.bytes == from_file.tail);
+  FUZZ_CHECK(tail.empty() || tail.offset + tail.bytes == stream.size());
+  FUZZ_CHECK(tail.empty() || tail.offset >= next_free);
+  FUZZ_CHECK(tail.zero_bytes <= tail.bytes);
+  FUZZ_CHECK(from_file.tail >= chunked.tail);
+  FUZZ_CHECK(message_bytes + from_file.garbage + from_file.tail == stream.size());
+  if (stream.empty() || stream.back() != 0) {
+    FUZZ_CHECK(same(chunked, from_file));
+  } else {
+    Outcome same_counts = from_file;
+    same_counts.garbage = chunked.garbage;
+    same_counts.tail = chunked.tail;
+    FUZZ_CHECK(same(chunked, same_counts));
+  }
   return 0;
 }

@@ -85,6 +85,18 @@ LineStatus BufferedReader::next_line(std::string_view& line, std::size_t max_len
   }
 }
 
+bool BufferedReader::skip_line() {
+  for (;;) {
+    const void* nl = std::memchr(buf_.data() + pos_, '\n', end_ - pos_);
+    if (nl != nullptr) {
+      pos_ = static_cast<std::size_t>(static_cast<const std::uint8_t*>(nl) - buf_.data()) + 1;
+      return true;
+    }
+    pos_ = end_;
+    if (!fill()) return false;
+  }
+}
+
 void BufferedReader::seek(std::uint64_t offset) {
   file_.seek(offset);
   base_ = offset;

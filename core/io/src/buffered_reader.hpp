@@ -40,6 +40,8 @@ class BufferedReader {
   // Discards up to n bytes; returns how many there were.
   std::uint64_t skip(std::uint64_t n);
   LineStatus next_line(std::string_view& line, std::size_t max_len);
+  // Discards everything up to and including the next '\n', however far; false if none came.
+  bool skip_line();
   // Bytes consumed since the start of the file.
   std::uint64_t offset() const { return base_ + pos_; }
   void seek(std::uint64_t offset);

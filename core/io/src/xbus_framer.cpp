@@ -95,6 +95,7 @@ bool XbusFramer::next(XbusMessage& out) {
     out.stream_offset = base_ + p;
     ++messages_;
     head_ = p + total;
+    last_message_end_ = base_ + head_;
     return true;
   }
 }

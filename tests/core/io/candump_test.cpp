@@ -267,22 +267,65 @@ TEST(CandumpFile, MalformedLineInTheMiddleNamesFileAndLine) {
     r.next(rec);
     FAIL() << "no IoError";
   } catch (const IoError& e) {
-    EXPECT_EQ(std::string(e.what()), path + ":2: bad hex digit 'G' in CAN id");
+    EXPECT_EQ(std::string(e.what()), path +
+                                         ":2: bad hex digit 'G' in CAN id (line 3 is a valid frame again, so this "
+                                         "is damage in the middle, not a cut-off tail)");
   }
   EXPECT_FALSE(r.next(rec));  // stays at its end
 }
 
-TEST(CandumpFile, BinaryGarbageIsAClearError) {
+TEST(CandumpFile, BinaryGarbageWithFramesAfterItIsAClearError) {
   test::TempDir dir;
   const std::string path = dir.path("can.log");
-  test::write_file(path, std::vector<std::uint8_t>(5000, 0x41));
+  std::string text(5000, 'A');
+  text += "\n(1700000000.000001) can0 080#00\n";
+  test::write_text(path, text);
   CandumpReader r(path);
   CanLogRecord rec;
   try {
     r.next(rec);
     FAIL() << "no IoError";
   } catch (const IoError& e) {
-    EXPECT_EQ(std::string(e.what()), path + ":1: line longer than 1024 bytes (not a candump log?)");
+    EXPECT_EQ(std::string(e.what()), path +
+                                         ":1: line longer than 1024 bytes (not a candump log?) (line 2 is a valid "
+                                         "frame again, so this is damage in the middle, not a cut-off tail)");
+  }
+}
+
+// What a power loss leaves: the file's new size committed, its blocks never written (zeros), or
+// stale blocks (garbage). Either is the tail: dropped, measured, described.
+TEST(CandumpFile, ZeroAndGarbageTailsAreDroppedAndDescribed) {
+  test::TempDir dir;
+  const std::string path = dir.path("can.log");
+  const std::string lines =
+      "(1700000000.000001) can0 080#0011223344556677\n"
+      "(1700000000.010000) can0 081#0100000010270000\n";
+  const std::string cut = "(1700000000.020000) can0 09";
+  struct Case {
+    std::string tail;
+    std::string description;
+  };
+  std::mt19937_64 rng(11);
+  const auto noise = test::random_bytes(rng, 2000);
+  const std::vector<Case> cases = {
+      {std::string(1024, '\0'), "1,024 bytes after the last complete line dropped (zero-filled)"},
+      {std::string(65536, '\0'), "65,536 bytes after the last complete line dropped (zero-filled)"},
+      {cut + std::string(4096, '\0'),
+       "4,123 bytes after the last complete line dropped (an incomplete line, then 4,096 zero bytes)"},
+      {cut, "27 bytes after the last complete line dropped (an incomplete line)"},
+      {std::string(noise.begin(), noise.end()), "2,000 bytes after the last complete line dropped (garbage)"},
+      {"not a frame\n", "12 bytes after the last complete line dropped (garbage)"},
+  };
+  for (const Case& c : cases) {
+    test::write_text(path, lines + c.tail);
+    CandumpReader r(path);
+    CanLogRecord rec;
+    std::uint64_t n = 0;
+    while (r.next(rec)) ++n;
+    EXPECT_EQ(n, 2U) << c.description;
+    EXPECT_EQ(r.tail().offset, lines.size()) << c.description;
+    EXPECT_EQ(r.tail().bytes, c.tail.size()) << c.description;
+    EXPECT_EQ(describe(r.tail(), "line"), c.description);
   }
 }
 

@@ -391,15 +391,21 @@ TEST(PcapHostile, TruncatedTailIsReportedExactlyAtEveryCut) {
   }
 }
 
-TEST(PcapHostile, CaplenAboveSnaplenNamesRecordAndByte) {
+// An impossible record header with records after it is damage in the middle: an IoError naming
+// the record, its byte and where plausible records resume.
+TEST(PcapHostile, CaplenAboveSnaplenInTheMiddleNamesRecordByteAndResume) {
   TempDir dir;
   const std::string path = dir.path("lidar.pcap");
   PcapBytes f;
   f.header(kPcapMagicNano, 65535, 1);
   f.record(1, 0, 4, 4, 4);
   f.record(2, 0, 70000, 70000, 0);
+  f.record(3, 0, 4, 4, 4);
+  f.record(4, 0, 4, 4, 4);
   test::write_file(path, f.bytes);
-  EXPECT_EQ(error_of(path), path + ": record 2 at byte 44: caplen 70000 exceeds snaplen 65535");
+  EXPECT_EQ(error_of(path), path +
+                                ": record 2 at byte 44: caplen 70000 exceeds snaplen 65535; plausible records resume "
+                                "at byte 60, so the file is corrupt in the middle, not cut off");
 }
 
 TEST(PcapHostile, CaplenAbove256KiBEvenWithUnlimitedSnaplen) {
@@ -408,15 +414,18 @@ TEST(PcapHostile, CaplenAbove256KiBEvenWithUnlimitedSnaplen) {
   PcapBytes f;
   f.header(kPcapMagicNano, 0, 1);  // snaplen 0 = "unlimited" to libpcap
   f.record(1, 0, 262145, 262145, 0);
+  f.record(1, 0, 4, 4, 4);
+  f.record(1, 0, 4, 4, 4);
   test::write_file(path, f.bytes);
-  EXPECT_EQ(
-      error_of(path),
-      path +
-          ": record 1 at byte 24: caplen 262145 exceeds the 262144-byte maximum of any pcap (corrupt record header)");
+  EXPECT_EQ(error_of(path), path +
+                                ": record 1 at byte 24: caplen 262145 exceeds the 262144-byte maximum of any pcap "
+                                "(corrupt record header); plausible records resume at byte 40, so the file is corrupt "
+                                "in the middle, not cut off");
   // 0xFFFFFFFF: what a desynchronised header typically shows; must not try to allocate 4 GiB.
   PcapBytes g;
   g.header(kPcapMagicMicro, 0xFFFFFFFF, 1);
   g.record(1, 0, 0xFFFFFFFF, 0xFFFFFFFF, 0);
+  g.record(1, 0, 0, 0, 0);
   test::write_file(path, g.bytes);
   EXPECT_NE(error_of(path).find("caplen 4294967295 exceeds the 262144-byte maximum"), std::string::npos);
 }
@@ -427,6 +436,7 @@ TEST(PcapHostile, TimestampFractionOutOfRange) {
   PcapBytes f;
   f.header(kPcapMagicMicro, 65535, 1);
   f.record(1, 1'000'000, 0, 0, 0);
+  f.record(1, 0, 2, 2, 2);
   test::write_file(path, f.bytes);
   EXPECT_NE(error_of(path).find("record 1 at byte 24: timestamp fraction 1000000 out of range for a microsecond pcap"),
             std::string::npos);
@@ -435,6 +445,33 @@ TEST(PcapHostile, TimestampFractionOutOfRange) {
   g.record(1, 999'999'999, 0, 0, 0);  // the largest legal nanosecond fraction
   test::write_file(path, g.bytes);
   EXPECT_EQ(error_of(path), "");
+}
+
+// Bytes that are no record and no record after them: what a power loss can leave (stale blocks).
+TEST(PcapHostile, GarbageToTheEndIsTheTail) {
+  TempDir dir;
+  const std::string path = dir.path("lidar.pcap");
+  {
+    PcapWriter w(path);
+    w.write(1'700'000'000'000'000'000, frame_of(100, 1));
+    w.write(1'700'000'000'001'000'000, frame_of(100, 2));
+  }
+  auto bytes = test::read_file(path);
+  const std::size_t clean = bytes.size();
+  std::mt19937_64 rng(7);
+  const auto garbage = test::random_bytes(rng, 3000);
+  bytes.insert(bytes.end(), garbage.begin(), garbage.end());
+  test::write_file(path, bytes);
+  PcapReader r(path);
+  PcapRecord rec;
+  int n = 0;
+  while (r.next(rec)) ++n;
+  EXPECT_EQ(n, 2);
+  EXPECT_EQ(r.tail().offset, clean);
+  EXPECT_EQ(r.tail().bytes, 3000U);
+  EXPECT_TRUE(r.tail().garbage);
+  EXPECT_EQ(describe(r.tail(), "lidar.pcap", "record"),
+            "lidar.pcap: 3,000 bytes after the last complete record dropped (garbage)");
 }
 
 TEST(PcapHostile, ZeroFilledTailAfterPowerLossIsTheTail) {
@@ -454,6 +491,55 @@ TEST(PcapHostile, ZeroFilledTailAfterPowerLossIsTheTail) {
   while (r.next(rec)) ++n;
   EXPECT_EQ(n, 2);
   EXPECT_EQ(r.truncated_tail_bytes(), 8192U);
+  EXPECT_EQ(r.tail().zero_bytes, 8192U);
+  EXPECT_EQ(describe(r.tail(), "record"), "8,192 bytes after the last complete record dropped (zero-filled)");
+}
+
+// Cut inside a record and then extended with zeros: the record's own header is intact and the
+// zeros complete its body, but it runs into the fill, so it is the tail, not a record.
+TEST(PcapHostile, ARecordCutAndPaddedByTheZeroFillIsTheTail) {
+  TempDir dir;
+  const std::string path = dir.path("lidar.pcap");
+  {
+    PcapWriter w(path);
+    w.write(5, frame_of(100, 1));
+    w.write(6, frame_of(100, 2));
+  }
+  auto bytes = test::read_file(path);
+  const std::size_t second = 24 + 16 + 100;
+  bytes.resize(second + 16 + 40);  // 40 of the second record's 100 bytes made it
+  bytes.resize(bytes.size() + 4096, 0);
+  test::write_file(path, bytes);
+  PcapReader r(path);
+  PcapRecord rec;
+  int n = 0;
+  while (r.next(rec)) ++n;
+  EXPECT_EQ(n, 1);
+  EXPECT_EQ(r.tail().offset, second);
+  EXPECT_EQ(r.tail().bytes, 16U + 40U + 4096U);
+  EXPECT_EQ(r.tail().zero_bytes, 4096U);
+  EXPECT_FALSE(r.tail().garbage);
+  EXPECT_EQ(describe(r.tail(), "record"),
+            "4,152 bytes after the last complete record dropped (an incomplete record, then 4,096 zero bytes)");
+}
+
+// A last record that ends in zero bytes, with nothing after it, is a record.
+TEST(PcapHostile, ZerosEndingTheLastRecordAreData) {
+  TempDir dir;
+  const std::string path = dir.path("lidar.pcap");
+  std::vector<std::uint8_t> frame(50, 0);
+  frame[0] = 1;
+  {
+    PcapWriter w(path);
+    w.write(5, frame_of(10, 1));
+    w.write(6, frame);
+  }
+  PcapReader r(path);
+  PcapRecord rec;
+  int n = 0;
+  while (r.next(rec)) ++n;
+  EXPECT_EQ(n, 2);
+  EXPECT_TRUE(r.tail().empty());
 }
 
 TEST(PcapHostile, AnAllZeroRecordFollowedByDataIsARecord) {

@@ -2,20 +2,31 @@
 //
 // Written on plain file I/O rather than libpcap because a bundle cut off by a power loss must be
 // read up to its last complete record with the dropped tail counted exactly, and because hostile
-// input must end in an IoError, never a crash. Corruption in the middle (impossible lengths,
-// out-of-range timestamps) is an IoError naming the record number (1-based, as Wireshark counts)
-// and its byte offset; an incomplete last record is not an error: next() returns false and
-// truncated_tail_bytes() says how many bytes it held. A run of zero bytes to the end of the file
-// (what a power loss can leave on a journalling file system) is counted as tail too; the price is
-// that a genuine empty record stamped 1970-01-01 00:00:00 as the very last record would be as well.
+// input must end in an IoError, never a crash.
+//
+// The tail (dropped_tail.hpp): next() returns false and tail() says what was dropped when
+//   - the last record is incomplete (header or body cut short);
+//   - a run of zero bytes reaches the end of the file (what a power loss leaves on a journalling
+//     file system), including a record whose bytes run into that zero fill and that does not end
+//     at the end of the file: it was cut and padded. The price: a genuine empty record stamped
+//     1970-01-01 00:00:00, or a record ending in zero bytes, right before such a fill counts as
+//     tail too;
+//   - a record header is impossible (caplen beyond snaplen or 262144, timestamp fraction out of
+//     range) and no plausible chain of records starts anywhere after it: garbage to the end.
+// An impossible header with valid records after it is corruption in the middle: an IoError naming
+// the record number (1-based, as Wireshark counts), its byte offset and where records resume.
+// pcap has no record checksum, so a record cut short and then completed by garbage bytes reads as
+// a whole one; the decoders above reject its payload.
 #pragma once
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "armap/core/time.hpp"
+#include "armap/io/dropped_tail.hpp"
 
 namespace armap::io {
 
@@ -46,13 +57,22 @@ class PcapReader {
   bool byte_swapped() const { return swapped_; }
   std::uint32_t snaplen() const { return snaplen_; }
   std::uint64_t records() const { return records_; }
-  std::uint64_t truncated_tail_bytes() const { return truncated_tail_bytes_; }
+  std::uint64_t truncated_tail_bytes() const { return tail_.bytes; }
+  // What was dropped after the last complete record (empty until next() returned false).
+  const DroppedTail& tail() const { return tail_; }
   const std::string& path() const { return path_; }
 
  private:
   std::uint32_t field(const std::uint8_t* p) const;
   // True when everything from `offset` to the end of the file is zero (see next()).
   bool rest_is_zero(std::uint64_t offset);
+  // Ends the reading: everything from `offset` is the dropped tail.
+  bool end_with_tail(std::uint64_t offset, bool garbage);
+  // A header whose fields a real record could have (lengths, fraction, time near the last one).
+  bool plausible_header(const std::uint8_t* h) const;
+  // The first offset after `offset` where two plausible records follow each other (or one ends
+  // exactly at the end of the file), if any.
+  std::optional<std::uint64_t> find_resync(std::uint64_t offset);
 
   std::string path_;
   std::unique_ptr<detail::BufferedReader> in_;
@@ -63,7 +83,10 @@ class PcapReader {
   bool swapped_ = false;
   bool done_ = false;
   std::uint64_t records_ = 0;
-  std::uint64_t truncated_tail_bytes_ = 0;
+  std::uint64_t size_ = 0;        // file size at open
+  std::uint64_t zero_start_ = 0;  // where the run of zero bytes ending the file begins (size_ if none)
+  std::uint32_t last_sec_ = 0;    // seconds of the last record read
+  DroppedTail tail_;
 };
 
 }  // namespace armap::io

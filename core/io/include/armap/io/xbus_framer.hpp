@@ -39,6 +39,8 @@ class XbusFramer {
   std::uint64_t truncated_tail_bytes() const;
   // Bytes pushed so far.
   std::uint64_t stream_bytes() const { return base_ + buf_.size(); }
+  // Stream offset just past the last valid message (0 before the first).
+  std::uint64_t last_message_end() const { return last_message_end_; }
 
  private:
   void discard(std::size_t n);
@@ -53,6 +55,7 @@ class XbusFramer {
   bool finished_ = false;
   std::optional<std::uint64_t> tail_start_;  // stream offset where an incomplete message began
   std::uint64_t messages_ = 0;
+  std::uint64_t last_message_end_ = 0;
   std::uint64_t garbage_bytes_ = 0;
   std::uint64_t bad_checksums_ = 0;
 };
