@@ -18,7 +18,7 @@ std::string format_capture_line(const CaptureEvent& e) {
   return j.dump() + "\n";
 }
 
-CaptureEvent parse_capture_line(const std::string& line, std::size_t line_number) {
+CaptureEvent parse_capture_line(const std::string& line, std::size_t line_number, std::string* warning) {
   const std::string where = std::to_string(line_number) + ": ";
   nlohmann::json j;
   try {
@@ -45,14 +45,51 @@ CaptureEvent parse_capture_line(const std::string& line, std::size_t line_number
     if (!f.is_string()) throw CapturesLogError(where + "files: expected an array of strings");
     e.files.push_back(f.get<std::string>());
   }
-  if (!j.contains("status") || !j["status"].is_string() ||
-      !parse_capture_status(j["status"].get<std::string>(), e.status)) {
-    throw CapturesLogError(where + "status: expected one of ok, lens_failed, timeout");
+  if (!j.contains("status") || !j["status"].is_string()) {
+    throw CapturesLogError(where + "status: expected a string (ok, lens_failed, timeout or no_images)");
+  }
+  const std::string status = j["status"].get<std::string>();
+  if (!parse_capture_status(status, e.status)) {
+    e.status = CaptureStatus::kUnknown;
+    if (warning != nullptr) {
+      const nlohmann::json shown = status;
+      *warning = where + "capture " + std::to_string(e.capture_id) + ": status " +
+                 shown.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
+                 " is none of ok, lens_failed, timeout, no_images: read as a capture without usable images";
+    }
   }
   return e;
 }
 
-CapturesLog read_captures_log(const std::string& path) {
+bool has_usable_images(const CaptureEvent& event) {
+  return event.status == CaptureStatus::kOk || event.status == CaptureStatus::kLensFailed;
+}
+
+namespace {
+
+// Printable text on one line, cut short, is an incomplete line; anything else is garbage.
+bool is_garbage(std::string_view bytes) {
+  for (const char c : bytes) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 && c != '\t' && c != '\r') return true;
+  }
+  return false;
+}
+
+io::DroppedTail tail_from(const std::string& text, std::size_t offset) {
+  io::DroppedTail t;
+  t.offset = offset;
+  t.bytes = text.size() - offset;
+  std::size_t end = text.size();
+  while (end > offset && text[end - 1] == '\0') --end;
+  t.zero_bytes = text.size() - end;
+  t.garbage = is_garbage(std::string_view(text).substr(offset, end - offset));
+  return t;
+}
+
+}  // namespace
+
+CapturesLog read_captures_log(const std::string& path, bool stop_at_damage) {
   CapturesLog log;
   if (!std::filesystem::exists(path)) return log;
   std::ifstream in(path, std::ios::binary);
@@ -65,18 +102,39 @@ CapturesLog read_captures_log(const std::string& path) {
     const std::size_t nl = text.find('\n', pos);
     ++line_number;
     if (nl == std::string::npos) {
-      log.truncated_tail_bytes = text.size() - pos;
+      log.tail = tail_from(text, pos);
       break;
     }
     const std::string line = text.substr(pos, nl - pos);
+    const std::size_t line_start = pos;
     pos = nl + 1;
     if (line.empty()) continue;
+    std::string warning;
     try {
-      log.captures.push_back(parse_capture_line(line, line_number));
+      log.captures.push_back(parse_capture_line(line, line_number, &warning));
+      if (!warning.empty()) log.warnings.push_back(path + ":" + warning);
+      continue;
     } catch (const CapturesLogError& e) {
-      throw CapturesLogError(path + ":" + e.what());
+      // The tail if no capture line follows; damage in the middle otherwise.
+      std::size_t later_pos = pos, later = line_number;
+      for (std::size_t later_nl; (later_nl = text.find('\n', later_pos)) != std::string::npos; later_pos = later_nl + 1) {
+        ++later;
+        try {
+          parse_capture_line(text.substr(later_pos, later_nl - later_pos), later);
+        } catch (const CapturesLogError&) {
+          continue;
+        }
+        const std::string message = path + ":" + e.what() + " (line " + std::to_string(later) +
+                                    " is a valid capture again, so this is damage in the middle, not a cut-off tail)";
+        if (!stop_at_damage) throw CapturesLogError(message);
+        log.damage = message;
+        return log;
+      }
+      log.tail = tail_from(text, line_start);
+      break;
     }
   }
+  log.truncated_tail_bytes = log.tail.bytes;
   return log;
 }
 

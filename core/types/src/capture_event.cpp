@@ -10,12 +10,16 @@ const char* to_string(CaptureStatus status) {
       return "lens_failed";
     case CaptureStatus::kTimeout:
       return "timeout";
+    case CaptureStatus::kNoImages:
+      return "no_images";
+    case CaptureStatus::kUnknown:
+      return "unknown";
   }
   return "unknown";
 }
 
 bool parse_capture_status(const std::string& text, CaptureStatus& out) {
-  for (auto s : {CaptureStatus::kOk, CaptureStatus::kLensFailed, CaptureStatus::kTimeout}) {
+  for (auto s : {CaptureStatus::kOk, CaptureStatus::kLensFailed, CaptureStatus::kTimeout, CaptureStatus::kNoImages}) {
     if (text == to_string(s)) {
       out = s;
       return true;

@@ -174,6 +174,9 @@ void CaptureSequence::finish(HostNs now_mono_ns, CaptureStatus status, const std
     case CaptureStatus::kTimeout:
       ++stats_.timeouts;
       break;
+    case CaptureStatus::kNoImages:
+    case CaptureStatus::kUnknown:
+      break;  // not produced here: the camera either stores images or says which lens failed
   }
   if (fetch_.pending()) backend_.cancel();
   phase_ = CapturePhase::kResultReady;

@@ -292,7 +292,7 @@ ScanSimulationSummary run_scan_simulation(const ScanSimulationOptions& opt) {
     e.capture_id = requests[i].capture_id;
     e.tst_us = ts.cam_fired_tst_us[i];
     e.lens_mask = requests[i].lens_mask;
-    e.status = CaptureStatus::kOk;  // lens images are rendered by a later simulator stage
+    e.status = CaptureStatus::kNoImages;  // the shutter fired; lens images are not rendered (yet)
     writer.write_capture(e);
     ++sum.captures;
   }

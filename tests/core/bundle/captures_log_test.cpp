@@ -49,6 +49,7 @@ TEST(CapturesLog, MalformedLineNamesFileAndLine) {
     std::ofstream out(path, std::ios::binary);
     out << format_capture_line(event(1));
     out << "{\"capture_id\": -3, \"tst_us\": 5, \"lens_mask\": 15, \"files\": [], \"status\": \"ok\"}\n";
+    out << format_capture_line(event(3));  // a valid line after it: damage in the middle
   }
   try {
     read_captures_log(path);
@@ -56,12 +57,62 @@ TEST(CapturesLog, MalformedLineNamesFileAndLine) {
   } catch (const CapturesLogError& e) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find(path + ":2: capture_id"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("line 3 is a valid capture again"), std::string::npos) << msg;
   }
+  // Readers that need no capture keep what came before the damage.
+  const CapturesLog kept = read_captures_log(path, true);
+  EXPECT_EQ(kept.captures.size(), 1u);
+  EXPECT_NE(kept.damage.find(path + ":2: capture_id"), std::string::npos) << kept.damage;
   for (const char* bad : {"[1,2]", "{\"capture_id\":1}", "not json",
                           "{\"capture_id\":1,\"tst_us\":1,\"lens_mask\":300,\"files\":[],\"status\":\"ok\"}",
                           "{\"capture_id\":1,\"tst_us\":1,\"lens_mask\":1,\"files\":[3],\"status\":\"ok\"}",
-                          "{\"capture_id\":1,\"tst_us\":1,\"lens_mask\":1,\"files\":[],\"status\":\"great\"}"}) {
+                          "{\"capture_id\":1,\"tst_us\":1,\"lens_mask\":1,\"files\":[],\"status\":4}"}) {
     EXPECT_THROW(parse_capture_line(bad, 1), CapturesLogError) << bad;
+  }
+  fs::remove(path);
+}
+
+// capture-bundle.md: no_images is a status; any other is a capture without usable images, said
+// so, never a reason to refuse the log.
+TEST(CapturesLog, NoImagesAndUnknownStatusesAreRead) {
+  const std::string path = temp_file("status");
+  {
+    std::ofstream out(path, std::ios::binary);
+    CaptureEvent none = event(1);
+    none.files.clear();
+    none.status = CaptureStatus::kNoImages;
+    out << format_capture_line(none);
+    out << "{\"capture_id\":2,\"tst_us\":7,\"lens_mask\":15,\"files\":[\"camera/2/lens0.jpg\"],"
+           "\"status\":\"blurred\",\"extra\":1}\n";
+  }
+  const CapturesLog log = read_captures_log(path);
+  ASSERT_EQ(log.captures.size(), 2u);
+  EXPECT_EQ(log.captures[0].status, CaptureStatus::kNoImages);
+  EXPECT_NE(format_capture_line(log.captures[0]).find("\"status\":\"no_images\""), std::string::npos);
+  EXPECT_EQ(log.captures[1].status, CaptureStatus::kUnknown);
+  EXPECT_FALSE(has_usable_images(log.captures[0]));
+  EXPECT_FALSE(has_usable_images(log.captures[1]));
+  ASSERT_EQ(log.warnings.size(), 1u);
+  EXPECT_EQ(log.warnings[0], path +
+                                 ":2: capture 2: status \"blurred\" is none of ok, lens_failed, timeout, no_images: "
+                                 "read as a capture without usable images");
+  fs::remove(path);
+}
+
+TEST(CapturesLog, GarbageAndZeroTailsAreDropped) {
+  const std::string path = temp_file("tails");
+  const std::string good = format_capture_line(event(1)) + format_capture_line(event(2));
+  for (const std::string& tail : {std::string(1024, '\0'), std::string("{\"capture_id\":3,\"tst\x01\x02garbage\n\x7f")}) {
+    {
+      std::ofstream out(path, std::ios::binary);
+      out << good << tail;
+    }
+    const CapturesLog log = read_captures_log(path);
+    EXPECT_EQ(log.captures.size(), 2u);
+    EXPECT_EQ(log.tail.offset, good.size());
+    EXPECT_EQ(log.tail.bytes, tail.size());
+    EXPECT_EQ(log.truncated_tail_bytes, tail.size());
+    EXPECT_EQ(log.tail.garbage, tail[0] != '\0');
   }
   fs::remove(path);
 }

@@ -9,10 +9,12 @@
 
 namespace armap {
 
-enum class CaptureStatus : std::uint8_t { kOk, kLensFailed, kTimeout };
+// The statuses of capture-bundle.md; kUnknown is what a reader makes of any other (a capture
+// without usable images), never written.
+enum class CaptureStatus : std::uint8_t { kOk, kLensFailed, kTimeout, kNoImages, kUnknown };
 
 const char* to_string(CaptureStatus status);
-// Returns false (and leaves `out` alone) when `text` names no status.
+// Returns false (and leaves `out` alone) when `text` names none of the spec's statuses.
 bool parse_capture_status(const std::string& text, CaptureStatus& out);
 
 struct CaptureEvent {
