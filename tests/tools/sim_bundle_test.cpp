@@ -157,8 +157,10 @@ TEST(SimBundle, CheckerCatchesPlantedViolations) {
     fs::resize_file(d / armap::bundle::kCanLog, fs::file_size(d / armap::bundle::kCanLog) - 5);
     const CommandResult r = check(d.string());
     EXPECT_EQ(r.exit_code, 1) << r.output;
-    EXPECT_NE(r.output.find("can.log ends in an incomplete record"), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("bytes"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("can.log: "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("bytes after the last complete line dropped (an incomplete line) (the manifest says"),
+              std::string::npos)
+        << r.output;
   }
   {  // bytes appended after the session: the manifest no longer matches
     const fs::path d = copy_bundle(good, "grown");

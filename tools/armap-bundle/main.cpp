@@ -46,8 +46,11 @@ int run_recover(const std::string& dir, const std::string& rig_path) {
   const auto result = armap::bundle::recover_bundle(dir, options);
   std::printf("recovered %s\n", dir.c_str());
   for (const auto& t : result.tails) {
-    std::printf("  %-24s %10llu complete records, %llu bytes of incomplete tail left in place\n", t.file.c_str(),
-                static_cast<unsigned long long>(t.records), static_cast<unsigned long long>(t.truncated_tail_bytes));
+    std::printf("  %-24s %10llu complete records\n", t.file.c_str(), static_cast<unsigned long long>(t.records));
+  }
+  // The streams stay as they are (append-only): readers drop these tails again, and say so.
+  for (const auto& t : result.tails) {
+    if (!t.tail.empty()) std::printf("dropped: %s (left in the file)\n", t.describe().c_str());
   }
   return 0;
 }

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
+#include <utility>
 
 #include "armap/bundle/bundle_layout.hpp"
 #include "armap/bundle/captures_log.hpp"
@@ -90,32 +91,71 @@ struct BundleReader::Heads {
   HostNs last_imu_host_ns = 0;
 };
 
+std::string StreamTail::describe() const { return io::describe(tail, file, record_name); }
+
+void BundleReader::read_manifest_and_rig(const BundleOpenOptions& options) {
+  const fs::path path = fs::path(dir_) / kManifest;
+  const bool have_rig_file = !options.rig_path.empty();
+  std::error_code ec;
+  const bool present = fs::symlink_status(path, ec).type() != fs::file_type::not_found;
+  if (!present) {
+    if (!have_rig_file)
+      throw std::runtime_error(dir_ + ": no manifest.json to take the rig from; name one with --rig FILE");
+    warnings_.push_back(path.string() + " is missing; the rig comes from " + options.rig_path);
+  } else {
+    try {
+      manifest_ = read_manifest(path.string());
+    } catch (const std::exception& e) {
+      if (!have_rig_file) {
+        throw std::runtime_error(std::string(e.what()) +
+                                 "; name the rig with --rig FILE to read the streams without the manifest");
+      }
+      warnings_.push_back(std::string(e.what()) + "; manifest ignored, the rig comes from " + options.rig_path);
+    }
+  }
+  if (manifest_ && manifest_->format_version != kBundleFormatVersion) {
+    warnings_.push_back(path.string() + ": format_version " + std::to_string(manifest_->format_version) +
+                        " (this software writes " + std::to_string(kBundleFormatVersion) +
+                        "); the streams are read as the spec defines them");
+  }
+  if (have_rig_file) {
+    rig_ = config::load_rig_config(options.rig_path);
+  } else {
+    rig_ = config::parse_rig_config(manifest_->rig_yaml, path.string() + " (rig_yaml)");
+  }
+}
+
 BundleReader::BundleReader(const std::string& dir, const BundleOpenOptions& options)
-    : dir_(dir), heads_(std::make_unique<Heads>()) {
+    : dir_(dir), streams_(options.streams), heads_(std::make_unique<Heads>()) {
   const fs::path root(dir);
   if (!fs::is_directory(root)) throw std::runtime_error(dir + ": not a directory");
-  if (fs::exists(root / kManifest)) manifest_ = read_manifest((root / kManifest).string());
-  if (!options.rig_path.empty()) {
-    rig_ = config::load_rig_config(options.rig_path);
-  } else if (manifest_) {
-    rig_ = config::parse_rig_config(manifest_->rig_yaml, (root / kManifest).string() + " (rig_yaml)");
-  } else {
-    throw std::runtime_error(dir + ": no manifest.json to take the rig from; name one with --rig FILE");
+  read_manifest_and_rig(options);
+  if (streams_ & kImuStream) streams_ |= kCanStream;  // the IMU is placed by can.log's pulses
+  if (streams_ & kCapturesStream) {
+    const CapturesLog log = read_captures_log((root / kCapturesJsonl).string(), true);
+    captures_ = log.captures;
+    captures_tail_ = log.tail;
+    warnings_.insert(warnings_.end(), log.warnings.begin(), log.warnings.end());
+    if (!log.damage.empty()) {
+      warnings_.push_back(log.damage + "; the " + std::to_string(log.captures.size()) +
+                          " captures before it are kept, the rest ignored");
+    }
   }
-  const CapturesLog log = read_captures_log((root / kCapturesJsonl).string());
-  captures_ = log.captures;
-  captures_tail_bytes_ = log.truncated_tail_bytes;
-
-  for (const char* f : {kLidarPcap, kCanLog, kImuXbus}) {
-    if (!fs::exists(root / f)) throw std::runtime_error(dir + ": " + f + " is missing");
+  for (const auto& [bit, f] : {std::pair{kLidarStream, kLidarPcap}, {kCanStream, kCanLog}, {kImuStream, kImuXbus}}) {
+    if ((streams_ & bit) && !fs::exists(root / f)) throw std::runtime_error(dir + ": " + f + " is missing");
   }
   heads_->addresses = std::make_unique<LidarAddresses>(rig_);
-  heads_->pcap = std::make_unique<io::PcapReader>((root / kLidarPcap).string());
-  heads_->can = std::make_unique<io::CandumpReader>((root / kCanLog).string());
-  imu_path_ = (root / kImuXbus).string();
-  heads_->imu = std::make_unique<io::XbusFileReader>(imu_path_);
-  heads_->pulses = std::make_unique<PulseTimeline>((root / kCanLog).string(), rig_.time_server.ids.imu_pulse,
-                                                   rig_.time_server.imu_pulse_hz);
+  heads_->lidar_done = (streams_ & kLidarStream) == 0;
+  heads_->can_done = (streams_ & kCanStream) == 0;
+  heads_->imu_done = (streams_ & kImuStream) == 0;
+  if (streams_ & kLidarStream) heads_->pcap = std::make_unique<io::PcapReader>((root / kLidarPcap).string());
+  if (streams_ & kCanStream) heads_->can = std::make_unique<io::CandumpReader>((root / kCanLog).string());
+  if (streams_ & kImuStream) {
+    imu_path_ = (root / kImuXbus).string();
+    heads_->imu = std::make_unique<io::XbusFileReader>(imu_path_);
+    heads_->pulses = std::make_unique<PulseTimeline>((root / kCanLog).string(), rig_.time_server.ids.imu_pulse,
+                                                     rig_.time_server.imu_pulse_hz);
+  }
 }
 
 BundleReader::~BundleReader() = default;
@@ -226,15 +266,26 @@ bool BundleReader::next(BundleRecord& out) {
 
 std::vector<StreamTail> BundleReader::tails() const {
   const Heads& h = *heads_;
-  return {
-      {kLidarPcap, h.pcap->records(), h.pcap->truncated_tail_bytes()},
-      {kCanLog, h.can->records(), h.can->truncated_tail_bytes()},
-      {kImuXbus, h.imu->records(), h.imu->truncated_tail_bytes()},
-      {kCapturesJsonl, captures_.size(), captures_tail_bytes_},
+  std::vector<StreamTail> out;
+  auto add = [&](const char* file, std::uint64_t records, const io::DroppedTail& tail, const char* record_name) {
+    out.push_back({file, records, tail.bytes, tail, record_name});
   };
+  if (h.pcap) add(kLidarPcap, h.pcap->records(), h.pcap->tail(), "record");
+  if (h.can) add(kCanLog, h.can->records(), h.can->tail(), "line");
+  if (h.imu) add(kImuXbus, h.imu->records(), h.imu->tail(), "message");
+  if (streams_ & kCapturesStream) add(kCapturesJsonl, captures_.size(), captures_tail_, "line");
+  return out;
 }
 
-std::uint64_t BundleReader::imu_garbage_bytes() const { return heads_->imu->garbage_bytes(); }
-std::uint64_t BundleReader::imu_bad_checksums() const { return heads_->imu->bad_checksums(); }
+std::vector<std::string> BundleReader::dropped_tails() const {
+  std::vector<std::string> out;
+  for (const StreamTail& t : tails()) {
+    if (!t.tail.empty()) out.push_back(t.describe());
+  }
+  return out;
+}
+
+std::uint64_t BundleReader::imu_garbage_bytes() const { return heads_->imu ? heads_->imu->garbage_bytes() : 0; }
+std::uint64_t BundleReader::imu_bad_checksums() const { return heads_->imu ? heads_->imu->bad_checksums() : 0; }
 
 }  // namespace armap::bundle

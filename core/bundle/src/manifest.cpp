@@ -107,8 +107,10 @@ Manifest manifest_from_json(const nlohmann::json& j) {
 }
 
 Manifest read_manifest(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw ManifestError(path + ": is a directory, not a manifest file");
   std::ifstream in(path);
-  if (!in) throw ManifestError(path + ": cannot open");
+  if (!in) throw ManifestError(path + ": cannot open: " + std::strerror(errno));
   std::stringstream ss;
   ss << in.rdbuf();
   nlohmann::json j;

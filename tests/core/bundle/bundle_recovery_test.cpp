@@ -65,11 +65,12 @@ TEST(BundleRecovery, RewritesOnlyTheManifestWithWhatIsReallyThere) {
   const CheckReport after = check_bundle(dir.string());
   bool tail_warned = false;
   for (const auto& w : after.warnings())
-    tail_warned |= w.find("lidar.pcap ends in an incomplete record") != std::string::npos;
+    tail_warned |= w.find("lidar.pcap: 806 bytes after the last complete record dropped (an incomplete record)") !=
+                   std::string::npos;
   EXPECT_TRUE(tail_warned);
   for (const auto& e : after.errors()) {
     EXPECT_EQ(e.find("closing_state"), std::string::npos) << e;
-    EXPECT_EQ(e.find("incomplete record"), std::string::npos) << e;
+    EXPECT_EQ(e.find("dropped"), std::string::npos) << e;
   }
   EXPECT_THROW(recover_bundle(dir.string() + "/nope"), std::exception);
   fs::remove_all(dir);

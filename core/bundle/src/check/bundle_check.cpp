@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "armap/bundle/bundle_layout.hpp"
+#include "armap/io/dropped_tail.hpp"
 #include "check_context.hpp"
 
 namespace armap::bundle {
@@ -33,6 +34,21 @@ std::map<std::string, std::uint64_t> CheckReport::suppressed() const {
 namespace check {
 
 std::string fmt_count(std::uint64_t n) { return std::to_string(n); }
+
+CounterStep counter_step(std::uint64_t previous, std::uint64_t current, int bits) {
+  const std::uint64_t modulus_mask = bits >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << bits) - 1;
+  const std::uint64_t forward = (current - previous) & modulus_mask;
+  CounterStep step;
+  if (forward == 0) {
+    step.repeated = true;
+  } else if (forward > modulus_mask / 2) {
+    step.backwards = true;
+    step.back_by = (previous - current) & modulus_mask;
+  } else {
+    step.missing = forward - 1;
+  }
+  return step;
+}
 
 namespace {
 
@@ -64,9 +80,8 @@ void check_manifest_counts(CheckContext& ctx) {
 
 void check_tails(CheckContext& ctx) {
   for (const auto& [name, s] : ctx.streams) {
-    if (s.truncated_tail_bytes == 0) continue;
-    const std::string msg = name + " ends in an incomplete record: " + fmt_count(s.truncated_tail_bytes) +
-                            " bytes after the last complete one were dropped";
+    if (s.tail.empty()) continue;
+    const std::string msg = io::describe(s.tail, name, s.record_name);
     if (ctx.tails_allowed) {
       ctx.report.warning("tail", msg);
     } else {
@@ -97,19 +112,30 @@ CheckReport check_bundle(const std::string& dir, const CheckOptions& options) {
   }
   check::CheckContext ctx(dir, report);
   const fs::path root(dir);
-  if (fs::exists(root / kManifest)) {
+  // With --rig the manifest is not needed to read the streams (capture-bundle.md "Rules"): its
+  // problems are warnings then, errors otherwise.
+  const bool have_rig_file = !options.rig_path.empty();
+  auto manifest_problem = [&](const std::string& message) {
+    if (have_rig_file) {
+      report.warning("manifest", message + " (the rig comes from " + options.rig_path + ")");
+    } else {
+      report.error("manifest", message);
+    }
+  };
+  std::error_code ec;
+  if (fs::symlink_status(root / kManifest, ec).type() != fs::file_type::not_found) {
     try {
       ctx.manifest = read_manifest((root / kManifest).string());
     } catch (const std::exception& e) {
-      report.error("manifest", e.what());
+      manifest_problem(e.what());
     }
   } else {
-    report.error("manifest", dir + ": manifest.json is missing");
+    manifest_problem(dir + ": manifest.json is missing");
   }
   if (ctx.manifest) {
     if (ctx.manifest->format_version != kBundleFormatVersion) {
-      report.error("manifest", "manifest.json: format_version " + std::to_string(ctx.manifest->format_version) +
-                                   " (this software reads " + std::to_string(kBundleFormatVersion) + ")");
+      manifest_problem("manifest.json: format_version " + std::to_string(ctx.manifest->format_version) +
+                       " (this software reads " + std::to_string(kBundleFormatVersion) + ")");
     }
     report.figure("closing state", to_string(ctx.manifest->closing_state));
     report.figure("software", ctx.manifest->software_version);
@@ -119,9 +145,11 @@ CheckReport check_bundle(const std::string& dir, const CheckOptions& options) {
                    "(run `armap-bundle recover` or pass --allow-open)");
     }
     ctx.tails_allowed = ctx.manifest->closing_state != ClosingState::kClean;
+  } else {
+    ctx.tails_allowed = true;  // no manifest says the bundle was closed cleanly
   }
   try {
-    if (!options.rig_path.empty()) {
+    if (have_rig_file) {
       ctx.rig = config::load_rig_config(options.rig_path);
     } else if (ctx.manifest) {
       ctx.rig = config::parse_rig_config(ctx.manifest->rig_yaml, (root / kManifest).string() + " (rig_yaml)");

@@ -4,6 +4,7 @@
 #include <cstring>
 #include <exception>
 #include <map>
+#include <optional>
 #include <vector>
 
 #include "armap/bundle/bundle_layout.hpp"
@@ -48,20 +49,22 @@ void check_can_stream(CheckContext& ctx) {
       {ids.cam_trigger, {"HOST_CAM_TRIGGER", 2}}};
   std::map<std::uint32_t, std::uint64_t> per_id;
   StreamCount& count = ctx.streams[kCanLog];
-  CounterUnwrapper pulse_unwrap(32);
+  count.record_name = "line";
   bool have_pulse = false, have_pps = false, have_prev = false;
-  std::uint64_t first_pulse = 0, last_pulse = 0, pulse_gaps = 0, off_phase = 0, pps_gaps = 0;
+  std::uint32_t last_pulse_raw = 0;
+  std::uint64_t pulse_span = 0, pulse_gaps = 0, off_phase = 0, pps_gaps = 0;
   TstUs last_pps_tst = 0;
   HostNs last_pps_host = 0, prev_host = 0;
   std::uint64_t status_frames = 0, locked_frames = 0;
   std::map<std::uint8_t, HostNs> open_triggers;
   std::vector<PendingFired> pending_fired;
   std::uint64_t triggers = 0;
+  std::optional<io::CandumpReader> reader;
   try {
-    io::CandumpReader reader(ctx.path(kCanLog));
+    reader.emplace(ctx.path(kCanLog));
     io::CanLogRecord r;
     std::uint64_t line = 0;
-    while (reader.next(r)) {
+    while (reader->next(r)) {
       ++line;
       const std::string where = std::string(kCanLog) + " frame " + std::to_string(line) + ": ";
       if (!have_prev) ctx.can_first_host_ns = r.host_ns;
@@ -111,15 +114,29 @@ void check_can_stream(CheckContext& ctx) {
         }
         pending_fired.clear();
       } else if (r.can_id == ids.imu_pulse) {
-        const std::uint64_t seq = pulse_unwrap.unwrap(io::load_le32(r.data.data() + 0));
+        const std::uint32_t raw = io::load_le32(r.data.data() + 0);
         const std::uint32_t us = io::load_le32(r.data.data() + 4);
         if (us > 999999)
           ctx.report.error("can-us", where + "TS_IMU_PULSE µs since PPS " + std::to_string(us) + " > 999999");
         const auto period_us = static_cast<std::uint32_t>(kUsPerSecond / std::max(1, ctx.rig.time_server.imu_pulse_hz));
         if (us % period_us != 0) ++off_phase;
-        if (have_pulse && seq != last_pulse + 1) pulse_gaps += seq - last_pulse - 1;
-        if (!have_pulse) first_pulse = seq;
-        last_pulse = seq;
+        // rig.md: +1 per pulse. A repeat or a step back is no loss: it breaks the IMU pairing
+        // (which counts pulses forward from the first), so it is an error, not a wrap.
+        const CounterStep step = counter_step(last_pulse_raw, raw, 32);
+        if (!have_pulse) {
+          pulse_span = 1;
+        } else if (step.repeated) {
+          ctx.report.error("can-pulse-seq", where + "TS_IMU_PULSE sequence " + std::to_string(raw) +
+                                                " repeats (the time server counts +1 per pulse)");
+        } else if (step.backwards) {
+          ctx.report.error("can-pulse-seq", where + "TS_IMU_PULSE sequence goes back by " +
+                                                std::to_string(step.back_by) + ", from " +
+                                                std::to_string(last_pulse_raw) + " to " + std::to_string(raw));
+        } else {
+          pulse_gaps += step.missing;
+          pulse_span += step.missing + 1;
+        }
+        if (!have_pulse || !step.repeated) last_pulse_raw = raw;  // after a step back, count from there
         have_pulse = true;
         ++ctx.imu_pulses_logged;
       } else if (r.can_id == ids.cam_fired) {
@@ -142,18 +159,18 @@ void check_can_stream(CheckContext& ctx) {
         open_triggers[r.data[0]] = r.host_ns;
       }
     }
-    count.records = reader.records();
-    count.truncated_tail_bytes = reader.truncated_tail_bytes();
+    count.tail = reader->tail();
   } catch (const std::exception& e) {
     ctx.report.error("can-parse", e.what());
   }
+  if (reader) count.records = reader->records();  // those read before a parse error too
   for (const auto& [id, host] : open_triggers) {
     ctx.report.warning("can-trigger",
                        "HOST_CAM_TRIGGER for capture " + std::to_string(id) + " has no TS_CAM_FIRED answer");
   }
   if (!pending_fired.empty())
     ctx.report.warning("can-fired", "TS_CAM_FIRED frames with no TS_PPS in the log: their TST cannot be known");
-  if (have_pulse) ctx.imu_pulse_span = last_pulse - first_pulse + 1;
+  if (have_pulse) ctx.imu_pulse_span = pulse_span;
   if (pulse_gaps > 0)
     ctx.report.warning("can-loss", std::to_string(pulse_gaps) + " TS_IMU_PULSE frames missing (sequence gaps)");
   if (pps_gaps > 0) ctx.report.warning("can-loss", std::to_string(pps_gaps) + " TS_PPS frames missing");

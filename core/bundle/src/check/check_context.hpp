@@ -13,13 +13,15 @@
 #include "armap/bundle/manifest.hpp"
 #include "armap/config/rig_config.hpp"
 #include "armap/core/time.hpp"
+#include "armap/io/dropped_tail.hpp"
 
 namespace armap::bundle::check {
 
 struct StreamCount {
   std::uint64_t bytes = 0;
   std::uint64_t records = 0;
-  std::uint64_t truncated_tail_bytes = 0;
+  io::DroppedTail tail;                // what the reader dropped after the last complete record
+  const char* record_name = "record";  // "line", "message": for io::describe
 };
 
 struct CheckContext {
@@ -50,5 +52,15 @@ void check_captures(CheckContext& ctx);
 void check_ground_truth(CheckContext& ctx);
 
 std::string fmt_count(std::uint64_t n);
+
+// How a counter that should step by +1 moved (modulo 2^bits): the frames it says are missing, or
+// that it repeated or went back. Counters never go back, so a large step is a backward one.
+struct CounterStep {
+  std::uint64_t missing = 0;  // forward gap: values skipped
+  bool repeated = false;      // the same value again
+  bool backwards = false;     // behind the previous one
+  std::uint64_t back_by = 0;  // how far, when backwards
+};
+CounterStep counter_step(std::uint64_t previous, std::uint64_t current, int bits);
 
 }  // namespace armap::bundle::check

@@ -3,6 +3,7 @@
 // PacketCounter and SampleTimeFine that time-stamping depends on.
 #include <exception>
 #include <map>
+#include <optional>
 
 #include "armap/bundle/bundle_layout.hpp"
 #include "armap/io/byte_order.hpp"
@@ -38,13 +39,16 @@ bool data_ids(const std::vector<std::uint8_t>& payload, std::map<std::uint16_t, 
 
 void check_imu_stream(CheckContext& ctx) {
   StreamCount& count = ctx.streams[kImuXbus];
+  count.record_name = "message";
   std::map<std::uint8_t, std::uint64_t> per_mid;
-  std::uint64_t mtdata2 = 0, missing_fields = 0, counter_gaps = 0, errors_from_device = 0;
+  std::uint64_t mtdata2 = 0, missing_fields = 0, counter_gaps = 0, counter_repeats = 0, counter_backwards = 0,
+                errors_from_device = 0;
   bool have_counter = false;
   std::uint16_t last_counter = 0;
   std::uint64_t bad_checksums = 0, garbage = 0;
+  std::optional<io::XbusFileReader> opened;
   try {
-    io::XbusFileReader reader(ctx.path(kImuXbus));
+    io::XbusFileReader& reader = opened.emplace(ctx.path(kImuXbus));
     io::XbusMessage m;
     while (reader.next(m)) {
       ++per_mid[m.mid];
@@ -57,19 +61,24 @@ void check_imu_stream(CheckContext& ctx) {
         ++missing_fields;
         continue;
       }
-      if (have_counter && counter != static_cast<std::uint16_t>(last_counter + 1)) {
-        counter_gaps += static_cast<std::uint16_t>(counter - last_counter - 1);
+      // PacketCounter counts +1 per message sent; a repeat or a step back is no gap (it would read
+      // as a wrap of 65535 otherwise) but breaks the pairing with the pulses.
+      const CounterStep step = counter_step(last_counter, counter, 16);
+      if (have_counter) {
+        counter_gaps += step.missing;
+        counter_repeats += step.repeated ? 1 : 0;
+        counter_backwards += step.backwards ? 1 : 0;
       }
       have_counter = true;
-      last_counter = counter;
+      if (!step.repeated) last_counter = counter;
     }
-    count.records = reader.records();
-    count.truncated_tail_bytes = reader.truncated_tail_bytes();
+    count.tail = reader.tail();
     bad_checksums = reader.bad_checksums();
     garbage = reader.garbage_bytes();
   } catch (const std::exception& e) {
     ctx.report.error("imu-parse", e.what());
   }
+  if (opened) count.records = opened->records();
   ctx.imu_messages = mtdata2;
   ctx.report.figure("imu MTData2 messages", fmt_count(mtdata2));
   ctx.report.figure("imu bad checksums", fmt_count(bad_checksums));
@@ -83,6 +92,11 @@ void check_imu_stream(CheckContext& ctx) {
   }
   if (counter_gaps > 0)
     ctx.report.warning("imu-gaps", fmt_count(counter_gaps) + " MTData2 PacketCounter values skipped");
+  if (counter_repeats + counter_backwards > 0) {
+    ctx.report.error("imu-counter", fmt_count(counter_repeats) + " MTData2 PacketCounter values repeat and " +
+                                        fmt_count(counter_backwards) +
+                                        " go back (the MTi-3 counts +1 per message; the pairing with the pulses breaks)");
+  }
   if (errors_from_device > 0)
     ctx.report.warning("imu-error", fmt_count(errors_from_device) + " Error (0x42) messages from the device");
   // SendLatest: one message per pulse. A message lost on the line (bad checksum) still answered

@@ -3,6 +3,7 @@
 #include <array>
 #include <cstring>
 #include <exception>
+#include <optional>
 #include <vector>
 
 #include "armap/bundle/bundle_layout.hpp"
@@ -19,10 +20,50 @@ constexpr std::array<std::uint8_t, 8> kMsopMagic{0x55, 0xAA, 0x05, 0x0A, 0x5A, 0
 constexpr std::array<std::uint8_t, 8> kDifopMagic{0xA5, 0xFF, 0x00, 0x5A, 0x11, 0x11, 0x55, 0x55};
 constexpr std::size_t kPayloadBytes = 1248;
 
+// The MSOP packet counter (bytes 1242..1245, +1 per packet) over UDP: datagrams can be lost,
+// reordered or duplicated on the way, and the bundle keeps them as they came. `seen` remembers
+// which of the last 64 counter values arrived, so a late packet fills its gap (not a loss) and a
+// second copy is a duplicate (not a wrap of 2^32 - 1).
+struct PacketCounter {
+  bool have = false;
+  std::uint32_t highest = 0;
+  std::uint64_t seen = 0;  // bit k: highest - k arrived
+  std::uint64_t missing = 0, reordered = 0, duplicates = 0, resets = 0;
+
+  void observe(std::uint32_t index) {
+    if (!have) {
+      have = true;
+      highest = index;
+      seen = 1;
+      return;
+    }
+    const CounterStep step = counter_step(highest, index, 32);
+    if (step.repeated) {
+      ++duplicates;
+    } else if (!step.backwards) {
+      seen = step.missing + 1 >= 64 ? 1 : (seen << (step.missing + 1)) | 1;
+      missing += step.missing;
+      highest = index;
+    } else if (step.back_by < 64) {
+      const std::uint64_t bit = std::uint64_t{1} << step.back_by;
+      if (seen & bit) {
+        ++duplicates;
+      } else {
+        seen |= bit;
+        ++reordered;
+        --missing;  // it was counted missing when a later one came first
+      }
+    } else {
+      ++resets;  // a jump back this far is a restart of the lidar, not a late datagram
+      highest = index;
+      seen = 1;
+    }
+  }
+};
+
 struct PerLidar {
-  std::uint64_t msop = 0, difop = 0, index_gaps = 0, bad_blocks = 0;
-  bool have_index = false;
-  std::uint32_t last_index = 0;
+  std::uint64_t msop = 0, difop = 0, bad_blocks = 0;
+  PacketCounter counter;
   HostNs last_difop_host = 0;
   bool have_difop = false;
   HostNs max_difop_gap_ns = 0;
@@ -64,8 +105,9 @@ void check_lidar_stream(CheckContext& ctx) {
   std::uint64_t foreign = 0;
   bool have_prev = false;
   HostNs prev = 0;
+  std::optional<io::PcapReader> opened;
   try {
-    io::PcapReader reader(ctx.path(kLidarPcap));
+    io::PcapReader& reader = opened.emplace(ctx.path(kLidarPcap));
     if (!reader.nanosecond())
       ctx.report.error("pcap-format", "lidar.pcap has microsecond timestamps; the bundle format uses nanoseconds");
     if (reader.linktype() != 1)
@@ -130,10 +172,7 @@ void check_lidar_stream(CheckContext& ctx) {
           const int az = io::load_be16(p.data() + at + 2);
           if (p[at] != 0xFF || p[at + 1] != 0xEE || az > 35999) ++L.bad_blocks;
         }
-        const std::uint32_t idx = io::load_be32(p.data() + 1242);
-        if (L.have_index && idx != L.last_index + 1) L.index_gaps += idx - L.last_index - 1;
-        L.have_index = true;
-        L.last_index = idx;
+        L.counter.observe(io::load_be32(p.data() + 1242));
         TstUs t = 0;
         int year = 0;
         if (!header_time(p, 20, t, year)) {
@@ -145,11 +184,11 @@ void check_lidar_stream(CheckContext& ctx) {
         ++L.msop;
       }
     }
-    count.records = reader.records();
-    count.truncated_tail_bytes = reader.truncated_tail_bytes();
+    count.tail = reader.tail();
   } catch (const std::exception& e) {
     ctx.report.error("pcap-parse", e.what());
   }
+  if (opened) count.records = opened->records();  // those read before a parse error too
   const double span_s = static_cast<double>(ctx.lidar_last_host_ns - ctx.lidar_first_host_ns) * 1e-9;
   ctx.report.figure("pcap records", fmt_count(count.records));
   for (std::size_t i = 0; i < lidars.size(); ++i) {
@@ -167,8 +206,15 @@ void check_lidar_stream(CheckContext& ctx) {
     if (L.bad_blocks > 0)
       ctx.report.error("msop",
                        id + ": " + fmt_count(L.bad_blocks) + " data blocks without FF EE flag or with azimuth > 35999");
-    if (L.index_gaps > 0)
-      ctx.report.warning("lidar-loss", id + ": " + fmt_count(L.index_gaps) + " MSOP packets missing (index gaps)");
+    const PacketCounter& k = L.counter;
+    if (k.missing > 0)
+      ctx.report.warning("lidar-loss", id + ": " + fmt_count(k.missing) + " MSOP packets missing (counter gaps)");
+    if (k.reordered > 0)
+      ctx.report.warning("lidar-order", id + ": " + fmt_count(k.reordered) + " MSOP packets arrived out of order");
+    if (k.duplicates > 0)
+      ctx.report.warning("lidar-duplicate", id + ": " + fmt_count(k.duplicates) + " MSOP packets arrived twice");
+    if (k.resets > 0)
+      ctx.report.warning("lidar-reset", id + ": the MSOP packet counter restarted " + fmt_count(k.resets) + " times");
     if (L.have_difop && L.max_difop_gap_ns > 250'000'000)
       ctx.report.warning("difop-gap", id + ": DIFOP gap above 250 ms (sent every 100 ms)");
     if (L.unsynced > 0)
