@@ -8,6 +8,7 @@ armap_library(armap_drivers_robosense
     src/lidar_datagram.cpp
     src/msop_decoder.cpp
     src/msop_packet.cpp
+    src/msop_reorder.cpp
     src/rs16_calibration.cpp
     src/rs16_stream.cpp
     src/rs_timestamp.cpp

@@ -46,6 +46,9 @@ inline void copy_lidar_stats(const robosense::Rs16Stream& stream, LidarInputStat
   l.difop_accepted = c.difop_accepted;
   l.difop_rejected = c.difop_rejected_total();
   l.lost_packets = c.lost_packets;
+  l.reordered_packets = c.reordered_packets;
+  l.duplicate_packets = c.duplicate_packets;
+  l.late_packets = c.late_packets;
   l.nominal_angle_packets = c.nominal_angle_packets;
   l.dropped_scans = stream.dropped_scans();
   l.using_nominal_angles = stream.using_nominal_angles();

@@ -63,6 +63,7 @@ void PcapScanReader::take_scans(HostNs host_ns) {
 void PcapScanReader::refresh_stats() {
   detail::copy_lidar_stats(*stream_, stats_.lidar);
   stats_.truncated_tail_bytes = pcap_.truncated_tail_bytes();
+  stats_.tail = pcap_.tail();
 }
 
 bool PcapScanReader::next(SensorEvent& out) {

@@ -51,6 +51,21 @@ MsopCheck Rs16Stream::on_msop(std::span<const std::uint8_t> payload) {
     }
     decoder_.set_calibration(nominal_calibration(0.005));
   }
+  ++counters_.msop_accepted;
+  reorder_.push(packet);
+  drain_reorder();
+  return check;
+}
+
+void Rs16Stream::drain_reorder() {
+  while (const MsopPacket* p = reorder_.next()) assemble(*p);
+  const MsopReorderBuffer::Counters& r = reorder_.counters();
+  counters_.reordered_packets = r.reordered;
+  counters_.duplicate_packets = r.duplicates;
+  counters_.late_packets = r.late;
+}
+
+void Rs16Stream::assemble(const MsopPacket& packet) {
   const double packet_us = decoder_.block_duration_ns() * kBlocksPerPacket / 1000.0;
   const SequenceStep step = sequence_.observe(packet.header.sequence, packet.header.tst_us, packet_us);
   counters_.lost_packets += step.lost;
@@ -58,9 +73,7 @@ MsopCheck Rs16Stream::on_msop(std::span<const std::uint8_t> payload) {
   last_header_year_ = packet.header.year;
   const bool nominal = decoder_.calibration().source == AngleSource::kNominal;
   counters_.nominal_angle_packets += nominal ? 1 : 0;
-  ++counters_.msop_accepted;
   assembler_.push(decoder_, packet, PacketContext{step.lost, step.reset, nominal});
-  return check;
 }
 
 DifopCheck Rs16Stream::on_difop(std::span<const std::uint8_t> payload) {
@@ -74,7 +87,10 @@ DifopCheck Rs16Stream::on_difop(std::span<const std::uint8_t> payload) {
   return_mode_mismatch_ = return_mode_mismatch_ || d.return_mode != lidar_.return_mode;
   port_mismatch_ = port_mismatch_ || d.msop_port != lidar_.msop_port || d.difop_port != lidar_.difop_port;
   if (d.return_mode != decoder_.config().return_mode) {
-    // The packet layout changes: never mix the two in one scan.
+    // The packet layout changes: never mix the two in one scan. Held packets go first, decoded
+    // in the layout they were sent with.
+    reorder_.flush();
+    drain_reorder();
     assembler_.finish();
     sequence_.reset();
     decoder_.set_return_mode(d.return_mode);
@@ -93,7 +109,11 @@ DifopCheck Rs16Stream::on_difop(std::span<const std::uint8_t> payload) {
   return check;
 }
 
-void Rs16Stream::finish() { assembler_.finish(); }
+void Rs16Stream::finish() {
+  reorder_.flush();
+  drain_reorder();
+  assembler_.finish();
+}
 
 bool Rs16Stream::take_scan(Scan& out, ScanInfo* info) {
   if (!assembler_.take(out, info)) return false;

@@ -107,8 +107,9 @@ TEST(Rs16Stream, CounterGapsAreLossAndResetsAreBreaks) {
   ASSERT_TRUE(s.on_msop(msop(100, 2026, 0, 0)).ok());
   ASSERT_TRUE(s.on_msop(msop(101, 2026, 480, 2)).ok());   // packets 1.33 ms apart, rounded up to ms
   ASSERT_TRUE(s.on_msop(msop(105, 2026, 2400, 8)).ok());  // 102..104 lost
-  EXPECT_EQ(s.counters().lost_packets, 3u);
-  ASSERT_TRUE(s.on_msop(msop(7, 2026, 2880, 10)).ok());  // counter reset (reboot)
+  // 105 waits in the reorder window for 102..104 (msop_reorder.hpp): no loss counted yet.
+  EXPECT_EQ(s.counters().lost_packets, 0u);
+  ASSERT_TRUE(s.on_msop(msop(7, 2026, 2880, 10)).ok());  // counter reset (reboot): 105 goes on, loss counted
   EXPECT_EQ(s.counters().sequence_resets, 1u);
   EXPECT_EQ(s.counters().lost_packets, 3u);
   Scan scan;

@@ -57,6 +57,7 @@ struct LidarInputStats {
   std::uint64_t scans_complete = 0, scans_incomplete = 0, points = 0;
   std::uint64_t msop_accepted = 0, msop_rejected = 0, difop_accepted = 0, difop_rejected = 0;
   std::uint64_t lost_packets = 0, nominal_angle_packets = 0, dropped_scans = 0;
+  std::uint64_t reordered_packets = 0, duplicate_packets = 0, late_packets = 0;  // Rs16Counters
   bool using_nominal_angles = false;
 };
 
@@ -101,6 +102,12 @@ class BundleSensorReader {
   const BundleInputStats& stats() const { return stats_; }
   // 0..1: bytes of lidar.pcap consumed (approximated from the datagrams read) over its size.
   double progress() const;
+  // What each stream dropped at its tail, described ("can.log: 65,536 bytes after the last
+  // complete line dropped (zero-filled)"); complete once next() returned false.
+  std::vector<std::string> dropped_tails() const { return reader_.dropped_tails(); }
+  std::vector<bundle::StreamTail> tails() const { return reader_.tails(); }
+  // What the bundle reader tolerated (manifest under --rig, capture log), one sentence each.
+  const std::vector<std::string>& warnings() const { return reader_.warnings(); }
 
  private:
   void on_lidar(const bundle::BundleRecord& r);

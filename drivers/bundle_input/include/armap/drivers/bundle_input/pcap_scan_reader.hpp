@@ -36,7 +36,8 @@ struct PcapScanStats {
   std::uint64_t frames = 0;           // pcap records read
   std::uint64_t not_udp = 0;          // records that are not one whole IPv4/UDP datagram
   std::uint64_t other_datagrams = 0;  // UDP on neither of the lidar's ports
-  std::uint64_t truncated_tail_bytes = 0;
+  std::uint64_t truncated_tail_bytes = 0;  // tail.bytes
+  io::DroppedTail tail;                    // what the pcap reader dropped after its last record
 };
 
 class PcapScanReader {

@@ -7,7 +7,9 @@
 // ScanInfo::nominal_angle_packets per scan) and using_nominal_angles() is true: a warning the
 // caller must surface, because nominal angles are off by up to 0.03 deg per laser (sensors.md §1.4).
 // The DIFOP's return mode and speed win over the rig's (they describe the packets actually sent);
-// disagreement is flagged.
+// disagreement is flagged. Accepted MSOP packets pass an MsopReorderBuffer (msop_reorder.hpp) on
+// their way to loss counting and assembly: a reordered pair is put back in counter order, a
+// duplicate is dropped, a packet too late to be put back is dropped and stays counted as lost.
 //
 // No I/O, no threads; after warm-up on_msop() allocates nothing if the caller recycles scans
 // through take_scan().
@@ -22,6 +24,7 @@
 #include "armap/drivers/robosense/difop_packet.hpp"
 #include "armap/drivers/robosense/lidar_clock_status.hpp"
 #include "armap/drivers/robosense/msop_decoder.hpp"
+#include "armap/drivers/robosense/msop_reorder.hpp"
 #include "armap/drivers/robosense/scan_assembler.hpp"
 #include "armap/drivers/robosense/sequence_tracker.hpp"
 
@@ -35,7 +38,10 @@ struct Rs16StreamOptions {
 struct Rs16Counters {
   std::uint64_t msop_accepted = 0;
   std::array<std::uint64_t, kMsopStatusCount> msop_rejected{};  // by MsopStatus
-  std::uint64_t lost_packets = 0;                               // from counter gaps
+  std::uint64_t lost_packets = 0;                               // from counter gaps (late ones included)
+  std::uint64_t reordered_packets = 0;                          // put back in counter order
+  std::uint64_t duplicate_packets = 0;                          // arrived twice; the copy dropped
+  std::uint64_t late_packets = 0;                               // too late to put back: dropped, lost
   std::uint64_t sequence_resets = 0;
   std::uint64_t nominal_angle_packets = 0;
   std::uint64_t difop_accepted = 0;
@@ -73,10 +79,15 @@ class Rs16Stream {
 
  private:
   Rs16Calibration nominal_calibration(double distance_lsb_m) const;
+  // Loss counting and assembly of one packet in counter order.
+  void assemble(const MsopPacket& packet);
+  // Every packet the reorder buffer lets go now.
+  void drain_reorder();
 
   config::LidarConfig lidar_;
   Rs16StreamOptions options_;
   MsopDecoder decoder_;
+  MsopReorderBuffer reorder_;
   ScanAssembler assembler_;
   SequenceTracker sequence_;
   Rs16Counters counters_;
