@@ -7,5 +7,6 @@ armap_library(armap_config
     src/rig_config_emitter.cpp
     src/scalar_text.cpp
     src/yaml_reader.cpp
+    src/utf8_text.cpp
   DEPS armap_core
   PRIVATE_DEPS yaml-cpp)

@@ -13,6 +13,7 @@
 
 #include "armap/config/rig_config.hpp"
 #include "scalar_text.hpp"
+#include "utf8_text.hpp"
 #include "yaml_reader.hpp"
 
 namespace armap::config {
@@ -50,9 +51,22 @@ struct LoadState {
 
 std::string quoted(const std::string& text) { return "\"" + text + "\""; }
 
-// Sensor ids name coordinate frames everywhere downstream, so they are unique rig-wide.
+// Sensor ids name coordinate frames and output files (armap-decode writes <id>_NNNNNN.pcd), so
+// they are unique rig-wide and made of characters that are safe in a file name and a frame name.
+constexpr std::size_t kMaxIdLength = 32;
+
+bool is_safe_id(const std::string& id) {
+  auto letter = [](char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); };
+  if (id.empty() || id.size() > kMaxIdLength || !letter(id[0])) return false;
+  return std::all_of(id.begin(), id.end(),
+                     [&](char c) { return letter(c) || (c >= '0' && c <= '9') || c == '_' || c == '-'; });
+}
+
 std::string read_sensor_id(const NodeReader& node, LoadState& state) {
   const std::string id = node.as_string();
+  node.expect(is_safe_id(id),
+              "an id of ASCII letters, digits, '_' and '-', starting with a letter, at most 32 characters "
+              "(ids name frames and output files)");
   state.sensor_ids.claim(node, quoted(id));
   return id;
 }
@@ -82,6 +96,17 @@ std::string read_ipv4(const NodeReader& node) {
   if (!node.present()) return {};
   if (!node.node().IsScalar() || !is_dotted_quad(node.node().Scalar())) node.fail(kExpected);
   return node.node().Scalar();
+}
+
+// The lidar sends from its address to the host's: both are one machine each, so neither may be
+// 0.x.x.x ("this host", what a bind to any address uses), broadcast, multicast or reserved.
+std::string read_host_ipv4(const NodeReader& node) {
+  const std::string ip = read_ipv4(node);
+  if (ip.empty()) return ip;
+  const int first = std::stoi(ip.substr(0, ip.find('.')));
+  node.expect(first != 0 && first < 224,
+              "the unicast address of one machine (not 0.x.x.x, broadcast, multicast 224-239 or reserved 240-255)");
+  return ip;
 }
 
 std::uint16_t read_udp_port(const NodeReader& node) { return static_cast<std::uint16_t>(node.as_int(1, 65535)); }
@@ -116,8 +141,11 @@ LidarConfig read_lidar(const NodeReader& node, LoadState& state) {
     c.rpm = static_cast<int>(m.required("rpm").as_int_in({300, 600, 1200}));  // the RS-16's motor speeds
     c.return_mode = return_mode_from_string(m.required("return_mode").as_one_of({"strongest", "last", "dual"}))
                         .value_or(ReturnMode::kStrongest);
-    c.lidar_ip = read_ipv4(m.required("lidar_ip"));
-    c.host_ip = read_ipv4(m.required("host_ip"));
+    c.lidar_ip = read_host_ipv4(m.required("lidar_ip"));
+    const NodeReader host_ip = m.required("host_ip");
+    c.host_ip = read_host_ipv4(host_ip);
+    // A datagram from the host to itself would pass for the lidar's.
+    host_ip.expect(c.host_ip != c.lidar_ip, "an address other than lidar_ip (" + c.lidar_ip + ")");
 
     const NodeReader msop = m.required("msop_port");
     c.msop_port = read_udp_port(msop);
@@ -336,6 +364,11 @@ RigConfig read_rig(const NodeReader& root) {
 }  // namespace
 
 RigConfig parse_rig_config(const std::string& yaml_text, const std::string& source_name) {
+  if (const auto bad = detail::first_invalid_utf8(yaml_text)) {
+    throw RigConfigError(source_name + ":" + std::to_string(bad->line) + ": not UTF-8: byte " +
+                         detail::format_hex(bad->byte, 2) + " at column " + std::to_string(bad->column) +
+                         " (YAML files are UTF-8; save the rig file as UTF-8)");
+  }
   detail::ReadContext context(source_name);
   const YAML::Node document = detail::parse_document(yaml_text, context);
   const int line = document.IsNull() ? 1 : std::max(document.Mark().line, 0) + 1;

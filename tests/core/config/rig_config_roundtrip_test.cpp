@@ -183,7 +183,12 @@ class RandomRig {
     return kStrings[static_cast<std::size_t>(uniform_int(0, static_cast<int>(kStrings.size()) - 1))] +
            (uniform_int(0, 1) ? std::to_string(next_id_++) : "");
   }
-  std::string unique_id(const std::string& stem) { return pick_string() + "-" + stem + std::to_string(next_id_++); }
+  // Ids are restricted to letters, digits, '_' and '-' (they name frames and files): mix all four.
+  std::string unique_id(const std::string& stem) {
+    static const std::vector<std::string> kParts = {"A", "z", "-", "_", "9", "Lidar", "x-1", "_b"};
+    return stem + kParts[static_cast<std::size_t>(uniform_int(0, static_cast<int>(kParts.size()) - 1))] +
+           std::to_string(next_id_++);
+  }
 
   Pose3d pose() {
     // Any rotation, drawn uniformly; the emitter writes it as roll/pitch/yaw.
@@ -192,8 +197,9 @@ class RandomRig {
     return {q.normalized(), Eigen::Vector3d(uniform(-10, 10), uniform(-10, 10), uniform(-10, 10))};
   }
 
+  // A unicast host address (the loader refuses 0.x.x.x, multicast and reserved ones).
   std::string ip() {
-    return std::to_string(uniform_int(0, 255)) + "." + std::to_string(uniform_int(0, 255)) + "." +
+    return std::to_string(uniform_int(1, 223)) + "." + std::to_string(uniform_int(0, 255)) + "." +
            std::to_string(uniform_int(0, 255)) + "." + std::to_string(uniform_int(0, 255));
   }
 
@@ -204,7 +210,9 @@ class RandomRig {
     c.rpm = std::array<int, 3>{300, 600, 1200}[static_cast<std::size_t>(uniform_int(0, 2))];
     c.return_mode = static_cast<ReturnMode>(uniform_int(0, 2));
     c.lidar_ip = ip();
-    c.host_ip = ip();
+    do {
+      c.host_ip = ip();
+    } while (c.host_ip == c.lidar_ip);
     // Distinct ports across lidars: each lidar gets its own block of 100.
     c.msop_port = static_cast<std::uint16_t>(1000 + 200 * index + uniform_int(0, 99));
     c.difop_port = static_cast<std::uint16_t>(1100 + 200 * index + uniform_int(0, 99));
