@@ -82,6 +82,9 @@ class Decoder {
     std::printf("  MSOP accepted %" PRIu64 ", rejected %" PRIu64 ", lost (counter gaps) %" PRIu64
                 ", counter resets %" PRIu64 "\n",
                 c.msop_accepted, c.msop_rejected_total(), c.lost_packets, c.sequence_resets);
+    std::printf("  MSOP put back in order %" PRIu64 ", duplicates dropped %" PRIu64 ", too late to put back %" PRIu64
+                " (dropped, counted lost)\n",
+                c.reordered_packets, c.duplicate_packets, c.late_packets);
     for (int s = 1; s < rs::kMsopStatusCount; ++s) {
       if (c.msop_rejected[static_cast<std::size_t>(s)]) {
         std::printf("    %-20s %" PRIu64 "\n", rs::to_string(static_cast<rs::MsopStatus>(s)),
@@ -185,12 +188,15 @@ int run(const Options& opt) {
   if (std::filesystem::is_directory(opt.input)) {
     armap::bundle::BundleOpenOptions bo;
     bo.rig_path = opt.rig_path;
+    bo.streams = armap::bundle::kLidarStream;  // the other streams may be damaged: not our business
     armap::bundle::BundleReader reader(opt.input, bo);
+    for (const std::string& w : reader.warnings()) std::printf("warning: %s\n", w.c_str());
     Decoder d(pick_lidar(reader.rig(), opt, index), index, opt);
     armap::bundle::BundleRecord rec;
     while (reader.next(rec)) {
       if (rec.kind == armap::bundle::StreamKind::kLidar) d.on_datagram(rec.lidar.udp);
     }
+    for (const std::string& t : reader.dropped_tails()) std::printf("dropped: %s\n", t.c_str());
     return d.finish();
   }
   const std::string rig_path = opt.rig_path.empty() ? "firmware_config/rig.yaml" : opt.rig_path;
@@ -209,8 +215,8 @@ int run(const Options& opt) {
     d.on_datagram(udp);
   }
   if (not_udp) std::printf("%" PRIu64 " frames were not whole UDP datagrams\n", not_udp);
-  if (reader.truncated_tail_bytes()) {
-    std::printf("pcap: %" PRIu64 " bytes of incomplete tail dropped\n", reader.truncated_tail_bytes());
+  if (!reader.tail().empty()) {
+    std::printf("dropped: %s\n", armap::io::describe(reader.tail(), opt.input, "record").c_str());
   }
   return d.finish();
 }

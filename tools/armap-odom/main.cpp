@@ -184,6 +184,7 @@ int run(Options o) {
   if (const std::string warning = reader.clock_warning(); !warning.empty()) {
     std::printf("warning     %s\n", warning.c_str());
   }
+  for (const std::string& notice : reader.input_notices()) std::printf("warning     %s\n", notice.c_str());
   std::printf("sweeps      %" PRIu64 " over %.1f s of data, path %.1f m\n", tally.sweeps(),
               tally.last_t - tally.first_t, tally.path_m);
   std::printf("health      tracking %" PRIu64 ", degraded %" PRIu64 ", lost %" PRIu64 "  (degenerate %" PRIu64

@@ -46,6 +46,17 @@ std::string SensorInput::clock_warning() const {
          "): trajectory.tum is in the lidar's free-running time, not TST";
 }
 
+std::vector<std::string> SensorInput::input_notices() const {
+  if (pcap_) {
+    const io::DroppedTail& tail = pcap_->stats().tail;
+    if (tail.empty()) return {};
+    return {"dropped " + io::describe(tail, "record")};
+  }
+  std::vector<std::string> out = bundle_->warnings();
+  for (const std::string& t : bundle_->dropped_tails()) out.push_back("dropped " + t);
+  return out;
+}
+
 double SensorInput::progress() const { return pcap_ ? pcap_->progress() : bundle_->progress(); }
 
 }  // namespace armap::tools

@@ -4,6 +4,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "armap/drivers/bundle_input/bundle_sensor_reader.hpp"
 #include "armap/drivers/bundle_input/pcap_scan_reader.hpp"
@@ -29,6 +30,9 @@ class SensorInput {
   // pcap input whose lidar never synced its clock: stamps are the lidar's own time, not TST (the
   // trajectory is still consistent, but cannot be matched with other sensors). Empty otherwise.
   std::string clock_warning() const;
+  // What the readers tolerated or dropped (manifest under --rig, capture log, stream tails), one
+  // sentence each; complete once next() returned false.
+  std::vector<std::string> input_notices() const;
 
  private:
   std::unique_ptr<bundle_input::BundleSensorReader> bundle_;
