@@ -330,6 +330,55 @@ TEST(RigConfigErrors, BadIpAddresses) {
   }
 }
 
+// The lidar sends to the host: both must be one machine each, and not the same one.
+TEST(RigConfigErrors, LidarAndHostAddressesMustBeTwoMachines) {
+  const std::string unicast =
+      "the unicast address of one machine (not 0.x.x.x, broadcast, multicast 224-239 or reserved 240-255)";
+  for (const std::string bad : {"0.0.0.0", "0.1.2.3", "224.0.0.1", "239.255.255.250", "255.255.255.255"}) {
+    SCOPED_TRACE(bad);
+    const Mutation m = mutate("lidar_ip: 192.168.1.201", "lidar_ip: " + bad);
+    EXPECT_EQ(m.error,
+              at(line_of(m.text, "lidar_ip: " + bad + "\n")) + "lidars[1].lidar_ip: expected " + unicast + ", got \"" + bad + "\"");
+  }
+  const Mutation same = mutate("lidar_ip: 192.168.1.201", "lidar_ip: 192.168.1.102");
+  EXPECT_EQ(same.error, at(line_of(same.text, "lidar_ip: 192.168.1.102\n") + 1) +
+                            "lidars[1].host_ip: expected an address other than lidar_ip (192.168.1.102), got "
+                            "\"192.168.1.102\"");
+}
+
+// Ids name frames and files (armap-decode writes <id>_NNNNNN.pcd into -o): only a safe charset.
+TEST(RigConfigErrors, SensorIdsAreSafeNames) {
+  const std::string expected =
+      "expected an id of ASCII letters, digits, '_' and '-', starting with a letter, at most 32 characters (ids name "
+      "frames and output files), got ";
+  for (const std::string& bad : std::vector<std::string>{"../../x", "lidar/t", "..", "lidar.t", "_lidar", "1lidar", "l\u00EDdar",
+                                "lidar\\t", "\"lidar t\"", std::string(33, 'a')}) {
+    SCOPED_TRACE(bad);
+    const Mutation m = mutate("- id: lidar_t", "- id: " + bad);
+    EXPECT_EQ(m.error.substr(0, m.error.find("got ") + 4),
+              at(line_of(m.text, "- id: " + bad + "\n")) + "lidars[1].id: " + expected) << m.error;
+  }
+  const Mutation lens = mutate("- id: cam2", "- id: cam/2");
+  EXPECT_EQ(lens.error, at(line_of(lens.text, "- id: cam/2")) + "camera.lenses[2].id: " + expected + "\"cam/2\"");
+  EXPECT_NO_THROW(parse_rig_config(replace_once(real_rig_text(), "- id: lidar_t", "- id: Lidar-T_2"), "rig.yaml"));
+}
+
+// YAML is UTF-8; a rig saved as Latin-1 is refused at load with its line, not later with a bare
+// JSON error when the rig is copied into a manifest.
+TEST(RigConfigErrors, NotUtf8IsRefusedWithItsLine) {
+  const Mutation latin1 = mutate("rig_name: backpack-01", "rig_name: backpack-\xE9t\xE9");
+  EXPECT_EQ(latin1.error, at(line_of(latin1.text, "rig_name: ")) +
+                              "not UTF-8: byte 0xE9 at column 20 (YAML files are UTF-8; save the rig file as UTF-8)");
+  // Overlong, surrogate, beyond U+10FFFF, a lone continuation byte, cut at the end of the file.
+  for (const std::string bad : {"\xC0\xAF", "\xED\xA0\x80", "\xF4\x90\x80\x80", "\x80", "\xE2\x82"}) {
+    const std::string text = real_rig_text() + "# " + bad;
+    EXPECT_NE(parse_error(text).find(at(line_of(text, "# " + bad)) + "not UTF-8: byte "), std::string::npos);
+  }
+  // Real UTF-8 stays welcome (rig.yaml itself has a µ in a comment).
+  EXPECT_NO_THROW(parse_rig_config(replace_once(real_rig_text(), "rig_name: backpack-01", "rig_name: rücken-01"),
+                                   "rig.yaml"));
+}
+
 // ---- duplicates -----------------------------------------------------------------------------------
 
 TEST(RigConfigErrors, DuplicateLidarId) {

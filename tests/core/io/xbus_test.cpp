@@ -281,6 +281,77 @@ TEST(XbusFileReader, TruncatedTailAtEveryCut) {
   }
 }
 
+// A power loss on a journalling file system leaves zeros after the last bytes written. They are
+// the dropped tail, not line garbage; so is a message they cut short. A message that merely ends
+// in a zero checksum at the end of the file is a message.
+TEST(XbusFileReader, ZeroFillAndTheMessageItCutAreTheTail) {
+  test::TempDir dir;
+  const std::string path = dir.path("imu.xbus");
+  Bytes stream;
+  for (int i = 0; i < 3; ++i) append(stream, xbus_encode(0x36, payload_of(40, static_cast<std::uint8_t>(i))));
+  const std::size_t three = stream.size();
+  Bytes fill = stream;
+  fill.resize(fill.size() + 4096, 0);
+  test::write_file(path, fill);
+  {
+    XbusFileReader r(path);
+    XbusMessage m;
+    std::uint64_t n = 0;
+    while (r.next(m)) ++n;
+    EXPECT_EQ(n, 3U);
+    EXPECT_EQ(r.tail().offset, three);
+    EXPECT_EQ(r.tail().bytes, 4096U);
+    EXPECT_EQ(r.garbage_bytes(), 0U);
+    EXPECT_EQ(describe(r.tail(), "imu.xbus", "message"),
+              "imu.xbus: 4,096 bytes after the last complete message dropped (zero-filled)");
+  }
+  Bytes cut = stream;
+  append(cut, xbus_encode(0x36, payload_of(40, 9)));
+  cut.resize(three + 20);  // the fourth message cut after 20 of its 45 bytes
+  cut.resize(cut.size() + 1024, 0);
+  test::write_file(path, cut);
+  {
+    XbusFileReader r(path);
+    XbusMessage m;
+    std::uint64_t n = 0;
+    while (r.next(m)) ++n;
+    EXPECT_EQ(n, 3U);
+    EXPECT_EQ(r.tail().offset, three);
+    EXPECT_EQ(r.tail().bytes, 20U + 1024U);
+    EXPECT_EQ(r.tail().zero_bytes, 1024U);
+    EXPECT_FALSE(r.tail().garbage);
+    EXPECT_EQ(r.garbage_bytes(), 0U);
+  }
+  // Line garbage before the fill stays garbage: the line may have produced it.
+  Bytes noisy = stream;
+  append(noisy, Bytes{0x11, 0x22, 0x33});
+  noisy.resize(noisy.size() + 100, 0);
+  test::write_file(path, noisy);
+  {
+    XbusFileReader r(path);
+    XbusMessage m;
+    while (r.next(m)) {
+    }
+    EXPECT_EQ(r.tail().offset, three + 3);
+    EXPECT_EQ(r.tail().bytes, 100U);
+    EXPECT_EQ(r.garbage_bytes(), 3U);
+  }
+  // A last message whose checksum byte is 0.
+  const std::uint8_t k = static_cast<std::uint8_t>(256 - (0xFF + 0x36 + 1) % 256);
+  Bytes zero_cs = stream;
+  append(zero_cs, xbus_encode(0x36, Bytes{k}));
+  ASSERT_EQ(zero_cs.back(), 0);
+  test::write_file(path, zero_cs);
+  {
+    XbusFileReader r(path);
+    XbusMessage m;
+    std::uint64_t n = 0;
+    while (r.next(m)) ++n;
+    EXPECT_EQ(n, 4U);
+    EXPECT_TRUE(r.tail().empty());
+  }
+}
+
 TEST(XbusFileReader, MissingFileIsAnIoError) {
   test::TempDir dir;
   EXPECT_THROW(XbusFileReader(dir.path("nope.xbus")), IoError);

@@ -7,3 +7,5 @@ armap_test(drivers_bundle_input_pcap_scan_reader_test SOURCES pcap_scan_reader_t
   DEPS armap_drivers_bundle_input armap_sim_scan armap_test_support LABELS bundle_input real TIMEOUT 600)
 armap_test(drivers_bundle_input_washing_house_odometry_test SOURCES washing_house_odometry_test.cpp
   DEPS armap_drivers_bundle_input armap_odometry armap_eval LABELS real TIMEOUT 600)
+armap_test(drivers_bundle_input_hostile_test SOURCES hostile_bundle_input_test.cpp
+  DEPS armap_drivers_bundle_input armap_sim_scan armap_test_support LABELS bundle_input TIMEOUT 600)
