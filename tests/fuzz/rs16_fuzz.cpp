@@ -11,7 +11,8 @@
 //   - a decoded packet accounts for all 12 x 32 returns: points + no return + out of range = 384,
 //     and every point is finite with its ring in 0..15 and the rig's lidar id;
 //   - a DIFOP whose angle table is usable has every angle within the plausible +-25 deg;
-//   - the stream counts every packet exactly once (accepted + rejected = fed), and every scan it
+//   - the stream counts every packet exactly once (accepted + rejected = fed), the reorder window
+//     drops no more packets than it accepted (duplicates + late <= accepted), and every scan it
 //     hands out holds finite points of its lidar.
 #include <array>
 #include <cmath>
@@ -121,6 +122,8 @@ void fuzz_stream(std::uint8_t config, std::span<const std::uint8_t> records) {
   drain();
   const Rs16Counters& c = stream.counters();
   FUZZ_CHECK(c.msop_accepted + c.msop_rejected_total() == msop_fed);
+  FUZZ_CHECK(c.duplicate_packets + c.late_packets <= c.msop_accepted);
+  FUZZ_CHECK(c.reordered_packets <= c.msop_accepted);
   FUZZ_CHECK(c.difop_accepted + c.difop_rejected_total() == difop_fed);
 }
 
