@@ -2,7 +2,8 @@
 # Units: metres, degrees for the human-edited angles below (converted to radians on load), Hz, µs.
 # Poses are T_base_sensor: they map points of the sensor frame into `base` (= the IMU frame,
 # x forward, y left, z up). rpy_deg: R = Rz(yaw) * Ry(pitch) * Rx(roll).
-# The loader rejects unknown keys, missing keys, wrong types and out-of-range values.
+# The loader rejects unknown keys, missing keys, wrong types and out-of-range values. The file is
+# UTF-8; ids are letters, digits, '_' and '-' (they name frames and output files).
 format_version: 1
 rig_name: backpack-01
 
