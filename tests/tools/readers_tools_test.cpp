@@ -4,6 +4,7 @@
 // IMU emulator never replaces a file by its link.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -151,13 +152,17 @@ TEST(ReadersTools, UnsafeLidarIdIsRefusedBeforeAnythingIsWritten) {
 TEST(ReadersTools, Latin1RigIsRefusedAtLoadWithItsLine) {
   const fs::path rig = work() / "latin1_rig.yaml";
   std::string text = read_text(rig_path());
-  text.replace(text.find("rig_name: backpack-01"), 21, "rig_name: r\xFC" "cken-01");
+  const auto at = text.find("rig_name: backpack-01");
+  const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n');
+  text.replace(at, 21, "rig_name: r\xFC" "cken-01");
   write_text(rig.string(), text);
   const fs::path out = work() / "latin1_bundle";
   const CommandResult r = run_command(std::string(ARMAP_SIM_EXE) + " --scene office --seed 1 --duration 1 --rig " +
                                       rig.string() + " --out " + out.string() + " --quiet --no-map");
   EXPECT_NE(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find(rig.string() + ":7: not UTF-8: byte 0xFC at column 12"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(rig.string() + ":" + std::to_string(line) + ": not UTF-8: byte 0xFC at column 12"),
+            std::string::npos)
+      << r.output;
   EXPECT_FALSE(fs::exists(out / armap::bundle::kLidarPcap));
 }
 
