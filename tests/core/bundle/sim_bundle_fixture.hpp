@@ -10,9 +10,9 @@
 
 #include "armap/bundle/bundle_layout.hpp"
 #include "armap/bundle/manifest.hpp"
-#include "armap/sim/scan_simulation.hpp"
 #include "armap/test/file_bytes.hpp"
 #include "armap/test/scratch_dir.hpp"
+#include "armap/test/sim_bundle.hpp"
 
 namespace armap::bundle::test {
 
@@ -25,32 +25,16 @@ inline const armap::test::ScratchDir& scratch() {
 
 // A 10 s office bundle (seed 7: two captures), simulated once per binary.
 inline const std::string& clean_bundle() {
-  static const std::string dir = [] {
-    sim::ScanSimulationOptions o;
-    o.scene = "office";
-    o.seed = 7;
-    o.duration_s = 10.0;
-    o.out_dir = scratch().path("clean");
-    o.write_map = false;
-    sim::run_scan_simulation(o);
-    return o.out_dir;
-  }();
+  static const std::string dir = armap::test::simulate_office(scratch().path("clean"), 7, 10.0);
   return dir;
 }
 
 // A fresh copy of the clean bundle named `name`.
 inline fs::path copy_of_clean(const std::string& name) {
-  const fs::path to = scratch().root() / name;
-  fs::remove_all(to);
-  fs::copy(clean_bundle(), to, fs::copy_options::recursive);
-  return to;
+  return armap::test::copy_bundle(clean_bundle(), scratch().root() / name);
 }
 
-inline void append_bytes(const fs::path& file, const std::vector<std::uint8_t>& bytes) {
-  std::ofstream out(file, std::ios::binary | std::ios::app);
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-  if (!out) throw std::runtime_error("cannot append to " + file.string());
-}
+using armap::test::append_bytes;
 
 // The manifest a power loss leaves: the recorder's last sync, state "recording".
 inline void mark_recording(const fs::path& dir) {

@@ -447,6 +447,24 @@ TEST(PcapHostile, TimestampFractionOutOfRange) {
   EXPECT_EQ(error_of(path), "");
 }
 
+// Two records of 100 bytes (times 5 and 6 ns) written by PcapWriter; the file's bytes.
+std::vector<std::uint8_t> two_records(const std::string& path) {
+  {
+    PcapWriter w(path);
+    w.write(5, frame_of(100, 1));
+    w.write(6, frame_of(100, 2));
+  }
+  return test::read_file(path);
+}
+
+// Reads the whole file; returns how many records it gave (the reader keeps its tail()).
+int read_to_end(PcapReader& r) {
+  PcapRecord rec;
+  int n = 0;
+  while (r.next(rec)) ++n;
+  return n;
+}
+
 // Bytes that are no record and no record after them: what a power loss can leave (stale blocks).
 TEST(PcapHostile, GarbageToTheEndIsTheTail) {
   TempDir dir;
@@ -463,10 +481,7 @@ TEST(PcapHostile, GarbageToTheEndIsTheTail) {
   bytes.insert(bytes.end(), garbage.begin(), garbage.end());
   test::write_file(path, bytes);
   PcapReader r(path);
-  PcapRecord rec;
-  int n = 0;
-  while (r.next(rec)) ++n;
-  EXPECT_EQ(n, 2);
+  EXPECT_EQ(read_to_end(r), 2);
   EXPECT_EQ(r.tail().offset, clean);
   EXPECT_EQ(r.tail().bytes, 3000U);
   EXPECT_TRUE(r.tail().garbage);
@@ -477,19 +492,11 @@ TEST(PcapHostile, GarbageToTheEndIsTheTail) {
 TEST(PcapHostile, ZeroFilledTailAfterPowerLossIsTheTail) {
   TempDir dir;
   const std::string path = dir.path("lidar.pcap");
-  {
-    PcapWriter w(path);
-    w.write(5, frame_of(100, 1));
-    w.write(6, frame_of(100, 2));
-  }
-  auto bytes = test::read_file(path);
+  auto bytes = two_records(path);
   bytes.resize(bytes.size() + 8192, 0);
   test::write_file(path, bytes);
   PcapReader r(path);
-  PcapRecord rec;
-  int n = 0;
-  while (r.next(rec)) ++n;
-  EXPECT_EQ(n, 2);
+  EXPECT_EQ(read_to_end(r), 2);
   EXPECT_EQ(r.truncated_tail_bytes(), 8192U);
   EXPECT_EQ(r.tail().zero_bytes, 8192U);
   EXPECT_EQ(describe(r.tail(), "record"), "8,192 bytes after the last complete record dropped (zero-filled)");
@@ -500,21 +507,13 @@ TEST(PcapHostile, ZeroFilledTailAfterPowerLossIsTheTail) {
 TEST(PcapHostile, ARecordCutAndPaddedByTheZeroFillIsTheTail) {
   TempDir dir;
   const std::string path = dir.path("lidar.pcap");
-  {
-    PcapWriter w(path);
-    w.write(5, frame_of(100, 1));
-    w.write(6, frame_of(100, 2));
-  }
-  auto bytes = test::read_file(path);
+  auto bytes = two_records(path);
   const std::size_t second = 24 + 16 + 100;
   bytes.resize(second + 16 + 40);  // 40 of the second record's 100 bytes made it
   bytes.resize(bytes.size() + 4096, 0);
   test::write_file(path, bytes);
   PcapReader r(path);
-  PcapRecord rec;
-  int n = 0;
-  while (r.next(rec)) ++n;
-  EXPECT_EQ(n, 1);
+  EXPECT_EQ(read_to_end(r), 1);
   EXPECT_EQ(r.tail().offset, second);
   EXPECT_EQ(r.tail().bytes, 16U + 40U + 4096U);
   EXPECT_EQ(r.tail().zero_bytes, 4096U);
@@ -535,10 +534,7 @@ TEST(PcapHostile, ZerosEndingTheLastRecordAreData) {
     w.write(6, frame);
   }
   PcapReader r(path);
-  PcapRecord rec;
-  int n = 0;
-  while (r.next(rec)) ++n;
-  EXPECT_EQ(n, 2);
+  EXPECT_EQ(read_to_end(r), 2);
   EXPECT_TRUE(r.tail().empty());
 }
 

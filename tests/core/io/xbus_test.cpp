@@ -284,6 +284,14 @@ TEST(XbusFileReader, TruncatedTailAtEveryCut) {
 // A power loss on a journalling file system leaves zeros after the last bytes written. They are
 // the dropped tail, not line garbage; so is a message they cut short. A message that merely ends
 // in a zero checksum at the end of the file is a message.
+// Every message of the file at `path`: how many, and the reader after the end (for its tail).
+std::uint64_t read_to_end(XbusFileReader& r) {
+  XbusMessage m;
+  std::uint64_t n = 0;
+  while (r.next(m)) ++n;
+  return n;
+}
+
 TEST(XbusFileReader, ZeroFillAndTheMessageItCutAreTheTail) {
   test::TempDir dir;
   const std::string path = dir.path("imu.xbus");
@@ -295,10 +303,7 @@ TEST(XbusFileReader, ZeroFillAndTheMessageItCutAreTheTail) {
   test::write_file(path, fill);
   {
     XbusFileReader r(path);
-    XbusMessage m;
-    std::uint64_t n = 0;
-    while (r.next(m)) ++n;
-    EXPECT_EQ(n, 3U);
+    EXPECT_EQ(read_to_end(r), 3U);
     EXPECT_EQ(r.tail().offset, three);
     EXPECT_EQ(r.tail().bytes, 4096U);
     EXPECT_EQ(r.garbage_bytes(), 0U);
@@ -312,10 +317,7 @@ TEST(XbusFileReader, ZeroFillAndTheMessageItCutAreTheTail) {
   test::write_file(path, cut);
   {
     XbusFileReader r(path);
-    XbusMessage m;
-    std::uint64_t n = 0;
-    while (r.next(m)) ++n;
-    EXPECT_EQ(n, 3U);
+    EXPECT_EQ(read_to_end(r), 3U);
     EXPECT_EQ(r.tail().offset, three);
     EXPECT_EQ(r.tail().bytes, 20U + 1024U);
     EXPECT_EQ(r.tail().zero_bytes, 1024U);
@@ -329,9 +331,7 @@ TEST(XbusFileReader, ZeroFillAndTheMessageItCutAreTheTail) {
   test::write_file(path, noisy);
   {
     XbusFileReader r(path);
-    XbusMessage m;
-    while (r.next(m)) {
-    }
+    read_to_end(r);
     EXPECT_EQ(r.tail().offset, three + 3);
     EXPECT_EQ(r.tail().bytes, 100U);
     EXPECT_EQ(r.garbage_bytes(), 3U);
@@ -344,10 +344,7 @@ TEST(XbusFileReader, ZeroFillAndTheMessageItCutAreTheTail) {
   test::write_file(path, zero_cs);
   {
     XbusFileReader r(path);
-    XbusMessage m;
-    std::uint64_t n = 0;
-    while (r.next(m)) ++n;
-    EXPECT_EQ(n, 4U);
+    EXPECT_EQ(read_to_end(r), 4U);
     EXPECT_TRUE(r.tail().empty());
   }
 }

@@ -8,7 +8,6 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 
 #include "armap/bundle/bundle_layout.hpp"
 #include "armap/bundle/manifest.hpp"
@@ -16,6 +15,7 @@
 #include "armap/sim/scan_simulation.hpp"
 #include "armap/test/file_bytes.hpp"
 #include "armap/test/scratch_dir.hpp"
+#include "armap/test/sim_bundle.hpp"
 
 namespace armap::bundle_input {
 namespace {
@@ -28,30 +28,13 @@ const armap::test::ScratchDir& scratch() {
 }
 
 const std::string& clean() {
-  static const std::string dir = [] {
-    sim::ScanSimulationOptions o;
-    o.scene = "office";
-    o.seed = 7;
-    o.duration_s = 10.0;
-    o.out_dir = scratch().path("clean");
-    o.write_map = false;
-    sim::run_scan_simulation(o);
-    return o.out_dir;
-  }();
+  static const std::string dir = armap::test::simulate_office(scratch().path("clean"), 7, 10.0);
   return dir;
 }
 
-fs::path copy(const std::string& name) {
-  const fs::path to = scratch().root() / name;
-  fs::remove_all(to);
-  fs::copy(clean(), to, fs::copy_options::recursive);
-  return to;
-}
+fs::path copy(const std::string& name) { return armap::test::copy_bundle(clean(), scratch().root() / name); }
 
-void append(const fs::path& file, const std::vector<std::uint8_t>& bytes) {
-  std::ofstream(file, std::ios::binary | std::ios::app)
-      .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-}
+using armap::test::append_bytes;
 
 struct Read {
   std::uint64_t scans = 0, imu = 0, captures = 0;
@@ -84,11 +67,11 @@ TEST(HostileBundleInput, TailsOnEveryStreamAreDroppedAndSaid) {
   ASSERT_GT(base.imu, 900u);
   EXPECT_TRUE(base.dropped.empty());
   const fs::path dir = copy("tails");
-  append(dir / bundle::kCanLog, std::vector<std::uint8_t>(65536, 0));
-  append(dir / bundle::kImuXbus, std::vector<std::uint8_t>(4096, 0));
+  append_bytes(dir / bundle::kCanLog, std::vector<std::uint8_t>(65536, 0));
+  append_bytes(dir / bundle::kImuXbus, std::vector<std::uint8_t>(4096, 0));
   std::vector<std::uint8_t> junk(2000);
   for (std::size_t i = 0; i < junk.size(); ++i) junk[i] = static_cast<std::uint8_t>(i * 7919 % 251 + 3);
-  append(dir / bundle::kLidarPcap, junk);
+  append_bytes(dir / bundle::kLidarPcap, junk);
   const Read got = read(dir);
   EXPECT_EQ(got.scans, base.scans);
   EXPECT_EQ(got.imu, base.imu);

@@ -16,6 +16,7 @@
 #include "armap/drivers/robosense/rs16_stream.hpp"
 #include "armap/sim/scan_simulation.hpp"
 #include "armap/test/scratch_dir.hpp"
+#include "armap/test/sim_bundle.hpp"
 #include "pcap_payloads.hpp"
 #include "rs16_test_packets.hpp"
 
@@ -33,17 +34,11 @@ struct SimLidar {
 const SimLidar& sim_lidar() {
   static const SimLidar data = [] {
     static const armap::test::ScratchDir dir("armap_reorder_test");
-    sim::ScanSimulationOptions o;
-    o.scene = "office";
-    o.seed = 4;
-    o.duration_s = 10.0;
-    o.out_dir = dir.path("bundle");
-    o.write_map = false;
-    sim::run_scan_simulation(o);
+    const std::string bundle_dir = armap::test::simulate_office(dir.path("bundle"), 4, 10.0);
     SimLidar s;
     const config::RigConfig rig = config::load_rig_config(sim::default_rig_path());
     s.lidar = rig.lidars.at(0);
-    for (auto& d : test::read_udp_payloads((fs::path(o.out_dir) / bundle::kLidarPcap).string())) {
+    for (auto& d : test::read_udp_payloads((fs::path(bundle_dir) / bundle::kLidarPcap).string())) {
       if (d.dst_port == s.lidar.msop_port || d.dst_port == s.lidar.difop_port) s.datagrams.push_back(std::move(d));
     }
     return s;
@@ -80,6 +75,15 @@ bool same_points(const Scan& a, const Scan& b) {
          std::memcmp(a.points.data(), b.points.data(), a.points.size() * sizeof(LidarPoint)) == 0;
 }
 
+// The same rotations, each with exactly the clean points.
+void expect_same_scans(const Decoded& got, const Decoded& clean) {
+  ASSERT_EQ(got.scans.size(), clean.scans.size()) << "a rotation was split or lost";
+  for (std::size_t i = 0; i < clean.scans.size(); ++i) {
+    EXPECT_EQ(got.scans[i].complete, clean.scans[i].complete) << "scan " << i;
+    EXPECT_TRUE(same_points(got.scans[i], clean.scans[i])) << "scan " << i;
+  }
+}
+
 // Index into `datagrams` of the MSOP packet `k` packets after the first MSOP of rotation `rotation`
 // of the clean decode (found by its header time).
 std::size_t msop_index(const std::vector<test::Datagram>& datagrams, std::size_t first_msop, int k) {
@@ -90,6 +94,16 @@ std::size_t msop_index(const std::vector<test::Datagram>& datagrams, std::size_t
   }
   ADD_FAILURE() << "no MSOP " << k << " after " << first_msop;
   return first_msop;
+}
+
+// The datagrams with the MSOP at `from` moved behind the `places` MSOP packets after it (they
+// overtake it on the way).
+std::vector<test::Datagram> overtaken(std::vector<test::Datagram> datagrams, std::size_t from, int places) {
+  const std::size_t to = msop_index(datagrams, from, places);
+  const test::Datagram d = datagrams[from];
+  datagrams.erase(datagrams.begin() + static_cast<std::ptrdiff_t>(from));
+  datagrams.insert(datagrams.begin() + static_cast<std::ptrdiff_t>(to), d);
+  return datagrams;
 }
 
 // Where the 5th rotation's packets begin: well inside the stream, past the first DIFOP.
@@ -116,27 +130,16 @@ TEST(MsopReorder, SwappedPairComesOutAsTheWholeRotation) {
   const Decoded got = decode(swapped);
   EXPECT_EQ(got.counters.reordered_packets, 1u);
   EXPECT_EQ(got.counters.lost_packets, 0u);
-  ASSERT_EQ(got.scans.size(), clean.scans.size()) << "the swap split a rotation";
-  for (std::size_t i = 0; i < clean.scans.size(); ++i) {
-    EXPECT_EQ(got.scans[i].complete, clean.scans[i].complete) << "scan " << i;
-    EXPECT_TRUE(same_points(got.scans[i], clean.scans[i])) << "scan " << i;
-  }
+  expect_same_scans(got, clean);
 }
 
 TEST(MsopReorder, DisplacedBySevenPlacesIsStillPutBack) {
   const auto& clean_in = sim_lidar().datagrams;
   const Decoded clean = decode(clean_in);
-  auto moved = clean_in;
-  const std::size_t from = middle_of_stream(moved);
-  const std::size_t to = msop_index(moved, from, 7);  // 7 later packets overtake it
-  const test::Datagram d = moved[from];
-  moved.erase(moved.begin() + static_cast<std::ptrdiff_t>(from));
-  moved.insert(moved.begin() + static_cast<std::ptrdiff_t>(to), d);
-  const Decoded got = decode(moved);
+  const Decoded got = decode(overtaken(clean_in, middle_of_stream(clean_in), 7));
   EXPECT_EQ(got.counters.reordered_packets, 1u);
   EXPECT_EQ(got.counters.lost_packets, 0u);
-  ASSERT_EQ(got.scans.size(), clean.scans.size());
-  for (std::size_t i = 0; i < clean.scans.size(); ++i) EXPECT_TRUE(same_points(got.scans[i], clean.scans[i])) << i;
+  expect_same_scans(got, clean);
 }
 
 TEST(MsopReorder, DuplicateIsDroppedNotDecodedTwice) {
@@ -151,20 +154,13 @@ TEST(MsopReorder, DuplicateIsDroppedNotDecodedTwice) {
   EXPECT_EQ(got.counters.duplicate_packets, 2u);
   EXPECT_EQ(got.counters.reordered_packets, 0u);
   EXPECT_EQ(got.counters.lost_packets, 0u);
-  ASSERT_EQ(got.scans.size(), clean.scans.size());
-  for (std::size_t i = 0; i < clean.scans.size(); ++i) EXPECT_TRUE(same_points(got.scans[i], clean.scans[i])) << i;
+  expect_same_scans(got, clean);
 }
 
 TEST(MsopReorder, TooLateIsCountedLostAndNeverMerged) {
   const auto& clean_in = sim_lidar().datagrams;
   const Decoded clean = decode(clean_in);
-  auto late = clean_in;
-  const std::size_t from = middle_of_stream(late);
-  const std::size_t to = msop_index(late, from, MsopReorderBuffer::kWindow + 4);
-  const test::Datagram d = late[from];
-  late.erase(late.begin() + static_cast<std::ptrdiff_t>(from));
-  late.insert(late.begin() + static_cast<std::ptrdiff_t>(to), d);
-  const Decoded got = decode(late);
+  const Decoded got = decode(overtaken(clean_in, middle_of_stream(clean_in), MsopReorderBuffer::kWindow + 4));
   EXPECT_EQ(got.counters.late_packets, 1u);
   EXPECT_EQ(got.counters.lost_packets, 1u);  // charged when the window gave up on it
   EXPECT_EQ(got.counters.reordered_packets, 0u);
