@@ -1,6 +1,9 @@
 // Validates a capture bundle against ../shared/spec/capture-bundle.md and rig.md: every stream
 // in its format, every datagram and frame from the devices and addresses the rig names, host
-// times in order, counts matching the manifest, ground truth (if any) readable and consistent.
+// times in order, counts matching the manifest, ground truth (if any) readable and consistent,
+// camera images that are JPEG/PNG files inside the bundle. Tails a reader drops are warnings in a
+// recovered or open bundle and errors in one closed cleanly; counters that repeat or step back are
+// named as such (a CAN pulse or IMU counter: error; an MSOP counter over UDP: warning).
 // `armap-bundle check` prints the report and exits non-zero on any error.
 #pragma once
 
@@ -37,7 +40,7 @@ class CheckReport {
 };
 
 struct CheckOptions {
-  std::string rig_path;     // instead of the manifest's rig
+  std::string rig_path;     // instead of the manifest's rig; a missing or foreign manifest is then a warning
   bool allow_open = false;  // accept a bundle whose manifest still says "recording"
 };
 
