@@ -1,7 +1,9 @@
 // Closes a bundle whose recording was cut off (power loss, crash): its manifest still says
 // "recording". The streams are read to their last complete records and the manifest is rewritten
 // (atomically) with what is really there and closing_state "recovered". The stream files
-// themselves are never touched: readers skip the incomplete tails and say how much they dropped.
+// themselves are never touched (the writers are append-only): readers drop the tails again (a cut
+// record, a power loss's zero fill, garbage) and say what they dropped; RecoveryResult::tails
+// describe them for the tool.
 #pragma once
 
 #include <string>
