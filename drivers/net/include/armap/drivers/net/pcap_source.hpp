@@ -52,6 +52,8 @@ class PcapSource final : public PacketSource {
   const PcapSourceStats& stats() const { return stats_; }
   // The reader's tail report: bytes of an incomplete last record (a bundle cut off mid-write).
   std::uint64_t truncated_tail_bytes() const { return reader_.truncated_tail_bytes(); }
+  // What the pcap reader dropped after its last complete record (io::describe words it).
+  const io::DroppedTail& tail() const { return reader_.tail(); }
   std::uint32_t linktype() const { return reader_.linktype(); }
 
  private:
