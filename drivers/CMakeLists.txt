@@ -7,4 +7,4 @@ add_subdirectory(robosense)   # armap_drivers_robosense: RS-16 MSOP/DIFOP decodi
 add_subdirectory(xsens)       # armap_drivers_xsens: MTData2 parsing, the MTi-3 device session, emulator
 add_subdirectory(timeserver)  # armap_drivers_timeserver: CAN codec, SocketCAN and UNIX-socket transports
 add_subdirectory(camera)      # armap_drivers_camera: capture sequence, V4L2, libusb and directory backends
-add_subdirectory(bundle_input)  # armap_drivers_bundle_input: a capture bundle (or a pcap) as typed TST samples
+add_subdirectory(bundle_input)  # armap_drivers_bundle_input: the lidar datagram router; a bundle (or a pcap) as TST samples

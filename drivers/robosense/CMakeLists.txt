@@ -5,7 +5,6 @@ armap_library(armap_drivers_robosense
     src/azimuth_table.cpp
     src/difop_packet.cpp
     src/lidar_clock_status.cpp
-    src/lidar_datagram.cpp
     src/msop_decoder.cpp
     src/msop_packet.cpp
     src/rs16_calibration.cpp

@@ -10,18 +10,18 @@
 #include <string>
 
 #include "../common/cli_args.hpp"
-#include "armap/bundle/bundle_reader.hpp"
 #include "armap/config/rig_config.hpp"
-#include "armap/drivers/robosense/lidar_datagram.hpp"
+#include "armap/drivers/bundle_input/lidar_datagram_router.hpp"
+#include "armap/drivers/bundle_input/lidar_recording.hpp"
+#include "armap/drivers/net/pcap_source.hpp"
 #include "armap/drivers/robosense/rs16_stream.hpp"
-#include "armap/io/pcap_reader.hpp"
 #include "armap/io/pcd.hpp"
 #include "armap/io/ply.hpp"
-#include "armap/io/udp_frame.hpp"
 
 namespace {
 
 namespace rs = armap::robosense;
+namespace bi = armap::bundle_input;
 
 constexpr const char* kUsage =
     "usage: armap-decode BUNDLE_OR_PCAP --lidar ID [--rig FILE] -o DIR [options]\n"
@@ -46,33 +46,29 @@ struct Options {
 
 class Decoder {
  public:
-  Decoder(const armap::config::LidarConfig& lidar, std::uint8_t lidar_id, const Options& opt)
-      : lidar_(lidar), opt_(opt), stream_(lidar, lidar_id, stream_options(opt)) {}
+  Decoder(const armap::config::RigConfig& rig, std::uint8_t lidar_id, std::span<const armap::net::UdpBinding> bindings,
+          const Options& opt)
+      : lidar_(rig.lidars[lidar_id]),
+        opt_(opt),
+        router_(rig, bindings, stream_options(opt)),
+        stream_(router_.stream(lidar_id)) {}
 
-  void on_datagram(const armap::io::UdpView& udp) {
-    switch (rs::classify_lidar_datagram(udp, lidar_)) {
-      case rs::LidarDatagramKind::kMsop: {
-        const rs::MsopCheck c = stream_.on_msop(udp.payload);
-        if (!c.ok() && !first_msop_reason_[static_cast<std::size_t>(c.status)]++) {
-          std::printf("rejected MSOP (first of its kind): %s\n", rs::describe(c).c_str());
-        }
-        break;
+  void on_datagram(const armap::net::Datagram& d) {
+    const bi::RoutedDatagram r = router_.route(d);
+    if (r.lidar >= 0 && r.role == armap::net::PortRole::kMsop) {
+      if (!r.msop.ok() && !first_msop_reason_[static_cast<std::size_t>(r.msop.status)]++) {
+        std::printf("rejected MSOP (first of its kind): %s\n", rs::describe(r.msop).c_str());
       }
-      case rs::LidarDatagramKind::kDifop: {
-        const rs::DifopCheck c = stream_.on_difop(udp.payload);
-        if (!c.ok() && !first_difop_reason_[static_cast<std::size_t>(c.status)]++) {
-          std::printf("rejected DIFOP (first of its kind): %s\n", rs::describe(c).c_str());
-        }
-        break;
+    } else if (r.lidar >= 0) {
+      if (!r.difop.ok() && !first_difop_reason_[static_cast<std::size_t>(r.difop.status)]++) {
+        std::printf("rejected DIFOP (first of its kind): %s\n", rs::describe(r.difop).c_str());
       }
-      case rs::LidarDatagramKind::kOther:
-        ++other_datagrams_;
-        break;
     }
     drain();
   }
 
-  int finish() {
+  int finish(std::uint64_t other_datagrams) {
+    other_datagrams_ = other_datagrams;
     stream_.finish();
     drain();
     const rs::Rs16Counters& c = stream_.counters();
@@ -155,7 +151,8 @@ class Decoder {
 
   armap::config::LidarConfig lidar_;
   Options opt_;
-  rs::Rs16Stream stream_;
+  bi::LidarDatagramRouter router_;
+  rs::Rs16Stream& stream_;
   armap::Scan scan_;
   rs::ScanInfo info_;
   armap::io::PointCloud cloud_;
@@ -164,7 +161,7 @@ class Decoder {
   std::array<std::uint64_t, rs::kDifopStatusCount> first_difop_reason_{};
 };
 
-armap::config::LidarConfig pick_lidar(const armap::config::RigConfig& rig, const Options& opt, std::uint8_t& index) {
+armap::config::RigConfig pick_lidar(armap::config::RigConfig rig, const Options& opt, std::uint8_t& index) {
   const int i = rig.lidar_index(opt.lidar_id);
   if (i < 0) {
     std::string ids;
@@ -172,47 +169,28 @@ armap::config::LidarConfig pick_lidar(const armap::config::RigConfig& rig, const
     throw std::runtime_error("no lidar '" + opt.lidar_id + "' in " + rig.source_name + " (has:" + ids + ")");
   }
   index = static_cast<std::uint8_t>(i);
-  armap::config::LidarConfig l = rig.lidars[static_cast<std::size_t>(i)];
-  if (opt.msop_port >= 0) l.msop_port = static_cast<std::uint16_t>(opt.msop_port);
-  if (opt.difop_port >= 0) l.difop_port = static_cast<std::uint16_t>(opt.difop_port);
-  if (opt.cut_deg >= 0) l.scan_cut_azimuth_rad = opt.cut_deg * 3.14159265358979323846 / 180.0;
-  return l;
+  bi::apply_lidar_overrides(rig, i, {static_cast<int>(opt.msop_port), static_cast<int>(opt.difop_port), opt.cut_deg});
+  return rig;
 }
 
 int run(const Options& opt) {
   std::filesystem::create_directories(opt.out_dir);
   std::uint8_t index = 0;
-  if (std::filesystem::is_directory(opt.input)) {
-    armap::bundle::BundleOpenOptions bo;
-    bo.rig_path = opt.rig_path;
-    armap::bundle::BundleReader reader(opt.input, bo);
-    Decoder d(pick_lidar(reader.rig(), opt, index), index, opt);
-    armap::bundle::BundleRecord rec;
-    while (reader.next(rec)) {
-      if (rec.kind == armap::bundle::StreamKind::kLidar) d.on_datagram(rec.lidar.udp);
-    }
-    return d.finish();
+  const bi::LidarRecording recording = bi::open_lidar_recording(opt.input, opt.rig_path);
+  const armap::config::RigConfig rig = pick_lidar(recording.rig, opt, index);
+  armap::net::PcapSource source(recording.pcap_path, bi::lidar_pcap_options(rig, bi::LidarMatch::kPortOnly, index));
+  Decoder d(rig, index, source.bindings(), opt);
+  armap::net::DatagramBatch batch;
+  while (source.next(batch)) {
+    for (const armap::net::Datagram& datagram : batch) d.on_datagram(datagram);
   }
-  const std::string rig_path = opt.rig_path.empty() ? "firmware_config/rig.yaml" : opt.rig_path;
-  const armap::config::RigConfig rig = armap::config::load_rig_config(rig_path);
-  Decoder d(pick_lidar(rig, opt, index), index, opt);
-  armap::io::PcapReader reader(opt.input);
-  armap::io::PcapRecord rec;
-  std::uint64_t not_udp = 0;
-  while (reader.next(rec)) {
-    armap::io::UdpView udp;
-    const char* why = nullptr;
-    if (!armap::io::parse_udp_frame(rec.data, reader.linktype(), udp, &why)) {
-      ++not_udp;
-      continue;
-    }
-    d.on_datagram(udp);
+  if (!recording.is_bundle && source.stats().not_udp) {
+    std::printf("%" PRIu64 " frames were not whole UDP datagrams\n", source.stats().not_udp);
   }
-  if (not_udp) std::printf("%" PRIu64 " frames were not whole UDP datagrams\n", not_udp);
-  if (reader.truncated_tail_bytes()) {
-    std::printf("pcap: %" PRIu64 " bytes of incomplete tail dropped\n", reader.truncated_tail_bytes());
+  if (!recording.is_bundle && source.truncated_tail_bytes()) {
+    std::printf("pcap: %" PRIu64 " bytes of incomplete tail dropped\n", source.truncated_tail_bytes());
   }
-  return d.finish();
+  return d.finish(source.stats().unmatched);
 }
 
 }  // namespace

@@ -10,9 +10,10 @@
 #include <vector>
 
 #include "../common/cli_args.hpp"
-#include "armap/bundle/bundle_reader.hpp"
 #include "armap/config/rig_config.hpp"
-#include "armap/drivers/robosense/rs16_stream.hpp"
+#include "armap/drivers/bundle_input/lidar_datagram_router.hpp"
+#include "armap/drivers/bundle_input/lidar_recording.hpp"
+#include "armap/drivers/net/pcap_source.hpp"
 #include "armap/features/feature_ablation.hpp"
 #include "armap/features/feature_extractor.hpp"
 #include "armap/features/feature_scoring.hpp"
@@ -40,7 +41,7 @@ constexpr const char* kUsage =
     "                   classification alone, as in the paper's fig. 8)\n";
 
 namespace af = armap::features;
-namespace rs = armap::robosense;
+namespace bi = armap::bundle_input;
 
 struct Config {
   std::string name;
@@ -61,8 +62,7 @@ void add_counts(af::FeatureCounts& a, const af::FeatureCounts& b) {
 
 int run(armap::tools::CliArgs& args) {
   const bool truth = args.flag("--truth");
-  armap::bundle::BundleOpenOptions bo;
-  bo.rig_path = args.value("--rig", "");
+  const std::string rig_path = args.value("--rig", "");
   const double radius_m = args.double_value("--radius", af::SurfaceTruthParams{}.radius_m);
   const unsigned long long max_scans = args.unsigned_value("--max-scans", ~0ULL);
   af::FeatureParams base;
@@ -76,8 +76,9 @@ int run(armap::tools::CliArgs& args) {
   if (pos.size() != 1) throw std::runtime_error("expected one BUNDLE argument");
   const std::string dir = pos[0];
 
-  armap::bundle::BundleReader reader(dir, bo);
-  const armap::config::RigConfig& rig = reader.rig();
+  const bi::LidarRecording recording = bi::open_lidar_recording(dir, rig_path);
+  if (!recording.is_bundle) throw std::runtime_error(dir + ": not a directory");
+  const armap::config::RigConfig& rig = recording.rig;
   std::vector<armap::Pose3d> T_base_lidar;
   for (const auto& l : rig.lidars) T_base_lidar.push_back(l.T_base_lidar);
 
@@ -103,15 +104,13 @@ int run(armap::tools::CliArgs& args) {
     configs.push_back({"default", af::FeatureExtractor(base), {}, {}});
   }
 
-  std::vector<std::unique_ptr<rs::Rs16Stream>> streams;
-  for (std::size_t i = 0; i < rig.lidars.size(); ++i) {
-    streams.push_back(std::make_unique<rs::Rs16Stream>(rig.lidars[i], static_cast<std::uint8_t>(i)));
-  }
+  armap::net::PcapSource source(recording.pcap_path, bi::lidar_pcap_options(rig, bi::LidarMatch::kSenderAndPort));
+  bi::LidarDatagramRouter router(rig, source.bindings());
   armap::Scan scan;
   af::ScanFeatures features;
   std::uint64_t scans = 0, skipped = 0;
   const auto drain = [&](std::size_t li) {
-    while (scans < max_scans && streams[li]->take_scan(scan)) {
+    while (scans < max_scans && router.stream(li).take_scan(scan)) {
       if (!scan.complete) {
         ++skipped;
         continue;
@@ -125,21 +124,15 @@ int run(armap::tools::CliArgs& args) {
       if (scans % 50 == 0) std::fprintf(stderr, "\r%" PRIu64 " scans", scans);
     }
   };
-  armap::bundle::BundleRecord rec;
-  while (scans < max_scans && reader.next(rec)) {
-    if (rec.kind != armap::bundle::StreamKind::kLidar || rec.lidar.lidar_index < 0) continue;
-    const auto li = static_cast<std::size_t>(rec.lidar.lidar_index);
-    if (rec.lidar.is_difop) {
-      streams[li]->on_difop(rec.lidar.udp.payload);
-    } else {
-      streams[li]->on_msop(rec.lidar.udp.payload);
+  armap::net::DatagramBatch batch;
+  while (scans < max_scans && source.next(batch)) {
+    for (const armap::net::Datagram& d : batch) {
+      if (scans >= max_scans) break;
+      if (const int li = router.route(d).lidar; li >= 0) drain(static_cast<std::size_t>(li));
     }
-    drain(li);
   }
-  for (std::size_t li = 0; li < streams.size(); ++li) {
-    streams[li]->finish();
-    drain(li);
-  }
+  router.finish();
+  for (std::size_t li = 0; li < rig.lidars.size(); ++li) drain(li);
   std::fprintf(stderr, "\r%" PRIu64 " complete scans (%" PRIu64 " partial skipped)\n", scans, skipped);
   if (scans == 0) throw std::runtime_error("no complete lidar rotation decoded");
 

@@ -18,9 +18,9 @@
 #include <nlohmann/json.hpp>
 
 #include "../common/cli_args.hpp"
+#include "armap/drivers/bundle_input/sensor_input.hpp"
 #include "armap/odometry/odometry_front_end.hpp"
 #include "armap/odometry/odometry_output.hpp"
-#include "sensor_input.hpp"
 #include "stage_timer.hpp"
 
 namespace {
@@ -49,7 +49,7 @@ constexpr const char* kUsage =
 
 struct Options {
   std::string bundle, out_dir;
-  armap::tools::SensorInputOptions input;
+  armap::bundle_input::SensorInputOptions input;
   odo::OdometryParams params;
   odo::OutputOptions output;
   bool quiet = false;
@@ -121,7 +121,7 @@ struct Tally {
 };
 
 int run(Options o) {
-  armap::tools::SensorInput reader(o.bundle, o.input);
+  armap::bundle_input::SensorInput reader(o.bundle, o.input);
   if (reader.is_pcap()) {
     // One lidar, no IMU: the odometry runs on that lidar's rotations alone.
     o.params.use_imu = false;

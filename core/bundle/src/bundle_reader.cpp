@@ -114,6 +114,7 @@ BundleReader::BundleReader(const std::string& dir, const BundleOpenOptions& opti
   heads_->can = std::make_unique<io::CandumpReader>((root / kCanLog).string());
   imu_path_ = (root / kImuXbus).string();
   heads_->imu = std::make_unique<io::XbusFileReader>(imu_path_);
+  heads_->lidar_done = !options.read_lidar;
   heads_->pulses = std::make_unique<PulseTimeline>((root / kCanLog).string(), rig_.time_server.ids.imu_pulse,
                                                    rig_.time_server.imu_pulse_hz);
 }

@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <limits>
 #include <variant>
 
 #include "armap/bundle/bundle_layout.hpp"
+#include "armap/drivers/bundle_input/lidar_datagram_router.hpp"
 #include "armap/drivers/timeserver/can_log_frames.hpp"
 #include "armap/drivers/timeserver/ts_codec.hpp"
 #include "armap/drivers/xsens/imu_sample_from_mtdata2.hpp"
@@ -16,13 +18,11 @@ namespace armap::bundle_input {
 namespace {
 
 constexpr std::uint8_t kMidMtData2 = 0x36;
-// pcap record header (16) + Ethernet (14) + IPv4 without options (20) + UDP (8): what a datagram
-// of the recorder's lidar.pcap costs beyond its payload; only for progress().
-constexpr std::uint64_t kFrameHeaderBytes = 14 + 20 + 8;  // Ethernet + IPv4 + UDP headers of a bundle frame
 
 bundle::BundleOpenOptions open_options(const BundleInputOptions& o) {
   bundle::BundleOpenOptions b;
   b.rig_path = o.rig_path;
+  b.read_lidar = false;  // lidar.pcap comes through net::PcapSource and the router
   return b;
 }
 
@@ -41,24 +41,25 @@ BundleSensorReader::BundleSensorReader(const std::string& bundle_dir, const Bund
       imu_clock_(clock_params(options, reader_.rig())),
       q_base_imu_(reader_.rig().imu.T_base_imu.rotation()) {
   const config::RigConfig& rig = reader_.rig();
+  const std::string pcap = (std::filesystem::path(bundle_dir) / bundle::kLidarPcap).string();
+  lidar_source_ = std::make_unique<net::PcapSource>(pcap, lidar_pcap_options(rig, LidarMatch::kSenderAndPort));
   robosense::Rs16StreamOptions lidar_options;
   lidar_options.allow_nominal_angles = options.allow_nominal_angles;
-  for (std::size_t i = 0; i < rig.lidars.size(); ++i)
-    lidars_.push_back(
-        std::make_unique<robosense::Rs16Stream>(rig.lidars[i], static_cast<std::uint8_t>(i), lidar_options));
+  router_ = std::make_unique<LidarDatagramRouter>(rig, lidar_source_->bindings(), lidar_options);
+  datagrams_ = std::make_unique<detail::DatagramCursor>(*lidar_source_);
   stats_.lidars.resize(rig.lidars.size());
   captures_ = reader_.captures();
   std::stable_sort(captures_.begin(), captures_.end(),
                    [](const CaptureEvent& a, const CaptureEvent& b) { return a.tst_us < b.tst_us; });
-  progress_ = std::make_unique<detail::PcapProgress>(std::filesystem::path(bundle_dir) / bundle::kLidarPcap);
+  progress_ = std::make_unique<detail::PcapProgress>(pcap);
 }
 
 BundleSensorReader::~BundleSensorReader() = default;
 
-double BundleSensorReader::progress() const { return progress_->fraction(finished_); }
+double BundleSensorReader::progress() const { return progress_->fraction(*lidar_source_, finished_); }
 
 void BundleSensorReader::take_scans(std::size_t lidar, HostNs host_ns) {
-  robosense::Rs16Stream& stream = *lidars_[lidar];
+  robosense::Rs16Stream& stream = router_->stream(lidar);
   while (stream.scans_ready() > 0) {
     SensorEvent e;
     e.kind = SensorEvent::Kind::kScan;
@@ -83,20 +84,9 @@ void BundleSensorReader::queue_captures_up_to(TstUs tst_us, HostNs host_ns) {
   }
 }
 
-void BundleSensorReader::on_lidar(const bundle::BundleRecord& r) {
-  progress_->add_record(kFrameHeaderBytes + r.lidar.udp.payload.size());
-  const int index = r.lidar.lidar_index;
-  if (index < 0 || static_cast<std::size_t>(index) >= lidars_.size()) {
-    ++stats_.lidar_unknown_datagrams;
-    return;
-  }
-  const auto i = static_cast<std::size_t>(index);
-  if (r.lidar.is_difop) {
-    lidars_[i]->on_difop(r.lidar.udp.payload);
-  } else {
-    lidars_[i]->on_msop(r.lidar.udp.payload);
-  }
-  take_scans(i, r.host_ns);
+void BundleSensorReader::on_lidar(const net::Datagram& d) {
+  const int lidar = router_->route(d).lidar;
+  if (lidar >= 0) take_scans(static_cast<std::size_t>(lidar), d.host_ns);
 }
 
 void BundleSensorReader::on_can(const bundle::BundleRecord& r) {
@@ -183,9 +173,10 @@ void BundleSensorReader::on_imu(const bundle::BundleRecord& r) {
 }
 
 void BundleSensorReader::refresh_stats() {
-  for (std::size_t i = 0; i < lidars_.size(); ++i) {
-    detail::copy_lidar_stats(*lidars_[i], stats_.lidars[i]);
+  for (std::size_t i = 0; i < stats_.lidars.size(); ++i) {
+    detail::copy_lidar_stats(router_->stream(i), stats_.lidars[i]);
   }
+  stats_.lidar_unknown_datagrams = lidar_source_->stats().unmatched;
   stats_.imu_clock = imu_clock_.stats();
   stats_.pps = pps_.stats();
   stats_.imu.garbage_bytes = reader_.imu_garbage_bytes();
@@ -195,11 +186,19 @@ void BundleSensorReader::refresh_stats() {
 bool BundleSensorReader::next(SensorEvent& out) {
   while (ready_.empty()) {
     if (finished_) return false;
-    if (reader_.next(record_)) {
+    if (!have_record_) have_record_ = reader_.next(record_);
+    // BundleReader's order: on equal host times CAN and IMU records go before lidar datagrams.
+    const net::Datagram* d = datagrams_->peek();
+    if (d != nullptr && (!have_record_ || d->host_ns < record_.host_ns)) {
+      last_host_ns_ = d->host_ns;
+      on_lidar(*d);
+      datagrams_->pop();
+    } else if (have_record_) {
+      have_record_ = false;
+      last_host_ns_ = record_.host_ns;
       switch (record_.kind) {
         case bundle::StreamKind::kLidar:
-          on_lidar(record_);
-          break;
+          break;  // not read (BundleOpenOptions::read_lidar)
         case bundle::StreamKind::kCan:
           on_can(record_);
           break;
@@ -209,12 +208,10 @@ bool BundleSensorReader::next(SensorEvent& out) {
       }
     } else {
       finished_ = true;
-      for (std::size_t i = 0; i < lidars_.size(); ++i) {
-        lidars_[i]->finish();
-        take_scans(i, record_.host_ns);
-      }
+      router_->finish();
+      for (std::size_t i = 0; i < stats_.lidars.size(); ++i) take_scans(i, last_host_ns_);
       // Captures after the last sample still go out, at the end.
-      queue_captures_up_to(std::numeric_limits<TstUs>::max(), record_.host_ns);
+      queue_captures_up_to(std::numeric_limits<TstUs>::max(), last_host_ns_);
     }
     refresh_stats();
   }

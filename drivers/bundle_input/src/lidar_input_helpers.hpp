@@ -1,5 +1,5 @@
-// What BundleSensorReader and PcapScanReader share: reading progress through a pcap file and the
-// lidar counters they report. Private to the library.
+// What BundleSensorReader and PcapScanReader share: datagrams one at a time from a pcap, reading
+// progress through it, and the lidar counters they report. Private to the library.
 #pragma once
 
 #include <algorithm>
@@ -8,32 +8,47 @@
 #include <string>
 
 #include "armap/drivers/bundle_input/bundle_sensor_reader.hpp"
+#include "armap/drivers/net/pcap_source.hpp"
 #include "armap/drivers/robosense/rs16_stream.hpp"
 
 namespace armap::bundle_input::detail {
 
-// Fraction of a pcap file read, counted from the records handed out (the readers do not see file
-// offsets). 24 bytes of global header, 16 per record header.
+// One datagram at a time from a PcapSource's batches.
+class DatagramCursor {
+ public:
+  explicit DatagramCursor(net::PcapSource& source) : source_(source) {}
+  // The next datagram, nullptr at the end of the file (a corrupt record throws, from the source).
+  const net::Datagram* peek() {
+    if (next_ == batch_.size()) {
+      next_ = 0;
+      source_.next(batch_);
+    }
+    return next_ < batch_.size() ? &batch_[next_] : nullptr;
+  }
+  void pop() { ++next_; }
+
+ private:
+  net::PcapSource& source_;
+  net::DatagramBatch batch_;
+  std::size_t next_ = 0;
+};
+
+// Fraction of a pcap file read: what the source consumed over the file's size.
 class PcapProgress {
  public:
-  static constexpr std::uint64_t kGlobalHeaderBytes = 24;
-  static constexpr std::uint64_t kRecordHeaderBytes = 16;
-
-  explicit PcapProgress(const std::filesystem::path& pcap) {
+  explicit PcapProgress(const std::string& pcap) {
     std::error_code ec;
     const auto size = std::filesystem::file_size(pcap, ec);
     size_bytes_ = ec ? 0 : static_cast<std::uint64_t>(size);
   }
-  void add_record(std::uint64_t captured_bytes) { read_bytes_ += kRecordHeaderBytes + captured_bytes; }
-  double fraction(bool finished) const {
+  double fraction(const net::PcapSource& source, bool finished) const {
     if (finished) return 1.0;
     if (size_bytes_ == 0) return 0.0;
-    return std::min(1.0, static_cast<double>(read_bytes_) / static_cast<double>(size_bytes_));
+    return std::min(1.0, static_cast<double>(source.file_bytes_read()) / static_cast<double>(size_bytes_));
   }
 
  private:
   std::uint64_t size_bytes_ = 0;
-  std::uint64_t read_bytes_ = kGlobalHeaderBytes;
 };
 
 inline void copy_lidar_stats(const robosense::Rs16Stream& stream, LidarInputStats& l) {

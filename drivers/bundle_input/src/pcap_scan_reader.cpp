@@ -2,97 +2,69 @@
 
 #include "lidar_input_helpers.hpp"
 
-#include <algorithm>
-#include <filesystem>
-#include <stdexcept>
-
-#include "armap/drivers/robosense/lidar_datagram.hpp"
-#include "armap/io/udp_frame.hpp"
-
 namespace armap::bundle_input {
 namespace {
 
-// pcap record header (16 bytes) + the captured frame: what a record costs in the file, for progress().
-
-std::uint16_t checked_port(int port, const char* what) {
-  if (port < 1 || port > 65535)
-    throw std::invalid_argument(std::string("PcapScanReader: ") + what + " outside 1..65535");
-  return static_cast<std::uint16_t>(port);
+config::RigConfig with_overrides(config::RigConfig rig, const PcapScanOptions& o) {
+  apply_lidar_overrides(rig, o.lidar_index, o.overrides);
+  return rig;
 }
 
-config::RigConfig with_ports(config::RigConfig rig, const PcapScanOptions& o) {
-  if (o.lidar_index < 0 || static_cast<std::size_t>(o.lidar_index) >= rig.lidars.size()) {
-    throw std::invalid_argument("PcapScanReader: lidar_index " + std::to_string(o.lidar_index) + " but the rig " +
-                                rig.source_name + " has " + std::to_string(rig.lidars.size()) + " lidars");
-  }
-  config::LidarConfig& l = rig.lidars[static_cast<std::size_t>(o.lidar_index)];
-  if (o.msop_port != -1) l.msop_port = checked_port(o.msop_port, "msop_port");
-  if (o.difop_port != -1) l.difop_port = checked_port(o.difop_port, "difop_port");
-  if (l.msop_port == l.difop_port) throw std::invalid_argument("PcapScanReader: MSOP and DIFOP ports are equal");
-  return rig;
+robosense::Rs16StreamOptions stream_options(const PcapScanOptions& o) {
+  robosense::Rs16StreamOptions s;
+  s.allow_nominal_angles = o.allow_nominal_angles;
+  return s;
 }
 
 }  // namespace
 
 PcapScanReader::PcapScanReader(const std::string& pcap_path, const config::RigConfig& rig,
                                const PcapScanOptions& options)
-    : rig_(with_ports(rig, options)), options_(options), pcap_(pcap_path) {
-  robosense::Rs16StreamOptions stream_options;
-  stream_options.allow_nominal_angles = options.allow_nominal_angles;
-  const auto index = static_cast<std::size_t>(options.lidar_index);
+    : rig_(with_overrides(rig, options)), lidar_(static_cast<std::size_t>(options.lidar_index)) {
+  source_ = std::make_unique<net::PcapSource>(pcap_path,
+                                              lidar_pcap_options(rig_, LidarMatch::kPortOnly, options.lidar_index));
+  router_ = std::make_unique<LidarDatagramRouter>(rig_, source_->bindings(), stream_options(options));
+  datagrams_ = std::make_unique<detail::DatagramCursor>(*source_);
   progress_ = std::make_unique<detail::PcapProgress>(pcap_path);
-  stream_ =
-      std::make_unique<robosense::Rs16Stream>(rig_.lidars[index], static_cast<std::uint8_t>(index), stream_options);
 }
 
 PcapScanReader::~PcapScanReader() = default;
 
-double PcapScanReader::progress() const { return progress_->fraction(finished_); }
+double PcapScanReader::progress() const { return progress_->fraction(*source_, finished_); }
 
 void PcapScanReader::take_scans(HostNs host_ns) {
-  while (stream_->scans_ready() > 0) {
+  robosense::Rs16Stream& stream = router_->stream(lidar_);
+  while (stream.scans_ready() > 0) {
     SensorEvent e;
     e.kind = SensorEvent::Kind::kScan;
     e.host_ns = host_ns;
-    if (!stream_->take_scan(e.scan, &e.scan_info)) break;
-    e.scan.lidar_id = static_cast<std::uint8_t>(options_.lidar_index);
+    if (!stream.take_scan(e.scan, &e.scan_info)) break;
+    e.scan.lidar_id = static_cast<std::uint8_t>(lidar_);
     ready_.push_back(std::move(e));
   }
 }
 
 void PcapScanReader::refresh_stats() {
-  detail::copy_lidar_stats(*stream_, stats_.lidar);
-  stats_.truncated_tail_bytes = pcap_.truncated_tail_bytes();
+  detail::copy_lidar_stats(router_->stream(lidar_), stats_.lidar);
+  const net::PcapSourceStats& s = source_->stats();
+  stats_.frames = s.records;
+  stats_.not_udp = s.not_udp;
+  stats_.other_datagrams = s.unmatched;
+  stats_.truncated_tail_bytes = source_->truncated_tail_bytes();
 }
 
 bool PcapScanReader::next(SensorEvent& out) {
-  const config::LidarConfig& lidar = rig_.lidars[static_cast<std::size_t>(options_.lidar_index)];
   while (ready_.empty()) {
     if (finished_) return false;
-    if (pcap_.next(record_)) {
-      ++stats_.frames;
-      progress_->add_record(record_.data.size());
-      io::UdpView udp;
-      if (!io::parse_udp_frame(record_.data, pcap_.linktype(), udp, nullptr)) {
-        ++stats_.not_udp;
-        continue;
-      }
-      switch (robosense::classify_lidar_datagram(udp, lidar)) {
-        case robosense::LidarDatagramKind::kMsop:
-          stream_->on_msop(udp.payload);
-          break;
-        case robosense::LidarDatagramKind::kDifop:
-          stream_->on_difop(udp.payload);
-          break;
-        case robosense::LidarDatagramKind::kOther:
-          ++stats_.other_datagrams;
-          continue;
-      }
-      take_scans(record_.host_ns);
+    if (const net::Datagram* d = datagrams_->peek()) {
+      last_host_ns_ = d->host_ns;
+      router_->route(*d);
+      datagrams_->pop();
+      take_scans(last_host_ns_);
     } else {
       finished_ = true;
-      stream_->finish();
-      take_scans(record_.host_ns);
+      router_->finish();
+      take_scans(last_host_ns_);
     }
     refresh_stats();
   }

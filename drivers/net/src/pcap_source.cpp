@@ -40,9 +40,11 @@ std::size_t PcapSource::next(DatagramBatch& batch) {
       // Everything before the bad record has been delivered; the stream ends here with the reason.
       end_ = true;
       error_ = e.what();
+      failure_ = std::current_exception();
       break;
     }
     ++stats_.records;
+    file_bytes_read_ += io::kPcapRecordHeaderSize + record_.data.size();
     if (record_.data.size() < record_.orig_len) ++stats_.cut_frames;
     io::UdpView view;
     const char* why = nullptr;
@@ -68,6 +70,7 @@ std::size_t PcapSource::next(DatagramBatch& batch) {
     ++stats_.datagrams;
     batch.commit(1);
   }
+  if (batch.empty() && failure_ && options_.rethrow_errors) std::rethrow_exception(failure_);
   return batch.size();
 }
 

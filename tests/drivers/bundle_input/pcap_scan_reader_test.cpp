@@ -104,12 +104,12 @@ TEST(PcapScanReader, RefusesBadOptionsAndMissingFiles) {
   o.lidar_index = -1;
   EXPECT_THROW(PcapScanReader(empty, rig, o), std::invalid_argument);
   o = {};
-  o.msop_port = 0;
+  o.overrides.msop_port = 0;
   EXPECT_THROW(PcapScanReader(empty, rig, o), std::invalid_argument);
-  o.msop_port = 70000;
+  o.overrides.msop_port = 70000;
   EXPECT_THROW(PcapScanReader(empty, rig, o), std::invalid_argument);
   o = {};
-  o.msop_port = rig.lidars[0].difop_port;  // both on one port: nothing could tell them apart
+  o.overrides.msop_port = rig.lidars[0].difop_port;  // both on one port: nothing could tell them apart
   EXPECT_THROW(PcapScanReader(empty, rig, o), std::invalid_argument);
   EXPECT_ANY_THROW(PcapScanReader(dir.path("missing.pcap"), rig, {}));
 
@@ -156,8 +156,8 @@ TEST(PcapScanReader, RealRs16CaptureDecodesEveryPacketWithItsPorts) {
     EXPECT_EQ(wrong_ports.stats().lidar.difop_accepted, 40u);
   }
   PcapScanOptions o;
-  o.msop_port = 2244;
-  o.difop_port = 7788;
+  o.overrides.msop_port = 2244;
+  o.overrides.difop_port = 7788;
   PcapScanReader reader(pcap, rig, o);
   EXPECT_EQ(reader.rig().lidars[0].msop_port, 2244);
   const std::vector<SensorEvent> scans = read_scans(reader);

@@ -48,8 +48,8 @@ OdomRun run_odometry(const std::string& pcap, const std::string& keep_dir) {
   const config::RigConfig rig = config::load_rig_config(rig_path());
   PcapScanOptions po;
   po.lidar_index = 0;  // lidar_h
-  po.msop_port = 2244;
-  po.difop_port = 7788;
+  po.overrides.msop_port = 2244;
+  po.overrides.difop_port = 7788;
   PcapScanReader reader(pcap, rig, po);
   odometry::OdometryParams params;
   params.use_imu = false;
@@ -104,8 +104,7 @@ TEST(WashingHouseOdometry, TracksTheRealRs16CaptureWithoutImu) {
   for (std::size_t i = 0; i < run.results.size(); ++i) {
     const odometry::OdometryResult& r = run.results[i];
     const Pose3d& T = r.T_map_base;
-    ASSERT_TRUE(T.translation().allFinite()) << "sweep " << i;
-    ASSERT_TRUE(T.rotation().coeffs().allFinite()) << "sweep " << i;
+    ASSERT_TRUE(pose_finite(T)) << "sweep " << i;
     lost += r.health == odometry::Health::kLost;
     degraded += r.health == odometry::Health::kDegraded;
     tracking += r.health == odometry::Health::kTracking;

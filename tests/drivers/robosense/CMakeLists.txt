@@ -10,6 +10,6 @@ armap_test(robosense_scan_assembler_test SOURCES scan_assembler_test.cpp DEPS ar
 armap_test(robosense_stream_test SOURCES rs16_stream_test.cpp DEPS armap_drivers_robosense)
 armap_test(robosense_allocation_test SOURCES rs16_allocation_test.cpp DEPS armap_drivers_robosense armap_test_counting_allocator)
 # Runs armap-sim (build it first; skipped when absent) and checks decoded points against its ground truth.
-armap_test(robosense_sim_ground_truth_test SOURCES rs16_sim_ground_truth_test.cpp DEPS armap_drivers_robosense armap_bundle TIMEOUT 600)
+armap_test(robosense_sim_ground_truth_test SOURCES rs16_sim_ground_truth_test.cpp DEPS armap_drivers_bundle_input TIMEOUT 600)
 # Runs tools/armap-decode (and armap-sim for a bundle); skipped when they are not built.
 armap_test(robosense_armap_decode_tool_test SOURCES armap_decode_tool_test.cpp DEPS armap_drivers_robosense armap_test_support TIMEOUT 600)

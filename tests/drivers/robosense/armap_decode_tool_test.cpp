@@ -7,13 +7,13 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <optional>
 #include <regex>
 
 #include <unistd.h>
 
 #include "armap/config/rig_config.hpp"
-#include "armap/drivers/robosense/lidar_datagram.hpp"
 #include "armap/drivers/robosense/rs16_stream.hpp"
 #include "armap/io/pcd.hpp"
 #include "armap/io/ply.hpp"
@@ -107,7 +107,7 @@ TEST_F(ArmapDecodeTool, RealCaptureWithPortOverride) {
       ASSERT_EQ(got.intensity[i], p.intensity);
       ASSERT_EQ(got.ring[i], p.ring);
       // t = TST seconds (double: ~0.24 us resolution at 1.48e9 s).
-      ASSERT_NEAR(got.time_s[i], static_cast<double>(want.stamp_tst_us) * 1e-6 + p.dt_ns * 1e-9, 5e-7);
+      ASSERT_NEAR(got.time_s[i], tst_to_seconds(want.stamp_tst_us) + p.dt_ns * 1e-9, 5e-7);
     }
   }
 }
@@ -119,7 +119,7 @@ TEST_F(ArmapDecodeTool, RealCaptureWithARigFile) {
   rig.lidars.at(1).msop_port = 2244;  // the unit as lidar_t, cut where rslidar_sdk cut it
   rig.lidars.at(1).difop_port = 7788;
   rig.lidars.at(0).difop_port = 7790;
-  rig.lidars.at(1).scan_cut_azimuth_rad = 8.5 * 3.14159265358979323846 / 180.0;
+  rig.lidars.at(1).scan_cut_azimuth_rad = 8.5 * std::numbers::pi / 180.0;
   const fs::path rig_file = tmp_ / "washing_house_rig.yaml";
   std::ofstream(rig_file) << config::emit_rig_yaml(rig);
   const ToolRun r = run(pcap + " --lidar lidar_t --rig " + rig_file.string() + " -o " + (tmp_ / "t").string() +

@@ -15,9 +15,10 @@
 
 #include <unistd.h>
 
-#include "armap/bundle/bundle_reader.hpp"
 #include "armap/config/rig_config.hpp"
-#include "armap/drivers/robosense/lidar_datagram.hpp"
+#include "armap/drivers/bundle_input/lidar_datagram_router.hpp"
+#include "armap/drivers/bundle_input/lidar_recording.hpp"
+#include "armap/drivers/net/pcap_source.hpp"
 #include "armap/drivers/robosense/rs16_stream.hpp"
 #include "armap/io/ply.hpp"
 #include "armap/io/tum.hpp"
@@ -111,24 +112,27 @@ class Rs16SimGroundTruth : public ::testing::Test {
   }
 
   Residuals check_lidar(int lidar_index) {
-    bundle::BundleReader reader(*dir_);
-    const config::LidarConfig& lidar = reader.rig().lidars.at(static_cast<std::size_t>(lidar_index));
-    Rs16Stream stream(lidar, static_cast<std::uint8_t>(lidar_index));
+    const bundle_input::LidarRecording recording = bundle_input::open_lidar_recording(*dir_, "");
+    const auto match = bundle_input::LidarMatch::kSenderAndPort;
+    net::PcapSource source(recording.pcap_path, bundle_input::lidar_pcap_options(recording.rig, match, lidar_index));
+    bundle_input::LidarDatagramRouter router(recording.rig, source.bindings());
+    Rs16Stream& stream = router.stream(static_cast<std::size_t>(lidar_index));
     std::vector<Scan> scans;
     Scan scan;
-    bundle::BundleRecord rec;
-    while (reader.next(rec)) {
-      if (rec.kind != bundle::StreamKind::kLidar) continue;
-      const LidarDatagramKind k = classify_lidar_datagram(rec.lidar.udp, lidar);
-      if (k == LidarDatagramKind::kMsop) {
-        const MsopCheck c = stream.on_msop(rec.lidar.udp.payload);
-        EXPECT_TRUE(c.ok() || c.status == MsopStatus::kWaitingForDifop) << describe(c);
-      } else if (k == LidarDatagramKind::kDifop) {
-        EXPECT_TRUE(stream.on_difop(rec.lidar.udp.payload).ok());
+    net::DatagramBatch batch;
+    while (source.next(batch)) {
+      for (const net::Datagram& d : batch) {
+        const bundle_input::RoutedDatagram r = router.route(d);
+        EXPECT_EQ(r.lidar, lidar_index);
+        if (r.role == net::PortRole::kMsop) {
+          EXPECT_TRUE(r.msop.ok() || r.msop.status == MsopStatus::kWaitingForDifop) << describe(r.msop);
+        } else {
+          EXPECT_TRUE(r.difop.ok());
+        }
+        while (stream.take_scan(scan)) scans.push_back(scan);
       }
-      while (stream.take_scan(scan)) scans.push_back(scan);
     }
-    stream.finish();
+    router.finish();
     while (stream.take_scan(scan)) scans.push_back(scan);
     // The simulator feeds both lidars PPS + GPRMC from the time server (rig.md).
     EXPECT_EQ(stream.clock_status().state, LidarClockState::kSynced) << describe(stream.clock_status());
@@ -155,7 +159,7 @@ class Rs16SimGroundTruth : public ::testing::Test {
     const double walk_start_s = traj.front().t_s + 4.0;  // the operator is walking by then
     std::size_t k = 0;
     for (const Scan& s : scans) {
-      const double stamp_s = static_cast<double>(s.stamp_tst_us) * 1e-6;
+      const double stamp_s = tst_to_seconds(s.stamp_tst_us);
       for (const LidarPoint& pt : s.points) {
         if (++k % 7) continue;  // every 7th point is plenty for a median
         const Eigen::Vector3d p = Eigen::Vector3f(pt.x, pt.y, pt.z).cast<double>();

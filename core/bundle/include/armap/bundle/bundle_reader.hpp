@@ -57,6 +57,8 @@ struct StreamTail {
 
 struct BundleOpenOptions {
   std::string rig_path;  // overrides the rig copied into manifest.json (--rig on every tool)
+  // false: next() merges only can.log and imu.xbus; the caller reads lidar.pcap itself.
+  bool read_lidar = true;
 };
 
 class BundleReader {

@@ -1,7 +1,8 @@
 // A capture bundle read through the real drivers, as the typed samples the odometry consumes and
 // in the order the daemon would see them (BundleReader's host-time order):
 //
-//   lidar.pcap -> Rs16Stream per lidar (by LidarRecord::lidar_index) -> Scan in its lidar frame
+//   lidar.pcap -> net::PcapSource -> LidarDatagramRouter (sender and port) -> Rs16Stream per
+//                 lidar -> Scan in its lidar frame, merged with the rest in host-time order
 //   can.log    -> decode_ts_frame -> PpsOffsetResolver -> pulse TST by unwrapped sequence
 //   imu.xbus   -> parse_mtdata2 + imu_sample_from_mtdata2 -> pulse TST of its paired pulse
 //              -> ImuSampleClock (sample TST) -> rotated into the base frame (rig.imu.T_base_imu)
@@ -27,14 +28,19 @@
 #include "armap/core/imu_sample.hpp"
 #include "armap/core/scan.hpp"
 #include "armap/drivers/bundle_input/pulse_tst_table.hpp"
+#include "armap/drivers/net/datagram.hpp"
+#include "armap/drivers/net/pcap_source.hpp"
 #include "armap/drivers/robosense/rs16_stream.hpp"
 #include "armap/drivers/timeserver/pps_offset_tst.hpp"
 
 namespace armap::bundle_input {
 
+class LidarDatagramRouter;
+
 namespace detail {
+class DatagramCursor;
 class PcapProgress;
-}
+}  // namespace detail
 
 struct BundleInputOptions {
   std::string rig_path;  // overrides the rig in manifest.json
@@ -103,16 +109,20 @@ class BundleSensorReader {
   double progress() const;
 
  private:
-  void on_lidar(const bundle::BundleRecord& r);
+  void on_lidar(const net::Datagram& d);
   void on_can(const bundle::BundleRecord& r);
   void on_imu(const bundle::BundleRecord& r);
   void take_scans(std::size_t lidar, HostNs host_ns);
   void queue_captures_up_to(TstUs tst_us, HostNs host_ns);
   void refresh_stats();
 
-  bundle::BundleReader reader_;
+  bundle::BundleReader reader_;  // can.log and imu.xbus, merged
   bundle::BundleRecord record_;
-  std::vector<std::unique_ptr<robosense::Rs16Stream>> lidars_;
+  bool have_record_ = false;  // record_ is the next of those two streams, not yet handled
+  std::unique_ptr<net::PcapSource> lidar_source_;
+  std::unique_ptr<LidarDatagramRouter> router_;
+  std::unique_ptr<detail::DatagramCursor> datagrams_;
+  HostNs last_host_ns_ = 0;  // of the latest record or datagram handled
   timeserver::PpsOffsetResolver pps_;
   bundle::CounterUnwrapper pulse_seq_unwrap_{32};
   PulseTstTable pulse_tst_;

@@ -2,14 +2,15 @@
 // bundle's lidar.pcap without the rest of the bundle), as the same SensorEvent (kind kScan) that
 // BundleSensorReader emits, so the odometry front end runs on it unchanged:
 //
-//   pcap -> Ethernet/IPv4/UDP frame -> datagram on the lidar's MSOP / DIFOP port -> Rs16Stream
-//        -> Scan in the lidar frame, lidar_id = options.lidar_index
+//   pcap -> net::PcapSource (datagrams on the lidar's MSOP / DIFOP port, any address)
+//        -> LidarDatagramRouter -> Rs16Stream -> Scan in the lidar frame, lidar_id = options.lidar_index
 //
 // There is no time server in a bare pcap: the scans are stamped with whatever time Rs16Stream
 // gives (the lidar's own clock, free-running when it is not synced; see scan_info and
-// clock_status()). host_ns is the pcap record time of the datagram that completed the scan.
-// Frames that are not UDP, and datagrams on other ports, are counted, never decoded. A pcap
-// that cannot be opened or is corrupt mid-file is an io::IoError from PcapReader.
+// clock_status()). host_ns is the pcap record time of the datagram that completed the scan (the
+// last datagram's for the scans closed at the end). Frames that are not UDP, and datagrams on
+// other ports, are counted, never decoded. A pcap that cannot be opened or is corrupt mid-file is
+// an io::IoError from PcapReader.
 #pragma once
 
 #include <cstdint>
@@ -19,15 +20,21 @@
 
 #include "armap/config/rig_config.hpp"
 #include "armap/drivers/bundle_input/bundle_sensor_reader.hpp"
+#include "armap/drivers/bundle_input/lidar_datagram_router.hpp"
+#include "armap/drivers/bundle_input/lidar_recording.hpp"
+#include "armap/drivers/net/pcap_source.hpp"
 #include "armap/drivers/robosense/rs16_stream.hpp"
-#include "armap/io/pcap_reader.hpp"
 
 namespace armap::bundle_input {
 
+namespace detail {
+class DatagramCursor;
+class PcapProgress;
+}  // namespace detail
+
 struct PcapScanOptions {
-  int lidar_index = 0;  // which rig lidar the pcap holds (its id in the scans)
-  int msop_port = -1;   // > 0: overrides rig.lidars[lidar_index].msop_port
-  int difop_port = -1;  // > 0: overrides rig.lidars[lidar_index].difop_port
+  int lidar_index = 0;       // which rig lidar the pcap holds (its id in the scans)
+  LidarOverrides overrides;  // of rig.lidars[lidar_index]: the unit's ports, the scan cut
   bool allow_nominal_angles = false;
 };
 
@@ -41,34 +48,35 @@ struct PcapScanStats {
 
 class PcapScanReader {
  public:
-  // std::invalid_argument for a lidar_index outside the rig or a port outside 1..65535;
+  // std::invalid_argument for a lidar_index outside the rig or bad overrides (apply_lidar_overrides);
   // io::IoError if the pcap cannot be opened.
   PcapScanReader(const std::string& pcap_path, const config::RigConfig& rig, const PcapScanOptions& options = {});
   ~PcapScanReader();
   PcapScanReader(const PcapScanReader&) = delete;
   PcapScanReader& operator=(const PcapScanReader&) = delete;
 
-  // The rig as given, with the chosen lidar's ports overridden.
+  // The rig as given, with the chosen lidar's overrides applied.
   const config::RigConfig& rig() const { return rig_; }
   // The next scan; false at the end (the last open rotation is closed and emitted first).
   bool next(SensorEvent& out);
-  // 0..1: bytes of the pcap consumed (from the records read) over its size.
+  // 0..1: bytes of the pcap read over its size.
   double progress() const;
   const PcapScanStats& stats() const { return stats_; }
-  const robosense::Rs16Stream& stream() const { return *stream_; }
+  const robosense::Rs16Stream& stream() const { return router_->stream(lidar_); }
 
  private:
   void take_scans(HostNs host_ns);
   void refresh_stats();
 
   config::RigConfig rig_;
-  PcapScanOptions options_;
-  io::PcapReader pcap_;
-  io::PcapRecord record_;
-  std::unique_ptr<robosense::Rs16Stream> stream_;
-  std::deque<SensorEvent> ready_;
-  bool finished_ = false;
+  std::size_t lidar_;
+  std::unique_ptr<net::PcapSource> source_;
+  std::unique_ptr<LidarDatagramRouter> router_;
+  std::unique_ptr<detail::DatagramCursor> datagrams_;
   std::unique_ptr<detail::PcapProgress> progress_;
+  std::deque<SensorEvent> ready_;
+  HostNs last_host_ns_ = 0;
+  bool finished_ = false;
   PcapScanStats stats_;
 };
 

@@ -42,9 +42,7 @@ struct Datagram {
 
 class DatagramBatch {
  public:
-  // 1500 bytes: an Ethernet MTU's worth, above the RS-16's 1248-byte MSOP and DIFOP packets, so a
-  // foreign or misconfigured sender shows up as truncated instead of as a short lidar packet.
-  static constexpr std::size_t kDefaultSlotBytes = 1500;
+  static constexpr std::size_t kDefaultSlotBytes = 1500;  // an Ethernet MTU, above the RS-16's 1248 (README)
   static constexpr std::size_t kDefaultCapacity = 64;
 
   explicit DatagramBatch(std::size_t capacity = kDefaultCapacity, std::size_t slot_bytes = kDefaultSlotBytes);

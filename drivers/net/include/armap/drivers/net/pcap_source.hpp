@@ -5,25 +5,27 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <exception>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "armap/drivers/net/packet_source.hpp"
 #include "armap/drivers/net/udp_binding.hpp"
+#include "armap/io/pcap_format.hpp"
 #include "armap/io/pcap_reader.hpp"
 
 namespace armap::net {
 
+// With bindings, a datagram is delivered only if its destination port is a binding's port (port 0
+// never matches), with Datagram::binding = that binding's index; without, every UDP datagram is
+// delivered with kNoBinding. A corrupt record ends the stream (error()); with rethrow_errors the
+// next() after the last good datagram throws the reader's io::IoError instead of returning 0.
 struct PcapSourceOptions {
-  // With bindings, a datagram is delivered only if its destination port is a binding's port, and
-  // Datagram::binding is that binding's index; without, every UDP datagram is delivered with
-  // kNoBinding. Port 0 bindings never match.
-  std::vector<UdpBinding> bindings;
-  // Also require the destination address to equal the binding's local_ip (unless that is 0.0.0.0).
-  bool match_destination_ip = false;
-  // Also require the source address to equal the binding's expected_src_ip (when it has one).
-  bool match_source_ip = false;
+  std::vector<UdpBinding> bindings;   // which datagrams are wanted, and their Datagram::binding
+  bool match_destination_ip = false;  // also require dst == the binding's local_ip (unless 0.0.0.0)
+  bool match_source_ip = false;       // also require src == the binding's expected_src_ip (if any)
+  bool rethrow_errors = false;        // offline readers: corruption throws, as PcapReader does
 };
 
 struct PcapSourceStats {
@@ -53,6 +55,8 @@ class PcapSource final : public PacketSource {
   // The reader's tail report: bytes of an incomplete last record (a bundle cut off mid-write).
   std::uint64_t truncated_tail_bytes() const { return reader_.truncated_tail_bytes(); }
   std::uint32_t linktype() const { return reader_.linktype(); }
+  // Bytes of the file read so far (headers included), for progress.
+  std::uint64_t file_bytes_read() const { return file_bytes_read_; }
 
  private:
   // Index of the binding that wants this datagram, kNoBinding if none does, or -1 to drop it.
@@ -62,8 +66,10 @@ class PcapSource final : public PacketSource {
   io::PcapReader reader_;
   io::PcapRecord record_;
   PcapSourceStats stats_;
+  std::uint64_t file_bytes_read_ = io::kPcapGlobalHeaderSize;
   bool end_ = false;
   std::string error_;
+  std::exception_ptr failure_;
 };
 
 }  // namespace armap::net

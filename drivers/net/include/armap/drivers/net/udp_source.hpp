@@ -24,15 +24,10 @@
 namespace armap::net {
 
 struct UdpSourceOptions {
-  // The rig's daemon.udp_receive_buffer_bytes; 0 leaves the kernel default.
-  std::int64_t receive_buffer_bytes = 8 << 20;
-  // Try SO_RCVBUFFORCE (works with CAP_NET_ADMIN) before SO_RCVBUF. Tests turn it off to see the
-  // rmem_max cap as an unprivileged daemon would.
-  bool try_force_receive_buffer = true;
-  // Most datagrams one recvmmsg call may return per socket.
-  std::size_t recvmmsg_batch = 64;
-  // Receives every warning (short receive buffer). Default: one line on stderr.
-  std::function<void(std::string_view)> warn;
+  std::int64_t receive_buffer_bytes = 8 << 20;  // the rig's daemon.udp_receive_buffer_bytes; 0: kernel default
+  bool try_force_receive_buffer = true;         // SO_RCVBUFFORCE (CAP_NET_ADMIN) before SO_RCVBUF
+  std::size_t recvmmsg_batch = 64;              // most datagrams one recvmmsg call returns per socket
+  std::function<void(std::string_view)> warn;   // every warning (short receive buffer); default: stderr
 };
 
 struct SocketStats {
