@@ -15,6 +15,7 @@ armap_library(armap_drivers_xsens
     src/serial_port.cpp
     src/session_config.cpp
     src/session_events.cpp
+    src/mti3_session_machine.cpp
     src/mti3_session.cpp
   DEPS armap_core armap_io armap_config)
 armap_library(armap_xsens_emulator

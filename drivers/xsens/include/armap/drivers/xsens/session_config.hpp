@@ -1,4 +1,5 @@
-// What the MTi-3 session configures and how patiently (rig.md "IMU behaviour").
+// What the MTi-3 session configures and how patiently (rig.md "IMU behaviour"; the figures behind
+// the defaults: drivers/xsens/README.md "Session timing").
 #pragma once
 
 #include <chrono>
@@ -15,20 +16,12 @@ struct Mti3SessionConfig {
   int baud = 115200;
   OutputConfiguration outputs;
   SyncSetting sync;
-  // Every request waits this long for MID + 1 and is sent `attempts` times in all. At 115200
-  // bit/s a request and its answer take < 15 ms on the line; the MTi answers within a few ms.
-  std::chrono::milliseconds ack_timeout{300};
-  int attempts = 3;
-  // Reopening after a failure or unplug: first wait, doubled per failed try, capped.
-  std::chrono::milliseconds reopen_backoff_min{100};
-  std::chrono::milliseconds reopen_backoff_max{5000};
-  // How often the device path is checked (a replug may give the udev name to a new tty before
-  // the old one reports a hangup).
-  std::chrono::milliseconds path_check_period{250};
-  // Measuring but silent for this long is reported (once per silence). With SendLatest the MTi-3
-  // only talks when pulsed, so a silent IMU may mean the time server stopped; it is not a reason
-  // to reopen the port.
-  std::chrono::milliseconds data_timeout{1000};
+  std::chrono::milliseconds ack_timeout{300};          // each request waits this long for MID + 1
+  int attempts = 3;                                    // sends of a request before it fails
+  std::chrono::milliseconds reopen_backoff_min{100};   // first wait before reopening; doubled per failure
+  std::chrono::milliseconds reopen_backoff_max{5000};  // the doubling's cap
+  std::chrono::milliseconds path_check_period{250};    // how often the device path is checked
+  std::chrono::milliseconds data_timeout{1000};        // measuring but silent this long: kNoData, once
 };
 
 // From the rig file's imu section: device, baud, outputs (data id, rate) and sync words.
