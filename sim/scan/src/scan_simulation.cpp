@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 
@@ -26,6 +27,7 @@
 #include "armap/sim/ray_caster.hpp"
 #include "armap/sim/rs16_simulator.hpp"
 #include "armap/sim/scene.hpp"
+#include "armap/sim/session_imu.hpp"
 #include "armap/sim/surface_sampler.hpp"
 #include "armap/sim/time_server_simulator.hpp"
 #include "true_rig.hpp"
@@ -36,7 +38,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kGtTrajectoryHz = 200.0;
 constexpr double kDynamicTrackHz = 10.0;
 constexpr const char* kGtSimulation = "ground_truth/simulation.json";
@@ -97,7 +98,7 @@ Rs16SimConfig lidar_config(const config::RigConfig& nominal, const config::RigCo
   c.T_base_lidar_true = truth.lidars[index].T_base_lidar;
   for (int k = 0; k < 16; ++k) {
     // Per-unit calibration differs from nominal by a few hundredths of a degree (sensors.md §1.4).
-    const double nominal_deg = nom.nominal_vertical_angles_rad[static_cast<std::size_t>(k)] * 180.0 / kPi;
+    const double nominal_deg = nom.nominal_vertical_angles_rad[static_cast<std::size_t>(k)] * 180.0 / std::numbers::pi;
     c.vertical_angles_deg[static_cast<std::size_t>(k)] = nominal_deg + 0.03 * std::clamp(rng.normal(), -2.0, 2.0);
   }
   c.rpm = nom.rpm;
@@ -151,8 +152,8 @@ void write_dynamic_tracks(const std::string& path, const PeopleModel& people, co
       const double t = static_cast<double>(k) / kDynamicTrackHz;
       const PersonState s = people.state(i, t);
       const Eigen::Vector3d p = T_map_world * Eigen::Vector3d(s.xy.x(), s.xy.y(), 0.0);
-      const double t_tst = static_cast<double>(tst_origin_us + seconds_to_tst(t)) * 1e-6;
-      track.push_back({t_tst, p.x(), p.y(), p.z(), std::remainder(s.heading_rad + map_yaw, 2 * kPi)});
+      const double t_tst = tst_to_seconds(tst_origin_us + seconds_to_tst(t));
+      track.push_back({t_tst, p.x(), p.y(), p.z(), std::remainder(s.heading_rad + map_yaw, 2 * std::numbers::pi)});
     }
     j["track"] = track;
     out << j.dump() << "\n";
@@ -263,15 +264,7 @@ ScanSimulationSummary run_scan_simulation(const ScanSimulationOptions& opt) {
 
   // The recorder starts imu.xbus with the answer to the first pulse it logged
   // (imu_pulse_pairing.hpp), so the IMU stream begins there.
-  Mti3SimConfig imu_cfg;
-  Random imu_cfg_rng(opt.seed, "imu-config");
-  imu_cfg.clock_drift_ppm = imu_cfg_rng.uniform(-150.0, 150.0);
-  imu_cfg.sample_time_fine_at_start = static_cast<std::uint32_t>(imu_cfg_rng.next_u64());
-  imu_cfg.packet_counter_at_start = static_cast<std::uint16_t>(imu_cfg_rng.below(65536));
-  imu_cfg.garbage_bursts_per_minute = opt.imu_garbage_bursts_per_minute;
-  imu_cfg.corrupt_messages = opt.imu_corrupt_messages;
-  imu_cfg.yaw_offset_rad = imu_cfg_rng.uniform(-kPi, kPi);
-  imu_cfg.baud = rig.imu.baud;
+  const Mti3SimConfig imu_cfg = imu_config_for(opt.seed, opt, rig);
   Mti3Simulator imu(imu_cfg, trajectory, opt.seed);
   const std::vector<TstUs> imu_pulses(ts.imu_pulse_tst_us.begin() + static_cast<long>(first_logged_pulse),
                                       ts.imu_pulse_tst_us.end());
@@ -346,7 +339,7 @@ ScanSimulationSummary run_scan_simulation(const ScanSimulationOptions& opt) {
     poses.reserve(static_cast<std::size_t>(n) + 1);
     for (long k = 0; k <= n; ++k) {
       const double t = static_cast<double>(k) / kGtTrajectoryHz;
-      poses.push_back({static_cast<double>(tst0 + seconds_to_tst(t)) * 1e-6, T_map_world * trajectory.pose(t)});
+      poses.push_back({tst_to_seconds(tst0 + seconds_to_tst(t)), T_map_world * trajectory.pose(t)});
     }
     io::write_tum((root / bundle::kGtTrajectory).string(), poses);
     sum.gt_poses = poses.size();

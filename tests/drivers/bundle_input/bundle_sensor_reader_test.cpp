@@ -1,7 +1,7 @@
 // BundleSensorReader on simulated bundles made here (sim/scan). The IMU truth is the simulator's
-// own: the test runs the MTi-3 model again with the session's seeded configuration (the draws
-// scan_simulation.cpp makes, in its order) and checks it reproduces the bundle's SampleTimeFine
-// values before comparing stamps with the true sample instants.
+// own: the test runs the MTi-3 model again with the session's configuration (sim::imu_config_for)
+// and checks it reproduces the bundle's SampleTimeFine values before comparing stamps with the
+// true sample instants.
 #include "armap/drivers/bundle_input/bundle_sensor_reader.hpp"
 
 #include <gtest/gtest.h>
@@ -11,15 +11,16 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "armap/bundle/bundle_layout.hpp"
 #include "armap/config/rig_config.hpp"
 #include "armap/sim/mti3_simulator.hpp"
 #include "armap/sim/operator_trajectory.hpp"
-#include "armap/sim/random.hpp"
 #include "armap/sim/scan_simulation.hpp"
 #include "armap/sim/scene.hpp"
+#include "armap/sim/session_imu.hpp"
 #include "armap/sim/time_server_simulator.hpp"
 #include "armap/test/scratch_dir.hpp"
 
@@ -27,7 +28,6 @@ namespace armap::bundle_input {
 namespace {
 
 namespace fs = std::filesystem;
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kDurationS = 20.0;
 constexpr std::uint64_t kSeed = 3;
 
@@ -56,24 +56,10 @@ ImuTruth imu_truth(const sim::ScanSimulationOptions& o, const sim::ScanSimulatio
   ts_cfg.frame_loss_probability = o.can_loss_probability;
   const TstUs tst0 = sum.tst_origin_us;
   const auto ts = sim::simulate_time_server(ts_cfg, tst0, tst0 + seconds_to_tst(o.duration_s), {}, o.seed);
-  // The IMU answers from the first logged pulse on; the manifest's simulation.json says which.
+  // The IMU answers from the first logged pulse on; the bundle's simulation.json says which.
   std::ifstream sj(o.out_dir + "/ground_truth/simulation.json");
-  std::stringstream ss;
-  ss << sj.rdbuf();
-  const std::string text = ss.str();
-  const auto key = text.find("\"first_answered_pulse_index\":");
-  EXPECT_NE(key, std::string::npos);
-  const long first = std::stol(text.substr(key + 29));
-  sim::Mti3SimConfig cfg;
-  sim::Random rng(o.seed, "imu-config");
-  cfg.clock_drift_ppm = rng.uniform(-150.0, 150.0);
-  cfg.sample_time_fine_at_start = static_cast<std::uint32_t>(rng.next_u64());
-  cfg.packet_counter_at_start = static_cast<std::uint16_t>(rng.below(65536));
-  cfg.garbage_bursts_per_minute = o.imu_garbage_bursts_per_minute;
-  cfg.corrupt_messages = o.imu_corrupt_messages;
-  cfg.yaw_offset_rad = rng.uniform(-kPi, kPi);
-  cfg.baud = rig.imu.baud;
-  sim::Mti3Simulator imu(cfg, trajectory, o.seed);
+  const auto first = nlohmann::json::parse(sj).at("imu").at("first_answered_pulse_index").get<std::ptrdiff_t>();
+  sim::Mti3Simulator imu(sim::imu_config_for(o.seed, o, rig), trajectory, o.seed);
   const std::vector<TstUs> pulses(ts.imu_pulse_tst_us.begin() + first, ts.imu_pulse_tst_us.end());
   imu.run(pulses, tst0, [](const sim::SerialChunk&) {});
   ImuTruth t;

@@ -197,49 +197,84 @@ TEST(MsopDecoder, RejectedPacketWritesNoPoints) {
   EXPECT_EQ(r.counts.points, 0u);
 }
 
-// Random channel bytes and azimuths inside valid framing: every point finite, in the range window,
-// on a known ring, timed inside the packet's sweep.
-TEST(MsopDecoder, HostileContentNeverGivesBadPoints) {
-  std::mt19937_64 rng(20260512);
-  for (auto mode : {config::ReturnMode::kStrongest, config::ReturnMode::kDual}) {
-    const MsopDecoder d = make_decoder(mode);
-    std::size_t accepted = 0, points = 0;
-    for (int iter = 0; iter < 20000; ++iter) {
-      auto b = test::make_msop(0, 40, 0, 1);
-      for (std::size_t i = 20; i < 1242; ++i) b[i] = static_cast<std::uint8_t>(rng());
-      for (int k = 0; k < 12; ++k) {
-        b[42 + 100 * static_cast<std::size_t>(k)] = 0xFF;
-        b[43 + 100 * static_cast<std::size_t>(k)] = 0xEE;
-        // Half the packets: sorted azimuths (plausible sweep); the others fully random.
-        const unsigned az = iter % 2 ? static_cast<unsigned>(rng() % 36000)
-                                     : static_cast<unsigned>((rng() % 200) + 2500 * static_cast<unsigned>(k));
-        test::set_block_azimuth(b, k, az);
-      }
-      test::put_time(b, 20, {2026, 5, 12, 9, 30, 0, static_cast<int>(rng() % 1000), static_cast<int>(rng() % 1000)});
-      Decoded r = run(d, b);
-      if (!r.check.ok()) {
-        EXPECT_TRUE(r.check.status == MsopStatus::kAzimuthSweep) << describe(r.check);
-        continue;
-      }
-      ++accepted;
-      for (const LidarPoint& p : r.points) {
-        ++points;
-        ASSERT_TRUE(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z));
-        const double range = std::hypot(static_cast<double>(p.x), static_cast<double>(p.y), static_cast<double>(p.z));
-        ASSERT_LE(range, 150.0 + kRx + 1e-3);
-        ASSERT_GE(range, 0.4 - kRx - 1e-3);
-        ASSERT_LE(std::abs(p.z), 150.0 * std::sin(15.01 * kDeg) + 1e-3);
-        ASSERT_LT(p.ring, 16);
-        ASSERT_GE(p.dt_ns, 0);
-        ASSERT_LT(p.dt_ns, 100'000'000);  // a packet sweeps less than a turn (100 ms at 600 rpm)
-        ASSERT_GE(p.intensity, 0.0f);
-        ASSERT_LE(p.intensity, 255.0f);
-      }
+// Every return mode the rig file can name (rig.md: strongest, last, dual): the firing timing,
+// rings and return indices of each, and hostile channel bytes.
+class MsopDecoderByReturnMode : public ::testing::TestWithParam<config::ReturnMode> {
+ protected:
+  bool dual() const { return GetParam() == config::ReturnMode::kDual; }
+};
+
+// Single return: 16 lasers twice per block, 55.5 us apart (sequence A, B), blocks 111 us apart.
+// Dual: one sequence per block, channels 16..31 the second return of lasers 0..15, blocks 55.5 us.
+TEST_P(MsopDecoderByReturnMode, TimesRingsAndReturnsFollowTheFiringOrder) {
+  const MsopDecoder d = make_decoder(GetParam());
+  EXPECT_EQ(d.theoretical_block_step_cdeg(), dual() ? 20 : 40);
+  EXPECT_EQ(d.block_duration_ns(), dual() ? 55500 : 111000);
+  const Decoded r = run(d, test::make_msop(500, dual() ? 20 : 40, 2000, 1));
+  ASSERT_TRUE(r.check.ok());
+  ASSERT_EQ(r.points.size(), 384u);
+  for (int blk = 0; blk < 12; ++blk) {
+    for (int c = 0; c < 32; ++c) {
+      const LidarPoint& p = r.points[static_cast<std::size_t>(blk * 32 + c)];
+      const int laser = c % 16;
+      const double firing_us = dual() ? 55.5 * blk + 2.8 * laser : 111.0 * blk + 2.8 * laser + (c >= 16 ? 55.5 : 0.0);
+      EXPECT_EQ(p.dt_ns, std::lround(firing_us * 1000)) << blk << " " << c;
+      EXPECT_EQ(p.return_index, dual() && c >= 16 ? 1 : 0) << blk << " " << c;
+      EXPECT_EQ(p.ring, laser < 8 ? laser : 23 - laser);
     }
-    EXPECT_GE(accepted, 10000u);  // the sorted half; random azimuths nearly always sweep a turn
-    EXPECT_GT(points, 1'000'000u);
   }
 }
+
+// Random channel bytes and azimuths inside valid framing: every point finite, in the range window,
+// on a known ring, timed inside the packet's sweep.
+TEST_P(MsopDecoderByReturnMode, HostileContentNeverGivesBadPoints) {
+  std::mt19937_64 rng(20260512);
+  const MsopDecoder d = make_decoder(GetParam());
+  std::size_t accepted = 0, points = 0;
+  for (int iter = 0; iter < 20000; ++iter) {
+    auto b = test::make_msop(0, 40, 0, 1);
+    for (std::size_t i = 20; i < 1242; ++i) b[i] = static_cast<std::uint8_t>(rng());
+    for (int k = 0; k < 12; ++k) {
+      b[42 + 100 * static_cast<std::size_t>(k)] = 0xFF;
+      b[43 + 100 * static_cast<std::size_t>(k)] = 0xEE;
+      // Half the packets: sorted azimuths (plausible sweep); the others fully random.
+      const unsigned az = iter % 2 ? static_cast<unsigned>(rng() % 36000)
+                                   : static_cast<unsigned>((rng() % 200) + 2500 * static_cast<unsigned>(k));
+      test::set_block_azimuth(b, k, az);
+    }
+    test::put_time(b, 20, {2026, 5, 12, 9, 30, 0, static_cast<int>(rng() % 1000), static_cast<int>(rng() % 1000)});
+    Decoded r = run(d, b);
+    if (!r.check.ok()) {
+      EXPECT_TRUE(r.check.status == MsopStatus::kAzimuthSweep) << describe(r.check);
+      continue;
+    }
+    ++accepted;
+    for (const LidarPoint& p : r.points) {
+      ++points;
+      ASSERT_TRUE(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z));
+      const double range = std::hypot(static_cast<double>(p.x), static_cast<double>(p.y), static_cast<double>(p.z));
+      ASSERT_LE(range, 150.0 + kRx + 1e-3);
+      ASSERT_GE(range, 0.4 - kRx - 1e-3);
+      ASSERT_LE(std::abs(p.z), 150.0 * std::sin(15.01 * kDeg) + 1e-3);
+      ASSERT_LT(p.ring, 16);
+      ASSERT_LE(p.return_index, dual() ? 1 : 0);
+      ASSERT_GE(p.dt_ns, 0);
+      ASSERT_LT(p.dt_ns, 100'000'000);  // a packet sweeps less than a turn (100 ms at 600 rpm)
+      ASSERT_GE(p.intensity, 0.0f);
+      ASSERT_LE(p.intensity, 255.0f);
+    }
+  }
+  EXPECT_GE(accepted, 10000u);  // the sorted half; random azimuths nearly always sweep a turn
+  EXPECT_GT(points, 1'000'000u);
+}
+
+std::string mode_name(const ::testing::TestParamInfo<config::ReturnMode>& mode) {
+  return config::to_string(mode.param);
+}
+INSTANTIATE_TEST_SUITE_P(RigReturnModes, MsopDecoderByReturnMode,
+                         ::testing::Values(config::ReturnMode::kStrongest, config::ReturnMode::kLast,
+                                           config::ReturnMode::kDual),
+                         mode_name);
 
 // Fully random 1248-byte buffers (random framing too) are rejected or, if they pass, still sane.
 TEST(MsopDecoder, RandomBuffers) {

@@ -1,7 +1,9 @@
 // Golden test on real Xbus captures (einride/xsens-go testdata 1..5, an MTi-G-710; SOURCE.md):
 // every value of every MTData2 packet we decode equals the value the Go library printed, exactly
 // for fixed-point and float64 data, and to float32 for float32 data (the Go library prints some
-// float32 fields in float32's shortest form).
+// float32 fields in float32's shortest form). Over the whole streams in ARMAP_SHARED_DATA (skipped
+// when absent), and over the committed excerpt of their first messages (data/einride/SOURCE.md),
+// which every clone has.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -28,13 +30,26 @@ using testing::GoldenEntry;
 using testing::read_golden;
 using testing::split_name;
 
-std::optional<std::filesystem::path> data_dir() {
-  const char* shared = std::getenv("ARMAP_SHARED_DATA");
-  if (shared == nullptr) return std::nullopt;
-  std::filesystem::path p = std::filesystem::path(shared) / "xsens-mtig710-einride";
-  if (!std::filesystem::exists(p / "1" / "output.bin")) return std::nullopt;
+// Where a set's files are: the whole streams (100 messages each) or the committed excerpt.
+struct GoldenSource {
+  bool committed = false;
+  int set = 1;
+};
+
+std::string source_name(const ::testing::TestParamInfo<GoldenSource>& info) {
+  return std::string(info.param.committed ? "Excerpt" : "Whole") + std::to_string(info.param.set);
+}
+
+std::optional<std::filesystem::path> set_dir(const GoldenSource& g) {
+  const char* root = std::getenv(g.committed ? "ARMAP_SOURCE_DIR" : "ARMAP_SHARED_DATA");
+  if (root == nullptr) return std::nullopt;
+  const std::filesystem::path p = std::filesystem::path(root) /
+                                  (g.committed ? "tests/drivers/xsens/data/einride" : "xsens-mtig710-einride") /
+                                  std::to_string(g.set);
+  if (!std::filesystem::exists(p / "output.bin")) return std::nullopt;
   return p;
 }
+std::size_t messages_in(const GoldenSource& g) { return g.committed ? 3 : 100; }
 
 std::vector<std::uint8_t> read_bytes(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -301,12 +316,13 @@ std::string hex(const std::uint8_t* p, std::size_t n) {
   return s;
 }
 
-class Mtdata2Golden : public ::testing::TestWithParam<int> {};
+class Mtdata2Golden : public ::testing::TestWithParam<GoldenSource> {};
 
 TEST_P(Mtdata2Golden, EveryValueOfEveryMessageMatchesTheGoldenText) {
-  const auto dir = data_dir();
+  const auto dir = set_dir(GetParam());
+  if (!dir && GetParam().committed) FAIL() << "the committed excerpt is missing under ARMAP_SOURCE_DIR";
   if (!dir) GTEST_SKIP() << "ARMAP_SHARED_DATA/xsens-mtig710-einride is absent";
-  const auto set = *dir / std::to_string(GetParam());
+  const auto& set = *dir;
   const auto bytes = read_bytes(set / "output.bin");
   const auto blocks = read_golden((set / "output.golden").string());
   std::ifstream hex_lines(set / "messages.golden");
@@ -319,7 +335,7 @@ TEST_P(Mtdata2Golden, EveryValueOfEveryMessageMatchesTheGoldenText) {
   std::size_t index = 0;
   std::size_t compared_values = 0;
   while (framer.next(msg)) {
-    const std::string where = "set " + std::to_string(GetParam()) + " message " + std::to_string(index);
+    const std::string where = "set " + std::to_string(GetParam().set) + " message " + std::to_string(index);
     ASSERT_EQ(msg.mid, 0x36) << where;
     ASSERT_LT(index, blocks.size()) << where;
     // messages.golden holds each whole frame in hex: the framer cut the stream where the Go library did.
@@ -353,7 +369,7 @@ TEST_P(Mtdata2Golden, EveryValueOfEveryMessageMatchesTheGoldenText) {
     }
     ++index;
   }
-  EXPECT_EQ(index, 100u);
+  EXPECT_EQ(index, messages_in(GetParam()));
   EXPECT_EQ(index, blocks.size());
   EXPECT_EQ(framer.garbage_bytes(), 0u);
   EXPECT_EQ(framer.bad_checksums(), 0u);
@@ -361,13 +377,14 @@ TEST_P(Mtdata2Golden, EveryValueOfEveryMessageMatchesTheGoldenText) {
   std::string extra;
   EXPECT_FALSE(std::getline(hex_lines, extra) && !extra.empty());
   RecordProperty("compared_values", static_cast<int>(compared_values));
-  EXPECT_GT(compared_values, 1000u);
+  EXPECT_GE(compared_values, 10 * index);  // every set's messages carry 10 values or more
 }
 
 TEST_P(Mtdata2Golden, OutputConfigurationMatchesTheGoldenText) {
-  const auto dir = data_dir();
+  const auto dir = set_dir(GetParam());
+  if (!dir && GetParam().committed) FAIL() << "the committed excerpt is missing under ARMAP_SOURCE_DIR";
   if (!dir) GTEST_SKIP() << "ARMAP_SHARED_DATA/xsens-mtig710-einride is absent";
-  const auto set = *dir / std::to_string(GetParam());
+  const auto& set = *dir;
   const auto bytes = read_bytes(set / "outputconfig.bin");
   const auto blocks = read_golden((set / "outputconfig.golden").string());
   ASSERT_EQ(blocks.size(), 1u);
@@ -403,7 +420,15 @@ TEST_P(Mtdata2Golden, OutputConfigurationMatchesTheGoldenText) {
   EXPECT_EQ(encoded, bytes);
 }
 
-INSTANTIATE_TEST_SUITE_P(EinrideCaptures, Mtdata2Golden, ::testing::Values(1, 2, 3, 4, 5));
+INSTANTIATE_TEST_SUITE_P(EinrideCaptures, Mtdata2Golden,
+                         ::testing::Values(GoldenSource{false, 1}, GoldenSource{false, 2}, GoldenSource{false, 3},
+                                           GoldenSource{false, 4}, GoldenSource{false, 5}),
+                         source_name);
+// The committed excerpt: no skip, so a clean clone still compares real device bytes.
+INSTANTIATE_TEST_SUITE_P(CommittedExcerpt, Mtdata2Golden,
+                         ::testing::Values(GoldenSource{true, 1}, GoldenSource{true, 2}, GoldenSource{true, 3},
+                                           GoldenSource{true, 4}, GoldenSource{true, 5}),
+                         source_name);
 
 }  // namespace
 }  // namespace armap::xsens
