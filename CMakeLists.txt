@@ -1,7 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-# C is enabled on purpose: Debian's PCL config pulls VTK, which needs MPI's C target, and
-# Cyclone DDS's idlc generates C sources.
-project(armap VERSION 0.1.0 LANGUAGES C CXX)
+project(armap VERSION 0.1.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <memory>
+#include <numbers>
 
 #include "armap/sim/operator_trajectory.hpp"
 #include "armap/sim/people.hpp"
@@ -42,7 +43,7 @@ World& office() {
 }
 
 Rs16SimConfig lidar(int i) {
-  const double d = 3.14159265358979323846 / 180.0;
+  const double d = std::numbers::pi / 180.0;
   Rs16SimConfig c;
   c.lidar_index = static_cast<std::uint8_t>(i);
   c.T_base_lidar_true =
@@ -81,7 +82,7 @@ BENCHMARK(BM_TwoLidarsOffice)->Unit(benchmark::kMillisecond)->MinTime(5.0);
 void BM_RayCastOnly(benchmark::State& state) {
   World& w = office();
   const Rs16SimConfig c = lidar(0);
-  const double d2r = 3.14159265358979323846 / 180.0;
+  const double d2r = std::numbers::pi / 180.0;
   std::int64_t rays = 0;
   double t = 0.0;
   for (auto _ : state) {

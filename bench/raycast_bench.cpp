@@ -7,6 +7,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -23,8 +24,7 @@ namespace {
 using armap::Pose3d;
 using namespace armap::sim;
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDegToRad = kPi / 180.0;
+constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 struct World {
   Scene scene;
@@ -55,7 +55,7 @@ std::vector<Eigen::Vector3d> rs16_directions() {
   std::vector<Eigen::Vector3d> dirs;
   for (int a = 0; a < 1800; ++a)
     for (int l = 0; l < 16; ++l) {
-      const double az = 2.0 * kPi * a / 1800.0, el = (-15.0 + 2.0 * l) * kDegToRad;
+      const double az = 2.0 * std::numbers::pi * a / 1800.0, el = (-15.0 + 2.0 * l) * kDegToRad;
       dirs.emplace_back(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
     }
   return dirs;

@@ -1,5 +1,6 @@
 add_subdirectory(support)
-# tests/ mirrors the source tree: tests/core/<lib>, tests/sim/<lib>, tests/tools, tests/hil.
+# tests/ mirrors the source tree (tests/core/<lib>, tests/drivers/<lib>, tests/sim/<lib>, tests/tools);
+# tests/fuzz holds the libFuzzer targets, tests/real the checks on third-party recordings.
 add_subdirectory(core)
 add_subdirectory(core/io)
 add_subdirectory(core/config)
@@ -10,7 +11,5 @@ add_subdirectory(sim/world)
 add_subdirectory(sim/sensors)
 add_subdirectory(tools)
 foreach(_armap_dir core/clock core/features core/registration core/odometry core/eval drivers/bundle_input tools/odom real)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${_armap_dir}/CMakeLists.txt)
-    add_subdirectory(${_armap_dir})
-  endif()
+  add_subdirectory(${_armap_dir})
 endforeach()

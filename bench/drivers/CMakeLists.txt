@@ -1,4 +1,4 @@
-# Driver benchmarks, one file per driver (added by their owners below).
+# Driver benchmarks, one file per driver.
 # The allocation counters come from tests/support; add it here when the tests are not configured.
 if(NOT TARGET armap_test_counting_allocator)
   add_subdirectory(${PROJECT_SOURCE_DIR}/tests/support ${PROJECT_BINARY_DIR}/tests/support)

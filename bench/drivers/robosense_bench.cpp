@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <numbers>
 #include <vector>
 
 #include "armap/drivers/robosense/msop_decoder.hpp"
@@ -96,7 +97,7 @@ Rs16Calibration calibration() {
   std::array<double, 16> a{};
   const double deg[16] = {-15.0094, -13.0038, -10.9997, -9.0030, -7.0016, -5.0006, -2.9874, -1.0026,
                           14.9994,  13.0038,  10.9997,  9.0030,  6.9980,  5.0006,  2.9946,  1.0026};
-  for (std::size_t i = 0; i < 16; ++i) a[i] = deg[i] * 3.14159265358979323846 / 180.0;
+  for (std::size_t i = 0; i < 16; ++i) a[i] = deg[i] * std::numbers::pi / 180.0;
   return make_calibration(a, 0.005, AngleSource::kDifop);
 }
 
@@ -191,7 +192,7 @@ void BM_Stream(benchmark::State& state) {
     const Rs16Calibration c = calibration();
     for (std::size_t k = 0; k < 16; ++k) {
       const auto v =
-          static_cast<std::uint32_t>(std::lround(std::abs(c.vertical_rad[k]) * 180.0 / 3.14159265358979323846 * 1e4));
+          static_cast<std::uint32_t>(std::lround(std::abs(c.vertical_rad[k]) * 180.0 / std::numbers::pi * 1e4));
       difop[1165 + 3 * k] = static_cast<std::uint8_t>(v >> 16);
       difop[1166 + 3 * k] = static_cast<std::uint8_t>(v >> 8);
       difop[1167 + 3 * k] = static_cast<std::uint8_t>(v);

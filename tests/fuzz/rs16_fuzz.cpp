@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <numbers>
 #include <span>
 #include <vector>
 
@@ -46,7 +47,7 @@ armap::config::LidarConfig lidar_config(std::uint8_t config) {
   lidar.host_ip = "192.168.1.102";
   // The rig's nominal table (rig.yaml), degrees to radians.
   static constexpr std::array<double, 16> kDeg{-15, -13, -11, -9, -7, -5, -3, -1, 15, 13, 11, 9, 7, 5, 3, 1};
-  for (std::size_t i = 0; i < 16; ++i) lidar.nominal_vertical_angles_rad[i] = kDeg[i] * M_PI / 180.0;
+  for (std::size_t i = 0; i < 16; ++i) lidar.nominal_vertical_angles_rad[i] = kDeg[i] * std::numbers::pi / 180.0;
   return lidar;
 }
 
@@ -81,7 +82,8 @@ void fuzz_difop(std::span<const std::uint8_t> payload) {
   const DifopCheck check = parse_difop(payload, info);
   FUZZ_CHECK(!describe(check).empty());
   if (!check.ok() || info.angles_problem != AnglesProblem::kNone) return;
-  for (const double a : info.vertical_angles_rad) FUZZ_CHECK(std::abs(a) <= kMaxPlausibleVerticalDeg * M_PI / 180.0);
+  for (const double a : info.vertical_angles_rad)
+    FUZZ_CHECK(std::abs(a) <= kMaxPlausibleVerticalDeg * std::numbers::pi / 180.0);
   const Rs16Calibration cal = make_calibration(info.vertical_angles_rad, info.distance_lsb_m, AngleSource::kDifop);
   for (const auto ring : cal.ring) FUZZ_CHECK(ring < 16);
 }

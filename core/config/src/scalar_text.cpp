@@ -4,12 +4,11 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <system_error>
 
 namespace armap::config::detail {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 bool is_digit(char c) { return c >= '0' && c <= '9'; }
 
@@ -147,9 +146,9 @@ std::string format_string(std::string_view text) {
   return quoted;
 }
 
-double deg_to_rad(double degrees) { return degrees * (kPi / 180.0); }
+double deg_to_rad(double degrees) { return degrees * (std::numbers::pi / 180.0); }
 
-double rad_to_deg(double radians) { return radians * (180.0 / kPi); }
+double rad_to_deg(double radians) { return radians * (180.0 / std::numbers::pi); }
 
 std::string format_degrees(double radians) {
   const double degrees = rad_to_deg(radians);

@@ -1,6 +1,7 @@
 #include "armap/io/kitti_rings.hpp"
 
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -8,8 +9,7 @@
 namespace armap::io {
 namespace {
 
-constexpr double kTwoPi = 6.283185307179586;
-constexpr double kPi = 3.141592653589793;
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr double kRotationNs = 1.0e8;  // KITTI's HDL-64E spins at 10 Hz
 constexpr int kMaxRings = 128;         // FeatureExtractor's limit
 // A ring's first return can jitter to just below 2 pi before its azimuth settles near 0; that wrap
@@ -33,7 +33,7 @@ Scan kitti_scan_from_cloud(const PointCloud& cloud, TstUs stamp_tst_us, KittiRin
     // (the extractor marks it invalid).
     if (!std::isfinite(a)) a = i > 0 ? phi[i - 1] : 0.0;
     phi[i] = a;
-    if (i > 0 && phi[i] < phi[i - 1] - kPi && i - ring_start >= kMinRingPoints) {
+    if (i > 0 && phi[i] < phi[i - 1] - std::numbers::pi && i - ring_start >= kMinRingPoints) {
       ++lasers;
       ring_start = i;
     }

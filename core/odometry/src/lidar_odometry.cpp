@@ -33,8 +33,6 @@ MountRefinementParams mount_params_for(const config::RigConfig& rig, const Odome
   return p;
 }
 
-bool pose_finite(const Pose3d& T) { return T.translation().allFinite() && T.rotation().coeffs().allFinite(); }
-
 }  // namespace
 
 LidarOdometry::LidarOdometry(const config::RigConfig& rig, const OdometryParams& params)

@@ -52,8 +52,6 @@ void validate(const RegistrationParams& p) {
   if (!(p.inlier_scales > 0.0)) throw std::invalid_argument("inlier_scales > 0");
 }
 
-bool pose_finite(const Pose3d& T) { return T.rotation().coeffs().allFinite() && T.translation().allFinite(); }
-
 }  // namespace
 
 ScanToMapRegistration::ScanToMapRegistration(const RegistrationParams& params) : params_(params) {

@@ -1,10 +1,11 @@
 #include "mti3_clock.hpp"
 
 #include <cmath>
+#include <numbers>
 
 namespace armap::sim::detail {
 namespace {
-constexpr double kTwoPi = 6.283185307179586476925286766559;
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
 }
 
 ImuClock::ImuClock(double tau0_s, double drift_ppm, double wander_ppm, double wander_period_s, double wander_phase_rad)

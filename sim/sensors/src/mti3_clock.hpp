@@ -14,8 +14,6 @@ class ImuClock {
   double tau(double t_s) const;
   // The trajectory time at which the IMU clock reads tau_s (Newton on the monotonic tau(t)).
   double t_of_tau(double tau_s) const;
-  double tau0_s() const { return tau0_s_; }
-  void set_tau0(double tau0_s) { tau0_s_ = tau0_s; }
   // tau(t) - tau0: what the clock adds between t = 0 and t.
   double advance(double t_s) const { return tau(t_s) - tau0_s_; }
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include <Eigen/Geometry>
 
@@ -13,7 +14,7 @@
 namespace armap::sim {
 namespace {
 
-constexpr double kTwoPi = 6.283185307179586476925286766559;
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr double kSampleTimeFineHz = 10'000.0;
 constexpr int kBitsPerUartByte = 10;  // 8N1: start + 8 data + stop
 
@@ -48,7 +49,7 @@ void Mti3Simulator::start(const std::vector<TstUs>& pulse_tst_us, TstUs tst_orig
     target_fraction = config_.clock_drift_ppm >= 0.0 ? 1.0 - margin : margin;
   }
   if (!pulse_tst_us.empty()) {
-    const double t0 = static_cast<double>(pulse_tst_us.front() - tst_origin_us) * 1e-6;
+    const double t0 = tst_to_seconds(pulse_tst_us.front() - tst_origin_us);
     const detail::ImuClock no_phase(0.0, config_.clock_drift_ppm, config_.clock_wander_ppm, wander_period_s_,
                                     wander_phase_rad_);
     const double samples_at_t0 = no_phase.advance(t0) / period_s;
@@ -91,7 +92,7 @@ void Mti3Simulator::run(const std::vector<TstUs>& pulse_tst_us, TstUs tst_origin
   const double garbage_per_s = config_.garbage_bursts_per_minute / 60.0;
 
   for (const TstUs pulse_us : pulse_tst_us) {
-    const double t_pulse_s = static_cast<double>(pulse_us - tst_origin_us) * 1e-6;
+    const double t_pulse_s = tst_to_seconds(pulse_us - tst_origin_us);
     // The latest internal sample: the last grid point of the IMU clock at or before the pulse.
     const double samples = std::floor(clock.tau(t_pulse_s) / period_s);
     const auto index = static_cast<std::uint64_t>(std::max(0.0, samples));
@@ -155,7 +156,7 @@ void Mti3Simulator::run(const std::vector<TstUs>& pulse_tst_us, TstUs tst_origin
     truth_.push_back(truth);
     sink(chunk);
 
-    const double dt_s = last_pulse_tst_us_ ? static_cast<double>(pulse_us - last_pulse_tst_us_) * 1e-6 : 0.01;
+    const double dt_s = last_pulse_tst_us_ ? tst_to_seconds(pulse_us - last_pulse_tst_us_) : 0.01;
     last_pulse_tst_us_ = pulse_us;
     if (garbage_per_s > 0.0 && rng_.chance(garbage_per_s * dt_s)) {
       SerialChunk junk;

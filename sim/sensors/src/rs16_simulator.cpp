@@ -4,13 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include <Eigen/Core>
 
 namespace armap::sim {
 namespace {
 
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+constexpr double kDegToRad = std::numbers::pi / 180.0;
 // Reflectivity at which range_max_m is the detection limit (RS-16 datasheet: 150 m at 20 %).
 constexpr double kRangeSpecReflectivity = 20.0;
 constexpr std::uint64_t kGolden = 0x9E3779B97F4A7C15ULL;

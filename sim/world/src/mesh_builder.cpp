@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -14,8 +15,6 @@
 
 namespace armap::sim {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 Eigen::Vector3d at_z(const Eigen::Vector2d& xy, double z) { return {xy.x(), xy.y(), z}; }
 
@@ -88,17 +87,17 @@ int MeshBuilder::cylinder_sides(double radius_m) {
   // With vertices at r_v = 2r / (1 + cos(pi/n)) the surface deviates from the circle by
   // r * tan^2(pi / 2n) both ways.
   int n = 8;
-  while (radius_m * std::pow(std::tan(kPi / (2.0 * n)), 2) > max_faceting_error_m && n < 512) ++n;
+  while (radius_m * std::pow(std::tan(std::numbers::pi / (2.0 * n)), 2) > max_faceting_error_m && n < 512) ++n;
   return n;
 }
 
 void MeshBuilder::add_cylinder(const Eigen::Vector2d& centre_xy, double radius_m, double z_min_m, double z_max_m,
                                std::uint16_t material) {
   const int n = cylinder_sides(radius_m);
-  const double r_vertex = 2.0 * radius_m / (1.0 + std::cos(kPi / n));
+  const double r_vertex = 2.0 * radius_m / (1.0 + std::cos(std::numbers::pi / n));
   std::vector<Eigen::Vector2d> ring(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
-    const double a = 2.0 * kPi * i / n;
+    const double a = 2.0 * std::numbers::pi * i / n;
     ring[static_cast<std::size_t>(i)] = centre_xy + r_vertex * Eigen::Vector2d(std::cos(a), std::sin(a));
   }
   const Eigen::Vector3d top = at_z(centre_xy, z_max_m), bottom = at_z(centre_xy, z_min_m);
@@ -113,7 +112,7 @@ void MeshBuilder::add_cylinder(const Eigen::Vector2d& centre_xy, double radius_m
   occ.kind = Occluder::Kind::cylinder;
   occ.centre = at_z(centre_xy, 0.0);
   // The polygon's inscribed circle, so the cylinder's own facets never fall inside it.
-  occ.radii = Eigen::Vector3d::Constant(r_vertex * std::cos(kPi / n) - 1e-4);
+  occ.radii = Eigen::Vector3d::Constant(r_vertex * std::cos(std::numbers::pi / n) - 1e-4);
   occ.z_min = z_min_m;
   occ.z_max = z_max_m;
   occ.xy_min = centre_xy.array() - r_vertex;

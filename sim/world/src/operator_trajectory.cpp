@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 #include "armap/sim/random.hpp"
@@ -12,7 +13,6 @@
 namespace armap::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kGravity = 9.80665;
 // Time to reach cruise speed from rest (and back): people take ~2-3 steps to get going.
 constexpr double kRampS = 1.8;
@@ -59,8 +59,8 @@ struct OperatorTrajectory::Impl {
     Eigen::Vector2d p, tangent;
     path.evaluate(s, p, tangent);
     const double scale = v / cruise_m_s;
-    const double step_phase = 2.0 * kPi * s / gait.step_length_m;  // one cycle per step
-    const double stride_phase = 0.5 * step_phase;                  // one cycle per two steps
+    const double step_phase = 2.0 * std::numbers::pi * s / gait.step_length_m;  // one cycle per step
+    const double stride_phase = 0.5 * step_phase;                               // one cycle per two steps
     const double bob = scale * gait.bob_m * std::cos(step_phase + gait.phase_bob);
     const double sway = scale * gait.sway_m * std::sin(stride_phase + gait.phase_sway);
     const double yaw =
@@ -93,8 +93,8 @@ OperatorTrajectory::OperatorTrajectory(const Scene& scene, std::uint64_t seed, d
   g.yaw_rad *= rng.uniform(0.85, 1.15);
   g.roll_rad *= rng.uniform(0.85, 1.15);
   g.pitch_rad *= rng.uniform(0.85, 1.15);
-  g.phase_bob = rng.uniform(0.0, 2.0 * kPi);
-  g.phase_sway = rng.uniform(0.0, 2.0 * kPi);
+  g.phase_bob = rng.uniform(0.0, 2.0 * std::numbers::pi);
+  g.phase_sway = rng.uniform(0.0, 2.0 * std::numbers::pi);
   // Torso twist and roll follow the stride, with a little individual lag.
   g.phase_yaw = g.phase_sway + rng.uniform(-0.4, 0.4);
   g.phase_roll = g.phase_sway + rng.uniform(-0.4, 0.4);

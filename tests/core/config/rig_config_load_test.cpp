@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <numbers>
 
 #include <gtest/gtest.h>
 
@@ -15,8 +16,7 @@ namespace {
 
 using testing::real_rig_path;
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180.0;
+constexpr double kDeg = std::numbers::pi / 180.0;
 
 class RealRig : public ::testing::Test {
  protected:
@@ -149,7 +149,8 @@ TEST_F(RealRig, CameraLensesMatchRigMd) {
     EXPECT_NEAR(z.norm(), 1.0, 1e-12);
     const double yaw = std::atan2(z.y(), z.x());
     const double expected_yaw = static_cast<double>(i) * 90.0 * kDeg;
-    EXPECT_NEAR(std::remainder(yaw - expected_yaw, 2 * kPi), 0.0, 1e-12) << "optical axis yaw " << yaw / kDeg;
+    EXPECT_NEAR(std::remainder(yaw - expected_yaw, 2 * std::numbers::pi), 0.0, 1e-12)
+        << "optical axis yaw " << yaw / kDeg;
     // Image "down" is base down, so the images are upright.
     expect_vector_near(lens.T_base_cam.rotation() * Eigen::Vector3d::UnitY(), -Eigen::Vector3d::UnitZ(), 1e-12);
   }

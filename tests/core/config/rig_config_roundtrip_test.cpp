@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numbers>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -15,8 +16,6 @@
 
 namespace armap::config {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 void expect_pose_equal(const Pose3d& a, const Pose3d& b, const std::string& what) {
   EXPECT_LT((a.translation() - b.translation()).cwiseAbs().maxCoeff(), 1e-12) << what;
@@ -172,7 +171,7 @@ class RandomRig {
  private:
   int uniform_int(int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng_); }
   double uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng_); }
-  double deg(double lo, double hi) { return uniform(lo, hi) * kPi / 180.0; }
+  double deg(double lo, double hi) { return uniform(lo, hi) * std::numbers::pi / 180.0; }
 
   // Strings that need quoting in YAML are mixed in on purpose.
   std::string pick_string() {
@@ -294,11 +293,11 @@ TEST(RigRoundTrip, AnglesNearTheLimitsStayExact) {
   for (int trial = 0; trial < 200; ++trial) {
     // Exactly +-30 deg and a few ulps inside, where a sloppy degree conversion would step outside.
     for (double& a : rig.lidars[0].nominal_vertical_angles_rad) {
-      const double limit = (trial % 2 ? 30.0 : -30.0) * kPi / 180.0;
+      const double limit = (trial % 2 ? 30.0 : -30.0) * std::numbers::pi / 180.0;
       a = limit;
       for (int u = std::abs(ulps(rng)); u > 0; --u) a = std::nextafter(a, 0.0);
     }
-    rig.lidars[0].scan_cut_azimuth_rad = std::nextafter(2 * kPi, 0.0);
+    rig.lidars[0].scan_cut_azimuth_rad = std::nextafter(2 * std::numbers::pi, 0.0);
     const RigConfig back = reparse(rig);
     ASSERT_FALSE(back.lidars.empty());
     for (std::size_t k = 0; k < 16; ++k) {

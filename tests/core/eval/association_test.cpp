@@ -3,6 +3,7 @@
 #include "armap/eval/association.hpp"
 
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -41,7 +42,8 @@ TEST(Associate, InterpolatesTheReferenceAtEstimateTimes) {
 TEST(Associate, HandComputedMidpoint) {
   // Reference at t = 0 (origin, identity) and t = 0.01 (x = 2 m, yaw 90 deg). An estimate at
   // t = 0.0025 is a quarter of the way: x = 0.5 m, yaw 22.5 deg.
-  const std::vector<StampedPose> ref{{0.0, Pose3d()}, {0.01, Pose3d(test::yaw(M_PI / 2), Eigen::Vector3d(2, 0, 0))}};
+  const std::vector<StampedPose> ref{{0.0, Pose3d()},
+                                     {0.01, Pose3d(test::yaw(std::numbers::pi / 2), Eigen::Vector3d(2, 0, 0))}};
   const std::vector<StampedPose> est{{0.0025, Pose3d()}};
   const auto pairs = associate(est, ref);
   ASSERT_EQ(pairs.size(), 1u);

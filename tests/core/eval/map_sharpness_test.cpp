@@ -7,13 +7,12 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <random>
 #include <vector>
 
 namespace armap::eval {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // A floor and two walls, 4 x 4 m each, points on a 2 cm grid, noise sigma along each normal,
 // moved by offset_m along it. The surfaces are more than a radius apart: where two planes meet a
@@ -41,7 +40,7 @@ TEST(MapSharpness, NoisyPlanesGiveTheHalfNormalMean) {
     EXPECT_EQ(r.points, pts.size());
     EXPECT_GT(r.queries, 100'000u);
     EXPECT_GT(r.planes, r.queries * 99 / 100);
-    const double expected = sigma * std::sqrt(2.0 / kPi);
+    const double expected = sigma * std::sqrt(2.0 / std::numbers::pi);
     // The fitted plane's own error (from ~150 neighbours) adds well under 5 %; 10 % is the bound.
     EXPECT_NEAR(r.mean_m, expected, 0.10 * expected);
     // Half-normal median 0.674 sigma, p90 1.645 sigma, rms sigma.
@@ -91,7 +90,7 @@ TEST(MapSharpness, SubsamplesQueriesDeterministically) {
   EXPECT_EQ(a.mean_m, b.mean_m);
   EXPECT_EQ(a.planes, b.planes);
   // Fewer neighbours per plane: still the noise level, within 20 %.
-  EXPECT_NEAR(a.mean_m, 0.01 * std::sqrt(2.0 / kPi), 0.002);
+  EXPECT_NEAR(a.mean_m, 0.01 * std::sqrt(2.0 / std::numbers::pi), 0.002);
 }
 
 TEST(MapSharpness, IgnoresNonFinitePointsAndRefusesBadParameters) {

@@ -3,6 +3,7 @@
 #include "armap/eval/rpe.hpp"
 
 #include <cmath>
+#include <numbers>
 #include <random>
 #include <vector>
 
@@ -126,12 +127,12 @@ TEST(RpeDelta, HandComputedErrorIsExpressedInTheStartFrame) {
   const Pose3d ref_i;
   const Pose3d ref_j(Eigen::Quaterniond::Identity(), Eigen::Vector3d(1, 0, 0));
   const std::vector<PosePair> a{{0.0, Pose3d(), ref_i},
-                                {1.0, Pose3d(test::yaw(M_PI / 2), Eigen::Vector3d(1, 0, 0)), ref_j}};
+                                {1.0, Pose3d(test::yaw(std::numbers::pi / 2), Eigen::Vector3d(1, 0, 0)), ref_j}};
   const RpeDeltaResult ra = compute_rpe_delta_frames(a, 1);
   EXPECT_NEAR(ra.translation_m.max, 0.0, 1e-12);
   EXPECT_NEAR(ra.rotation_deg.max, 90.0, 1e-9);
-  const std::vector<PosePair> b{{0.0, Pose3d(test::yaw(M_PI / 2), Eigen::Vector3d::Zero()), ref_i},
-                                {1.0, Pose3d(test::yaw(M_PI / 2), Eigen::Vector3d(0, 1, 0)), ref_j}};
+  const std::vector<PosePair> b{{0.0, Pose3d(test::yaw(std::numbers::pi / 2), Eigen::Vector3d::Zero()), ref_i},
+                                {1.0, Pose3d(test::yaw(std::numbers::pi / 2), Eigen::Vector3d(0, 1, 0)), ref_j}};
   const RpeDeltaResult rb = compute_rpe_delta(b, 1.0);
   EXPECT_EQ(rb.pairs, 1u);
   EXPECT_NEAR(rb.translation_m.max, 0.0, 1e-12);

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <numbers>
 #include <vector>
 
 #include "armap/io/io_error.hpp"
@@ -17,8 +18,6 @@
 
 namespace armap::io {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 std::vector<std::uint8_t> floats_le(const std::vector<float>& v) {
   std::vector<std::uint8_t> out(v.size() * 4);
@@ -97,11 +96,11 @@ TEST(KittiBin, RefusesSizesOfNeitherLayoutNonFiniteValuesAndMissingFiles) {
 PointCloud synthetic_kitti(int lasers) {
   PointCloud c;
   for (int l = 0; l < lasers; ++l) {
-    const double el = (2.0 - 0.4 * l) * kPi / 180.0;
+    const double el = (2.0 - 0.4 * l) * std::numbers::pi / 180.0;
     for (int k = 0; k < 1000; ++k) {
-      double az = 2.0 * kPi * (k + 0.5) / 1000.0;
+      double az = 2.0 * std::numbers::pi * (k + 0.5) / 1000.0;
       if (az > 1.0 && az < 1.7) continue;
-      if (l == 2 && az > 2.0 * kPi - 0.5) continue;
+      if (l == 2 && az > 2.0 * std::numbers::pi - 0.5) continue;
       if (k % 97 == 0) az -= 0.05;
       const double r = 5.0 + 0.01 * k;
       c.points.emplace_back(static_cast<float>(r * std::cos(el) * std::cos(az)),
@@ -135,8 +134,8 @@ TEST(KittiRings, RecoversLasersFromAzimuthWraps) {
   // dt_ns is the azimuth fraction of 100 ms: a point at azimuth pi is fired at 50 ms.
   const LidarPoint& half = scan.points[500];
   const double a = std::atan2(static_cast<double>(half.y), static_cast<double>(half.x));
-  const double az = a < 0 ? a + 2 * kPi : a;
-  EXPECT_NEAR(half.dt_ns, az / (2 * kPi) * 1e8, 1.0);
+  const double az = a < 0 ? a + 2 * std::numbers::pi : a;
+  EXPECT_NEAR(half.dt_ns, az / (2 * std::numbers::pi) * 1e8, 1.0);
 }
 
 TEST(KittiRings, RefusesMoreRingsThanTheExtractorHolds) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <numbers>
 #include <random>
 #include <vector>
 
@@ -142,7 +143,7 @@ TEST(Mtdata2Formats, FixedPointAndFloatEncodings) {
   EXPECT_EQ(v.temperature_c.value[0], 1.5);
   EXPECT_EQ(v.temperature_c.format, NumberFormat::kFixed1220);
   EXPECT_EQ(v.altitude_ellipsoid_m.value[0], -1.25);
-  EXPECT_EQ(v.euler_angles_deg.value[0], 3.141592653589793);
+  EXPECT_EQ(v.euler_angles_deg.value[0], std::numbers::pi);
   EXPECT_EQ(v.euler_angles_deg.value[1], -1.0);
   EXPECT_EQ(v.euler_angles_deg.value[2], 4.9406564584124654e-324);
   EXPECT_EQ(v.acceleration_m_s2.value[0], static_cast<double>(9.81f));

@@ -146,7 +146,7 @@ TEST_F(Mti3Test, MessagesDecodeToTheTruthWithinTheNoise) {
     EXPECT_EQ(d.stf, static_cast<std::uint32_t>(4294900000u + truth[i].sample_index * 100));
     EXPECT_EQ(d.status, 0x00200003u);
     // The sample was taken before its pulse, at most one sample period (plus drift) earlier.
-    const double age_s = static_cast<double>(truth[i].pulse_tst_us - test::kTestOrigin) * 1e-6 - truth[i].sample_t_s;
+    const double age_s = tst_to_seconds(truth[i].pulse_tst_us - test::kTestOrigin) - truth[i].sample_t_s;
     EXPECT_GE(age_s, 0.0);
     EXPECT_LT(age_s, 0.0101);
     const Kinematics k = world_->trajectory->kinematics(truth[i].sample_t_s);

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include "armap/sim/rs16_simulator.hpp"
@@ -47,7 +48,7 @@ struct DecodedPoint {
 // (c < 16) or +55.5 + 2.8 (c - 16); azimuth interpolated between this block and the next.
 std::vector<DecodedPoint> decode(const std::vector<std::vector<std::uint8_t>>& msop,
                                  const std::array<double, 16>& vertical_deg, TstUs origin_us) {
-  constexpr double kPi = 3.14159265358979323846, kRx = 0.03825;
+  constexpr double kRx = 0.03825;
   std::vector<DecodedPoint> out;
   for (std::size_t k = 0; k < msop.size(); ++k) {
     const std::uint8_t* p = msop[k].data();
@@ -73,8 +74,8 @@ std::vector<DecodedPoint> decode(const std::vector<std::vector<std::uint8_t>>& m
         if (d == 0xFFFF) continue;
         const int laser = c % 16;
         const double offset_us = c < 16 ? 2.8 * c : 55.5 + 2.8 * (c - 16);
-        const double a = (az + daz * offset_us / (t_next_us - t_blk_us)) * 0.01 * kPi / 180.0;
-        const double w = vertical_deg[laser] * kPi / 180.0;
+        const double a = (az + daz * offset_us / (t_next_us - t_blk_us)) * 0.01 * std::numbers::pi / 180.0;
+        const double w = vertical_deg[laser] * std::numbers::pi / 180.0;
         DecodedPoint pt;
         pt.t_s = (t_blk_us + offset_us) * 1e-6;
         pt.range_m = d * 0.005;

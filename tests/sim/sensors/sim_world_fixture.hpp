@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <numbers>
 #include <string>
 
 #include "armap/core/pose.hpp"
@@ -16,7 +17,6 @@
 namespace armap::sim::test {
 
 inline constexpr TstUs kTestOrigin = 1'778'578'200'000'000;  // 2026-05-12T09:30:00Z
-inline constexpr double kPi = 3.14159265358979323846;
 
 struct SimWorld {
   Scene scene;
@@ -42,7 +42,7 @@ inline std::unique_ptr<SimWorld> make_world(const std::string& scene_name, doubl
 inline Rs16SimConfig lidar_config(int index, std::uint64_t seed = 11) {
   Rs16SimConfig c;
   c.lidar_index = static_cast<std::uint8_t>(index);
-  const double d = kPi / 180.0;
+  const double d = std::numbers::pi / 180.0;
   if (index == 0) {
     c.T_base_lidar_true = Pose3d::from_xyz_rpy({0.053, -0.002, 0.348}, 0.2 * d, -0.3 * d, 0.4 * d);
     c.azimuth_phase_deg = 17.0;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include "armap/core/pose.hpp"
@@ -12,7 +13,6 @@
 namespace armap::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 const Eigen::Vector3d kGravity(0.0, 0.0, -9.80665);
 
 class Trajectory : public ::testing::TestWithParam<const char*> {
@@ -103,7 +103,7 @@ TEST_P(Trajectory, HeadingFollowsThePath) {
     double diff = std::atan2(v.y(), v.x()) - yaw;
     diff = std::atan2(std::sin(diff), std::cos(diff));
     // Torso wobble (~2 deg) plus the sway's share of the velocity direction.
-    EXPECT_LT(std::abs(diff), 8.0 * kPi / 180.0) << "t = " << t;
+    EXPECT_LT(std::abs(diff), 8.0 * std::numbers::pi / 180.0) << "t = " << t;
     ++checked;
   }
   EXPECT_GT(checked, 100);
@@ -117,7 +117,7 @@ TEST_P(Trajectory, GyroIntegratesToTheOrientationChange) {
     // Midpoint rule on the body rate.
     for (double t = t0; t < t0 + 10.0 - 1e-9; t += h)
       q = (q * so3_exp(traj.kinematics(t + 0.5 * h).omega_base * h)).normalized();
-    const double err_deg = rotation_angle_between(q, traj.pose(t0 + 10.0).rotation()) * 180.0 / kPi;
+    const double err_deg = rotation_angle_between(q, traj.pose(t0 + 10.0).rotation()) * 180.0 / std::numbers::pi;
     EXPECT_LT(err_deg, 0.1) << "t0 = " << t0;
   }
 }

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "armap/sim/people.hpp"
 
@@ -30,7 +31,7 @@ TEST(PeopleModel, ForthAndBackAtConstantSpeed) {
   EXPECT_NEAR((at(8.0) - Eigen::Vector2d(0, 0)).norm(), 0.0, 1e-12);
   EXPECT_NEAR((at(9.0) - Eigen::Vector2d(2, 0)).norm(), 0.0, 1e-12);  // second cycle
   EXPECT_NEAR(people.state(0, 2.0).heading_rad, 0.0, 1e-12);
-  EXPECT_NEAR(people.state(0, 5.5).heading_rad, -M_PI / 2, 1e-12);
+  EXPECT_NEAR(people.state(0, 5.5).heading_rad, -std::numbers::pi / 2, 1e-12);
   // Speed is constant wherever it moves.
   for (double t = 1.0; t < 30.0; t += 0.013) {
     const double v = (at(t + 1e-4) - at(t)).norm() / 1e-4;

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -16,13 +17,12 @@
 namespace armap::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 // Hits are refined against double-precision planes through float vertices: agreement is
 // limited by float rounding of coordinates of a few metres (~1e-6 m); 1e-4 m is the brief.
 constexpr double kTolM = 1e-4;
 
 Eigen::Vector3d random_unit(Random& rng) {
-  const double z = rng.uniform(-1.0, 1.0), a = rng.uniform(0.0, 2.0 * kPi), r = std::sqrt(1.0 - z * z);
+  const double z = rng.uniform(-1.0, 1.0), a = rng.uniform(0.0, 2.0 * std::numbers::pi), r = std::sqrt(1.0 - z * z);
   return {r * std::cos(a), r * std::sin(a), z};
 }
 
@@ -97,13 +97,13 @@ TEST(RayCaster, RotatedBoxMatchesAnalytic) {
         centre + Eigen::Vector3d(rng.uniform(-1.5, 1.5), rng.uniform(-1.5, 1.5), rng.uniform(-0.8, 0.8));
     const Eigen::Vector3d d = (target - o).normalized();
     Eigen::Vector3d n_expected;
-    const double expected = box_entry(o, d, centre, half, 30.0 * kPi / 180.0, n_expected);
+    const double expected = box_entry(o, d, centre, half, 30.0 * std::numbers::pi / 180.0, n_expected);
     RayHit hit;
     const bool got = w.caster.cast(o, d, 50.0, 0.0, hit);
     // Rays within float rounding of an edge may go either way.
     if (got != (expected > 0.0)) {
-      const double e2 = box_entry(o, d, centre, half * (1.0 + 1e-6), 30.0 * kPi / 180.0, n_expected);
-      const double e3 = box_entry(o, d, centre, half * (1.0 - 1e-6), 30.0 * kPi / 180.0, n_expected);
+      const double e2 = box_entry(o, d, centre, half * (1.0 + 1e-6), 30.0 * std::numbers::pi / 180.0, n_expected);
+      const double e3 = box_entry(o, d, centre, half * (1.0 - 1e-6), 30.0 * std::numbers::pi / 180.0, n_expected);
       EXPECT_NE(e2 > 0.0, e3 > 0.0) << "ray " << i << " disagrees away from an edge";
       continue;
     }
@@ -124,22 +124,22 @@ TEST(RayCaster, CylinderMatchesFacetedPrismAndCircle) {
   // The mesh's polygon (sim/world/src/mesh_builder.cpp): n sides, vertices at angle 2 pi k / n
   // on radius 2r / (1 + cos(pi / n)), n the smallest >= 8 keeping r tan^2(pi / 2n) <= 2 mm.
   int n = 8;
-  while (r * std::pow(std::tan(kPi / (2.0 * n)), 2) > 0.002) ++n;
-  const double r_vertex = 2.0 * r / (1.0 + std::cos(kPi / n));
+  while (r * std::pow(std::tan(std::numbers::pi / (2.0 * n)), 2) > 0.002) ++n;
+  const double r_vertex = 2.0 * r / (1.0 + std::cos(std::numbers::pi / n));
   Random rng(3);
   int hits = 0;
   for (int i = 0; i < 3000; ++i) {
-    const double az = rng.uniform(0.0, 2.0 * kPi), dist = rng.uniform(0.6, 8.0);
+    const double az = rng.uniform(0.0, 2.0 * std::numbers::pi), dist = rng.uniform(0.6, 8.0);
     const Eigen::Vector3d o(c.x() + dist * std::cos(az), c.y() + dist * std::sin(az), rng.uniform(0.2, 2.8));
-    const double ta = rng.uniform(0.0, 2.0 * kPi), tr = rng.uniform(0.0, 0.25);  // inside the polygon
+    const double ta = rng.uniform(0.0, 2.0 * std::numbers::pi), tr = rng.uniform(0.0, 0.25);  // inside the polygon
     const Eigen::Vector3d target(c.x() + tr * std::cos(ta), c.y() + tr * std::sin(ta), rng.uniform(0.3, 2.7));
     const Eigen::Vector3d d = (target - o).normalized();
     // Convex prism: entry is the latest entering side plane.
     double t_in = 0.0, t_out = std::numeric_limits<double>::infinity();
     for (int k = 0; k < n; ++k) {
-      const double mid = 2.0 * kPi * (k + 0.5) / n;
+      const double mid = 2.0 * std::numbers::pi * (k + 0.5) / n;
       const Eigen::Vector3d nrm(std::cos(mid), std::sin(mid), 0.0);
-      const double offset = r_vertex * std::cos(kPi / n) + nrm.head<2>().dot(c);
+      const double offset = r_vertex * std::cos(std::numbers::pi / n) + nrm.head<2>().dot(c);
       const double denom = nrm.dot(d), dist_o = offset - nrm.dot(o);
       if (std::abs(denom) < 1e-15) continue;
       const double t = dist_o / denom;

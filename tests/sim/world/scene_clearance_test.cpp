@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "armap/sim/operator_trajectory.hpp"
 #include "armap/sim/people.hpp"
@@ -15,15 +16,13 @@
 namespace armap::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 // Nearest static geometry around (x, y) at the given heights above the floor; 72 directions
 // are 5 deg apart, so at 0.5 m they miss nothing wider than 4.4 cm (the thinnest pole is 12 cm).
 double horizontal_clearance(const RayCaster& caster, const Eigen::Vector2d& xy, std::initializer_list<double> heights) {
   double nearest = std::numeric_limits<double>::infinity();
   for (const double z : heights)
     for (int k = 0; k < 72; ++k) {
-      const double a = 2.0 * kPi * k / 72.0;
+      const double a = 2.0 * std::numbers::pi * k / 72.0;
       RayHit hit;
       if (caster.cast_static({xy.x(), xy.y(), z}, {std::cos(a), std::sin(a), 0.0}, 5.0, hit))
         nearest = std::min(nearest, hit.range_m);

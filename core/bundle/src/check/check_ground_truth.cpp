@@ -5,6 +5,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -49,8 +50,7 @@ void check_trajectory(CheckContext& ctx) {
     ctx.report.error("gt-trajectory",
                      std::string("ground_truth/trajectory.tum: ") + buf + ", the format asks for 200 Hz or better");
   if (ctx.last_pps_tst_us > 0) {
-    const double t0 = static_cast<double>(ctx.first_pps_tst_us) * 1e-6,
-                 t1 = static_cast<double>(ctx.last_pps_tst_us) * 1e-6;
+    const double t0 = tst_to_seconds(ctx.first_pps_tst_us), t1 = tst_to_seconds(ctx.last_pps_tst_us);
     if (poses.front().t_s > t0 || poses.back().t_s < t1) {
       ctx.report.error("gt-trajectory", "ground_truth/trajectory.tum does not cover the time server's PPS span");
     }
@@ -88,7 +88,7 @@ void check_extrinsics(CheckContext& ctx) {
       const Pose3d d = ctx.rig.lidars[i].T_base_lidar.inverse() * truth.lidars[i].T_base_lidar;
       char buf[128];
       std::snprintf(buf, sizeof buf, "%.1f mm, %.3f deg from nominal", d.translation().norm() * 1e3,
-                    so3_log(d.rotation()).norm() * 180.0 / 3.14159265358979323846);
+                    so3_log(d.rotation()).norm() * 180.0 / std::numbers::pi);
       ctx.report.figure("truth " + truth.lidars[i].id, buf);
     }
   } catch (const std::exception& e) {

@@ -40,6 +40,10 @@ class Pose3d {
   Eigen::Vector3d t_;
 };
 
+// True when every coefficient (quaternion and translation) is finite: registration and odometry
+// refuse a pose that is not.
+inline bool pose_finite(const Pose3d& T) { return T.rotation().coeffs().allFinite() && T.translation().allFinite(); }
+
 // Interpolates a at s=0 to b at s=1: translation linearly, rotation by slerp (shortest arc).
 Pose3d interpolate(const Pose3d& a, const Pose3d& b, double s);
 

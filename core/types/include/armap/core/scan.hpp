@@ -1,6 +1,7 @@
 // A full rotation of one lidar (or both lidars merged, once odometry has moved them to base).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -21,5 +22,11 @@ struct Scan {
   std::uint32_t lost_packets = 0;
   bool complete = false;
 };
+
+// Bit i of a lidar mask selects rig lidar i (OdometryParams::lidar_mask, armap-odom --lidars);
+// no mask selects an id of 32 or more.
+constexpr bool lidar_in_mask(std::uint32_t mask, std::size_t lidar_id) {
+  return lidar_id < 32 && ((mask >> lidar_id) & 1u) != 0;
+}
 
 }  // namespace armap

@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <string_view>
 
 namespace armap::sim {
@@ -49,7 +50,7 @@ class Random {
     while (u1 <= 0.0) u1 = uniform();
     const double u2 = uniform();
     const double r = std::sqrt(-2.0 * std::log(u1));
-    const double a = 2.0 * 3.14159265358979323846 * u2;
+    const double a = 2.0 * std::numbers::pi * u2;
     spare_ = r * std::sin(a);
     has_spare_ = true;
     return r * std::cos(a);

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <numbers>
 #include <vector>
 
 #include <Eigen/Core>
@@ -22,13 +23,13 @@ struct Mti3NoiseModel {
   // MTi-3 class figures (MTi 1-series datasheet): gyro noise density 0.007 deg/s/sqrt(Hz),
   // in-run gyro bias stability 10 deg/h, accelerometer noise density 120 ug/sqrt(Hz).
   // Per-sample white noise sigma = density * sqrt(internal_rate_hz).
-  double gyro_noise_density = 0.007 * 3.14159265358979323846 / 180.0;  // rad/s/sqrt(Hz)
-  double gyro_bias_sigma = 0.2 * 3.14159265358979323846 / 180.0;       // turn-on bias, rad/s
-  double gyro_bias_walk = 1e-5;                                        // rad/s/sqrt(s)
-  double accel_noise_density = 120e-6 * 9.80665;                       // m/s^2/sqrt(Hz)
-  double accel_bias_sigma = 0.02;                                      // turn-on bias, m/s^2
-  double accel_bias_walk = 1e-4;                                       // m/s^2/sqrt(s)
-  double orientation_noise_rad = 0.002;                                // white, per axis, on the AHRS quaternion
+  double gyro_noise_density = 0.007 * std::numbers::pi / 180.0;  // rad/s/sqrt(Hz)
+  double gyro_bias_sigma = 0.2 * std::numbers::pi / 180.0;       // turn-on bias, rad/s
+  double gyro_bias_walk = 1e-5;                                  // rad/s/sqrt(s)
+  double accel_noise_density = 120e-6 * 9.80665;                 // m/s^2/sqrt(Hz)
+  double accel_bias_sigma = 0.02;                                // turn-on bias, m/s^2
+  double accel_bias_walk = 1e-4;                                 // m/s^2/sqrt(s)
+  double orientation_noise_rad = 0.002;                          // white, per axis, on the AHRS quaternion
 };
 
 struct Mti3SimConfig {
@@ -98,7 +99,6 @@ class Mti3Simulator {
   std::uint64_t garbage_bursts() const { return garbage_bursts_; }
   const std::vector<Mti3MessageTruth>& truth() const { return truth_; }
   Eigen::Vector3d gyro_bias() const { return gyro_bias_; }
-  Eigen::Vector3d accel_bias() const { return accel_bias_; }
 
  private:
   void start(const std::vector<TstUs>& pulse_tst_us, TstUs tst_origin_us);

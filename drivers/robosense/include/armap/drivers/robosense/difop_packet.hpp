@@ -20,7 +20,7 @@ enum class DifopStatus : std::uint8_t {
   kBadTail,            // bytes 1246..1247 are not 0F F0
   kUnknownReturnMode,  // detail = byte 300 (RS-16 knows 0, 1, 2; a Helios sends 4 for strongest)
 };
-inline constexpr int kDifopStatusCount = 6;
+inline constexpr int kDifopStatusCount = static_cast<int>(DifopStatus::kUnknownReturnMode) + 1;  // the last one
 
 const char* to_string(DifopStatus status);
 

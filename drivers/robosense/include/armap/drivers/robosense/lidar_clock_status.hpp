@@ -16,11 +16,8 @@ enum class LidarClockState : std::uint8_t {
 const char* to_string(LidarClockState state);
 
 struct ClockPlausibility {
-  // A free-running RS-16 starts at 2017-01-01 and would need a year of uptime to reach 2018; the
-  // rig was built long after, so any earlier header year means "never synced".
-  int min_year = 2018;
-  // The header holds years up to 2255; a year this far ahead is a corrupt GPRMC, not time.
-  int max_year = 2100;
+  int min_year = 2018;  // an earlier header year: a free-running clock (README "Clock state")
+  int max_year = 2100;  // a later one: a corrupt GPRMC, not time
 };
 
 struct LidarClockStatus {

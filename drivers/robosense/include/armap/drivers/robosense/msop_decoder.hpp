@@ -25,6 +25,7 @@
 #include "armap/core/point.hpp"
 #include "armap/drivers/robosense/msop_packet.hpp"
 #include "armap/drivers/robosense/rs16_calibration.hpp"
+#include "armap/drivers/robosense/rs16_protocol.hpp"
 
 namespace armap::robosense {
 
@@ -61,7 +62,7 @@ class MsopDecoder {
   const MsopDecoderConfig& config() const { return config_; }
   const Rs16Calibration& calibration() const { return calibration_; }
   bool dual_return() const { return config_.return_mode == config::ReturnMode::kDual; }
-  std::int32_t block_duration_ns() const { return dual_return() ? kSeqNs : 2 * kSeqNs; }
+  std::int32_t block_duration_ns() const { return dual_return() ? kSequenceNs : 2 * kSequenceNs; }
   // Azimuth advance of one block at the nominal speed, 0.01 deg (40 single / 20 dual at 600 rpm).
   std::uint16_t theoretical_block_step_cdeg() const { return theoretical_step_cdeg_; }
 
@@ -79,7 +80,6 @@ class MsopDecoder {
                    DecodeCounts& counts) const;
 
  private:
-  static constexpr std::int32_t kSeqNs = 55500;
   void rebuild_tables();
 
   MsopDecoderConfig config_;

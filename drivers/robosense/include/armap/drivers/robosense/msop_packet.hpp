@@ -29,7 +29,7 @@ enum class MsopStatus : std::uint8_t {
   kBadTail,          // bytes 1246..1247 are not 00 FF
   kWaitingForDifop,  // stream level: no DIFOP angles yet and nominal angles not allowed
 };
-inline constexpr int kMsopStatusCount = 12;
+inline constexpr int kMsopStatusCount = static_cast<int>(MsopStatus::kWaitingForDifop) + 1;  // the last one
 
 const char* to_string(MsopStatus status);
 

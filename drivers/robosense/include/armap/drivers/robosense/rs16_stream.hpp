@@ -64,7 +64,6 @@ class Rs16Stream {
   AngleSource angle_source() const { return decoder_.calibration().source; }
   bool using_nominal_angles() const { return angle_source() == AngleSource::kNominal; }
   const Rs16Calibration& calibration() const { return decoder_.calibration(); }
-  const std::optional<DifopInfo>& last_difop() const { return last_difop_; }
   config::ReturnMode return_mode() const { return decoder_.config().return_mode; }
   bool return_mode_mismatch() const { return return_mode_mismatch_; }  // DIFOP vs rig
   bool port_mismatch() const { return port_mismatch_; }                // DIFOP's MSOP/DIFOP ports vs rig

@@ -72,7 +72,6 @@ class ScanAssembler {
   bool take(Scan& out, ScanInfo* info = nullptr);
 
   std::uint16_t cut_azimuth_cdeg() const { return cut_cdeg_; }
-  bool scan_open() const { return open_; }
 
  private:
   std::uint16_t relative(std::uint16_t azimuth_cdeg) const;

@@ -67,7 +67,6 @@ class PpsOffsetResolver {
   // TST of an event (e.g. TS_CAM_FIRED) received at host_ns, or nullopt before the first PPS.
   std::optional<TstUs> resolve(std::uint32_t us_since_pps, HostNs host_ns) const;
 
-  bool has_anchor() const { return have_anchor_; }
   const PpsAnchor& anchor() const { return anchor_; }  // the newest known instant
   const PpsOffsetStats& stats() const { return stats_; }
 

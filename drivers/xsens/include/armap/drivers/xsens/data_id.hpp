@@ -49,10 +49,6 @@ constexpr NumberFormat number_format_of(std::uint16_t data_id) { return static_c
 constexpr CoordinateFrame coordinate_frame_of(std::uint16_t data_id) {
   return static_cast<CoordinateFrame>((data_id >> 2) & 0x3);
 }
-constexpr std::uint16_t make_data_id(std::uint16_t type, NumberFormat format,
-                                     CoordinateFrame frame = CoordinateFrame::kEnu) {
-  return static_cast<std::uint16_t>(type | (static_cast<unsigned>(frame) << 2) | static_cast<unsigned>(format));
-}
 
 // Bytes one component takes in each format (FP16.32 is 6 bytes, sensors.md §2.4).
 constexpr std::size_t component_bytes(NumberFormat f) {
