@@ -6,16 +6,15 @@
 
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <vector>
 
-#include "armap/config/rig_config.hpp"
 #include "armap/drivers/xsens/emulator/mtdata2_writer.hpp"
 #include "armap/drivers/xsens/message_ids.hpp"
 #include "armap/drivers/xsens/status_word.hpp"
 #include "armap/io/byte_order.hpp"
 #include "armap/io/xbus_framer.hpp"
 #include "armap/io/xbus_message.hpp"
+#include "session_harness.hpp"
 
 namespace armap::xsens {
 namespace {
@@ -24,13 +23,7 @@ using namespace std::chrono_literals;
 using TimePoint = Mti3SessionMachine::TimePoint;
 
 // The rig file's IMU session, with its real timeouts (300 ms x 3, backoff 100 ms .. 5 s).
-Mti3SessionConfig rig_config() {
-  const char* src = std::getenv("ARMAP_SOURCE_DIR");
-  const std::string rig = std::string(src ? src : ".") + "/firmware_config/rig.yaml";
-  Mti3SessionConfig c = session_config_from_rig(config::load_rig_config(rig).imu);
-  c.device_path = "/dev/armap-imu";
-  return c;
-}
+Mti3SessionConfig rig_config() { return testing::rig_file_session_config(); }
 
 std::vector<std::uint8_t> frame(std::uint8_t mid, std::span<const std::uint8_t> payload = {}) {
   return io::xbus_encode(mid, payload);
@@ -85,6 +78,14 @@ struct VirtualSession {
         return frame(mid::ack_of(request.mid), request.payload);
     }
   }
+  // Opens the port and answers the first `steps` requests; the next one waits in output().
+  void open_and_answer(int steps) {
+    machine.on_opened(now);
+    for (int step = 0; step < steps; ++step) {
+      written();
+      receive(answer_to(last_requests.back()));
+    }
+  }
   // Answers every request as it comes until the session measures; returns the MIDs requested.
   std::vector<std::uint8_t> configure() {
     std::vector<std::uint8_t> all;
@@ -95,13 +96,7 @@ struct VirtualSession {
     }
     return all;
   }
-  std::vector<const SessionEvent*> of_kind(SessionEventKind k) const {
-    std::vector<const SessionEvent*> out;
-    for (const auto& e : events) {
-      if (e.kind == k) out.push_back(&e);
-    }
-    return out;
-  }
+  std::vector<const SessionEvent*> of_kind(SessionEventKind k) const { return testing::events_of_kind(events, k); }
 
   TimePoint start = TimePoint{} + 1000h;  // any origin: the machine only compares and adds
   TimePoint now = start;
@@ -150,11 +145,7 @@ TEST(Mti3SessionMachine, ConfiguresInTheRigsOrderAndStreamsFromTheAckOn) {
   // The configuration requests carried exactly the rig file's outputs and sync setting (checked
   // on a second session that stops before each answer).
   VirtualSession t;
-  t.machine.on_opened(t.now);
-  for (int step = 0; step < 3; ++step) {
-    t.written();
-    t.receive(t.answer_to(t.last_requests.back()));
-  }
+  t.open_and_answer(3);
   t.written();
   ASSERT_EQ(t.last_requests.size(), 1u);
   OutputConfiguration asked;
@@ -182,11 +173,7 @@ TEST(Mti3SessionMachine, ConfiguresInTheRigsOrderAndStreamsFromTheAckOn) {
 
 TEST(Mti3SessionMachine, BytesAfterTheMeasurementAckInTheSameChunkAreMeasurementData) {
   VirtualSession s;
-  s.machine.on_opened(s.now);
-  for (int step = 0; step < 5; ++step) {
-    s.written();
-    s.receive(s.answer_to(s.last_requests.back()));
-  }
+  s.open_and_answer(5);
   ASSERT_EQ(s.written(), std::vector<std::uint8_t>{mid::kGoToMeasurement});
   // The ack and the first two messages in one read, then the next message one byte at a time.
   std::vector<std::uint8_t> chunk = frame(mid::kGoToMeasurementAck);
@@ -310,11 +297,7 @@ TEST(Mti3SessionMachine, OnlyTheAckOfThePendingRequestAdvancesTheConfiguration) 
 
 TEST(Mti3SessionMachine, ErrorAnswerFailsTheRequestButOverflowNoticesDoNot) {
   VirtualSession s;
-  s.machine.on_opened(s.now);
-  for (int step = 0; step < 3; ++step) {
-    s.written();
-    s.receive(s.answer_to(s.last_requests.back()));
-  }
+  s.open_and_answer(3);
   ASSERT_EQ(s.written(), std::vector<std::uint8_t>{mid::kSetOutputConfiguration});
   const std::uint8_t overflow[1] = {0x29};
   s.receive(frame(mid::kError, overflow));
@@ -340,11 +323,7 @@ TEST(Mti3SessionMachine, ErrorAnswerFailsTheRequestButOverflowNoticesDoNot) {
 
 TEST(Mti3SessionMachine, AppliedOutputsOtherThanAskedAreReportedAndConfigurationGoesOn) {
   VirtualSession s;
-  s.machine.on_opened(s.now);
-  for (int step = 0; step < 3; ++step) {
-    s.written();
-    s.receive(s.answer_to(s.last_requests.back()));
-  }
+  s.open_and_answer(3);
   s.written();
   OutputConfiguration applied = s.machine.config().outputs;
   applied.entries[2].rate_hz = 50;  // the quaternion at half rate

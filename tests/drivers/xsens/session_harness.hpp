@@ -1,5 +1,5 @@
 // Shared pieces of the session tests: a temporary directory for the symlinked device name, the
-// rig's IMU configuration, and a session whose callbacks record everything.
+// rig's IMU configuration, a session whose callbacks record everything, and its events by kind.
 #pragma once
 
 #include <stdlib.h>
@@ -20,16 +20,30 @@ struct TempDir : ::armap::test::ScratchDir {
   TempDir() : ScratchDir("armap-xsens") {}
 };
 
-inline Mti3SessionConfig rig_session_config(const std::string& device_path) {
+// The rig file's IMU session as the daemon runs it (its timeouts, attempts and backoff).
+inline Mti3SessionConfig rig_file_session_config() {
   const char* src = std::getenv("ARMAP_SOURCE_DIR");
   const std::string rig = std::string(src ? src : ".") + "/firmware_config/rig.yaml";
-  Mti3SessionConfig c = session_config_from_rig(config::load_rig_config(rig).imu);
+  return session_config_from_rig(config::load_rig_config(rig).imu);
+}
+
+// The same on `device_path`, with shorter waits so the pty tests run in seconds.
+inline Mti3SessionConfig rig_session_config(const std::string& device_path) {
+  Mti3SessionConfig c = rig_file_session_config();
   c.device_path = device_path;
   c.ack_timeout = std::chrono::milliseconds(150);
   c.reopen_backoff_min = std::chrono::milliseconds(30);
   c.reopen_backoff_max = std::chrono::milliseconds(300);
   c.path_check_period = std::chrono::milliseconds(50);
   return c;
+}
+
+inline std::vector<const SessionEvent*> events_of_kind(const std::vector<SessionEvent>& events, SessionEventKind k) {
+  std::vector<const SessionEvent*> out;
+  for (const auto& e : events) {
+    if (e.kind == k) out.push_back(&e);
+  }
+  return out;
 }
 
 struct RecordingSession {
@@ -49,13 +63,7 @@ struct RecordingSession {
     }
     return true;
   }
-  std::vector<const SessionEvent*> of_kind(SessionEventKind k) const {
-    std::vector<const SessionEvent*> out;
-    for (const auto& e : events) {
-      if (e.kind == k) out.push_back(&e);
-    }
-    return out;
-  }
+  std::vector<const SessionEvent*> of_kind(SessionEventKind k) const { return events_of_kind(events, k); }
   std::string log() const {
     std::string s;
     for (const auto& e : events) {
