@@ -12,12 +12,11 @@
 #include "armap/drivers/timeserver/can_log_frames.hpp"
 #include "armap/drivers/timeserver/ts_codec.hpp"
 #include "armap/drivers/xsens/imu_sample_from_mtdata2.hpp"
+#include "armap/drivers/xsens/message_ids.hpp"
 #include "armap/drivers/xsens/mtdata2_parser.hpp"
 
 namespace armap::bundle_input {
 namespace {
-
-constexpr std::uint8_t kMidMtData2 = 0x36;
 
 bundle::BundleOpenOptions open_options(const BundleInputOptions& o) {
   bundle::BundleOpenOptions b;
@@ -122,7 +121,7 @@ void BundleSensorReader::on_can(const bundle::BundleRecord& r) {
 void BundleSensorReader::on_imu(const bundle::BundleRecord& r) {
   ImuInputStats& s = stats_.imu;
   ++s.records;
-  if (r.imu.message.mid != kMidMtData2) {
+  if (r.imu.message.mid != xsens::mid::kMtData2) {
     ++s.not_mtdata2;
     return;
   }

@@ -105,7 +105,7 @@ class BundleSensorReader {
   // false at the end: every stream drained, the open scans finished.
   bool next(SensorEvent& out);
   const BundleInputStats& stats() const { return stats_; }
-  // 0..1: bytes of lidar.pcap consumed (approximated from the datagrams read) over its size.
+  // 0..1: bytes of lidar.pcap read over its size.
   double progress() const;
 
  private:
