@@ -12,7 +12,6 @@
 
 #include "armap/bundle/bundle_layout.hpp"
 #include "armap/config/rig_config.hpp"
-#include "armap/drivers/robosense/lidar_datagram.hpp"
 #include "armap/drivers/robosense/rs16_stream.hpp"
 #include "armap/sim/scan_simulation.hpp"
 #include "armap/test/scratch_dir.hpp"
