@@ -23,6 +23,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(PCAP REQUIRED IMPORTED_TARGET libpcap)
 find_package(embree 3 REQUIRED)
+find_package(liblzf REQUIRED)  # PCL's binary_compressed PCD (core/io)
 
 add_subdirectory(core)
 add_subdirectory(drivers)

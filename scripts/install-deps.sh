@@ -11,8 +11,10 @@ packages=(
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   libsqlite3-dev  # robosense foreign-lidar test reads the Helios-16P ROS 2 bag
+  liblzf-dev      # PCL's binary_compressed PCD
   # third-party tools the tests check our files with
   can-utils tshark
+  pcl-tools python3-open3d  # our PCD/PLY opened by PCL and Open3D (tests/interop)
   # docs figures only (scripts/plot_topview.py); no build or test needs them
   python3-numpy python3-matplotlib
 )

@@ -1,9 +1,11 @@
 # armap_io: the file formats of a capture bundle and of the mapper's products (capture-bundle.md):
 # pcap + Ethernet/IPv4/UDP frames, candump logs, raw Xbus streams, TUM trajectories, PLY, PCD.
+# liblzf (Debian's liblzf-dev, found in the top CMakeLists.txt) expands PCL's binary_compressed PCD.
 armap_library(armap_io
   SOURCES
     src/io_error.cpp
     src/file_handle.cpp
+    src/durable_file.cpp
     src/buffered_reader.cpp
     src/pcap_reader.cpp
     src/pcap_writer.cpp
@@ -25,4 +27,5 @@ armap_library(armap_io
     src/pcd_writer.cpp
     src/kitti_bin.cpp
     src/kitti_rings.cpp
-  DEPS armap_core Eigen3::Eigen)
+  DEPS armap_core Eigen3::Eigen
+  PRIVATE_DEPS liblzf::liblzf)

@@ -8,5 +8,8 @@ armap_library(armap_odometry
     src/lidar_odometry.cpp
     src/odometry_front_end.cpp
     src/odometry_output.cpp
+    src/odometry_tally.cpp
+    src/decimated_map.cpp
+    src/run_summary.cpp
   DEPS armap_core armap_io armap_config armap_features armap_registration
   PRIVATE_DEPS nlohmann_json::nlohmann_json)

@@ -1,7 +1,8 @@
 // armap-decode: one lidar's rotations from a capture bundle or a bare pcap, as point clouds.
 //   armap-decode BUNDLE_OR_PCAP --lidar ID [--rig FILE] -o DIR [options]
-// Writes DIR/<ID>_<NNNNNN>.pcd and .ply per rotation (fields x y z intensity ring t; t = TST
-// seconds of the point; lidar frame) and prints per-rotation counts, losses and the clock state.
+// Writes DIR/<ID>_<NNNNNN>.pcd and .ply per rotation (fields x y z intensity ring t; lidar frame;
+// t = float seconds from the rotation's TST stamp in the header, docs/file-formats.md) and prints
+// per-rotation counts, losses and the clock state.
 #include <cinttypes>
 #include <cstdio>
 #include <exception>
@@ -126,14 +127,13 @@ class Decoder {
     cloud.intensity.resize(n);
     cloud.ring.resize(n);
     cloud.time_s.resize(n);
-    // TST seconds: ns sum in integers first, so only the final conversion rounds (to ~0.2 us).
-    const std::int64_t stamp_ns = scan_.stamp_tst_us * 1000;
+    cloud.stamp_tst_us = scan_.stamp_tst_us;
     for (std::size_t i = 0; i < n; ++i) {
       const armap::LidarPoint& p = scan_.points[i];
       cloud.points[i] = {p.x, p.y, p.z};
       cloud.intensity[i] = p.intensity;
       cloud.ring[i] = p.ring;
-      cloud.time_s[i] = static_cast<double>(stamp_ns + p.dt_ns) * 1e-9;
+      cloud.time_s[i] = static_cast<double>(p.dt_ns) * 1e-9;
     }
     char name[64];
     std::snprintf(name, sizeof name, "%s_%06" PRIu64, lidar_.id.c_str(), written_);

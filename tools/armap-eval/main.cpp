@@ -31,7 +31,9 @@ constexpr const char* kUsage =
     "  --delta S              RPE delta in seconds (default 1)\n"
     "  --max-gap S            reject an estimated pose farther than S from a reference sample (default 0.02)\n"
     "  --json OUT.json        write all figures as JSON\n"
-    "  --aligned OUT.tum      write the whole estimate moved by the alignment\n";
+    "  --aligned OUT.tum      write the whole estimate moved by the alignment\n"
+    "  --allow-partial        score a run that did not complete (ODOM_DIR/trajectory.tum.partial);\n"
+    "                         without it such a run is refused with exit status 1\n";
 
 namespace fs = std::filesystem;
 namespace eval = armap::eval;
@@ -57,6 +59,7 @@ int run(int argc, char** argv) {
   const double segment_m = args.double_value("--segment", 10.0);
   const double delta_s = args.double_value("--delta", 1.0);
   const double max_gap_s = args.double_value("--max-gap", 0.02);
+  const bool allow_partial = args.flag("--allow-partial");
   const std::vector<std::string> dirs = args.positional();
   args.reject_unknown();
   if (!dirs.empty()) {
@@ -69,7 +72,7 @@ int run(int argc, char** argv) {
   }
   if (ref_path.empty() || est_path.empty()) throw std::runtime_error("--ref and --est are required (see --help)");
   require_file(ref_path, "reference");
-  require_file(est_path, "estimate");
+  est_path = eval::complete_trajectory_path(est_path, allow_partial);
 
   const std::vector<eval::StampedPose> ref = eval::load_tum_trajectory(ref_path);
   const std::vector<eval::StampedPose> est = eval::load_tum_trajectory(est_path);

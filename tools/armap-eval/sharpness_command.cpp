@@ -22,6 +22,7 @@ constexpr const char* kUsage =
     "  --radius R   neighbour radius of the plane fits, m (default 0.15)\n"
     "  --ply F      write the accumulated map (map frame) as binary PLY\n"
     "  --json F     figures as JSON (default ODOM_DIR/sharpness.json)\n"
+    "  --allow-partial  measure a run that did not complete (only trajectory.tum.partial)\n"
     "Prints the mean / median / p90 point-to-plane residual of the accumulated map and, for\n"
     "comparison, of the middle scan alone (the sensor's own noise floor at this radius).\n";
 
@@ -43,13 +44,14 @@ int run_sharpness(int argc, char** argv) {
   params.radius_m = args.double_value("--radius", params.radius_m);
   const std::string ply_path = args.value("--ply", "");
   std::string json_path = args.value("--json", "");
+  const bool allow_partial = args.flag("--allow-partial");
   const auto dirs = args.positional();
   args.reject_unknown();
   if (dirs.size() != 1) throw std::runtime_error("sharpness: expected one ODOM_DIR (see armap-eval sharpness --help)");
   const std::string dir = dirs[0];
   if (json_path.empty()) json_path = (std::filesystem::path(dir) / "sharpness.json").string();
 
-  const eval::OdometryMap map = eval::load_odometry_map(dir);
+  const eval::OdometryMap map = eval::load_odometry_map(dir, allow_partial);
   const std::size_t scans = map.scan_index.size();
   const std::size_t mid = scans / 2;
   const std::span<const Eigen::Vector3f> one(map.points.data() + map.scan_begin[mid],

@@ -2,8 +2,8 @@
 //   armap-odom BUNDLE [--rig FILE] -o DIR [options]
 //   armap-odom FILE.pcap [--rig FILE] [--lidar ID] [--msop-port N] [--difop-port N] -o DIR [options]
 // Decodes the input through the drivers (IMU stamped from the CAN pulses), runs the odometry
-// sweep by sweep and writes DIR/trajectory.tum, DIR/sweeps.jsonl, DIR/scans/*.pcd and
-// DIR/summary.json (see core/odometry/include/armap/odometry/odometry_output.hpp).
+// sweep by sweep and writes DIR/trajectory.tum, DIR/sweeps.jsonl, DIR/scans/*.pcd, DIR/map.ply and
+// DIR/summary.json through the odometry's output writer (odometry_output.hpp).
 #include <unistd.h>
 
 #include <array>
@@ -12,10 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
-#include <fstream>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "../common/cli_args.hpp"
 #include "armap/odometry/odometry_front_end.hpp"
@@ -34,7 +31,7 @@ constexpr const char* kUsage =
     "  --lidar ID         pcap: the rig lidar that recorded it (default: the first)\n"
     "  --msop-port N      pcap: the MSOP port the unit sent to (default: the rig's)\n"
     "  --difop-port N     pcap: the DIFOP port (default: the rig's)\n"
-    "  -o DIR             output folder (created): trajectory.tum, sweeps.jsonl, scans/, summary.json\n"
+    "  -o DIR             output folder (created): trajectory.tum, sweeps.jsonl, scans/, map.ply, summary.json\n"
     "  --lidars L         all (default) | horizontal (lidars[0] only) | a bit mask such as 1, 2, 3\n"
     "  --no-imu           ignore the IMU (rotation prior and de-skew from the last sweep's motion)\n"
     "  --no-deskew        take every point at the sweep's reference time (ablation)\n"
@@ -43,9 +40,12 @@ constexpr const char* kUsage =
     "  --no-mount-refinement  keep the rig file's nominal lidar mounts (no refinement at the first stand)\n"
     "  --no-scans         do not write scans/\n"
     "  --scan-every N     keep every N-th de-skewed scan (default 1)\n"
+    "  --no-map           do not write map.ply\n"
+    "  --map-voxel M      map.ply voxel spacing in metres (default 0.1)\n"
     "  --allow-nominal-angles  decode before the first DIFOP with the rig's nominal angles (warned)\n"
     "  --quiet            no progress line\n"
-    "Exit status: 0 done, 1 bad arguments or unreadable input, 2 no sweep could be formed.\n";
+    "Exit status: 0 done, 1 bad arguments, unreadable input or a failed write (disk full), 2 no sweep\n"
+    "could be formed. Until a run completes its trajectory is DIR/trajectory.tum.partial.\n";
 
 struct Options {
   std::string bundle, out_dir;
@@ -87,6 +87,8 @@ Options parse(int argc, char** argv) {
   o.params.mount_refinement.enabled = !args.flag("--no-mount-refinement");
   o.output.write_scans = !args.flag("--no-scans");
   o.output.scan_every = static_cast<std::uint32_t>(args.unsigned_value("--scan-every", 1));
+  o.output.write_map = !args.flag("--no-map");
+  o.output.map.voxel_m = args.double_value("--map-voxel", o.output.map.voxel_m);
   o.input.allow_nominal_angles = args.flag("--allow-nominal-angles");
   o.quiet = args.flag("--quiet");
   const auto pos = args.positional();
@@ -95,30 +97,6 @@ Options parse(int argc, char** argv) {
   o.bundle = pos[0];
   return o;
 }
-
-struct Tally {
-  std::array<std::uint64_t, 3> health{};
-  std::uint64_t degenerate = 0, no_imu = 0, jumps = 0, resets = 0;
-  double first_t = 0, last_t = 0;
-  double path_m = 0;
-  bool have_last = false;
-  armap::Pose3d last_pose;
-
-  void add(const odo::OdometryResult& r) {
-    ++health[static_cast<std::size_t>(r.health)];
-    degenerate += (r.flags & odo::kFlagDegenerate) != 0;
-    no_imu += (r.flags & odo::kFlagNoImu) != 0;
-    jumps += (r.flags & odo::kFlagJump) != 0;
-    resets += (r.flags & odo::kFlagMapReset) != 0;
-    const double t = static_cast<double>(r.stamp_tst_us) * 1e-6;
-    if (!have_last) first_t = t;
-    if (have_last) path_m += (r.T_map_base.translation() - last_pose.translation()).norm();
-    last_t = t;
-    last_pose = r.T_map_base;
-    have_last = true;
-  }
-  std::uint64_t sweeps() const { return health[0] + health[1] + health[2]; }
-};
 
 int run(Options o) {
   armap::tools::SensorInput reader(o.bundle, o.input);
@@ -131,7 +109,7 @@ int run(Options o) {
   odo::OdometryOutputWriter writer(o.out_dir, o.output);
   armap::tools::StageTimer timer;
   front.odometry().set_observer(&timer);
-  Tally tally;
+  const odo::OdometryTally& tally = writer.tally();
   odo::OdometryResult result;
   auto last_progress = std::chrono::steady_clock::now();
   const auto started = last_progress;
@@ -143,7 +121,6 @@ int run(Options o) {
       if (!front.poll(result)) break;
       timer.end_sweep();
       writer.write(result);
-      tally.add(result);
     }
   };
 
@@ -161,14 +138,13 @@ int run(Options o) {
     if (!o.quiet && now - last_progress > (to_terminal ? std::chrono::seconds(1) : std::chrono::seconds(10))) {
       std::fprintf(stderr,
                    "%s%5.1f %%  %" PRIu64 " sweeps  %" PRIu64 " tracking  %" PRIu64 " degraded  %" PRIu64 " lost%s",
-                   to_terminal ? "\r" : "", 100.0 * reader.progress(), tally.sweeps(), tally.health[0], tally.health[1],
-                   tally.health[2], to_terminal ? "   " : "\n");
+                   to_terminal ? "\r" : "", 100.0 * reader.progress(), tally.sweeps(), tally.health(odo::Health::kTracking),
+                   tally.health(odo::Health::kDegraded), tally.health(odo::Health::kLost), to_terminal ? "   " : "\n");
       last_progress = now;
     }
   }
   front.finish();
   drain();
-  writer.close();
   if (!o.quiet && to_terminal) std::fputc('\n', stderr);
 
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
@@ -184,12 +160,12 @@ int run(Options o) {
   if (const std::string warning = reader.clock_warning(); !warning.empty()) {
     std::printf("warning     %s\n", warning.c_str());
   }
-  std::printf("sweeps      %" PRIu64 " over %.1f s of data, path %.1f m\n", tally.sweeps(),
-              tally.last_t - tally.first_t, tally.path_m);
+  std::printf("sweeps      %" PRIu64 " over %.1f s of data, path %.1f m\n", tally.sweeps(), tally.duration_s(),
+              tally.path_m());
   std::printf("health      tracking %" PRIu64 ", degraded %" PRIu64 ", lost %" PRIu64 "  (degenerate %" PRIu64
               ", no IMU %" PRIu64 ", jumps %" PRIu64 ", map resets %" PRIu64 ")\n",
-              tally.health[0], tally.health[1], tally.health[2], tally.degenerate, tally.no_imu, tally.jumps,
-              tally.resets);
+              tally.health(odo::Health::kTracking), tally.health(odo::Health::kDegraded),
+              tally.health(odo::Health::kLost), tally.degenerate(), tally.no_imu(), tally.jumps(), tally.map_resets());
   std::printf(
       "time/sweep  mean %.2f ms, p50 %.2f ms, p99 %.2f ms  (features %.2f, de-skew %.2f, "
       "registration %.2f, map %.2f ms mean)\n",
@@ -209,30 +185,15 @@ int run(Options o) {
   }
   std::printf("\n");
 
-  nlohmann::json summary;
-  summary["mount_refinement"] = {{"state", odo::to_string(mount.state)},
-                                 {"translation_mm", {mount_t_mm.x(), mount_t_mm.y(), mount_t_mm.z()}},
-                                 {"rpy_deg", {mount_rpy_deg.x(), mount_rpy_deg.y(), mount_rpy_deg.z()}}};
-  summary["bundle"] = o.bundle;
-  summary["sweeps"] = tally.sweeps();
-  summary["duration_s"] = tally.last_t - tally.first_t;
-  summary["path_m"] = tally.path_m;
-  summary["health"] = {{"tracking", tally.health[0]}, {"degraded", tally.health[1]}, {"lost", tally.health[2]}};
-  summary["flags"] = {
-      {"degenerate", tally.degenerate}, {"no_imu", tally.no_imu}, {"jump", tally.jumps}, {"map_reset", tally.resets}};
-  summary["time_ms"] = {{"mean", total_ms / n},
-                        {"p50", armap::tools::StageTimer::percentile(ms, 50)},
-                        {"p99", armap::tools::StageTimer::percentile(ms, 99)},
-                        {"features", stage[0] / n},
-                        {"deskew", stage[1] / n},
-                        {"registration", stage[2] / n},
-                        {"map_update", stage[3] / n}};
-  summary["options"] = {{"lidar_mask", o.params.lidar_mask},
-                        {"imu", o.params.use_imu},
-                        {"deskew", o.params.deskew},
-                        {"curve_angle", o.params.features.use_curve_angle},
-                        {"filters", o.params.features.use_filters}};
-  std::ofstream(o.out_dir + "/summary.json") << summary.dump(2) << "\n";
+  if (const auto map = writer.map_summary()) {
+    std::printf("map         map.ply: %zu voxels of %.2f m from %" PRIu64 " points, %" PRIu64
+                " dropped (voxel limit or beyond the grid)\n",
+                map->voxels, map->voxel_m, map->points, map->dropped);
+  }
+  odo::RunInfo info{o.bundle, o.params, mount, {}};
+  info.timing = {total_ms / n, armap::tools::StageTimer::percentile(ms, 50),
+                 armap::tools::StageTimer::percentile(ms, 99), {stage[0] / n, stage[1] / n, stage[2] / n, stage[3] / n}};
+  writer.finish(info);
   if (tally.sweeps() == 0) {
     std::fprintf(stderr, "armap-odom: 0 sweeps: no lidar rotation was decoded from %s (%" PRIu64 " rotations)\n",
                  o.bundle.c_str(), fc.scans_in);

@@ -26,11 +26,10 @@ bool scan_number(const std::string& name, std::size_t& out) {
 
 }  // namespace
 
-OdometryMap load_odometry_map(const std::string& odom_dir) {
+OdometryMap load_odometry_map(const std::string& odom_dir, bool allow_partial) {
   const fs::path dir(odom_dir);
-  const fs::path tum = dir / "trajectory.tum";
-  if (!fs::is_regular_file(tum)) throw EvalError(tum.string() + ": no such file");
-  const std::vector<StampedPose> poses = load_tum_trajectory(tum.string());
+  const std::string tum = complete_trajectory_path((dir / "trajectory.tum").string(), allow_partial);
+  const std::vector<StampedPose> poses = load_tum_trajectory(tum);
   const fs::path scans = dir / "scans";
   if (!fs::is_directory(scans)) throw EvalError(scans.string() + ": no such folder (run the odometry with scans kept)");
   std::vector<std::size_t> numbers;

@@ -1,7 +1,10 @@
 #include "armap/eval/trajectory.hpp"
 
 #include <cstdio>
+#include <filesystem>
+#include <string_view>
 
+#include "armap/io/io_error.hpp"
 #include "armap/io/tum.hpp"
 
 namespace armap::eval {
@@ -37,6 +40,27 @@ std::vector<StampedPose> load_tum_trajectory(const std::string& path) {
     out.push_back({tum[k].t_s, tum[k].pose});
   }
   return out;
+}
+
+std::string complete_trajectory_path(const std::string& path, bool allow_partial) {
+  namespace fs = std::filesystem;
+  constexpr std::string_view kPartial = ".partial";
+  const bool is_partial = path.size() > kPartial.size() && path.ends_with(kPartial);
+  const std::string partial = is_partial ? path : path + std::string(kPartial);
+  if (!is_partial && fs::is_regular_file(path)) return path;
+  if (!fs::is_regular_file(partial)) throw EvalError(path + ": no such file");
+  if (allow_partial) return partial;
+  std::uint64_t poses = 0;
+  try {
+    io::TumReader reader(partial);
+    io::TumPose pose;
+    while (reader.next(pose)) ++poses;
+  } catch (const io::IoError&) {
+    // the count is only for the message; the refusal stands either way
+  }
+  throw EvalError(partial + ": the odometry run did not complete (" + std::to_string(poses) +
+                  " poses written before it stopped, no " + fs::path(partial).stem().string() +
+                  "); pass --allow-partial to score it anyway");
 }
 
 }  // namespace armap::eval

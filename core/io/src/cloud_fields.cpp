@@ -21,10 +21,11 @@ CloudField cloud_field_for(std::string_view name, bool is_float) {
   return CloudField::kIgnore;
 }
 
-std::string CloudBuilder::declare(CloudField field, std::string_view name) {
+std::string CloudBuilder::declare(CloudField field, std::string_view name, bool float32) {
   if (field == CloudField::kIgnore) return {};
   if (present_[idx(field)]) return "field '" + std::string(name) + "' given twice (or under two names)";
   present_[idx(field)] = true;
+  if (field == CloudField::kTime) time_float32_ = float32;
   return {};
 }
 
@@ -36,6 +37,12 @@ std::string CloudBuilder::finish_declaration() {
       int{present_[idx(CloudField::kNx)]} + int{present_[idx(CloudField::kNy)]} + int{present_[idx(CloudField::kNz)]};
   if (normals != 0 && normals != 3) return "normal given only partly (need all of nx ny nz)";
   normals_ = normals == 3;
+  return {};
+}
+
+std::string CloudBuilder::set_stamp(std::int64_t stamp_tst_us) {
+  if (cloud_.stamp_tst_us) return "a second stamp_tst_us comment";
+  cloud_.stamp_tst_us = stamp_tst_us;
   return {};
 }
 
@@ -63,7 +70,10 @@ std::string CloudBuilder::commit() {
   }
   if (present_[idx(CloudField::kIntensity)])
     cloud_.intensity.push_back(static_cast<float>(v[idx(CloudField::kIntensity)]));
-  if (present_[idx(CloudField::kTime)]) cloud_.time_s.push_back(v[idx(CloudField::kTime)]);
+  if (present_[idx(CloudField::kTime)]) {
+    const double t = v[idx(CloudField::kTime)];
+    cloud_.time_s.push_back(time_float32_ ? static_cast<double>(static_cast<float>(t)) : t);
+  }
   return {};
 }
 

@@ -10,6 +10,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -25,14 +26,18 @@ CloudField cloud_field_for(std::string_view name, bool is_float);
 class CloudBuilder {
  public:
   // Marks the fields present. Returns a reason if the set is unusable (no x/y/z, a partial normal,
-  // a field given twice); `name` is the field's name in the file.
-  std::string declare(CloudField field, std::string_view name);
+  // a field given twice); `name` is the field's name in the file. A time stored as float32 keeps
+  // float32 values when read from text too (its shortest text is not the float's exact decimal).
+  std::string declare(CloudField field, std::string_view name, bool float32 = false);
   std::string finish_declaration();
   void reserve(std::size_t n);
 
   void set(CloudField field, double v) { values_[static_cast<std::size_t>(field)] = v; }
   // Appends the point whose values were set; a reason if a value cannot be stored.
   std::string commit();
+
+  // The header's stamp comment; a reason if the cloud has one already.
+  std::string set_stamp(std::int64_t stamp_tst_us);
 
   PointCloud take() { return std::move(cloud_); }
   std::size_t size() const { return cloud_.points.size(); }
@@ -42,6 +47,7 @@ class CloudBuilder {
   std::array<double, static_cast<std::size_t>(CloudField::kCount)> values_{};
   PointCloud cloud_;
   bool normals_ = false;
+  bool time_float32_ = false;
 };
 
 }  // namespace armap::io::detail

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -11,6 +12,7 @@
 #include "armap/io/io_error.hpp"
 #include "buffered_reader.hpp"
 #include "cloud_fields.hpp"
+#include "text_tokens.hpp"
 
 namespace armap::io::detail {
 
@@ -29,6 +31,18 @@ class CloudFileReader {
   [[noreturn]] void header_error(const std::string& what) { throw IoError::at_line(path_, line_, what); }
 
   std::uint64_t bytes_left() const { return file_size_ - std::min(file_size_, in_.offset()); }
+
+  // Takes a header comment's words (after "#" or "comment"): the stamp comment the writers put
+  // there ("armap stamp_tst_us N ...", cloud_writer.hpp) sets the cloud's stamp; any other comment
+  // is ignored. A stamp comment without an integer is a header error.
+  void header_comment(std::span<const std::string_view> words) {
+    if (words.size() < 2 || words[0] != "armap" || words[1] != "stamp_tst_us") return;
+    std::int64_t stamp = 0;
+    if (words.size() < 3 || !parse_i64(words[2], stamp)) {
+      header_error("expected 'armap stamp_tst_us <integer microseconds>' in the comment");
+    }
+    if (std::string why = builder_.set_stamp(stamp); !why.empty()) header_error(why);
+  }
 
   // Appends the point whose values were set; `index` is its number in the file.
   void commit(std::uint64_t index) {

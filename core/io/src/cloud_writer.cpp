@@ -1,5 +1,6 @@
 #include "cloud_writer.hpp"
 
+#include "armap/core/time.hpp"
 #include "armap/io/io_error.hpp"
 #include "text_format.hpp"
 
@@ -20,9 +21,15 @@ CloudOutput::CloudOutput(const std::string& path, const PointCloud& cloud)
   }
   if (intensity_) columns_.push_back({"intensity", "intensity", ScalarType::kF32});
   if (ring_) columns_.push_back({"ring", "ring", ScalarType::kU16});
-  if (time_) columns_.push_back({"t", "t", ScalarType::kF64});
+  if (time_) columns_.push_back({"t", "t", ScalarType::kF32});  // seconds from the stamp (point_cloud.hpp)
   file_ = FileHandle(path, FileHandle::Mode::kCreate);
   buf_.reserve(kFlushAt + 256);
+}
+
+std::string CloudOutput::stamp_comment() const {
+  if (!cloud_.stamp_tst_us) return {};
+  return std::string(kStampKeyword) + " " + std::to_string(*cloud_.stamp_tst_us) + " (" +
+         format_iso8601(*cloud_.stamp_tst_us) + (time_ ? "; t = float32 seconds from it)" : ")");
 }
 
 void CloudOutput::write_points_and_close(bool ascii, bool big_endian) {
@@ -54,7 +61,7 @@ void CloudOutput::ascii_row(std::size_t i) {
   }
   if (intensity_) put(c.intensity[i]);
   if (ring_) put(c.ring[i]);
-  if (time_) put(c.time_s[i]);
+  if (time_) put(static_cast<float>(c.time_s[i]));
   buf_.push_back('\n');
 }
 
@@ -66,7 +73,7 @@ void CloudOutput::binary_row(std::size_t i, bool big_endian) {
   }
   if (intensity_) f32(c.intensity[i], big_endian);
   if (ring_) u16(c.ring[i], big_endian);
-  if (time_) f64(c.time_s[i], big_endian);
+  if (time_) f32(static_cast<float>(c.time_s[i]), big_endian);
 }
 
 void CloudOutput::flush() {

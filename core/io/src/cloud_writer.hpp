@@ -14,6 +14,10 @@
 
 namespace armap::io::detail {
 
+// The comment that carries PointCloud::stamp_tst_us ("# armap stamp_tst_us N" in PCD,
+// "comment armap stamp_tst_us N" in PLY); the readers look for these two words.
+inline constexpr std::string_view kStampKeyword = "armap stamp_tst_us";
+
 // One value per point as it is written: its name in each format and its stored type.
 struct CloudColumn {
   std::string_view pcd_name;  // PCL's names (normal_x ...)
@@ -30,6 +34,9 @@ class CloudOutput {
   // The columns in the order every point stores them: x y z, then whichever of the normals,
   // intensity, ring and time the cloud carries.
   const std::vector<CloudColumn>& columns() const { return columns_; }
+
+  // "armap stamp_tst_us N (ISO 8601 ...)" for the header's comment line, "" without a stamp.
+  std::string stamp_comment() const;
 
   // The header goes here before write_points_and_close().
   std::string& text() { return buf_; }

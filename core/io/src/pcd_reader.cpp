@@ -1,7 +1,12 @@
+#include <lzf.h>
+
+#include <algorithm>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "armap/io/byte_order.hpp"
 #include "armap/io/pcd.hpp"
 #include "cloud_reader.hpp"
 #include "scalar_type.hpp"
@@ -16,6 +21,9 @@ using detail::CloudField;
 using detail::ScalarType;
 
 constexpr std::size_t kMaxHeaderLine = 1 << 16;  // FIELDS lines of wide descriptors (e.g. FPFH) are long
+// An LZF back reference of 3 bytes copies at most 264 (liblzf lzf_d.c: len 7 + 255 + 2); literals
+// expand less than 1:1.
+constexpr std::uint64_t kLzfMaxExpansion = 88;
 
 struct Field {
   std::string name;
@@ -41,7 +49,9 @@ class PcdReader : detail::CloudFileReader {
 
   PointCloud read() {
     read_header();
-    if (binary_) {
+    if (compressed_) {
+      read_compressed();
+    } else if (binary_) {
       read_binary();
     } else {
       read_ascii();
@@ -73,7 +83,12 @@ class PcdReader : detail::CloudFileReader {
       }
       ++line_;
       detail::split_blanks(line, tokens_);
-      if (tokens_.empty() || tokens_[0].front() == '#') continue;
+      if (tokens_.empty()) continue;
+      if (tokens_[0].front() == '#') {
+        // "# armap stamp_tst_us N" (PCL writes its comments with the blank too)
+        if (tokens_[0] == "#") header_comment(std::span(tokens_).subspan(1));
+        continue;
+      }
       const std::string_view key = tokens_[0];
       auto rest = [&](std::vector<std::string>& out) { out.assign(tokens_.begin() + 1, tokens_.end()); };
       if (key == "VERSION" || key == "VIEWPOINT") {
@@ -102,8 +117,8 @@ class PcdReader : detail::CloudFileReader {
         } else if (tokens_[1] == "binary") {
           binary_ = true;
         } else if (tokens_[1] == "binary_compressed") {
-          header_error(
-              "DATA binary_compressed is not supported (convert with pcl_convert_pcd_ascii_binary <in> <out> 1)");
+          binary_ = true;
+          compressed_ = true;
         } else {
           header_error("unknown DATA format " + detail::quoted(tokens_[1]));
         }
@@ -146,7 +161,7 @@ class PcdReader : detail::CloudFileReader {
       f.offset = offset;
       offset += f.size * static_cast<std::size_t>(f.count);
       f.role = f.count == 1 ? detail::cloud_field_for(f.name, f.type == 'F') : CloudField::kIgnore;
-      if (std::string why = builder_.declare(f.role, f.name); !why.empty()) header_error(why);
+      if (std::string why = builder_.declare(f.role, f.name, f.scalar == ScalarType::kF32); !why.empty()) header_error(why);
       values_per_point_ += static_cast<std::size_t>(f.count);
     }
     stride_ = offset;
@@ -185,6 +200,56 @@ class PcdReader : detail::CloudFileReader {
       }
       commit(i);
     }
+  }
+
+  // PCL's binary_compressed: u32 compressed size, u32 uncompressed size (little endian), then LZF
+  // data that expands to the points field by field (every point's x, then every point's y, ...).
+  void read_compressed() {
+    std::uint8_t sizes[8];
+    const std::size_t got = in_.read(sizes, sizeof sizes);
+    if (got == 0 && points_ == 0) return;
+    if (got != sizeof sizes) compressed_error("data ends before its two size words");
+    const std::uint32_t compressed = load_le32(sizes);
+    const std::uint32_t expanded = load_le32(sizes + 4);
+    if (points_ > std::numeric_limits<std::uint32_t>::max() / stride_ || expanded != points_ * stride_) {
+      const bool fits = points_ <= std::numeric_limits<std::uint64_t>::max() / stride_;
+      compressed_error("expands to " + std::to_string(expanded) + " bytes, but POINTS " + std::to_string(points_) +
+                       " x " + std::to_string(stride_) + " bytes per point need " +
+                       (fits ? std::to_string(points_ * stride_) : std::string("more than 2^64")));
+    }
+    if (points_ == 0) return;
+    if (compressed > bytes_left()) {
+      throw IoError(path_, "binary_compressed data truncated: " + std::to_string(bytes_left()) + " of " +
+                               std::to_string(compressed) + " compressed bytes present");
+    }
+    // Checked before allocating: no LZF stream expands more than that, so a header that lies
+    // about its sizes costs at most the file size, never the 4 GiB a u32 can claim.
+    if (std::uint64_t{expanded} > std::uint64_t{compressed} * kLzfMaxExpansion) {
+      compressed_error(std::to_string(compressed) + " compressed bytes cannot expand to " + std::to_string(expanded) +
+                       " (LZF expands at most " + std::to_string(kLzfMaxExpansion) + " times)");
+    }
+    std::vector<std::uint8_t> packed(compressed);
+    if (in_.read(packed.data(), compressed) != compressed) compressed_error("short read");
+    std::vector<std::uint8_t> data(expanded);
+    if (lzf_decompress(packed.data(), compressed, data.data(), expanded) != expanded) {
+      compressed_error("LZF data is corrupt or does not expand to the " + std::to_string(expanded) + " bytes it declares");
+    }
+    builder_.reserve(static_cast<std::size_t>(points_));
+    const auto n = static_cast<std::size_t>(points_);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (const Field& f : fields_) {
+        if (f.role == CloudField::kIgnore) continue;
+        // A field's block starts at offset x points (the sum of the earlier fields' widths, each
+        // for every point); this point's value is the i-th in it.
+        const std::uint8_t* v = data.data() + f.offset * n + i * f.size;
+        builder_.set(f.role, detail::load_scalar(f.scalar, v, false));
+      }
+      commit(i);
+    }
+  }
+
+  [[noreturn]] void compressed_error(const std::string& what) {
+    throw IoError(path_, "binary_compressed data: " + what);
   }
 
   void read_ascii() {
@@ -226,6 +291,7 @@ class PcdReader : detail::CloudFileReader {
   std::size_t values_per_point_ = 0;
   std::uint64_t points_ = 0;
   bool binary_ = false;
+  bool compressed_ = false;
 };
 
 }  // namespace

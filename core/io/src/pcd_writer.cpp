@@ -18,7 +18,10 @@ void write_pcd(const std::string& path, const PointCloud& c, PcdFormat format) {
   }
   const std::string n = std::to_string(c.size());
   std::string& h = out.text();
-  h += "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\n";
+  h += "# .PCD v0.7 - Point Cloud Data file format\n";
+  // PCL reads comment lines anywhere in the header (and drops them when it rewrites a file).
+  if (const std::string stamp = out.stamp_comment(); !stamp.empty()) h += "# " + stamp + "\n";
+  h += "VERSION 0.7\n";
   h += "FIELDS " + fields + "\nSIZE " + sizes + "\nTYPE " + types + "\nCOUNT " + counts + "\n";
   h += "WIDTH " + n + "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " + n + "\n";
   h += format == PcdFormat::kAscii ? "DATA ascii\n" : "DATA binary\n";

@@ -75,7 +75,7 @@ class PlyReader : detail::CloudFileReader {
       offset += detail::scalar_size(p.type);
       if (p.is_list) continue;
       p.field = detail::cloud_field_for(p.name, detail::scalar_is_float(p.type));
-      if (std::string why = builder_.declare(p.field, p.name); !why.empty()) {
+      if (std::string why = builder_.declare(p.field, p.name, p.type == ScalarType::kF32); !why.empty()) {
         throw IoError::at_line(path_, v.line, "vertex " + why);
       }
     }
@@ -114,7 +114,11 @@ class PlyReader : detail::CloudFileReader {
       }
       if (tokens_.empty()) continue;
       const std::string_view key = tokens_[0];
-      if (key == "comment" || key == "obj_info") continue;
+      if (key == "comment") {
+        header_comment(std::span(tokens_).subspan(1));
+        continue;
+      }
+      if (key == "obj_info") continue;
       if (key == "end_header") break;
       if (key == "format") {
         if (tokens_.size() != 3) header_error("expected 'format <ascii|binary_little_endian|binary_big_endian> 1.0'");

@@ -10,7 +10,9 @@ void write_ply(const std::string& path, const PointCloud& c, PlyFormat format) {
   h += format == PlyFormat::kAscii             ? "ascii"
        : format == PlyFormat::kBinaryBigEndian ? "binary_big_endian"
                                                : "binary_little_endian";
-  h += " 1.0\ncomment written by armap\nelement vertex " + std::to_string(c.size()) + "\n";
+  h += " 1.0\ncomment written by armap\n";
+  if (const std::string stamp = out.stamp_comment(); !stamp.empty()) h += "comment " + stamp + "\n";
+  h += "element vertex " + std::to_string(c.size()) + "\n";
   for (const detail::CloudColumn& column : out.columns()) {
     h += "property ";
     h += detail::ply_type_name(column.type);

@@ -59,8 +59,7 @@ constexpr char pcd_type_letter(ScalarType t) {
   return '?';
 }
 
-// PLY's type names: the original name, which is what we write, and the sized alias other writers
-// use. PLY has no 64-bit integers.
+// PLY's type names: the original name and the sized alias. PLY has no 64-bit integers.
 struct PlyTypeName {
   std::string_view name;
   std::string_view alias;
@@ -73,10 +72,13 @@ inline constexpr PlyTypeName kPlyTypeNames[] = {
     {"float", "float32", ScalarType::kF32}, {"double", "float64", ScalarType::kF64},
 };
 
-// The name we write for t ("" for the 64-bit integers, which PLY cannot declare).
+// The name we write for t ("" for the 64-bit integers, which PLY cannot declare): the sized alias
+// for integers (Open3D 0.16's tensor reader skips a "ushort" property as an "unsupported datatype"
+// but reads "uint16"), the original name for floats (what every reader knows). PCL, CloudCompare
+// and rply-based readers take both spellings.
 constexpr std::string_view ply_type_name(ScalarType t) {
   for (const PlyTypeName& n : kPlyTypeNames) {
-    if (n.type == t) return n.name;
+    if (n.type == t) return scalar_is_float(t) ? n.name : n.alias;
   }
   return {};
 }

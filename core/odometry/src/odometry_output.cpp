@@ -1,28 +1,29 @@
 #include "armap/odometry/odometry_output.hpp"
 
-#include <unistd.h>
-
-#include <cerrno>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
-#include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
+#include "armap/io/durable_file.hpp"
 #include "armap/io/pcd.hpp"
+#include "armap/io/ply.hpp"
 
 namespace armap::odometry {
 namespace {
 
-std::runtime_error io_error(const std::string& path, const char* what) {
-  return std::runtime_error(path + ": " + what + ": " + std::strerror(errno));
-}
+namespace fs = std::filesystem;
 
-// The folder must exist before the TUM writer (a member) opens its file.
-std::string created_tum_path(const std::string& dir) {
-  std::filesystem::create_directories(dir);
-  return dir + "/trajectory.tum";
+// Creates the folder and removes an earlier run's outputs (scans/ is this writer's alone); runs
+// before the TUM writer (a member) opens its file. A stale trajectory.tum beside a new partial one
+// would pass for this run's, and stale scans would be mapped with this run's poses.
+std::string prepared_folder(const std::string& dir) {
+  fs::create_directories(dir);
+  for (const char* name : {kTrajectoryFile, kPartialTrajectoryFile, kSummaryFile, kMapFile}) {
+    fs::remove(fs::path(dir) / name);
+  }
+  fs::remove_all(fs::path(dir) / "scans");
+  return dir;
 }
 
 nlohmann::json vec3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
@@ -33,7 +34,7 @@ std::string sweep_json_line(std::uint64_t index, const OdometryResult& r) {
   const auto& reg = r.registration;
   nlohmann::json j;
   j["sweep"] = index;
-  j["t"] = static_cast<double>(r.stamp_tst_us) * 1e-6;
+  j["t"] = tst_to_seconds(r.stamp_tst_us);
   j["stamp_tst_us"] = r.stamp_tst_us;
   j["health"] = to_string(r.health);
   j["flags"] = describe_flags(r.flags);
@@ -58,32 +59,28 @@ std::string sweep_json_line(std::uint64_t index, const OdometryResult& r) {
 }
 
 OdometryOutputWriter::OdometryOutputWriter(const std::string& dir, const OutputOptions& options)
-    : dir_(dir), options_(options), tum_(created_tum_path(dir)) {
+    : dir_(dir), options_(options), tum_(prepared_folder(dir) + "/" + kPartialTrajectoryFile) {
   if (options_.scan_every == 0) options_.scan_every = 1;
-  if (options_.write_scans) std::filesystem::create_directories(dir + "/scans");
-  const std::string path = dir + "/sweeps.jsonl";
-  jsonl_ = std::fopen(path.c_str(), "w");
-  if (jsonl_ == nullptr) throw io_error(path, "cannot create");
-}
-
-OdometryOutputWriter::~OdometryOutputWriter() {
-  if (jsonl_ != nullptr) std::fclose(jsonl_);
+  if (options_.write_scans) fs::create_directories(dir + "/scans");
+  jsonl_ = io::FileHandle(path("sweeps.jsonl"), io::FileHandle::Mode::kCreate);
+  if (options_.write_map) map_.emplace(options_.map);
 }
 
 void OdometryOutputWriter::write(const OdometryResult& result) {
-  tum_.write({static_cast<double>(result.stamp_tst_us) * 1e-6, result.T_map_base});
+  const std::uint64_t index = tally_.sweeps();
+  tum_.write({tst_to_seconds(result.stamp_tst_us), result.T_map_base});
   tum_.flush();
-  const std::string line = sweep_json_line(sweeps_, result) + "\n";
-  if (std::fwrite(line.data(), 1, line.size(), jsonl_) != line.size() || std::fflush(jsonl_) != 0) {
-    throw io_error(dir_ + "/sweeps.jsonl", "write failed");
-  }
-  if (options_.write_scans && sweeps_ % options_.scan_every == 0) {
+  const std::string line = sweep_json_line(index, result) + "\n";
+  jsonl_.write(line.data(), line.size());
+  jsonl_.flush();
+  if (options_.write_scans && index % options_.scan_every == 0) {
     io::PointCloud cloud;
     const auto& pts = result.deskewed.points;
     cloud.points.reserve(pts.size());
     cloud.intensity.reserve(pts.size());
     cloud.ring.reserve(pts.size());
     cloud.time_s.reserve(pts.size());
+    cloud.stamp_tst_us = result.stamp_tst_us;
     for (const LidarPoint& p : pts) {
       cloud.points.emplace_back(p.x, p.y, p.z);
       cloud.intensity.push_back(p.intensity);
@@ -92,22 +89,26 @@ void OdometryOutputWriter::write(const OdometryResult& result) {
       cloud.time_s.push_back(static_cast<double>(p.dt_ns) * 1e-9);
     }
     char name[32];
-    std::snprintf(name, sizeof name, "/scans/%06llu.pcd", static_cast<unsigned long long>(sweeps_));
+    std::snprintf(name, sizeof name, "/scans/%06llu.pcd", static_cast<unsigned long long>(index));
     io::write_pcd(dir_ + name, cloud);
   }
-  ++sweeps_;
+  if (map_ && result.health != Health::kLost) map_->add(result.deskewed, result.T_map_base);
+  tally_.add(result);
 }
 
-void OdometryOutputWriter::close() {
+std::optional<MapSummary> OdometryOutputWriter::map_summary() const {
+  if (!map_) return std::nullopt;
+  return MapSummary{map_->params().voxel_m, map_->voxels(), map_->points_added(), map_->points_dropped()};
+}
+
+void OdometryOutputWriter::finish(const RunInfo& run) {
   tum_.sync();
   tum_.close();
-  if (jsonl_ != nullptr) {
-    const int fd = fileno(jsonl_);
-    std::fflush(jsonl_);
-    ::fsync(fd);
-    std::fclose(jsonl_);
-    jsonl_ = nullptr;
-  }
+  jsonl_.sync();
+  jsonl_.close();
+  if (map_) io::write_ply(path(kMapFile), map_->cloud());
+  io::write_file_durably(path(kSummaryFile), summary_json(run, tally_, map_summary()));
+  io::rename_durably(path(kPartialTrajectoryFile), path(kTrajectoryFile));
 }
 
 }  // namespace armap::odometry

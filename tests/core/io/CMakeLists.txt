@@ -6,5 +6,5 @@ armap_test(test_io_candump SOURCES candump_test.cpp DEPS armap_test_support arma
 armap_test(test_io_xbus SOURCES xbus_test.cpp DEPS armap_test_support armap_io)
 armap_test(test_io_tum SOURCES tum_test.cpp DEPS armap_test_support armap_io)
 armap_test(test_io_ply SOURCES ply_test.cpp DEPS armap_test_support armap_io)
-armap_test(test_io_pcd SOURCES pcd_test.cpp DEPS armap_test_support armap_io)
+armap_test(test_io_pcd SOURCES pcd_test.cpp DEPS armap_test_support armap_io liblzf::liblzf)
 armap_test(test_io_kitti_bin SOURCES kitti_bin_test.cpp DEPS armap_test_support armap_io)

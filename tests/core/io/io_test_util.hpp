@@ -51,9 +51,9 @@ std::string io_error_of(Read read, const std::string& path) {
   return "";
 }
 
-// n random points (seeded by n), with normals, intensity, ring and time when all_fields. Times are
-// epoch seconds with sub-microsecond parts and point 1 holds float extremes (denormal, -0, near
-// FLT_MAX), so a lossy text or binary path shows.
+// n random points (seeded by n), with normals, intensity, ring, time and stamp when all_fields.
+// Times are float32 seconds from the stamp (what the files store) with sub-microsecond parts and
+// point 1 holds float extremes (denormal, -0, near FLT_MAX), so a lossy text or binary path shows.
 inline PointCloud sample_cloud(std::size_t n, bool all_fields) {
   std::mt19937 rng(static_cast<unsigned>(n));
   std::uniform_real_distribution<float> u(-50.f, 50.f);
@@ -64,9 +64,10 @@ inline PointCloud sample_cloud(std::size_t n, bool all_fields) {
       c.normals.push_back(Eigen::Vector3f(u(rng), u(rng), u(rng)).normalized());
       c.intensity.push_back(std::abs(u(rng)));
       c.ring.push_back(static_cast<std::uint16_t>(i % 16));
-      c.time_s.push_back(1'700'000'000.0 + static_cast<double>(i) * 1.234567e-6);
+      c.time_s.push_back(static_cast<double>(static_cast<float>(static_cast<double>(i) * 1.234567e-6 - 1e-3)));
     }
   }
+  if (all_fields) c.stamp_tst_us = 1'778'578'000'123'456;
   if (n > 2) c.points[1] = Eigen::Vector3f(std::numeric_limits<float>::denorm_min(), -0.0f, 3.4e38f);
   return c;
 }
@@ -79,6 +80,7 @@ inline void expect_equal(const PointCloud& a, const PointCloud& b) {
   EXPECT_EQ(a.intensity, b.intensity);
   EXPECT_EQ(a.ring, b.ring);
   EXPECT_EQ(a.time_s, b.time_s);
+  EXPECT_EQ(a.stamp_tst_us, b.stamp_tst_us);
 }
 
 // The real third-party data (ARMAP_SHARED_DATA, set by armap_test), or "" when unavailable.

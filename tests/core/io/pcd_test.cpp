@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
+#include <lzf.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -46,19 +48,25 @@ TEST(Pcd, WrittenHeaderAndLayout) {
   c.intensity = {9.f};
   c.ring = {3};
   c.time_s = {0.25};
+  c.stamp_tst_us = 1'778'578'000'000'001;
   write_pcd(path, c);
+  // t is float32 and last: PCL's pcl_voxel_grid crashed on the former 8-byte t in that place.
   const std::string header =
-      "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\n"
+      "# .PCD v0.7 - Point Cloud Data file format\n"
+      "# armap stamp_tst_us 1778578000000001 (2026-05-12T09:26:40.000001Z; t = float32 seconds from it)\n"
+      "VERSION 0.7\n"
       "FIELDS x y z normal_x normal_y normal_z intensity ring t\n"
-      "SIZE 4 4 4 4 4 4 4 2 8\nTYPE F F F F F F F U F\nCOUNT 1 1 1 1 1 1 1 1 1\n"
+      "SIZE 4 4 4 4 4 4 4 2 4\nTYPE F F F F F F F U F\nCOUNT 1 1 1 1 1 1 1 1 1\n"
       "WIDTH 1\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA binary\n";
   const Bytes b = test::read_file(path);
-  ASSERT_EQ(b.size(), header.size() + 7 * 4 + 2 + 8);
+  ASSERT_EQ(b.size(), header.size() + 7 * 4 + 2 + 4);
   EXPECT_EQ(std::string(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(header.size())), header);
   const std::uint8_t* d = b.data() + header.size();
   EXPECT_EQ(load_le_f32(d + 20), 1.f);  // normal_z
   EXPECT_EQ(load_le16(d + 28), 3);
-  EXPECT_EQ(load_le_f64(d + 30), 0.25);
+  EXPECT_EQ(load_le_f32(d + 30), 0.25f);
+  EXPECT_EQ(read_pcd(path).stamp_tst_us, 1'778'578'000'000'001);
+  c.stamp_tst_us.reset();
   write_pcd(path, c, PcdFormat::kAscii);
   const std::string text = test::read_text(path);
   EXPECT_EQ(text.substr(text.find("DATA")), "DATA ascii\n1 2 3 0 0 1 9 3 0.25\n");
@@ -138,8 +146,9 @@ TEST(PcdHostile, HeaderErrors) {
       {"FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS -1\nDATA ascii\n",
        "h.pcd:4: expected 'POINTS <non-negative integer>'"},
       {"FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nDATA zipped\n", "h.pcd:5: unknown DATA format 'zipped'"},
-      {"FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nDATA binary_compressed\n",
-       "h.pcd:5: DATA binary_compressed is not supported"},
+      {"# armap stamp_tst_us\nFIELDS x y z\n", "h.pcd:1: expected 'armap stamp_tst_us <integer microseconds>'"},
+      {"# armap stamp_tst_us 1.5\n", "h.pcd:1: expected 'armap stamp_tst_us <integer microseconds>'"},
+      {"# armap stamp_tst_us 1\n# armap stamp_tst_us 1\n", "h.pcd:2: a second stamp_tst_us comment"},
       {"FIELDS x y z\nCOLOR red\n", "h.pcd:2: unknown header keyword 'COLOR'"},
   };
   for (const auto& [text, expected] : cases) {
@@ -163,6 +172,137 @@ TEST(PcdHostile, DataShorterThanPoints) {
   EXPECT_EQ(error_of(path), path + ":11: point 0: 2 values, the header declares 3");
   test::write_text(path, xyz_header("ascii", 1) + "1 2 x\n");
   EXPECT_EQ(error_of(path), path + ":11: point 0: field 'z': 'x' is not a number");
+}
+
+// What armap wrote before the stamp: t as an 8-byte double of absolute TST seconds, last. Read as
+// stored, bit for bit, without a stamp.
+TEST(Pcd, ReadsTheOldAbsoluteDoubleTime) {
+  test::TempDir dir;
+  const std::string path = dir.path("old.pcd");
+  Bytes body;
+  for (int i = 0; i < 3; ++i) {
+    std::uint8_t b[8];
+    for (float v : {1.f * static_cast<float>(i), 2.f, 3.f, 40.f}) {
+      store_le_f32(b, v);
+      body.insert(body.end(), b, b + 4);
+    }
+    store_le16(b, static_cast<std::uint16_t>(i));
+    body.insert(body.end(), b, b + 2);
+    store_le_f64(b, 1'778'578'000.0000002 + i * 5.5e-5);
+    body.insert(body.end(), b, b + 8);
+  }
+  test::write_file(path, with_header("# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\n"
+                                     "FIELDS x y z intensity ring t\nSIZE 4 4 4 4 2 8\nTYPE F F F F U F\n"
+                                     "COUNT 1 1 1 1 1 1\nWIDTH 3\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\n"
+                                     "DATA binary\n",
+                                     body));
+  const PointCloud c = read_pcd(path);
+  ASSERT_EQ(c.size(), 3U);
+  EXPECT_FALSE(c.stamp_tst_us.has_value());
+  EXPECT_EQ(c.ring, (std::vector<std::uint16_t>{0, 1, 2}));
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(c.time_s[static_cast<std::size_t>(i)], 1'778'578'000.0000002 + i * 5.5e-5);
+}
+
+TEST(Pcd, WriterRefusesAbsoluteTimes) {
+  test::TempDir dir;
+  PointCloud c = sample_cloud(3, true);
+  c.time_s[0] = -2e5;
+  EXPECT_NE(test::io_error_of([&](const std::string& p) { write_pcd(p, c); }, dir.path("a.pcd"))
+                .find("time -200000.000000 s of point 0 is not relative"),
+            std::string::npos);
+}
+
+// PCL's binary_compressed body: u32 compressed size, u32 expanded size, LZF of the fields one
+// after the other (all x, then all y, ...).
+Bytes compressed_body(const Bytes& field_major, std::uint32_t claimed_expanded = 0) {
+  Bytes packed(field_major.size() + 64);
+  const unsigned n = lzf_compress(field_major.data(), static_cast<unsigned>(field_major.size()), packed.data(),
+                                  static_cast<unsigned>(packed.size()));
+  EXPECT_GT(n, 0U);
+  packed.resize(n);
+  Bytes b(8);
+  store_le32(b.data(), n);
+  store_le32(b.data() + 4, claimed_expanded != 0 ? claimed_expanded : static_cast<std::uint32_t>(field_major.size()));
+  b.insert(b.end(), packed.begin(), packed.end());
+  return b;
+}
+
+TEST(Pcd, ReadsBinaryCompressedFieldByField) {
+  test::TempDir dir;
+  const std::string path = dir.path("c.pcd");
+  const std::size_t n = 500;
+  // x y z F4, ring U2, a 3-count descriptor (skipped), t F8: every width and a skipped field.
+  Bytes fm;
+  auto put = [&fm](auto store, auto v, std::size_t size) {
+    std::uint8_t b[8];
+    store(b, v);
+    fm.insert(fm.end(), b, b + size);
+  };
+  for (int f = 0; f < 3; ++f) {
+    for (std::size_t i = 0; i < n; ++i) put(store_le_f32, static_cast<float>(i) * 0.5f + static_cast<float>(f), 4);
+  }
+  for (std::size_t i = 0; i < n; ++i) put(store_le16, static_cast<std::uint16_t>(i % 16), 2);
+  for (std::size_t i = 0; i < 3 * n; ++i) put(store_le_f32, -1.f, 4);
+  for (std::size_t i = 0; i < n; ++i) put(store_le_f64, static_cast<double>(i) * 1e-4, 8);
+  const std::string header =
+      "VERSION 0.7\nFIELDS x y z ring desc t\nSIZE 4 4 4 2 4 8\nTYPE F F F U F F\nCOUNT 1 1 1 1 3 1\n"
+      "WIDTH 500\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 500\nDATA binary_compressed\n";
+  test::write_file(path, with_header(header, compressed_body(fm)));
+  const PointCloud c = read_pcd(path);
+  ASSERT_EQ(c.size(), n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const float x = static_cast<float>(i) * 0.5f;
+    ASSERT_EQ(c.points[i], Eigen::Vector3f(x, x + 1.f, x + 2.f)) << i;
+    ASSERT_EQ(c.ring[i], i % 16);
+    ASSERT_EQ(c.time_s[i], static_cast<double>(i) * 1e-4);
+  }
+  // An empty cloud: PCL writes the two sizes (0, 0) and nothing else.
+  test::write_file(path, with_header(xyz_header("binary_compressed", 0), Bytes(8, 0)));
+  EXPECT_EQ(read_pcd(path).size(), 0U);
+}
+
+TEST(PcdHostile, BinaryCompressedLies) {
+  test::TempDir dir;
+  const std::string path = dir.path("lie.pcd");
+  Bytes fm(12 * 10);
+  for (std::size_t i = 0; i < fm.size(); ++i) fm[i] = static_cast<std::uint8_t>(i * 7);
+  const std::string h10 = xyz_header("binary_compressed", 10);
+  const std::string prefix = path + ": binary_compressed data";
+
+  test::write_file(path, with_header(h10, Bytes{1, 2, 3}));
+  EXPECT_EQ(error_of(path), prefix + ": data ends before its two size words");
+
+  test::write_file(path, with_header(h10, compressed_body(fm, 121)));
+  EXPECT_EQ(error_of(path), prefix + ": expands to 121 bytes, but POINTS 10 x 12 bytes per point need 120");
+
+  // POINTS far beyond what a u32 expanded size can hold.
+  test::write_file(path, with_header(xyz_header("binary_compressed", 1ULL << 40), compressed_body(fm)));
+  EXPECT_NE(error_of(path).find(prefix + ": expands to 120 bytes, but POINTS 1099511627776"), std::string::npos);
+
+  Bytes cut = compressed_body(fm);
+  const std::uint32_t packed = load_le32(cut.data());
+  cut.resize(cut.size() - 5);
+  test::write_file(path, with_header(h10, cut));
+  EXPECT_EQ(error_of(path), path + ": binary_compressed data truncated: " + std::to_string(packed - 5) + " of " +
+                                std::to_string(packed) + " compressed bytes present");
+
+  // 4 bytes claiming 4 GiB - 12: refused before anything is allocated.
+  const std::uint64_t huge_points = 357'913'941;  // x 12 = 4294967292
+  Bytes tiny(8 + 4, 0);
+  store_le32(tiny.data(), 4);
+  store_le32(tiny.data() + 4, static_cast<std::uint32_t>(huge_points * 12));
+  test::write_file(path, with_header(xyz_header("binary_compressed", huge_points), tiny));
+  EXPECT_EQ(error_of(path), prefix + ": 4 compressed bytes cannot expand to 4294967292 (LZF expands at most 88 times)");
+
+  // A back reference before the start of the output, and a stream that expands to too little.
+  Bytes bad = compressed_body(fm);
+  bad[8] = 0xE0;  // first control byte: a long back reference, with nothing behind it yet
+  test::write_file(path, with_header(h10, bad));
+  EXPECT_EQ(error_of(path), prefix + ": LZF data is corrupt or does not expand to the 120 bytes it declares");
+  Bytes shortfm(fm.begin(), fm.begin() + 60);
+  Bytes half = compressed_body(shortfm, 120);
+  test::write_file(path, with_header(h10, half));
+  EXPECT_EQ(error_of(path), prefix + ": LZF data is corrupt or does not expand to the 120 bytes it declares");
 }
 
 void check_real_pcd(const std::string& path, std::size_t points, const Eigen::Vector3f& first, float first_intensity,
@@ -233,12 +373,23 @@ TEST(PcdHostile, RandomInputNeverCrashes) {
   const std::string path = dir.path("r.pcd");
   std::mt19937_64 rng(31);
   int clean = 0, errors = 0;
-  for (int i = 0; i < 2000; ++i) {
+  Bytes fm(12 * 5);
+  for (auto& v : fm) v = static_cast<std::uint8_t>(rng() % 4);
+  const Bytes good_lzf = compressed_body(fm);
+  for (int i = 0; i < 3000; ++i) {
     Bytes b;
-    if (i % 4 == 0) {
+    if (i % 6 == 0) {
       b = test::random_bytes(rng, rng() % 400);
+    } else if (i % 6 >= 4) {
+      // binary_compressed: sizes and LZF stream damaged (or random) behind a valid header
+      b = with_header(xyz_header("binary_compressed", 5), good_lzf);
+      const std::size_t body = b.size() - good_lzf.size();
+      for (int k = 0, hits = 1 + static_cast<int>(rng() % 3); k < hits; ++k) {
+        b[body + rng() % good_lzf.size()] = static_cast<std::uint8_t>(rng());
+      }
+      if (i % 6 == 5) b.resize(body + rng() % (good_lzf.size() + 1));
     } else {
-      const bool ascii = i % 4 == 1;
+      const bool ascii = i % 6 == 1;
       const std::string h = xyz_header(ascii ? "ascii" : "binary", 1 + rng() % 5);
       b = test::damaged_file(rng, h, 80, ascii ? "0123456789 .-\nnae" : "");
     }

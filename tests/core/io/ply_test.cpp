@@ -20,6 +20,7 @@ using test::with_header;
 
 std::string error_of(const std::string& path) { return test::io_error_of(read_ply, path); }
 
+
 TEST(Ply, RoundTripInEveryFormat) {
   test::TempDir dir;
   for (auto format : {PlyFormat::kBinaryLittleEndian, PlyFormat::kBinaryBigEndian, PlyFormat::kAscii}) {
@@ -42,18 +43,46 @@ TEST(Ply, WrittenHeaderAndBinaryLayout) {
   c.points = {{1.f, 2.f, 3.f}};
   c.ring = {7};
   c.time_s = {0.5};
+  c.stamp_tst_us = 1'778'578'000'123'456;
   write_ply(path, c);
+  // uint16, not ushort: Open3D's tensor reader skips a ushort property.
   const std::string header =
-      "ply\nformat binary_little_endian 1.0\ncomment written by armap\nelement vertex 1\n"
-      "property float x\nproperty float y\nproperty float z\nproperty ushort ring\nproperty double t\nend_header\n";
+      "ply\nformat binary_little_endian 1.0\ncomment written by armap\n"
+      "comment armap stamp_tst_us 1778578000123456 (2026-05-12T09:26:40.123456Z; t = float32 seconds from it)\n"
+      "element vertex 1\n"
+      "property float x\nproperty float y\nproperty float z\nproperty uint16 ring\nproperty float t\nend_header\n";
   const Bytes b = test::read_file(path);
-  ASSERT_EQ(b.size(), header.size() + 12 + 2 + 8);
+  ASSERT_EQ(b.size(), header.size() + 12 + 2 + 4);
   EXPECT_EQ(std::string(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(header.size())), header);
   const std::uint8_t* d = b.data() + header.size();
   EXPECT_EQ(load_le_f32(d), 1.f);
   EXPECT_EQ(load_le_f32(d + 8), 3.f);
   EXPECT_EQ(load_le16(d + 12), 7);
-  EXPECT_EQ(load_le_f64(d + 14), 0.5);
+  EXPECT_EQ(load_le_f32(d + 14), 0.5f);
+  EXPECT_EQ(read_ply(path).stamp_tst_us, 1'778'578'000'123'456);
+}
+
+TEST(Ply, WriterRefusesAbsoluteTimes) {
+  test::TempDir dir;
+  PointCloud c = sample_cloud(3, true);
+  c.time_s[2] = 1'778'578'000.5;  // TST seconds: float32 would make every point the same instant
+  const std::string path = dir.path("abs.ply");
+  EXPECT_NE(test::io_error_of([&](const std::string& p) { write_ply(p, c); }, path)
+                .find("time 1778578000.500000 s of point 2 is not relative"),
+            std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(path));
+}
+
+TEST(PlyHostile, BadStampComment) {
+  test::TempDir dir;
+  const std::string path = dir.path("s.ply");
+  const std::string xyz = "element vertex 0\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+  test::write_text(path, "ply\nformat ascii 1.0\ncomment armap stamp_tst_us soon\n" + xyz);
+  EXPECT_EQ(error_of(path), path + ":3: expected 'armap stamp_tst_us <integer microseconds>' in the comment");
+  test::write_text(path, "ply\nformat ascii 1.0\ncomment armap stamp_tst_us 1\ncomment armap stamp_tst_us 2\n" + xyz);
+  EXPECT_EQ(error_of(path), path + ":4: a second stamp_tst_us comment");
+  test::write_text(path, "ply\nformat ascii 1.0\ncomment armap was here\ncomment stamp_tst_us 5\n" + xyz);
+  EXPECT_FALSE(read_ply(path).stamp_tst_us.has_value());  // other comments are just comments
 }
 
 TEST(Ply, WriterRefusesInconsistentClouds) {
@@ -107,7 +136,7 @@ TEST(Ply, AsciiWithArbitraryOrderTypesAndExtraElements) {
   EXPECT_EQ(c.points[0], Eigen::Vector3f(-1.5f, -7.f, 3.25f));
   EXPECT_EQ(c.intensity, (std::vector<float>{200.f, 0.f}));
   EXPECT_EQ(c.ring, (std::vector<std::uint16_t>{15, 0}));
-  EXPECT_EQ(c.time_s, (std::vector<double>{0.125, 1e-3}));
+  EXPECT_EQ(c.time_s, (std::vector<double>{0.125, static_cast<double>(1e-3f)}));  // a float property is a float
   EXPECT_TRUE(c.normals.empty());
 }
 
@@ -131,6 +160,29 @@ struct BinaryBuilder {
     b.insert(b.end(), tmp, tmp + sizeof(T));
   }
 };
+
+// What armap wrote before the stamp: ushort ring and double t in absolute TST seconds. Read as
+// stored, bit for bit, and without a stamp.
+TEST(Ply, ReadsTheOldAbsoluteDoubleTime) {
+  test::TempDir dir;
+  const std::string path = dir.path("old.ply");
+  BinaryBuilder d;
+  for (int i = 0; i < 3; ++i) {
+    for (float v : {1.f * static_cast<float>(i), 2.f, 3.f, 40.f}) d.put<float>(v);
+    d.put<std::uint16_t>(static_cast<std::uint16_t>(i));
+    d.put<double>(1'778'578'000.0000002 + i * 5.5e-5);
+  }
+  test::write_file(path, with_header("ply\nformat binary_little_endian 1.0\ncomment written by armap\n"
+                                     "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                                     "property float intensity\nproperty ushort ring\nproperty double t\nend_header\n",
+                                     d.b));
+  const PointCloud c = read_ply(path);
+  ASSERT_EQ(c.size(), 3U);
+  EXPECT_FALSE(c.stamp_tst_us.has_value());
+  EXPECT_EQ(c.ring, (std::vector<std::uint16_t>{0, 1, 2}));
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(c.time_s[static_cast<std::size_t>(i)], 1'778'578'000.0000002 + i * 5.5e-5);
+}
+
 
 TEST(Ply, BinaryBigEndianWithListsInTheVertexAndElementsAround) {
   test::TempDir dir;

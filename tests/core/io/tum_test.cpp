@@ -3,6 +3,7 @@
 #include <cmath>
 #include <random>
 
+#include "armap/core/time.hpp"
 #include "armap/io/io_error.hpp"
 #include "armap/io/tum.hpp"
 #include "io_test_util.hpp"
@@ -19,8 +20,39 @@ TumPose pose(double t, double x, double y, double z, const Eigen::Quaterniond& q
 TEST(Tum, LineFormatIsTxyzQxQyQzQw) {
   const Eigen::Quaterniond q(0.5, 0.5, -0.5, 0.5);  // w x y z
   EXPECT_EQ(format_tum_line(pose(1'700'000'000.123456, 1.5, -2.25, 0.001, q)),
-            "1700000000.123456001 1.5 -2.25 0.001 0.5 -0.5 0.5 0.5");
-  EXPECT_EQ(format_tum_line(pose(0.0, 0, 0, 0, Eigen::Quaterniond::Identity())), "0.000000000 0 0 0 0 0 0 1");
+            "1700000000.123456 1.5 -2.25 0.001 0.5 -0.5 0.5 0.5");
+  EXPECT_EQ(format_tum_line(pose(0.0, 0, 0, 0, Eigen::Quaterniond::Identity())), "0.000000 0 0 0 0 0 0 1");
+}
+
+TEST(Tum, TimeIsTheExactMicrosecond) {
+  const Eigen::Quaterniond id = Eigen::Quaterniond::Identity();
+  auto time_of = [&](double t) {
+    const std::string line = format_tum_line(pose(t, 0, 0, 0, id));
+    return line.substr(0, line.find(' '));
+  };
+  // A TST stamp through its double (what tst_to_seconds gives) prints as the stamp itself.
+  for (const std::int64_t us : {1'778'578'000'123'456LL, 1'778'578'000'000'001LL, 1'778'578'099'999'999LL}) {
+    const std::string want = std::to_string(us / 1'000'000) + "." + std::to_string(us % 1'000'000 + 1'000'000).substr(1);
+    EXPECT_EQ(time_of(static_cast<double>(us) * 1e-6), want) << us;
+  }
+  EXPECT_EQ(time_of(0.0000004), "0.000000");  // rounded to the microsecond
+  EXPECT_EQ(time_of(0.0000006), "0.000001");
+  EXPECT_EQ(time_of(-1.5), "-1.500000");
+  EXPECT_EQ(time_of(-0.000002), "-0.000002");
+  EXPECT_EQ(time_of(12.0), "12.000000");
+}
+
+TEST(Tum, ReadsOldNineDecimalAndOtherToolsTimes) {
+  test::TempDir dir;
+  const std::string path = dir.path("t.tum");
+  // armap wrote 9 decimals before; evo and the TUM scripts write 4 to 9.
+  test::write_text(path,
+                   "1778578000.123456001 0 0 0 0 0 0 1\n1778578000.2234 0 0 0 0 0 0 1\n1778578000.323456 0 0 0 0 0 0 1\n");
+  const auto poses = read_tum(path);
+  ASSERT_EQ(poses.size(), 3U);
+  EXPECT_EQ(seconds_to_tst(poses[0].t_s), 1'778'578'000'123'456);
+  EXPECT_EQ(seconds_to_tst(poses[1].t_s), 1'778'578'000'223'400);
+  EXPECT_EQ(seconds_to_tst(poses[2].t_s), 1'778'578'000'323'456);
 }
 
 TEST(Tum, QuaternionsAreWrittenNormalised) {
@@ -44,14 +76,15 @@ TEST(Tum, RoundTripIsExact) {
   std::vector<TumPose> in;
   for (int i = 0; i < 500; ++i) {
     const Eigen::Quaterniond q = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized();
-    in.push_back(pose(1'700'000'000.0 + i * 0.005, u(rng), u(rng), u(rng) * 1e-7, q));
+    in.push_back(pose(tst_to_seconds(1'700'000'000'000'000 + i * 5'000 + i % 7), u(rng), u(rng), u(rng) * 1e-7, q));
   }
   write_tum(path, in);
   const std::vector<TumPose> out = read_tum(path);
   ASSERT_EQ(out.size(), in.size());
   for (std::size_t i = 0; i < in.size(); ++i) {
-    // t has 9 decimals: exact to the double at TST magnitudes (ulp 2.4e-7 s at 1.7e9).
-    EXPECT_EQ(out[i].t_s, in[i].t_s);
+    // t is written as whole microseconds: the TST stamp comes back exactly.
+    EXPECT_EQ(seconds_to_tst(out[i].t_s), seconds_to_tst(in[i].t_s));
+    EXPECT_NEAR(out[i].t_s, in[i].t_s, 2.4e-7);  // at most one ulp at 1.7e9 s
     EXPECT_EQ(out[i].pose.translation(), in[i].pose.translation());
     // Components are written exactly; re-normalising a unit quaternion moves it by <= 1 ulp.
     EXPECT_NEAR(out[i].pose.rotation().angularDistance(in[i].pose.rotation()), 0.0, 1e-14);
@@ -153,7 +186,7 @@ TEST(Tum, WriterAppendsAndRefusesNonFinitePoses) {
   TumWriter w(path);
   w.write(pose(1, 1, 2, 3, Eigen::Quaterniond::Identity()));
   w.sync();
-  EXPECT_EQ(test::read_text(path), "# t x y z qx qy qz qw\n1.000000000 1 2 3 0 0 0 1\n");
+  EXPECT_EQ(test::read_text(path), "# t x y z qx qy qz qw\n1.000000 1 2 3 0 0 0 1\n");
   TumPose bad = pose(2, 0, 0, 0, Eigen::Quaterniond::Identity());
   bad.t_s = std::nan("");
   try {

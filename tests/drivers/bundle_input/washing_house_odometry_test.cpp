@@ -73,7 +73,7 @@ OdomRun run_odometry(const std::string& pcap, const std::string& keep_dir) {
   }
   front.finish();
   drain();
-  if (writer) writer->close();
+  if (writer) writer->finish({});  // trajectory.tum, map.ply, summary.json
   return run;
 }
 

@@ -99,6 +99,7 @@ TEST_F(ArmapDecodeTool, RealCaptureWithPortOverride) {
     ASSERT_EQ(got.ring.size(), got.size()) << ext;
     ASSERT_EQ(got.intensity.size(), got.size()) << ext;
     ASSERT_EQ(got.time_s.size(), got.size()) << ext;
+    ASSERT_EQ(got.stamp_tst_us, want.stamp_tst_us) << ext;
     for (std::size_t i = 0; i < got.size(); ++i) {
       const LidarPoint& p = want.points[i];
       ASSERT_EQ(got.points[i].x(), p.x);
@@ -106,8 +107,8 @@ TEST_F(ArmapDecodeTool, RealCaptureWithPortOverride) {
       ASSERT_EQ(got.points[i].z(), p.z);
       ASSERT_EQ(got.intensity[i], p.intensity);
       ASSERT_EQ(got.ring[i], p.ring);
-      // t = TST seconds (double: ~0.24 us resolution at 1.48e9 s).
-      ASSERT_NEAR(got.time_s[i], static_cast<double>(want.stamp_tst_us) * 1e-6 + p.dt_ns * 1e-9, 5e-7);
+      // t = float32 seconds from the stamp (docs/file-formats.md).
+      ASSERT_EQ(got.time_s[i], static_cast<double>(static_cast<float>(static_cast<double>(p.dt_ns) * 1e-9)));
     }
   }
 }
@@ -153,8 +154,11 @@ TEST_F(ArmapDecodeTool, SimulatedBundle) {
   EXPECT_EQ(count(tmp_ / "sim", ".pcd"), static_cast<std::size_t>(std::stoi(m[1])));
   const io::PointCloud c = io::read_ply((tmp_ / "sim" / "lidar_t_000001.ply").string());
   ASSERT_GT(c.size(), 10000u);
+  ASSERT_TRUE(c.stamp_tst_us.has_value());
+  EXPECT_GT(*c.stamp_tst_us, 1'700'000'000'000'000);  // TST of 2026
   for (std::size_t i = 0; i < c.size(); ++i) {
-    ASSERT_GT(c.time_s[i], 1.7e9);  // TST seconds of 2026
+    ASSERT_GE(c.time_s[i], -0.11);  // seconds from the rotation's stamp
+    ASSERT_LE(c.time_s[i], 0.11);
     ASSERT_LT(c.ring[i], 16);
   }
 }

@@ -19,8 +19,10 @@ struct OdometryMap {
   std::size_t poses = 0;                // lines of trajectory.tum
 };
 
-// EvalError if trajectory.tum is missing, no scan exists, or a scan has no pose (its number is
-// beyond the trajectory); io::IoError for a malformed file. Non-finite points are dropped.
-OdometryMap load_odometry_map(const std::string& odom_dir);
+// EvalError if trajectory.tum is missing (or only trajectory.tum.partial is there and not
+// allow_partial: the run did not complete, see complete_trajectory_path), no scan exists, or a
+// scan has no pose (its number is beyond the trajectory); io::IoError for a malformed file.
+// Non-finite points are dropped.
+OdometryMap load_odometry_map(const std::string& odom_dir, bool allow_partial = false);
 
 }  // namespace armap::eval

@@ -40,4 +40,12 @@ std::vector<double> reference_distance_m(std::span<const PosePair> pairs);
 // strictly increasing times (EvalError "file: pose N at t=... is not later than pose N-1").
 std::vector<StampedPose> load_tum_trajectory(const std::string& path);
 
+// A trajectory the odometry may not have finished: its output writer names the file
+// trajectory.tum.partial until the run completes and renames it last (odometry_output.hpp).
+// Returns `path`; EvalError when it is a ".partial" file, or when it is missing and its
+// ".partial" sibling exists, saying the run did not complete and how many poses it wrote, unless
+// allow_partial (then the partial file's path is returned). A missing file without a partial
+// sibling is an EvalError "no such file".
+std::string complete_trajectory_path(const std::string& path, bool allow_partial = false);
+
 }  // namespace armap::eval

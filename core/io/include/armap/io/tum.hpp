@@ -49,8 +49,9 @@ class TumReader {
 
 std::vector<TumPose> read_tum(const std::string& path);
 
-// One line without '\n': t with 9 decimals (ns; TST seconds near 1.7e9 keep their full double
-// precision), the other values in the shortest form that reads back to the identical double,
+// One line without '\n': t in seconds with exactly 6 decimals, rounded to the microsecond (TST is
+// integer µs, so "1778578000.123456" is the stamp itself; the reader takes any number of
+// decimals), the other values in the shortest form that reads back to the identical double,
 // quaternion normalised, order qx qy qz qw. std::invalid_argument for non-finite values.
 std::string format_tum_line(const TumPose& pose);
 

@@ -1,0 +1,95 @@
+#include "armap/odometry/decimated_map.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+namespace armap::odometry {
+namespace {
+
+constexpr std::int64_t kHalfRange = std::int64_t{1} << 20;  // 21 bits a coordinate, 63 in the key
+
+std::uint64_t pack(std::int64_t ix, std::int64_t iy, std::int64_t iz) {
+  return (static_cast<std::uint64_t>(ix + kHalfRange) << 42) | (static_cast<std::uint64_t>(iy + kHalfRange) << 21) |
+         static_cast<std::uint64_t>(iz + kHalfRange);
+}
+
+std::int64_t unpack(std::uint64_t key, int shift) {
+  return static_cast<std::int64_t>((key >> shift) & ((std::uint64_t{1} << 21) - 1)) - kHalfRange;
+}
+
+}  // namespace
+
+DecimatedMap::DecimatedMap(const DecimatedMapParams& params) : params_(params) {
+  if (!(params.voxel_m >= 1e-3 && params.voxel_m <= 100.0)) {
+    throw std::invalid_argument("map voxel must be 0.001..100 m, got " + std::to_string(params.voxel_m));
+  }
+  if (params.max_voxels == 0) throw std::invalid_argument("map max_voxels must be at least 1");
+}
+
+void DecimatedMap::add(const Scan& deskewed, const Pose3d& T_map_base) {
+  if (!have_stamp_) {
+    first_stamp_tst_us_ = deskewed.stamp_tst_us;
+    have_stamp_ = true;
+  }
+  const float t_s = static_cast<float>(tst_to_seconds(deskewed.stamp_tst_us - first_stamp_tst_us_));
+  const Eigen::Matrix3d R = T_map_base.rotation().toRotationMatrix();
+  const Eigen::Vector3d t = T_map_base.translation();
+  const double inv = 1.0 / params_.voxel_m;
+  for (const LidarPoint& p : deskewed.points) {
+    const Eigen::Vector3d m = R * Eigen::Vector3d(p.x, p.y, p.z) + t;
+    if (!m.allFinite()) continue;
+    const Eigen::Vector3d g = m * inv;
+    const Eigen::Vector3d corner = g.array().floor();
+    if ((corner.array().abs() >= static_cast<double>(kHalfRange)).any()) {
+      ++points_dropped_;
+      continue;
+    }
+    const std::uint64_t key = pack(static_cast<std::int64_t>(corner.x()), static_cast<std::int64_t>(corner.y()),
+                                   static_cast<std::int64_t>(corner.z()));
+    auto it = voxels_.find(key);
+    if (it == voxels_.end()) {
+      if (voxels_.size() >= params_.max_voxels) {
+        ++points_dropped_;
+        continue;
+      }
+      it = voxels_.emplace(key, Voxel{}).first;
+      it->second.t_s = t_s;
+    }
+    Voxel& v = it->second;
+    const Eigen::Vector3d offset = (g - corner) * params_.voxel_m;
+    v.dx += static_cast<float>(offset.x());
+    v.dy += static_cast<float>(offset.y());
+    v.dz += static_cast<float>(offset.z());
+    v.intensity += p.intensity;
+    ++v.count;
+    ++points_added_;
+  }
+}
+
+io::PointCloud DecimatedMap::cloud() const {
+  std::vector<std::uint64_t> keys;
+  keys.reserve(voxels_.size());
+  for (const auto& [key, voxel] : voxels_) keys.push_back(key);
+  std::sort(keys.begin(), keys.end());  // hash order differs between standard libraries
+  io::PointCloud c;
+  c.points.reserve(keys.size());
+  c.intensity.reserve(keys.size());
+  c.time_s.reserve(keys.size());
+  for (const std::uint64_t key : keys) {
+    const Voxel& v = voxels_.at(key);
+    const auto n = static_cast<float>(v.count);
+    const Eigen::Vector3d corner(static_cast<double>(unpack(key, 42)), static_cast<double>(unpack(key, 21)),
+                                 static_cast<double>(unpack(key, 0)));
+    const Eigen::Vector3d mean =
+        corner * params_.voxel_m + Eigen::Vector3d(v.dx / n, v.dy / n, v.dz / n).cast<double>();
+    c.points.push_back(mean.cast<float>());
+    c.intensity.push_back(v.intensity / n);
+    c.time_s.push_back(static_cast<double>(v.t_s));
+  }
+  if (have_stamp_) c.stamp_tst_us = first_stamp_tst_us_;
+  return c;
+}
+
+}  // namespace armap::odometry
