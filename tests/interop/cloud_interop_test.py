@@ -97,11 +97,20 @@ def same(a, b):
     return np.array_equal(a, b)
 
 
+# PLY's normal names and PCD's (PCL renames them when it converts).
+ALIASES = {"nx": "normal_x", "ny": "normal_y", "nz": "normal_z",
+           "normal_x": "nx", "normal_y": "ny", "normal_z": "nz"}
+
+
 def compare_fields(name, ours, theirs, how, exact=True):
     for field, want in ours.fields.items():
-        check(field in theirs.fields, "%s via %s: field %s is missing (has %s)" % (name, how, field,
-                                                                                   list(theirs.fields)))
-        got = theirs.fields[field]
+        if field not in theirs.fields and ALIASES.get(field) in theirs.fields:
+            field_there = ALIASES[field]
+        else:
+            field_there = field
+        check(field_there in theirs.fields, "%s via %s: field %s is missing (has %s)" % (
+            name, how, field, list(theirs.fields)))
+        got = theirs.fields[field_there]
         check(len(got) == len(want), "%s via %s: %d points, we wrote %d" % (name, how, len(got), len(want)))
         if exact:
             bad = ~np.isclose(got.astype(np.float64), want.astype(np.float64), rtol=0, atol=0, equal_nan=True)
