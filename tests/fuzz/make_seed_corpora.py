@@ -9,14 +9,21 @@ Seeds come only from data the repository may hold (tests/fuzz/README.md):
   - mtdata2:     the same streams with mode byte 1 (framed), and their first MTData2 payload
                  alone with mode byte 0;
   - rs16:        simulated RS-16 packets: one MSOP, one DIFOP, and a DIFOP + 3 MSOP stream;
-  - ts_codec:    the simulated can.log lines as binary frames (mode 0) and as text (mode 1).
+  - ts_codec:    the simulated can.log lines as binary frames (mode 0) and as text (mode 1);
+  - cloud_reader: 6-point clouds laid out as armap writes them (PCD binary and ascii, PLY binary
+                 and ascii, stamp comment, float32 t), the old double-t layout, and the PCD as
+                 PCL's binary_compressed (made with pcl_convert_pcd_ascii_binary when installed);
+                 byte 0 even = PCD, odd = PLY.
 The RS-16 washing-house capture has no licence: none of its bytes may be committed.
 
 usage: make_seed_corpora.py SIM_BUNDLE_DIR XSENS_EINRIDE_DIR OUT_CORPUS_DIR
 """
 import os
+import shutil
 import struct
+import subprocess
 import sys
+import tempfile
 
 
 def pcap_frames(path, count, want):
@@ -60,6 +67,7 @@ def write(path, data):
 
 def main():
     sim, xsens, out = sys.argv[1:4]
+    cloud_seeds(out)
     for t in ("pcap_reader", "candump", "xbus_framer", "mtdata2", "rs16", "ts_codec"):
         os.makedirs(os.path.join(out, t), exist_ok=True)
 
@@ -120,6 +128,44 @@ def main():
             m = msgs[0]
             h = 6 if m[3] == 0xFF else 4
             write(os.path.join(out, "mtdata2", name.replace(".bin", "-payload.bin")), b"\x00" + m[h:-1])
+
+
+def cloud_seeds(out):
+    d = os.path.join(out, "cloud_reader")
+    os.makedirs(d, exist_ok=True)
+    pts = [(0.5 * i, -1.0 + i, 2.0 - 0.25 * i, 10.0 * i, i % 16, -0.05 + 0.02 * i) for i in range(6)]
+    stamp = "armap stamp_tst_us 1778578000123456 (2026-05-12T09:26:40.123456Z; t = float32 seconds from it)"
+
+    def pcd(data, t_size):
+        h = ("# .PCD v0.7 - Point Cloud Data file format\n# %s\nVERSION 0.7\nFIELDS x y z intensity ring t\n"
+             "SIZE 4 4 4 4 2 %d\nTYPE F F F F U F\nCOUNT 1 1 1 1 1 1\nWIDTH 6\nHEIGHT 1\n"
+             "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 6\nDATA %s\n" % (stamp if t_size == 4 else "old", t_size, data))
+        if data == "ascii":
+            return (h + "".join("%r %r %r %r %d %r\n" % p for p in pts)).encode()
+        fmt = "<ffffH" + ("f" if t_size == 4 else "d")
+        return h.encode() + b"".join(struct.pack(fmt, *p) for p in pts)
+
+    def ply(fmt, order):
+        h = ("ply\nformat %s 1.0\ncomment written by armap\ncomment %s\nelement vertex 6\nproperty float x\n"
+             "property float y\nproperty float z\nproperty float intensity\nproperty uint16 ring\n"
+             "property float t\nend_header\n" % (fmt, stamp))
+        if fmt == "ascii":
+            return (h + "".join("%r %r %r %r %d %r\n" % p for p in pts)).encode()
+        return h.encode() + b"".join(struct.pack(order + "ffffHf", *p) for p in pts)
+
+    write(os.path.join(d, "seed-armap-binary.pcd"), b"\x00" + pcd("binary", 4))
+    write(os.path.join(d, "seed-armap-ascii.pcd"), b"\x00" + pcd("ascii", 4))
+    write(os.path.join(d, "seed-armap-old-double-t.pcd"), b"\x00" + pcd("binary", 8))
+    write(os.path.join(d, "seed-armap-le.ply"), b"\x01" + ply("binary_little_endian", "<"))
+    write(os.path.join(d, "seed-armap-be.ply"), b"\x01" + ply("binary_big_endian", ">"))
+    write(os.path.join(d, "seed-armap-ascii.ply"), b"\x01" + ply("ascii", ""))
+    if shutil.which("pcl_convert_pcd_ascii_binary"):
+        with tempfile.TemporaryDirectory() as tmp:
+            src, dst = os.path.join(tmp, "in.pcd"), os.path.join(tmp, "out.pcd")
+            write(src, pcd("binary", 4))
+            subprocess.run(["pcl_convert_pcd_ascii_binary", src, dst, "2"], check=True, stdout=subprocess.DEVNULL)
+            with open(dst, "rb") as f:
+                write(os.path.join(d, "seed-pcl-binary-compressed.pcd"), b"\x00" + f.read())
 
 
 if __name__ == "__main__":

@@ -103,6 +103,34 @@ TEST(EvalTool, WithoutAlignmentTheRigidOffsetShows) {
   EXPECT_LT(j["rpe"]["translation_m"]["max"].get<double>(), 1e-5);
 }
 
+// An odometry run that stopped early leaves trajectory.tum.partial and no trajectory.tum
+// (odometry_output.hpp): refused with exit 1 and the reason, scored only with --allow-partial.
+TEST(EvalTool, AnIncompleteOdometryRunIsRefusedUnlessAllowed) {
+  Fixture f;
+  fs::rename(f.est, f.est + ".partial");
+  CommandResult r = run_eval(f.dir.path("bundle") + " " + f.dir.path("odom"));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("trajectory.tum.partial: the odometry run did not complete (600 poses written before it "
+                          "stopped, no trajectory.tum); pass --allow-partial to score it anyway"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(f.dir.path("odom/eval.json")));
+  r = run_eval("--ref " + f.ref + " --est " + f.est + ".partial");  // named directly: refused as well
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("did not complete"), std::string::npos) << r.output;
+  r = run_eval("--ref " + f.ref + " --est " + f.est);  // the complete name that is not there
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("did not complete"), std::string::npos) << r.output;
+
+  r = run_eval(f.dir.path("bundle") + " " + f.dir.path("odom") + " --allow-partial");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(nlohmann::json::parse(armap::test::read_text(f.dir.path("odom/eval.json")))["pairs"].get<int>(), 600);
+  // sharpness reads the same trajectory: refused the same way.
+  r = run_eval("sharpness " + f.dir.path("odom"));
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("did not complete"), std::string::npos) << r.output;
+}
+
 TEST(EvalTool, BadInputExitsOneWithAReason) {
   Fixture f;
   CommandResult r = run_eval("--ref " + f.ref + " --est " + f.dir.path("nope.tum"));

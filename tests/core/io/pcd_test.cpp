@@ -305,6 +305,36 @@ TEST(PcdHostile, BinaryCompressedLies) {
   EXPECT_EQ(error_of(path), prefix + ": LZF data is corrupt or does not expand to the 120 bytes it declares");
 }
 
+// PCL's own binary_compressed files (pcl_convert_pcd_ascii_binary mode 2), and the output of
+// pcl_voxel_grid (which writes binary_compressed), read back field for field.
+TEST(PcdPcl, ReadsTheBinaryCompressedFilesPclWrites) {
+  if (!test::have_program("pcl_convert_pcd_ascii_binary") || !test::have_program("pcl_voxel_grid")) {
+    GTEST_SKIP() << "pcl_convert_pcd_ascii_binary / pcl_voxel_grid not installed (Debian package pcl-tools)";
+  }
+  test::TempDir dir;
+  for (bool all : {false, true}) {
+    PointCloud in = sample_cloud(3000, all);
+    in.points[1] = in.points[2];  // PCL's ascii/binary conversions keep denormals; its voxel grid may not
+    const std::string ours = dir.path("ours.pcd"), pcl = dir.path("pcl.pcd");
+    write_pcd(ours, in);
+    std::string out;
+    ASSERT_EQ(test::run_command("pcl_convert_pcd_ascii_binary " + ours + " " + pcl + " 2 2>&1", out), 0) << out;
+    ASSERT_NE(test::read_text(pcl).find("DATA binary_compressed\n"), std::string::npos);
+    PointCloud got = read_pcd(pcl);
+    EXPECT_FALSE(got.stamp_tst_us.has_value());  // PCL rewrites the header without our comment
+    got.stamp_tst_us = in.stamp_tst_us;
+    expect_equal(got, in);
+
+    const std::string vg = dir.path("voxel.pcd");
+    ASSERT_EQ(test::run_command("pcl_voxel_grid " + ours + " " + vg + " -leaf 5,5,5 2>&1", out), 0) << out;
+    const PointCloud v = read_pcd(vg);
+    EXPECT_GT(v.size(), 100U);
+    EXPECT_LT(v.size(), in.size());
+    EXPECT_EQ(point_cloud_problem(v), "");
+    EXPECT_EQ(v.time_s.size(), all ? v.size() : 0U);
+  }
+}
+
 void check_real_pcd(const std::string& path, std::size_t points, const Eigen::Vector3f& first, float first_intensity,
                     int first_ring) {
   const PointCloud c = read_pcd(path);

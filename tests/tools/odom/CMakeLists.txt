@@ -4,3 +4,10 @@ armap_test(test_tools_odom_e2e SOURCES odom_e2e_test.cpp
 target_compile_definitions(test_tools_odom_e2e PRIVATE
   ARMAP_SIM_EXE="$<TARGET_FILE:armap-sim>" ARMAP_ODOM_EXE="$<TARGET_FILE:armap-odom>")
 add_dependencies(test_tools_odom_e2e armap-sim armap-odom)
+# armap-odom's output folder: the map, the completion mark, a full disk (tmpfs), armap-eval's refusal.
+armap_test(test_tools_odom_output SOURCES odom_output_e2e_test.cpp
+  DEPS armap_io armap_test_support nlohmann_json::nlohmann_json TIMEOUT 600 LABELS e2e)
+target_compile_definitions(test_tools_odom_output PRIVATE
+  ARMAP_SIM_EXE="$<TARGET_FILE:armap-sim>" ARMAP_ODOM_EXE="$<TARGET_FILE:armap-odom>"
+  ARMAP_EVAL_EXE="$<TARGET_FILE:armap-eval>")
+add_dependencies(test_tools_odom_output armap-sim armap-odom armap-eval)
