@@ -48,16 +48,22 @@ void DecimatedMap::add(const Scan& deskewed, const Pose3d& T_map_base) {
     }
     const std::uint64_t key = pack(static_cast<std::int64_t>(corner.x()), static_cast<std::int64_t>(corner.y()),
                                    static_cast<std::int64_t>(corner.z()));
-    auto it = voxels_.find(key);
-    if (it == voxels_.end()) {
-      if (voxels_.size() >= params_.max_voxels) {
-        ++points_dropped_;
-        continue;
+    // Neighbours along a ring mostly share a voxel: one remembered voxel saves most hash lookups.
+    // Element pointers of an unordered_map survive rehashing.
+    if (last_voxel_ == nullptr || key != last_key_) {
+      auto it = voxels_.find(key);
+      if (it == voxels_.end()) {
+        if (voxels_.size() >= params_.max_voxels) {
+          ++points_dropped_;
+          continue;
+        }
+        it = voxels_.emplace(key, Voxel{}).first;
+        it->second.t_s = t_s;
       }
-      it = voxels_.emplace(key, Voxel{}).first;
-      it->second.t_s = t_s;
+      last_key_ = key;
+      last_voxel_ = &it->second;
     }
-    Voxel& v = it->second;
+    Voxel& v = *last_voxel_;
     const Eigen::Vector3d offset = (g - corner) * params_.voxel_m;
     v.dx += static_cast<float>(offset.x());
     v.dy += static_cast<float>(offset.y());

@@ -21,7 +21,7 @@ namespace armap::odometry {
 
 struct DecimatedMapParams {
   double voxel_m = 0.1;                // grid spacing: walls, doors and furniture stay readable (README)
-  std::size_t max_voxels = 2'000'000;  // ~120 MB; a 10-minute office walk needs far fewer (README)
+  std::size_t max_voxels = 2'000'000;  // <= ~160 MB at the peak; a 30 s office walk needs 169,263 (README)
 };
 
 class DecimatedMap {
@@ -52,6 +52,8 @@ class DecimatedMap {
   DecimatedMapParams params_;
   std::unordered_map<std::uint64_t, Voxel> voxels_;
   std::uint64_t points_added_ = 0, points_dropped_ = 0;
+  std::uint64_t last_key_ = 0;
+  Voxel* last_voxel_ = nullptr;  // the voxel of last_key_
   bool have_stamp_ = false;
   TstUs first_stamp_tst_us_ = 0;
 };
