@@ -186,9 +186,9 @@ int run(Options o) {
   std::printf("\n");
 
   if (const auto map = writer.map_summary()) {
-    std::printf("map         map.ply: %zu voxels of %.2f m from %" PRIu64 " points, %" PRIu64
-                " dropped (voxel limit or beyond the grid)\n",
-                map->voxels, map->voxel_m, map->points, map->dropped);
+    std::printf("map         map.ply: %zu voxels of %.2f m%s from %" PRIu64 " points (%" PRIu64 " beyond the grid)\n",
+                map->voxels, map->voxel_m, map->coarsenings > 0 ? " (coarsened at the voxel limit)" : "", map->points,
+                map->dropped);
   }
   odo::RunInfo info{o.bundle, o.params, mount, {}};
   info.timing = {total_ms / n, armap::tools::StageTimer::percentile(ms, 50),

@@ -98,7 +98,8 @@ void OdometryOutputWriter::write(const OdometryResult& result) {
 
 std::optional<MapSummary> OdometryOutputWriter::map_summary() const {
   if (!map_) return std::nullopt;
-  return MapSummary{map_->params().voxel_m, map_->voxels(), map_->points_added(), map_->points_dropped()};
+  return MapSummary{map_->voxel_m(), map_->coarsenings(), map_->voxels(), map_->points_added(),
+                    map_->points_dropped()};
 }
 
 void OdometryOutputWriter::finish(const RunInfo& run) {

@@ -41,6 +41,7 @@ std::string summary_json(const RunInfo& run, const OdometryTally& tally, const s
   if (map) {
     s["map"] = {{"file", "map.ply"},
                 {"voxel_m", map->voxel_m},
+                {"coarsened", map->coarsenings},
                 {"voxels", map->voxels},
                 {"points", map->points},
                 {"dropped_points", map->dropped}};

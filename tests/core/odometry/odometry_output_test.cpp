@@ -160,21 +160,37 @@ TEST(OdometryOutput, AnEarlierRunsOutputsAreRemoved) {
   EXPECT_TRUE(nlohmann::json::parse(armap::test::read_text(dir + "/summary.json"))["map"].is_null());
 }
 
+// At the voxel limit the grid coarsens (spacing x 2, blocks of 8 merged) instead of dropping what
+// comes next: the 2 x 2 m wall at 1 cm needs 40,000 voxels, so a 1000-voxel map ends at 8 cm
+// (625 voxels), every point kept, each voxel at the mean of its points.
 TEST(OdometryOutput, DecimatedMapIsBoundedAndRefusesBadSpacing) {
   DecimatedMapParams p;
   p.voxel_m = 0.01;
   p.max_voxels = 1000;
   DecimatedMap map(p);
   map.add(sweep(0).deskewed, Pose3d());
-  EXPECT_EQ(map.voxels(), 1000U);
-  EXPECT_EQ(map.points_added() + map.points_dropped(), 40'000U);
-  EXPECT_GT(map.points_dropped(), 0U);
+  EXPECT_EQ(map.coarsenings(), 3);
+  EXPECT_DOUBLE_EQ(map.voxel_m(), 0.08);
+  EXPECT_LE(map.voxels(), 1000U);
+  EXPECT_GE(map.voxels(), 600U);
+  EXPECT_EQ(map.points_added(), 40'000U);
+  EXPECT_EQ(map.points_dropped(), 0U);
+  const io::PointCloud c = map.cloud();
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const auto& q : c.points) {
+    EXPECT_NEAR(q.x(), 3.0f, 1e-4f);
+    EXPECT_TRUE(q.y() >= -1.0f && q.y() <= 1.0f && q.z() >= 0.0f && q.z() <= 2.0f) << q.transpose();
+    sum += q.cast<double>();
+  }
+  // Every voxel of this grid holds the same number of points (10 x 10 of the 8 cm blocks hold 8 x 8,
+  // the wall's edges fewer), so the plain mean of the voxels is near the wall's middle.
+  EXPECT_NEAR(sum.y() / static_cast<double>(c.size()), -0.005, 0.03);
   Scan far;
   LidarPoint p_far;
-  p_far.x = 2e4f;  // beyond the ±2^20 voxels of 1 cm
+  p_far.x = 1e5f;  // beyond the ±2^20 voxels of 8 cm
   far.points = {p_far};
   map.add(far, Pose3d());
-  EXPECT_EQ(map.points_added() + map.points_dropped(), 40'001U);
+  EXPECT_EQ(map.points_dropped(), 1U);
   EXPECT_THROW(DecimatedMap(DecimatedMapParams{0.0, 10}), std::invalid_argument);
   EXPECT_THROW(DecimatedMap(DecimatedMapParams{std::nan(""), 10}), std::invalid_argument);
   EXPECT_THROW(DecimatedMap(DecimatedMapParams{0.1, 0}), std::invalid_argument);

@@ -4,8 +4,10 @@
 // to the first sweep that reached the voxel, so colouring by t shows where a revisit landed).
 //
 // Memory is bounded: at most max_voxels voxels (24 bytes each plus the hash node, ~60 bytes in
-// all); points that would open a voxel beyond that are dropped and counted. Lost sweeps are left
-// out (their pose is only the prior). The output order is the voxel keys', so a run gives the same
+// all). When a new voxel would pass that, the grid is coarsened: the spacing doubles and every
+// 2 x 2 x 2 block of voxels merges into one (means weighted by their counts), so a long walk keeps
+// all of what it saw at a coarser grid instead of losing its last part. Lost sweeps are left out
+// (their pose is only the prior). The output order is the voxel keys', so a run gives the same
 // file every time.
 #pragma once
 
@@ -33,8 +35,10 @@ class DecimatedMap {
   void add(const Scan& deskewed, const Pose3d& T_map_base);
 
   std::size_t voxels() const { return voxels_.size(); }
+  double voxel_m() const { return voxel_m_; }  // the spacing now: params().voxel_m x 2^coarsenings()
+  int coarsenings() const { return coarsenings_; }
   std::uint64_t points_added() const { return points_added_; }
-  // Points that fell outside the grid's ±2^20 voxels or would have opened a voxel past max_voxels.
+  // Points that fell outside the grid's ±2^20 voxels (±105 km at 0.1 m).
   std::uint64_t points_dropped() const { return points_dropped_; }
   const DecimatedMapParams& params() const { return params_; }
 
@@ -49,7 +53,14 @@ class DecimatedMap {
     float t_s = 0;  // first sweep that reached it, s from first_stamp_tst_us_
   };
 
+  // The voxel m falls in (created, coarsening the grid first if it is full) and m's offset from its
+  // corner; nullptr outside the grid.
+  Voxel* voxel_of(const Eigen::Vector3d& m, float t_s, Eigen::Vector3d& offset);
+  void coarsen();
+
   DecimatedMapParams params_;
+  double voxel_m_;
+  int coarsenings_ = 0;
   std::unordered_map<std::uint64_t, Voxel> voxels_;
   std::uint64_t points_added_ = 0, points_dropped_ = 0;
   std::uint64_t last_key_ = 0;

@@ -30,7 +30,8 @@ struct RunInfo {
 
 // The map's figures for the summary (absent when the run wrote no map).
 struct MapSummary {
-  double voxel_m = 0;
+  double voxel_m = 0;    // the final spacing: the requested one doubled per coarsening
+  int coarsenings = 0;
   std::size_t voxels = 0;
   std::uint64_t points = 0, dropped = 0;
 };
