@@ -83,6 +83,17 @@ inline void expect_equal(const PointCloud& a, const PointCloud& b) {
   EXPECT_EQ(a.stamp_tst_us, b.stamp_tst_us);
 }
 
+// The cloud armap wrote before the stamp, as the old-format tests lay it out: 3 points, rings
+// 0 1 2, t = old_absolute_time(i), an 8-byte double of absolute TST seconds. It must read back
+// as stored, bit for bit, and without a stamp.
+inline double old_absolute_time(int i) { return 1'778'578'000.0000002 + i * 5.5e-5; }
+inline void expect_old_absolute_time_cloud(const PointCloud& c) {
+  ASSERT_EQ(c.size(), 3U);
+  EXPECT_FALSE(c.stamp_tst_us.has_value());
+  EXPECT_EQ(c.ring, (std::vector<std::uint16_t>{0, 1, 2}));
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(c.time_s[static_cast<std::size_t>(i)], old_absolute_time(i));
+}
+
 // The real third-party data (ARMAP_SHARED_DATA, set by armap_test), or "" when unavailable.
 inline std::string shared_data(const std::string& relative) {
   const char* root = std::getenv("ARMAP_SHARED_DATA");

@@ -188,7 +188,7 @@ TEST(Pcd, ReadsTheOldAbsoluteDoubleTime) {
     }
     store_le16(b, static_cast<std::uint16_t>(i));
     body.insert(body.end(), b, b + 2);
-    store_le_f64(b, 1'778'578'000.0000002 + i * 5.5e-5);
+    store_le_f64(b, test::old_absolute_time(i));
     body.insert(body.end(), b, b + 8);
   }
   test::write_file(path, with_header("# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\n"
@@ -196,11 +196,7 @@ TEST(Pcd, ReadsTheOldAbsoluteDoubleTime) {
                                      "COUNT 1 1 1 1 1 1\nWIDTH 3\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\n"
                                      "DATA binary\n",
                                      body));
-  const PointCloud c = read_pcd(path);
-  ASSERT_EQ(c.size(), 3U);
-  EXPECT_FALSE(c.stamp_tst_us.has_value());
-  EXPECT_EQ(c.ring, (std::vector<std::uint16_t>{0, 1, 2}));
-  for (int i = 0; i < 3; ++i) EXPECT_EQ(c.time_s[static_cast<std::size_t>(i)], 1'778'578'000.0000002 + i * 5.5e-5);
+  test::expect_old_absolute_time_cloud(read_pcd(path));
 }
 
 TEST(Pcd, WriterRefusesAbsoluteTimes) {

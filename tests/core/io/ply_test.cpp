@@ -170,17 +170,13 @@ TEST(Ply, ReadsTheOldAbsoluteDoubleTime) {
   for (int i = 0; i < 3; ++i) {
     for (float v : {1.f * static_cast<float>(i), 2.f, 3.f, 40.f}) d.put<float>(v);
     d.put<std::uint16_t>(static_cast<std::uint16_t>(i));
-    d.put<double>(1'778'578'000.0000002 + i * 5.5e-5);
+    d.put<double>(test::old_absolute_time(i));
   }
   test::write_file(path, with_header("ply\nformat binary_little_endian 1.0\ncomment written by armap\n"
                                      "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
                                      "property float intensity\nproperty ushort ring\nproperty double t\nend_header\n",
                                      d.b));
-  const PointCloud c = read_ply(path);
-  ASSERT_EQ(c.size(), 3U);
-  EXPECT_FALSE(c.stamp_tst_us.has_value());
-  EXPECT_EQ(c.ring, (std::vector<std::uint16_t>{0, 1, 2}));
-  for (int i = 0; i < 3; ++i) EXPECT_EQ(c.time_s[static_cast<std::size_t>(i)], 1'778'578'000.0000002 + i * 5.5e-5);
+  test::expect_old_absolute_time_cloud(read_ply(path));
 }
 
 
