@@ -37,7 +37,7 @@ void DecimatedMap::add(const Scan& deskewed, const Pose3d& T_map_base) {
   const Eigen::Matrix3d R = T_map_base.rotation().toRotationMatrix();
   const Eigen::Vector3d t = T_map_base.translation();
   for (const LidarPoint& p : deskewed.points) {
-    const Eigen::Vector3d m = R * Eigen::Vector3d(p.x, p.y, p.z) + t;
+    const Eigen::Vector3d m = R * Eigen::Vector3f(p.x, p.y, p.z).cast<double>() + t;
     if (!m.allFinite()) continue;
     Eigen::Vector3d offset;
     Voxel* v = voxel_of(m, t_s, offset);
@@ -122,7 +122,7 @@ io::PointCloud DecimatedMap::cloud() const {
     const Eigen::Vector3d corner(static_cast<double>(unpack(key, 42)), static_cast<double>(unpack(key, 21)),
                                  static_cast<double>(unpack(key, 0)));
     const Eigen::Vector3d mean =
-        corner * voxel_m_ + Eigen::Vector3d(v.dx / n, v.dy / n, v.dz / n).cast<double>();
+        corner * voxel_m_ + Eigen::Vector3f(v.dx / n, v.dy / n, v.dz / n).cast<double>();
     c.points.push_back(mean.cast<float>());
     c.intensity.push_back(v.intensity / n);
     c.time_s.push_back(static_cast<double>(v.t_s));
