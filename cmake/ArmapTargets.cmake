@@ -9,13 +9,15 @@ function(armap_library name)
   target_link_libraries(${name} PUBLIC ${ARG_DEPS} PRIVATE armap_warnings ${ARG_PRIVATE_DEPS})
 endfunction()
 
-# armap_tool(NAME SOURCES ... DEPS ...): an executable front end.
+# armap_tool(NAME SOURCES ... DEPS ...): an executable front end, on the command-line policy of
+# armap_tool_common (tools/common), installed into bin/.
 function(armap_tool name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE armap_warnings ${ARG_DEPS})
+  target_link_libraries(${name} PRIVATE armap_warnings armap_tool_common ${ARG_DEPS})
   # Every tool in <build>/tools/, wherever it is declared, so scripts find them in one place.
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tools)
+  install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endfunction()
 
 # armap_test(NAME SOURCES ... DEPS ... [LABELS ...]): one GTest binary per test file, as in

@@ -8,6 +8,7 @@ packages=(
   build-essential cmake ninja-build pkg-config clang lld libclang-rt-14-dev ccache python3
   # libraries
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libpcap-dev libembree-dev libusb-1.0-0-dev
+  libcli11-dev  # the tools' command lines (tools/common)
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   libsqlite3-dev  # robosense foreign-lidar test reads the Helios-16P ROS 2 bag

@@ -6,6 +6,12 @@ armap_library(armap_config
     src/rig_config_loader.cpp
     src/rig_config_emitter.cpp
     src/scalar_text.cpp
+    src/shipped_files.cpp
     src/yaml_reader.cpp
   DEPS armap_core
   PRIVATE_DEPS yaml-cpp)
+# Where the rig file is when none is named (shipped_files.hpp): the installed copy beside the
+# program, else the source tree's.
+target_compile_definitions(armap_config PRIVATE
+  ARMAP_SOURCE_RIG_PATH="${PROJECT_SOURCE_DIR}/firmware_config/rig.yaml"
+  ARMAP_BIN_TO_DATA_DIR="${ARMAP_BIN_TO_DATA_DIR}")

@@ -2,5 +2,4 @@ armap_library(armap_sim_scan
   SOURCES src/scan_simulation.cpp src/true_rig.cpp
   DEPS armap_sim_world armap_sim_sensors armap_bundle armap_io armap_config)
 target_compile_definitions(armap_sim_scan PRIVATE
-  ARMAP_DEFAULT_RIG_PATH="${PROJECT_SOURCE_DIR}/firmware_config/rig.yaml"
   ARMAP_VERSION_STRING="${PROJECT_VERSION}")

@@ -16,6 +16,6 @@ armap_library(armap_sim_world
     src/operator_trajectory.cpp
     src/surface_sampler.cpp
   DEPS armap_core armap_sim_common Eigen3::Eigen
-  PRIVATE_DEPS embree yaml-cpp)
+  PRIVATE_DEPS armap_config embree yaml-cpp)
 target_compile_definitions(armap_sim_world PRIVATE
   ARMAP_DEFAULT_SCENE_DIR="${PROJECT_SOURCE_DIR}/sim/scenes")

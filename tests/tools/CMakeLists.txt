@@ -1,4 +1,27 @@
-# End-to-end tests of the command-line tools, run as a user would run them.
+# End-to-end tests of the command-line tools, run as a user would run them, one folder per tool
+# (tests/tools/<tool>/); common/ holds the policy every tool shares.
 armap_test(test_tools_sim_bundle SOURCES sim_bundle_test.cpp DEPS armap_bundle armap_test_support TIMEOUT 900 LABELS e2e)
 target_compile_definitions(test_tools_sim_bundle PRIVATE
   ARMAP_SIM_EXE="$<TARGET_FILE:armap-sim>" ARMAP_BUNDLE_EXE="$<TARGET_FILE:armap-bundle>")
+
+# armap_tool_test(NAME SOURCES ... [DEPS ...] [TIMEOUT S]): a test that runs the tools; their
+# paths reach it as ARMAP_<TOOL>_EXE (tool_paths.hpp) and they are built before it.
+set(ARMAP_TOOL_TARGETS armap-sim armap-bundle armap-decode armap-mti3-emulator armap-odom armap-eval armap-features)
+function(armap_tool_test name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS" ${ARGN})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 300)
+  endif()
+  armap_test(${name} SOURCES ${ARG_SOURCES} DEPS armap_test_support nlohmann_json::nlohmann_json ${ARG_DEPS}
+             TIMEOUT ${ARG_TIMEOUT} LABELS e2e)
+  foreach(tool IN LISTS ARMAP_TOOL_TARGETS)
+    string(TOUPPER "${tool}" macro)
+    string(REPLACE "-" "_" macro "${macro}")
+    target_compile_definitions(${name} PRIVATE ${macro}_EXE="$<TARGET_FILE:${tool}>")
+  endforeach()
+  add_dependencies(${name} ${ARMAP_TOOL_TARGETS})
+endfunction()
+
+foreach(_armap_dir common armap-sim armap-bundle armap-decode armap-mti3-emulator armap-features install)
+  add_subdirectory(${_armap_dir})
+endforeach()

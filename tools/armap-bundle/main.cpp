@@ -1,31 +1,25 @@
 // armap-bundle: inspects capture bundles.
-//   armap-bundle check DIR [--rig FILE] [--allow-open]   validate against the bundle spec
-//   armap-bundle info DIR                                what the manifest says
-//   armap-bundle recover DIR [--rig FILE]                close a bundle cut off mid-recording
+//   armap-bundle check DIR [--rig FILE] [--allow-open] [--json]   validate against the bundle spec
+//   armap-bundle info DIR                                         what the manifest says
+//   armap-bundle recover DIR [--rig FILE]                         close a bundle cut off mid-recording
 #include <cstdio>
-#include <exception>
 #include <string>
 
-#include "../common/cli_args.hpp"
+#include <nlohmann/json.hpp>
+
 #include "armap/bundle/bundle_check.hpp"
 #include "armap/bundle/bundle_layout.hpp"
 #include "armap/bundle/bundle_recovery.hpp"
 #include "armap/bundle/manifest.hpp"
+#include "armap/tools/json_output.hpp"
+#include "armap/tools/tool_cli.hpp"
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: armap-bundle check DIR [--rig FILE] [--allow-open]\n"
-    "       armap-bundle info DIR\n"
-    "       armap-bundle recover DIR [--rig FILE]\n"
-    "  check   validates every stream of the bundle against capture-bundle.md and the rig, prints\n"
-    "          what it counted and exits 1 on any violation\n"
-    "  info    prints the manifest: software, closing state, time span and per-file counts\n"
-    "  recover rewrites the manifest of a bundle whose recording was cut off (state 'recording')\n"
-    "          with the records really there and state 'recovered'; the streams are not touched\n";
+namespace tools = armap::tools;
+using tools::ExitCode;
 
-int run_check(const std::string& dir, const armap::bundle::CheckOptions& options) {
-  const armap::bundle::CheckReport report = armap::bundle::check_bundle(dir, options);
+void print_check(const std::string& dir, const armap::bundle::CheckReport& report) {
   std::printf("bundle %s\n", dir.c_str());
   for (const auto& [name, value] : report.figures()) std::printf("  %-24s %s\n", name.c_str(), value.c_str());
   for (const auto& w : report.warnings()) std::printf("warning: %s\n", w.c_str());
@@ -37,10 +31,38 @@ int run_check(const std::string& dir, const armap::bundle::CheckOptions& options
   std::printf("%s: %llu errors, %llu warnings\n", report.ok() ? "OK" : "INVALID",
               static_cast<unsigned long long>(report.error_count()),
               static_cast<unsigned long long>(report.warning_count()));
-  return report.ok() ? 0 : 1;
 }
 
-int run_recover(const std::string& dir, const std::string& rig_path) {
+// The --json document of `check` (README, "Tool output as JSON").
+nlohmann::json check_json(const std::string& dir, const armap::bundle::CheckReport& report) {
+  nlohmann::json j = tools::json_document("armap-bundle");
+  j["command"] = "check";
+  j["bundle"] = dir;
+  j["ok"] = report.ok();
+  j["error_count"] = report.error_count();
+  j["warning_count"] = report.warning_count();
+  j["figures"] = nlohmann::json::object();
+  for (const auto& [name, value] : report.figures()) j["figures"][name] = value;
+  j["errors"] = report.errors();
+  j["warnings"] = report.warnings();
+  j["suppressed"] = nlohmann::json::array();
+  for (const auto& [kind, n] : report.suppressed()) {
+    j["suppressed"].push_back({{"severity", kind[0] == 'E' ? "error" : "warning"}, {"kind", kind.substr(2)}, {"count", n}});
+  }
+  return j;
+}
+
+ExitCode run_check(const std::string& dir, const armap::bundle::CheckOptions& options, bool json) {
+  const armap::bundle::CheckReport report = armap::bundle::check_bundle(dir, options);
+  if (json) {
+    tools::print_json(check_json(dir, report));
+  } else {
+    print_check(dir, report);
+  }
+  return report.ok() ? ExitCode::kOk : ExitCode::kFailure;
+}
+
+ExitCode run_recover(const std::string& dir, const std::string& rig_path) {
   armap::bundle::BundleOpenOptions options;
   options.rig_path = rig_path;
   const auto result = armap::bundle::recover_bundle(dir, options);
@@ -49,10 +71,10 @@ int run_recover(const std::string& dir, const std::string& rig_path) {
     std::printf("  %-24s %10llu complete records, %llu bytes of incomplete tail left in place\n", t.file.c_str(),
                 static_cast<unsigned long long>(t.records), static_cast<unsigned long long>(t.truncated_tail_bytes));
   }
-  return 0;
+  return ExitCode::kOk;
 }
 
-int run_info(const std::string& dir) {
+ExitCode run_info(const std::string& dir) {
   const auto m = armap::bundle::read_manifest(dir + "/" + armap::bundle::kManifest);
   std::printf("bundle         %s\n", dir.c_str());
   std::printf("format         %d\n", m.format_version);
@@ -67,26 +89,40 @@ int run_info(const std::string& dir) {
                 static_cast<unsigned long long>(st.records));
   }
   if (!m.extra.empty()) std::printf("extra          %s\n", m.extra.dump().c_str());
-  return 0;
+  return ExitCode::kOk;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  armap::tools::CliArgs args(argc, argv, kUsage);
-  try {
-    armap::bundle::CheckOptions options;
-    options.rig_path = args.value("--rig", "");
-    options.allow_open = args.flag("--allow-open");
-    const auto pos = args.positional();
-    args.reject_unknown();
-    if (pos.size() != 2) throw std::runtime_error("expected a command and a bundle folder");
-    if (pos[0] == "check") return run_check(pos[1], options);
-    if (pos[0] == "info") return run_info(pos[1]);
-    if (pos[0] == "recover") return run_recover(pos[1], options.rig_path);
-    throw std::runtime_error("unknown command '" + pos[0] + "'");
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "armap-bundle: %s\n%s", e.what(), kUsage);
-    return 2;
-  }
+  tools::ToolCli cli("armap-bundle", "Inspects capture bundles (capture-bundle.md).");
+  CLI::App& app = cli.app();
+  app.require_subcommand(1);
+
+  std::string dir;
+  armap::bundle::CheckOptions check_options;
+  bool json = false;
+  CLI::App* check = app.add_subcommand(
+      "check", "Validates every stream of the bundle against capture-bundle.md and the rig, prints what it counted; "
+               "exit status 1 on any violation");
+  check->add_option("DIR", dir, "the bundle folder")->required();
+  check->add_option("--rig", check_options.rig_path, "rig file instead of the one copied into the manifest");
+  check->add_flag("--allow-open", check_options.allow_open, "accept a bundle whose manifest still says 'recording'");
+  check->add_flag("--json", json, "print the report as one JSON document on stdout");
+
+  CLI::App* info = app.add_subcommand("info", "Prints the manifest: software, closing state, time span, per-file counts");
+  info->add_option("DIR", dir, "the bundle folder")->required();
+
+  std::string recover_rig;
+  CLI::App* recover = app.add_subcommand(
+      "recover", "Rewrites the manifest of a bundle whose recording was cut off (state 'recording') with the records "
+                 "really there and state 'recovered'; the streams are not touched");
+  recover->add_option("DIR", dir, "the bundle folder")->required();
+  recover->add_option("--rig", recover_rig, "rig file instead of the one copied into the manifest");
+
+  return cli.run(argc, argv, [&] {
+    if (check->parsed()) return run_check(dir, check_options, json);
+    if (info->parsed()) return run_info(dir);
+    return run_recover(dir, recover_rig);
+  });
 }

@@ -2,39 +2,52 @@
 // (evo_ape), KITTI drift over path segments and evo_rpe over a time delta; a table on stdout and
 // optionally JSON for scripts and the aligned estimate as TUM for plots.
 #include <cstdio>
-#include <exception>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
-#include "../common/cli_args.hpp"
 #include "armap/eval/association.hpp"
 #include "armap/eval/ate.hpp"
 #include "armap/eval/rpe.hpp"
 #include "armap/io/tum.hpp"
+#include "armap/tools/number_options.hpp"
+#include "armap/tools/tool_cli.hpp"
 #include "report.hpp"
 #include "sharpness_command.hpp"
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: armap-eval --ref REF.tum --est EST.tum [options]\n"
-    "       armap-eval BUNDLE_DIR ODOM_DIR [options]\n"
-    "       armap-eval sharpness ODOM_DIR [--radius 0.15] [--ply OUT.ply]  (no ground truth needed;\n"
-    "                  see armap-eval sharpness --help)\n"
-    "  (ref = BUNDLE_DIR/ground_truth/trajectory.tum, est = ODOM_DIR/trajectory.tum,\n"
-    "   JSON to ODOM_DIR/eval.json unless --json is given)\n"
-    "options:\n"
-    "  --align se3|sim3|none  alignment of the estimate before ATE and RPE (default se3, as evo_ape -a)\n"
-    "  --segment M            drift segment length in metres of reference path (default 10)\n"
-    "  --delta S              RPE delta in seconds (default 1)\n"
-    "  --max-gap S            reject an estimated pose farther than S from a reference sample (default 0.02)\n"
-    "  --json OUT.json        write all figures as JSON\n"
-    "  --aligned OUT.tum      write the whole estimate moved by the alignment\n";
-
 namespace fs = std::filesystem;
 namespace eval = armap::eval;
+namespace tools = armap::tools;
+using tools::ExitCode;
+
+struct Options {
+  std::string ref_path, est_path, json_path, aligned_path, align = "se3";
+  std::string bundle_dir, odom_dir;
+  double segment_m = 10.0, delta_s = 1.0, max_gap_s = 0.02;
+};
+
+void declare_options(CLI::App& app, Options& o) {
+  app.add_option("BUNDLE_DIR", o.bundle_dir, "a simulated bundle: ref = BUNDLE_DIR/ground_truth/trajectory.tum");
+  app.add_option("ODOM_DIR", o.odom_dir,
+                 "an armap-odom output: est = ODOM_DIR/trajectory.tum, JSON to ODOM_DIR/eval.json unless --json");
+  app.add_option("--ref", o.ref_path, "reference trajectory (TUM)");
+  app.add_option("--est", o.est_path, "estimated trajectory (TUM)");
+  app.add_option("--align", o.align, "alignment of the estimate before ATE and RPE (as evo_ape -a)")
+      ->check(CLI::IsMember({"se3", "sim3", "none"}))
+      ->capture_default_str();
+  tools::add_real_option(app, "--segment", o.segment_m, "drift segment length in metres of reference path",
+                         {0.0, 1e5, true, false, "a length of path"});
+  tools::add_real_option(app, "--delta", o.delta_s, "RPE delta in seconds", {0.0, 86400.0, true, false, "a time span"});
+  tools::add_real_option(app, "--max-gap", o.max_gap_s,
+                         "reject an estimated pose farther than this many seconds from a reference sample",
+                         {0.0, 60.0, true, false, "an association tolerance"});
+  app.add_option("--json", o.json_path, "write all figures as JSON to this file");
+  app.add_option("--aligned", o.aligned_path, "write the whole estimate moved by the alignment (TUM)");
+}
 
 void require_file(const std::string& path, const char* what) {
   if (!fs::is_regular_file(path)) throw std::runtime_error(std::string(what) + " " + path + ": no such file");
@@ -47,27 +60,21 @@ void write_aligned(const std::string& path, const std::vector<eval::StampedPose>
   armap::io::write_tum(path, out);
 }
 
-int run(int argc, char** argv) {
-  armap::tools::CliArgs args(argc, argv, kUsage);
-  std::string ref_path = args.value("--ref", "");
-  std::string est_path = args.value("--est", "");
-  std::string json_path = args.value("--json", "");
-  const std::string aligned_path = args.value("--aligned", "");
-  const eval::AlignMode align = eval::parse_align_mode(args.value("--align", "se3"));
-  const double segment_m = args.double_value("--segment", 10.0);
-  const double delta_s = args.double_value("--delta", 1.0);
-  const double max_gap_s = args.double_value("--max-gap", 0.02);
-  const std::vector<std::string> dirs = args.positional();
-  args.reject_unknown();
-  if (!dirs.empty()) {
-    if (dirs.size() != 2 || !ref_path.empty() || !est_path.empty()) {
-      throw std::runtime_error("give either --ref and --est, or BUNDLE_DIR ODOM_DIR");
+ExitCode run(const Options& o) {
+  std::string ref_path = o.ref_path, est_path = o.est_path, json_path = o.json_path;
+  const std::string& aligned_path = o.aligned_path;
+  const eval::AlignMode align = eval::parse_align_mode(o.align);
+  const double segment_m = o.segment_m, delta_s = o.delta_s, max_gap_s = o.max_gap_s;
+  if (!o.bundle_dir.empty()) {
+    if (o.odom_dir.empty() || !ref_path.empty() || !est_path.empty()) {
+      throw tools::UsageError("give either --ref and --est, or BUNDLE_DIR ODOM_DIR");
     }
+    const std::vector<std::string> dirs = {o.bundle_dir, o.odom_dir};
     ref_path = (fs::path(dirs[0]) / "ground_truth" / "trajectory.tum").string();
     est_path = (fs::path(dirs[1]) / "trajectory.tum").string();
     if (json_path.empty()) json_path = (fs::path(dirs[1]) / "eval.json").string();
   }
-  if (ref_path.empty() || est_path.empty()) throw std::runtime_error("--ref and --est are required (see --help)");
+  if (ref_path.empty() || est_path.empty()) throw tools::UsageError("--ref and --est are required");
   require_file(ref_path, "reference");
   require_file(est_path, "estimate");
 
@@ -107,17 +114,18 @@ int run(int argc, char** argv) {
     if (!f) throw std::runtime_error("cannot write " + json_path);
   }
   if (!aligned_path.empty()) write_aligned(aligned_path, est, r.ate.alignment);
-  return 0;
+  return ExitCode::kOk;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    if (argc >= 2 && std::string(argv[1]) == "sharpness") return armap::tools::run_sharpness(argc - 1, argv + 1);
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "armap-eval: %s\n", e.what());
-    return 1;
-  }
+  tools::ToolCli cli("armap-eval",
+                     "ATE (Umeyama SE(3)/Sim(3)), drift over path segments and RPE of an estimated trajectory "
+                     "against ground truth (evo_ape, KITTI, evo_rpe); a table on stdout, JSON for scripts.");
+  Options o;
+  declare_options(cli.app(), o);
+  tools::SharpnessOptions sharpness;
+  CLI::App* sharpness_cmd = tools::declare_sharpness(cli.app(), sharpness);
+  return cli.run(argc, argv, [&] { return sharpness_cmd->parsed() ? tools::run_sharpness(sharpness) : run(o); });
 }

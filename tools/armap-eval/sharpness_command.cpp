@@ -8,22 +8,13 @@
 
 #include <nlohmann/json.hpp>
 
-#include "../common/cli_args.hpp"
 #include "armap/eval/map_sharpness.hpp"
 #include "armap/eval/odometry_map.hpp"
 #include "armap/io/ply.hpp"
+#include "armap/tools/number_options.hpp"
 
 namespace armap::tools {
 namespace {
-
-constexpr const char* kUsage =
-    "usage: armap-eval sharpness ODOM_DIR [--radius 0.15] [--ply OUT.ply] [--json OUT.json]\n"
-    "  ODOM_DIR     an odometry output folder (trajectory.tum + scans/NNNNNN.pcd)\n"
-    "  --radius R   neighbour radius of the plane fits, m (default 0.15)\n"
-    "  --ply F      write the accumulated map (map frame) as binary PLY\n"
-    "  --json F     figures as JSON (default ODOM_DIR/sharpness.json)\n"
-    "Prints the mean / median / p90 point-to-plane residual of the accumulated map and, for\n"
-    "comparison, of the middle scan alone (the sensor's own noise floor at this radius).\n";
 
 nlohmann::json to_json(const eval::SharpnessResult& r) {
   return {{"points", r.points},     {"queries", r.queries}, {"planes", r.planes}, {"mean_m", r.mean_m},
@@ -37,17 +28,25 @@ void print_row(const char* what, const eval::SharpnessResult& r) {
 
 }  // namespace
 
-int run_sharpness(int argc, char** argv) {
-  CliArgs args(argc, argv, kUsage);
-  eval::SharpnessParams params;
-  params.radius_m = args.double_value("--radius", params.radius_m);
-  const std::string ply_path = args.value("--ply", "");
-  std::string json_path = args.value("--json", "");
-  const auto dirs = args.positional();
-  args.reject_unknown();
-  if (dirs.size() != 1) throw std::runtime_error("sharpness: expected one ODOM_DIR (see armap-eval sharpness --help)");
-  const std::string dir = dirs[0];
-  if (json_path.empty()) json_path = (std::filesystem::path(dir) / "sharpness.json").string();
+CLI::App* declare_sharpness(CLI::App& app, SharpnessOptions& o) {
+  CLI::App* sub = app.add_subcommand(
+      "sharpness",
+      "Prints the mean / median / p90 point-to-plane residual of an odometry run's accumulated map and, for "
+      "comparison, of the middle scan alone (the sensor's own noise floor at this radius); no ground truth needed.");
+  sub->add_option("ODOM_DIR", o.dir, "an odometry output folder (trajectory.tum + scans/NNNNNN.pcd)")->required();
+  add_real_option(*sub, "--radius", o.params.radius_m, "neighbour radius of the plane fits, m",
+                  {0.0, 10.0, true, false, "a neighbourhood, not the whole map"});
+  sub->add_option("--ply", o.ply_path, "write the accumulated map (map frame) as binary PLY");
+  sub->add_option("--json", o.json_path, "figures as JSON to this file (default ODOM_DIR/sharpness.json)");
+  return sub;
+}
+
+ExitCode run_sharpness(const SharpnessOptions& o) {
+  const eval::SharpnessParams& params = o.params;
+  const std::string& ply_path = o.ply_path;
+  const std::string& dir = o.dir;
+  const std::string json_path =
+      o.json_path.empty() ? (std::filesystem::path(dir) / "sharpness.json").string() : o.json_path;
 
   const eval::OdometryMap map = eval::load_odometry_map(dir);
   const std::size_t scans = map.scan_index.size();
@@ -79,7 +78,7 @@ int run_sharpness(int argc, char** argv) {
     cloud.points = map.points;
     io::write_ply(ply_path, cloud);
   }
-  return 0;
+  return ExitCode::kOk;
 }
 
 }  // namespace armap::tools

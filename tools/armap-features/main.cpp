@@ -1,5 +1,6 @@
 // armap-features: edge/planar features of every lidar rotation of a capture bundle, and with
 // --truth the ablation of paper fig. 8 scored against the simulator's ground truth.
+#include <algorithm>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
@@ -9,7 +10,6 @@
 #include <string>
 #include <vector>
 
-#include "../common/cli_args.hpp"
 #include "armap/bundle/bundle_reader.hpp"
 #include "armap/config/rig_config.hpp"
 #include "armap/drivers/robosense/rs16_stream.hpp"
@@ -19,28 +19,50 @@
 #include "armap/features/surface_truth.hpp"
 #include "armap/io/ply.hpp"
 #include "armap/io/tum.hpp"
+#include "armap/tools/number_options.hpp"
+#include "armap/tools/progress.hpp"
+#include "armap/tools/tool_cli.hpp"
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: armap-features BUNDLE [--truth] [--uncapped] [--rig FILE] [--radius M] [--max-scans N]\n"
-    "                      [--alpha-edge A] [--alpha-planar A] [--min-edge-offset M] [--min-range M]\n"
-    "  Decodes both lidars of BUNDLE and extracts features from every complete rotation.\n"
-    "  without --truth  features per scan with the default parameters (counts by class)\n"
-    "  --truth          runs the ablation configurations and scores each against\n"
-    "                   BUNDLE/ground_truth (trajectory.tum, extrinsics.yaml, map.ply)\n"
-    "  --radius M       ground-truth neighbourhood radius (default 0.155 m: 2.5 x 0.05 m map\n"
-    "                   spacing + 3 x 1 cm noise; use ~0.08 with --map-spacing 0.02)\n"
-    "  --alpha-planar A base alpha_p (default: FeatureParams)\n"
-    "  --alpha-edge A   base alpha_e (default: FeatureParams)\n"
-    "  --min-range M    base min_range_m (default: FeatureParams)\n"
-    "  --min-edge-offset M  base min_edge_offset_m (default: FeatureParams)\n"
-    "  --max-scans N    stop after N rotations (all lidars together)\n"
-    "  --uncapped       no per-sector limit: every point eq. 3/4 accept is a feature (the\n"
-    "                   classification alone, as in the paper's fig. 8)\n";
-
 namespace af = armap::features;
 namespace rs = armap::robosense;
+namespace tools = armap::tools;
+using tools::ExitCode;
+
+struct Options {
+  std::string dir, rig_path;
+  bool truth = false, uncapped = false, quiet = false;
+  double radius_m = af::SurfaceTruthParams{}.radius_m;
+  std::uint64_t max_scans = ~0ULL;
+  af::FeatureParams base;
+};
+
+void declare_options(CLI::App& app, Options& o) {
+  app.add_option("BUNDLE", o.dir, "the capture bundle; both lidars are decoded")->required();
+  app.add_flag("--truth", o.truth,
+               "run the ablation configurations and score each against BUNDLE/ground_truth (trajectory.tum, "
+               "extrinsics.yaml, map.ply); without it: features per scan with the default parameters");
+  app.add_flag("--uncapped", o.uncapped,
+               "no per-sector limit: every point eq. 3/4 accept is a feature (the classification alone, as in the "
+               "paper's fig. 8)");
+  app.add_option("--rig", o.rig_path, "rig file instead of the one copied into the manifest");
+  tools::add_real_option(app, "--radius", o.radius_m,
+                         "ground-truth neighbourhood radius, m (2.5 x 0.05 m map spacing + 3 x 1 cm noise; use ~0.08 "
+                         "with armap-sim --map-spacing 0.02)",
+                         {0.0, 10.0, true, false, "a neighbourhood, not the whole map"});
+  tools::add_uint_option(app, "--max-scans", o.max_scans, "stop after N rotations (all lidars together)",
+                         {1, ~0ULL, "at least one rotation"})
+      ->default_str("all");
+  const tools::RealRange threshold{0.0, 1e6, false, false, "a non-negative threshold"};
+  tools::add_real_option(app, "--alpha-planar", o.base.alpha_planar, "base alpha_p (eq. 3)", threshold);
+  tools::add_real_option(app, "--alpha-edge", o.base.alpha_edge, "base alpha_e (eq. 3)", threshold);
+  tools::add_real_option(app, "--min-range", o.base.min_range_m, "base min_range_m, m",
+                         {0.0, o.base.max_range_m, false, true, "below the extractor's max_range_m"});
+  tools::add_real_option(app, "--min-edge-offset", o.base.min_edge_offset_m, "base min_edge_offset_m, m (0: off)",
+                         threshold);
+  app.add_flag("--quiet", o.quiet, "no progress on stderr");
+}
 
 struct Config {
   std::string name;
@@ -59,22 +81,16 @@ void add_counts(af::FeatureCounts& a, const af::FeatureCounts& b) {
   a.invalid += b.invalid;
 }
 
-int run(armap::tools::CliArgs& args) {
-  const bool truth = args.flag("--truth");
+ExitCode run(const Options& o) {
+  const bool truth = o.truth;
   armap::bundle::BundleOpenOptions bo;
-  bo.rig_path = args.value("--rig", "");
-  const double radius_m = args.double_value("--radius", af::SurfaceTruthParams{}.radius_m);
-  const unsigned long long max_scans = args.unsigned_value("--max-scans", ~0ULL);
-  af::FeatureParams base;
-  base.alpha_planar = args.double_value("--alpha-planar", base.alpha_planar);
-  base.alpha_edge = args.double_value("--alpha-edge", base.alpha_edge);
-  base.min_range_m = args.double_value("--min-range", base.min_range_m);
-  base.min_edge_offset_m = args.double_value("--min-edge-offset", base.min_edge_offset_m);
-  if (args.flag("--uncapped")) base.max_edges_per_sector = base.max_planars_per_sector = 1 << 30;
-  const auto pos = args.positional();
-  args.reject_unknown();
-  if (pos.size() != 1) throw std::runtime_error("expected one BUNDLE argument");
-  const std::string dir = pos[0];
+  bo.rig_path = o.rig_path;
+  const double radius_m = o.radius_m;
+  const std::uint64_t max_scans = o.max_scans;
+  af::FeatureParams base = o.base;
+  if (o.uncapped) base.max_edges_per_sector = base.max_planars_per_sector = 1 << 30;
+  const std::string& dir = o.dir;
+  tools::ProgressReporter progress("armap-features", o.quiet);
 
   armap::bundle::BundleReader reader(dir, bo);
   const armap::config::RigConfig& rig = reader.rig();
@@ -90,13 +106,12 @@ int run(armap::tools::CliArgs& args) {
     if (true_rig.lidars.size() != rig.lidars.size()) throw std::runtime_error("extrinsics.yaml: lidar count differs");
     for (std::size_t i = 0; i < rig.lidars.size(); ++i) T_base_lidar[i] = true_rig.lidars[i].T_base_lidar;
     poses = std::make_unique<af::PoseTimeline>(armap::io::read_tum(gt + "/trajectory.tum"));
-    std::fprintf(stderr, "reading %s/map.ply ...\n", gt.c_str());
+    progress.update(0.0, "reading map.ply", 0, "");
     armap::io::PointCloud map = armap::io::read_ply(gt + "/map.ply");
     if (map.normals.size() != map.points.size()) throw std::runtime_error("map.ply has no normals");
     af::SurfaceTruthParams sp;
     sp.radius_m = radius_m;
     surface = std::make_unique<af::SurfaceTruth>(map.points, map.normals, sp);
-    std::fprintf(stderr, "ground truth: %zu map samples, radius %.3f m\n", surface->size(), radius_m);
     for (const auto& np : af::ablation_configurations(base))
       configs.push_back({np.name, af::FeatureExtractor(np.params), {}, {}});
   } else {
@@ -122,11 +137,17 @@ int run(armap::tools::CliArgs& args) {
         add_counts(c.totals, features.counts);
         if (truth) af::score_scan_features(features, scan.stamp_tst_us, T_base_lidar[li], *poses, *surface, c.score);
       }
-      if (scans % 50 == 0) std::fprintf(stderr, "\r%" PRIu64 " scans", scans);
     }
   };
+  // Progress by host time through the bundle's span (its manifest), or by --max-scans.
+  const auto& manifest = reader.manifest();
+  const double begin_ns = manifest ? static_cast<double>(manifest->start_host_ns) : 0.0;
+  const double span_ns = manifest ? static_cast<double>(manifest->end_host_ns) - begin_ns : 0.0;
   armap::bundle::BundleRecord rec;
   while (scans < max_scans && reader.next(rec)) {
+    const double by_time = span_ns > 0 ? (static_cast<double>(rec.host_ns) - begin_ns) / span_ns : 0.0;
+    const double by_count = static_cast<double>(scans) / static_cast<double>(max_scans);
+    progress.update(std::max(by_time, by_count), "features", static_cast<double>(scans), "scans");
     if (rec.kind != armap::bundle::StreamKind::kLidar || rec.lidar.lidar_index < 0) continue;
     const auto li = static_cast<std::size_t>(rec.lidar.lidar_index);
     if (rec.lidar.is_difop) {
@@ -140,7 +161,9 @@ int run(armap::tools::CliArgs& args) {
     streams[li]->finish();
     drain(li);
   }
-  std::fprintf(stderr, "\r%" PRIu64 " complete scans (%" PRIu64 " partial skipped)\n", scans, skipped);
+  progress.finish();
+  if (truth) std::printf("ground truth: %zu map samples, radius %.3f m\n", surface->size(), radius_m);
+  std::printf("%" PRIu64 " complete scans (%" PRIu64 " partial skipped)\n", scans, skipped);
   if (scans == 0) throw std::runtime_error("no complete lidar rotation decoded");
 
   const double n = static_cast<double>(scans);
@@ -167,17 +190,16 @@ int run(armap::tools::CliArgs& args) {
                 scans, t.points / n, t.edges / n, t.planars / n, t.outliers / n, t.depth_discontinuities / n,
                 t.occluded / n, t.invalid / n);
   }
-  return 0;
+  return ExitCode::kOk;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    armap::tools::CliArgs args(argc, argv, kUsage);
-    return run(args);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "armap-features: %s\n", e.what());
-    return 1;
-  }
+  tools::ToolCli cli("armap-features",
+                     "Edge/planar features per lidar rotation of a capture bundle; with --truth the ablation of the "
+                     "paper's fig. 8 scored against the simulator's ground truth (core/features/README.md).");
+  Options o;
+  declare_options(cli.app(), o);
+  return cli.run(argc, argv, [&] { return run(o); });
 }

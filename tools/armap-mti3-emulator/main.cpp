@@ -1,25 +1,21 @@
 // armap-mti3-emulator: an MTi-3 on a pseudo-terminal, reachable through a symlink like udev's
 // /dev/armap-imu, for bench runs of the daemon without the device.
 //   armap-mti3-emulator --link PATH [--rate HZ] [--stream FILE] [--garbage N] [--silent]
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
+#include <stdexcept>
 #include <thread>
 
-#include "../common/cli_args.hpp"
 #include "armap/drivers/xsens/emulator/mti3_emulator.hpp"
+#include "armap/tools/number_options.hpp"
+#include "armap/tools/tool_cli.hpp"
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: armap-mti3-emulator --link PATH [--rate HZ] [--stream FILE] [--garbage N] [--silent]\n"
-    "  --link PATH    symlink to create for the pty slave (open this as the IMU device)\n"
-    "  --rate HZ      SYNC_IN pulse rate in measurement state (default 100)\n"
-    "  --stream FILE  send this recorded Xbus byte stream (imu.xbus), one message per pulse,\n"
-    "                 instead of generated samples\n"
-    "  --garbage N    N random bytes before every answer and every generated message\n"
-    "  --silent       never answer (a dead device)\n"
-    "Runs until SIGINT/SIGTERM; prints the device state when it changes.\n";
+namespace tools = armap::tools;
 
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
@@ -44,19 +40,29 @@ const char* state_name(armap::xsens::emulator::EmulatorState s) {
 int main(int argc, char** argv) {
   using namespace armap::xsens::emulator;
   using Clock = Mti3Emulator::Clock;
-  try {
-    armap::tools::CliArgs args(argc, argv, kUsage);
-    Mti3EmulatorOptions options;
-    options.link_path = args.required("--link");
-    const double rate_hz = args.double_value("--rate", 100.0);
-    const std::string stream = args.value("--stream", "");
-    const auto garbage = static_cast<std::size_t>(args.unsigned_value("--garbage", 0));
+  tools::ToolCli cli("armap-mti3-emulator",
+                     "An MTi-3 on a pseudo-terminal (for tests and replay). Runs until SIGINT/SIGTERM; prints the "
+                     "device state when it changes.");
+  CLI::App& app = cli.app();
+  Mti3EmulatorOptions options;
+  double rate_hz = 100.0;
+  std::string stream;
+  std::size_t garbage = 0;
+  bool silent = false;
+  app.add_option("--link", options.link_path, "symlink to create for the pty slave (open this as the IMU device)")
+      ->required();
+  tools::add_real_option(app, "--rate", rate_hz, "SYNC_IN pulse rate in measurement state, Hz",
+                         {0.1, 1000.0, false, false, "the rig pulses at 100 Hz (rig.md); this covers any bench run"});
+  app.add_option("--stream", stream,
+                 "send this recorded Xbus byte stream (imu.xbus), one message per pulse, instead of generated samples");
+  tools::add_uint_option(app, "--garbage", garbage, "random bytes before every answer and every generated message",
+                         {0, 65536, "64 KiB, over 5 s of the 115200-baud line, for every message"});
+  app.add_flag("--silent", silent, "never answer (a dead device)");
+
+  return cli.run(argc, argv, [&] {
     options.garbage_before_answers = garbage;
     options.garbage_between_messages = garbage;
-    options.answers = !args.flag("--silent");
-    args.reject_unknown();
-    if (rate_hz <= 0) throw std::runtime_error("--rate must be positive");
-
+    options.answers = !silent;
     Mti3Emulator emu(options);
     if (!stream.empty()) {
       std::ifstream in(stream, std::ios::binary);
@@ -86,9 +92,6 @@ int main(int argc, char** argv) {
         break;
       }
     }
-    return 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "armap-mti3-emulator: %s\n", e.what());
-    return 2;
-  }
+    return tools::ExitCode::kOk;
+  });
 }

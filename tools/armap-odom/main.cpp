@@ -4,96 +4,84 @@
 // Decodes the input through the drivers (IMU stamped from the CAN pulses), runs the odometry
 // sweep by sweep and writes DIR/trajectory.tum, DIR/sweeps.jsonl, DIR/scans/*.pcd and
 // DIR/summary.json (see core/odometry/include/armap/odometry/odometry_output.hpp).
-#include <unistd.h>
-
 #include <array>
 #include <chrono>
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
-#include <exception>
 #include <fstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
-#include "../common/cli_args.hpp"
+#include "armap/config/shipped_files.hpp"
 #include "armap/odometry/odometry_front_end.hpp"
 #include "armap/odometry/odometry_output.hpp"
+#include "armap/tools/number_options.hpp"
+#include "armap/tools/progress.hpp"
+#include "armap/tools/tool_cli.hpp"
 #include "sensor_input.hpp"
 #include "stage_timer.hpp"
 
 namespace {
 
 namespace odo = armap::odometry;
-
-constexpr const char* kUsage =
-    "usage: armap-odom BUNDLE_OR_PCAP [--rig FILE] -o DIR [options]\n"
-    "  BUNDLE_OR_PCAP     a capture bundle folder (rig from its manifest unless --rig), or a pcap of\n"
-    "                     one lidar (rig from --rig, default firmware_config/rig.yaml; no IMU)\n"
-    "  --lidar ID         pcap: the rig lidar that recorded it (default: the first)\n"
-    "  --msop-port N      pcap: the MSOP port the unit sent to (default: the rig's)\n"
-    "  --difop-port N     pcap: the DIFOP port (default: the rig's)\n"
-    "  -o DIR             output folder (created): trajectory.tum, sweeps.jsonl, scans/, summary.json\n"
-    "  --lidars L         all (default) | horizontal (lidars[0] only) | a bit mask such as 1, 2, 3\n"
-    "  --no-imu           ignore the IMU (rotation prior and de-skew from the last sweep's motion)\n"
-    "  --no-deskew        take every point at the sweep's reference time (ablation)\n"
-    "  --no-curve-angle   features from c1 only, as in LOAM (ablation of paper eq. 2)\n"
-    "  --no-filters       no outlier / depth-discontinuity / occlusion filters (ablation of eq. 4)\n"
-    "  --no-mount-refinement  keep the rig file's nominal lidar mounts (no refinement at the first stand)\n"
-    "  --no-scans         do not write scans/\n"
-    "  --scan-every N     keep every N-th de-skewed scan (default 1)\n"
-    "  --allow-nominal-angles  decode before the first DIFOP with the rig's nominal angles (warned)\n"
-    "  --quiet            no progress line\n"
-    "Exit status: 0 done, 1 bad arguments or unreadable input, 2 no sweep could be formed.\n";
+namespace tools = armap::tools;
+using tools::ExitCode;
 
 struct Options {
   std::string bundle, out_dir;
+  std::uint16_t msop_port = 0, difop_port = 0;  // 0: the rig's
   armap::tools::SensorInputOptions input;
   odo::OdometryParams params;
   odo::OutputOptions output;
   bool quiet = false;
 };
 
+// "all", "horizontal" (lidars[0]) or a non-zero bit mask in decimal ("3": both).
 std::uint32_t parse_lidar_mask(const std::string& text) {
   if (text == "all") return 0xFFFFFFFFu;
   if (text == "horizontal") return 1u;
-  char* end = nullptr;
-  const unsigned long v = std::strtoul(text.c_str(), &end, 0);
-  if (end == text.c_str() || *end != '\0' || v == 0) {
-    throw std::runtime_error("--lidars: expected all, horizontal or a non-zero bit mask, got '" + text + "'");
+  try {
+    return static_cast<std::uint32_t>(tools::parse_uint(text, {1, 0xFFFFFFFFu, "a non-zero 32-bit mask"}));
+  } catch (const std::invalid_argument& e) {
+    throw CLI::ValidationError("--lidars", "expected all, horizontal or a bit mask: " + std::string(e.what()));
   }
-  return static_cast<std::uint32_t>(v);
 }
 
-Options parse(int argc, char** argv) {
-  armap::tools::CliArgs args(argc, argv, kUsage);
-  Options o;
-  o.out_dir = args.required("-o");
-  o.input.rig_path = args.value("--rig", "");
-  o.input.lidar_id = args.value("--lidar", "");
-  auto port = [&args](const char* name) {
-    const auto v = args.unsigned_value(name, 0);
-    if (v > 65535) throw std::runtime_error(std::string(name) + ": expected a UDP port (1..65535)");
-    return v == 0 ? -1 : static_cast<int>(v);
-  };
-  o.input.msop_port = port("--msop-port");
-  o.input.difop_port = port("--difop-port");
-  o.params.lidar_mask = parse_lidar_mask(args.value("--lidars", "all"));
-  o.params.use_imu = !args.flag("--no-imu");
-  o.params.deskew = !args.flag("--no-deskew");
-  o.params.features.use_curve_angle = !args.flag("--no-curve-angle");
-  o.params.features.use_filters = !args.flag("--no-filters");
-  o.params.mount_refinement.enabled = !args.flag("--no-mount-refinement");
-  o.output.write_scans = !args.flag("--no-scans");
-  o.output.scan_every = static_cast<std::uint32_t>(args.unsigned_value("--scan-every", 1));
-  o.input.allow_nominal_angles = args.flag("--allow-nominal-angles");
-  o.quiet = args.flag("--quiet");
-  const auto pos = args.positional();
-  args.reject_unknown();
-  if (pos.size() != 1) throw std::runtime_error("expected exactly one BUNDLE folder or pcap file");
-  o.bundle = pos[0];
-  return o;
+// Declares the options into o (o's fields hold the defaults --help shows).
+void declare_options(CLI::App& app, Options& o) {
+  app.add_option("BUNDLE_OR_PCAP", o.bundle,
+                 "a capture bundle folder (rig from its manifest unless --rig), or a pcap of one lidar (rig from "
+                 "--rig, default " + armap::config::default_rig_path() + "; no IMU)")
+      ->required();
+  app.add_option("--rig", o.input.rig_path, "rig file");
+  app.add_option("--lidar", o.input.lidar_id, "pcap: the rig lidar that recorded it (default: the first)");
+  const tools::UintRange port_range{1, 65535, "a UDP port"};
+  tools::add_uint_option(app, "--msop-port", o.msop_port, "pcap: the MSOP port the unit sent to", port_range)
+      ->default_str("the rig's");
+  tools::add_uint_option(app, "--difop-port", o.difop_port, "pcap: the DIFOP port", port_range)
+      ->default_str("the rig's");
+  app.add_option("-o,--out", o.out_dir, "output folder (created): trajectory.tum, sweeps.jsonl, scans/, summary.json")
+      ->required();
+  app.add_option_function<std::string>(
+         "--lidars", [&o](const std::string& text) { o.params.lidar_mask = parse_lidar_mask(text); },
+         "all | horizontal (lidars[0] only) | a bit mask such as 1, 2, 3")
+      ->default_str("all");
+  app.add_flag("!--no-imu", o.params.use_imu, "ignore the IMU (rotation prior and de-skew from the last sweep's motion)");
+  app.add_flag("!--no-deskew", o.params.deskew, "take every point at the sweep's reference time (ablation)");
+  app.add_flag("!--no-curve-angle", o.params.features.use_curve_angle,
+               "features from c1 only, as in LOAM (ablation of paper eq. 2)");
+  app.add_flag("!--no-filters", o.params.features.use_filters,
+               "no outlier / depth-discontinuity / occlusion filters (ablation of eq. 4)");
+  app.add_flag("!--no-mount-refinement", o.params.mount_refinement.enabled,
+               "keep the rig file's nominal lidar mounts (no refinement at the first stand)");
+  app.add_flag("!--no-scans", o.output.write_scans, "do not write scans/");
+  tools::add_uint_option(app, "--scan-every", o.output.scan_every, "keep every N-th de-skewed scan",
+                         {1, 1000000, "1 keeps them all"});
+  app.add_flag("--allow-nominal-angles", o.input.allow_nominal_angles,
+               "decode before the first DIFOP with the rig's nominal angles (warned)");
+  app.add_flag("--quiet", o.quiet, "no progress on stderr");
 }
 
 struct Tally {
@@ -120,7 +108,9 @@ struct Tally {
   std::uint64_t sweeps() const { return health[0] + health[1] + health[2]; }
 };
 
-int run(Options o) {
+ExitCode run(Options o) {
+  if (o.msop_port != 0) o.input.msop_port = o.msop_port;
+  if (o.difop_port != 0) o.input.difop_port = o.difop_port;
   armap::tools::SensorInput reader(o.bundle, o.input);
   if (reader.is_pcap()) {
     // One lidar, no IMU: the odometry runs on that lidar's rotations alone.
@@ -133,9 +123,8 @@ int run(Options o) {
   front.odometry().set_observer(&timer);
   Tally tally;
   odo::OdometryResult result;
-  auto last_progress = std::chrono::steady_clock::now();
-  const auto started = last_progress;
-  const bool to_terminal = ::isatty(STDERR_FILENO) != 0;
+  const auto started = std::chrono::steady_clock::now();
+  tools::ProgressReporter progress("armap-odom", o.quiet);
 
   auto drain = [&] {
     for (;;) {
@@ -155,21 +144,19 @@ int run(Options o) {
     } else if (event.kind == Kind::kImu) {
       front.add_imu(event.imu);
     }
+    const std::uint64_t sweeps_before = tally.sweeps();
     drain();
-    // On a terminal the progress line is rewritten every second; into a log, a line every 10 s.
-    const auto now = std::chrono::steady_clock::now();
-    if (!o.quiet && now - last_progress > (to_terminal ? std::chrono::seconds(1) : std::chrono::seconds(10))) {
-      std::fprintf(stderr,
-                   "%s%5.1f %%  %" PRIu64 " sweeps  %" PRIu64 " tracking  %" PRIu64 " degraded  %" PRIu64 " lost%s",
-                   to_terminal ? "\r" : "", 100.0 * reader.progress(), tally.sweeps(), tally.health[0], tally.health[1],
-                   tally.health[2], to_terminal ? "   " : "\n");
-      last_progress = now;
+    if (tally.sweeps() != sweeps_before) {
+      char health[96];
+      std::snprintf(health, sizeof health, "%" PRIu64 " tracking, %" PRIu64 " degraded, %" PRIu64 " lost",
+                    tally.health[0], tally.health[1], tally.health[2]);
+      progress.update(reader.progress(), "odometry", static_cast<double>(tally.sweeps()), "sweeps", health);
     }
   }
   front.finish();
   drain();
   writer.close();
-  if (!o.quiet && to_terminal) std::fputc('\n', stderr);
+  progress.finish();
 
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   const auto& ms = timer.sweep_ms();
@@ -234,20 +221,20 @@ int run(Options o) {
                         {"filters", o.params.features.use_filters}};
   std::ofstream(o.out_dir + "/summary.json") << summary.dump(2) << "\n";
   if (tally.sweeps() == 0) {
-    std::fprintf(stderr, "armap-odom: 0 sweeps: no lidar rotation was decoded from %s (%" PRIu64 " rotations)\n",
-                 o.bundle.c_str(), fc.scans_in);
-    return 2;
+    tools::print_error("armap-odom", "0 sweeps: no lidar rotation was decoded from " + o.bundle + " (" +
+                                         std::to_string(fc.scans_in) + " rotations)");
+    return ExitCode::kFailure;
   }
-  return 0;
+  return ExitCode::kOk;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(parse(argc, argv));
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "armap-odom: %s\n", e.what());
-    return 1;
-  }
+  tools::ToolCli cli("armap-odom",
+                     "Lidar-inertial odometry over a capture bundle (or one lidar's pcap): trajectory.tum, "
+                     "sweeps.jsonl, scans/*.pcd, summary.json (docs/odometry.md).");
+  Options o;
+  declare_options(cli.app(), o);
+  return cli.run(argc, argv, [&] { return run(o); });
 }

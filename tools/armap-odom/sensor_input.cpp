@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "armap/config/rig_config.hpp"
+#include "armap/config/shipped_files.hpp"
 
 namespace armap::tools {
 
@@ -16,7 +17,7 @@ SensorInput::SensorInput(const std::string& path, const SensorInputOptions& opti
     bundle_ = std::make_unique<bundle_input::BundleSensorReader>(path, in);
     return;
   }
-  const std::string rig_path = options.rig_path.empty() ? "firmware_config/rig.yaml" : options.rig_path;
+  const std::string rig_path = options.rig_path.empty() ? config::default_rig_path() : options.rig_path;
   const config::RigConfig rig = config::load_rig_config(rig_path);
   if (!options.lidar_id.empty()) {
     pcap_lidar_index_ = -1;

@@ -1,28 +1,25 @@
 // armap-sim: writes a capture bundle of a synthetic scan, with ground truth.
-//   armap-sim --scene NAME --seed N --duration S --out DIR [--rig FILE] [--no-map]
-#include <unistd.h>
-
+//   armap-sim --scene NAME --seed N --duration S --out DIR [--rig FILE] [--no-map] [--map-spacing M]
+//             [--json] [--quiet]
 #include <cstdio>
-#include <cstdlib>
-#include <exception>
+#include <limits>
 #include <string>
 
-#include "../common/cli_args.hpp"
+#include <nlohmann/json.hpp>
+
+#include "armap/config/shipped_files.hpp"
 #include "armap/sim/scan_simulation.hpp"
+#include "armap/tools/json_output.hpp"
+#include "armap/tools/number_options.hpp"
+#include "armap/tools/progress.hpp"
+#include "armap/tools/tool_cli.hpp"
 
 namespace {
 
-constexpr const char* kUsage =
-    "usage: armap-sim --scene NAME --seed N --duration S --out DIR [--rig FILE] [--no-map] [--quiet]\n"
-    "  --scene     office | campus | outdoor, or a scene file (default office)\n"
-    "  --seed      random seed; the same seed gives the same bundle byte for byte (default 1)\n"
-    "  --duration  seconds of scanning to simulate (default 60)\n"
-    "  --out       folder to write the bundle into (must not hold a bundle already)\n"
-    "  --rig       nominal rig file (default firmware_config/rig.yaml)\n"
-    "  --no-map    skip ground_truth/map.ply\n"
-    "  --map-spacing M  ground-truth map sample spacing in metres (default 0.02)\n";
+namespace tools = armap::tools;
+using armap::sim::ScanSimulationSummary;
 
-void print_summary(const armap::sim::ScanSimulationSummary& s, const std::string& out) {
+void print_summary(const ScanSimulationSummary& s, const std::string& out) {
   const double mib = 1024.0 * 1024.0;
   std::printf("bundle      %s\n", out.c_str());
   std::printf("scene       %s, seed %llu, %.1f s\n", s.scene.c_str(), static_cast<unsigned long long>(s.seed),
@@ -50,44 +47,79 @@ void print_summary(const armap::sim::ScanSimulationSummary& s, const std::string
   std::printf("speed       %.1fx real time\n", s.duration_s / s.seconds_total);
 }
 
+// The --json document (README, "Tool output as JSON").
+nlohmann::json summary_json(const ScanSimulationSummary& s, const std::string& out) {
+  nlohmann::json j = tools::json_document("armap-sim");
+  j["bundle"] = out;
+  j["scene"] = s.scene;
+  j["seed"] = s.seed;
+  j["duration_s"] = s.duration_s;
+  j["tst_origin_us"] = s.tst_origin_us;
+  for (int i = 0; i < 2; ++i) j["lidars"].push_back({{"msop_packets", s.msop_packets[i]}, {"difop_packets", s.difop_packets[i]}});
+  j["imu"] = {{"messages", s.imu_messages}, {"repeats", s.imu_repeats}, {"skips", s.imu_skips}};
+  j["can"] = {{"frames_logged", s.can_frames_logged}, {"frames_lost", s.can_frames_lost}};
+  j["captures"] = s.captures;
+  j["ground_truth"] = {{"poses", s.gt_poses}, {"map_points", s.gt_map_points}};
+  j["bytes"] = {{"lidar_pcap", s.lidar_pcap_bytes},
+                {"imu_xbus", s.imu_bytes},
+                {"can_log", s.can_log_bytes},
+                {"map_ply", s.map_bytes}};
+  j["rays_cast"] = s.rays_cast;
+  j["seconds"] = {{"total", s.seconds_total},
+                  {"world_setup", s.seconds_world_setup},
+                  {"imu_can", s.seconds_imu_can},
+                  {"lidars", s.seconds_lidar},
+                  {"ground_truth", s.seconds_ground_truth}};
+  return j;
+}
+
+// The option behind a ScanOptionError's field.
+std::string flag_of(const std::string& field) {
+  if (field == "duration_s") return "--duration";
+  if (field == "map_spacing_m") return "--map-spacing";
+  return "--" + field;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  armap::tools::CliArgs args(argc, argv, kUsage);
+  tools::ToolCli cli("armap-sim", "Writes a capture bundle of a synthetic scan, with ground truth (ground_truth/).");
   armap::sim::ScanSimulationOptions opt;
-  bool quiet = false;
-  try {
-    opt.scene = args.value("--scene", "office");
-    opt.seed = args.unsigned_value("--seed", 1);
-    opt.duration_s = args.double_value("--duration", 60.0);
-    opt.out_dir = args.required("--out");
-    opt.rig_path = args.value("--rig", "");
-    opt.write_map = !args.flag("--no-map");
-    opt.map_spacing_m = args.double_value("--map-spacing", 0.02);
-    quiet = args.flag("--quiet");
-    args.reject_unknown();
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "armap-sim: %s\n%s", e.what(), kUsage);
-    return 2;
-  }
-  // Progress only on a terminal: in logs and pipes a carriage-return counter is noise.
-  const bool show_progress = !quiet && ::isatty(STDERR_FILENO) == 1;
-  if (show_progress) {
-    opt.progress = [last = -1](double t, double total) mutable {
-      const int pct = static_cast<int>(100.0 * t / total);
-      if (pct / 10 != last / 10) {
-        std::fprintf(stderr, "\rarmap-sim: %3d %% (%.0f / %.0f s simulated)", pct, t, total);
-        last = pct;
-      }
+  bool no_map = false, json = false, quiet = false;
+  CLI::App& app = cli.app();
+  app.add_option("--scene", opt.scene, "office | campus | outdoor, or the path of a scene file")->capture_default_str();
+  tools::add_uint_option(app, "--seed", opt.seed, "random seed; the same seed gives the same bundle byte for byte",
+                         {0, std::numeric_limits<std::uint64_t>::max(), "a seed is a 64-bit unsigned integer"});
+  tools::add_real_option(app, "--duration", opt.duration_s, "seconds of scanning to simulate",
+                         {0.0, armap::sim::kMaxScanDurationS, true, false, "at most an hour of scanning"});
+  app.add_option("--out", opt.out_dir, "folder to write the bundle into (must not hold a bundle already)")->required();
+  app.add_option("--rig", opt.rig_path, "nominal rig file (default " + armap::config::default_rig_path() + ")");
+  app.add_flag("--no-map", no_map, "skip ground_truth/map.ply");
+  tools::add_real_option(app, "--map-spacing", opt.map_spacing_m,
+                         "ground-truth map sample spacing in metres; its lower bound is the scene's (at most 1e8 "
+                         "samples: sqrt(surface area / 1e8))",
+                         {0.0, 1.0, true, false, "a map coarser than 1 m is no ground truth"});
+  app.add_flag("--json", json, "print the summary as one JSON document on stdout");
+  app.add_flag("--quiet", quiet, "no progress on stderr");
+
+  return cli.run(argc, argv, [&] {
+    opt.write_map = !no_map;
+    tools::ProgressReporter progress(cli.tool(), quiet);
+    opt.progress = [&progress](const armap::sim::ScanProgress& p) {
+      progress.update(p.run_fraction, p.stage, p.amount, p.unit);
     };
-  }
-  try {
-    const auto summary = armap::sim::run_scan_simulation(opt);
-    if (show_progress) std::fprintf(stderr, "\n");
-    print_summary(summary, opt.out_dir);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "\narmap-sim: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+    ScanSimulationSummary summary;
+    try {
+      summary = armap::sim::run_scan_simulation(opt);
+    } catch (const armap::sim::ScanOptionError& e) {
+      throw tools::UsageError(flag_of(e.option()) + ": " + e.what());
+    }
+    progress.finish();
+    if (json) {
+      tools::print_json(summary_json(summary, opt.out_dir));
+    } else {
+      print_summary(summary, opt.out_dir);
+    }
+    return tools::ExitCode::kOk;
+  });
 }

@@ -1,9 +1,10 @@
 #include "armap/sim/scan_simulation.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -14,6 +15,7 @@
 #include "armap/bundle/bundle_layout.hpp"
 #include "armap/bundle/bundle_writer.hpp"
 #include "armap/config/rig_config.hpp"
+#include "armap/config/shipped_files.hpp"
 #include "armap/io/ply.hpp"
 #include "armap/io/tum.hpp"
 #include "armap/io/udp_frame.hpp"
@@ -79,8 +81,8 @@ std::string resolve_scene(const std::string& scene) {
   std::sort(names.begin(), names.end());
   std::string list;
   for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-  throw std::runtime_error("unknown scene '" + scene + "' (built-in: " + list + " in " + default_scene_dir() +
-                           "; or give the path of a scene file)");
+  throw ScanOptionError("scene", "unknown scene '" + scene + "' (built-in: " + list + " in " + default_scene_dir() +
+                                    "; or give the path of a scene file)");
 }
 
 std::array<std::uint8_t, 4> ip_or_throw(const std::string& text, const std::string& what) {
@@ -160,31 +162,86 @@ void write_dynamic_tracks(const std::string& path, const PeopleModel& people, co
   if (!out) throw std::runtime_error(path + ": write failed");
 }
 
-}  // namespace
-
-std::string default_rig_path() {
-  if (const char* env = std::getenv("ARMAP_RIG")) return env;
-  return ARMAP_DEFAULT_RIG_PATH;
+// The map's sample count is about area / spacing^2: refuse a spacing that would exceed
+// kMaxMapSamples, naming the smallest one this scene allows.
+void check_map_spacing(const std::string& scene, double area_m2, double spacing_m) {
+  if (!std::isfinite(spacing_m) || !(spacing_m > 0.0)) {
+    throw ScanOptionError("map_spacing_m", "map spacing must be a positive number of metres");
+  }
+  const double samples = area_m2 / (spacing_m * spacing_m);
+  if (samples <= kMaxMapSamples) return;
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "map spacing %g m is too fine for the %s scene: its %.0f m^2 of surfaces would need about %.2g "
+                "samples, more than the %.0e a map may hold; the smallest spacing for this scene is %.4f m",
+                spacing_m, scene.c_str(), area_m2, samples, kMaxMapSamples,
+                std::ceil(std::sqrt(area_m2 / kMaxMapSamples) * 1e4) * 1e-4);
+  throw ScanOptionError("map_spacing_m", buf);
 }
+
+// What each stage costs in wall seconds on one core (docs/simulator.md, "Where the time goes"):
+// only the ratios matter, for ScanProgress::run_fraction.
+constexpr double kSetupCostS = 0.1;
+constexpr double kImuCanCostPerSimS = 0.001;
+constexpr double kLidarCostPerSimS = 0.3;
+constexpr double kTruthCostPerSimS = 0.001;
+constexpr double kMapCostPerSample = 4e-7;
+
+enum class Stage : int { kWorld, kImuCan, kLidars, kTruth, kMap, kCount };
+constexpr const char* kStageNames[] = {"world", "imu+can", "lidars", "ground truth", "map"};
+
+// Turns "stage k, this far" into the share of the whole run, from the stage costs.
+class RunProgress {
+ public:
+  RunProgress(const ScanSimulationOptions& opt, double map_samples) : callback_(opt.progress) {
+    cost_[0] = kSetupCostS;
+    cost_[1] = kImuCanCostPerSimS * opt.duration_s;
+    cost_[2] = kLidarCostPerSimS * opt.duration_s;
+    cost_[3] = kTruthCostPerSimS * opt.duration_s;
+    cost_[4] = kMapCostPerSample * map_samples;
+    for (double c : cost_) total_ += c;
+  }
+
+  void report(Stage stage, double stage_fraction, double amount, const char* unit) const {
+    if (!callback_) return;
+    const auto k = static_cast<std::size_t>(stage);
+    double done = 0.0;
+    for (std::size_t i = 0; i < k; ++i) done += cost_[i];
+    done += cost_[k] * std::clamp(stage_fraction, 0.0, 1.0);
+    callback_({kStageNames[k], amount, unit, total_ > 0.0 ? done / total_ : 1.0});
+  }
+
+ private:
+  std::function<void(const ScanProgress&)> callback_;
+  std::array<double, static_cast<std::size_t>(Stage::kCount)> cost_{};
+  double total_ = 0.0;
+};
+
+}  // namespace
 
 ScanSimulationSummary run_scan_simulation(const ScanSimulationOptions& opt) {
   const auto t_start = Clock::now();
   if (opt.out_dir.empty()) throw std::runtime_error("no output folder given");
-  if (!(opt.duration_s > 0.0) || opt.duration_s > 3600.0) {
-    throw std::runtime_error("duration must be in (0, 3600] s, got " + std::to_string(opt.duration_s));
+  if (!(opt.duration_s > 0.0) || opt.duration_s > kMaxScanDurationS) {
+    throw ScanOptionError("duration_s", "duration must be in (0, " + std::to_string(kMaxScanDurationS) + "] s, got " +
+                                            std::to_string(opt.duration_s));
   }
   ScanSimulationSummary sum;
   sum.seed = opt.seed;
   sum.duration_s = opt.duration_s;
 
   // --- world -----------------------------------------------------------------------------------
-  const std::string rig_path = opt.rig_path.empty() ? default_rig_path() : opt.rig_path;
+  const std::string rig_path = opt.rig_path.empty() ? config::default_rig_path() : opt.rig_path;
   const std::string rig_text = read_text(rig_path);
   const config::RigConfig rig = config::parse_rig_config(rig_text, rig_path);
   if (rig.lidars.size() != 2) throw std::runtime_error(rig_path + ": the simulator models the two-lidar rig of rig.md");
   const std::string scene_file = resolve_scene(opt.scene);
   const Scene scene = load_scene(scene_file);
   sum.scene = scene.name;
+  const double map_area_m2 = opt.write_map ? sampled_surface_area_m2(scene) : 0.0;
+  if (opt.write_map) check_map_spacing(scene.name, map_area_m2, opt.map_spacing_m);
+  const double expected_map_samples = opt.write_map ? map_area_m2 / (opt.map_spacing_m * opt.map_spacing_m) : 0.0;
+  const RunProgress progress(opt, expected_map_samples);
   const PeopleModel people(scene.people);
   const RayCaster caster(scene, people);
   const OperatorTrajectory trajectory(scene, opt.seed, opt.duration_s);
@@ -195,6 +252,7 @@ ScanSimulationSummary run_scan_simulation(const ScanSimulationOptions& opt) {
   sum.tst_origin_us = tst0;
   const Pose3d T_map_world = map_from_world(trajectory);
   sum.seconds_world_setup = seconds_since(t_start);
+  progress.report(Stage::kWorld, 1.0, 1.0, "scene");
 
   bundle::BundleWriterOptions wopt;
   wopt.software_version = std::string("armap-sim ") + ARMAP_VERSION_STRING;
@@ -297,6 +355,7 @@ ScanSimulationSummary run_scan_simulation(const ScanSimulationOptions& opt) {
     ++sum.captures;
   }
   sum.seconds_imu_can = seconds_since(t_imu);
+  progress.report(Stage::kImuCan, 1.0, opt.duration_s, "sim-s");
 
   // --- lidars ----------------------------------------------------------------------------------
   const auto t_lidar = Clock::now();
@@ -331,7 +390,7 @@ ScanSimulationSummary run_scan_simulation(const ScanSimulationOptions& opt) {
       writer.write_lidar_frame(host_clock.udp_receive(d.sent_tst_us), frame);
       ++(d.is_difop ? sum.difop_packets : sum.msop_packets)[i];
     }
-    if (opt.progress) opt.progress(t1, opt.duration_s);
+    progress.report(Stage::kLidars, t1 / opt.duration_s, t1, "sim-s");
   }
   for (const auto& lidar : lidars) sum.rays_cast += lidar.rays_cast();
   sum.seconds_lidar = seconds_since(t_lidar);
@@ -394,22 +453,30 @@ ScanSimulationSummary run_scan_simulation(const ScanSimulationOptions& opt) {
   }
   write_dynamic_tracks((root / bundle::kGtDynamic).string(), people, T_map_world, opt.duration_s, tst0);
   writer.register_file(bundle::kGtDynamic, people.size());
+  progress.report(Stage::kTruth, 1.0, opt.duration_s, "sim-s");
   if (opt.write_map) {
-    const SurfaceSamples samples = sample_surfaces(scene, opt.map_spacing_m);
+    // Sampled in chunks (the same samples in the same order as sample_surfaces) so only the
+    // cloud is held and the sampling reports progress; writing map.ply is the last tenth.
     io::PointCloud cloud;
-    cloud.points.reserve(samples.points.size());
-    cloud.normals.reserve(samples.normals.size());
+    // About the count: cells round up per face, the visibility test drops some samples.
+    cloud.points.reserve(static_cast<std::size_t>(expected_map_samples));
+    cloud.normals.reserve(static_cast<std::size_t>(expected_map_samples));
     const Eigen::Matrix3f R = T_map_world.rotation_matrix().cast<float>();
     const Eigen::Vector3f tr = T_map_world.translation().cast<float>();
-    for (std::size_t k = 0; k < samples.points.size(); ++k) {
-      cloud.points.push_back(R * samples.points[k] + tr);
-      cloud.normals.push_back(R * samples.normals[k]);
-    }
+    sample_surfaces_chunked(scene, opt.map_spacing_m, 1 << 20, [&](const SurfaceSamples& chunk) {
+      for (std::size_t k = 0; k < chunk.points.size(); ++k) {
+        cloud.points.push_back(R * chunk.points[k] + tr);
+        cloud.normals.push_back(R * chunk.normals[k]);
+      }
+      const auto n = static_cast<double>(cloud.points.size());
+      progress.report(Stage::kMap, 0.9 * std::min(1.0, n / expected_map_samples), n, "samples");
+    });
     io::write_ply((root / bundle::kGtMap).string(), cloud, io::PlyFormat::kBinaryLittleEndian);
     sum.gt_map_points = cloud.points.size();
     writer.register_file(bundle::kGtMap, cloud.points.size());
   }
   sum.seconds_ground_truth = seconds_since(t_gt);
+  if (opt.write_map) progress.report(Stage::kMap, 1.0, static_cast<double>(sum.gt_map_points), "samples");
 
   writer.close();
   const auto& files = writer.manifest().files;

@@ -1,8 +1,8 @@
-// Where the built-in scenes live: ARMAP_SCENE_DIR overrides the source tree's sim/scenes (so an
-// installed or relocated build still finds them).
-#include <cstdlib>
+// Where the built-in scenes live: the shipped-file rule of armap/config/shipped_files.hpp
+// (ARMAP_SCENE_DIR, else the installed share/armap/scenes, else the source tree's sim/scenes).
 #include <string>
 
+#include "armap/config/shipped_files.hpp"
 #include "armap/sim/scene.hpp"
 
 #ifndef ARMAP_DEFAULT_SCENE_DIR
@@ -12,8 +12,7 @@
 namespace armap::sim {
 
 std::string default_scene_dir() {
-  if (const char* dir = std::getenv("ARMAP_SCENE_DIR"); dir != nullptr && *dir != '\0') return dir;
-  return ARMAP_DEFAULT_SCENE_DIR;
+  return config::shipped_file_path("ARMAP_SCENE_DIR", "scenes", ARMAP_DEFAULT_SCENE_DIR);
 }
 
 std::string scene_path(const std::string& name) { return default_scene_dir() + "/" + name + ".yaml"; }

@@ -125,4 +125,21 @@ std::size_t count_surface_samples(const Scene& scene, double spacing_m) {
   return walk_faces(scene, spacing_m, nullptr, [](bool) {});
 }
 
+double sampled_surface_area_m2(const Scene& scene) {
+  const StaticMesh& mesh = scene.mesh;
+  auto visible = [&](std::size_t i) { return i >= mesh.triangle_visible.size() || mesh.triangle_visible[i] != 0; };
+  double area = 0.0;
+  for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+    const Eigen::Vector3i& t = mesh.triangles[i];
+    const double cross = (vertex(mesh, t[1]) - vertex(mesh, t[0])).cross(vertex(mesh, t[2]) - vertex(mesh, t[0])).norm();
+    if (parallelogram_at(mesh, i)) {
+      if (visible(i) || visible(i + 1)) area += cross;  // walk_faces samples the whole parallelogram
+      ++i;
+    } else if (visible(i)) {
+      area += 0.5 * cross;
+    }
+  }
+  return area;
+}
+
 }  // namespace armap::sim

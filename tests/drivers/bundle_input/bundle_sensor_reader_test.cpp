@@ -15,6 +15,7 @@
 
 #include "armap/bundle/bundle_layout.hpp"
 #include "armap/config/rig_config.hpp"
+#include "armap/config/shipped_files.hpp"
 #include "armap/sim/mti3_simulator.hpp"
 #include "armap/sim/operator_trajectory.hpp"
 #include "armap/sim/random.hpp"
@@ -48,7 +49,7 @@ struct ImuTruth {
 };
 
 ImuTruth imu_truth(const sim::ScanSimulationOptions& o, const sim::ScanSimulationSummary& sum) {
-  const config::RigConfig rig = config::load_rig_config(sim::default_rig_path());
+  const config::RigConfig rig = config::load_rig_config(config::default_rig_path());
   const sim::Scene scene = sim::load_scene(sim::scene_path(o.scene));
   const sim::OperatorTrajectory trajectory(scene, o.seed, o.duration_s);
   sim::TimeServerSimConfig ts_cfg;
@@ -283,7 +284,7 @@ TEST_F(BundleSensorReaderTest, ImuVectorsAreRotatedIntoTheBase) {
   // A rig whose IMU is mounted yawed 90 deg: the base-frame gyro is the IMU's rotated by it.
   const std::string dir = copy_bundle("rotated-imu");
   const std::string rig_text = [] {
-    std::ifstream f(sim::default_rig_path());
+    std::ifstream f(config::default_rig_path());
     std::stringstream ss;
     ss << f.rdbuf();
     return ss.str();

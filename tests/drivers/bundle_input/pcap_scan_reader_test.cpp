@@ -11,6 +11,7 @@
 
 #include "armap/bundle/bundle_layout.hpp"
 #include "armap/config/rig_config.hpp"
+#include "armap/config/shipped_files.hpp"
 #include "armap/io/pcap_writer.hpp"
 #include "armap/sim/scan_simulation.hpp"
 #include "armap/test/scratch_dir.hpp"
@@ -20,7 +21,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-config::RigConfig default_rig() { return config::load_rig_config(sim::default_rig_path()); }
+config::RigConfig default_rig() { return config::load_rig_config(config::default_rig_path()); }
 
 std::string washing_house_pcap() {
   const char* root = std::getenv("ARMAP_SHARED_DATA");

@@ -5,24 +5,52 @@
 
 #include <cstdint>
 #include <functional>
+#include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace armap::sim {
+
+constexpr double kMaxScanDurationS = 3600.0;  // one hour of scanning: ~3.6 GB of lidar.pcap
+// The ground-truth map holds about (surface area / spacing^2) samples, 24 bytes each in memory and
+// in map.ply; this many at most (2.4 GB), so a tiny spacing is refused instead of never ending.
+constexpr double kMaxMapSamples = 1e8;
+
+// Where a run is, for a progress display (the simulator prints nothing itself).
+struct ScanProgress {
+  const char* stage = "";     // "world", "imu+can", "lidars", "ground truth", "map"
+  double amount = 0;          // done in this stage, in `unit`
+  const char* unit = "";      // "sim-s" (simulated seconds) or "samples"
+  double run_fraction = 0;    // estimated share of the whole run done, 0..1 (stage costs: docs/simulator.md)
+};
+
+// An option the simulation cannot run with (a value out of range for this scene, an unknown scene
+// name): the caller's usage error, not a failure of the run. option() names the field of
+// ScanSimulationOptions ("scene", "duration_s", "map_spacing_m").
+class ScanOptionError : public std::invalid_argument {
+ public:
+  ScanOptionError(std::string option, const std::string& message)
+      : std::invalid_argument(message), option_(std::move(option)) {}
+  const std::string& option() const { return option_; }
+
+ private:
+  std::string option_;
+};
 
 struct ScanSimulationOptions {
   std::string scene = "office";  // a built-in scene name, or a path to a scene file
   std::uint64_t seed = 1;
   double duration_s = 60.0;
   std::string out_dir;
-  std::string rig_path;         // the nominal rig file (copied into the manifest)
+  std::string rig_path;         // the nominal rig file (copied into the manifest); empty: config::default_rig_path()
   double map_spacing_m = 0.02;  // ground_truth/map.ply sampling
   bool write_map = true;
   // Faults that make the bundle realistic; tests turn them up or off.
   double imu_garbage_bursts_per_minute = 1.0;
   int imu_corrupt_messages = 1;
   double can_loss_probability = 0.001;
-  // Called now and then with the simulated time reached.
-  std::function<void(double t_s, double duration_s)> progress;
+  // Called after each stage and within the long ones (each simulated second, each map chunk).
+  std::function<void(const ScanProgress&)> progress;
 };
 
 struct ScanSimulationSummary {
@@ -42,11 +70,8 @@ struct ScanSimulationSummary {
   double seconds_total = 0;
 };
 
-// Throws std::runtime_error with a clear message on bad options, scene or rig.
+// Throws ScanOptionError for an option out of range, std::runtime_error with a clear message for a
+// bad scene or rig file or a write that failed.
 ScanSimulationSummary run_scan_simulation(const ScanSimulationOptions& options);
-
-// The rig file the tools use when none is named: ARMAP_RIG if set, else the source tree's
-// firmware_config/rig.yaml.
-std::string default_rig_path();
 
 }  // namespace armap::sim

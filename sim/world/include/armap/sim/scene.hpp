@@ -83,7 +83,7 @@ struct Scene {
 // Loads a scene file; throws std::runtime_error naming the file, the key and what was expected.
 Scene load_scene(const std::string& path);
 // The folder holding the built-in scenes (office, campus, outdoor): ARMAP_SCENE_DIR if set, else
-// the source tree's sim/scenes compiled in as a default.
+// the installed share/armap/scenes, else the source tree's sim/scenes (armap/config/shipped_files.hpp).
 std::string default_scene_dir();
 // default_scene_dir() + "/" + name + ".yaml"
 std::string scene_path(const std::string& name);

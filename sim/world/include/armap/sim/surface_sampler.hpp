@@ -27,5 +27,8 @@ void sample_surfaces_chunked(const Scene& scene, double spacing_m, std::size_t c
                              const std::function<void(const SurfaceSamples& chunk)>& sink);
 // How many samples sample_surfaces would return (for a PLY header before streaming).
 std::size_t count_surface_samples(const Scene& scene, double spacing_m);
+// The area of the faces sample_surfaces walks (before the per-sample visibility test), m^2: the
+// sample count is about this / spacing^2, known without sampling.
+double sampled_surface_area_m2(const Scene& scene);
 
 }  // namespace armap::sim
