@@ -6,9 +6,9 @@ target_compile_definitions(test_tools_sim_bundle PRIVATE
 
 # armap_tool_test(NAME SOURCES ... [DEPS ...] [TIMEOUT S]): a test that runs the tools; their
 # paths reach it as ARMAP_<TOOL>_EXE (tool_paths.hpp) and they are built before it.
-set(ARMAP_TOOL_TARGETS armap-sim armap-bundle armap-decode armap-mti3-emulator armap-odom armap-eval armap-features)
 function(armap_tool_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS" ${ARGN})
+  set(ARMAP_TOOL_TARGETS armap-sim armap-bundle armap-decode armap-mti3-emulator armap-odom armap-eval armap-features)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
   endif()

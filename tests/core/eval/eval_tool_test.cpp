@@ -137,9 +137,16 @@ TEST(EvalTool, BadInputExitsOneWithAReason) {
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.output.find("at least 3"), std::string::npos) << r.output;
 
-  EXPECT_EQ(run_eval("--ref " + f.ref + " --est " + f.est + " --align affine").exit_code, 1);
-  EXPECT_EQ(run_eval("--ref " + f.ref + " --est " + f.est + " --bogus").exit_code, 1);
-  EXPECT_EQ(run_eval("--ref " + f.ref).exit_code, 1);
+}
+
+TEST(EvalTool, UsageErrorsExitTwo) {
+  Fixture f;
+  EXPECT_EQ(run_eval("--ref " + f.ref + " --est " + f.est + " --align affine").exit_code, 2);
+  EXPECT_EQ(run_eval("--ref " + f.ref + " --est " + f.est + " --bogus").exit_code, 2);
+  EXPECT_EQ(run_eval("--ref " + f.ref).exit_code, 2);
+  EXPECT_EQ(run_eval("--ref " + f.ref + " --est " + f.est + " --delta nan").exit_code, 2);
+  EXPECT_EQ(run_eval("--ref=" + f.ref + " --est=" + f.est + " --segment=0").exit_code, 2);
+  EXPECT_EQ(run_eval("--ref=" + f.ref + " --est=" + f.est + " --max-gap=0.05").exit_code, 0);
 }
 
 }  // namespace

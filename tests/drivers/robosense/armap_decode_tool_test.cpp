@@ -163,30 +163,31 @@ TEST_F(ArmapDecodeTool, VelodyneCaptureIsRefusedWithItsReason) {
   const std::string pcap = test::shared_data("velodyne-rust-lidar-utils/velodyne_example.pcap");
   if (pcap.empty()) GTEST_SKIP() << "Velodyne capture not found under ARMAP_SHARED_DATA";
   const ToolRun r = run(pcap + " --lidar lidar_h --rig " + rig_ + " --msop-port 2368 -o " + (tmp_ / "v").string());
-  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_EQ(r.status, 1) << r.out;  // bad input data
   EXPECT_NE(r.out.find("1206-byte payload: a Velodyne VLP-16 packet, not RS-16 MSOP (1248 bytes)"), std::string::npos)
       << r.out;
-  EXPECT_NE(r.out.find("error: no point of lidar lidar_h decoded"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("armap-decode: no point of lidar lidar_h decoded"), std::string::npos) << r.out;
 }
 
 TEST_F(ArmapDecodeTool, ArgumentErrors) {
   const std::string pcap = test::shared_data("rs16-washing-house/rs16_washing_house.pcap");
   const std::string input = pcap.empty() ? rig_ : pcap;
+  // Usage errors exit 2 (tools/common exit_code.hpp); a missing input is a failure, 1.
   ToolRun r = run(input + " --lidar lidar_x --rig " + rig_ + " -o " + (tmp_ / "x").string());
-  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.out.find("no lidar 'lidar_x'"), std::string::npos) << r.out;
   r = run(input + " --lidar lidar_h --rig " + rig_);
-  EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.out.find("-o DIR is required"), std::string::npos) << r.out;
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("--out is required"), std::string::npos) << r.out;
   r = run((tmp_ / "missing.pcap").string() + " --lidar lidar_h -o " + (tmp_ / "x").string());
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.out.find("no such file"), std::string::npos) << r.out;
   r = run(input + " --lidar lidar_h --rig " + rig_ + " -o " + (tmp_ / "x").string() + " --msop-port 70000");
-  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.out.find("--msop-port"), std::string::npos) << r.out;
   r = run(input + " --lidar lidar_h --bogus -o " + (tmp_ / "x").string());
-  EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.out.find("unknown argument '--bogus'"), std::string::npos) << r.out;
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.out.find("unexpected argument: --bogus"), std::string::npos) << r.out;
 }
 
 }  // namespace

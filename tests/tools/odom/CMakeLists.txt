@@ -4,3 +4,5 @@ armap_test(test_tools_odom_e2e SOURCES odom_e2e_test.cpp
 target_compile_definitions(test_tools_odom_e2e PRIVATE
   ARMAP_SIM_EXE="$<TARGET_FILE:armap-sim>" ARMAP_ODOM_EXE="$<TARGET_FILE:armap-odom>")
 add_dependencies(test_tools_odom_e2e armap-sim armap-odom)
+# armap-odom's command line: options, usage errors, progress in a log.
+armap_tool_test(test_tools_odom_cli SOURCES odom_cli_test.cpp)

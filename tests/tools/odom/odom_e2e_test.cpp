@@ -282,7 +282,7 @@ TEST(OdomE2e, BundleWithoutLidarDataExitsWithAClearMessage) {
   const fs::path bundle = copy_bundle(clean_office(), "no_lidar");
   filter_lidar_pcap(bundle, [](std::uint16_t, double) { return false; });
   const OdomRun r = odom(bundle, "no_lidar");
-  EXPECT_EQ(r.command.exit_code, 2) << r.command.output;
+  EXPECT_EQ(r.command.exit_code, 1) << r.command.output;  // bad input data, not a usage error
   EXPECT_NE(r.command.output.find("0 sweeps"), std::string::npos) << r.command.output;
 }
 

@@ -1,0 +1,1 @@
+armap_tool_test(test_tools_bundle_cli SOURCES bundle_cli_test.cpp)

@@ -1,0 +1,1 @@
+armap_tool_test(test_tools_decode_cli SOURCES decode_cli_test.cpp)

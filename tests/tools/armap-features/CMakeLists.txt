@@ -1,0 +1,1 @@
+armap_tool_test(test_tools_features_cli SOURCES features_cli_test.cpp)

@@ -1,0 +1,1 @@
+armap_tool_test(test_tools_emulator_cli SOURCES emulator_cli_test.cpp)
