@@ -82,11 +82,12 @@ std::string ProgressReporter::line(double fraction, bool for_terminal) const {
     if (!rate.empty()) s += "  " + rate;
     return s + "  elapsed " + format_duration(elapsed) + "  ETA " + eta + detail;
   }
-  std::string tail = std::string(pct) + "  " + stage_ + (rate.empty() ? "" : "  " + rate) + "  ETA " + eta + detail;
+  // The bar takes what the figures leave, the detail what the bar leaves (cut at the edge).
+  const std::string tail = std::string(pct) + "  " + stage_ + (rate.empty() ? "" : "  " + rate) + "  ETA " + eta;
   const int bar_cells = std::clamp(style_.width - static_cast<int>(tool_.size() + tail.size()) - 5, 10, 40);
   const int full = static_cast<int>(std::floor(fraction * bar_cells));
   std::string s = tool_ + " [" + std::string(static_cast<std::size_t>(full), '#') +
-                  std::string(static_cast<std::size_t>(bar_cells - full), '.') + "] " + tail;
+                  std::string(static_cast<std::size_t>(bar_cells - full), '.') + "] " + tail + detail;
   if (static_cast<int>(s.size()) > style_.width - 1) s.resize(static_cast<std::size_t>(style_.width - 1));
   return s;
 }
