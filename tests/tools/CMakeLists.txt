@@ -5,7 +5,7 @@ target_compile_definitions(test_tools_sim_bundle PRIVATE
   ARMAP_SIM_EXE="$<TARGET_FILE:armap-sim>" ARMAP_BUNDLE_EXE="$<TARGET_FILE:armap-bundle>")
 
 # armap_tool_test(NAME SOURCES ... [DEPS ...] [TIMEOUT S]): a test that runs the tools; their
-# paths reach it as ARMAP_<TOOL>_EXE (tool_paths.hpp) and they are built before it.
+# paths reach it as ARMAP_<TOOL>_EXE (tool_test.hpp) and they are built before it.
 function(armap_tool_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS" ${ARGN})
   set(ARMAP_TOOL_TARGETS armap-sim armap-bundle armap-decode armap-mti3-emulator armap-odom armap-eval armap-features)

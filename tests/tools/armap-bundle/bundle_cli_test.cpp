@@ -8,35 +8,17 @@
 #include <nlohmann/json.hpp>
 
 #include "armap/test/scratch_dir.hpp"
-#include "../tool_paths.hpp"
+#include "../tool_test.hpp"
 
 namespace armap::test {
 namespace {
 
 namespace fs = std::filesystem;
 
-class BundleCli : public ::testing::Test {
+class BundleCli : public BundleSuite<2, 4> {
  protected:
-  static void SetUpTestSuite() {
-    dir_ = new ScratchDir("armap_bundle_cli");
-    bundle_ = dir_->path("b");
-    const CommandResult r = run_command(
-        shell_words({ARMAP_SIM_EXE, "--duration", "2", "--seed", "4", "--out", bundle_, "--no-map", "--quiet"}));
-    ASSERT_EQ(r.exit_code, 0) << r.output;
-  }
-  static void TearDownTestSuite() { delete dir_; }
-
-  static SplitResult bundle_tool(const std::vector<std::string>& args) {
-    std::vector<std::string> words = {ARMAP_BUNDLE_EXE};
-    words.insert(words.end(), args.begin(), args.end());
-    return run_command_split(shell_words(words), dir_->path());
-  }
-
-  static ScratchDir* dir_;
-  static std::string bundle_;
+  static SplitResult bundle_tool(const std::vector<std::string>& args) { return tool(ARMAP_BUNDLE_EXE, args); }
 };
-ScratchDir* BundleCli::dir_ = nullptr;
-std::string BundleCli::bundle_;
 
 TEST_F(BundleCli, CheckJsonIsOneDocumentOnStdout) {
   const SplitResult r = bundle_tool({"check", bundle_, "--json"});

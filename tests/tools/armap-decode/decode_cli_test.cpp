@@ -8,35 +8,17 @@
 #include <nlohmann/json.hpp>
 
 #include "armap/test/scratch_dir.hpp"
-#include "../tool_paths.hpp"
+#include "../tool_test.hpp"
 
 namespace armap::test {
 namespace {
 
 namespace fs = std::filesystem;
 
-class DecodeCli : public ::testing::Test {
+class DecodeCli : public BundleSuite<2, 8> {
  protected:
-  static void SetUpTestSuite() {
-    dir_ = new ScratchDir("armap_decode_cli");
-    bundle_ = dir_->path("b");
-    const CommandResult r = run_command(
-        shell_words({ARMAP_SIM_EXE, "--duration", "2", "--seed", "8", "--out", bundle_, "--no-map", "--quiet"}));
-    ASSERT_EQ(r.exit_code, 0) << r.output;
-  }
-  static void TearDownTestSuite() { delete dir_; }
-
-  static SplitResult decode(const std::vector<std::string>& args) {
-    std::vector<std::string> words = {ARMAP_DECODE_EXE};
-    words.insert(words.end(), args.begin(), args.end());
-    return run_command_split(shell_words(words), dir_->path());
-  }
-
-  static ScratchDir* dir_;
-  static std::string bundle_;
+  static SplitResult decode(const std::vector<std::string>& args) { return tool(ARMAP_DECODE_EXE, args); }
 };
-ScratchDir* DecodeCli::dir_ = nullptr;
-std::string DecodeCli::bundle_;
 
 std::size_t count_files(const fs::path& dir, const std::string& ext) {
   std::size_t n = 0;

@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "armap/test/scratch_dir.hpp"
-#include "../tool_paths.hpp"
+#include "../tool_test.hpp"
 
 namespace armap::test {
 namespace {
@@ -15,9 +15,7 @@ namespace {
 namespace fs = std::filesystem;
 
 SplitResult features(const ScratchDir& dir, const std::vector<std::string>& args) {
-  std::vector<std::string> words = {ARMAP_FEATURES_EXE};
-  words.insert(words.end(), args.begin(), args.end());
-  return run_command_split(shell_words(words), dir.path());
+  return run_tool(ARMAP_FEATURES_EXE, args, dir.path());
 }
 
 TEST(FeaturesCli, ThresholdsAreFiniteAndInRange) {

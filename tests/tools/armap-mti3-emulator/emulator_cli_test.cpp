@@ -6,15 +6,15 @@
 #include <gtest/gtest.h>
 
 #include "armap/test/scratch_dir.hpp"
-#include "../tool_paths.hpp"
+#include "../tool_test.hpp"
 
 namespace armap::test {
 namespace {
 
 SplitResult emulator(const ScratchDir& dir, const std::vector<std::string>& args) {
-  std::vector<std::string> words = {ARMAP_MTI3_EMULATOR_EXE, "--link", dir.path("imu")};
-  words.insert(words.end(), args.begin(), args.end());
-  return run_command_split(shell_words(words), dir.path());
+  std::vector<std::string> all = {"--link", dir.path("imu")};
+  all.insert(all.end(), args.begin(), args.end());
+  return run_tool(ARMAP_MTI3_EMULATOR_EXE, all, dir.path());
 }
 
 TEST(EmulatorCli, HugeGarbageIsAUsageError) {

@@ -10,7 +10,7 @@
 
 #include "armap/test/pty_command.hpp"
 #include "armap/test/scratch_dir.hpp"
-#include "../tool_paths.hpp"
+#include "../tool_test.hpp"
 
 namespace armap::test {
 namespace {
@@ -19,11 +19,7 @@ namespace fs = std::filesystem;
 
 class SimCli : public ::testing::Test {
  protected:
-  SplitResult sim(const std::vector<std::string>& args) {
-    std::vector<std::string> words = {ARMAP_SIM_EXE};
-    words.insert(words.end(), args.begin(), args.end());
-    return run_command_split(shell_words(words), dir_.path());
-  }
+  SplitResult sim(const std::vector<std::string>& args) { return run_tool(ARMAP_SIM_EXE, args, dir_.path()); }
   // A usage error: exit 2, nothing on stdout, the reason on stderr, and no bundle started.
   void expect_usage_error(const std::vector<std::string>& args, const std::string& reason) {
     const std::string out = dir_.path("never");

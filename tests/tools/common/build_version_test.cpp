@@ -4,12 +4,12 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <thread>
 
 #include <gtest/gtest.h>
 
+#include "armap/test/file_bytes.hpp"
 #include "armap/test/run_command.hpp"
 #include "armap/test/scratch_dir.hpp"
 
@@ -18,20 +18,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 // Runs the script for `source` into `out` and returns the generated text.
 std::string generate(const fs::path& source, const fs::path& out, const std::string& git = "git") {
   const CommandResult r = run_command(std::string(ARMAP_CMAKE_COMMAND) + " -DSOURCE_DIR=" + source.string() +
                                       " -DOUTPUT=" + out.string() + " -DVERSION=1.2.3 -DGIT_EXECUTABLE=" + git +
                                       " -P " + ARMAP_WRITE_BUILD_VERSION);
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  return slurp(out);
+  return read_text(out.string());
 }
 
 TEST(BuildVersion, OutsideGitTheVersionSaysSo) {

@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "armap/test/scratch_dir.hpp"
-#include "../tool_paths.hpp"
+#include "../tool_test.hpp"
 
 namespace armap::test {
 namespace {

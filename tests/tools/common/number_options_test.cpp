@@ -12,23 +12,18 @@
 namespace armap::tools {
 namespace {
 
-std::string uint_error(const std::string& text, const UintRange& range = {}) {
+// The reason `parse` refuses text with, "" when it accepts it.
+template <typename Range, typename Parse>
+std::string refusal(Parse parse, const std::string& text, const Range& range) {
   try {
-    parse_uint(text, range);
+    parse(text, range);
   } catch (const std::invalid_argument& e) {
     return e.what();
   }
   return "";
 }
-
-std::string real_error(const std::string& text, const RealRange& range = {}) {
-  try {
-    parse_real(text, range);
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string uint_error(const std::string& text, const UintRange& range = {}) { return refusal(parse_uint, text, range); }
+std::string real_error(const std::string& text, const RealRange& range = {}) { return refusal(parse_real, text, range); }
 
 // Parses argv (without the program name) with app; returns the ParseError's text, "" on success.
 std::string parse(CLI::App& app, std::vector<std::string> args) {

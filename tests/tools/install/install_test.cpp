@@ -3,27 +3,18 @@
 // prefix is moved), with no ARMAP_RIG or ARMAP_SCENE_DIR set and no source tree involved.
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "armap/test/scratch_dir.hpp"
-#include "../tool_paths.hpp"
+#include "armap/test/file_bytes.hpp"
+#include "../tool_test.hpp"
 
 namespace armap::test {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 // Runs `words` in folder `cwd` with the locating variables unset, as a user's shell would.
 CommandResult run_in(const fs::path& cwd, const std::vector<std::string>& words) {
@@ -41,7 +32,7 @@ TEST(Install, ToolsRunFromAnywhereWithTheInstalledRigAndScenes) {
 
   for (const ToolExe& t : all_tools()) EXPECT_TRUE(fs::is_regular_file(prefix / "bin" / t.name)) << t.name;
   const fs::path share = prefix / "share" / "armap";
-  EXPECT_EQ(slurp(share / "rig.yaml"), slurp(fs::path(source_dir()) / "firmware_config" / "rig.yaml"));
+  EXPECT_EQ(read_text((share / "rig.yaml").string()), read_text(source_dir() + "/firmware_config/rig.yaml"));
   for (const char* scene : {"office", "campus", "outdoor"}) {
     EXPECT_TRUE(fs::is_regular_file(share / "scenes" / (std::string(scene) + ".yaml"))) << scene;
   }
@@ -51,7 +42,7 @@ TEST(Install, ToolsRunFromAnywhereWithTheInstalledRigAndScenes) {
   const CommandResult sim = run_in(elsewhere, {(prefix / "bin" / "armap-sim").string(), "--scene", "office",
                                                "--duration", "1", "--out", "b", "--no-map", "--quiet"});
   ASSERT_EQ(sim.exit_code, 0) << sim.output;
-  const nlohmann::json manifest = nlohmann::json::parse(slurp(elsewhere / "b" / "manifest.json"));
+  const nlohmann::json manifest = nlohmann::json::parse(read_text((elsewhere / "b" / "manifest.json").string()));
   EXPECT_EQ(manifest["rig_source"], (share / "rig.yaml").string());
   const CommandResult check = run_in(elsewhere, {(prefix / "bin" / "armap-bundle").string(), "check", "b"});
   EXPECT_EQ(check.exit_code, 0) << check.output;
@@ -68,7 +59,7 @@ TEST(Install, ToolsRunFromAnywhereWithTheInstalledRigAndScenes) {
   const CommandResult again = run_in(elsewhere, {(moved / "bin" / "armap-sim").string(), "--duration", "1", "--out",
                                                  "c", "--no-map", "--quiet"});
   ASSERT_EQ(again.exit_code, 0) << again.output;
-  EXPECT_EQ(nlohmann::json::parse(slurp(elsewhere / "c" / "manifest.json"))["rig_source"],
+  EXPECT_EQ(nlohmann::json::parse(read_text((elsewhere / "c" / "manifest.json").string()))["rig_source"],
             (moved / "share" / "armap" / "rig.yaml").string());
 }
 

@@ -2,49 +2,26 @@
 // usage errors with exit 2 (a zero --scan-every, a bad --lidars mask, a port out of range), a
 // missing input as a failure (1), and progress on stderr in a log.
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "armap/test/scratch_dir.hpp"
-#include "../tool_paths.hpp"
+#include "armap/test/file_bytes.hpp"
+#include "../tool_test.hpp"
 
 namespace armap::test {
 namespace {
 
 namespace fs = std::filesystem;
 
-class OdomCli : public ::testing::Test {
+class OdomCli : public BundleSuite<4, 3> {
  protected:
-  static void SetUpTestSuite() {
-    dir_ = new ScratchDir("armap_odom_cli");
-    bundle_ = dir_->path("b");
-    const CommandResult r = run_command(
-        shell_words({ARMAP_SIM_EXE, "--duration", "4", "--seed", "3", "--out", bundle_, "--no-map", "--quiet"}));
-    ASSERT_EQ(r.exit_code, 0) << r.output;
-  }
-  static void TearDownTestSuite() { delete dir_; }
-
-  static SplitResult odom(const std::vector<std::string>& args) {
-    std::vector<std::string> words = {ARMAP_ODOM_EXE};
-    words.insert(words.end(), args.begin(), args.end());
-    return run_command_split(shell_words(words), dir_->path());
-  }
+  static SplitResult odom(const std::vector<std::string>& args) { return tool(ARMAP_ODOM_EXE, args); }
   static nlohmann::json summary(const std::string& out) {
-    std::ifstream in(fs::path(out) / "summary.json");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return nlohmann::json::parse(ss.str());
+    return nlohmann::json::parse(read_text((fs::path(out) / "summary.json").string()));
   }
-
-  static ScratchDir* dir_;
-  static std::string bundle_;
 };
-ScratchDir* OdomCli::dir_ = nullptr;
-std::string OdomCli::bundle_;
 
 TEST_F(OdomCli, OptionsInBothSpellingsReachTheRun) {
   const std::string out = dir_->path("h");
