@@ -69,6 +69,7 @@ COMMANDS = {
     "CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DARMAP_FUZZ=ON -DARMAP_SANITIZER=address,undefined":
         ("configure", "-DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DARMAP_FUZZ=ON "
                       "-DARMAP_SANITIZER=address,undefined"),
+    "cmake --install build --prefix /opt/armap": ("ctest", "test_tools_install"),
     # docs/odometry.md
     "armap-odom BUNDLE -o DIR": ("run", "armap-odom {bundle} -o {work}/odom-doc --quiet"),
     "armap-odom FILE.pcap --lidar lidar_h [--msop-port N --difop-port N] -o DIR":

@@ -6,6 +6,7 @@
 
 #include "armap/bundle/bundle_layout.hpp"
 #include "armap/bundle/bundle_reader.hpp"
+#include "armap/config/shipped_files.hpp"
 
 namespace armap::bundle_input {
 
@@ -21,7 +22,7 @@ std::uint16_t checked_port(int port, const char* what) {
 }  // namespace
 
 config::RigConfig pcap_rig(const std::string& rig_path) {
-  return config::load_rig_config(rig_path.empty() ? "firmware_config/rig.yaml" : rig_path);
+  return config::load_rig_config(rig_path.empty() ? config::default_rig_path() : rig_path);
 }
 
 LidarRecording open_lidar_recording(const std::string& path, const std::string& rig_path) {

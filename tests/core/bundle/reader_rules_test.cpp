@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <sstream>
 
+#include "armap/config/shipped_files.hpp"
 #include "armap/bundle/bundle_check.hpp"
 #include "armap/bundle/bundle_reader.hpp"
 #include "armap/bundle/captures_log.hpp"
@@ -22,7 +23,7 @@ namespace {
 namespace fs = std::filesystem;
 using test::copy_of_clean;
 
-std::string rig_path() { return sim::default_rig_path(); }
+std::string rig_path() { return config::default_rig_path(); }
 
 struct Counts {
   std::uint64_t lidar = 0, can = 0, imu = 0;

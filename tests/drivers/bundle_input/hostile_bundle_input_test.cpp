@@ -2,6 +2,7 @@
 // network leave: zero-filled and garbage tails, a foreign manifest with --rig, a capture status
 // it does not know, and MSOP datagrams out of order. It reads through, says what it dropped and
 // tolerated, and hands the reorder counters on.
+#include "armap/config/shipped_files.hpp"
 #include "armap/drivers/bundle_input/bundle_sensor_reader.hpp"
 
 #include <gtest/gtest.h>
@@ -89,7 +90,7 @@ TEST(HostileBundleInput, ForeignManifestWithRigIsAWarning) {
   armap::test::write_text((dir / bundle::kManifest).string(), text);
   EXPECT_THROW(read(dir), std::runtime_error);
   BundleInputOptions o;
-  o.rig_path = sim::default_rig_path();
+  o.rig_path = config::default_rig_path();
   const Read got = read(dir, o);
   EXPECT_EQ(got.scans, read(clean()).scans);
   ASSERT_EQ(got.warnings.size(), 1u);

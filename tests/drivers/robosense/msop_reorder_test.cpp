@@ -3,6 +3,7 @@
 // datagram duplicated, and with one delayed beyond the window. The rotations must come out whole
 // and with exactly the clean points where the window can put things right; a packet too late is
 // dropped and counted lost, never merged into a finished rotation.
+#include "armap/config/shipped_files.hpp"
 #include "armap/drivers/robosense/msop_reorder.hpp"
 
 #include <gtest/gtest.h>
@@ -35,7 +36,7 @@ const SimLidar& sim_lidar() {
     static const armap::test::ScratchDir dir("armap_reorder_test");
     const std::string bundle_dir = armap::test::simulate_office(dir.path("bundle"), 4, 10.0);
     SimLidar s;
-    const config::RigConfig rig = config::load_rig_config(sim::default_rig_path());
+    const config::RigConfig rig = config::load_rig_config(config::default_rig_path());
     s.lidar = rig.lidars.at(0);
     for (auto& d : test::read_udp_payloads((fs::path(bundle_dir) / bundle::kLidarPcap).string())) {
       if (d.dst_port == s.lidar.msop_port || d.dst_port == s.lidar.difop_port) s.datagrams.push_back(std::move(d));

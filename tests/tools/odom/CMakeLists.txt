@@ -11,3 +11,5 @@ target_compile_definitions(test_tools_odom_output PRIVATE
   ARMAP_SIM_EXE="$<TARGET_FILE:armap-sim>" ARMAP_ODOM_EXE="$<TARGET_FILE:armap-odom>"
   ARMAP_EVAL_EXE="$<TARGET_FILE:armap-eval>")
 add_dependencies(test_tools_odom_output armap-sim armap-odom armap-eval)
+# armap-odom's command line: options, usage errors, progress in a log.
+armap_tool_test(test_tools_odom_cli SOURCES odom_cli_test.cpp)

@@ -72,7 +72,8 @@ TEST(OdomOutputE2e, ACompleteRunHasTheMapAndTheCompletionMark) {
       run_command(std::string(ARMAP_ODOM_EXE) + " " + bundle() + " -o " + out + " --quiet --no-scans --no-map");
   ASSERT_EQ(none.exit_code, 0) << none.output;
   EXPECT_FALSE(fs::exists(out + "/map.ply"));
-  EXPECT_EQ(run_command(std::string(ARMAP_ODOM_EXE) + " " + bundle() + " -o " + out + " --map-voxel 0").exit_code, 1);
+  // A voxel of 0 m is a usage error (README, "Command-line policy").
+  EXPECT_EQ(run_command(std::string(ARMAP_ODOM_EXE) + " " + bundle() + " -o " + out + " --map-voxel 0").exit_code, 2);
 }
 
 TEST(OdomOutputE2e, AFullDiskFailsTheRunAndArmapEvalRefusesWhatIsLeft) {

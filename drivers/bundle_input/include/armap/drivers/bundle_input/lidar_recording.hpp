@@ -19,7 +19,7 @@ struct LidarRecording {
 // pcap file (rig from pcap_rig(rig_path)). std::runtime_error when `path` does not exist.
 LidarRecording open_lidar_recording(const std::string& path, const std::string& rig_path);
 
-// The rig of a bare pcap, which carries none: `rig_path`, or firmware_config/rig.yaml if empty.
+// The rig of a bare pcap, which carries none: `rig_path`, or config::default_rig_path() if empty.
 config::RigConfig pcap_rig(const std::string& rig_path);
 
 // What a user may say about one lidar beyond the rig file.
