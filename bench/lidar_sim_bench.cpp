@@ -8,12 +8,12 @@
 #include <memory>
 #include <numbers>
 
-#include "armap/sim/operator_trajectory.hpp"
-#include "armap/sim/people.hpp"
-#include "armap/sim/ray_caster.hpp"
-#include "armap/sim/rs16_packet_encoder.hpp"
-#include "armap/sim/rs16_simulator.hpp"
-#include "armap/sim/scene.hpp"
+#include "armap/sim/world/operator_trajectory.hpp"
+#include "armap/sim/world/people.hpp"
+#include "armap/sim/world/ray_caster.hpp"
+#include "armap/sim/sensors/rs16_packet_encoder.hpp"
+#include "armap/sim/sensors/rs16_simulator.hpp"
+#include "armap/sim/world/scene.hpp"
 
 namespace {
 

@@ -13,11 +13,11 @@
 
 #include <Eigen/Geometry>
 
-#include "armap/core/pose.hpp"
-#include "armap/sim/operator_trajectory.hpp"
-#include "armap/sim/people.hpp"
-#include "armap/sim/ray_caster.hpp"
-#include "armap/sim/scene.hpp"
+#include "armap/types/pose.hpp"
+#include "armap/sim/world/operator_trajectory.hpp"
+#include "armap/sim/world/people.hpp"
+#include "armap/sim/world/ray_caster.hpp"
+#include "armap/sim/world/scene.hpp"
 
 namespace {
 

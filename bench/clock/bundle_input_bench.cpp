@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <string>
 
-#include "armap/drivers/bundle_input/bundle_sensor_reader.hpp"
+#include "armap/bundle_input/bundle_sensor_reader.hpp"
 
 namespace {
 

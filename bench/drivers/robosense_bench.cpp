@@ -17,8 +17,8 @@
 #include <numbers>
 #include <vector>
 
-#include "armap/drivers/robosense/msop_decoder.hpp"
-#include "armap/drivers/robosense/rs16_stream.hpp"
+#include "armap/robosense/msop_decoder.hpp"
+#include "armap/robosense/rs16_stream.hpp"
 #include "armap/io/pcap_reader.hpp"
 #include "armap/io/udp_frame.hpp"
 #include "armap/test/counting_allocator.hpp"  // tests/support: counts operator new

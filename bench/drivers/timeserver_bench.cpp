@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "armap/drivers/timeserver/pps_offset_tst.hpp"
-#include "armap/drivers/timeserver/ts_codec.hpp"
-#include "armap/drivers/timeserver/unix_can_transport.hpp"
+#include "armap/timeserver/pps_offset_tst.hpp"
+#include "armap/timeserver/ts_codec.hpp"
+#include "armap/timeserver/unix_can_transport.hpp"
 
 namespace {
 

@@ -15,7 +15,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "armap/drivers/bundle_input/bundle_sensor_reader.hpp"
+#include "armap/bundle_input/bundle_sensor_reader.hpp"
 #include "armap/odometry/odometry_front_end.hpp"
 
 namespace {
@@ -42,7 +42,7 @@ const Recording& recording() {
       using Kind = armap::bundle_input::SensorEvent::Kind;
       if (e.kind == Kind::kScan) {
         if (first == 0) first = e.scan.stamp_tst_us;
-        if (static_cast<double>(e.scan.stamp_tst_us - first) * 1e-6 > g_seconds) break;
+        if (armap::tst_to_seconds(e.scan.stamp_tst_us - first) > g_seconds) break;
         r.points += e.scan.points.size();
         ++r.rotations;
         r.events.emplace_back(std::move(e.scan));

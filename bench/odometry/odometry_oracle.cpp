@@ -9,11 +9,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <numbers>
 #include <string>
 #include <vector>
 
 #include "armap/config/rig_config.hpp"
-#include "armap/drivers/bundle_input/bundle_sensor_reader.hpp"
+#include "armap/bundle_input/bundle_sensor_reader.hpp"
 #include "armap/eval/trajectory.hpp"
 #include "armap/features/feature_extractor.hpp"
 #include "armap/odometry/odometry_params.hpp"
@@ -197,7 +198,7 @@ int run(const Options& o) {
         lateral.add(e.dot(side));
         vertical.add(e.z());
         const Eigen::Vector3d r = armap::so3_log(T_ref.rotation().conjugate() * result.T_map_base.rotation());
-        yaw_deg.add(r.z() * 180.0 / M_PI);
+        yaw_deg.add(r.z() * 180.0 / std::numbers::pi);
         if (result.degenerate) along_degenerate.add(e.dot(dir));
       }
       degenerate += result.degenerate ? 1 : 0;

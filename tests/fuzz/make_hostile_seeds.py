@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Writes the hostile seeds of the reader and RS-16 fuzz targets from their committed seeds:
 what a power cut and a network leave (core/io/include/armap/io/dropped_tail.hpp,
-drivers/robosense/include/armap/drivers/robosense/msop_reorder.hpp). They run as regression
+drivers/robosense/include/armap/robosense/msop_reorder.hpp). They run as regression
 tests in every build like the rest of the corpus.
 
   - pcap_reader: a zero fill after the last record and after a cut one, a garbage tail, an

@@ -13,9 +13,9 @@
 #include <cstdint>
 #include <span>
 
-#include "armap/drivers/xsens/imu_sample_from_mtdata2.hpp"
-#include "armap/drivers/xsens/message_ids.hpp"
-#include "armap/drivers/xsens/mtdata2_parser.hpp"
+#include "armap/xsens/imu_sample_from_mtdata2.hpp"
+#include "armap/xsens/message_ids.hpp"
+#include "armap/xsens/mtdata2_parser.hpp"
 #include "armap/io/xbus_framer.hpp"
 #include "fuzz_check.hpp"
 

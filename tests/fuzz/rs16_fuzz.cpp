@@ -23,10 +23,10 @@
 #include <vector>
 
 #include "armap/config/rig_config.hpp"
-#include "armap/drivers/robosense/difop_packet.hpp"
-#include "armap/drivers/robosense/msop_decoder.hpp"
-#include "armap/drivers/robosense/rs16_calibration.hpp"
-#include "armap/drivers/robosense/rs16_stream.hpp"
+#include "armap/robosense/difop_packet.hpp"
+#include "armap/robosense/msop_decoder.hpp"
+#include "armap/robosense/rs16_calibration.hpp"
+#include "armap/robosense/rs16_stream.hpp"
 #include "fuzz_check.hpp"
 
 namespace {

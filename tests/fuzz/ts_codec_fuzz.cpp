@@ -17,8 +17,8 @@
 #include <string>
 #include <string_view>
 
-#include "armap/drivers/timeserver/can_log_frames.hpp"
-#include "armap/drivers/timeserver/ts_codec.hpp"
+#include "armap/timeserver/can_log_frames.hpp"
+#include "armap/timeserver/ts_codec.hpp"
 #include "armap/io/candump_line.hpp"
 #include "fuzz_check.hpp"
 

@@ -1,8 +1,6 @@
 # End-to-end tests of the command-line tools, run as a user would run them, one folder per tool
 # (tests/tools/<tool>/); common/ holds the policy every tool shares.
-armap_test(test_tools_sim_bundle SOURCES sim_bundle_test.cpp DEPS armap_bundle armap_test_support TIMEOUT 900 LABELS e2e)
-target_compile_definitions(test_tools_sim_bundle PRIVATE
-  ARMAP_SIM_EXE="$<TARGET_FILE:armap-sim>" ARMAP_BUNDLE_EXE="$<TARGET_FILE:armap-bundle>")
+# Tests that span several tools stay here.
 # The readers' tails, warnings and refusals as the tools print them (bundles from armap-sim).
 armap_test(test_tools_readers SOURCES readers_tools_test.cpp DEPS armap_bundle armap_test_support TIMEOUT 900 LABELS e2e)
 target_compile_definitions(test_tools_readers PRIVATE
@@ -29,6 +27,6 @@ function(armap_tool_test name)
   add_dependencies(${name} ${ARMAP_TOOL_TARGETS})
 endfunction()
 
-foreach(_armap_dir common armap-sim armap-bundle armap-decode armap-mti3-emulator armap-features install)
+foreach(_armap_dir common armap-sim armap-bundle armap-decode armap-mti3-emulator armap-features armap-eval install)
   add_subdirectory(${_armap_dir})
 endforeach()

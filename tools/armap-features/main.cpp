@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "armap/config/rig_config.hpp"
-#include "armap/drivers/bundle_input/lidar_datagram_router.hpp"
-#include "armap/drivers/bundle_input/lidar_recording.hpp"
-#include "armap/drivers/net/pcap_source.hpp"
+#include "armap/bundle_input/lidar_datagram_router.hpp"
+#include "armap/bundle_input/lidar_recording.hpp"
+#include "armap/net/pcap_source.hpp"
 #include "armap/features/feature_ablation.hpp"
 #include "armap/features/feature_extractor.hpp"
 #include "armap/features/feature_scoring.hpp"
@@ -72,16 +72,6 @@ struct Config {
   af::FeatureCounts totals;
 };
 
-void add_counts(af::FeatureCounts& a, const af::FeatureCounts& b) {
-  a.points += b.points;
-  a.edges += b.edges;
-  a.planars += b.planars;
-  a.outliers += b.outliers;
-  a.depth_discontinuities += b.depth_discontinuities;
-  a.occluded += b.occluded;
-  a.invalid += b.invalid;
-}
-
 ExitCode run(const Options& o) {
   const bool truth = o.truth;
   const double radius_m = o.radius_m;
@@ -133,7 +123,7 @@ ExitCode run(const Options& o) {
       ++scans;
       for (Config& c : configs) {
         c.extractor.extract(scan, features);
-        add_counts(c.totals, features.counts);
+        c.totals += features.counts;
         if (truth) af::score_scan_features(features, scan.stamp_tst_us, T_base_lidar[li], *poses, *surface, c.score);
       }
     }

@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "armap/drivers/xsens/emulator/mti3_emulator.hpp"
+#include "armap/xsens/emulator/mti3_emulator.hpp"
 #include "armap/tools/number_options.hpp"
 #include "armap/tools/tool_cli.hpp"
 

@@ -11,7 +11,7 @@
 #include <string>
 
 #include "armap/config/shipped_files.hpp"
-#include "armap/drivers/bundle_input/sensor_input.hpp"
+#include "armap/bundle_input/sensor_input.hpp"
 #include "armap/odometry/odometry_front_end.hpp"
 #include "armap/odometry/odometry_output.hpp"
 #include "armap/tools/number_options.hpp"

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "armap/config/shipped_files.hpp"
-#include "armap/sim/scan_simulation.hpp"
+#include "armap/sim/scan/scan_simulation.hpp"
 #include "armap/tools/json_output.hpp"
 #include "armap/tools/number_options.hpp"
 #include "armap/tools/progress.hpp"

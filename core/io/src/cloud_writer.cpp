@@ -1,6 +1,6 @@
 #include "cloud_writer.hpp"
 
-#include "armap/core/time.hpp"
+#include "armap/types/time.hpp"
 #include "armap/io/io_error.hpp"
 #include "text_format.hpp"
 

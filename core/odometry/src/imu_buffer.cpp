@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "armap/core/pose.hpp"
+#include "armap/types/pose.hpp"
 
 namespace armap::odometry {
 
@@ -69,7 +69,7 @@ Eigen::Quaterniond ImuBuffer::rotation_between(TstUs from_tst_us, TstUs to_tst_u
     if (i + 1 < samples_.size() && samples_[i + 1].tst_us < t1 && samples_[i + 1].tst_us > t) {
       piece_end = samples_[i + 1].tst_us;
     }
-    const double dt_s = static_cast<double>(piece_end - t) * 1e-6;
+    const double dt_s = tst_to_seconds(piece_end - t);
     const Eigen::Vector3d w = 0.5 * (rate_at(i, t) + rate_at(i, piece_end)) - gyro_bias;
     q = q * so3_exp(w * dt_s);
     t = piece_end;
@@ -82,7 +82,7 @@ Eigen::Quaterniond ImuBuffer::rotation_between(TstUs from_tst_us, TstUs to_tst_u
 Eigen::Vector3d ImuBuffer::mean_rate(TstUs from_tst_us, TstUs to_tst_us, const Eigen::Vector3d& gyro_bias) const {
   if (to_tst_us <= from_tst_us) return Eigen::Vector3d::Zero();
   const Eigen::Quaterniond q = rotation_between(from_tst_us, to_tst_us, gyro_bias);
-  return so3_log(q) / (static_cast<double>(to_tst_us - from_tst_us) * 1e-6);
+  return so3_log(q) / (tst_to_seconds(to_tst_us - from_tst_us));
 }
 
 bool ImuBuffer::mean_accel(TstUs span_us, Eigen::Vector3d& out) const {

@@ -11,7 +11,7 @@ constexpr double kGravity = 9.80665;
 
 int count_enabled_lidars(const config::RigConfig& rig, std::uint32_t mask) {
   int n = 0;
-  for (std::size_t i = 0; i < rig.lidars.size() && i < 32; ++i) n += (mask >> i) & 1u;
+  for (std::size_t i = 0; i < rig.lidars.size(); ++i) n += lidar_in_mask(mask, i) ? 1 : 0;
   return n;
 }
 
@@ -44,8 +44,8 @@ LidarOdometry::LidarOdometry(const config::RigConfig& rig, const OdometryParams&
       bias_(params.gyro_bias),
       filter_(params.motion),
       mount_(mount_params_for(rig, params)) {
-  for (std::size_t i = 0; i < rig_.lidars.size() && i < 32; ++i) {
-    if ((params_.lidar_mask >> i) & 1u) {
+  for (std::size_t i = 0; i < rig_.lidars.size(); ++i) {
+    if (lidar_in_mask(params_.lidar_mask, i)) {
       lead_lidar_ = static_cast<int>(i);
       break;
     }
@@ -115,14 +115,7 @@ void LidarOdometry::extract_features(const Sweep& sweep, OdometryResult& out) {
     // Features on the raw rotation in its lidar frame: neighbours on a ring are 55 µs apart, so
     // the sweep's motion does not change c1, c2 or the filters; only the chosen points are moved.
     extractor_.extract(sweep.scans[i], scan_features_[i]);
-    const auto& c = scan_features_[i].counts;
-    out.features.points += c.points;
-    out.features.edges += c.edges;
-    out.features.planars += c.planars;
-    out.features.outliers += c.outliers;
-    out.features.depth_discontinuities += c.depth_discontinuities;
-    out.features.occluded += c.occluded;
-    out.features.invalid += c.invalid;
+    out.features += scan_features_[i].counts;
   }
   notify(Stage::kFeatures);
 }
@@ -161,7 +154,7 @@ void LidarOdometry::calibrate_mount(const Sweep& sweep, OdometryResult& out) {
     other = s.lidar_id;
   }
   if (other >= 0) other_lidar_ = other;
-  const double elapsed_s = static_cast<double>(sweep.reference_tst_us - first_stamp_tst_us_) * 1e-6;
+  const double elapsed_s = tst_to_seconds(sweep.reference_tst_us - first_stamp_tst_us_);
   // A sweep the lead lidar registered with confidence (a missing IMU is no reason to doubt it).
   constexpr std::uint32_t kDoubtful = kFlagFirstSweep | kFlagJump | kFlagHighResidual | kFlagNotConverged |
                                       kFlagFewMatches | kFlagIncompleteScan;
@@ -304,7 +297,7 @@ void LidarOdometry::process(const Sweep& sweep, OdometryResult& out) {
   // Motion estimate for the next prior and de-skew.
   bool still = false;
   if (initialised_) {
-    const double dt_s = static_cast<double>(sweep.reference_tst_us - last_stamp_tst_us_) * 1e-6;
+    const double dt_s = tst_to_seconds(sweep.reference_tst_us - last_stamp_tst_us_);
     if (dt_s > 1e-3) {
       const Pose3d delta = last_T_map_base_.inverse() * out.T_map_base;
       rate_rad_s_ = so3_log(delta.rotation()) / dt_s;

@@ -58,7 +58,7 @@ void MotionFilter::initialise(const Pose3d& T_map_base, TstUs tst_us) {
 bool MotionFilter::predict(const ImuBuffer* imu, TstUs to_tst_us) {
   if (!initialised_ || to_tst_us <= tst_us_) return imu != nullptr && imu->covers(to_tst_us, to_tst_us);
   if (imu == nullptr || !imu->covers(tst_us_, to_tst_us)) {
-    step_constant(static_cast<double>(to_tst_us - tst_us_) * 1e-6);
+    step_constant(tst_to_seconds(to_tst_us - tst_us_));
     tst_us_ = to_tst_us;
     return false;
   }
@@ -70,7 +70,7 @@ bool MotionFilter::predict(const ImuBuffer* imu, TstUs to_tst_us) {
   while (t < to_tst_us) {
     const TstUs end = (next != samples.end() && next->tst_us < to_tst_us) ? next->tst_us : to_tst_us;
     const ImuValues mid = interpolate(samples, t + (end - t) / 2);
-    step_imu(mid.gyro, mid.accel, static_cast<double>(end - t) * 1e-6);
+    step_imu(mid.gyro, mid.accel, tst_to_seconds(end - t));
     t = end;
     if (next != samples.end() && next->tst_us <= t) ++next;
   }

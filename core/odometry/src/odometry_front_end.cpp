@@ -20,7 +20,7 @@ OdometryFrontEnd::OdometryFrontEnd(const config::RigConfig& rig, const OdometryP
 
 void OdometryFrontEnd::add_scan(Scan scan) {
   ++counters_.scans_in;
-  if (scan.lidar_id >= 32 || ((params_.lidar_mask >> scan.lidar_id) & 1u) == 0) {
+  if (!lidar_in_mask(params_.lidar_mask, scan.lidar_id)) {
     ++counters_.scans_masked;
     return;
   }

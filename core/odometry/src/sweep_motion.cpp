@@ -38,7 +38,7 @@ SweepMotion SweepMotion::constant(const Eigen::Vector3d& rate_ref_rad_s, TstUs b
   m.reference_tst_us_ = reference_tst_us;
   m.table_.resize(table_size(begin_tst_us, end_tst_us, kStepUs));
   for (std::size_t i = 0; i < m.table_.size(); ++i) {
-    const double dt_s = static_cast<double>(begin_tst_us + static_cast<TstUs>(i) * kStepUs - reference_tst_us) * 1e-6;
+    const double dt_s = tst_to_seconds(begin_tst_us + static_cast<TstUs>(i) * kStepUs - reference_tst_us);
     m.table_[i].rotation = so3_exp(rate_ref_rad_s * dt_s).toRotationMatrix().cast<float>();
   }
   m.fill_translation(velocity_ref_m_s);
@@ -47,7 +47,7 @@ SweepMotion SweepMotion::constant(const Eigen::Vector3d& rate_ref_rad_s, TstUs b
 
 void SweepMotion::fill_translation(const Eigen::Vector3d& velocity_ref_m_s) {
   for (std::size_t i = 0; i < table_.size(); ++i) {
-    const double dt_s = static_cast<double>(begin_tst_us_ + static_cast<TstUs>(i) * kStepUs - reference_tst_us_) * 1e-6;
+    const double dt_s = tst_to_seconds(begin_tst_us_ + static_cast<TstUs>(i) * kStepUs - reference_tst_us_);
     table_[i].translation = (velocity_ref_m_s * dt_s).cast<float>();
   }
 }

@@ -1,4 +1,4 @@
-#include "armap/core/capture_event.hpp"
+#include "armap/types/capture_event.hpp"
 
 namespace armap {
 

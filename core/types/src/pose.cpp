@@ -1,4 +1,4 @@
-#include "armap/core/pose.hpp"
+#include "armap/types/pose.hpp"
 
 #include <algorithm>
 #include <cmath>

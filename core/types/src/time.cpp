@@ -1,4 +1,4 @@
-#include "armap/core/time.hpp"
+#include "armap/types/time.hpp"
 
 #include <cmath>
 #include <cstdio>

@@ -1,4 +1,4 @@
-#include "armap/drivers/bundle_input/bundle_sensor_reader.hpp"
+#include "armap/bundle_input/bundle_sensor_reader.hpp"
 
 #include "lidar_input_helpers.hpp"
 
@@ -8,12 +8,12 @@
 #include <variant>
 
 #include "armap/bundle/bundle_layout.hpp"
-#include "armap/drivers/bundle_input/lidar_datagram_router.hpp"
-#include "armap/drivers/timeserver/can_log_frames.hpp"
-#include "armap/drivers/timeserver/ts_codec.hpp"
-#include "armap/drivers/xsens/imu_sample_from_mtdata2.hpp"
-#include "armap/drivers/xsens/message_ids.hpp"
-#include "armap/drivers/xsens/mtdata2_parser.hpp"
+#include "armap/bundle_input/lidar_datagram_router.hpp"
+#include "armap/timeserver/can_log_frames.hpp"
+#include "armap/timeserver/ts_codec.hpp"
+#include "armap/xsens/imu_sample_from_mtdata2.hpp"
+#include "armap/xsens/message_ids.hpp"
+#include "armap/xsens/mtdata2_parser.hpp"
 
 namespace armap::bundle_input {
 namespace {

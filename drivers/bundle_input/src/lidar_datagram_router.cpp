@@ -1,4 +1,4 @@
-#include "armap/drivers/bundle_input/lidar_datagram_router.hpp"
+#include "armap/bundle_input/lidar_datagram_router.hpp"
 
 #include <stdexcept>
 #include <string>

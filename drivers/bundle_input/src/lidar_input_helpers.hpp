@@ -7,9 +7,9 @@
 #include <filesystem>
 #include <string>
 
-#include "armap/drivers/bundle_input/bundle_sensor_reader.hpp"
-#include "armap/drivers/net/pcap_source.hpp"
-#include "armap/drivers/robosense/rs16_stream.hpp"
+#include "armap/bundle_input/bundle_sensor_reader.hpp"
+#include "armap/net/pcap_source.hpp"
+#include "armap/robosense/rs16_stream.hpp"
 
 namespace armap::bundle_input::detail {
 

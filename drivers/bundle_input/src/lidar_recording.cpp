@@ -1,4 +1,4 @@
-#include "armap/drivers/bundle_input/lidar_recording.hpp"
+#include "armap/bundle_input/lidar_recording.hpp"
 
 #include <filesystem>
 #include <numbers>

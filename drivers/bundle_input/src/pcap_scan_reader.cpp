@@ -1,4 +1,4 @@
-#include "armap/drivers/bundle_input/pcap_scan_reader.hpp"
+#include "armap/bundle_input/pcap_scan_reader.hpp"
 
 #include "lidar_input_helpers.hpp"
 

@@ -1,4 +1,4 @@
-#include "armap/drivers/bundle_input/pulse_tst_table.hpp"
+#include "armap/bundle_input/pulse_tst_table.hpp"
 
 #include <algorithm>
 #include <stdexcept>

@@ -1,9 +1,9 @@
-#include "armap/drivers/bundle_input/sensor_input.hpp"
+#include "armap/bundle_input/sensor_input.hpp"
 
 #include <filesystem>
 #include <stdexcept>
 
-#include "armap/drivers/bundle_input/lidar_recording.hpp"
+#include "armap/bundle_input/lidar_recording.hpp"
 
 namespace armap::bundle_input {
 

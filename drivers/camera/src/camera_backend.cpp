@@ -1,4 +1,4 @@
-#include "armap/drivers/camera/camera_backend.hpp"
+#include "armap/camera/camera_backend.hpp"
 
 namespace armap::camera {
 

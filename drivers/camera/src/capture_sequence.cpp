@@ -1,10 +1,10 @@
-#include "armap/drivers/camera/capture_sequence.hpp"
+#include "armap/camera/capture_sequence.hpp"
 
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 
-#include "armap/drivers/timeserver/ts_codec.hpp"
+#include "armap/timeserver/ts_codec.hpp"
 
 namespace armap::camera {
 namespace {

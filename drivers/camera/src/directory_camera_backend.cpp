@@ -1,4 +1,4 @@
-#include "armap/drivers/camera/directory_camera_backend.hpp"
+#include "armap/camera/directory_camera_backend.hpp"
 
 #include <cerrno>
 #include <cstring>

@@ -1,4 +1,4 @@
-#include "armap/drivers/camera/lens_image.hpp"
+#include "armap/camera/lens_image.hpp"
 
 namespace armap::camera {
 

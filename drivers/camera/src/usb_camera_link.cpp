@@ -1,4 +1,4 @@
-#include "armap/drivers/camera/usb_camera_link.hpp"
+#include "armap/camera/usb_camera_link.hpp"
 
 #include <libusb-1.0/libusb.h>
 

@@ -1,4 +1,4 @@
-#include "armap/drivers/camera/v4l2_camera_backend.hpp"
+#include "armap/camera/v4l2_camera_backend.hpp"
 
 #include <cctype>
 #include <chrono>

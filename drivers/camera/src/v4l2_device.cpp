@@ -1,4 +1,4 @@
-#include "armap/drivers/camera/v4l2_device.hpp"
+#include "armap/camera/v4l2_device.hpp"
 
 #include <fcntl.h>
 #include <linux/videodev2.h>

@@ -1,6 +1,6 @@
 #include <stdexcept>
 
-#include "armap/drivers/net/datagram.hpp"
+#include "armap/net/datagram.hpp"
 
 namespace armap::net {
 

@@ -1,4 +1,4 @@
-#include "armap/drivers/net/pcap_source.hpp"
+#include "armap/net/pcap_source.hpp"
 
 #include <algorithm>
 #include <cstring>

@@ -1,4 +1,4 @@
-#include "armap/drivers/net/receive_buffer.hpp"
+#include "armap/net/receive_buffer.hpp"
 
 #include <sys/socket.h>
 
@@ -8,7 +8,7 @@
 #include <cstring>
 #include <fstream>
 
-#include "armap/drivers/net/net_error.hpp"
+#include "armap/net/net_error.hpp"
 
 namespace armap::net {
 

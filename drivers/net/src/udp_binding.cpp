@@ -1,4 +1,4 @@
-#include "armap/drivers/net/udp_binding.hpp"
+#include "armap/net/udp_binding.hpp"
 
 namespace armap::net {
 

@@ -1,4 +1,4 @@
-#include "armap/drivers/net/udp_source.hpp"
+#include "armap/net/udp_source.hpp"
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
@@ -12,7 +12,7 @@
 #include <cstring>
 #include <ctime>
 
-#include "armap/drivers/net/net_error.hpp"
+#include "armap/net/net_error.hpp"
 
 namespace armap::net {
 

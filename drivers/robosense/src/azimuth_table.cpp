@@ -4,7 +4,7 @@
 #include <numbers>
 #include <vector>
 
-#include "armap/drivers/robosense/rs16_protocol.hpp"
+#include "armap/robosense/rs16_protocol.hpp"
 
 namespace armap::robosense::detail {
 

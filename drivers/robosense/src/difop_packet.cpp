@@ -1,11 +1,11 @@
-#include "armap/drivers/robosense/difop_packet.hpp"
+#include "armap/robosense/difop_packet.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 
-#include "armap/drivers/robosense/rs16_protocol.hpp"
-#include "armap/drivers/robosense/rs_timestamp.hpp"
+#include "armap/robosense/rs16_protocol.hpp"
+#include "armap/robosense/rs_timestamp.hpp"
 #include "armap/io/byte_order.hpp"
 
 namespace armap::robosense {

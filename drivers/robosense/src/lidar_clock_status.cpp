@@ -1,8 +1,8 @@
-#include "armap/drivers/robosense/lidar_clock_status.hpp"
+#include "armap/robosense/lidar_clock_status.hpp"
 
 #include <cstdio>
 
-#include "armap/drivers/robosense/rs16_protocol.hpp"
+#include "armap/robosense/rs16_protocol.hpp"
 
 namespace armap::robosense {
 

@@ -1,9 +1,9 @@
-#include "armap/drivers/robosense/msop_decoder.hpp"
+#include "armap/robosense/msop_decoder.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "armap/drivers/robosense/rs16_protocol.hpp"
+#include "armap/robosense/rs16_protocol.hpp"
 #include "azimuth_table.hpp"
 
 namespace armap::robosense {

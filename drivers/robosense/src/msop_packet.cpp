@@ -1,9 +1,9 @@
-#include "armap/drivers/robosense/msop_packet.hpp"
+#include "armap/robosense/msop_packet.hpp"
 
 #include <algorithm>
 
-#include "armap/drivers/robosense/rs16_protocol.hpp"
-#include "armap/drivers/robosense/rs_timestamp.hpp"
+#include "armap/robosense/rs16_protocol.hpp"
+#include "armap/robosense/rs_timestamp.hpp"
 #include "armap/io/byte_order.hpp"
 
 namespace armap::robosense {

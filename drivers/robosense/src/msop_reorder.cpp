@@ -1,8 +1,8 @@
-#include "armap/drivers/robosense/msop_reorder.hpp"
+#include "armap/robosense/msop_reorder.hpp"
 
 #include <cstring>
 
-#include "armap/drivers/robosense/sequence_tracker.hpp"
+#include "armap/robosense/sequence_tracker.hpp"
 
 namespace armap::robosense {
 

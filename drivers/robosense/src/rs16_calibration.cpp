@@ -1,4 +1,4 @@
-#include "armap/drivers/robosense/rs16_calibration.hpp"
+#include "armap/robosense/rs16_calibration.hpp"
 
 #include <numeric>
 

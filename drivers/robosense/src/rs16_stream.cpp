@@ -1,8 +1,8 @@
-#include "armap/drivers/robosense/rs16_stream.hpp"
+#include "armap/robosense/rs16_stream.hpp"
 
 #include <numeric>
 
-#include "armap/drivers/robosense/rs16_protocol.hpp"
+#include "armap/robosense/rs16_protocol.hpp"
 
 namespace armap::robosense {
 

@@ -1,4 +1,4 @@
-#include "armap/drivers/robosense/rs_timestamp.hpp"
+#include "armap/robosense/rs_timestamp.hpp"
 
 #include "armap/io/byte_order.hpp"
 

@@ -1,11 +1,11 @@
-#include "armap/drivers/robosense/scan_assembler.hpp"
+#include "armap/robosense/scan_assembler.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <utility>
 
-#include "armap/drivers/robosense/rs16_protocol.hpp"
+#include "armap/robosense/rs16_protocol.hpp"
 
 namespace armap::robosense {
 

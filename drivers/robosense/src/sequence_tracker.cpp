@@ -1,4 +1,4 @@
-#include "armap/drivers/robosense/sequence_tracker.hpp"
+#include "armap/robosense/sequence_tracker.hpp"
 
 #include <cmath>
 

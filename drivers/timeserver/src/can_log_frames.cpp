@@ -1,4 +1,4 @@
-#include "armap/drivers/timeserver/can_log_frames.hpp"
+#include "armap/timeserver/can_log_frames.hpp"
 
 #include <cstring>
 #include <stdexcept>

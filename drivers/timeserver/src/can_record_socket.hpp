@@ -12,7 +12,7 @@
 #include <span>
 #include <string>
 
-#include "armap/drivers/timeserver/can_transport.hpp"
+#include "armap/timeserver/can_transport.hpp"
 
 namespace armap::timeserver::detail {
 

@@ -1,4 +1,4 @@
-#include "armap/drivers/timeserver/pps_offset_tst.hpp"
+#include "armap/timeserver/pps_offset_tst.hpp"
 
 namespace armap::timeserver {
 namespace {

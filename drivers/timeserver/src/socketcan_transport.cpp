@@ -1,4 +1,4 @@
-#include "armap/drivers/timeserver/socketcan_transport.hpp"
+#include "armap/timeserver/socketcan_transport.hpp"
 
 #include <linux/can/error.h>
 #include <linux/can/raw.h>

@@ -1,4 +1,4 @@
-#include "armap/drivers/timeserver/ts_codec.hpp"
+#include "armap/timeserver/ts_codec.hpp"
 
 #include <cstdio>
 #include <limits>

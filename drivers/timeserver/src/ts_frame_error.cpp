@@ -1,4 +1,4 @@
-#include "armap/drivers/timeserver/ts_frame_error.hpp"
+#include "armap/timeserver/ts_frame_error.hpp"
 
 namespace armap::timeserver {
 

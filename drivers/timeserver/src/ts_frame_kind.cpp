@@ -1,4 +1,4 @@
-#include "armap/drivers/timeserver/ts_frame_kind.hpp"
+#include "armap/timeserver/ts_frame_kind.hpp"
 
 namespace armap::timeserver {
 

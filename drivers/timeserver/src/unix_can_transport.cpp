@@ -1,4 +1,4 @@
-#include "armap/drivers/timeserver/unix_can_transport.hpp"
+#include "armap/timeserver/unix_can_transport.hpp"
 
 #include <sys/socket.h>
 #include <sys/stat.h>

@@ -1,4 +1,4 @@
-#include "armap/drivers/xsens/data_id.hpp"
+#include "armap/xsens/data_id.hpp"
 
 namespace armap::xsens {
 

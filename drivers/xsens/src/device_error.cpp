@@ -1,4 +1,4 @@
-#include "armap/drivers/xsens/device_error.hpp"
+#include "armap/xsens/device_error.hpp"
 
 #include <cstdio>
 

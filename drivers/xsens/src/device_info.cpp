@@ -1,4 +1,4 @@
-#include "armap/drivers/xsens/device_info.hpp"
+#include "armap/xsens/device_info.hpp"
 
 #include "armap/io/byte_order.hpp"
 

@@ -1,4 +1,4 @@
-#include "armap/drivers/xsens/imu_sample_from_mtdata2.hpp"
+#include "armap/xsens/imu_sample_from_mtdata2.hpp"
 
 namespace armap::xsens {
 

@@ -1,4 +1,4 @@
-#include "armap/drivers/xsens/message_ids.hpp"
+#include "armap/xsens/message_ids.hpp"
 
 namespace armap::xsens::mid {
 

@@ -1,4 +1,4 @@
-#include "armap/drivers/xsens/mtdata2_parser.hpp"
+#include "armap/xsens/mtdata2_parser.hpp"
 
 #include <cmath>
 #include <cstdio>

@@ -1,4 +1,4 @@
-#include "armap/drivers/xsens/mti3_session.hpp"
+#include "armap/xsens/mti3_session.hpp"
 
 #include <poll.h>
 #include <time.h>

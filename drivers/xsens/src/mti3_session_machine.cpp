@@ -1,12 +1,12 @@
-#include "armap/drivers/xsens/mti3_session_machine.hpp"
+#include "armap/xsens/mti3_session_machine.hpp"
 
 #include <algorithm>
 #include <cstdio>
 
-#include "armap/drivers/xsens/device_error.hpp"
-#include "armap/drivers/xsens/imu_sample_from_mtdata2.hpp"
-#include "armap/drivers/xsens/message_ids.hpp"
-#include "armap/drivers/xsens/mtdata2_parser.hpp"
+#include "armap/xsens/device_error.hpp"
+#include "armap/xsens/imu_sample_from_mtdata2.hpp"
+#include "armap/xsens/message_ids.hpp"
+#include "armap/xsens/mtdata2_parser.hpp"
 #include "armap/io/xbus_message.hpp"
 
 namespace armap::xsens {

@@ -1,4 +1,4 @@
-#include "armap/drivers/xsens/output_configuration.hpp"
+#include "armap/xsens/output_configuration.hpp"
 
 #include <algorithm>
 

@@ -1,4 +1,4 @@
-#include "armap/drivers/xsens/serial_port.hpp"
+#include "armap/xsens/serial_port.hpp"
 
 #include <fcntl.h>
 #include <poll.h>

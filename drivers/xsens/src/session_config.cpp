@@ -1,4 +1,4 @@
-#include "armap/drivers/xsens/session_config.hpp"
+#include "armap/xsens/session_config.hpp"
 
 #include <stdexcept>
 

@@ -1,4 +1,4 @@
-#include "armap/drivers/xsens/session_events.hpp"
+#include "armap/xsens/session_events.hpp"
 
 namespace armap::xsens {
 

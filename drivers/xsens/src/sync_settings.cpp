@@ -1,4 +1,4 @@
-#include "armap/drivers/xsens/sync_settings.hpp"
+#include "armap/xsens/sync_settings.hpp"
 
 #include <stdexcept>
 

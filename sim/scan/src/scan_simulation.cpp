@@ -1,4 +1,4 @@
-#include "armap/sim/scan_simulation.hpp"
+#include "armap/sim/scan/scan_simulation.hpp"
 
 #include <algorithm>
 #include <array>
@@ -21,17 +21,17 @@
 #include "armap/io/tum.hpp"
 #include "armap/io/udp_frame.hpp"
 #include "armap/io/xbus_stream.hpp"
-#include "armap/sim/host_clock_model.hpp"
-#include "armap/sim/mti3_simulator.hpp"
-#include "armap/sim/operator_trajectory.hpp"
-#include "armap/sim/people.hpp"
-#include "armap/sim/random.hpp"
-#include "armap/sim/ray_caster.hpp"
-#include "armap/sim/rs16_simulator.hpp"
-#include "armap/sim/scene.hpp"
-#include "armap/sim/session_imu.hpp"
-#include "armap/sim/surface_sampler.hpp"
-#include "armap/sim/time_server_simulator.hpp"
+#include "armap/sim/sensors/host_clock_model.hpp"
+#include "armap/sim/sensors/mti3_simulator.hpp"
+#include "armap/sim/world/operator_trajectory.hpp"
+#include "armap/sim/world/people.hpp"
+#include "armap/sim/common/random.hpp"
+#include "armap/sim/world/ray_caster.hpp"
+#include "armap/sim/sensors/rs16_simulator.hpp"
+#include "armap/sim/world/scene.hpp"
+#include "armap/sim/scan/session_imu.hpp"
+#include "armap/sim/world/surface_sampler.hpp"
+#include "armap/sim/sensors/time_server_simulator.hpp"
 #include "true_rig.hpp"
 
 namespace armap::sim {

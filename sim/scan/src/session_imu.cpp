@@ -1,8 +1,8 @@
-#include "armap/sim/session_imu.hpp"
+#include "armap/sim/scan/session_imu.hpp"
 
 #include <numbers>
 
-#include "armap/sim/random.hpp"
+#include "armap/sim/common/random.hpp"
 
 namespace armap::sim {
 

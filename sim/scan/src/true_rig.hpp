@@ -3,7 +3,7 @@
 #pragma once
 
 #include "armap/config/rig_config.hpp"
-#include "armap/sim/random.hpp"
+#include "armap/sim/common/random.hpp"
 
 namespace armap::sim {
 

@@ -1,4 +1,4 @@
-#include "armap/sim/can_bit_timing.hpp"
+#include "armap/sim/sensors/can_bit_timing.hpp"
 
 #include <vector>
 

@@ -1,7 +1,7 @@
 // The $GPRMC sentence the time server sends to the lidars with each PPS (sensors.md §1.6, §4).
 #include <cstdio>
 
-#include "armap/sim/rs16_packet_encoder.hpp"
+#include "armap/sim/sensors/rs16_packet_encoder.hpp"
 
 namespace armap::sim {
 

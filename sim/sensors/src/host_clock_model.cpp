@@ -1,5 +1,5 @@
 // Host realtime clock vs TST and receive latencies (what the recorder's timestamps look like).
-#include "armap/sim/host_clock_model.hpp"
+#include "armap/sim/sensors/host_clock_model.hpp"
 
 #include <algorithm>
 #include <cmath>

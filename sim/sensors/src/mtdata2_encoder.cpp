@@ -1,8 +1,8 @@
 // MTData2 payload and Xbus framing (sensors.md §2.1, §2.4).
-#include "armap/sim/mtdata2_encoder.hpp"
+#include "armap/sim/sensors/mtdata2_encoder.hpp"
 
 #include "armap/io/byte_order.hpp"
-#include "armap/sim/mti3_simulator.hpp"
+#include "armap/sim/sensors/mti3_simulator.hpp"
 
 namespace armap::sim {
 namespace {

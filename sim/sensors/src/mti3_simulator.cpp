@@ -1,6 +1,6 @@
 // The MTi-3 in SendLatest mode (rig.md "IMU behaviour", sensors.md §2.4-2.5): internal samples
 // on the IMU's own clock, one MTData2 message per SYNC_IN pulse carrying the latest of them.
-#include "armap/sim/mti3_simulator.hpp"
+#include "armap/sim/sensors/mti3_simulator.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 
 #include <Eigen/Geometry>
 
-#include "armap/core/pose.hpp"
+#include "armap/types/pose.hpp"
 #include "mti3_clock.hpp"
 
 namespace armap::sim {

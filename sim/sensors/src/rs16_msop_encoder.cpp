@@ -3,7 +3,7 @@
 #include <cstring>
 
 #include "armap/io/byte_order.hpp"
-#include "armap/sim/rs16_packet_encoder.hpp"
+#include "armap/sim/sensors/rs16_packet_encoder.hpp"
 
 namespace armap::sim {
 namespace {

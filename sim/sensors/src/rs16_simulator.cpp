@@ -1,6 +1,6 @@
 // RS-16 simulation: per-laser firing times and rays, ranges and reflectivities, MSOP and DIFOP
 // packets in sending order (timing model in rs16_simulator.hpp, layouts in sensors.md §1.2-1.5).
-#include "armap/sim/rs16_simulator.hpp"
+#include "armap/sim/sensors/rs16_simulator.hpp"
 
 #include <algorithm>
 #include <cmath>

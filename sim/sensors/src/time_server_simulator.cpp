@@ -1,13 +1,13 @@
 // The time-server board's CAN traffic (rig.md "Time server on CAN"), with bus arbitration and
 // frame durations so that receive times are as a real bus would give them.
-#include "armap/sim/time_server_simulator.hpp"
+#include "armap/sim/sensors/time_server_simulator.hpp"
 
 #include <algorithm>
 #include <queue>
 #include <stdexcept>
 
 #include "armap/io/byte_order.hpp"
-#include "armap/sim/can_bit_timing.hpp"
+#include "armap/sim/sensors/can_bit_timing.hpp"
 
 namespace armap::sim {
 namespace {

@@ -8,7 +8,7 @@
 
 #include <Eigen/Core>
 
-#include "armap/sim/scene.hpp"
+#include "armap/sim/world/scene.hpp"
 
 namespace armap::sim {
 

@@ -1,11 +1,11 @@
-#include "armap/sim/operator_trajectory.hpp"
+#include "armap/sim/world/operator_trajectory.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 
-#include "armap/sim/random.hpp"
+#include "armap/sim/common/random.hpp"
 #include "corner_pace.hpp"
 #include "route_spline.hpp"
 #include "speed_profile.hpp"

@@ -1,4 +1,4 @@
-#include "armap/sim/people.hpp"
+#include "armap/sim/world/people.hpp"
 
 #include <algorithm>
 #include <cmath>

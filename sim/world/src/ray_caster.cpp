@@ -1,4 +1,4 @@
-#include "armap/sim/ray_caster.hpp"
+#include "armap/sim/world/ray_caster.hpp"
 
 #include <embree3/rtcore.h>
 

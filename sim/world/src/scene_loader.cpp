@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "armap/sim/scene.hpp"
+#include "armap/sim/world/scene.hpp"
 #include "mesh_builder.hpp"
 #include "route_spline.hpp"
 #include "yaml_fields.hpp"

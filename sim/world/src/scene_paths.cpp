@@ -3,7 +3,7 @@
 #include <string>
 
 #include "armap/config/shipped_files.hpp"
-#include "armap/sim/scene.hpp"
+#include "armap/sim/world/scene.hpp"
 
 #ifndef ARMAP_DEFAULT_SCENE_DIR
 #error "ARMAP_DEFAULT_SCENE_DIR must be defined by the build"

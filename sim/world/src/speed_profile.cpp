@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "armap/sim/random.hpp"
+#include "armap/sim/common/random.hpp"
 
 namespace armap::sim {
 namespace {

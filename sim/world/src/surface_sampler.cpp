@@ -1,4 +1,4 @@
-#include "armap/sim/surface_sampler.hpp"
+#include "armap/sim/world/surface_sampler.hpp"
 
 #include <algorithm>
 #include <cmath>

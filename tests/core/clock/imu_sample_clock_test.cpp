@@ -8,7 +8,7 @@
 #include <cmath>
 #include <limits>
 
-#include "armap/sim/random.hpp"
+#include "armap/sim/common/random.hpp"
 #include "mti3_truth.hpp"
 
 namespace armap::clock {

@@ -7,9 +7,9 @@
 #include <memory>
 #include <vector>
 
-#include "armap/sim/mti3_simulator.hpp"
-#include "armap/sim/operator_trajectory.hpp"
-#include "armap/sim/scene.hpp"
+#include "armap/sim/sensors/mti3_simulator.hpp"
+#include "armap/sim/world/operator_trajectory.hpp"
+#include "armap/sim/world/scene.hpp"
 
 namespace armap::clock::test {
 

@@ -5,8 +5,4 @@ armap_test(test_eval_umeyama_numpy SOURCES umeyama_numpy_test.cpp DEPS armap_eva
 armap_test(test_eval_ate SOURCES ate_test.cpp DEPS armap_eval)
 armap_test(test_eval_rpe SOURCES rpe_test.cpp DEPS armap_eval)
 armap_test(test_eval_trajectory_file SOURCES trajectory_file_test.cpp DEPS armap_eval armap_io armap_test_support)
-armap_test(test_eval_tool SOURCES eval_tool_test.cpp
-  DEPS armap_eval armap_io armap_test_support nlohmann_json::nlohmann_json LABELS e2e)
-target_compile_definitions(test_eval_tool PRIVATE ARMAP_EVAL_EXE="$<TARGET_FILE:armap-eval>")
-add_dependencies(test_eval_tool armap-eval)
 armap_test(test_eval_map_sharpness SOURCES map_sharpness_test.cpp DEPS armap_eval)

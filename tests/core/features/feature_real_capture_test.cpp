@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "armap/config/rig_config.hpp"
-#include "armap/drivers/net/pcap_source.hpp"
-#include "armap/drivers/robosense/rs16_stream.hpp"
+#include "armap/net/pcap_source.hpp"
+#include "armap/robosense/rs16_stream.hpp"
 #include "armap/features/feature_extractor.hpp"
 
 namespace armap::features {

@@ -11,7 +11,7 @@
 #include <random>
 #include <vector>
 
-#include "armap/core/scan.hpp"
+#include "armap/types/scan.hpp"
 
 namespace armap::features::test {
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <random>
 
-#include "armap/core/time.hpp"
+#include "armap/types/time.hpp"
 #include "armap/io/io_error.hpp"
 #include "armap/io/tum.hpp"
 #include "io_test_util.hpp"

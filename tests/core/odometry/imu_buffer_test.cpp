@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "armap/core/pose.hpp"
+#include "armap/types/pose.hpp"
 
 namespace armap::odometry {
 namespace {
@@ -26,7 +26,7 @@ TEST(ImuBuffer, ConstantRateIntegratesToTheExactRotation) {
   // Between sample instants and off them: the rotation is exp(w * dt) for any bracket.
   const TstUs from = 1'003'700, to = 1'517'300;
   const Eigen::Quaterniond q = imu.rotation_between(from, to, bias);
-  const Eigen::Quaterniond expected = so3_exp(w * (static_cast<double>(to - from) * 1e-6));
+  const Eigen::Quaterniond expected = so3_exp(w * (tst_to_seconds(to - from)));
   EXPECT_LT(rotation_angle_between(q, expected), 1e-9);
   // Backwards is the inverse.
   EXPECT_LT(rotation_angle_between(imu.rotation_between(to, from, bias), expected.conjugate()), 1e-9);

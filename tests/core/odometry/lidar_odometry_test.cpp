@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <numbers>
 
 #include <gtest/gtest.h>
 
@@ -62,18 +63,18 @@ struct Motion {
   double ramp(double t_s) const {
     const double s = t_s - start_s;
     if (s <= 0) return 0;
-    return s >= ramp_s ? 1.0 : 0.5 * (1.0 - std::cos(M_PI * s / ramp_s));
+    return s >= ramp_s ? 1.0 : 0.5 * (1.0 - std::cos(std::numbers::pi * s / ramp_s));
   }
   double ramp_integral(double t_s) const {
     const double s = std::clamp(t_s - start_s, 0.0, ramp_s);
-    const double in_ramp = 0.5 * (s - ramp_s / M_PI * std::sin(M_PI * s / ramp_s));
+    const double in_ramp = 0.5 * (s - ramp_s / std::numbers::pi * std::sin(std::numbers::pi * s / ramp_s));
     return in_ramp + std::max(0.0, t_s - start_s - ramp_s);
   }
   // d(ramp)/dt: the walk's acceleration along x is speed * ramp_rate.
   double ramp_rate(double t_s) const {
     const double s = t_s - start_s;
     if (s <= 0 || s >= ramp_s) return 0;
-    return 0.5 * M_PI / ramp_s * std::sin(M_PI * s / ramp_s);
+    return 0.5 * std::numbers::pi / ramp_s * std::sin(std::numbers::pi * s / ramp_s);
   }
   Pose3d at(double t_s) const {
     const double s = ramp_integral(t_s);
@@ -95,9 +96,9 @@ Scan rotation(const Motion& m, double t_s, const Pose3d& T_base_lidar = Pose3d::
   for (int col = 0; col < 1800; ++col) {
     const std::int32_t dt_ns = col * 55'555;
     const Pose3d T = m.at(t_s + dt_ns * 1e-9) * T_base_lidar;
-    const double az = col * 0.2 * M_PI / 180.0;
+    const double az = col * 0.2 * std::numbers::pi / 180.0;
     for (int laser = 0; laser < 16; ++laser) {
-      const double el = kElevDeg[laser] * M_PI / 180.0;
+      const double el = kElevDeg[laser] * std::numbers::pi / 180.0;
       const Eigen::Vector3d d_lidar(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
       const double range = cast(T.translation(), T.rotation() * d_lidar);
       if (!std::isfinite(range) || range > 100) continue;
@@ -159,7 +160,7 @@ OdomRun run(const Motion& m, double seconds, const OdometryParams& params, doubl
   while (front.poll(out)) r.results.push_back(out);
   // Compare motion relative to the first pose (the map frame starts there).
   if (r.results.empty()) return r;
-  const auto truth = [&](TstUs t) { return m.at(static_cast<double>(t - kT0) * 1e-6); };
+  const auto truth = [&](TstUs t) { return m.at(tst_to_seconds(t - kT0)); };
   const Pose3d est0 = r.results.front().T_map_base, true0 = truth(r.results.front().stamp_tst_us);
   for (const auto& res : r.results) {
     const Pose3d e = est0.inverse() * res.T_map_base, g = true0.inverse() * truth(res.stamp_tst_us);
@@ -181,9 +182,9 @@ TEST(LidarOdometry, FollowsAWalkingAndTurningLidarWithinTheBudget) {
   // Measured: 9.6 mm, 0.10 deg; what remains is the sparse 16-beam map (0.2 m planar spacing), not
   // the motion model: with rotation only the error is 0.9 mm.
   EXPECT_LT(r.max_translation_error_m, 0.02);
-  EXPECT_LT(r.max_rotation_error_rad, 0.29 * M_PI / 180.0);
+  EXPECT_LT(r.max_rotation_error_rad, 0.29 * std::numbers::pi / 180.0);
   std::printf("deskewed: max error %.2f mm, %.3f deg\n", r.max_translation_error_m * 1e3,
-              r.max_rotation_error_rad * 180.0 / M_PI);
+              r.max_rotation_error_rad * 180.0 / std::numbers::pi);
 }
 
 TEST(LidarOdometry, WithoutDeskewTheSameWalkTurnsWorse) {
@@ -195,7 +196,7 @@ TEST(LidarOdometry, WithoutDeskewTheSameWalkTurnsWorse) {
   // it, but the turn shows (measured 0.22 against 0.10 deg).
   EXPECT_GT(skewed.max_rotation_error_rad, 1.5 * deskewed.max_rotation_error_rad);
   std::printf("no de-skew: max error %.2f mm, %.3f deg\n", skewed.max_translation_error_m * 1e3,
-              skewed.max_rotation_error_rad * 180.0 / M_PI);
+              skewed.max_rotation_error_rad * 180.0 / std::numbers::pi);
 }
 
 TEST(LidarOdometry, RunsOnWithoutTheImuAndSaysSo) {
@@ -204,7 +205,7 @@ TEST(LidarOdometry, RunsOnWithoutTheImuAndSaysSo) {
   int without = 0;
   for (const auto& res : r.results) {
     const bool no_imu = (res.flags & kFlagNoImu) != 0;
-    const double t = static_cast<double>(res.stamp_tst_us - kT0) * 1e-6;
+    const double t = tst_to_seconds(res.stamp_tst_us - kT0);
     if (t > 0.95) {
       EXPECT_TRUE(no_imu) << t;  // after the stream ends (plus the sweep's own span)
     }
@@ -240,7 +241,7 @@ TEST(LidarOdometry, CalibratesTheTiltedLidarsMountWhileWalking) {
   rig.lidars.resize(2);
   rig.lidars[1] = rig.lidars[0];
   rig.lidars[1].id = "lidar_t";
-  rig.lidars[1].T_base_lidar = Pose3d::from_xyz_rpy({0.12, 0.0, -0.15}, 0.0, 25.0 * M_PI / 180.0, 0.0);
+  rig.lidars[1].T_base_lidar = Pose3d::from_xyz_rpy({0.12, 0.0, -0.15}, 0.0, 25.0 * std::numbers::pi / 180.0, 0.0);
   const Pose3d mount_error = Pose3d::from_xyz_rpy({0.005, -0.004, 0.004}, 0.003, -0.003, 0.0035);
   const Pose3d true_mount = mount_error * rig.lidars[1].T_base_lidar;
   Motion m;
@@ -273,9 +274,9 @@ TEST(LidarOdometry, CalibratesTheTiltedLidarsMountWhileWalking) {
   EXPECT_LT(so3_log(residual.rotation()).norm(), 0.1 * so3_log(mount_error.rotation()).norm());
   EXPECT_EQ(calibration.unobserved_directions, 0);
   std::printf("mount error %.2f mm / %.3f deg, calibrated after %.1f s: %.2f mm / %.4f deg\n",
-              mount_error.translation().norm() * 1e3, so3_log(mount_error.rotation()).norm() * 180 / M_PI,
+              mount_error.translation().norm() * 1e3, so3_log(mount_error.rotation()).norm() * 180 / std::numbers::pi,
               calibration.elapsed_s, residual.translation().norm() * 1e3,
-              so3_log(residual.rotation()).norm() * 180 / M_PI);
+              so3_log(residual.rotation()).norm() * 180 / std::numbers::pi);
 }
 
 TEST(LidarOdometry, SameInputSameOutput) {

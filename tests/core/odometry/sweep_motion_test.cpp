@@ -22,7 +22,7 @@ struct MovingSweep {
 
   MovingSweep() {
     for (int i = 0; i < 2000; ++i) {
-      const double a = 2 * M_PI * i / 2000.0;
+      const double a = 2 * std::numbers::pi * i / 2000.0;
       const Eigen::Vector3d p_ref(8 * std::cos(a), 5 * std::sin(a), 0.3 * std::sin(7 * a));
       const std::int32_t dt_ns = i * 50'000;  // 100 ms rotation
       const double t_rel_s = (static_cast<double>(stamp_us - reference_us) * 1e3 + dt_ns) * 1e-9;

@@ -8,7 +8,7 @@
 
 #include <Eigen/Core>
 
-#include "armap/core/pose.hpp"
+#include "armap/types/pose.hpp"
 
 namespace armap::registration::testing {
 

@@ -1,4 +1,4 @@
-#include "armap/core/scan.hpp"
+#include "armap/types/scan.hpp"
 
 #include <gtest/gtest.h>
 

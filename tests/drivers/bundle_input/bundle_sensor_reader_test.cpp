@@ -2,7 +2,7 @@
 // own: the test runs the MTi-3 model again with the session's configuration (sim::imu_config_for)
 // and checks it reproduces the bundle's SampleTimeFine values before comparing stamps with the
 // true sample instants.
-#include "armap/drivers/bundle_input/bundle_sensor_reader.hpp"
+#include "armap/bundle_input/bundle_sensor_reader.hpp"
 
 #include <gtest/gtest.h>
 
@@ -17,12 +17,12 @@
 #include "armap/bundle/bundle_layout.hpp"
 #include "armap/config/rig_config.hpp"
 #include "armap/config/shipped_files.hpp"
-#include "armap/sim/mti3_simulator.hpp"
-#include "armap/sim/operator_trajectory.hpp"
-#include "armap/sim/scan_simulation.hpp"
-#include "armap/sim/scene.hpp"
-#include "armap/sim/session_imu.hpp"
-#include "armap/sim/time_server_simulator.hpp"
+#include "armap/sim/sensors/mti3_simulator.hpp"
+#include "armap/sim/world/operator_trajectory.hpp"
+#include "armap/sim/scan/scan_simulation.hpp"
+#include "armap/sim/world/scene.hpp"
+#include "armap/sim/scan/session_imu.hpp"
+#include "armap/sim/sensors/time_server_simulator.hpp"
 #include "armap/test/scratch_dir.hpp"
 
 namespace armap::bundle_input {

@@ -3,7 +3,7 @@
 // it does not know, and MSOP datagrams out of order. It reads through, says what it dropped and
 // tolerated, and hands the reorder counters on.
 #include "armap/config/shipped_files.hpp"
-#include "armap/drivers/bundle_input/bundle_sensor_reader.hpp"
+#include "armap/bundle_input/bundle_sensor_reader.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,7 +13,7 @@
 #include "armap/bundle/bundle_layout.hpp"
 #include "armap/bundle/manifest.hpp"
 #include "armap/io/byte_order.hpp"
-#include "armap/sim/scan_simulation.hpp"
+#include "armap/sim/scan/scan_simulation.hpp"
 #include "armap/test/file_bytes.hpp"
 #include "armap/test/scratch_dir.hpp"
 #include "armap/test/sim_bundle.hpp"

@@ -1,7 +1,7 @@
 // The one packet path: datagrams from a net::PacketSource to the right lidar's Rs16Stream, live
 // (UdpSource on real loopback sockets, as the daemon will drive it) and from a recording
 // (PcapSource, matched by sender and port for a bundle, by port only for a foreign capture).
-#include "armap/drivers/bundle_input/lidar_datagram_router.hpp"
+#include "armap/bundle_input/lidar_datagram_router.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 #include "../net/loopback_sender.hpp"
 #include "../robosense/rs16_test_packets.hpp"
 #include "armap/config/rig_config.hpp"
-#include "armap/drivers/net/udp_source.hpp"
+#include "armap/net/udp_source.hpp"
 #include "armap/io/io_error.hpp"
 #include "armap/io/pcap_format.hpp"
 #include "armap/io/pcap_writer.hpp"

@@ -1,7 +1,7 @@
 // PcapScanReader against BundleSensorReader on a simulated bundle's lidar.pcap (same scans, bit for
 // bit, from the same packets), on hostile input, and on the real RS-16 capture of
 // ARMAP_SHARED_DATA/rs16-washing-house (skipped when that folder is absent).
-#include "armap/drivers/bundle_input/pcap_scan_reader.hpp"
+#include "armap/bundle_input/pcap_scan_reader.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,7 +13,7 @@
 #include "armap/config/rig_config.hpp"
 #include "armap/config/shipped_files.hpp"
 #include "armap/io/pcap_writer.hpp"
-#include "armap/sim/scan_simulation.hpp"
+#include "armap/sim/scan/scan_simulation.hpp"
 #include "armap/test/scratch_dir.hpp"
 
 namespace armap::bundle_input {

@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "armap/config/rig_config.hpp"
-#include "armap/drivers/bundle_input/pcap_scan_reader.hpp"
+#include "armap/bundle_input/pcap_scan_reader.hpp"
 #include "armap/eval/map_sharpness.hpp"
 #include "armap/odometry/odometry_front_end.hpp"
 #include "armap/odometry/odometry_output.hpp"

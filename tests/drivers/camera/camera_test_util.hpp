@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "armap/drivers/timeserver/ts_codec.hpp"
-#include "armap/drivers/timeserver/unix_can_transport.hpp"
+#include "armap/timeserver/ts_codec.hpp"
+#include "armap/timeserver/unix_can_transport.hpp"
 #include "armap/test/file_bytes.hpp"
 #include "armap/test/scratch_dir.hpp"
 

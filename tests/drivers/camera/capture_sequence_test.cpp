@@ -1,14 +1,14 @@
 // The capture sequence end to end on real sockets: the daemon's side on the UNIX CAN transport, a
 // fake time-server board on the other socket answering (or not) HOST_CAM_TRIGGER, the directory
 // backend serving the lens images of a scratch bundle. Monotonic time is driven by the test.
-#include "armap/drivers/camera/capture_sequence.hpp"
+#include "armap/camera/capture_sequence.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cstdlib>
 
 #include "armap/config/rig_config.hpp"
-#include "armap/drivers/camera/directory_camera_backend.hpp"
+#include "armap/camera/directory_camera_backend.hpp"
 #include "camera_test_util.hpp"
 
 namespace armap::camera {

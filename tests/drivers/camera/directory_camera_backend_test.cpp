@@ -1,5 +1,5 @@
 // The bundle-directory camera: JPEG and PNG lens files, and every way a lens image can be bad.
-#include "armap/drivers/camera/directory_camera_backend.hpp"
+#include "armap/camera/directory_camera_backend.hpp"
 
 #include <gtest/gtest.h>
 

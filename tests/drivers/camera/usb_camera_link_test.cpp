@@ -1,7 +1,7 @@
 // The camera's USB side through libusb. Skipped where libusb has no USB to look at (containers
 // without usbfs); where it has, absence of the rig's camera is reported by ids, and hot-plug
 // registration is exercised when libusb supports it.
-#include "armap/drivers/camera/usb_camera_link.hpp"
+#include "armap/camera/usb_camera_link.hpp"
 
 #include <gtest/gtest.h>
 

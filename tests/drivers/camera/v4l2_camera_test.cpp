@@ -12,7 +12,7 @@
 #include <filesystem>
 
 #include "armap/config/rig_config.hpp"
-#include "armap/drivers/camera/v4l2_camera_backend.hpp"
+#include "armap/camera/v4l2_camera_backend.hpp"
 
 namespace armap::camera {
 namespace {

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "armap/drivers/net/pcap_source.hpp"
-#include "armap/drivers/net/udp_source.hpp"
+#include "armap/net/pcap_source.hpp"
+#include "armap/net/udp_source.hpp"
 #include "armap/io/pcap_writer.hpp"
 #include "armap/test/counting_allocator.hpp"
 #include "loopback_sender.hpp"

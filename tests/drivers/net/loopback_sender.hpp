@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "armap/core/time.hpp"
+#include "armap/types/time.hpp"
 #include "armap/io/udp_frame.hpp"
 
 namespace armap::net::test {

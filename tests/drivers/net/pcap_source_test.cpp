@@ -1,6 +1,6 @@
 // PcapSource: the same datagrams as the live source from a pcap written of them, a simulated
 // bundle's lidar.pcap with the rig's bindings, the real RS-16 capture, and hostile files.
-#include "armap/drivers/net/pcap_source.hpp"
+#include "armap/net/pcap_source.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "armap/config/rig_config.hpp"
-#include "armap/drivers/net/udp_source.hpp"
+#include "armap/net/udp_source.hpp"
 #include "armap/io/io_error.hpp"
 #include "armap/io/pcap_reader.hpp"
 #include "armap/io/pcap_writer.hpp"

@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "armap/drivers/net/packet_source.hpp"
+#include "armap/net/packet_source.hpp"
 
 namespace armap::net::test {
 

@@ -1,6 +1,6 @@
 // lidar_bindings() against the rig file of the repository (firmware_config/rig.yaml, rig.md's
 // table): four bindings, MSOP before DIFOP per lidar, on host_ip or INADDR_ANY.
-#include "armap/drivers/net/udp_binding.hpp"
+#include "armap/net/udp_binding.hpp"
 
 #include <gtest/gtest.h>
 

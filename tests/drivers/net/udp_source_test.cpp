@@ -1,6 +1,6 @@
 // UdpSource on real sockets over loopback (127.0.0.1 only): bursts sent with sendmmsg, order,
 // kernel timestamps, several ports, truncation, receive-buffer sizing and the drop counter.
-#include "armap/drivers/net/udp_source.hpp"
+#include "armap/net/udp_source.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "armap/drivers/net/net_error.hpp"
+#include "armap/net/net_error.hpp"
 #include "loopback_sender.hpp"
 #include "received.hpp"
 

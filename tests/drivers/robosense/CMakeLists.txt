@@ -12,7 +12,6 @@ armap_test(robosense_allocation_test SOURCES rs16_allocation_test.cpp DEPS armap
 # Runs armap-sim (build it first; skipped when absent) and checks decoded points against its ground truth.
 armap_test(robosense_sim_ground_truth_test SOURCES rs16_sim_ground_truth_test.cpp DEPS armap_drivers_bundle_input TIMEOUT 600)
 # Runs tools/armap-decode (and armap-sim for a bundle); skipped when they are not built.
-armap_test(robosense_armap_decode_tool_test SOURCES armap_decode_tool_test.cpp DEPS armap_drivers_robosense armap_test_support TIMEOUT 600)
 # A simulated office bundle (sim/scan) decoded with swapped, duplicated and late MSOP datagrams.
 armap_test(robosense_msop_reorder_test SOURCES msop_reorder_test.cpp
   DEPS armap_drivers_robosense armap_sim_scan armap_bundle armap_test_support TIMEOUT 600)

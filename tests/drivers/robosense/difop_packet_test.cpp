@@ -1,5 +1,5 @@
 // DIFOP decoding: fields of the real unit's layout and every rejection path.
-#include "armap/drivers/robosense/difop_packet.hpp"
+#include "armap/robosense/difop_packet.hpp"
 
 #include <gtest/gtest.h>
 

@@ -8,7 +8,7 @@
 #include <cstring>
 #include <map>
 
-#include "armap/drivers/robosense/rs16_stream.hpp"
+#include "armap/robosense/rs16_stream.hpp"
 #include "pcap_payloads.hpp"
 
 namespace armap::robosense {

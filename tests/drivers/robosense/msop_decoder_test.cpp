@@ -1,7 +1,7 @@
 // MsopDecoder against an independent double-precision evaluation of sensors.md §1.3-1.4: geometry,
 // per-point time, azimuth interpolation (inside a block, last block, blind zone), dual return,
 // rings, range window, and hostile bytes.
-#include "armap/drivers/robosense/msop_decoder.hpp"
+#include "armap/robosense/msop_decoder.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,9 +1,9 @@
 // MSOP validation: every rejection path, and the header fields of a valid packet.
-#include "armap/drivers/robosense/msop_packet.hpp"
+#include "armap/robosense/msop_packet.hpp"
 
 #include <gtest/gtest.h>
 
-#include "armap/drivers/robosense/rs_timestamp.hpp"
+#include "armap/robosense/rs_timestamp.hpp"
 #include "rs16_test_packets.hpp"
 
 namespace armap::robosense {

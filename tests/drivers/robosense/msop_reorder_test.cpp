@@ -4,7 +4,7 @@
 // and with exactly the clean points where the window can put things right; a packet too late is
 // dropped and counted lost, never merged into a finished rotation.
 #include "armap/config/shipped_files.hpp"
-#include "armap/drivers/robosense/msop_reorder.hpp"
+#include "armap/robosense/msop_reorder.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,8 +13,8 @@
 
 #include "armap/bundle/bundle_layout.hpp"
 #include "armap/config/rig_config.hpp"
-#include "armap/drivers/robosense/rs16_stream.hpp"
-#include "armap/sim/scan_simulation.hpp"
+#include "armap/robosense/rs16_stream.hpp"
+#include "armap/sim/scan/scan_simulation.hpp"
 #include "armap/test/scratch_dir.hpp"
 #include "armap/test/sim_bundle.hpp"
 #include "pcap_payloads.hpp"

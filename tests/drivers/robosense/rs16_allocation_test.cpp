@@ -5,7 +5,7 @@
 
 #include <numbers>
 
-#include "armap/drivers/robosense/rs16_stream.hpp"
+#include "armap/robosense/rs16_stream.hpp"
 #include "armap/test/counting_allocator.hpp"
 #include "pcap_payloads.hpp"
 #include "rs16_test_packets.hpp"

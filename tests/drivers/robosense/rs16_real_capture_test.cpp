@@ -12,8 +12,8 @@
 #include <Eigen/Dense>
 
 #include "armap/config/rig_config.hpp"
-#include "armap/drivers/robosense/msop_packet.hpp"
-#include "armap/drivers/robosense/rs16_stream.hpp"
+#include "armap/robosense/msop_packet.hpp"
+#include "armap/robosense/rs16_stream.hpp"
 #include "pcap_payloads.hpp"
 
 namespace armap::robosense {

@@ -16,10 +16,10 @@
 #include <unistd.h>
 
 #include "armap/config/rig_config.hpp"
-#include "armap/drivers/bundle_input/lidar_datagram_router.hpp"
-#include "armap/drivers/bundle_input/lidar_recording.hpp"
-#include "armap/drivers/net/pcap_source.hpp"
-#include "armap/drivers/robosense/rs16_stream.hpp"
+#include "armap/bundle_input/lidar_datagram_router.hpp"
+#include "armap/bundle_input/lidar_recording.hpp"
+#include "armap/net/pcap_source.hpp"
+#include "armap/robosense/rs16_stream.hpp"
 #include "armap/io/ply.hpp"
 #include "armap/io/tum.hpp"
 

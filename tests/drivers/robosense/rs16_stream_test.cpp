@@ -1,6 +1,6 @@
 // Rs16Stream: waiting for DIFOP, the flagged nominal-angle fallback, clock state, loss from the
 // packet counter, DIFOP-driven return mode, and rejection counters.
-#include "armap/drivers/robosense/rs16_stream.hpp"
+#include "armap/robosense/rs16_stream.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,12 +1,12 @@
 // Scan assembly on synthetic packet streams from a virtual rotor (600 rpm: 40 per block, 75
 // packets per turn): cuts, stamps, completeness, loss attribution, breaks, buffer recycling.
-#include "armap/drivers/robosense/scan_assembler.hpp"
+#include "armap/robosense/scan_assembler.hpp"
 
 #include <gtest/gtest.h>
 
 #include <numbers>
 
-#include "armap/drivers/robosense/rs16_stream.hpp"
+#include "armap/robosense/rs16_stream.hpp"
 #include "rs16_test_packets.hpp"
 
 namespace armap::robosense {

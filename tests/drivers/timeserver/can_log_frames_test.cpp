@@ -1,7 +1,7 @@
 // can.log glue: frames received from a transport, written with core/io's candump writer, read back
 // with its reader, are the frames that were received (µs-floored host time), with the direction of
 // rig.md's table.
-#include "armap/drivers/timeserver/can_log_frames.hpp"
+#include "armap/timeserver/can_log_frames.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,11 +9,11 @@
 #include <stdexcept>
 #include <vector>
 
-#include "armap/drivers/timeserver/ts_codec.hpp"
-#include "armap/drivers/timeserver/unix_can_transport.hpp"
+#include "armap/timeserver/ts_codec.hpp"
+#include "armap/timeserver/unix_can_transport.hpp"
 #include "armap/io/candump_reader.hpp"
 #include "armap/io/candump_writer.hpp"
-#include "armap/sim/time_server_simulator.hpp"
+#include "armap/sim/sensors/time_server_simulator.hpp"
 #include "ts_test_util.hpp"
 
 namespace armap::timeserver {

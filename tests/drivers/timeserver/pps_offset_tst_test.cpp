@@ -1,15 +1,15 @@
 // "µs since the last PPS edge" -> TST: the late-frame edge case, lost PPS bridged by the pulse
 // sequence and by host time, sequence restarts and wraps, and a simulated bus with frame loss whose
 // true pulse and shutter times (the simulator's ground truth) every resolved TST must equal.
-#include "armap/drivers/timeserver/pps_offset_tst.hpp"
+#include "armap/timeserver/pps_offset_tst.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cstring>
 #include <random>
 
-#include "armap/drivers/timeserver/ts_codec.hpp"
-#include "armap/sim/time_server_simulator.hpp"
+#include "armap/timeserver/ts_codec.hpp"
+#include "armap/sim/sensors/time_server_simulator.hpp"
 
 namespace armap::timeserver {
 namespace {

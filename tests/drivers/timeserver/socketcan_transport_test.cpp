@@ -1,6 +1,6 @@
 // SocketCAN on a virtual bus (vcan0): two raw sockets, the rig-id receive filter, kernel stamps.
 // Skipped, saying what is missing, where the kernel has no CAN sockets or no vcan interface.
-#include "armap/drivers/timeserver/socketcan_transport.hpp"
+#include "armap/timeserver/socketcan_transport.hpp"
 
 #include <gtest/gtest.h>
 #include <net/if.h>
@@ -15,7 +15,7 @@
 #include <system_error>
 #include <vector>
 
-#include "armap/drivers/timeserver/ts_codec.hpp"
+#include "armap/timeserver/ts_codec.hpp"
 #include "ts_test_util.hpp"
 
 namespace armap::timeserver {

@@ -1,13 +1,13 @@
 // The time-server codec against rig.md's CAN table, byte by byte, both directions; every way a
 // frame can be wrong; random frames; and the simulator's bus (an independent encoder) decoded.
-#include "armap/drivers/timeserver/ts_codec.hpp"
+#include "armap/timeserver/ts_codec.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cstring>
 #include <random>
 
-#include "armap/sim/time_server_simulator.hpp"
+#include "armap/sim/sensors/time_server_simulator.hpp"
 #include "ts_test_util.hpp"
 
 namespace armap::timeserver {

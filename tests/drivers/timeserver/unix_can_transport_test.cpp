@@ -1,6 +1,6 @@
 // The UNIX-socket CAN transport for real: two sockets and two processes, loss-free ordering under
 // back-pressure, kernel receive stamps, datagrams of the wrong size rejected, addresses.
-#include "armap/drivers/timeserver/unix_can_transport.hpp"
+#include "armap/timeserver/unix_can_transport.hpp"
 
 #include <gtest/gtest.h>
 #include <poll.h>
@@ -16,7 +16,7 @@
 #include <system_error>
 #include <vector>
 
-#include "armap/drivers/timeserver/ts_codec.hpp"
+#include "armap/timeserver/ts_codec.hpp"
 #include "ts_test_util.hpp"
 
 namespace armap::timeserver {

@@ -7,8 +7,8 @@
 #include <fstream>
 #include <vector>
 
-#include "armap/drivers/xsens/imu_sample_from_mtdata2.hpp"
-#include "armap/drivers/xsens/mtdata2_parser.hpp"
+#include "armap/xsens/imu_sample_from_mtdata2.hpp"
+#include "armap/xsens/mtdata2_parser.hpp"
 #include "armap/io/xbus_framer.hpp"
 #include "armap/test/counting_allocator.hpp"
 

@@ -15,9 +15,9 @@
 #include <string>
 #include <vector>
 
-#include "armap/drivers/xsens/data_id.hpp"
-#include "armap/drivers/xsens/mtdata2_parser.hpp"
-#include "armap/drivers/xsens/output_configuration.hpp"
+#include "armap/xsens/data_id.hpp"
+#include "armap/xsens/mtdata2_parser.hpp"
+#include "armap/xsens/output_configuration.hpp"
 #include "armap/io/byte_order.hpp"
 #include "armap/io/xbus_framer.hpp"
 #include "golden_text.hpp"

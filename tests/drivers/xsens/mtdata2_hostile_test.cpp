@@ -7,7 +7,7 @@
 #include <random>
 #include <vector>
 
-#include "armap/drivers/xsens/mtdata2_parser.hpp"
+#include "armap/xsens/mtdata2_parser.hpp"
 
 namespace armap::xsens {
 namespace {

@@ -2,15 +2,15 @@
 // (acks, DeviceID, firmware, echoes, Error answers, WakeUp, silence) and the clock, and checks the
 // requests, retries, deadlines and backoff to the millisecond. The same session on a real
 // pseudo-terminal against the emulator is mti3_session_test.cpp.
-#include "armap/drivers/xsens/mti3_session_machine.hpp"
+#include "armap/xsens/mti3_session_machine.hpp"
 
 #include <gtest/gtest.h>
 
 #include <vector>
 
-#include "armap/drivers/xsens/emulator/mtdata2_writer.hpp"
-#include "armap/drivers/xsens/message_ids.hpp"
-#include "armap/drivers/xsens/status_word.hpp"
+#include "armap/xsens/emulator/mtdata2_writer.hpp"
+#include "armap/xsens/message_ids.hpp"
+#include "armap/xsens/status_word.hpp"
 #include "armap/io/byte_order.hpp"
 #include "armap/io/xbus_framer.hpp"
 #include "armap/io/xbus_message.hpp"

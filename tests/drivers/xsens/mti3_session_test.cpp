@@ -7,8 +7,8 @@
 #include <cmath>
 #include <fstream>
 
-#include "armap/drivers/xsens/emulator/mti3_emulator.hpp"
-#include "armap/drivers/xsens/message_ids.hpp"
+#include "armap/xsens/emulator/mti3_emulator.hpp"
+#include "armap/xsens/message_ids.hpp"
 #include "session_harness.hpp"
 
 namespace armap::xsens {

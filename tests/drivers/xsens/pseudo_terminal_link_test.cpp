@@ -2,7 +2,7 @@
 // at that path (a file, a folder, someone's link) is left alone: the emulator refuses to start.
 // Only a stale link to a pseudo-terminal (an emulator that did not exit cleanly) is replaced, and
 // only the emulator's own link is removed when it stops.
-#include "armap/drivers/xsens/emulator/pseudo_terminal.hpp"
+#include "armap/xsens/emulator/pseudo_terminal.hpp"
 
 #include <unistd.h>
 

@@ -6,8 +6,8 @@
 
 #include <fstream>
 
-#include "armap/drivers/xsens/emulator/pseudo_terminal.hpp"
-#include "armap/drivers/xsens/serial_port.hpp"
+#include "armap/xsens/emulator/pseudo_terminal.hpp"
+#include "armap/xsens/serial_port.hpp"
 #include "session_harness.hpp"
 
 namespace armap::xsens {

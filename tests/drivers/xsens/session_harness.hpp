@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "armap/config/rig_config.hpp"
-#include "armap/drivers/xsens/mti3_session.hpp"
+#include "armap/xsens/mti3_session.hpp"
 #include "armap/test/scratch_dir.hpp"
 
 namespace armap::xsens::testing {

@@ -7,10 +7,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "armap/sim/host_clock_model.hpp"
-#include "armap/sim/mti3_simulator.hpp"
-#include "armap/sim/rs16_simulator.hpp"
-#include "armap/sim/time_server_simulator.hpp"
+#include "armap/sim/sensors/host_clock_model.hpp"
+#include "armap/sim/sensors/mti3_simulator.hpp"
+#include "armap/sim/sensors/rs16_simulator.hpp"
+#include "armap/sim/sensors/time_server_simulator.hpp"
 #include "sim_world_fixture.hpp"
 
 namespace armap::sim {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <vector>
 
-#include "armap/sim/host_clock_model.hpp"
+#include "armap/sim/sensors/host_clock_model.hpp"
 
 namespace armap::sim {
 namespace {

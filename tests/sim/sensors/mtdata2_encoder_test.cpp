@@ -5,8 +5,8 @@
 #include <cmath>
 #include <map>
 
-#include "armap/sim/mtdata2_encoder.hpp"
-#include "armap/sim/mti3_simulator.hpp"
+#include "armap/sim/sensors/mtdata2_encoder.hpp"
+#include "armap/sim/sensors/mti3_simulator.hpp"
 #include "test_xbus.hpp"
 
 namespace armap::sim {

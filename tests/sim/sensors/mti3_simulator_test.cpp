@@ -7,8 +7,8 @@
 
 #include <Eigen/Geometry>
 
-#include "armap/sim/mti3_simulator.hpp"
-#include "armap/sim/time_server_simulator.hpp"
+#include "armap/sim/sensors/mti3_simulator.hpp"
+#include "armap/sim/sensors/time_server_simulator.hpp"
 #include "sim_world_fixture.hpp"
 #include "test_xbus.hpp"
 

@@ -10,7 +10,7 @@
 #include <numbers>
 #include <vector>
 
-#include "armap/sim/rs16_simulator.hpp"
+#include "armap/sim/sensors/rs16_simulator.hpp"
 #include "sim_world_fixture.hpp"
 #include "test_bytes.hpp"
 

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <string>
 
-#include "armap/core/time.hpp"
-#include "armap/sim/rs16_packet_encoder.hpp"
+#include "armap/types/time.hpp"
+#include "armap/sim/sensors/rs16_packet_encoder.hpp"
 #include "test_bytes.hpp"
 
 namespace armap::sim {

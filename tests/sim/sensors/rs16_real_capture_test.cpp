@@ -8,7 +8,7 @@
 #include <map>
 #include <set>
 
-#include "armap/sim/rs16_simulator.hpp"
+#include "armap/sim/sensors/rs16_simulator.hpp"
 #include "sim_world_fixture.hpp"
 #include "test_bytes.hpp"
 

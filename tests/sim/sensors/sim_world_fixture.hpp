@@ -7,12 +7,12 @@
 #include <numbers>
 #include <string>
 
-#include "armap/core/pose.hpp"
-#include "armap/sim/operator_trajectory.hpp"
-#include "armap/sim/people.hpp"
-#include "armap/sim/ray_caster.hpp"
-#include "armap/sim/rs16_simulator.hpp"
-#include "armap/sim/scene.hpp"
+#include "armap/types/pose.hpp"
+#include "armap/sim/world/operator_trajectory.hpp"
+#include "armap/sim/world/people.hpp"
+#include "armap/sim/world/ray_caster.hpp"
+#include "armap/sim/sensors/rs16_simulator.hpp"
+#include "armap/sim/world/scene.hpp"
 
 namespace armap::sim::test {
 

@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <map>
 
-#include "armap/sim/can_bit_timing.hpp"
-#include "armap/sim/time_server_simulator.hpp"
+#include "armap/sim/sensors/can_bit_timing.hpp"
+#include "armap/sim/sensors/time_server_simulator.hpp"
 #include "test_bytes.hpp"
 
 namespace armap::sim {

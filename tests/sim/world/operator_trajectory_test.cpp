@@ -6,9 +6,9 @@
 #include <numbers>
 #include <vector>
 
-#include "armap/core/pose.hpp"
-#include "armap/sim/operator_trajectory.hpp"
-#include "armap/sim/scene.hpp"
+#include "armap/types/pose.hpp"
+#include "armap/sim/world/operator_trajectory.hpp"
+#include "armap/sim/world/scene.hpp"
 
 namespace armap::sim {
 namespace {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "armap/sim/people.hpp"
+#include "armap/sim/world/people.hpp"
 
 namespace armap::sim {
 namespace {

@@ -9,9 +9,9 @@
 
 #include <Eigen/Geometry>
 
-#include "armap/sim/random.hpp"
-#include "armap/sim/ray_caster.hpp"
-#include "armap/sim/scene.hpp"
+#include "armap/sim/common/random.hpp"
+#include "armap/sim/world/ray_caster.hpp"
+#include "armap/sim/world/scene.hpp"
 #include "scene_test_util.hpp"
 
 namespace armap::sim {

@@ -8,10 +8,10 @@
 #include <limits>
 #include <numbers>
 
-#include "armap/sim/operator_trajectory.hpp"
-#include "armap/sim/people.hpp"
-#include "armap/sim/ray_caster.hpp"
-#include "armap/sim/scene.hpp"
+#include "armap/sim/world/operator_trajectory.hpp"
+#include "armap/sim/world/people.hpp"
+#include "armap/sim/world/ray_caster.hpp"
+#include "armap/sim/world/scene.hpp"
 
 namespace armap::sim {
 namespace {

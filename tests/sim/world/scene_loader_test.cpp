@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "armap/sim/scene.hpp"
+#include "armap/sim/world/scene.hpp"
 #include "scene_test_util.hpp"
 
 namespace armap::sim {

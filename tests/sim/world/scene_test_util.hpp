@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "armap/sim/scene.hpp"
+#include "armap/sim/world/scene.hpp"
 
 namespace armap::sim::test {
 

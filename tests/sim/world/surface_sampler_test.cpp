@@ -7,9 +7,9 @@
 #include <unordered_map>
 #include <vector>
 
-#include "armap/sim/random.hpp"
-#include "armap/sim/scene.hpp"
-#include "armap/sim/surface_sampler.hpp"
+#include "armap/sim/common/random.hpp"
+#include "armap/sim/world/scene.hpp"
+#include "armap/sim/world/surface_sampler.hpp"
 #include "scene_test_util.hpp"
 
 namespace armap::sim {

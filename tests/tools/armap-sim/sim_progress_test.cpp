@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "armap/sim/scan_simulation.hpp"
+#include "armap/sim/scan/scan_simulation.hpp"
 #include "armap/test/scratch_dir.hpp"
 
 namespace armap::sim {

@@ -12,7 +12,7 @@
 #include "armap/bundle/bundle_check.hpp"
 #include "armap/bundle/manifest.hpp"
 #include "armap/config/rig_config.hpp"
-#include "armap/core/time.hpp"
+#include "armap/types/time.hpp"
 #include "armap/io/dropped_tail.hpp"
 
 namespace armap::bundle::check {

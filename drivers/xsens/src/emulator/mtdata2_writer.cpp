@@ -1,4 +1,4 @@
-#include "armap/drivers/xsens/emulator/mtdata2_writer.hpp"
+#include "armap/xsens/emulator/mtdata2_writer.hpp"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "armap/drivers/xsens/emulator/mti3_emulator.hpp"
+#include "armap/xsens/emulator/mti3_emulator.hpp"
 
 #include <poll.h>
 #include <sys/eventfd.h>
@@ -9,10 +9,10 @@
 #include <numbers>
 #include <system_error>
 
-#include "armap/drivers/xsens/device_error.hpp"
-#include "armap/drivers/xsens/emulator/mtdata2_writer.hpp"
-#include "armap/drivers/xsens/message_ids.hpp"
-#include "armap/drivers/xsens/status_word.hpp"
+#include "armap/xsens/device_error.hpp"
+#include "armap/xsens/emulator/mtdata2_writer.hpp"
+#include "armap/xsens/message_ids.hpp"
+#include "armap/xsens/status_word.hpp"
 #include "armap/io/byte_order.hpp"
 #include "armap/io/xbus_message.hpp"
 

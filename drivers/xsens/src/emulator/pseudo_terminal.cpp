@@ -1,4 +1,4 @@
-#include "armap/drivers/xsens/emulator/pseudo_terminal.hpp"
+#include "armap/xsens/emulator/pseudo_terminal.hpp"
 
 #include <fcntl.h>
 #include <stdlib.h>

@@ -23,7 +23,7 @@
 #include "armap/bundle/imu_pulse_pairing.hpp"
 #include "armap/bundle/manifest.hpp"
 #include "armap/config/rig_config.hpp"
-#include "armap/core/capture_event.hpp"
+#include "armap/types/capture_event.hpp"
 #include "armap/io/candump_reader.hpp"
 #include "armap/io/candump_writer.hpp"
 #include "armap/io/pcap_reader.hpp"

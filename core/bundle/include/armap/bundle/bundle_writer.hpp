@@ -13,7 +13,7 @@
 
 #include "armap/bundle/append_file.hpp"
 #include "armap/bundle/manifest.hpp"
-#include "armap/core/capture_event.hpp"
+#include "armap/types/capture_event.hpp"
 #include "armap/io/candump_reader.hpp"
 #include "armap/io/candump_writer.hpp"
 #include "armap/io/pcap_writer.hpp"

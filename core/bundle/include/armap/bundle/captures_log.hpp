@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "armap/core/capture_event.hpp"
+#include "armap/types/capture_event.hpp"
 #include "armap/io/dropped_tail.hpp"
 
 namespace armap::bundle {

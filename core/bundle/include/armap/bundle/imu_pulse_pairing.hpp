@@ -17,7 +17,7 @@
 #include <optional>
 #include <string>
 
-#include "armap/core/time.hpp"
+#include "armap/types/time.hpp"
 #include "armap/io/candump_reader.hpp"
 #include "armap/io/candump_writer.hpp"
 

@@ -11,7 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "armap/core/time.hpp"
+#include "armap/types/time.hpp"
 
 namespace armap::bundle {
 

@@ -28,7 +28,7 @@
 #include <vector>
 
 #include "armap/clock/line_band_bounds.hpp"
-#include "armap/core/time.hpp"
+#include "armap/types/time.hpp"
 
 namespace armap::clock {
 

@@ -14,7 +14,7 @@
 #include <string_view>
 #include <vector>
 
-#include "armap/core/pose.hpp"
+#include "armap/types/pose.hpp"
 
 namespace armap::config {
 

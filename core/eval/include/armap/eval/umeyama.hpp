@@ -8,7 +8,7 @@
 
 #include <Eigen/Core>
 
-#include "armap/core/pose.hpp"
+#include "armap/types/pose.hpp"
 #include "armap/eval/trajectory.hpp"
 
 namespace armap::eval {

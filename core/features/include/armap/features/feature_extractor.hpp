@@ -28,7 +28,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "armap/core/scan.hpp"
+#include "armap/types/scan.hpp"
 #include "armap/features/feature_params.hpp"
 
 namespace armap::features {

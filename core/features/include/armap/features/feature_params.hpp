@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "armap/core/point.hpp"
+#include "armap/types/point.hpp"
 
 namespace armap::features {
 
@@ -68,6 +68,17 @@ const char* to_string(PointClass c);
 
 struct FeatureCounts {
   std::uint32_t points = 0, edges = 0, planars = 0, outliers = 0, depth_discontinuities = 0, occluded = 0, invalid = 0;
+
+  FeatureCounts& operator+=(const FeatureCounts& o) {
+    points += o.points;
+    edges += o.edges;
+    planars += o.planars;
+    outliers += o.outliers;
+    depth_discontinuities += o.depth_discontinuities;
+    occluded += o.occluded;
+    invalid += o.invalid;
+    return *this;
+  }
 };
 
 struct ScanFeatures {

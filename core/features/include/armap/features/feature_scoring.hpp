@@ -8,8 +8,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "armap/core/pose.hpp"
-#include "armap/core/time.hpp"
+#include "armap/types/pose.hpp"
+#include "armap/types/time.hpp"
 #include "armap/features/feature_params.hpp"
 #include "armap/features/surface_truth.hpp"
 #include "armap/io/tum.hpp"

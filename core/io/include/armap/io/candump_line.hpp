@@ -10,7 +10,7 @@
 #include <string>
 #include <string_view>
 
-#include "armap/core/time.hpp"
+#include "armap/types/time.hpp"
 
 namespace armap::io {
 

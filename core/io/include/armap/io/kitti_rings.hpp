@@ -18,7 +18,7 @@
 
 #include <cstdint>
 
-#include "armap/core/scan.hpp"
+#include "armap/types/scan.hpp"
 #include "armap/io/point_cloud.hpp"
 
 namespace armap::io {

@@ -25,7 +25,7 @@
 #include <string>
 #include <vector>
 
-#include "armap/core/time.hpp"
+#include "armap/types/time.hpp"
 #include "armap/io/dropped_tail.hpp"
 
 namespace armap::io {

@@ -7,7 +7,7 @@
 #include <span>
 #include <string>
 
-#include "armap/core/time.hpp"
+#include "armap/types/time.hpp"
 #include "armap/io/file_handle.hpp"
 #include "armap/io/pcap_format.hpp"
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "armap/core/pose.hpp"
+#include "armap/types/pose.hpp"
 #include "armap/io/file_handle.hpp"
 
 namespace armap::io {

@@ -15,8 +15,8 @@
 #include <cstdint>
 #include <unordered_map>
 
-#include "armap/core/pose.hpp"
-#include "armap/core/scan.hpp"
+#include "armap/types/pose.hpp"
+#include "armap/types/scan.hpp"
 #include "armap/io/point_cloud.hpp"
 
 namespace armap::odometry {

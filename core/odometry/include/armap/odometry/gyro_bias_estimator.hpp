@@ -15,7 +15,7 @@
 
 #include <Eigen/Core>
 
-#include "armap/core/imu_sample.hpp"
+#include "armap/types/imu_sample.hpp"
 
 namespace armap::odometry {
 

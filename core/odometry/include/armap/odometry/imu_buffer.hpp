@@ -13,8 +13,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "armap/core/imu_sample.hpp"
-#include "armap/core/time.hpp"
+#include "armap/types/imu_sample.hpp"
+#include "armap/types/time.hpp"
 
 namespace armap::odometry {
 
@@ -37,7 +37,6 @@ class ImuBuffer {
 
   bool empty() const { return samples_.empty(); }
   TstUs newest_tst_us() const { return samples_.empty() ? 0 : samples_.back().tst_us; }
-  TstUs oldest_tst_us() const { return samples_.empty() ? 0 : samples_.front().tst_us; }
   // True when samples bracket [from, to] with no gap above max_gap_us.
   bool covers(TstUs from_tst_us, TstUs to_tst_us) const;
 

@@ -16,7 +16,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "armap/core/pose.hpp"
+#include "armap/types/pose.hpp"
 #include "armap/registration/feature_map.hpp"
 #include "armap/registration/mount_registration.hpp"
 #include "armap/registration/scan_to_map.hpp"

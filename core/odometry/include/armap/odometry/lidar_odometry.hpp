@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "armap/config/rig_config.hpp"
-#include "armap/core/imu_sample.hpp"
+#include "armap/types/imu_sample.hpp"
 #include "armap/features/feature_extractor.hpp"
 #include "armap/odometry/gyro_bias_estimator.hpp"
 #include "armap/odometry/imu_buffer.hpp"
@@ -51,7 +51,6 @@ class LidarOdometry {
   void set_observer(StageObserver* observer) { observer_ = observer; }
   const registration::FeatureMap& map() const { return map_; }
   const ImuBufferCounters& imu_counters() const { return imu_.counters(); }
-  std::uint64_t gyro_bias_updates() const { return bias_.updates(); }
   const OdometryParams& params() const { return params_; }
   // The mount calibration's outcome, and the lidar mounts in use (calibrated or nominal).
   const MountCalibrationResult& mount_calibration() const { return mount_.result(); }

@@ -17,8 +17,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "armap/core/pose.hpp"
-#include "armap/core/time.hpp"
+#include "armap/types/pose.hpp"
+#include "armap/types/time.hpp"
 #include "armap/odometry/imu_buffer.hpp"
 
 namespace armap::odometry {

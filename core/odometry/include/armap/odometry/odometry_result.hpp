@@ -6,8 +6,8 @@
 
 #include <Eigen/Core>
 
-#include "armap/core/pose.hpp"
-#include "armap/core/scan.hpp"
+#include "armap/types/pose.hpp"
+#include "armap/types/scan.hpp"
 #include "armap/features/feature_params.hpp"
 #include "armap/registration/scan_to_map.hpp"
 

@@ -7,7 +7,7 @@
 
 #include <Eigen/Core>
 
-#include "armap/core/time.hpp"
+#include "armap/types/time.hpp"
 #include "armap/odometry/odometry_result.hpp"
 
 namespace armap::odometry {

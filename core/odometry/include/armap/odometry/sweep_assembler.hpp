@@ -15,7 +15,7 @@
 #include <deque>
 #include <vector>
 
-#include "armap/core/scan.hpp"
+#include "armap/types/scan.hpp"
 
 namespace armap::odometry {
 

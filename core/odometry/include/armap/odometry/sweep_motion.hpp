@@ -14,9 +14,9 @@
 
 #include <Eigen/Core>
 
-#include "armap/core/point.hpp"
-#include "armap/core/pose.hpp"
-#include "armap/core/time.hpp"
+#include "armap/types/point.hpp"
+#include "armap/types/pose.hpp"
+#include "armap/types/time.hpp"
 #include "armap/odometry/imu_buffer.hpp"
 
 namespace armap::odometry {
@@ -33,7 +33,6 @@ class SweepMotion {
   static SweepMotion constant(const Eigen::Vector3d& rate_ref_rad_s, TstUs begin_tst_us, TstUs end_tst_us,
                               TstUs reference_tst_us, const Eigen::Vector3d& velocity_ref_m_s);
 
-  TstUs reference_tst_us() const { return reference_tst_us_; }
   // Pose of base at time t (ns, absolute) in base at the reference time; clamped to the table.
   Pose3d at(std::int64_t t_ns) const;
 

@@ -7,7 +7,7 @@
 
 #include <Eigen/Core>
 
-#include "armap/core/feature_kind.hpp"
+#include "armap/types/feature_kind.hpp"
 #include "armap/registration/voxel_hash.hpp"
 
 namespace armap::registration {

@@ -13,7 +13,7 @@
 
 #include <Eigen/Core>
 
-#include "armap/core/feature_kind.hpp"
+#include "armap/types/feature_kind.hpp"
 #include "armap/registration/feature_map.hpp"
 
 namespace armap::registration {

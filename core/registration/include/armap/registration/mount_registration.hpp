@@ -18,7 +18,7 @@
 
 #include <Eigen/Core>
 
-#include "armap/core/pose.hpp"
+#include "armap/types/pose.hpp"
 #include "armap/registration/degeneracy.hpp"
 #include "armap/registration/feature_map.hpp"
 #include "armap/registration/scan_to_map.hpp"

@@ -15,8 +15,8 @@
 
 #include <Eigen/Core>
 
-#include "armap/core/feature_kind.hpp"
-#include "armap/core/pose.hpp"
+#include "armap/types/feature_kind.hpp"
+#include "armap/types/pose.hpp"
 #include "armap/registration/degeneracy.hpp"
 #include "armap/registration/feature_map.hpp"
 #include "armap/registration/feature_matcher.hpp"

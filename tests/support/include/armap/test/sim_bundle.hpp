@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "armap/sim/scan_simulation.hpp"
+#include "armap/sim/scan/scan_simulation.hpp"
 
 namespace armap::test {
 
