@@ -77,6 +77,7 @@ bool LidarMountCalibration::attempt(const registration::FeatureMap& lead_map,
   const auto even = registration::register_mount(lead_map, halves[1], full.correction, params, params_.max_iterations);
   result_.disagreement = odd.correction.inverse() * even.correction;
   result_.unobserved_directions = full.degenerate_directions;
+  result_.weakest_eigenvalue = full.eigenvalues(0);
   result_.planar_rms_m = full.planar_rms_m;
   const double dt = result_.disagreement.translation().norm();
   const double dr = so3_log(result_.disagreement.rotation()).norm();

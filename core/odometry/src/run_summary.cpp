@@ -36,7 +36,8 @@ std::string summary_json(const RunInfo& run, const OdometryTally& tally, const s
                             {"decided_after_s", run.mount.elapsed_s},
                             {"kept_sweeps", run.mount.kept_sweeps},
                             {"attempts", run.mount.attempts},
-                            {"unobserved_directions", run.mount.unobserved_directions}};
+                            {"unobserved_directions", run.mount.unobserved_directions},
+                            {"weakest_eigenvalue", run.mount.weakest_eigenvalue}};
   s["options"] = {{"lidar_mask", run.params.lidar_mask},
                   {"imu", run.params.use_imu},
                   {"deskew", run.params.deskew},

@@ -50,6 +50,7 @@ struct MountCalibrationResult {
   Pose3d correction;       // new T_base_lidar = correction * nominal T_base_lidar (base frame)
   Pose3d disagreement;     // between the two halves' corrections (the last attempt)
   int unobserved_directions = 0;  // held at the nominal mount
+  double weakest_eigenvalue = 0;  // of the last solve's normalised normal matrix (degeneracy.hpp)
   int kept_sweeps = 0;
   double elapsed_s = 0;    // lidar time from the first sweep to the decision
   int attempts = 0;
