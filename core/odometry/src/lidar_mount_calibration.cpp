@@ -1,5 +1,8 @@
 #include "armap/odometry/lidar_mount_calibration.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <numbers>
 #include <span>
 
 namespace armap::odometry {
@@ -43,6 +46,15 @@ bool LidarMountCalibration::add_sweep(double elapsed_s, bool tracked, const Pose
   const bool has_other = !other_edges_base.empty() || !other_planars_base.empty();
   if (tracked && has_other && sweeps_seen_++ % params_.keep_every_sweeps == 0) {
     kept_.push_back({T_map_base, other_edges_base, every_nth(other_planars_base, params_.keep_every_planar)});
+    const Eigen::Vector3d forward = T_map_base.rotation() * Eigen::Vector3d::UnitX();
+    const double yaw = std::atan2(forward.y(), forward.x());
+    if (kept_.size() == 1) {
+      heading_min_ = heading_max_ = last_heading_ = yaw;
+    } else {
+      last_heading_ += std::remainder(yaw - last_heading_, 2.0 * std::numbers::pi);
+      heading_min_ = std::min(heading_min_, last_heading_);
+      heading_max_ = std::max(heading_max_, last_heading_);
+    }
     result_.kept_sweeps = static_cast<int>(kept_.size());
   }
   const bool last = elapsed_s >= params_.give_up_s;
@@ -89,7 +101,8 @@ bool LidarMountCalibration::attempt(const registration::FeatureMap& lead_map,
   const bool agreed = dt <= slack * params_.agree_translation_m && dr <= slack * params_.agree_rotation_rad;
   // A direction the sweeps do not observe yet may become observable further on (the first turn, the
   // first door): wait for it until the deadline, then keep the nominal mount there.
-  if (plausible && agreed && (full.degenerate_directions == 0 || last)) {
+  const bool turned = heading_max_ - heading_min_ >= params_.min_heading_span_rad;
+  if (plausible && agreed && ((full.degenerate_directions == 0 && turned) || last)) {
     result_.correction = full.correction;
     finish(MountCalibrationState::kCalibrated);
     return true;

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <numbers>
 
 #include <nlohmann/json.hpp>
 
@@ -53,7 +54,7 @@ std::string sweep_json_line(std::uint64_t index, const OdometryResult& r) {
                        {"inlier_fraction", reg.inlier_fraction}, {"degenerate_directions", reg.degenerate_directions},
                        {"scan_sigma", {{"translation_m", reg.translation_sigma_m},
                                        {"translation_min_m", reg.translation_sigma_min_m},
-                                       {"rotation_deg", reg.rotation_sigma_rad * 180.0 / 3.141592653589793}}}};
+                                       {"rotation_deg", reg.rotation_sigma_rad * 180.0 / std::numbers::pi}}}};
   j["velocity_m_s"] = vec3(r.velocity_m_s);
   j["gyro_bias_rad_s"] = vec3(r.gyro_bias_rad_s);
   j["map"] = {{"edges", r.map_edges}, {"planars", r.map_planars}};

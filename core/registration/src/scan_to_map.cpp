@@ -59,14 +59,20 @@ Vector6d step_with_prior(const Matrix6d& H, const Vector6d& g, double sigma_m, c
 }
 
 // Largest marginal 1-sigma of the translation and rotation blocks of information^-1. An unconstrained
-// direction reads as kUnconstrained.
+// direction (numerically singular: a bare corridor's axis) reads as kUnconstrained, and only that
+// direction: the others keep their own sigma.
 void marginal_sigmas(const Matrix6d& information, double& translation_sigma_m, double& rotation_sigma_rad,
                      double& translation_sigma_min_m) {
   constexpr double kUnconstrained = 1e3;
   translation_sigma_m = rotation_sigma_rad = translation_sigma_min_m = kUnconstrained;
   const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(information);
-  if (eig.info() != Eigen::Success || !(eig.eigenvalues()(0) > 1e-12 * eig.eigenvalues()(5))) return;
-  const Matrix6d cov = eig.eigenvectors() * eig.eigenvalues().cwiseInverse().asDiagonal() * eig.eigenvectors().transpose();
+  if (eig.info() != Eigen::Success || !(eig.eigenvalues()(5) > 0.0)) return;
+  Vector6d variances;
+  for (int i = 0; i < 6; ++i) {
+    const double lambda = eig.eigenvalues()(i);
+    variances(i) = lambda > 1e-12 * eig.eigenvalues()(5) ? 1.0 / lambda : kUnconstrained * kUnconstrained;
+  }
+  const Matrix6d cov = eig.eigenvectors() * variances.asDiagonal() * eig.eigenvectors().transpose();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> rot(cov.topLeftCorner<3, 3>(), Eigen::EigenvaluesOnly);
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> trans(cov.bottomRightCorner<3, 3>(), Eigen::EigenvaluesOnly);
   rotation_sigma_rad = std::min(kUnconstrained, std::sqrt(std::max(0.0, rot.eigenvalues()(2))));

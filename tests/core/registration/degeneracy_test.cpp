@@ -72,6 +72,35 @@ TEST(Corridor, TranslationAlongTheAxisIsFlaggedAndKeepsThePrior) {
   EXPECT_LT(rotation_angle_between(r.T_map_base.rotation(), truth.rotation()) / kDeg, 0.05);
 }
 
+// With a motion prior (the odometry's filter) the scan and the prior are weighed: along the axis,
+// where the scan has almost no information, the answer is the prior's mean even when the initial
+// pose is elsewhere; across it the scan outweighs a loose prior; and the scan's own marginal sigma
+// along the axis says how little it knew there.
+TEST(Corridor, WithAPriorTheAxisFollowsThePriorAndTheRestFollowsTheScan) {
+  const testing::FeatureScene corridor_map = testing::make_corridor(80.0, 0.1, 0.0);
+  const testing::FeatureScene corridor_scan = testing::make_corridor(80.0, 0.1, 0.5);
+  FeatureMap map;
+  map.insert(FeatureKind::kPlanar, corridor_map.planars_map);
+  const Pose3d truth = Pose3d::from_xyz_rpy({2.0, 0.1, 1.3}, 0.01, 0.02, 0.05);
+  const testing::FeatureScene scan = testing::observe(corridor_scan, truth, 25.0, 0.0, 3, 1);
+  PosePrior prior;
+  prior.mean = Pose3d(truth.rotation(), truth.translation() + Eigen::Vector3d(0.04, 0.06, -0.05));
+  prior.information.diagonal() << 1 / (0.01 * 0.01), 1 / (0.01 * 0.01), 1 / (0.01 * 0.01),  // rad
+      1 / (0.02 * 0.02), 1 / (0.1 * 0.1), 1 / (0.1 * 0.1);                                   // m
+  const Pose3d initial(truth.rotation(), truth.translation() + Eigen::Vector3d(-0.2, 0.0, 0.0));
+  ScanToMapRegistration reg;
+  const RegistrationResult r = reg.align(map, scan.edges_map, scan.planars_map, initial, &prior);
+  EXPECT_TRUE(r.converged);
+  EXPECT_TRUE(r.degenerate);
+  // Along the axis: the prior's 4 cm error is kept (the scan cannot correct it), not the initial 20 cm.
+  EXPECT_NEAR(r.T_map_base.translation().x(), prior.mean.translation().x(), 3e-3);
+  // Across: the scan wins over the prior's 6 / 5 cm error.
+  EXPECT_NEAR(r.T_map_base.translation().y(), truth.translation().y(), 3e-3);
+  EXPECT_NEAR(r.T_map_base.translation().z(), truth.translation().z(), 3e-3);
+  // The scan alone knows the axis orders of magnitude worse than across it.
+  EXPECT_GT(r.translation_sigma_m, 20.0 * r.translation_sigma_min_m);
+}
+
 TEST(Corridor, AWellConstrainedRoomIsNotDegenerate) {
   FeatureMap map;
   const testing::FeatureScene room = testing::make_room_with_box(0.1, 0.0);

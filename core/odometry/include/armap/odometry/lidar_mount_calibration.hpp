@@ -30,6 +30,9 @@ struct MountCalibrationParams {
   int keep_every_sweeps = 3;     // one sweep in this many is kept
   int keep_every_planar = 4;     // and one planar feature in this many of it (edges: all)
   int min_kept_sweeps = 20;
+  // A walk that has not turned this much sees the mount's forward offset only through what faces
+  // it: wait for the turn (README: "Mount calibration") until give_up_s.
+  double min_heading_span_rad = 1.0;
   // The odd and even halves must agree this well (README: "Mount calibration").
   double agree_translation_m = 0.004;
   double agree_rotation_rad = 0.0009;  // 0.05 deg
@@ -80,6 +83,7 @@ class LidarMountCalibration {
   MountCalibrationParams params_;
   std::vector<registration::MountObservation> kept_;
   int sweeps_seen_ = 0;
+  double heading_min_ = 0, heading_max_ = 0, last_heading_ = 0;  // unwrapped yaw of the kept sweeps
   double next_attempt_s_ = 0;
   MountCalibrationResult result_;
 };
