@@ -26,6 +26,7 @@
 #include "armap/test/file_bytes.hpp"
 #include "armap/test/run_command.hpp"
 #include "armap/test/scratch_dir.hpp"
+#include "odom_run.hpp"
 
 namespace {
 
@@ -33,25 +34,15 @@ namespace fs = std::filesystem;
 using armap::test::CommandResult;
 using armap::test::run_command;
 
-fs::path work_dir() {
-  static const armap::test::ScratchDir dir("armap_odom_e2e");
-  return dir.root();
-}
+fs::path work_dir() { return armap::test::odom_work_dir(); }
 
 std::string source_dir() {
   const char* s = std::getenv("ARMAP_SOURCE_DIR");
   return s != nullptr ? s : ".";
 }
 
-// A bundle of `scene` (a name or a scene file); cached per test process by name.
 fs::path simulate(const std::string& name, const std::string& scene, int seed, double duration_s) {
-  const fs::path out = work_dir() / name;
-  if (fs::exists(out / "manifest.json")) return out;
-  const CommandResult r =
-      run_command(std::string(ARMAP_SIM_EXE) + " --scene " + scene + " --seed " + std::to_string(seed) +
-                  " --duration " + std::to_string(duration_s) + " --out " + out.string() + " --quiet --no-map");
-  EXPECT_EQ(r.exit_code, 0) << r.output;
-  return out;
+  return armap::test::simulate_bundle(name, scene, seed, duration_s);
 }
 
 fs::path clean_office() { return simulate("office", "office", 21, 40.0); }
@@ -63,39 +54,12 @@ fs::path copy_bundle(const fs::path& from, const std::string& name) {
   return to;
 }
 
-struct OdomRun {
-  CommandResult command;
-  fs::path out;
-  std::vector<nlohmann::json> sweeps;
-  nlohmann::json summary;
-  armap::eval::AteResult ate;
-};
+using armap::test::count_flag;
+using armap::test::count_health;
+using armap::test::OdomRun;
 
 OdomRun odom(const fs::path& bundle, const std::string& name, const std::string& options = "--no-scans") {
-  OdomRun r;
-  r.out = work_dir() / ("odom_" + name);
-  r.command = run_command(std::string(ARMAP_ODOM_EXE) + " " + bundle.string() + " -o " + r.out.string() + " --quiet " +
-                          options);
-  if (r.command.exit_code != 0) return r;
-  std::ifstream lines(r.out / "sweeps.jsonl");
-  for (std::string line; std::getline(lines, line);) r.sweeps.push_back(nlohmann::json::parse(line));
-  r.summary = nlohmann::json::parse(armap::test::read_text((r.out / "summary.json").string()));
-  const auto est = armap::eval::load_tum_trajectory((r.out / "trajectory.tum").string());
-  const auto ref = armap::eval::load_tum_trajectory((bundle / "ground_truth/trajectory.tum").string());
-  const auto pairs = armap::eval::associate(est, ref);
-  r.ate = armap::eval::compute_ate(pairs);
-  return r;
-}
-
-int count_flag(const OdomRun& r, const std::string& flag) {
-  int n = 0;
-  for (const auto& s : r.sweeps) n += s["flags"].get<std::string>().find(flag) != std::string::npos;
-  return n;
-}
-int count_health(const OdomRun& r, const std::string& health) {
-  int n = 0;
-  for (const auto& s : r.sweeps) n += s["health"] == health;
-  return n;
+  return armap::test::run_odom(bundle, name, options);
 }
 
 // Rewrites lidar.pcap keeping the frames `keep` accepts (UDP destination port, capture time).
