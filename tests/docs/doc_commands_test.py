@@ -56,6 +56,8 @@ COMMANDS = {
     "build/bench/drivers/timeserver_bench": ("bench", "{build}/bench/drivers/timeserver_bench"),
     "build/bench/drivers/net_bench": ("bench", "{build}/bench/drivers/net_bench"),
     "build/bench/odometry/odometry_bench": ("bench", "{build}/bench/odometry/odometry_bench"),
+    "build/bench/odometry/odometry_oracle --bundle DIR":
+        ("run", "{build}/bench/odometry/odometry_oracle --bundle {bundle} --seconds 2"),
     "build/bench/features/features_bench": ("bench", "{build}/bench/features/features_bench"),
     "build/bench/registration/registration_bench": ("bench", "{build}/bench/registration/registration_bench"),
     "build/bench/clock/clock_bench": ("bench", "{build}/bench/clock/clock_bench"),
