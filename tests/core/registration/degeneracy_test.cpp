@@ -42,16 +42,26 @@ TEST(SolveRemapped, BadInputGivesNoStep) {
   EXPECT_TRUE(s.delta.isZero());
 }
 
+// An 80 m corridor's planar map and a noise-free scan of it from `truth`, the grids offset by half a
+// spacing so no scan point lies on a map point.
+struct CorridorCase {
+  FeatureMap map;
+  Pose3d truth = Pose3d::from_xyz_rpy({2.0, 0.1, 1.3}, 0.01, 0.02, 0.05);
+  testing::FeatureScene scan;
+  CorridorCase() {
+    map.insert(FeatureKind::kPlanar, testing::make_corridor(80.0, 0.1, 0.0).planars_map);
+    scan = testing::observe(testing::make_corridor(80.0, 0.1, 0.5), truth, 25.0, 0.0, 3, 1);
+  }
+};
+
 // The corridor: two parallel walls, floor and ceiling, no end walls. Translation along the
 // corridor (map x) is unobservable: it must be flagged and stay at the prior, while the other five
 // directions converge to the truth.
 TEST(Corridor, TranslationAlongTheAxisIsFlaggedAndKeepsThePrior) {
-  const testing::FeatureScene corridor_map = testing::make_corridor(80.0, 0.1, 0.0);
-  const testing::FeatureScene corridor_scan = testing::make_corridor(80.0, 0.1, 0.5);
-  FeatureMap map;
-  map.insert(FeatureKind::kPlanar, corridor_map.planars_map);
-  const Pose3d truth = Pose3d::from_xyz_rpy({2.0, 0.1, 1.3}, 0.01, 0.02, 0.05);
-  const testing::FeatureScene scan = testing::observe(corridor_scan, truth, 25.0, 0.0, 3, 1);
+  const CorridorCase c;
+  const FeatureMap& map = c.map;
+  const Pose3d& truth = c.truth;
+  const testing::FeatureScene& scan = c.scan;
   const Pose3d prior(so3_exp(Eigen::Vector3d(1.0, -2.0, 3.0).normalized() * 3.0 * kDeg) * truth.rotation(),
                      truth.translation() + Eigen::Vector3d(0.25, -0.1, 0.08));
   ScanToMapRegistration reg;
@@ -77,12 +87,10 @@ TEST(Corridor, TranslationAlongTheAxisIsFlaggedAndKeepsThePrior) {
 // pose is elsewhere; across it the scan outweighs a loose prior; and the scan's own marginal sigma
 // along the axis says how little it knew there.
 TEST(Corridor, WithAPriorTheAxisFollowsThePriorAndTheRestFollowsTheScan) {
-  const testing::FeatureScene corridor_map = testing::make_corridor(80.0, 0.1, 0.0);
-  const testing::FeatureScene corridor_scan = testing::make_corridor(80.0, 0.1, 0.5);
-  FeatureMap map;
-  map.insert(FeatureKind::kPlanar, corridor_map.planars_map);
-  const Pose3d truth = Pose3d::from_xyz_rpy({2.0, 0.1, 1.3}, 0.01, 0.02, 0.05);
-  const testing::FeatureScene scan = testing::observe(corridor_scan, truth, 25.0, 0.0, 3, 1);
+  const CorridorCase c;
+  const FeatureMap& map = c.map;
+  const Pose3d& truth = c.truth;
+  const testing::FeatureScene& scan = c.scan;
   PosePrior prior;
   prior.mean = Pose3d(truth.rotation(), truth.translation() + Eigen::Vector3d(0.04, 0.06, -0.05));
   prior.information.diagonal() << 1 / (0.01 * 0.01), 1 / (0.01 * 0.01), 1 / (0.01 * 0.01),  // rad
