@@ -1,11 +1,13 @@
 #include "armap/registration/mount_registration.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 
 #include "armap/registration/feature_matcher.hpp"
 #include "armap/registration/robust_kernel.hpp"
+#include "gauss_newton_rows.hpp"
 
 namespace armap::registration {
 namespace {
@@ -56,16 +58,14 @@ MountRegistrationResult register_mount(const FeatureMap& map, std::span<const Mo
 
   Pose3d C = initial;
   bool search_now = true;
-  double moved_m = 0.0;
+  detail::SearchSchedule schedule(params);
   for (int it = 0; it < max_iterations; ++it) {
     if (search_now) {
       search(C);
       search_now = false;
-      moved_m = 0.0;
+      schedule.searched();
     }
-    Matrix6d H = Matrix6d::Zero();
-    Vector6d g = Vector6d::Zero();
-    double weight_sum = 0.0;
+    detail::NormalEquations eq;
     double planar_sq = 0.0;
     int planar_inliers = 0;
     const Eigen::Matrix3d R_C = C.rotation_matrix();
@@ -74,23 +74,14 @@ MountRegistrationResult register_mount(const FeatureMap& map, std::span<const Mo
       const Eigen::Vector3d q = features_of(o, m.kind)[static_cast<std::size_t>(m.index)].cast<double>();
       const Eigen::Vector3d a = R_C * q;  // about the base origin
       const Eigen::Vector3d p = o.T_map_base * (a + C.translation());
-      const Eigen::Vector3d d = p - m.target.point;
       const Eigen::Matrix3d R_i_T = o.T_map_base.rotation_matrix().transpose();
-      double r[2] = {0.0, 0.0};
-      double dist_sq = 0.0;
-      for (int k = 0; k < m.target.axis_count; ++k) {
-        r[k] = m.target.axes[static_cast<std::size_t>(k)].dot(d);
-        dist_sq += r[k] * r[k];
-      }
+      std::array<double, 2> r;
+      const double dist_sq = detail::residual_rows(m.target, p - m.target.point, r);
       const double w = robust_weight(params.kernel, std::sqrt(dist_sq), params.robust_scale_m);
-      weight_sum += w;
+      eq.weight_sum += w;
+      // The residual axes in base: the correction perturbs the mount there.
       for (int k = 0; k < m.target.axis_count; ++k) {
-        const Eigen::Vector3d axis_base = R_i_T * m.target.axes[static_cast<std::size_t>(k)];
-        Vector6d J;
-        J.head<3>() = a.cross(axis_base);
-        J.tail<3>() = axis_base;
-        H.noalias() += (w * J) * J.transpose();
-        g.noalias() += (w * r[k]) * J;
+        eq.add_row(a, R_i_T * m.target.axes[static_cast<std::size_t>(k)], r[static_cast<std::size_t>(k)], w);
       }
       if (m.kind == FeatureKind::kPlanar && std::sqrt(dist_sq) <= inlier_m) {
         planar_sq += dist_sq;
@@ -102,23 +93,19 @@ MountRegistrationResult register_mount(const FeatureMap& map, std::span<const Mo
     result.planar_rms_m = planar_inliers > 0 ? std::sqrt(planar_sq / planar_inliers) : 0.0;
     if (result.matches < params.min_matches) return result;
     const RemappedStep step =
-        solve_remapped(H, g, weight_sum, params.degeneracy_lever_arm_m, params.degeneracy_eigenvalue);
+        solve_remapped(eq.H, eq.g, eq.weight_sum, params.degeneracy_lever_arm_m, params.degeneracy_eigenvalue);
     result.eigenvalues = step.eigenvalues;
     result.degenerate_directions = step.degenerate_directions;
     const Eigen::Vector3d dtheta = step.delta.head<3>();
     const Eigen::Vector3d dt = step.delta.tail<3>();
     C = Pose3d(so3_exp(dtheta) * C.rotation(), C.translation() + dt);
     result.correction = C;
-    moved_m += dt.norm() + dtheta.norm() * max_range_m;
-    if (dtheta.norm() < params.converged_rotation_rad && dt.norm() < params.converged_translation_m) {
-      if (moved_m <= params.search_displacement_m) {
-        result.converged = true;
-        break;
-      }
-      search_now = true;
-    } else if (moved_m > params.search_displacement_m) {
-      search_now = true;
+    const auto next = schedule.after_step(dtheta, dt, max_range_m);
+    if (next == detail::SearchSchedule::Next::kConverged) {
+      result.converged = true;
+      break;
     }
+    search_now = next == detail::SearchSchedule::Next::kSearch;
   }
   return result;
 }

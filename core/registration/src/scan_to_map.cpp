@@ -1,30 +1,17 @@
 #include "armap/registration/scan_to_map.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
+#include "gauss_newton_rows.hpp"
+
 namespace armap::registration {
 namespace {
-
-struct Accumulator {
-  Matrix6d H = Matrix6d::Zero();
-  Vector6d g = Vector6d::Zero();
-  double weight_sum = 0.0;
-  int matches = 0;
-
-  // One scalar residual row: r = axis . (p - c), J = [(a x axis)^T, axis^T] with a = R p_base.
-  void add_row(const Eigen::Vector3d& a, const Eigen::Vector3d& axis, double r, double w) {
-    Vector6d J;
-    J.head<3>() = a.cross(axis);
-    J.tail<3>() = axis;
-    H.noalias() += (w * J) * J.transpose();
-    g.noalias() += (w * r) * J;
-  }
-};
 
 struct ResidualStats {
   double sum_sq = 0.0;
@@ -109,11 +96,8 @@ void ScanToMapRegistration::search(const FeatureMap& map,
 RegistrationResult ScanToMapRegistration::align(const FeatureMap& map, std::span<const Eigen::Vector3f> edges_base,
                                                 std::span<const Eigen::Vector3f> planars_base,
                                                 const Pose3d& initial_T_map_base, const PosePrior* prior) {
-  if (!initial_T_map_base.translation().allFinite() || !initial_T_map_base.rotation().coeffs().allFinite()) {
-    throw std::invalid_argument("ScanToMapRegistration: initial pose not finite");
-  }
-  if (prior != nullptr && (!prior->mean.translation().allFinite() || !prior->mean.rotation().coeffs().allFinite() ||
-                           !prior->information.allFinite())) {
+  if (!pose_finite(initial_T_map_base)) throw std::invalid_argument("ScanToMapRegistration: initial pose not finite");
+  if (prior != nullptr && (!pose_finite(prior->mean) || !prior->information.allFinite())) {
     throw std::invalid_argument("ScanToMapRegistration: prior not finite");
   }
   PerFeatureKind<std::span<const Eigen::Vector3f>> features;
@@ -132,33 +116,29 @@ RegistrationResult ScanToMapRegistration::align(const FeatureMap& map, std::span
   const double inlier_m = params_.inlier_scales * params_.robust_scale_m;
   Pose3d pose = initial_T_map_base;
   bool search_now = true;
-  double moved_m = 0.0;  // bound on how far any matched feature moved since the last search
+  detail::SearchSchedule schedule(params_);
   for (int it = 0; it < params_.max_iterations; ++it) {
     if (search_now) {
       search(map, features, pose);
       ++result.correspondence_searches;
       search_now = false;
-      moved_m = 0.0;
+      schedule.searched();
     }
     const Eigen::Matrix3d R = pose.rotation_matrix();
     const Eigen::Vector3d& t = pose.translation();
-    Accumulator acc;
+    detail::NormalEquations acc;
     PerFeatureKind<ResidualStats> stats;
     PerFeatureKind<int> matched;
     for (const Match& m : matches_) {
       const Eigen::Vector3d a = R * features[m.kind][static_cast<std::size_t>(m.index)].cast<double>();
-      const Eigen::Vector3d d = a + t - m.target.point;
-      double r[2] = {0.0, 0.0};
-      double dist_sq = 0.0;
-      for (int k = 0; k < m.target.axis_count; ++k) {
-        r[k] = m.target.axes[static_cast<std::size_t>(k)].dot(d);
-        dist_sq += r[k] * r[k];
-      }
+      std::array<double, 2> r;
+      const double dist_sq = detail::residual_rows(m.target, a + t - m.target.point, r);
       const double dist = std::sqrt(dist_sq);
       const double w = robust_weight(params_.kernel, dist, params_.robust_scale_m);
-      for (int k = 0; k < m.target.axis_count; ++k) acc.add_row(a, m.target.axes[static_cast<std::size_t>(k)], r[k], w);
+      for (int k = 0; k < m.target.axis_count; ++k) {
+        acc.add_row(a, m.target.axes[static_cast<std::size_t>(k)], r[static_cast<std::size_t>(k)], w);
+      }
       acc.weight_sum += w;
-      ++acc.matches;
       ++matched[m.kind];
       if (dist <= inlier_m) {
         stats[m.kind].sum_sq += dist_sq;
@@ -174,7 +154,7 @@ RegistrationResult ScanToMapRegistration::align(const FeatureMap& map, std::span
     result.inlier_fraction =
         static_cast<double>(stats[FeatureKind::kEdge].inliers + stats[FeatureKind::kPlanar].inliers) / finite_features;
     result.information = acc.H;
-    if (acc.matches < params_.min_matches) {
+    if (static_cast<int>(matches_.size()) < params_.min_matches) {
       // Too little to stand on: keep the initial pose rather than follow a handful of residuals.
       result.T_map_base = initial_T_map_base;
       result.converged = false;
@@ -198,18 +178,12 @@ RegistrationResult ScanToMapRegistration::align(const FeatureMap& map, std::span
     const Eigen::Vector3d dt = delta.tail<3>();
     pose = Pose3d(so3_exp(dtheta) * pose.rotation(), pose.translation() + dt);
     result.T_map_base = pose;
-    moved_m += dt.norm() + dtheta.norm() * max_range_m_;
-    if (dtheta.norm() < params_.converged_rotation_rad && dt.norm() < params_.converged_translation_m) {
-      // Converged on these correspondences. If the features moved far since they were found, the
-      // matches at the solution may differ: search there once more, else done.
-      if (moved_m <= params_.search_displacement_m) {
-        result.converged = true;
-        break;
-      }
-      search_now = true;
-    } else if (moved_m > params_.search_displacement_m) {
-      search_now = true;
+    const auto next = schedule.after_step(dtheta, dt, max_range_m_);
+    if (next == detail::SearchSchedule::Next::kConverged) {
+      result.converged = true;
+      break;
     }
+    search_now = next == detail::SearchSchedule::Next::kSearch;
   }
   return result;
 }
