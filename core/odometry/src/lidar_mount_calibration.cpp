@@ -15,6 +15,19 @@ std::vector<Eigen::Vector3f> every_nth(const std::vector<Eigen::Vector3f>& in, i
   return out;
 }
 
+// How far the heading (yaw of base's x axis) of the kept sweeps ranges, unwrapped along the walk.
+double heading_span_rad(const std::vector<registration::MountObservation>& kept) {
+  double unwrapped = 0, lowest = 0, highest = 0;
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    const Eigen::Vector3d forward = kept[i].T_map_base.rotation() * Eigen::Vector3d::UnitX();
+    const double yaw = std::atan2(forward.y(), forward.x());
+    unwrapped = i == 0 ? yaw : unwrapped + std::remainder(yaw - unwrapped, 2.0 * std::numbers::pi);
+    lowest = i == 0 ? unwrapped : std::min(lowest, unwrapped);
+    highest = i == 0 ? unwrapped : std::max(highest, unwrapped);
+  }
+  return highest - lowest;
+}
+
 }  // namespace
 
 const char* to_string(MountCalibrationState state) {
@@ -46,39 +59,25 @@ bool LidarMountCalibration::add_sweep(double elapsed_s, bool tracked, const Pose
   const bool has_other = !other_edges_base.empty() || !other_planars_base.empty();
   if (tracked && has_other && sweeps_seen_++ % params_.keep_every_sweeps == 0) {
     kept_.push_back({T_map_base, other_edges_base, every_nth(other_planars_base, params_.keep_every_planar)});
-    const Eigen::Vector3d forward = T_map_base.rotation() * Eigen::Vector3d::UnitX();
-    const double yaw = std::atan2(forward.y(), forward.x());
-    if (kept_.size() == 1) {
-      heading_min_ = heading_max_ = last_heading_ = yaw;
-    } else {
-      last_heading_ += std::remainder(yaw - last_heading_, 2.0 * std::numbers::pi);
-      heading_min_ = std::min(heading_min_, last_heading_);
-      heading_max_ = std::max(heading_max_, last_heading_);
-    }
     result_.kept_sweeps = static_cast<int>(kept_.size());
   }
   const bool last = elapsed_s >= params_.give_up_s;
   if (elapsed_s < next_attempt_s_ && !last) return false;
   next_attempt_s_ = elapsed_s + params_.attempt_every_s;
-  if (static_cast<int>(kept_.size()) < params_.min_kept_sweeps) {
-    if (last) finish(kept_.empty() ? MountCalibrationState::kSkipped : MountCalibrationState::kRefused);
-    return last;
-  }
   return attempt(lead_map, registration_params, last);
 }
 
 void LidarMountCalibration::end_of_input(const registration::FeatureMap& lead_map,
                                          const registration::RegistrationParams& params) {
-  if (!collecting()) return;
-  if (static_cast<int>(kept_.size()) < params_.min_kept_sweeps) {
-    finish(kept_.empty() ? MountCalibrationState::kSkipped : MountCalibrationState::kRefused);
-    return;
-  }
-  attempt(lead_map, params, true);
+  if (collecting()) attempt(lead_map, params, true);
 }
 
 bool LidarMountCalibration::attempt(const registration::FeatureMap& lead_map,
                                     const registration::RegistrationParams& registration_params, bool last) {
+  if (static_cast<int>(kept_.size()) < params_.min_kept_sweeps) {
+    if (last) finish(kept_.empty() ? MountCalibrationState::kSkipped : MountCalibrationState::kRefused);
+    return last;
+  }
   ++result_.attempts;
   registration::RegistrationParams params = registration_params;
   params.match.max_correspondence_m = params_.max_correspondence_m;
@@ -101,7 +100,7 @@ bool LidarMountCalibration::attempt(const registration::FeatureMap& lead_map,
   const bool agreed = dt <= slack * params_.agree_translation_m && dr <= slack * params_.agree_rotation_rad;
   // A direction the sweeps do not observe yet may become observable further on (the first turn, the
   // first door): wait for it until the deadline, then keep the nominal mount there.
-  const bool turned = heading_max_ - heading_min_ >= params_.min_heading_span_rad;
+  const bool turned = heading_span_rad(kept_) >= params_.min_heading_span_rad;
   if (plausible && agreed && ((full.degenerate_directions == 0 && turned) || last)) {
     result_.correction = full.correction;
     finish(MountCalibrationState::kCalibrated);

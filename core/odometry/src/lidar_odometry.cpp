@@ -307,7 +307,6 @@ void LidarOdometry::process(const Sweep& sweep, OdometryResult& out) {
         const Eigen::Vector3d v_map = out.T_map_base.rotation() * (delta.translation() / dt_s);
         filter_.set_velocity(v_map, params_.motion.walk_accel_m_s2_sqrt_hz * std::sqrt(dt_s));
       }
-      velocity_m_s_ = filter_.velocity_base();
       still = delta.translation().norm() < params_.health.still_translation_m &&
               so3_log(delta.rotation()).norm() < params_.health.still_rotation_rad;
       bias_.set_lidar_still(still);
@@ -318,7 +317,7 @@ void LidarOdometry::process(const Sweep& sweep, OdometryResult& out) {
   initialised_ = true;
   last_stamp_tst_us_ = sweep.reference_tst_us;
   last_T_map_base_ = out.T_map_base;
-  out.velocity_m_s = velocity_m_s_;
+  out.velocity_m_s = filter_.velocity_base();
   out.gyro_bias_rad_s = filter_.gyro_bias();
   out.map_edges = map_.count(FeatureKind::kEdge);
   out.map_planars = map_.count(FeatureKind::kPlanar);

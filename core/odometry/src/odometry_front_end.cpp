@@ -3,14 +3,11 @@
 #include <algorithm>
 
 namespace armap::odometry {
-namespace {
 
 TstUs rotation_period_us(const config::RigConfig& rig) {
   const int rpm = rig.lidars.empty() ? 600 : rig.lidars.front().rpm;
   return 60'000'000 / std::max(rpm, 1);
 }
-
-}  // namespace
 
 OdometryFrontEnd::OdometryFrontEnd(const config::RigConfig& rig, const OdometryParams& params)
     : params_(params),
@@ -45,7 +42,7 @@ bool OdometryFrontEnd::poll(OdometryResult& out) {
   // packet loss) constrains the pose in only part of the view: registered on its own it can pull
   // the pose by decimetres (measured: the last 4 % of a rotation at the end of an office walk
   // gave a 13 cm error). Such sweeps are skipped, counted, and their IMU samples still used.
-  if (next.lead_span_us < rotation_period_us_ / 2) {
+  if (under_half_a_turn(next, rotation_period_us_)) {
     ready_.pop_front();
     ++counters_.partial_sweeps_skipped;
     return poll(out);

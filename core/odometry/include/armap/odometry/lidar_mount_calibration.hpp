@@ -77,13 +77,13 @@ class LidarMountCalibration {
   const MountCalibrationResult& result() const { return result_; }
 
  private:
+  // Solves on the kept sweeps and decides if it can (or must: `last`); true when decided.
   bool attempt(const registration::FeatureMap& lead_map, const registration::RegistrationParams& params, bool last);
   void finish(MountCalibrationState state);
 
   MountCalibrationParams params_;
   std::vector<registration::MountObservation> kept_;
   int sweeps_seen_ = 0;
-  double heading_min_ = 0, heading_max_ = 0, last_heading_ = 0;  // unwrapped yaw of the kept sweeps
   double next_attempt_s_ = 0;
   MountCalibrationResult result_;
 };

@@ -98,7 +98,6 @@ class LidarOdometry {
   bool initialised_ = false;
   TstUs last_stamp_tst_us_ = 0;
   Pose3d last_T_map_base_;
-  Eigen::Vector3d velocity_m_s_ = Eigen::Vector3d::Zero();  // base at the last stamp
   Eigen::Vector3d rate_rad_s_ = Eigen::Vector3d::Zero();    // base at the last stamp
   int lost_in_row_ = 0;
 

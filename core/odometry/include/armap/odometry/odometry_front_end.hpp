@@ -23,6 +23,15 @@ struct FrontEndCounters {
   std::uint64_t partial_sweeps_skipped = 0;  // primary rotation shorter than half a turn
 };
 
+// One rotation of the rig's (first) lidar, from its rpm.
+TstUs rotation_period_us(const config::RigConfig& rig);
+
+// A sweep whose lead rotation is under half a turn (a recording's first and last, a long packet
+// loss) constrains the pose in only part of the view: the front end skips it (odometry_front_end.cpp).
+inline bool under_half_a_turn(const Sweep& sweep, TstUs rotation_period_us) {
+  return sweep.lead_span_us < rotation_period_us / 2;
+}
+
 class OdometryFrontEnd {
  public:
   OdometryFrontEnd(const config::RigConfig& rig, const OdometryParams& params = {});
