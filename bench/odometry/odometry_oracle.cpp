@@ -15,10 +15,10 @@
 
 #include "armap/config/rig_config.hpp"
 #include "armap/bundle_input/bundle_sensor_reader.hpp"
-#include "armap/eval/trajectory.hpp"
 #include "armap/features/feature_extractor.hpp"
-#include "armap/odometry/odometry_params.hpp"
-#include "armap/odometry/sweep_assembler.hpp"
+#include "armap/features/feature_scoring.hpp"
+#include "armap/io/tum.hpp"
+#include "armap/odometry/odometry_front_end.hpp"
 #include "armap/registration/feature_map.hpp"
 #include "armap/registration/feature_matcher.hpp"
 #include "armap/registration/robust_kernel.hpp"
@@ -47,24 +47,6 @@ struct PullByKind {
   const char* name;
   double info = 0, pull = 0;
   int matches = 0;
-};
-
-class Truth {
- public:
-  explicit Truth(const std::string& path) : poses_(armap::eval::load_tum_trajectory(path)) {}
-  Pose3d at(double t_s) const {
-    const auto it = std::lower_bound(poses_.begin() + 1, poses_.end() - 1, t_s,
-                                     [](const armap::eval::StampedPose& p, double t) { return p.t_s < t; });
-    const auto i = static_cast<std::size_t>(it - poses_.begin());
-    const auto& a = poses_[i - 1];
-    const auto& b = poses_[i];
-    const double u = std::clamp((t_s - a.t_s) / (b.t_s - a.t_s), 0.0, 1.0);
-    return Pose3d(a.pose.rotation().slerp(u, b.pose.rotation()),
-                  (1 - u) * a.pose.translation() + u * b.pose.translation());
-  }
-
- private:
-  std::vector<armap::eval::StampedPose> poses_;
 };
 
 struct Stats {
@@ -109,7 +91,17 @@ int run(const Options& o) {
   armap::bundle_input::BundleSensorReader reader(o.bundle);
   const armap::config::RigConfig rig =
       o.nominal_mounts ? reader.rig() : armap::config::load_rig_config(o.bundle + "/ground_truth/extrinsics.yaml");
-  const Truth truth(o.bundle + "/ground_truth/trajectory.tum");
+  const std::vector<armap::io::TumPose> truth_poses = armap::io::read_tum(o.bundle + "/ground_truth/trajectory.tum");
+  if (truth_poses.empty()) throw std::runtime_error("no ground-truth poses in " + o.bundle);
+  const double truth_begin_s = truth_poses.front().t_s, truth_end_s = truth_poses.back().t_s;
+  const armap::features::PoseTimeline truth(truth_poses);
+  // Outside its span the truth is held at its first or last pose (a recording's first rotation
+  // starts a little before it).
+  auto truth_at = [&](double t_s) {
+    Pose3d T;
+    truth.at(std::clamp(t_s, truth_begin_s, truth_end_s), T);
+    return T;
+  };
   armap::odometry::OdometryParams params;
   if (o.planar_voxel_m > 0) params.map.planar_voxel_m = o.planar_voxel_m;
   if (o.robust_m > 0) params.registration.robust_scale_m = o.robust_m;
@@ -120,7 +112,8 @@ int run(const Options& o) {
   armap::features::FeatureExtractor extractor(params.features);
   armap::registration::FeatureMap map(params.map);
   armap::registration::ScanToMapRegistration registration(params.registration);
-  armap::odometry::SweepAssembler assembler(static_cast<int>(rig.lidars.size()));
+  const armap::TstUs rotation_period_us = armap::odometry::rotation_period_us(rig);
+  armap::odometry::SweepAssembler assembler(static_cast<int>(rig.lidars.size()), rotation_period_us);
 
   Stats along, lateral, vertical, yaw_deg, along_degenerate;
   int sweeps = 0, degenerate = 0;
@@ -129,9 +122,9 @@ int run(const Options& o) {
   std::vector<Eigen::Vector3f> edges, planars;
 
   auto process = [&](const armap::odometry::Sweep& sweep) {
-    const double ref_s = static_cast<double>(sweep.reference_tst_us) * 1e-6;
+    const double ref_s = armap::tst_to_seconds(sweep.reference_tst_us);
     if (first_s < 0) first_s = ref_s;
-    const Pose3d T_ref = truth.at(ref_s);
+    const Pose3d T_ref = truth_at(ref_s);
     const Pose3d T_ref_inv = T_ref.inverse();
     edges.clear();
     planars.clear();
@@ -141,16 +134,16 @@ int run(const Options& o) {
       const Pose3d& T_base_lidar = rig.lidars[scan.lidar_id].T_base_lidar;
       auto deskew = [&](const std::vector<armap::LidarPoint>& in, std::vector<Eigen::Vector3f>& out) {
         for (const auto& p : in) {
-          const double t_s = static_cast<double>(scan.stamp_tst_us) * 1e-6 + p.dt_ns * 1e-9;
-          const Pose3d T = T_ref_inv * truth.at(t_s) * T_base_lidar;
+          const double t_s = armap::tst_to_seconds(scan.stamp_tst_us) + p.dt_ns * 1e-9;
+          const Pose3d T = T_ref_inv * truth_at(t_s) * T_base_lidar;
           out.push_back((T.rotation_matrix() * Eigen::Vector3d(p.x, p.y, p.z) + T.translation()).cast<float>());
         }
       };
       deskew(features.edges, edges);
       deskew(features.planars, planars);
     }
+    const Eigen::Vector3d ahead = truth_at(ref_s + 0.05).translation() - truth_at(ref_s - 0.05).translation();
     if (!map.empty()) {
-      const Eigen::Vector3d ahead = truth.at(ref_s + 0.05).translation() - truth.at(ref_s - 0.05).translation();
       Eigen::Vector3d dir(ahead.x(), ahead.y(), 0.0);
       const bool moving = dir.norm() > 0.05;  // > 0.5 m/s
       dir = moving ? dir.normalized() : Eigen::Vector3d::UnitX();
@@ -222,7 +215,7 @@ int run(const Options& o) {
     if (event.kind != armap::bundle_input::SensorEvent::Kind::kScan) continue;
     assembler.add(std::move(event.scan));
     while (go && assembler.pop(sweep)) {
-      if (2 * (sweep.scans.front().points.size()) < 28000) continue;  // partial rotations
+      if (armap::odometry::under_half_a_turn(sweep, rotation_period_us)) continue;
       go = process(sweep);
     }
   }
