@@ -24,6 +24,7 @@
 #include "armap/sim/scan/session_imu.hpp"
 #include "armap/sim/sensors/time_server_simulator.hpp"
 #include "armap/test/scratch_dir.hpp"
+#include "armap/test/sim_bundle.hpp"
 
 namespace armap::bundle_input {
 namespace {
@@ -31,16 +32,6 @@ namespace {
 namespace fs = std::filesystem;
 constexpr double kDurationS = 20.0;
 constexpr std::uint64_t kSeed = 3;
-
-sim::ScanSimulationOptions sim_options(const std::string& out_dir, std::uint64_t seed, double duration_s) {
-  sim::ScanSimulationOptions o;
-  o.scene = "office";
-  o.seed = seed;
-  o.duration_s = duration_s;
-  o.out_dir = out_dir;
-  o.write_map = false;
-  return o;
-}
 
 // The true instant of every IMU message's sample, by PacketCounter, from the simulator's MTi-3 run
 // again with the session's configuration (scan_simulation.cpp "time server, captures, IMU").
@@ -136,7 +127,7 @@ class BundleSensorReaderTest : public testing::Test {
  protected:
   static void SetUpTestSuite() {
     scratch_ = new test::ScratchDir("bundle-input");
-    options_ = sim_options(scratch_->path("office"), kSeed, kDurationS);
+    options_ = test::office_options(scratch_->path("office"), kSeed, kDurationS);
     summary_ = sim::run_scan_simulation(options_);
   }
   static void TearDownTestSuite() {

@@ -13,15 +13,20 @@
 
 namespace armap::test {
 
-// `duration_s` of the office scene (no ground-truth map) into `out_dir`; returns out_dir.
-inline std::string simulate_office(const std::string& out_dir, std::uint64_t seed, double duration_s) {
+// The options of `duration_s` of the office scene (no ground-truth map) into `out_dir`.
+inline sim::ScanSimulationOptions office_options(const std::string& out_dir, std::uint64_t seed, double duration_s) {
   sim::ScanSimulationOptions o;
   o.scene = "office";
   o.seed = seed;
   o.duration_s = duration_s;
   o.out_dir = out_dir;
   o.write_map = false;
-  sim::run_scan_simulation(o);
+  return o;
+}
+
+// Simulates office_options(...); returns out_dir.
+inline std::string simulate_office(const std::string& out_dir, std::uint64_t seed, double duration_s) {
+  sim::run_scan_simulation(office_options(out_dir, seed, duration_s));
   return out_dir;
 }
 
