@@ -275,7 +275,15 @@ void LidarOdometry::process(const Sweep& sweep, OdometryResult& out) {
       out.redeskewed = true;
     }
     judge(prior, enabled, out);
-    if (out.health != Health::kLost) filter_.update(out.T_map_base, scan_information(out.registration));
+    if (out.health != Health::kLost) {
+      // Not re-registered: the tentative filter already holds the update with this registration
+      // (a kept pose is finite, so it was made).
+      if (out.redeskewed) {
+        filter_.update(out.T_map_base, scan_information(out.registration));
+      } else {
+        filter_ = tentative;
+      }
+    }
     if (out.health == Health::kLost) {
       if (++lost_in_row_ >= params_.health.lost_sweeps_before_reset) {
         // A long lost stretch means the local map no longer matches what the lidars see (a door
