@@ -70,6 +70,7 @@ camera:
   usb_product_id: 0x0002
   v4l2_device: /dev/video0
   capture_timeout_ms: 3000
+  backend: v4l2                   # v4l2 | directory (then `directory: PATH` holding camera/<id>/lens<k>.jpg)
   lenses:
     - id: cam0
       width: 2304
@@ -107,6 +108,9 @@ time_server:
     cam_trigger: 0x090
   imu_pulse_hz: 100
   cam_fire_timeout_ms: 50         # the board fires within 5 ms; allow bus latency on top
+  transport: socketcan            # socketcan | unix (UNIX datagrams of struct can_frame: replay, desks)
+  unix_address: "@armap-can"      # transport: unix only; '@' = Linux abstract socket name
+  unix_peer_address: "@armap-timeserver"
 
 daemon:
   bundle_root: /srv/scans         # one capture bundle per session below this folder
@@ -114,3 +118,16 @@ daemon:
   dds_domain_id: 0
   status_rate_hz: 5
   watchdog_period_ms: 2500
+  # dds_interface: lo             # pin DDS to one interface (a desk); unset: Cyclone picks
+  lock_memory: true               # mlockall: no page fault on the receive path
+  fsync_period_ms: 1000           # at most this much of the recording is lost to a power cut
+  min_free_disk_mb: 2048          # the bundle is closed cleanly below this
+  recorder_backlog_s: 10          # seconds of every stream the recorder's rings hold
+  threads:                        # rt_priority 1..99 = SCHED_FIFO, 0 = SCHED_OTHER; cpus [] = any
+    lidar_receive: {rt_priority: 60, cpus: []}
+    can: {rt_priority: 58, cpus: []}
+    imu: {rt_priority: 55, cpus: []}
+    camera: {rt_priority: 0, cpus: []}
+    pipeline: {rt_priority: 0, cpus: []}
+    recorder: {rt_priority: 0, cpus: []}
+    dds: {rt_priority: 0, cpus: []}

@@ -21,6 +21,10 @@ const char* to_string(ReturnMode mode) {
   return "strongest";  // unreachable for valid enum values; keeps -Wreturn-type quiet
 }
 
+const char* to_string(CanTransportKind kind) { return kind == CanTransportKind::kUnix ? "unix" : "socketcan"; }
+
+const char* to_string(CameraBackendKind kind) { return kind == CameraBackendKind::kDirectory ? "directory" : "v4l2"; }
+
 std::optional<ReturnMode> return_mode_from_string(std::string_view text) {
   for (ReturnMode mode : {ReturnMode::kStrongest, ReturnMode::kLast, ReturnMode::kDual}) {
     if (text == to_string(mode)) return mode;

@@ -122,6 +122,8 @@ void write_camera(Writer& w, const CameraConfig& c) {
   w.key(2, "usb_product_id", format_hex(c.usb_product_id, 4, false));
   w.key(2, "v4l2_device", format_string(c.v4l2_device));
   w.key(2, "capture_timeout_ms", std::to_string(c.capture_timeout_ms));
+  w.key(2, "backend", to_string(c.backend));
+  if (!c.directory.empty()) w.key(2, "directory", format_string(c.directory));
   w.open(2, "lenses");
   for (const LensConfig& lens : c.lenses) write_lens(w, lens);
 }
@@ -138,6 +140,14 @@ void write_time_server(Writer& w, const TimeServerConfig& c) {
   w.key(4, "cam_trigger", format_hex(c.ids.cam_trigger, 3));
   w.key(2, "imu_pulse_hz", std::to_string(c.imu_pulse_hz));
   w.key(2, "cam_fire_timeout_ms", std::to_string(c.cam_fire_timeout_ms));
+  w.key(2, "transport", to_string(c.transport));
+  w.key(2, "unix_address", format_string(c.unix_address));
+  w.key(2, "unix_peer_address", format_string(c.unix_peer_address));
+}
+
+void write_thread(Writer& w, std::string_view name, const ThreadConfig& t) {
+  std::string cpus = flow_list(t.cpus, [](int cpu) { return std::to_string(cpu); });
+  w.key(4, name, "{rt_priority: " + std::to_string(t.rt_priority) + ", cpus: " + cpus + "}");
 }
 
 void write_daemon(Writer& w, const DaemonConfig& c) {
@@ -147,6 +157,19 @@ void write_daemon(Writer& w, const DaemonConfig& c) {
   w.key(2, "dds_domain_id", std::to_string(c.dds_domain_id));
   w.key(2, "status_rate_hz", format_double(c.status_rate_hz));
   w.key(2, "watchdog_period_ms", std::to_string(c.watchdog_period_ms));
+  if (!c.dds_interface.empty()) w.key(2, "dds_interface", format_string(c.dds_interface));
+  w.key(2, "lock_memory", c.lock_memory ? "true" : "false");
+  w.key(2, "fsync_period_ms", std::to_string(c.fsync_period_ms));
+  w.key(2, "min_free_disk_mb", std::to_string(c.min_free_disk_mb));
+  w.key(2, "recorder_backlog_s", format_double(c.recorder_backlog_s));
+  w.open(2, "threads");
+  write_thread(w, "lidar_receive", c.threads.lidar_receive);
+  write_thread(w, "can", c.threads.can);
+  write_thread(w, "imu", c.threads.imu);
+  write_thread(w, "camera", c.threads.camera);
+  write_thread(w, "pipeline", c.threads.pipeline);
+  write_thread(w, "recorder", c.threads.recorder);
+  write_thread(w, "dds", c.threads.dds);
 }
 
 }  // namespace

@@ -277,6 +277,15 @@ CameraConfig read_camera(const NodeReader& node, LoadState& state) {
         static_cast<std::uint16_t>(m.required("usb_product_id").as_int(0, 0xFFFF, "a 16-bit USB id (0x0000..0xFFFF)"));
     c.v4l2_device = m.required("v4l2_device").as_string();
     c.capture_timeout_ms = static_cast<int>(m.required("capture_timeout_ms").as_int(1, 600'000));
+    if (const NodeReader backend = m.optional("backend"); backend.present()) {
+      c.backend = backend.as_one_of({"v4l2", "directory"}) == "directory" ? CameraBackendKind::kDirectory
+                                                                          : CameraBackendKind::kV4l2;
+    }
+    const NodeReader directory = m.optional("directory");
+    if (directory.present()) c.directory = directory.as_string();
+    if (c.backend == CameraBackendKind::kDirectory && !directory.present()) {
+      m.required("directory");  // reported as missing: the directory backend needs its folder
+    }
     for (const NodeReader& item :
          m.required("lenses").as_list(1, kMaxLenses, "lenses (the trigger's lens mask has 8 bits)")) {
       c.lenses.push_back(read_lens(item, state));
@@ -290,6 +299,46 @@ std::uint16_t read_can_id(const NodeReader& node, LoadState& state) {
   const auto id = static_cast<std::uint16_t>(node.as_int(0, 0x7FF, "an 11-bit CAN id (0x000..0x7FF)"));
   state.can_ids.claim(node, detail::format_hex(id, 3));
   return id;
+}
+
+// sockaddr_un holds 108 bytes including the terminating NUL (an abstract '@name' needs no NUL).
+std::string read_unix_address(const NodeReader& node) {
+  const std::string address = node.as_string();
+  node.expect(address.size() < 108, "a UNIX socket path or '@abstract' name shorter than 108 bytes");
+  return address;
+}
+
+ThreadConfig read_thread(const NodeReader& node, const ThreadConfig& defaults) {
+  if (!node.present()) return defaults;
+  return node.as_map([&](MapReader& m) {
+    ThreadConfig t = defaults;
+    // SCHED_FIFO priorities are 1..99 (sched(7)); 0 asks for SCHED_OTHER.
+    if (const NodeReader p = m.optional("rt_priority"); p.present()) {
+      t.rt_priority = static_cast<int>(p.as_int(0, 99, "0 (SCHED_OTHER) or a SCHED_FIFO priority 1..99"));
+    }
+    if (const NodeReader cpus = m.optional("cpus"); cpus.present()) {
+      t.cpus.clear();
+      for (const NodeReader& cpu : cpus.as_list(0, 1024, "cpus")) {
+        t.cpus.push_back(static_cast<int>(cpu.as_int(0, 1023, "a CPU number 0..1023")));
+      }
+    }
+    return t;
+  });
+}
+
+DaemonThreads read_threads(const NodeReader& node) {
+  DaemonThreads t;
+  if (!node.present()) return t;
+  return node.as_map([&](MapReader& m) {
+    t.lidar_receive = read_thread(m.optional("lidar_receive"), t.lidar_receive);
+    t.can = read_thread(m.optional("can"), t.can);
+    t.imu = read_thread(m.optional("imu"), t.imu);
+    t.camera = read_thread(m.optional("camera"), t.camera);
+    t.pipeline = read_thread(m.optional("pipeline"), t.pipeline);
+    t.recorder = read_thread(m.optional("recorder"), t.recorder);
+    t.dds = read_thread(m.optional("dds"), t.dds);
+    return t;
+  });
 }
 
 TimeServerConfig read_time_server(const NodeReader& node, LoadState& state) {
@@ -311,6 +360,12 @@ TimeServerConfig read_time_server(const NodeReader& node, LoadState& state) {
     c.imu_pulse_hz = static_cast<int>(m.required("imu_pulse_hz").as_int(1, 1000));
     // The board fires within 5 ms of the trigger (rig.md "Time server on CAN").
     c.cam_fire_timeout_ms = static_cast<int>(m.required("cam_fire_timeout_ms").as_int(5, 10'000));
+    if (const NodeReader transport = m.optional("transport"); transport.present()) {
+      c.transport = transport.as_one_of({"socketcan", "unix"}) == "unix" ? CanTransportKind::kUnix
+                                                                         : CanTransportKind::kSocketCan;
+    }
+    if (const NodeReader a = m.optional("unix_address"); a.present()) c.unix_address = read_unix_address(a);
+    if (const NodeReader a = m.optional("unix_peer_address"); a.present()) c.unix_peer_address = read_unix_address(a);
     return c;
   });
 }
@@ -325,6 +380,20 @@ DaemonConfig read_daemon(const NodeReader& node) {
     c.status_rate_hz = status_rate.as_double(0.0, 100.0);
     status_rate.expect(c.status_rate_hz > 0.0, "a rate in Hz in (0, 100]");
     c.watchdog_period_ms = static_cast<int>(m.required("watchdog_period_ms").as_int(1, 3'600'000));
+    if (const NodeReader n = m.optional("dds_interface"); n.present()) c.dds_interface = n.as_string();
+    if (const NodeReader n = m.optional("lock_memory"); n.present()) c.lock_memory = n.as_bool();
+    // 0 would fsync after every batch; an hour is the most a field session would risk.
+    if (const NodeReader n = m.optional("fsync_period_ms"); n.present()) {
+      c.fsync_period_ms = static_cast<int>(n.as_int(0, 3'600'000));
+    }
+    if (const NodeReader n = m.optional("min_free_disk_mb"); n.present()) {
+      c.min_free_disk_mb = n.as_int(0, std::int64_t{1} << 40);
+    }
+    // The rings are sized from this: two lidars take ~2.4 MB/s, so 120 s is ~300 MB of RAM.
+    if (const NodeReader n = m.optional("recorder_backlog_s"); n.present()) {
+      c.recorder_backlog_s = n.as_double(0.5, 120.0);
+    }
+    c.threads = read_threads(m.optional("threads"));
     return c;
   });
 }

@@ -136,6 +136,14 @@ double NodeReader::as_double() const {
   return *value;
 }
 
+bool NodeReader::as_bool() const {
+  if (!present_) return false;
+  if (is_plain_scalar(node_) && (node_.Scalar() == "true" || node_.Scalar() == "false")) {
+    return node_.Scalar() == "true";
+  }
+  fail("true or false");
+}
+
 std::string NodeReader::as_string() const {
   if (!present_) return {};
   if (!node_.IsScalar() || node_.Scalar().empty()) fail("a non-empty string");
@@ -225,6 +233,19 @@ NodeReader MapReader::required(std::string_view key) {
   if (!missing_key_) {
     missing_key_ = std::string(key);
     self_.context().note_missing(this);
+  }
+  return NodeReader::absent(child_path(key), line(), self_.context());
+}
+
+NodeReader MapReader::optional(std::string_view key) {
+  requested_.emplace_back(key);
+  if (self_.present()) {
+    for (Entry& entry : entries_) {
+      if (entry.key != key) continue;
+      entry.consumed = true;
+      const int line = entry.value.IsNull() ? entry.key_line : line_of(entry.value.Mark());
+      return NodeReader(entry.value, child_path(key), line, self_.context());
+    }
   }
   return NodeReader::absent(child_path(key), line(), self_.context());
 }

@@ -90,6 +90,8 @@ class NodeReader {
   double as_double(double lo, double hi) const;
   // Any finite number.
   double as_double() const;
+  // true / false (YAML 1.2's spelling only: yes/no/on/off are refused as ambiguous).
+  bool as_bool() const;
   // Non-empty string (plain or quoted scalar).
   std::string as_string() const;
   // One of `allowed`, compared exactly.
@@ -133,6 +135,9 @@ class MapReader {
 
   // The value of `key`, or an absent reader (the map then reports the key as missing in finish()).
   NodeReader required(std::string_view key);
+  // The value of `key`, or an absent reader that nobody reports: for keys with a documented
+  // default (rig files written before the key existed still load). Check present() first.
+  NodeReader optional(std::string_view key);
   // Fails at `key` with `why` if the map has it: for keys people write by habit but must not
   // (`quat` where rpy_deg is required).
   void forbid(std::string_view key, std::string_view why) const;

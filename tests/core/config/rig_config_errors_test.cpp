@@ -534,5 +534,38 @@ TEST(RigConfigErrors, SourceNameIsUsedInMessages) {
   }
 }
 
+// The daemon's optional keys are checked like the required ones when present.
+TEST(RigConfigErrors, DaemonThreadPriorityOutOfRange) {
+  const Mutation m = mutate("pipeline: {rt_priority: 0, cpus: []}", "pipeline: {rt_priority: 150, cpus: []}");
+  EXPECT_EQ(m.error, at(line_of(m.text, "pipeline:")) +
+                         "daemon.threads.pipeline.rt_priority: expected 0 (SCHED_OTHER) or a SCHED_FIFO priority "
+                         "1..99, got \"150\"");
+}
+
+TEST(RigConfigErrors, LockMemoryMustBeABoolean) {
+  const Mutation m = mutate("lock_memory: true", "lock_memory: yes");
+  EXPECT_EQ(m.error, at(line_of(m.text, "lock_memory")) + "daemon.lock_memory: expected true or false, got \"yes\"");
+}
+
+TEST(RigConfigErrors, UnknownCanTransport) {
+  const Mutation m = mutate("transport: socketcan", "transport: slcan");
+  EXPECT_NE(m.error.find("time_server.transport: expected one of"), std::string::npos) << m.error;
+}
+
+TEST(RigConfigErrors, DirectoryCameraNeedsItsFolder) {
+  const Mutation m = mutate("backend: v4l2", "backend: directory");
+  EXPECT_NE(m.error.find("camera.directory: missing key"), std::string::npos) << m.error;
+}
+
+TEST(RigConfigErrors, OptionalDaemonKeysMayBeLeftOut) {
+  std::string text = real_rig_text();
+  const std::size_t threads = text.find("  threads:");
+  ASSERT_NE(threads, std::string::npos);
+  text.erase(threads);  // the daemon section's end: threads is its last key
+  const RigConfig rig = parse_rig_config(text, "rig.yaml");
+  EXPECT_EQ(rig.daemon.threads.lidar_receive.rt_priority, 60);
+  EXPECT_TRUE(rig.daemon.threads.pipeline.cpus.empty());
+}
+
 }  // namespace
 }  // namespace armap::config

@@ -106,6 +106,24 @@ void expect_rig_equal(const RigConfig& a, const RigConfig& b) {
   EXPECT_EQ(a.daemon.dds_domain_id, b.daemon.dds_domain_id);
   EXPECT_EQ(a.daemon.status_rate_hz, b.daemon.status_rate_hz);
   EXPECT_EQ(a.daemon.watchdog_period_ms, b.daemon.watchdog_period_ms);
+  EXPECT_EQ(a.daemon.dds_interface, b.daemon.dds_interface);
+  EXPECT_EQ(a.daemon.lock_memory, b.daemon.lock_memory);
+  EXPECT_EQ(a.daemon.fsync_period_ms, b.daemon.fsync_period_ms);
+  EXPECT_EQ(a.daemon.min_free_disk_mb, b.daemon.min_free_disk_mb);
+  EXPECT_EQ(a.daemon.recorder_backlog_s, b.daemon.recorder_backlog_s);
+  const auto threads = [](const DaemonThreads& dt) {
+    return std::vector<ThreadConfig>{dt.lidar_receive, dt.can, dt.imu, dt.camera, dt.pipeline, dt.recorder, dt.dds};
+  };
+  const auto ta = threads(a.daemon.threads), tb = threads(b.daemon.threads);
+  for (std::size_t i = 0; i < ta.size(); ++i) {
+    EXPECT_EQ(ta[i].rt_priority, tb[i].rt_priority) << i;
+    EXPECT_EQ(ta[i].cpus, tb[i].cpus) << i;
+  }
+  EXPECT_EQ(s.transport, t.transport);
+  EXPECT_EQ(s.unix_address, t.unix_address);
+  EXPECT_EQ(s.unix_peer_address, t.unix_peer_address);
+  EXPECT_EQ(a.camera.backend, b.camera.backend);
+  EXPECT_EQ(a.camera.directory, b.camera.directory);
 }
 
 RigConfig reparse(const RigConfig& rig) {
@@ -130,6 +148,21 @@ TEST(RigRoundTrip, RealRigFile) {
   }
   // A second pass changes nothing at all: the emitted text is a fixed point.
   EXPECT_EQ(emit_rig_yaml(reparse(back)), emit_rig_yaml(back));
+}
+
+TEST(RigRoundTrip, DaemonKeysOtherThanTheDefaults) {
+  RigConfig rig = load_rig_config(testing::real_rig_path());
+  rig.daemon.dds_interface = "lo";
+  rig.daemon.lock_memory = false;
+  rig.daemon.fsync_period_ms = 250;
+  rig.daemon.min_free_disk_mb = 10;
+  rig.daemon.recorder_backlog_s = 2.5;
+  rig.daemon.threads.pipeline = {20, {0, 1}};
+  rig.time_server.transport = CanTransportKind::kUnix;
+  rig.time_server.unix_address = "/tmp/armap can.sock";
+  rig.camera.backend = CameraBackendKind::kDirectory;
+  rig.camera.directory = "/tmp/replay images";
+  expect_rig_equal(rig, reparse(rig));
 }
 
 TEST(RigRoundTrip, EmittedTextUsesTheFileConventions) {

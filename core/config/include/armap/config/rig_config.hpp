@@ -80,8 +80,14 @@ struct LensConfig {
   Pose3d T_base_cam;  // optical frame: z forward, x right, y down
 };
 
+// Where lens images come from: the camera's V4L2 nodes on the rig, or a folder that holds
+// camera/<capture id>/lens<k>.jpg (the replayer serves a bundle's images there; desks, tests).
+enum class CameraBackendKind : std::uint8_t { kV4l2, kDirectory };
+
 struct CameraConfig {
   std::string id;
+  CameraBackendKind backend = CameraBackendKind::kV4l2;  // optional key `backend` (v4l2 | directory)
+  std::string directory;                                 // backend: directory
   std::uint16_t usb_vendor_id = 0;
   std::uint16_t usb_product_id = 0;
   std::string v4l2_device;
@@ -93,12 +99,37 @@ struct TimeServerIds {
   std::uint16_t pps = 0x080, imu_pulse = 0x081, cam_fired = 0x082, status = 0x083, cam_trigger = 0x090;
 };
 
+// How the time server's frames reach the daemon: SocketCAN on the rig, or the UNIX-datagram
+// transport of drivers/timeserver (replay, desks without CAN). Optional key `transport`.
+enum class CanTransportKind : std::uint8_t { kSocketCan, kUnix };
+
 struct TimeServerConfig {
   std::string can_interface = "can0";
+  CanTransportKind transport = CanTransportKind::kSocketCan;
+  std::string unix_address = "@armap-can";             // transport: unix, the daemon's end ('@' = abstract)
+  std::string unix_peer_address = "@armap-timeserver";  // transport: unix, the time server's end
   int bitrate = 500000;
   TimeServerIds ids;
   int imu_pulse_hz = 100;
   int cam_fire_timeout_ms = 50;
+};
+
+// Scheduling of one daemon thread: SCHED_FIFO at rt_priority (1..99), or SCHED_OTHER at 0; pinned
+// to `cpus` (empty: any).
+struct ThreadConfig {
+  int rt_priority = 0;
+  std::vector<int> cpus;
+};
+
+// The daemon's threads by role (daemon.threads in the rig file; each optional).
+struct DaemonThreads {
+  ThreadConfig lidar_receive{60, {}};
+  ThreadConfig can{58, {}};
+  ThreadConfig imu{55, {}};
+  ThreadConfig camera{0, {}};
+  ThreadConfig pipeline{0, {}};  // odometry: ~10 ms a sweep; SCHED_FIFO there would starve the rest on 2 cores
+  ThreadConfig recorder{0, {}};
+  ThreadConfig dds{0, {}};
 };
 
 struct DaemonConfig {
@@ -107,6 +138,13 @@ struct DaemonConfig {
   int dds_domain_id = 0;
   double status_rate_hz = 5;
   int watchdog_period_ms = 2500;
+  // Optional keys (rig files older than the daemon load with these defaults):
+  std::string dds_interface;          // network interface DDS uses ("lo" on a desk); empty: Cyclone's choice
+  bool lock_memory = true;            // mlockall at start
+  int fsync_period_ms = 1000;         // the recorder's fsync cadence: at most this much is lost to a power cut
+  std::int64_t min_free_disk_mb = 1024;  // below this the bundle is closed cleanly, before the disk is full
+  double recorder_backlog_s = 10;     // how many seconds of every stream the recorder's rings hold
+  DaemonThreads threads;
 };
 
 struct RigConfig {
@@ -132,6 +170,8 @@ RigConfig parse_rig_config(const std::string& yaml_text, const std::string& sour
 std::string emit_rig_yaml(const RigConfig& rig);
 
 const char* to_string(ReturnMode mode);
+const char* to_string(CanTransportKind kind);       // "socketcan" | "unix"
+const char* to_string(CameraBackendKind kind);      // "v4l2" | "directory"
 // Inverse of to_string(): "strongest" | "last" | "dual", or nullopt.
 std::optional<ReturnMode> return_mode_from_string(std::string_view text);
 
