@@ -4,6 +4,7 @@
 armap_library(armap_drivers_bundle_input
   SOURCES
     src/pulse_tst_table.cpp
+    src/sensor_stamper.cpp
     src/lidar_datagram_router.cpp
     src/lidar_recording.cpp
     src/bundle_sensor_reader.cpp

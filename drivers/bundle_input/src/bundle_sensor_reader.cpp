@@ -10,7 +10,6 @@
 #include "armap/bundle/bundle_layout.hpp"
 #include "armap/bundle_input/lidar_datagram_router.hpp"
 #include "armap/timeserver/can_log_frames.hpp"
-#include "armap/timeserver/ts_codec.hpp"
 #include "armap/xsens/imu_sample_from_mtdata2.hpp"
 #include "armap/xsens/message_ids.hpp"
 #include "armap/xsens/mtdata2_parser.hpp"
@@ -25,20 +24,11 @@ bundle::BundleOpenOptions open_options(const BundleInputOptions& o) {
   return b;
 }
 
-clock::ImuSampleClockParams clock_params(const BundleInputOptions& o, const config::RigConfig& rig) {
-  clock::ImuSampleClockParams p = o.imu_clock;
-  p.sample_time_fine_hz = static_cast<double>(rig.imu.sample_time_fine_hz);
-  return p;
-}
-
 }  // namespace
 
 BundleSensorReader::BundleSensorReader(const std::string& bundle_dir, const BundleInputOptions& options)
     : reader_(bundle_dir, open_options(options)),
-      pps_(reader_.rig().time_server.imu_pulse_hz),
-      pulse_tst_(reader_.rig().time_server.imu_pulse_hz),
-      imu_clock_(clock_params(options, reader_.rig())),
-      q_base_imu_(reader_.rig().imu.T_base_imu.rotation()) {
+      stamper_(reader_.rig(), options.imu_clock) {
   const config::RigConfig& rig = reader_.rig();
   const std::string pcap = (std::filesystem::path(bundle_dir) / bundle::kLidarPcap).string();
   lidar_source_ = std::make_unique<net::PcapSource>(pcap, lidar_pcap_options(rig, LidarMatch::kSenderAndPort));
@@ -104,33 +94,12 @@ void BundleSensorReader::on_lidar(const net::Datagram& d) {
 }
 
 void BundleSensorReader::on_can(const bundle::BundleRecord& r) {
-  ++stats_.can.frames;
-  const timeserver::TsIds& ids = reader_.rig().time_server.ids;
   timeserver::LoggedCanFrame logged;
-  if (!timeserver::from_can_log_record(r.can, ids, logged, nullptr)) {
-    ++stats_.can.decode_errors;
+  if (!timeserver::from_can_log_record(r.can, reader_.rig().time_server.ids, logged, nullptr)) {
+    ++can_unreadable_;
     return;
   }
-  const timeserver::TsDecodeResult d = timeserver::decode_ts_frame(logged.frame, ids);
-  if (!d.ok()) {
-    ++stats_.can.decode_errors;
-    return;
-  }
-  if (const auto* pps = std::get_if<timeserver::PpsEvent>(&d.message)) {
-    ++stats_.can.pps;
-    pps_.on_pps(*pps, r.host_ns);
-  } else if (const auto* pulse = std::get_if<timeserver::ImuPulseEvent>(&d.message)) {
-    ++stats_.can.pulses;
-    // Unwrapped from the first pulse the way BundleReader's pairing counts (imu_pulse_pairing.hpp).
-    const std::uint64_t seq = pulse_seq_unwrap_.unwrap(pulse->sequence);
-    if (const auto tst = pps_.on_imu_pulse(*pulse, r.host_ns)) {
-      pulse_tst_.add(seq, *tst);
-    } else {
-      ++stats_.can.pulses_undated;
-    }
-  } else {
-    ++stats_.can.other;
-  }
+  stamper_.on_can_frame(logged.frame, r.host_ns);
 }
 
 void BundleSensorReader::on_imu(const bundle::BundleRecord& r) {
@@ -154,35 +123,15 @@ void BundleSensorReader::on_imu(const bundle::BundleRecord& r) {
     ++s.missing_fields;
     return;
   }
-  const auto pulse = pulse_tst_.tst_of(r.imu.pulse_seq);
-  if (!pulse) {
-    ++s.undated;
-    return;
-  }
-  if (!pulse->dated) ++s.pulse_by_sequence;
-  const std::uint64_t repeats_before = imu_clock_.stats().repeats;
-  const auto tst = imu_clock_.stamp(pulse->tst_us, sample.sample_time_fine);
-  if (!tst) {
-    if (imu_clock_.stats().repeats > repeats_before) {
-      ++s.repeats;
-    } else {
-      ++s.rejected;
-    }
-    return;
-  }
-  sample.tst_us = *tst;
-  // The IMU's vectors into the base frame; the AHRS orientation R_earth_imu becomes R_earth_base.
-  // No lever arm: rig.md puts the base origin at the IMU (T_base_imu's translation is 0 there).
-  sample.gyro_rad_s = q_base_imu_ * sample.gyro_rad_s;
-  sample.accel_m_s2 = q_base_imu_ * sample.accel_m_s2;
-  sample.orientation = (sample.orientation * q_base_imu_.conjugate()).normalized();
-  ++s.stamped;
+  const std::optional<ImuSample> stamped = stamper_.stamp_imu(sample, r.imu.pulse_seq);
+  if (!stamped) return;
+  sample = *stamped;
   queue_captures_up_to(sample.tst_us, r.host_ns);
   SensorEvent e;
   e.kind = SensorEvent::Kind::kImu;
   e.host_ns = r.host_ns;
   e.imu = sample;
-  e.imu_stamp_uncertainty_us = imu_clock_.uncertainty_us();
+  e.imu_stamp_uncertainty_us = stamper_.imu_stamp_uncertainty_us();
   ready_.push_back(std::move(e));
 }
 
@@ -191,8 +140,18 @@ void BundleSensorReader::refresh_stats() {
     detail::copy_lidar_stats(router_->stream(i), stats_.lidars[i]);
   }
   stats_.lidar_unknown_datagrams = lidar_source_->stats().unmatched;
-  stats_.imu_clock = imu_clock_.stats();
-  stats_.pps = pps_.stats();
+  stats_.imu_clock = stamper_.imu_clock_stats();
+  stats_.pps = stamper_.pps_stats();
+  stats_.can = stamper_.can_stats();
+  // A line that is no CAN frame at all counts as a frame that did not decode, as before.
+  stats_.can.frames += can_unreadable_;
+  stats_.can.decode_errors += can_unreadable_;
+  const ImuStampStats& stamp = stamper_.imu_stats();
+  stats_.imu.undated = stamp.undated;
+  stats_.imu.pulse_by_sequence = stamp.pulse_by_sequence;
+  stats_.imu.stamped = stamp.stamped;
+  stats_.imu.repeats = stamp.repeats;
+  stats_.imu.rejected = stamp.rejected;
   stats_.imu.garbage_bytes = reader_.imu_garbage_bytes();
   stats_.imu.bad_checksums = reader_.imu_bad_checksums();
 }

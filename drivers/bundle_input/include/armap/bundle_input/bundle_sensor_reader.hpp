@@ -27,11 +27,10 @@
 #include "armap/types/capture_event.hpp"
 #include "armap/types/imu_sample.hpp"
 #include "armap/types/scan.hpp"
-#include "armap/bundle_input/pulse_tst_table.hpp"
+#include "armap/bundle_input/sensor_stamper.hpp"
 #include "armap/net/datagram.hpp"
 #include "armap/net/pcap_source.hpp"
 #include "armap/robosense/rs16_stream.hpp"
-#include "armap/timeserver/pps_offset_tst.hpp"
 
 namespace armap::bundle_input {
 
@@ -81,10 +80,6 @@ struct ImuInputStats {
   std::uint64_t garbage_bytes = 0, bad_checksums = 0;  // from the Xbus framer (at the end)
 };
 
-struct CanInputStats {
-  std::uint64_t frames = 0, decode_errors = 0, pps = 0, pulses = 0, pulses_undated = 0, other = 0;
-};
-
 struct BundleInputStats {
   std::vector<LidarInputStats> lidars;        // rig order
   std::uint64_t lidar_unknown_datagrams = 0;  // addresses of no rig lidar
@@ -130,11 +125,8 @@ class BundleSensorReader {
   std::unique_ptr<LidarDatagramRouter> router_;
   std::unique_ptr<detail::DatagramCursor> datagrams_;
   HostNs last_host_ns_ = 0;  // of the latest record or datagram handled
-  timeserver::PpsOffsetResolver pps_;
-  bundle::CounterUnwrapper pulse_seq_unwrap_{32};
-  PulseTstTable pulse_tst_;
-  clock::ImuSampleClock imu_clock_;
-  Eigen::Quaterniond q_base_imu_;
+  SensorStamper stamper_;
+  std::uint64_t can_unreadable_ = 0;  // can.log lines that are no frame of the bus
   std::deque<SensorEvent> ready_;
   std::vector<CaptureEvent> captures_;  // TST order
   std::size_t next_capture_ = 0;
