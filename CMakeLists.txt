@@ -28,6 +28,7 @@ find_package(liblzf REQUIRED)  # PCL's binary_compressed PCD (core/io)
 
 add_subdirectory(core)
 add_subdirectory(drivers)
+add_subdirectory(daemon)
 add_subdirectory(sim)
 add_subdirectory(tools)
 if(ARMAP_BUILD_TESTS)

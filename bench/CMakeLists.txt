@@ -6,6 +6,7 @@ target_link_libraries(raycast_bench PRIVATE armap_warnings armap_sim_world bench
 add_executable(lidar_sim_bench lidar_sim_bench.cpp)
 target_link_libraries(lidar_sim_bench PRIVATE armap_warnings armap_sim_sensors benchmark::benchmark)
 add_subdirectory(drivers)
+add_subdirectory(daemon)
 add_subdirectory(clock)
 add_subdirectory(features)
 add_subdirectory(registration)
