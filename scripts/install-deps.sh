@@ -16,6 +16,7 @@ packages=(
   liblzf-dev      # PCL's binary_compressed PCD
   # third-party tools the tests check our files with
   can-utils tshark
+  systemd  # systemd-analyze, -sysusers, -tmpfiles, -notify check systemd/ (tests/systemd, tests/daemon)
   pcl-tools python3-open3d  # our PCD/PLY opened by PCL and Open3D (tests/interop)
   # docs figures only (scripts/plot_topview.py); no build or test needs them
   python3-numpy python3-matplotlib
