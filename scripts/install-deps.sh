@@ -9,12 +9,14 @@ packages=(
   # libraries
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libpcap-dev libembree-dev libusb-1.0-0-dev
   libcli11-dev  # the tools' command lines (tools/common)
+  libspdlog-dev libsystemd-dev  # armapd's logging and sd_notify (daemon/runtime)
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   libsqlite3-dev  # robosense foreign-lidar test reads the Helios-16P ROS 2 bag
   liblzf-dev      # PCL's binary_compressed PCD
   # third-party tools the tests check our files with
   can-utils tshark
+  systemd  # systemd-analyze, -sysusers, -tmpfiles, -notify check systemd/ (tests/systemd, tests/daemon)
   pcl-tools python3-open3d  # our PCD/PLY opened by PCL and Open3D (tests/interop)
   # docs figures only (scripts/plot_topview.py); no build or test needs them
   python3-numpy python3-matplotlib
