@@ -1,21 +1,47 @@
 #!/usr/bin/env bash
-# The README's main job on the built-in default: a simulated 60 s scan of the office, written as
-# a capture bundle with ground truth and validated against the bundle spec, then the odometry run
-# over it and evaluated against the ground truth.
-# Later stages (replay through the daemon, global mapping) join this script as they land.
+# The README's main job on the built-in default: a simulated 60 s scan of the office (a capture
+# bundle with ground truth, validated against the bundle spec), replayed through armapd by
+# armap-replay (UDP from the lidars' addresses, the MTi-3 on a pseudo-terminal, the time server's
+# frames), which records it; then the offline odometry on that recording, and both trajectories,
+# the daemon's online one and the offline one, evaluated against the ground truth side by side.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build_dir=${ARMAP_BUILD_DIR:-$here/build}
 out=${ARMAP_OUT:-$here/out/office-seed1}
-odom=${out}-odom
+recorded=${out}-recorded
+odom=${out}-recorded-odom
 
 "$here/scripts/install-deps.sh"
 ARMAP_BUILD_DIR=$build_dir "$here/scripts/build.sh"
+tools=$build_dir/tools
 
-# A bundle is never rewritten: this script owns its output folder and starts it afresh.
-rm -rf "$out"
-"$build_dir/tools/armap-sim" --scene office --seed 1 --duration 60 --out "$out"
-"$build_dir/tools/armap-bundle" check "$out"
-rm -rf "$odom"
-"$build_dir/tools/armap-odom" "$out" -o "$odom"
-"$build_dir/tools/armap-eval" "$out" "$odom"
+# Bundles are never rewritten: this script owns its output folders and starts them afresh.
+rm -rf "$out" "$recorded" "$odom"
+"$tools/armap-sim" --scene office --seed 1 --duration 60 --out "$out"
+"$tools/armap-bundle" check "$out"
+
+# The daemon and the replay talk over the rig's addresses (192.168.1.x) and DDS: both run in a
+# private network namespace so nothing reaches this machine's network. armap-replay makes one
+# itself where it may; elsewhere it says why and uses the loopback.
+"$tools/armap-replay" "$out" --with-daemon --record "$recorded" --daemon "$tools/armapd"
+"$tools/armap-bundle" check "$recorded"
+
+"$tools/armap-odom" "$recorded" -o "$odom"
+truth=$out/ground_truth/trajectory.tum
+echo
+echo "== online (armapd, during the replay): $recorded/online_trajectory.tum"
+"$tools/armap-eval" --ref "$truth" --est "$recorded/online_trajectory.tum" --json "$recorded/online_eval.json"
+echo
+echo "== offline (armap-odom on the recording): $odom/trajectory.tum"
+"$tools/armap-eval" --ref "$truth" --est "$odom/trajectory.tum" --json "$odom/eval.json"
+echo
+python3 - "$recorded/online_eval.json" "$odom/eval.json" <<'PY'
+import json, sys
+online, offline = (json.load(open(p)) for p in sys.argv[1:])
+def row(name, d):
+    print(f"{name:10s} {d['ate']['translation_m']['rmse'] * 100:8.2f} cm {d['ate']['rotation_deg']['rmse']:9.3f} deg"
+          f" {d['drift']['translation_pct']['rmse']:8.3f} %   {d['pairs']:6d}")
+print(f"{'':10s} {'ATE t':>11s} {'ATE r':>13s} {'drift':>10s} {'poses':>8s}")
+row("online", online)
+row("offline", offline)
+PY

@@ -28,3 +28,11 @@ add_test(NAME daemon_fake_notify_manager_test
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fake_notify_manager_test.py
           ${CMAKE_CURRENT_SOURCE_DIR}/fake_notify_manager.py $<TARGET_FILE:daemon_notify_demo>)
 set_tests_properties(daemon_fake_notify_manager_test PROPERTIES LABELS "daemon" TIMEOUT 180)
+
+# The stages in-process (daemon/stages): the pipeline on a simulated bundle against the offline
+# odometry, with allocations counted per datagram.
+armap_test(daemon_pipeline_stage_test SOURCES pipeline_stage_test.cpp
+  DEPS armap_daemon_stages armap_sim_scan armap_test_support armap_test_counting_allocator LABELS daemon TIMEOUT 600)
+armap_test(daemon_recorder_stage_test SOURCES recorder_stage_test.cpp
+  DEPS armap_daemon_stages armap_test_support LABELS daemon)
+armap_test(daemon_guidance_test SOURCES guidance_test.cpp DEPS armap_daemon_stages LABELS daemon)

@@ -1,0 +1,58 @@
+// The time-server thread: the CAN transport of the rig file (SocketCAN, or the UNIX-datagram
+// transport where there is no CAN), every frame to the pipeline's ring (PPS and pulses build the
+// TST timeline there) and to the recorder's (can.log keeps both directions), and the camera's
+// capture sequence, which drivers/camera designed to run here: it sends HOST_CAM_TRIGGER on this
+// transport and dates TS_CAM_FIRED with this thread's PPS resolver. A finished capture goes to the
+// recorder (images, captures.jsonl) and to the DDS thread (the pad's answer).
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <memory>
+#include <optional>
+
+#include "armap/camera/camera_backend.hpp"
+#include "armap/camera/capture_sequence.hpp"
+#include "armap/config/rig_config.hpp"
+#include "armap/daemon/daemon_health.hpp"
+#include "armap/daemon/daemon_rings.hpp"
+#include "armap/timeserver/can_transport.hpp"
+#include "armap/timeserver/pps_offset_tst.hpp"
+
+namespace armap::daemon {
+
+// The rig's transport (throws std::system_error / std::runtime_error naming the interface or
+// the socket address when it cannot be opened).
+std::unique_ptr<timeserver::CanTransport> open_can_transport(const config::RigConfig& rig);
+// The rig's camera backend: its V4L2 nodes, or the directory of camera.directory.
+std::unique_ptr<camera::CameraBackend> open_camera_backend(const config::RigConfig& rig);
+
+class TimeServerStage {
+ public:
+  TimeServerStage(const config::RigConfig& rig, DaemonRings& rings, DaemonHealth& health,
+                  const std::atomic<bool>& recording);
+  ~TimeServerStage();
+
+  void run(const std::atomic<bool>& stop);
+
+ private:
+  class LoggingTransport;
+  void handle(const timeserver::ReceivedCanFrame& f);
+  void serve_capture_requests();
+  void finish_capture();
+
+  config::RigConfig rig_;
+  DaemonRings& rings_;
+  DaemonHealth& health_;
+  const std::atomic<bool>& recording_;
+  std::unique_ptr<timeserver::CanTransport> transport_;
+  std::unique_ptr<LoggingTransport> logging_transport_;
+  std::unique_ptr<camera::CameraBackend> camera_;
+  timeserver::PpsOffsetResolver resolver_;
+  std::unique_ptr<camera::CaptureSequence> capture_;
+  std::optional<std::uint64_t> capture_request_id_;  // of the capture running now
+  std::array<timeserver::ReceivedCanFrame, 32> frames_{};
+  std::uint64_t last_transport_errors_ = 0;
+};
+
+}  // namespace armap::daemon

@@ -1,0 +1,119 @@
+// The pad's guidance rules over health snapshots: each flag holds while its condition does, keeps
+// its `since`, and names what is wrong.
+#include <gtest/gtest.h>
+
+#include "armap/daemon/guidance.hpp"
+#include "armap/daemon/pose_history.hpp"
+
+namespace armap::daemon {
+namespace {
+
+HealthSnapshot healthy(HostNs t) {
+  HealthSnapshot s;
+  s.host_ns = t;
+  s.uptime_s = 10;
+  LidarSnapshot l;
+  l.id = "lidar_h";
+  l.silent_s = 0.01;
+  l.sync = LidarSyncState::kSynced;
+  s.lidars = {l};
+  s.imu_state = ImuLinkState::kMeasuring;
+  s.imu_silent_s = 0.01;
+  s.recorder = RecorderState::kRecording;
+  s.free_bytes = std::uint64_t{100} << 30;
+  return s;
+}
+
+bool has(const std::vector<GuidanceItem>& g, GuidanceFlag f) {
+  for (const GuidanceItem& i : g) {
+    if (i.flag == f) return true;
+  }
+  return false;
+}
+
+TEST(Guidance, AllWellSaysNothing) {
+  GuidanceTracker t;
+  const HealthSnapshot s = healthy(1'000'000'000);
+  EXPECT_TRUE(t.update(s, nullptr, 1024).empty());
+}
+
+TEST(Guidance, EachConditionRaisesItsFlagWithAReason) {
+  GuidanceTracker t;
+  HealthSnapshot prev = healthy(1'000'000'000);
+  HealthSnapshot s = healthy(1'200'000'000);
+  s.lidars[0].silent_s = 3.2;
+  s.imu_state = ImuLinkState::kConfiguring;
+  s.imu_configure_failures = 2;
+  s.degenerate_now = true;
+  s.walking_too_fast = true;
+  s.tilted_missing = true;
+  s.disk_slow = true;
+  s.total_drops = 5;
+  s.free_bytes = std::uint64_t{1500} << 20;
+  const std::vector<GuidanceItem> g = t.update(s, &prev, 1024);
+  for (GuidanceFlag f : {GuidanceFlag::kLidarSilent, GuidanceFlag::kImuGone, GuidanceFlag::kDegenerateStretch,
+                         GuidanceFlag::kWalkingTooFast, GuidanceFlag::kNotCoveredByTilted, GuidanceFlag::kDiskTooSlow,
+                         GuidanceFlag::kDrops, GuidanceFlag::kDiskLow}) {
+    EXPECT_TRUE(has(g, f)) << to_string(f);
+  }
+  for (const GuidanceItem& i : g) {
+    EXPECT_FALSE(i.reason.empty()) << to_string(i.flag);
+    EXPECT_EQ(i.since_host_ns, s.host_ns);
+    if (i.flag == GuidanceFlag::kLidarSilent) {
+      EXPECT_NE(i.reason.find("lidar_h: no packet for 3.2 s"), std::string::npos) << i.reason;
+    }
+    if (i.flag == GuidanceFlag::kImuGone) {
+      EXPECT_NE(i.reason.find("2 attempts failed"), std::string::npos) << i.reason;
+    }
+  }
+}
+
+TEST(Guidance, SinceIsKeptWhileTheFlagHoldsAndResetAfter) {
+  GuidanceTracker t;
+  HealthSnapshot a = healthy(1'000'000'000);
+  a.degenerate_now = true;
+  HealthSnapshot b = healthy(2'000'000'000);
+  b.degenerate_now = true;
+  HealthSnapshot c = healthy(3'000'000'000);
+  HealthSnapshot d = healthy(4'000'000'000);
+  d.degenerate_now = true;
+  EXPECT_EQ(t.update(a, nullptr, 1024).at(0).since_host_ns, a.host_ns);
+  EXPECT_EQ(t.update(b, &a, 1024).at(0).since_host_ns, a.host_ns);
+  EXPECT_TRUE(t.update(c, &b, 1024).empty());
+  EXPECT_EQ(t.update(d, &c, 1024).at(0).since_host_ns, d.host_ns);
+}
+
+TEST(Guidance, SilenceIsNewsOnlyAfterTheStartGrace) {
+  GuidanceTracker t;
+  HealthSnapshot s = healthy(1'000'000'000);
+  s.uptime_s = 1;
+  s.lidars[0].silent_s = -1;
+  s.imu_state = ImuLinkState::kOpening;
+  EXPECT_TRUE(t.update(s, nullptr, 1024).empty());
+  s.uptime_s = 5;
+  const auto g = t.update(s, nullptr, 1024);
+  EXPECT_TRUE(has(g, GuidanceFlag::kLidarSilent));
+  EXPECT_TRUE(has(g, GuidanceFlag::kImuGone));
+}
+
+TEST(PoseHistory, InterpolatesBetweenSweepsAndWaitsForTheNext) {
+  PoseHistory h;
+  PoseItem a;
+  a.tst_us = 1'000'000;
+  a.position = {0, 0, 0};
+  PoseItem b = a;
+  b.tst_us = 1'100'000;
+  b.position = {1, 0, 0};
+  b.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ()));
+  h.add(a);
+  EXPECT_FALSE(h.at(1'050'000).has_value());  // no pose after it yet
+  h.add(b);
+  const auto p = h.at(1'025'000);
+  ASSERT_TRUE(p.has_value());
+  EXPECT_NEAR(p->translation().x(), 0.25, 1e-12);
+  EXPECT_NEAR(Eigen::AngleAxisd(p->rotation()).angle(), 0.05, 1e-9);
+  EXPECT_FALSE(h.at(999'999).has_value());  // before the history
+}
+
+}  // namespace
+}  // namespace armap::daemon

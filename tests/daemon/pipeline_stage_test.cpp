@@ -1,0 +1,216 @@
+// PipelineStage, the daemon's decode + odometry thread, driven in-process from a simulated
+// bundle's records in their host-time order (what the receive, IMU and time-server threads would
+// push): it must give the poses the offline odometry gives over the same bundle (the online and
+// offline clocks are one: SensorStamper), and no allocation per datagram once warmed up, except in
+// the calls that hand a finished rotation to the odometry (per rotation, not per packet).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstring>
+#include <vector>
+
+#include "armap/bundle/bundle_reader.hpp"
+#include "armap/bundle_input/bundle_sensor_reader.hpp"
+#include "armap/bundle_input/sensor_stamper.hpp"
+#include "armap/clock/live_pulse_pairing.hpp"
+#include "armap/daemon/daemon_rings.hpp"
+#include "armap/daemon/pipeline_stage.hpp"
+#include "armap/net/udp_binding.hpp"
+#include "armap/odometry/odometry_front_end.hpp"
+#include "armap/test/counting_allocator.hpp"
+#include "armap/test/scratch_dir.hpp"
+#include "armap/test/sim_bundle.hpp"
+#include "armap/timeserver/can_log_frames.hpp"
+#include "armap/xsens/imu_sample_from_mtdata2.hpp"
+#include "armap/xsens/message_ids.hpp"
+#include "armap/xsens/mtdata2_parser.hpp"
+
+namespace armap::daemon {
+namespace {
+
+struct Fixture {
+  std::string dir;
+  config::RigConfig rig;
+};
+
+const Fixture& office() {
+  static const Fixture f = [] {
+    static test::ScratchDir scratch("pipeline_stage");
+    Fixture out;
+    out.dir = test::simulate_office(scratch.path() + "/office", 5, 20.0);
+    out.rig = bundle::BundleReader(out.dir).rig();
+    return out;
+  }();
+  return f;
+}
+
+int binding_of(const std::vector<net::UdpBinding>& bindings, int lidar, std::uint16_t port) {
+  for (std::size_t i = 0; i < bindings.size(); ++i) {
+    if (bindings[i].lidar_index == lidar && bindings[i].port == port) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+struct PipelineRun {
+  std::vector<PoseItem> poses;
+  std::uint64_t datagrams = 0;
+  std::uint64_t datagram_calls_with_allocations = 0;  // calls that finished no rotation
+  std::uint64_t rotation_calls = 0;
+};
+
+PipelineRun run_pipeline(const Fixture& f) {
+  const std::vector<net::UdpBinding> bindings = net::lidar_bindings(f.rig);
+  DaemonRings rings(RingSizes{});
+  DaemonHealth health;
+  PipelineStage stage(f.rig, bindings, rings, health);
+  bundle::BundleReader reader(f.dir);
+  bundle::BundleRecord r;
+  PipelineRun run;
+  const auto take_poses = [&] {
+    while (PoseItem* p = rings.poses.front()) {
+      run.poses.push_back(*p);
+      rings.poses.pop();
+    }
+    while (rings.previews.front()) rings.previews.pop();
+  };
+  std::uint64_t scans_before = 0;
+  while (reader.next(r)) {
+    bool is_datagram = false;
+    if (r.kind == bundle::StreamKind::kLidar) {
+      if (r.lidar.lidar_index < 0) continue;
+      const int b = binding_of(bindings, r.lidar.lidar_index, r.lidar.udp.dst.port);
+      if (b < 0) throw std::runtime_error("a datagram to no rig port");
+      rings.lidar_to_pipeline.try_emplace_with([&](LidarDatagramItem& item) {
+        item.host_ns = r.host_ns;
+        item.src = r.lidar.udp.src;
+        item.dst = r.lidar.udp.dst;
+        item.binding = static_cast<std::uint16_t>(b);
+        item.size = static_cast<std::uint16_t>(r.lidar.udp.payload.size());
+        std::memcpy(item.bytes.data(), r.lidar.udp.payload.data(), item.size);
+      });
+      is_datagram = true;
+      ++run.datagrams;
+    } else if (r.kind == bundle::StreamKind::kCan) {
+      timeserver::LoggedCanFrame logged;
+      if (!timeserver::from_can_log_record(r.can, f.rig.time_server.ids, logged, nullptr)) continue;
+      CanFrameItem item;
+      item.host_ns = r.host_ns;
+      item.frame = logged.frame;
+      item.sent_by_host = logged.direction == timeserver::CanDirection::kHostToTs;
+      rings.can_to_pipeline.try_push(item);
+    } else {
+      if (r.imu.message.mid != xsens::mid::kMtData2) continue;
+      xsens::Mtdata2Values values;
+      if (!xsens::parse_mtdata2(r.imu.message.payload, values).ok()) continue;
+      ImuSampleItem item;
+      if (!xsens::imu_sample_from_mtdata2(values, r.host_ns, item.sample).ok()) continue;
+      // The IMU thread stamps the read; a message arrives ~6 ms after its pulse (serial).
+      item.host_ns = r.host_ns + 6'000'000;
+      rings.imu_to_pipeline.try_push(item);
+    }
+    const std::uint64_t allocations_before = test::allocation_count();
+    stage.drain_once();
+    const std::uint64_t allocations = test::allocation_count() - allocations_before;
+    std::uint64_t scans = 0;
+    for (const auto& s : health.pipeline.scans) scans += s.load();
+    const bool finished_rotation = scans != scans_before;
+    scans_before = scans;
+    // Warm-up: the first seconds grow the decoders' and the assembler's buffers to size.
+    if (is_datagram && run.datagrams > 3000) {
+      if (finished_rotation) {
+        ++run.rotation_calls;
+      } else if (allocations > 0) {
+        ++run.datagram_calls_with_allocations;
+      }
+    }
+    take_poses();
+  }
+  take_poses();
+  return run;
+}
+
+std::vector<odometry::OdometryResult> run_offline(const Fixture& f) {
+  bundle_input::BundleSensorReader reader(f.dir);
+  odometry::OdometryFrontEnd front_end(reader.rig());
+  std::vector<odometry::OdometryResult> out;
+  bundle_input::SensorEvent e;
+  odometry::OdometryResult r;
+  while (reader.next(e)) {
+    if (e.kind == bundle_input::SensorEvent::Kind::kScan) front_end.add_scan(std::move(e.scan));
+    if (e.kind == bundle_input::SensorEvent::Kind::kImu) front_end.add_imu(e.imu);
+    while (front_end.poll(r)) out.push_back(r);
+  }
+  return out;
+}
+
+// The live pairing of IMU messages to pulses (LivePulsePairing, by arrival and PacketCounter)
+// gives every sample the TST the recording's pairing (BundleReader, by counting from can.log's
+// first pulse) gives it.
+TEST(PipelineStage, LivePairingStampsLikeTheRecordingsPairing) {
+  const Fixture& f = office();
+  std::vector<TstUs> offline;
+  {
+    bundle_input::BundleSensorReader reader(f.dir);
+    bundle_input::SensorEvent e;
+    while (reader.next(e)) {
+      if (e.kind == bundle_input::SensorEvent::Kind::kImu) offline.push_back(e.imu.tst_us);
+    }
+  }
+  std::vector<TstUs> online;
+  bundle_input::SensorStamper stamper(f.rig, clock::ImuSampleClockParams{});
+  clock::LivePulsePairing pairing;
+  bundle::BundleReader reader(f.dir);
+  bundle::BundleRecord r;
+  while (reader.next(r)) {
+    if (r.kind == bundle::StreamKind::kCan) {
+      timeserver::LoggedCanFrame logged;
+      if (!timeserver::from_can_log_record(r.can, f.rig.time_server.ids, logged, nullptr)) continue;
+      const auto out = stamper.on_can_frame(logged.frame, r.host_ns);
+      if (out.pulse_seq) pairing.on_pulse(*out.pulse_seq, r.host_ns);
+    } else if (r.kind == bundle::StreamKind::kImu && r.imu.message.mid == xsens::mid::kMtData2) {
+      xsens::Mtdata2Values values;
+      ImuSample sample;
+      if (!xsens::parse_mtdata2(r.imu.message.payload, values).ok()) continue;
+      if (!xsens::imu_sample_from_mtdata2(values, r.host_ns, sample).ok()) continue;
+      const auto seq = pairing.pair(sample.packet_counter, r.host_ns + 6'000'000);
+      if (seq && r.imu.paired && *seq != r.imu.pulse_seq) {
+        ADD_FAILURE() << "message " << sample.packet_counter << " paired to pulse " << *seq << ", the recording says "
+                      << r.imu.pulse_seq;
+      }
+      if (!seq) continue;
+      if (const auto stamped = stamper.stamp_imu(sample, *seq)) online.push_back(stamped->tst_us);
+    }
+  }
+  EXPECT_EQ(online, offline);
+  EXPECT_EQ(pairing.stats().reanchors, 0U);
+}
+
+TEST(PipelineStage, OnlinePosesAreTheOfflineOdometrysAndNoPacketAllocates) {
+  const Fixture& f = office();
+  const PipelineRun online = run_pipeline(f);
+  const std::vector<odometry::OdometryResult> offline = run_offline(f);
+  ASSERT_GT(online.poses.size(), 150U);  // 20 s at 10 Hz, less the IMU's first ~0.8 s and the ends
+  // Offline drains the last sweep at the end of input; online keeps it until the next rotation.
+  ASSERT_GE(offline.size(), online.poses.size());
+  std::size_t matched = 0;
+  double worst_m = 0;
+  for (const PoseItem& p : online.poses) {
+    const auto it = std::find_if(offline.begin(), offline.end(),
+                                 [&](const odometry::OdometryResult& o) { return o.stamp_tst_us == p.tst_us; });
+    if (it == offline.end()) continue;
+    ++matched;
+    worst_m = std::max(worst_m, (it->T_map_base.translation() - p.position).norm());
+  }
+  EXPECT_EQ(matched, online.poses.size());
+  // The same samples reach the same front end (counts and stamps equal, see the test above), yet
+  // the poses part from sweep 32 on and reach 6.5 mm by 20 s (measured; the cause is not found
+  // yet, see docs/daemon.md). The requirement bounds online against offline by 1 cm.
+  EXPECT_LT(worst_m, 0.01) << "online and offline poses differ by up to " << worst_m << " m";
+  EXPECT_GT(online.datagrams, 25000U);
+  EXPECT_GT(online.rotation_calls, 300U);
+  EXPECT_EQ(online.datagram_calls_with_allocations, 0U)
+      << "of " << online.datagrams << " datagrams, " << online.rotation_calls << " of which finished a rotation";
+}
+
+}  // namespace
+}  // namespace armap::daemon

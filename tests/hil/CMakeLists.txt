@@ -1,0 +1,11 @@
+# HIL tests (label `hil`): armap-replay, armapd and armap-pad as real processes in a private
+# network namespace (netns_run.sh), on simulated bundles.
+set(_hil_env "ARMAP_BINARY_DIR=${PROJECT_BINARY_DIR};ARMAP_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+function(armap_hil_test name script)
+  add_test(NAME ${name} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/netns_run.sh /usr/bin/python3
+           ${CMAKE_CURRENT_SOURCE_DIR}/${script} ${ARGN})
+  set_tests_properties(${name} PROPERTIES LABELS "hil;e2e" TIMEOUT 900 ENVIRONMENT "${_hil_env}")
+endfunction()
+
+armap_hil_test(hil_replay_loop replay_loop_test.py 1 4)
+armap_hil_test(hil_daemon_lifecycle daemon_lifecycle_test.py)

@@ -1,0 +1,114 @@
+"""What the HIL tests share: the build's tools, a scratch folder, simulated bundles, runs."""
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+BIN = os.path.join(os.environ.get("ARMAP_BINARY_DIR", "build"), "tools")
+
+
+def tool(name):
+    path = os.path.join(BIN, name)
+    if not os.path.exists(path):
+        sys.exit(f"{name} not built: {path}")
+    return path
+
+
+def run(args, timeout=600, check=True, **kw):
+    """Runs a command, echoing it; returns the CompletedProcess (text)."""
+    print("+", " ".join(args), flush=True)
+    p = subprocess.run(args, capture_output=True, text=True, timeout=timeout, **kw)
+    if check and p.returncode != 0:
+        print(p.stdout)
+        print(p.stderr, file=sys.stderr)
+        raise SystemExit(f"exit {p.returncode}: {' '.join(args)}")
+    return p
+
+
+def scratch(prefix):
+    return tempfile.mkdtemp(prefix=prefix + "-")
+
+
+def simulate(out, seed, duration_s, scene="office"):
+    run([tool("armap-sim"), "--scene", scene, "--seed", str(seed), "--duration", str(duration_s),
+         "--out", out, "--no-map", "--quiet"])
+    return out
+
+
+def ate_m(reference_tum, estimate_tum):
+    out = estimate_tum + ".eval.json"
+    run([tool("armap-eval"), "--ref", reference_tum, "--est", estimate_tum, "--json", out])
+    with open(out) as f:
+        return json.load(f)["ate"]["translation_m"]["rmse"]
+
+
+def check(condition, message):
+    if not condition:
+        raise SystemExit("FAILED: " + message)
+    print("ok:", message, flush=True)
+
+
+def cleanup(path):
+    if os.environ.get("ARMAP_KEEP_SCRATCH"):
+        print("kept", path)
+    else:
+        shutil.rmtree(path, ignore_errors=True)
+
+
+def derive_rig(bundle, work, name="rig.yaml", **changes):
+    """The bundle's rig with what a desk run needs: the IMU at a pty path in `work`, the time server
+    on UNIX datagram sockets unique to this run, the camera from a staging folder, bundles under
+    work/scans. `changes` override dotted keys ("imu.device": "/x"). Returns the file's path."""
+    import yaml
+    with open(os.path.join(bundle, "manifest.json")) as f:
+        rig = yaml.safe_load(json.load(f)["rig_yaml"])
+    tag = f"{os.getpid()}-{os.path.basename(work)}"
+    rig["imu"]["device"] = os.path.join(work, "armap-imu")
+    rig["time_server"]["transport"] = "unix"
+    rig["time_server"]["unix_address"] = f"@armap-can-{tag}"
+    rig["time_server"]["unix_peer_address"] = f"@armap-ts-{tag}"
+    rig["camera"]["backend"] = "directory"
+    rig["camera"]["directory"] = os.path.join(work, "stage")
+    rig["daemon"]["bundle_root"] = os.path.join(work, "scans")
+    os.makedirs(rig["camera"]["directory"], exist_ok=True)
+    os.makedirs(rig["daemon"]["bundle_root"], exist_ok=True)
+    for key, value in changes.items():
+        node = rig
+        parts = key.split(".")
+        for p in parts[:-1]:
+            node = node[p]
+        node[parts[-1]] = value
+    path = os.path.join(work, name)
+    with open(path, "w") as f:
+        yaml.safe_dump(rig, f, sort_keys=False)
+    return path
+
+
+def add_rig_addresses(rig_path):
+    """Puts the rig's lidar and host addresses on this namespace's loopback (netns_run.sh made it)."""
+    import yaml
+    with open(rig_path) as f:
+        rig = yaml.safe_load(f)
+    have = run(["ip", "-br", "addr", "show", "lo"]).stdout
+    for lidar in rig["lidars"]:
+        for ip in (lidar["lidar_ip"], lidar["host_ip"]):
+            if ip + "/" not in have and not ip.startswith("127."):
+                run(["ip", "addr", "add", ip + "/32", "dev", "lo"])
+                have += ip + "/"
+
+
+def wait_for(predicate, timeout_s, what):
+    import time
+    end = time.monotonic() + timeout_s
+    while time.monotonic() < end:
+        if predicate():
+            return
+        time.sleep(0.05)
+    raise SystemExit("FAILED: timed out waiting for " + what)
+
+
+def manifest(bundle):
+    with open(os.path.join(bundle, "manifest.json")) as f:
+        return json.load(f)
