@@ -9,6 +9,7 @@ packages=(
   # libraries
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libpcap-dev libembree-dev libusb-1.0-0-dev
   libcli11-dev  # the tools' command lines (tools/common)
+  cyclonedds-dev cyclonedds-tools  # the daemon <-> pad DDS messages; -tools has idlc (proto/)
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   libsqlite3-dev  # robosense foreign-lidar test reads the Helios-16P ROS 2 bag
