@@ -9,6 +9,7 @@ add_subdirectory(drivers)
 add_subdirectory(fuzz)
 add_subdirectory(sim/world)
 add_subdirectory(sim/sensors)
+add_subdirectory(daemon)  # before tools/: defines armap_dds_test, which tools/armap-pad uses
 add_subdirectory(tools)
 add_subdirectory(interop)
 add_subdirectory(docs)

@@ -27,6 +27,6 @@ function(armap_tool_test name)
   add_dependencies(${name} ${ARMAP_TOOL_TARGETS})
 endfunction()
 
-foreach(_armap_dir common armap-sim armap-bundle armap-decode armap-mti3-emulator armap-features armap-eval install)
+foreach(_armap_dir common armap-sim armap-bundle armap-decode armap-mti3-emulator armap-features armap-eval armap-pad install)
   add_subdirectory(${_armap_dir})
 endforeach()
