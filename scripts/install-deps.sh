@@ -17,6 +17,7 @@ packages=(
   # third-party tools the tests check our files with
   can-utils tshark
   pcl-tools python3-open3d  # our PCD/PLY opened by PCL and Open3D (tests/interop)
+  libfastrtps-dev libfastcdr-dev fastddsgen  # Fast DDS reads the daemon's state (tests/interop/fastdds)
   iproute2 util-linux  # ip and unshare: the DDS tests' private network namespace (tests/daemon/run_in_netns.sh)
   # docs figures only (scripts/plot_topview.py); no build or test needs them
   python3-numpy python3-matplotlib

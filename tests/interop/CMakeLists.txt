@@ -9,3 +9,6 @@ foreach(_tool pcl open3d)
     LABELS "e2e;interop" TIMEOUT 600 SKIP_RETURN_CODE 77
     ENVIRONMENT "ARMAP_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endforeach()
+
+# Fast DDS reading the daemon's state from Cyclone DDS (optional: needs libfastrtps-dev and fastddsgen).
+add_subdirectory(fastdds)
