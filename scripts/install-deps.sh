@@ -10,6 +10,7 @@ packages=(
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libpcap-dev libembree-dev libusb-1.0-0-dev
   libcli11-dev  # the tools' command lines (tools/common)
   libspdlog-dev libsystemd-dev  # armapd's logging and sd_notify (daemon/runtime)
+  cyclonedds-dev cyclonedds-tools  # the daemon <-> pad DDS messages; -tools has idlc (proto/)
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   libsqlite3-dev  # robosense foreign-lidar test reads the Helios-16P ROS 2 bag
@@ -18,6 +19,9 @@ packages=(
   can-utils tshark
   systemd  # systemd-analyze, -sysusers, -tmpfiles, -notify check systemd/ (tests/systemd, tests/daemon)
   pcl-tools python3-open3d  # our PCD/PLY opened by PCL and Open3D (tests/interop)
+  libfastrtps-dev libfastcdr-dev fastddsgen  # Fast DDS reads the daemon's state (tests/interop/fastdds)
+  iproute2 util-linux  # ip and unshare: the DDS and HIL tests' private network namespaces (tests/daemon, tests/hil)
+  python3-yaml  # the HIL tests derive desk rigs from a bundle's rig (tests/hil)
   # docs figures only (scripts/plot_topview.py); no build or test needs them
   python3-numpy python3-matplotlib
 )
