@@ -29,7 +29,6 @@ find_package(CycloneDDS 0.10 REQUIRED)  # the daemon <-> pad messages (proto/, d
 
 add_subdirectory(core)
 add_subdirectory(drivers)
-add_subdirectory(daemon)
 add_subdirectory(sim)
 add_subdirectory(proto)
 add_subdirectory(daemon)
