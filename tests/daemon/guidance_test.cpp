@@ -117,3 +117,32 @@ TEST(PoseHistory, InterpolatesBetweenSweepsAndWaitsForTheNext) {
 
 }  // namespace
 }  // namespace armap::daemon
+
+namespace armap::daemon {
+namespace {
+
+TEST(HealthSnapshot, RatesAreCountsOverTheTimeBetweenSnapshots) {
+  config::RigConfig rig;
+  rig.lidars.resize(2);
+  rig.lidars[0].id = "a";
+  rig.lidars[1].id = "b";
+  DaemonHealth h;
+  const HostNs t0 = 1'000'000'000'000;
+  bump(h.receive.lidars[0].datagrams, 100);
+  bump(h.imu.samples, 10);
+  bump(h.time_server.pulses, 10);
+  h.receive.lidars[0].last_host_ns.store(static_cast<std::uint64_t>(t0 + 5'000'000));  // after "now": age 0
+  const HealthSnapshot a = take_snapshot(h, rig, t0, t0, nullptr);
+  EXPECT_EQ(a.lidars[0].silent_s, 0.0);
+  EXPECT_EQ(a.lidars[1].silent_s, -1.0);  // never heard
+  bump(h.receive.lidars[0].datagrams, 750);
+  bump(h.imu.samples, 100);
+  bump(h.time_server.pulses, 100);
+  const HealthSnapshot b = take_snapshot(h, rig, t0 + 1'000'000'000, t0, &a);
+  EXPECT_DOUBLE_EQ(b.lidars[0].packets_per_s, 750.0);
+  EXPECT_DOUBLE_EQ(b.imu_samples_per_s, 100.0);
+  EXPECT_DOUBLE_EQ(b.pulses_per_s, 100.0);
+}
+
+}  // namespace
+}  // namespace armap::daemon

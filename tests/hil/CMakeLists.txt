@@ -9,3 +9,4 @@ endfunction()
 
 armap_hil_test(hil_replay_loop replay_loop_test.py 1 4)
 armap_hil_test(hil_daemon_lifecycle daemon_lifecycle_test.py)
+armap_hil_test(hil_pad pad_test.py)

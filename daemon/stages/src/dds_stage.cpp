@@ -281,6 +281,9 @@ void DdsStage::take_capture_outcomes(HostNs now) {
 }
 
 void DdsStage::publish_state(HostNs now) {
+  // The counters are read now: a clock read at the loop's start would make rates and ages a few
+  // ms off.
+  now = std::max(now, realtime_ns());
   HealthSnapshot s = take_snapshot(health_, rig_, now, started_ns_, previous_ ? &*previous_ : nullptr);
   std::vector<GuidanceItem> guidance = guidance_.update(s, previous_ ? &*previous_ : nullptr, rig_.daemon.min_free_disk_mb);
   std::vector<GuidanceFlag> flags;

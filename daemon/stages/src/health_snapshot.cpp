@@ -1,13 +1,16 @@
 #include "armap/daemon/health_snapshot.hpp"
 
+#include <algorithm>
+
 #include "armap/timeserver/ts_messages.hpp"
 
 namespace armap::daemon {
 namespace {
 
+// -1: never. A stamp after `now` (the thread stored it after the caller read its clock) is age 0.
 double age_s(std::uint64_t then_ns, HostNs now_ns) {
   if (then_ns == 0) return -1;
-  return static_cast<double>(now_ns - static_cast<HostNs>(then_ns)) * 1e-9;
+  return std::max(0.0, static_cast<double>(now_ns - static_cast<HostNs>(then_ns)) * 1e-9);
 }
 
 double rate(std::uint64_t now_count, std::uint64_t before_count, double dt_s) {

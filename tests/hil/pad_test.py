@@ -1,0 +1,56 @@
+#!/usr/bin/env python3
+"""The operator's pad against the real daemon, three processes (issue 9, end-to-end test 2):
+armap-replay plays a simulated bundle into armapd (started by the replay), and armap-pad, in a
+third process, sees the daemon's state, health and poses, and takes a capture whose result comes
+back with its TST, pose and lens statuses and lands in the recording. Run inside a private network
+namespace (netns_run.sh); the rig's addresses go on its loopback so all three share it."""
+import json
+import os
+import subprocess
+import time
+
+from hil_common import (add_capture_images, add_rig_addresses, check, cleanup, derive_rig, manifest, run, scratch,
+                        simulate, tool, wait_for)
+
+work = scratch("hil-pad")
+replay = None
+try:
+    bundle = simulate(os.path.join(work, "office"), seed=13, duration_s=14)
+    check(add_capture_images(bundle) > 0, "the source bundle has captures with images")
+    add_rig_addresses(derive_rig(bundle, work))
+    rec = os.path.join(work, "rec")
+    replay = subprocess.Popen([tool("armap-replay"), bundle, "--with-daemon", "--record", rec, "--quiet",
+                               "--daemon", tool("armapd")], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    wait_for(lambda: os.path.exists(os.path.join(rec, "online_trajectory.tum")) and
+             sum(1 for _ in open(os.path.join(rec, "online_trajectory.tum"))) > 20, 60, "the first poses")
+
+    state = json.loads(run([tool("armap-pad"), "state", "--json"]).stdout)["state"]
+    print(json.dumps(state, indent=1))
+    check(state["session"] == "RECORDING" and state["bundle_path"] == rec, "the pad sees the recording session")
+    check(len(state["lidars"]) == 2 and all(l["packets_per_s"] > 500 and l["sync"] == "SYNCED" for l in state["lidars"]),
+          "the pad sees both lidars streaming, synced")
+    check(state["imu"]["state"] == "MEASURING" and state["imu"]["samples_per_s"] > 50, "the pad sees the IMU measuring")
+    check(state["odometry"]["sweeps"] > 10 and state["odometry"]["lost"] == 0, "the pad sees the odometry tracking")
+    check(all(l["drops"][k] == 0 for l in state["lidars"] for k in l["drops"]), "no drops anywhere")
+
+    watch = run([tool("armap-pad"), "watch", "--duration-s", "1.5", "--lines"]).stdout
+    print(watch)
+    check(watch.count("session=RECORDING") >= 3, "armap-pad watch prints the state as it comes")
+
+    cap = run([tool("armap-pad"), "capture"], check=False)
+    print(cap.stdout, cap.stderr)
+    check(cap.returncode == 0, "a capture round-trips ok")
+    out, _ = replay.communicate(timeout=120)
+    print(out)
+    check(replay.returncode == 0, "armap-replay found everything it sent in the recording")
+    with open(os.path.join(rec, "camera", "captures.jsonl")) as f:
+        captures = [json.loads(line) for line in f]
+    check(len(captures) == 1 and captures[0]["status"] == "ok" and len(captures[0]["files"]) == 4,
+          f"the capture is in the recording with its four images ({captures})")
+    check(all(os.path.getsize(os.path.join(rec, p)) > 0 for p in captures[0]["files"]), "its images are on disk")
+    check(captures[0]["tst_us"] > 0, "the capture has its shutter TST")
+    check(manifest(rec)["closing_state"] == "clean", "the recording is closed clean")
+finally:
+    if replay and replay.poll() is None:
+        replay.kill()
+    cleanup(work)
