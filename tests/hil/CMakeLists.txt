@@ -1,8 +1,8 @@
 # HIL tests (label `hil`): armap-replay, armapd and armap-pad as real processes in a private
-# network namespace (netns_run.sh), on simulated bundles.
+# network namespace (tests/daemon/run_in_netns.sh), on simulated bundles.
 set(_hil_env "ARMAP_BINARY_DIR=${PROJECT_BINARY_DIR};ARMAP_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 function(armap_hil_test name script)
-  add_test(NAME ${name} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/netns_run.sh /usr/bin/python3
+  add_test(NAME ${name} COMMAND ${PROJECT_SOURCE_DIR}/tests/daemon/run_in_netns.sh /usr/bin/python3
            ${CMAKE_CURRENT_SOURCE_DIR}/${script} ${ARGN})
   set_tests_properties(${name} PROPERTIES LABELS "hil;e2e" TIMEOUT 900 ENVIRONMENT "${_hil_env}")
 endfunction()
@@ -10,3 +10,4 @@ endfunction()
 armap_hil_test(hil_replay_loop replay_loop_test.py 1 4)
 armap_hil_test(hil_daemon_lifecycle daemon_lifecycle_test.py)
 armap_hil_test(hil_pad pad_test.py)
+armap_hil_test(hil_notify notify_test.py)

@@ -8,7 +8,7 @@
   - a rig file with an error is refused with file:line: key;
   - an IMU that never answers its configuration: the daemon retries, says so, and keeps recording
     the lidars.
-Run inside a private network namespace (netns_run.sh)."""
+Run inside a private network namespace (tests/daemon/run_in_netns.sh)."""
 import os
 import signal
 import subprocess

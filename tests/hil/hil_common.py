@@ -87,7 +87,7 @@ def derive_rig(bundle, work, name="rig.yaml", **changes):
 
 
 def add_rig_addresses(rig_path):
-    """Puts the rig's lidar and host addresses on this namespace's loopback (netns_run.sh made it)."""
+    """Puts the rig's lidar and host addresses on this namespace's loopback (run_in_netns.sh made it)."""
     import yaml
     with open(rig_path) as f:
         rig = yaml.safe_load(f)

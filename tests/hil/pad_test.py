@@ -3,7 +3,7 @@
 armap-replay plays a simulated bundle into armapd (started by the replay), and armap-pad, in a
 third process, sees the daemon's state, health and poses, and takes a capture whose result comes
 back with its TST, pose and lens statuses and lands in the recording. Run inside a private network
-namespace (netns_run.sh); the rig's addresses go on its loopback so all three share it."""
+namespace (tests/daemon/run_in_netns.sh); the rig's addresses go on its loopback so all three share it."""
 import json
 import os
 import subprocess
@@ -18,6 +18,8 @@ try:
     bundle = simulate(os.path.join(work, "office"), seed=13, duration_s=14)
     check(add_capture_images(bundle) > 0, "the source bundle has captures with images")
     add_rig_addresses(derive_rig(bundle, work))
+    # Fast DDS discovers by multicast on its defaults: allow it on this namespace's loopback.
+    run(["ip", "link", "set", "lo", "multicast", "on"])
     rec = os.path.join(work, "rec")
     replay = subprocess.Popen([tool("armap-replay"), bundle, "--with-daemon", "--record", rec, "--quiet",
                                "--daemon", tool("armapd")], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
@@ -36,6 +38,19 @@ try:
     watch = run([tool("armap-pad"), "watch", "--duration-s", "1.5", "--lines"]).stdout
     print(watch)
     check(watch.count("session=RECORDING") >= 3, "armap-pad watch prints the state as it comes")
+
+    # A second DDS implementation reads the same state topic from the same IDL (Fast DDS,
+    # tests/interop/fastdds): the messages and QoS are standard, not Cyclone's own.
+    reader = os.path.join(os.environ["ARMAP_BINARY_DIR"], "tests", "interop", "fastdds", "fastdds_state_reader")
+    if os.path.exists(reader):
+        profile = os.path.join(os.environ["ARMAP_SOURCE_DIR"], "tests", "interop", "fastdds",
+                               "fastdds_loopback_profile.xml")
+        env = dict(os.environ, FASTRTPS_DEFAULT_PROFILES_FILE=profile)
+        fast = json.loads(run([reader, "--timeout-s", "20"], timeout=60, env=env).stdout)
+        check(fast["rig_name"] == "backpack-01" and fast["seq"] > 0 and len(fast["lidars"]) == 2,
+              f"Fast DDS reads the daemon's state (seq {fast['seq']}, {len(fast['lidars'])} lidars)")
+    else:
+        print("Fast DDS reader not built (libfastrtps-dev / fastddsgen missing at configure time): not checked")
 
     cap = run([tool("armap-pad"), "capture"], check=False)
     print(cap.stdout, cap.stderr)

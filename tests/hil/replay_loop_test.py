@@ -6,7 +6,7 @@ at the given speeds. Checks (issue 9, end-to-end tests 1 and 3):
   - the recording passes `armap-bundle check` (the capture-bundle spec) and is `clean`;
   - the online pose stream's ATE against ground truth is within the offline odometry's ATE on
     the recording + 1 cm.
-Run inside a private network namespace (netns_run.sh)."""
+Run inside a private network namespace (tests/daemon/run_in_netns.sh)."""
 import json
 import os
 import sys
