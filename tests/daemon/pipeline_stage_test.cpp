@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
 #include <vector>
 
@@ -37,7 +38,7 @@ const Fixture& office() {
   static const Fixture f = [] {
     static test::ScratchDir scratch("pipeline_stage");
     Fixture out;
-    out.dir = test::simulate_office(scratch.path() + "/office", 5, 20.0);
+    out.dir = test::simulate_office(scratch.path() + "/office", 5, 60.0);  // "a replayed minute"
     out.rig = bundle::BundleReader(out.dir).rig();
     return out;
   }();
@@ -189,7 +190,7 @@ TEST(PipelineStage, OnlinePosesAreTheOfflineOdometrysAndNoPacketAllocates) {
   const Fixture& f = office();
   const PipelineRun online = run_pipeline(f);
   const std::vector<odometry::OdometryResult> offline = run_offline(f);
-  ASSERT_GT(online.poses.size(), 150U);  // 20 s at 10 Hz, less the IMU's first ~0.8 s and the ends
+  ASSERT_GT(online.poses.size(), 550U);  // 60 s at 10 Hz, less the first ~0.8 s (no PPS yet) and the ends
   // Offline drains the last sweep at the end of input; online keeps it until the next rotation.
   ASSERT_GE(offline.size(), online.poses.size());
   std::size_t matched = 0;
@@ -202,12 +203,13 @@ TEST(PipelineStage, OnlinePosesAreTheOfflineOdometrysAndNoPacketAllocates) {
     worst_m = std::max(worst_m, (it->T_map_base.translation() - p.position).norm());
   }
   EXPECT_EQ(matched, online.poses.size());
+  std::printf("online vs offline: %zu poses, worst position difference %.4f m\n", matched, worst_m);
   // The same samples reach the same front end (counts and stamps equal, see the test above), yet
-  // the poses part from sweep 32 on and reach 6.5 mm by 20 s (measured; the cause is not found
-  // yet, see docs/daemon.md). The requirement bounds online against offline by 1 cm.
+  // the poses part after ~3 s and differ by millimetres (measured: 6.5 mm over 20 s; the cause is
+  // not found yet, docs/daemon.md). The requirement bounds online against offline by 1 cm.
   EXPECT_LT(worst_m, 0.01) << "online and offline poses differ by up to " << worst_m << " m";
-  EXPECT_GT(online.datagrams, 25000U);
-  EXPECT_GT(online.rotation_calls, 300U);
+  EXPECT_GT(online.datagrams, 85000U);
+  EXPECT_GT(online.rotation_calls, 1100U);
   EXPECT_EQ(online.datagram_calls_with_allocations, 0U)
       << "of " << online.datagrams << " datagrams, " << online.rotation_calls << " of which finished a rotation";
 }

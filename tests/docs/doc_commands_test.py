@@ -62,6 +62,11 @@ COMMANDS = {
     "build/bench/registration/registration_bench": ("bench", "{build}/bench/registration/registration_bench"),
     "build/bench/clock/clock_bench": ("bench", "{build}/bench/clock/clock_bench"),
     "scripts/odom-accuracy.sh": ("bench", "{source}/scripts/odom-accuracy.sh"),
+    "bench/daemon/daemon_replay_bench.py --speeds 1,5,6":
+        ("bench", "{source}/bench/daemon/daemon_replay_bench.py"),
+    "bench/daemon/daemon_replay_bench.py --duration 1800 --speeds 6 --soak":
+        ("bench", "{source}/bench/daemon/daemon_replay_bench.py"),
+    "build/bench/daemon/spsc_ring_bench": ("bench", "{build}/bench/daemon/spsc_ring_bench"),
     # README.md: build options
     "cmake -S . -B build -G Ninja -DARMAP_WERROR=ON": ("configure", "-DARMAP_WERROR=ON"),
     "cmake -S . -B build-asan -G Ninja -DARMAP_SANITIZER=address,undefined":
@@ -296,6 +301,8 @@ def main():
             elif kind == "bench":
                 if what.endswith(".sh"):
                     rc, out = sh("bash -n %s" % what, work, env)
+                elif what.endswith(".py"):
+                    rc, out = sh("/usr/bin/python3 %s --help > /dev/null" % what, work, env)
                 elif "/" in what:
                     rc, out = sh("%s --benchmark_list_tests > /dev/null" % what, work, env)
                 else:
