@@ -20,14 +20,15 @@ function(armap_tool name)
   install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endfunction()
 
-# armap_test(NAME SOURCES ... DEPS ... [LABELS ...]): one GTest binary per test file, as in
-# ouster-sdk and small_gicp. ARMAP_SOURCE_DIR and ARMAP_SHARED_DATA reach the tests through the
-# environment so data paths are never compiled in.
+# armap_test(NAME SOURCES ... DEPS ... [LABELS ...] [RUN_WITH COMMAND...]): one GTest binary per
+# test file, as in ouster-sdk and small_gicp. ARMAP_SOURCE_DIR and ARMAP_SHARED_DATA reach the tests
+# through the environment so data paths are never compiled in. RUN_WITH puts a wrapper in front of
+# the binary (the replay's network tests run inside a namespace a script makes).
 function(armap_test name)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS;RUN_WITH" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE armap_warnings GTest::gtest GTest::gtest_main ${ARG_DEPS})
-  add_test(NAME ${name} COMMAND ${name})
+  add_test(NAME ${name} COMMAND ${ARG_RUN_WITH} $<TARGET_FILE:${name}>)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
   endif()

@@ -15,6 +15,7 @@ packages=(
   liblzf-dev      # PCL's binary_compressed PCD
   # third-party tools the tests check our files with
   can-utils tshark
+  iproute2  # the replay tests' network namespaces (tests/drivers/replay/run_in_netns.sh)
   pcl-tools python3-open3d  # our PCD/PLY opened by PCL and Open3D (tests/interop)
   # docs figures only (scripts/plot_topview.py); no build or test needs them
   python3-numpy python3-matplotlib

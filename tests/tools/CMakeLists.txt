@@ -9,16 +9,16 @@ target_compile_definitions(test_tools_readers PRIVATE
   ARMAP_EMULATOR_EXE="$<TARGET_FILE:armap-mti3-emulator>")
 add_dependencies(test_tools_readers armap-sim armap-bundle armap-decode armap-odom armap-mti3-emulator)
 
-# armap_tool_test(NAME SOURCES ... [DEPS ...] [TIMEOUT S]): a test that runs the tools; their
+# armap_tool_test(NAME SOURCES ... [DEPS ...] [TIMEOUT S] [RUN_WITH COMMAND...]): a test that runs the tools; their
 # paths reach it as ARMAP_<TOOL>_EXE (tool_test.hpp) and they are built before it.
 function(armap_tool_test name)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;RUN_WITH" ${ARGN})
   set(ARMAP_TOOL_TARGETS armap-sim armap-bundle armap-decode armap-mti3-emulator armap-odom armap-eval armap-features)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
   endif()
   armap_test(${name} SOURCES ${ARG_SOURCES} DEPS armap_test_support nlohmann_json::nlohmann_json ${ARG_DEPS}
-             TIMEOUT ${ARG_TIMEOUT} LABELS e2e)
+             TIMEOUT ${ARG_TIMEOUT} LABELS e2e RUN_WITH ${ARG_RUN_WITH})
   foreach(tool IN LISTS ARMAP_TOOL_TARGETS)
     string(TOUPPER "${tool}" macro)
     string(REPLACE "-" "_" macro "${macro}")
