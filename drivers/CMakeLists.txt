@@ -8,3 +8,4 @@ add_subdirectory(xsens)       # armap_drivers_xsens: MTData2 parsing, the MTi-3 
 add_subdirectory(timeserver)  # armap_drivers_timeserver: CAN codec, SocketCAN and UNIX-socket transports
 add_subdirectory(camera)      # armap_drivers_camera: capture sequence, V4L2, libusb and directory backends
 add_subdirectory(bundle_input)  # armap_drivers_bundle_input: the lidar datagram router; a bundle (or a pcap) as TST samples
+add_subdirectory(replay)      # armap_replay: a bundle played into a running daemon (HIL), the --with-daemon run and its check

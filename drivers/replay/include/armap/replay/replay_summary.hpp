@@ -1,0 +1,82 @@
+// What a replay sent, per stream, and how well it kept its schedule; and the record of every item
+// sent that the recording check (recording_check.hpp) looks for in the daemon's bundle.
+#pragma once
+
+#include <linux/can.h>
+
+#include <chrono>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "armap/replay/lateness_histogram.hpp"
+#include "armap/replay/lidar_routes.hpp"
+#include "armap/replay/lidar_sender.hpp"
+#include "armap/replay/replay_speed.hpp"
+
+namespace armap::replay {
+
+struct ImuReplayStats {
+  bool configured = false;             // the daemon took the emulator to measurement in time
+  double configured_after_s = 0;       // how long that took from the replayer's start
+  std::uint64_t messages_sent = 0;     // MTData2 (and whatever else imu.xbus holds), one per pulse
+  std::uint64_t bytes_sent = 0;        // what the emulator wrote for them
+  std::uint64_t messages_not_sent = 0; // not configured, or the replay ended early
+  std::uint64_t bytes_not_played = 0;  // after the last complete message of imu.xbus
+  bool reconfigured = false;           // the daemon configured the IMU again during the replay
+};
+
+struct CanReplayStats {
+  std::uint64_t frames_sent = 0;           // ts->host frames of can.log, played
+  std::uint64_t host_frames_skipped = 0;   // HOST_CAM_TRIGGER in can.log: the daemon sends its own
+  std::uint64_t unusable_records = 0;      // log lines that are no classic CAN frame
+  std::uint64_t send_retries = 0;          // kWouldBlock answers retried (the receiver's queue was full)
+  std::uint64_t frames_received_other = 0; // frames from the daemon that are no HOST_CAM_TRIGGER
+};
+
+struct CameraReplayStats {
+  std::uint64_t triggers = 0;              // HOST_CAM_TRIGGER received
+  std::uint64_t answered = 0;              // TS_CAM_FIRED sent
+  std::uint64_t images_staged = 0;
+  std::uint64_t triggers_without_images = 0;  // the capture staged had none (no_images, no captures, v4l2 rig)
+  std::uint64_t triggers_before_pps = 0;   // answered with 0 µs: no TS_PPS had been sent yet
+  std::vector<std::uint32_t> capture_ids;  // the full ids reconstructed, in order
+};
+
+struct StreamLateness {
+  LatenessHistogram all, lidar, imu, can;
+};
+
+struct ReplaySummary {
+  std::string bundle;
+  ReplaySpeed speed;
+  double recorded_s = 0;  // host time from the first to the last record played
+  double wall_s = 0;      // from the schedule's start to the last send
+  std::vector<LidarSocketRoute> lidar_routes;
+  std::vector<LidarSocketStats> lidar_sockets;  // by route
+  std::uint64_t lidar_unrouted = 0;  // datagrams of no lidar the target rig has (not sent)
+  ImuReplayStats imu;
+  CanReplayStats can;
+  CameraReplayStats camera;
+  StreamLateness lateness;  // not filled at max speed (there is no schedule to be late for)
+  std::vector<std::string> dropped_tails;  // BundleReader's sentences: what each stream's cut tail lost
+  std::vector<std::string> warnings;
+  bool aborted = false;
+  std::string abort_reason;
+};
+
+// Every item sent, in send order, for the recording check.
+struct SentPulse {
+  std::uint64_t pulse_seq = 0;  // BundleReader's unwrapped pulse number of the message's pulse
+  bool paired = false;          // whether the message was paired with a pulse at all
+};
+
+struct SentLog {
+  std::vector<std::uint64_t> lidar_datagrams;  // by route: the first N routed records of the bundle
+  std::vector<struct can_frame> can_frames;    // every ts->host frame: can.log's and the TS_CAM_FIRED answers
+  std::vector<SentPulse> imu_pulses;           // one per emulator pulse(): pulse k sent chunk k
+  std::uint64_t imu_messages_written = 0;      // chunks the emulator wrote (== pulses unless reconfigured)
+  bool imu_reconfigured = false;
+};
+
+}  // namespace armap::replay

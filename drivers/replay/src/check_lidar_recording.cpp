@@ -1,0 +1,107 @@
+// Lidar: per socket, the payloads sent against the recording's datagrams with the same four-tuple.
+#include <cstdio>
+#include <filesystem>
+#include <vector>
+
+#include "armap/bundle/bundle_layout.hpp"
+#include "armap/io/dropped_tail.hpp"
+#include "armap/io/pcap_reader.hpp"
+#include "armap/io/udp_frame.hpp"
+#include "in_order_match.hpp"
+#include "recording_checks.hpp"
+
+namespace armap::replay::detail {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Payload = std::vector<std::uint8_t>;
+
+// The recording's datagrams of one socket, in file order.
+class RecordedDatagrams {
+ public:
+  RecordedDatagrams(const std::string& path, const LidarSocketRoute& route) : reader_(path), route_(route) {}
+
+  // The next payload from route.src to route.dst; false at the end. Counts the datagrams to the
+  // route's port from anywhere else, which is what a wrong sender address looks like.
+  bool next(Payload& out) {
+    io::UdpView v;
+    while (reader_.next(record_)) {
+      if (!io::parse_udp_frame(record_.data, reader_.linktype(), v, nullptr)) continue;
+      if (v.src == route_.src && v.dst == route_.dst) {
+        out.assign(v.payload.begin(), v.payload.end());
+        return true;
+      }
+      if (v.dst.port == route_.dst.port) {
+        if (elsewhere_ == 0) first_elsewhere_ = io::format_endpoint(v.src) + " -> " + io::format_endpoint(v.dst);
+        ++elsewhere_;
+      }
+    }
+    return false;
+  }
+  std::uint64_t elsewhere() const { return elsewhere_; }
+  const std::string& first_elsewhere() const { return first_elsewhere_; }
+  const io::DroppedTail& tail() const { return reader_.tail(); }
+
+ private:
+  io::PcapReader reader_;
+  io::PcapRecord record_;
+  LidarSocketRoute route_;
+  std::uint64_t elsewhere_ = 0;
+  std::string first_elsewhere_;
+};
+
+StreamCheck check_socket(const RecordingCheckInput& in, std::size_t s, const std::string& recorded_path) {
+  const LidarSocketRoute& route = in.routes->sockets()[s];
+  StreamCheck c;
+  c.stream = route.label;
+  c.unit = "datagrams";
+  c.sent = in.sent->lidar_datagrams[s];
+  bundle::BundleOpenOptions o = in.bundle_options;
+  o.streams = bundle::kLidarStream;
+  bundle::BundleReader bundle(in.bundle_dir, o);
+  RecordedDatagrams recorded(recorded_path, route);
+  InOrderMatch<Payload> match([&recorded](Payload& p) { return recorded.next(p); });
+  bundle::BundleRecord rec;
+  Payload want;
+  std::uint64_t k = 0;
+  while (k < c.sent && bundle.next(rec)) {
+    if (in.routes->route(rec.lidar.lidar_index, rec.lidar.is_difop) != static_cast<int>(s)) continue;
+    ++k;
+    want.assign(rec.lidar.udp.payload.begin(), rec.lidar.udp.payload.end());
+    if (match.find(want)) {
+      ++c.found;
+      continue;
+    }
+    ++c.missing;
+    if (c.first_missing.empty()) {
+      char when[32];
+      std::snprintf(when, sizeof when, "%.6f", static_cast<double>(rec.host_ns) * 1e-9);
+      c.first_missing = "datagram " + std::to_string(k) + " of " + std::to_string(c.sent) + " (" +
+                        io::format_endpoint(route.src) + " -> " + io::format_endpoint(route.dst) + ", " +
+                        std::to_string(want.size()) + " bytes, bundle host time " + when + " s) is not in " +
+                        recorded_path;
+    }
+  }
+  c.extra = match.finish();
+  c.ok = c.missing == 0;
+  if (recorded.elsewhere() > 0) {
+    c.note = std::to_string(recorded.elsewhere()) + " recorded datagrams to port " + std::to_string(route.dst.port) +
+             " have other addresses (first " + recorded.first_elsewhere() + ")";
+  }
+  if (!recorded.tail().empty()) {
+    c.note += (c.note.empty() ? "" : "; ") + io::describe(recorded.tail(), "the recording's lidar.pcap", "record");
+  }
+  return c;
+}
+
+}  // namespace
+
+std::vector<StreamCheck> check_lidar_recording(const RecordingCheckInput& in) {
+  const std::string path = (fs::path(in.record_dir) / bundle::kLidarPcap).string();
+  std::vector<StreamCheck> out;
+  for (std::size_t s = 0; s < in.routes->sockets().size(); ++s) out.push_back(check_socket(in, s, path));
+  return out;
+}
+
+}  // namespace armap::replay::detail
