@@ -9,11 +9,12 @@ target_compile_definitions(test_tools_readers PRIVATE
   ARMAP_EMULATOR_EXE="$<TARGET_FILE:armap-mti3-emulator>")
 add_dependencies(test_tools_readers armap-sim armap-bundle armap-decode armap-odom armap-mti3-emulator)
 
-# armap_tool_test(NAME SOURCES ... [DEPS ...] [TIMEOUT S] [RUN_WITH COMMAND...]): a test that runs the tools; their
-# paths reach it as ARMAP_<TOOL>_EXE (tool_test.hpp) and they are built before it.
+# armap_tool_test(NAME SOURCES ... [DEPS ...] [TIMEOUT S] [RUN_WITH COMMAND...]): a test that runs
+# the tools; their paths reach it as ARMAP_<TOOL>_EXE (tool_test.hpp) and they are built before it.
 function(armap_tool_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;RUN_WITH" ${ARGN})
-  set(ARMAP_TOOL_TARGETS armap-sim armap-bundle armap-decode armap-mti3-emulator armap-odom armap-eval armap-features)
+  set(ARMAP_TOOL_TARGETS armap-sim armap-bundle armap-decode armap-mti3-emulator armap-odom armap-eval armap-features
+    armap-replay)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
   endif()
@@ -27,6 +28,6 @@ function(armap_tool_test name)
   add_dependencies(${name} ${ARMAP_TOOL_TARGETS})
 endfunction()
 
-foreach(_armap_dir common armap-sim armap-bundle armap-decode armap-mti3-emulator armap-features armap-eval install)
+foreach(_armap_dir common armap-sim armap-bundle armap-decode armap-mti3-emulator armap-features armap-eval armap-replay install)
   add_subdirectory(${_armap_dir})
 endforeach()

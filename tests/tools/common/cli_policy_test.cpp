@@ -73,6 +73,7 @@ TEST(CliPolicy, ExtraPositionalArgumentsAreUsageErrors) {
       {ARMAP_EVAL_EXE, "sharpness", d, "stray"},
       {ARMAP_FEATURES_EXE, d, "stray"},
       {ARMAP_MTI3_EMULATOR_EXE, "--link", d + "/imu", "stray"},
+      {ARMAP_REPLAY_EXE, d, "stray"},
   };
   for (const auto& c : commands) {
     const SplitResult r = run_command_split(shell_words(c), d);
@@ -94,6 +95,7 @@ TEST(CliPolicy, MissingRequiredArgumentsAreUsageErrors) {
            {ARMAP_EVAL_EXE, dir.path()},
            {ARMAP_FEATURES_EXE},
            {ARMAP_MTI3_EMULATOR_EXE},
+           {ARMAP_REPLAY_EXE},
        }) {
     const SplitResult r = run_command_split(shell_words(c), dir.path());
     EXPECT_EQ(r.exit_code, 2) << shell_words(c) << ": " << r.err;

@@ -1,0 +1,163 @@
+// armap-replay: a capture bundle played into a running daemon through its real interfaces (HIL).
+//   armap-replay BUNDLE [--rig FILE] [--speed X|max] [--json]                  into a running daemon
+//   armap-replay BUNDLE --with-daemon --record DIR [--daemon PATH] [--rig FILE]  starts armapd, checks its recording
+// The library (drivers/replay) does the work; this is the command line, the progress and the output.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "armap/replay/replay_rig.hpp"
+#include "armap/replay/replay_run.hpp"
+#include "armap/tools/json_output.hpp"
+#include "armap/tools/number_options.hpp"
+#include "armap/tools/progress.hpp"
+#include "armap/tools/tool_cli.hpp"
+#include "replay_report.hpp"
+
+namespace {
+
+namespace tools = armap::tools;
+namespace replay = armap::replay;
+namespace fs = std::filesystem;
+using tools::ExitCode;
+
+constexpr const char* kTool = "armap-replay";
+
+struct Options {
+  replay::ReplayRunOptions run;
+  std::string emit_rig;
+  double imu_timeout_s = 15, ready_timeout_s = 20, stop_timeout_s = 20, settle_s = 1;
+  bool json = false, quiet = false;
+};
+
+std::chrono::milliseconds to_ms(double s) { return std::chrono::milliseconds(std::llround(s * 1000)); }
+
+void add_speed_option(CLI::App& app, replay::ReplaySpeed& speed) {
+  const tools::RealRange range{0.0, replay::kMaxSpeedFactor, true, false,
+                               "a factor of the recorded pace; 'max' plays as fast as the replayer can"};
+  app.add_option_function<std::string>(
+         "--speed",
+         [&speed, range](const std::string& text) {
+           if (text == "max") {
+             speed = replay::ReplaySpeed::as_fast_as_possible();
+             return;
+           }
+           try {
+             speed = replay::ReplaySpeed::times(tools::parse_real(text, range));
+           } catch (const std::invalid_argument& e) {
+             throw CLI::ValidationError("--speed", e.what());
+           }
+         },
+         "playback speed, a factor of the recorded pace, or max [" + tools::describe(range) + " or max]")
+      ->default_str("1");
+}
+
+void check_record_dir(const std::string& dir) {
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !(fs::is_directory(dir, ec) && fs::is_empty(dir, ec))) {
+    throw tools::UsageError("--record " + dir + ": must not exist or be an empty folder (the daemon records into it)");
+  }
+}
+
+ExitCode emit_rig(const Options& o) {
+  const armap::config::RigConfig rig = replay::replay_target_rig(o.run.bundle_dir, o.run.rig_path, o.run.loopback_rig);
+  std::ofstream f(o.emit_rig);
+  f << armap::config::emit_rig_yaml(rig);
+  if (!f.flush()) throw std::runtime_error("cannot write " + o.emit_rig);
+  std::printf("wrote %s (the rig the replay plays to: start the daemon with it)\n", o.emit_rig.c_str());
+  return ExitCode::kOk;
+}
+
+ExitCode run(Options& o) {
+  if (!o.emit_rig.empty()) return emit_rig(o);
+  if (o.run.with_daemon) check_record_dir(o.run.record_dir);
+  o.run.imu_configure_timeout = to_ms(o.imu_timeout_s);
+  o.run.ready_timeout = to_ms(o.ready_timeout_s);
+  o.run.stop_timeout = to_ms(o.stop_timeout_s);
+  o.run.settle = to_ms(o.settle_s);
+  tools::ProgressReporter progress(kTool, o.quiet);
+  o.run.note = [](const std::string& note) { tools::print_error(kTool, note); };
+  o.run.progress = [&progress](const replay::ReplayProgress& p) {
+    char detail[96];
+    std::snprintf(detail, sizeof detail, "%llu datagrams, %llu IMU, %llu CAN, p99 late %.2f ms",
+                  static_cast<unsigned long long>(p.lidar_datagrams), static_cast<unsigned long long>(p.imu_messages),
+                  static_cast<unsigned long long>(p.can_frames), static_cast<double>(p.late_p99.count()) * 1e-6);
+    progress.update(p.fraction, "replay", static_cast<double>(p.lidar_datagrams + p.imu_messages + p.can_frames),
+                    "records", detail);
+  };
+  const replay::ReplayRunResult result = replay::run_replay(o.run);
+  progress.finish();
+  if (o.json) {
+    tools::print_json(tools::replay_report::to_json(result));
+  } else {
+    tools::replay_report::print_text(result);
+  }
+  if (!result.refusal.empty()) {
+    tools::print_error(kTool, "refused: " + result.refusal);
+  } else if (result.summary && result.summary->aborted) {
+    tools::print_error(kTool, "replay aborted: " + result.summary->abort_reason);
+  }
+  if (result.daemon && !result.daemon->failure.empty()) tools::print_error(kTool, result.daemon->failure);
+  if (result.recording && !result.recording->ok()) {
+    tools::print_error(kTool, "not everything sent was recorded: " + result.recording->first_failure());
+  }
+  return result.ok() ? ExitCode::kOk : ExitCode::kFailure;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  tools::ToolCli cli(kTool,
+                     "Plays a capture bundle into a running armapd through its real interfaces (UDP from the "
+                     "lidars' addresses, an MTi-3 emulator at the rig's imu.device, the time server's CAN frames and "
+                     "its camera answers), on the recording's schedule; with --with-daemon it starts armapd itself and "
+                     "checks that its recording holds everything sent.");
+  CLI::App& app = cli.app();
+  Options o;
+  app.add_option("BUNDLE", o.run.bundle_dir, "the capture bundle to play")->required();
+  app.add_option("--rig", o.run.rig_path,
+                 "the daemon's rig file (default: the bundle manifest's); the bundle's datagrams are matched with the "
+                 "manifest's rig");
+  add_speed_option(app, o.run.speed);
+  app.add_flag("--loopback-rig", o.run.loopback_rig,
+               "play onto the loopback (lidar i from 127.0.1.<i+1>, to 127.0.0.1); the daemon must run with that rig "
+               "(--emit-rig writes it)");
+  CLI::Option* emit =
+      app.add_option("--emit-rig", o.emit_rig, "write the rig the replay would play to into FILE and exit");
+  tools::add_real_option(app, "--imu-timeout", o.imu_timeout_s,
+                         "seconds to wait for the daemon to configure the IMU before playing without it",
+                         {0.0, 600.0, false, false, "the daemon's reopen backoff is at most 5 s"})
+      ->capture_default_str();
+  CLI::Option* with = app.add_flag("--with-daemon", o.run.with_daemon,
+                                   "start armapd with a rig derived for this run, replay, stop it, check its recording");
+  CLI::Option* record =
+      app.add_option("--record", o.run.record_dir, "the folder armapd records into (must not exist or be empty)");
+  CLI::Option* daemon = app.add_option("--daemon", o.run.daemon_program,
+                                       "the daemon to start (default: armapd beside armap-replay, else on PATH)");
+  CLI::Option* daemon_arg =
+      app.add_option("--daemon-arg", o.run.daemon_args, "one more argument for the daemon, repeatable; write it --daemon-arg=--opt=value")
+          ->allow_extra_args(false);
+  CLI::Option* ready = tools::add_real_option(app, "--ready-timeout", o.ready_timeout_s,
+                                              "seconds from the daemon's start to its READY=1",
+                                              {0.1, 600.0, false, false, "a daemon that needs longer is stuck"});
+  CLI::Option* stop = tools::add_real_option(app, "--stop-timeout", o.stop_timeout_s,
+                                             "seconds from SIGTERM to the daemon's exit before it is killed",
+                                             {0.1, 600.0, false, false, "closing a bundle takes well under this"});
+  tools::add_real_option(app, "--settle", o.settle_s,
+                         "seconds after the last record, before SIGTERM or the end: the daemon drains its sockets and "
+                         "the IMU pty, triggers are still answered",
+                         {0.0, 60.0, false, false, "the daemon's buffers hold seconds at most"})
+      ->capture_default_str();
+  for (CLI::Option* opt : {ready, stop}) opt->capture_default_str()->needs(with);
+  for (CLI::Option* opt : {daemon, daemon_arg}) opt->needs(with);
+  with->needs(record);
+  record->needs(with);
+  emit->excludes(with);
+  app.add_flag("--json", o.json, "print one JSON document on stdout instead of the text");
+  app.add_flag("--quiet", o.quiet, "no progress on stderr");
+  return cli.run(argc, argv, [&] { return run(o); });
+}
