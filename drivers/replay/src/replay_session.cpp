@@ -354,6 +354,7 @@ ReplaySummary ReplaySession::play() {
     }
     const Clock::time_point due = schedule.due(r.host_ns);
     std::chrono::nanoseconds late{0};
+    if (!still_going()) return;  // also when behind schedule, where no wait would look
     if (options_.speed.max) {
       if (++since_serve % 64 == 0 && !wait_until(Clock::now())) return;  // answer triggers between bursts
     } else {
