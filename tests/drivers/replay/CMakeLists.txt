@@ -11,3 +11,6 @@ armap_test(drivers_replay_daemon_process_test SOURCES daemon_process_test.cpp DE
   LABELS replay)
 armap_test(drivers_replay_loopback_test SOURCES replay_loopback_test.cpp
   DEPS armap_replay armap_sim_scan armap_test_support LABELS replay TIMEOUT 600 RUN_WITH ${ARMAP_REPLAY_NETNS})
+armap_test(drivers_replay_time_server_queue_test SOURCES time_server_queue_test.cpp DEPS armap_replay armap_test_support
+  LABELS replay)
+target_include_directories(drivers_replay_time_server_queue_test PRIVATE ${PROJECT_SOURCE_DIR}/drivers/replay/src)
