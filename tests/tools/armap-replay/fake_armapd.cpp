@@ -116,7 +116,13 @@ class FakeDaemon {
       const int imu_fd = imu_ ? imu_->poll_fd() : -1;
       fds.push_back({imu_fd, POLLIN, 0});
       ::poll(fds.data(), fds.size(), 5);
-      if ((fds[0].revents & POLLIN) != 0) break;
+      if ((fds[0].revents & POLLIN) != 0) {
+        signalfd_siginfo info{};
+        if (::read(signal_fd, &info, sizeof info) == sizeof info) {
+          log(o_, std::string(::strsignal(static_cast<int>(info.ssi_signo))) + " from pid " + std::to_string(info.ssi_pid));
+        }
+        break;
+      }
       drain_lidar();
       drain_can();
       if (imu_) imu_->on_poll(fds.back().revents, SteadyClock::now());
