@@ -11,3 +11,7 @@ armap_hil_test(hil_replay_loop replay_loop_test.py 1 4)
 armap_hil_test(hil_daemon_lifecycle daemon_lifecycle_test.py)
 armap_hil_test(hil_pad pad_test.py)
 armap_hil_test(hil_notify notify_test.py)
+# The disk is a tmpfs mounted in a mount namespace of the test's own.
+add_test(NAME hil_full_disk COMMAND ${PROJECT_SOURCE_DIR}/tests/daemon/run_in_netns.sh unshare -m --propagation private
+         /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/full_disk_test.py)
+set_tests_properties(hil_full_disk PROPERTIES LABELS "hil;e2e" TIMEOUT 900 ENVIRONMENT "${_hil_env}")

@@ -11,6 +11,7 @@
 Run inside a private network namespace (tests/daemon/run_in_netns.sh)."""
 import os
 import signal
+import socket
 import subprocess
 import time
 
@@ -37,15 +38,22 @@ try:
     rig = derive_rig(bundle, work)
     add_rig_addresses(rig)
 
-    # SIGTERM mid-session: clean.
+    # SIGTERM mid-session: clean. Meanwhile a stranger sends to the lidar port: counted, ignored.
     rec = os.path.join(work, "scans", "term")
     daemon = start([tool("armapd"), "--rig", rig, "--record", rec, "--no-dds"])
     replay = start([tool("armap-replay"), bundle, "--rig", rig, "--quiet"])
-    time.sleep(5)
+    time.sleep(2)
+    stranger = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    stranger.bind(("127.0.0.77", 6699))
+    for _ in range(5):
+        stranger.sendto(b"\x55\xaa\x05\x0a" + bytes(1244), ("192.168.1.102", 6699))
+    stranger.close()
+    time.sleep(3)
     daemon.send_signal(signal.SIGTERM)
     out, _ = daemon.communicate(timeout=30)
     print(out)
     check(daemon.returncode == 0, "SIGTERM: armapd exits 0")
+    check("foreign senders 5" in out, "datagrams from an address not in the rig are counted and ignored")
     check(manifest(rec)["closing_state"] == "clean", "SIGTERM: the bundle is clean")
     run([tool("armap-bundle"), "check", rec])
     c = counts(rec)
