@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <functional>
+#include <span>
 #include <cstdio>
 #include <cstring>
 #include <vector>
@@ -59,10 +61,12 @@ struct PipelineRun {
   std::uint64_t rotation_calls = 0;
 };
 
-PipelineRun run_pipeline(const Fixture& f) {
+// Lets a test change a datagram's bytes before the pipeline sees them (lidar index, payload).
+using DatagramEdit = std::function<void(int, std::span<std::uint8_t>)>;
+
+PipelineRun run_pipeline(const Fixture& f, DaemonHealth& health, DaemonRings& rings, const DatagramEdit& edit = {},
+                         HostNs max_span_ns = 0) {
   const std::vector<net::UdpBinding> bindings = net::lidar_bindings(f.rig);
-  DaemonRings rings(RingSizes{});
-  DaemonHealth health;
   PipelineStage stage(f.rig, bindings, rings, health);
   bundle::BundleReader reader(f.dir);
   bundle::BundleRecord r;
@@ -75,7 +79,10 @@ PipelineRun run_pipeline(const Fixture& f) {
     while (rings.previews.front()) rings.previews.pop();
   };
   std::uint64_t scans_before = 0;
+  HostNs first_ns = 0;
   while (reader.next(r)) {
+    if (first_ns == 0) first_ns = r.host_ns;
+    if (max_span_ns > 0 && r.host_ns - first_ns > max_span_ns) break;
     bool is_datagram = false;
     if (r.kind == bundle::StreamKind::kLidar) {
       if (r.lidar.lidar_index < 0) continue;
@@ -88,6 +95,7 @@ PipelineRun run_pipeline(const Fixture& f) {
         item.binding = static_cast<std::uint16_t>(b);
         item.size = static_cast<std::uint16_t>(r.lidar.udp.payload.size());
         std::memcpy(item.bytes.data(), r.lidar.udp.payload.data(), item.size);
+        if (edit) edit(r.lidar.lidar_index, std::span<std::uint8_t>(item.bytes.data(), item.size));
       });
       is_datagram = true;
       ++run.datagrams;
@@ -188,7 +196,9 @@ TEST(PipelineStage, LivePairingStampsLikeTheRecordingsPairing) {
 
 TEST(PipelineStage, OnlinePosesAreTheOfflineOdometrysAndNoPacketAllocates) {
   const Fixture& f = office();
-  const PipelineRun online = run_pipeline(f);
+  DaemonHealth health;
+  DaemonRings rings(RingSizes{});
+  const PipelineRun online = run_pipeline(f, health, rings);
   const std::vector<odometry::OdometryResult> offline = run_offline(f);
   ASSERT_GT(online.poses.size(), 550U);  // 60 s at 10 Hz, less the first ~0.8 s (no PPS yet) and the ends
   // Offline drains the last sweep at the end of input; online keeps it until the next rotation.
@@ -212,6 +222,34 @@ TEST(PipelineStage, OnlinePosesAreTheOfflineOdometrysAndNoPacketAllocates) {
   EXPECT_GT(online.rotation_calls, 1100U);
   EXPECT_EQ(online.datagram_calls_with_allocations, 0U)
       << "of " << online.datagrams << " datagrams, " << online.rotation_calls << " of which finished a rotation";
+}
+
+// A lidar whose header clock is not the time server's (an RS-16 that never got PPS and GPRMC
+// starts at 2017): flagged unsynced, warned once, its scans stamped from the receive time on the
+// TST timeline, and the odometry goes on with both lidars.
+TEST(PipelineStage, UnsyncedLidarIsFlaggedAndStampedFromReceiveTime) {
+  const Fixture& f = office();
+  DaemonHealth health;
+  DaemonRings rings(RingSizes{});
+  const auto to_2017 = [](int lidar, std::span<std::uint8_t> bytes) {
+    // MSOP header RSTimestampYMD: year - 2000 at byte 20 (sensors.md §1); DIFOP's at 303.
+    if (lidar == 1 && bytes.size() == 1248 && bytes[0] == 0x55) bytes[20] = 17;
+    if (lidar == 1 && bytes.size() == 1248 && bytes[0] == 0xA5) bytes[303] = 17;
+  };
+  const PipelineRun run = run_pipeline(f, health, rings, to_2017, 20'000'000'000);
+  EXPECT_EQ(health.pipeline.lidar_sync[0].load(), static_cast<int>(LidarSyncState::kSynced));
+  EXPECT_EQ(health.pipeline.lidar_sync[1].load(), static_cast<int>(LidarSyncState::kUnsynced));
+  EXPECT_GT(health.pipeline.restamped_scans[1].load(), 150U);
+  EXPECT_EQ(health.pipeline.restamped_scans[0].load(), 0U);
+  std::vector<std::string> notices;
+  while (Notice* n = rings.pipeline_notices.front()) {
+    notices.emplace_back(n->text.data());
+    rings.pipeline_notices.pop();
+  }
+  ASSERT_EQ(notices.size(), 1U);  // once, not per scan
+  EXPECT_NE(notices[0].find("lidar lidar_t: header clock"), std::string::npos) << notices[0];
+  EXPECT_GT(run.poses.size(), 150U);
+  EXPECT_EQ(health.pipeline.lost.load(), 0U);
 }
 
 }  // namespace
