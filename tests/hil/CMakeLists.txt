@@ -15,3 +15,4 @@ armap_hil_test(hil_notify notify_test.py)
 add_test(NAME hil_full_disk COMMAND ${PROJECT_SOURCE_DIR}/tests/daemon/run_in_netns.sh unshare -m --propagation private
          /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/full_disk_test.py)
 set_tests_properties(hil_full_disk PROPERTIES LABELS "hil;e2e" TIMEOUT 900 ENVIRONMENT "${_hil_env}")
+armap_hil_test(hil_pad_session pad_session_test.py)

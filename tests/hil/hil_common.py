@@ -78,7 +78,7 @@ def derive_rig(bundle, work, name="rig.yaml", **changes):
         node = rig
         parts = key.split(".")
         for p in parts[:-1]:
-            node = node[p]
+            node = node[int(p)] if isinstance(node, list) else node[p]
         node[parts[-1]] = value
     path = os.path.join(work, name)
     with open(path, "w") as f:
