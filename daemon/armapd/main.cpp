@@ -14,6 +14,7 @@
 #include "armap/config/rig_config.hpp"
 #include "armap/config/shipped_files.hpp"
 #include "armap/daemon/logging.hpp"
+#include "armap/daemon/rate_limited_logger.hpp"
 #include "armap/daemon/recorder_stage.hpp"
 #include "armap/daemon/sd_notify.hpp"
 #include "armap/daemon/thread_setup.hpp"
@@ -26,20 +27,37 @@ namespace {
 using namespace armap;
 using armap::daemon::NoticeLevel;
 
-void log_notice(NoticeLevel level, const std::string& text) {
+spdlog::level::level_enum spdlog_level(NoticeLevel level) {
   switch (level) {
     case NoticeLevel::kDebug:
-      spdlog::debug("{}", text);
-      return;
+      return spdlog::level::debug;
     case NoticeLevel::kInfo:
-      spdlog::info("{}", text);
-      return;
+      return spdlog::level::info;
     case NoticeLevel::kWarning:
-      spdlog::warn("{}", text);
-      return;
+      return spdlog::level::warn;
     case NoticeLevel::kError:
-      spdlog::error("{}", text);
-      return;
+      break;
+  }
+  return spdlog::level::err;
+}
+
+// A warning's condition: its text without the numbers, so "next try in 200 ms" repeats "next try
+// in 100 ms". Repeats of a condition within 10 s are counted and said with the next line of it;
+// information (a session started or closed) is never held back.
+std::string notice_key(const std::string& text) {
+  std::string key;
+  for (char c : text) {
+    if (c < '0' || c > '9') key += c;
+  }
+  return key;
+}
+
+void log_notice(NoticeLevel level, const std::string& text) {
+  static armap::daemon::RateLimitedLogger limited(std::chrono::seconds(10));
+  if (level == NoticeLevel::kWarning || level == NoticeLevel::kError) {
+    limited.log(notice_key(text), spdlog_level(level), "{}", text);
+  } else {
+    spdlog::log(spdlog_level(level), "{}", text);
   }
 }
 

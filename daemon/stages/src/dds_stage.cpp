@@ -321,8 +321,8 @@ void DdsStage::publish_state(HostNs now) {
   }
   d.imu.state = to_message(s.imu_state, s.imu_configure_failures);
   d.imu.samples_per_s = static_cast<float>(s.imu_samples_per_s);
-  d.imu.garbage_bytes = 0;
-  d.imu.stamp_uncertainty_us = 0;
+  d.imu.garbage_bytes = s.imu_garbage_bytes;
+  d.imu.stamp_uncertainty_us = static_cast<float>(s.imu_stamp_uncertainty_us);
   d.time_sync.pps_seen = s.pps_seen && s.pps_silent_s >= 0 && s.pps_silent_s < 2.0;
   d.time_sync.holdover = s.holdover;
   d.time_sync.gnss_locked = s.gnss_locked;
@@ -339,7 +339,7 @@ void DdsStage::publish_state(HostNs now) {
                       : s.lost > (previous_ ? previous_->lost : 0) ? armap_msg_FILTER_LOST
                                                                     : armap_msg_FILTER_TRACKING;
   d.recorder.backlog_fraction = static_cast<float>(s.backlog_fraction);
-  d.recorder.fsync_lag_ms = static_cast<float>(s.fsync_age_ms);
+  d.recorder.fsync_lag_ms = static_cast<float>(s.fsync_lag_ms);
   d.recorder.write_errors = s.write_errors;
   const auto entries = dds::resize_sequence(d.guidance, guidance.size(), armap_msg_kMaxGuidance);
   for (std::size_t i = 0; i < guidance.size(); ++i) {

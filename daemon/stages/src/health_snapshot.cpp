@@ -50,6 +50,8 @@ HealthSnapshot take_snapshot(const DaemonHealth& h, const config::RigConfig& rig
   s.imu_silent_s = age_s(read(h.imu.last_sample_host_ns), now_ns);
   s.imu_drops = read(h.imu.pipeline_drops) + read(h.imu.recorder_drops);
   s.imu_configure_failures = read(h.imu.configure_failures);
+  s.imu_garbage_bytes = read(h.imu.garbage_bytes);
+  s.imu_stamp_uncertainty_us = static_cast<double>(read(h.pipeline.imu_stamp_uncertainty_ns)) / 1000.0;
 
   const TimeServerHealth& t = h.time_server;
   const auto flags = static_cast<std::uint8_t>(read(t.status_flags));
@@ -88,7 +90,8 @@ HealthSnapshot take_snapshot(const DaemonHealth& h, const config::RigConfig& rig
   s.write_errors = read(r.write_errors);
   if (s.recorder == RecorderState::kRecording) s.recording_s = age_s(read(r.started_host_ns), now_ns);
   s.backlog_fraction = static_cast<double>(read(r.backlog_permille)) / 1000.0;
-  if (s.recorder == RecorderState::kRecording) s.fsync_age_ms = age_s(read(r.last_fsync_host_ns), now_ns) * 1e3;
+  const std::uint64_t unsynced = read(r.oldest_unsynced_host_ns);
+  if (s.recorder == RecorderState::kRecording && unsynced != 0) s.fsync_lag_ms = age_s(unsynced, now_ns) * 1e3;
   s.disk_low = read(r.disk_low) != 0;
   s.disk_slow = read(r.disk_slow) != 0;
   s.total_drops += s.imu_drops + s.can_drops + read(p.pose_drops);

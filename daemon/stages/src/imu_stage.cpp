@@ -86,6 +86,7 @@ void ImuStage::run(const std::atomic<bool>& stop) {
   while (!stop.load(std::memory_order_relaxed)) {
     bump(health_.imu.heartbeat);
     session_->run_once(std::chrono::milliseconds(50));
+    health_.imu.garbage_bytes.store(session_->stats().framer_garbage_bytes, std::memory_order_relaxed);
   }
 }
 

@@ -115,6 +115,8 @@ void PipelineStage::on_imu(const ImuSampleItem& item) {
   sample.host_ns = item.host_ns;
   if (const auto stamped = stamper_.stamp_imu(sample, *seq)) {
     bump(health_.pipeline.imu_stamped);
+    health_.pipeline.imu_stamp_uncertainty_ns.store(
+        static_cast<std::uint64_t>(stamper_.imu_stamp_uncertainty_us() * 1000.0), std::memory_order_relaxed);
     front_end_.add_imu(*stamped);
   }
 }

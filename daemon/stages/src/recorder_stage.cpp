@@ -328,10 +328,14 @@ void RecorderStage::run(const std::atomic<bool>& stop) {
     std::size_t n = 0;
     try {
       n = drain(4096);
+    if (n > 0 && read(health_.recorder.oldest_unsynced_host_ns) == 0) {
+      health_.recorder.oldest_unsynced_host_ns.store(static_cast<std::uint64_t>(now));
+    }
       if (writer_ && now - last_sync_ns_ >= static_cast<HostNs>(rig_.daemon.fsync_period_ms) * 1'000'000) {
         writer_->sync();
         last_sync_ns_ = now;
         health_.recorder.last_fsync_host_ns.store(static_cast<std::uint64_t>(now));
+        health_.recorder.oldest_unsynced_host_ns.store(0);
       }
       check_disk(now);
     } catch (const std::exception& e) {

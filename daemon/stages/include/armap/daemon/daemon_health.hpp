@@ -44,6 +44,7 @@ struct ImuHealth {
   std::atomic<std::uint64_t> bytes{0}, samples{0};
   std::atomic<std::uint64_t> pipeline_drops{0}, recorder_drops{0};
   std::atomic<std::uint64_t> configure_failures{0};  // attempts that ended without measurement
+  std::atomic<std::uint64_t> garbage_bytes{0};       // the Xbus framer skipped them (line noise)
   std::atomic<std::uint64_t> last_sample_host_ns{0};
   std::atomic<std::uint64_t> heartbeat{0};
 };
@@ -68,6 +69,7 @@ struct PipelineHealth {
   std::array<std::atomic<int>, kMaxLidars> lidar_sync{};
   std::array<std::atomic<std::uint64_t>, kMaxLidars> restamped_scans{};  // stamped from host time (unsynced)
   std::atomic<std::uint64_t> imu_stamped{0}, imu_unpaired{0};
+  std::atomic<std::uint64_t> imu_stamp_uncertainty_ns{0};  // ImuSampleClock's bound on the latest stamp
   std::atomic<std::uint64_t> pose_drops{0}, preview_drops{0};
   std::atomic<std::uint64_t> walking_too_fast{0};  // 1 while the latest sweep was too fast to de-skew well
   std::atomic<std::uint64_t> degenerate_now{0};    // 1 while the latest sweep held directions at the prior
@@ -85,6 +87,7 @@ struct RecorderHealth {
   std::atomic<std::uint64_t> backlog_permille{0};  // fullest recorder ring, 0..1000
   std::atomic<std::uint64_t> write_errors{0};
   std::atomic<std::uint64_t> last_fsync_host_ns{0};
+  std::atomic<std::uint64_t> oldest_unsynced_host_ns{0};  // first write since the last fsync; 0: all on disk
   std::atomic<std::uint64_t> disk_low{0}, disk_slow{0};
   std::atomic<std::uint64_t> heartbeat{0};
 

@@ -30,7 +30,8 @@ struct HealthSnapshot {
   ImuLinkState imu_state = ImuLinkState::kOpening;
   double imu_samples_per_s = 0;
   double imu_silent_s = -1;
-  std::uint64_t imu_drops = 0, imu_configure_failures = 0;
+  std::uint64_t imu_drops = 0, imu_configure_failures = 0, imu_garbage_bytes = 0;
+  double imu_stamp_uncertainty_us = 0;
   // time server
   bool pps_seen = false, holdover = false, gnss_locked = false, camera_ready = false;
   int satellites = 0;
@@ -46,7 +47,8 @@ struct HealthSnapshot {
   RecorderState recorder = RecorderState::kIdle;
   std::string bundle_dir, recorder_error;
   std::uint64_t recording_bytes = 0, free_bytes = 0, write_errors = 0;
-  double recording_s = 0, backlog_fraction = 0, fsync_age_ms = 0;
+  double recording_s = 0, backlog_fraction = 0;
+  double fsync_lag_ms = 0;  // age of the oldest recorded byte not yet fsynced; 0 when all are on disk
   bool disk_low = false, disk_slow = false;
   std::uint64_t total_drops = 0;  // every drop counter of every stage summed
 
