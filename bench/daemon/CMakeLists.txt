@@ -4,3 +4,8 @@
 add_executable(spsc_ring_bench spsc_ring_bench.cpp)
 target_include_directories(spsc_ring_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/daemon)
 target_link_libraries(spsc_ring_bench PRIVATE armap_warnings armap_daemon_runtime benchmark::benchmark)
+
+# The receive thread's shape: one poll loop for both lidars (armapd) against a thread per lidar.
+# Figures in docs/daemon.md.
+add_executable(lidar_receive_bench lidar_receive_bench.cpp)
+target_link_libraries(lidar_receive_bench PRIVATE armap_warnings armap_daemon_stages)

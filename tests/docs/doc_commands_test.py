@@ -67,6 +67,7 @@ COMMANDS = {
     "bench/daemon/daemon_replay_bench.py --duration 1800 --speeds 6 --soak":
         ("bench", "{source}/bench/daemon/daemon_replay_bench.py"),
     "build/bench/daemon/spsc_ring_bench": ("bench", "{build}/bench/daemon/spsc_ring_bench"),
+    "build/bench/daemon/lidar_receive_bench": ("bench", "{build}/bench/daemon/lidar_receive_bench"),
     # README.md: build options
     "cmake -S . -B build -G Ninja -DARMAP_WERROR=ON": ("configure", "-DARMAP_WERROR=ON"),
     "cmake -S . -B build-asan -G Ninja -DARMAP_SANITIZER=address,undefined":
