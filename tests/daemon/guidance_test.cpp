@@ -19,6 +19,7 @@ HealthSnapshot healthy(HostNs t) {
   s.lidars = {l};
   s.imu_state = ImuLinkState::kMeasuring;
   s.imu_silent_s = 0.01;
+  s.pps_silent_s = 0.4;
   s.recorder = RecorderState::kRecording;
   s.free_bytes = std::uint64_t{100} << 30;
   return s;
@@ -50,10 +51,11 @@ TEST(Guidance, EachConditionRaisesItsFlagWithAReason) {
   s.disk_slow = true;
   s.total_drops = 5;
   s.free_bytes = std::uint64_t{1500} << 20;
+  s.pps_silent_s = 3.0;
   const std::vector<GuidanceItem> g = t.update(s, &prev, 1024);
   for (GuidanceFlag f : {GuidanceFlag::kLidarSilent, GuidanceFlag::kImuGone, GuidanceFlag::kDegenerateStretch,
                          GuidanceFlag::kWalkingTooFast, GuidanceFlag::kNotCoveredByTilted, GuidanceFlag::kDiskTooSlow,
-                         GuidanceFlag::kDrops, GuidanceFlag::kDiskLow}) {
+                         GuidanceFlag::kDrops, GuidanceFlag::kDiskLow, GuidanceFlag::kTimeServerSilent}) {
     EXPECT_TRUE(has(g, f)) << to_string(f);
   }
   for (const GuidanceItem& i : g) {
@@ -89,11 +91,13 @@ TEST(Guidance, SilenceIsNewsOnlyAfterTheStartGrace) {
   s.uptime_s = 1;
   s.lidars[0].silent_s = -1;
   s.imu_state = ImuLinkState::kOpening;
+  s.pps_silent_s = -1;
   EXPECT_TRUE(t.update(s, nullptr, 1024).empty());
   s.uptime_s = 5;
   const auto g = t.update(s, nullptr, 1024);
   EXPECT_TRUE(has(g, GuidanceFlag::kLidarSilent));
   EXPECT_TRUE(has(g, GuidanceFlag::kImuGone));
+  EXPECT_TRUE(has(g, GuidanceFlag::kTimeServerSilent));
 }
 
 TEST(PoseHistory, InterpolatesBetweenSweepsAndWaitsForTheNext) {

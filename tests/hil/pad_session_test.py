@@ -23,6 +23,10 @@ try:
     pad = [tool("armap-pad")]
     state = json.loads(run(pad + ["state", "--json"]).stdout)["state"]
     check(state["session"] == "IDLE", "no session before START")
+    # No sensor sends anything: after the start's grace the pad names each silent link.
+    time.sleep(3.5)
+    flags = {g["flag"] for g in json.loads(run(pad + ["state", "--json"]).stdout)["state"]["guidance"]}
+    check({"LIDAR_SILENT", "IMU_GONE", "TIME_SERVER_SILENT"} <= flags, f"the pad is told what is silent ({flags})")
 
     started = run(pad + ["start", "--name", "walk-1", "--request-id", "41"], check=False)
     print(started.stdout, started.stderr)

@@ -78,6 +78,8 @@ armap_msg_GuidanceFlag to_message(GuidanceFlag f) {
       return armap_msg_GUIDANCE_DISK_LOW;
     case GuidanceFlag::kDiskTooSlow:
       return armap_msg_GUIDANCE_DISK_TOO_SLOW;
+    case GuidanceFlag::kTimeServerSilent:
+      return armap_msg_GUIDANCE_TIME_SERVER_SILENT;
     case GuidanceFlag::kDrops:
       break;
   }

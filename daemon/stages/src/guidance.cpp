@@ -10,6 +10,9 @@ namespace {
 constexpr double kLidarSilentS = 1.0;
 // The IMU sends 100 messages/s; half a second without one is past any serial hiccup.
 constexpr double kImuSilentS = 0.5;
+// The time server sends TS_PPS once a second: two missed are a bus or a board problem, not a
+// lost frame (rig.md: frames can be lost, the pulses carry the timeline through one second).
+constexpr double kPpsSilentS = 2.5;
 // Sensors get this long after the start to appear before their silence is news.
 constexpr double kStartGraceS = 3.0;
 
@@ -44,6 +47,8 @@ const char* to_string(GuidanceFlag flag) {
       return "disk_too_slow";
     case GuidanceFlag::kDrops:
       return "drops";
+    case GuidanceFlag::kTimeServerSilent:
+      return "time_server_silent";
   }
   return "?";
 }
@@ -80,6 +85,11 @@ std::vector<GuidanceItem> GuidanceTracker::update(const HealthSnapshot& s, const
     hold(GuidanceFlag::kImuGone, reason + "; lidars are still recorded");
   } else if (s.imu_silent_s > kImuSilentS) {
     hold(GuidanceFlag::kImuGone, format("IMU silent for %.1f s", s.imu_silent_s));
+  }
+  if (s.pps_silent_s > kPpsSilentS || (s.pps_silent_s < 0 && after_grace)) {
+    const std::string since = s.pps_silent_s < 0 ? "since the start" : format("for %.1f s", s.pps_silent_s);
+    hold(GuidanceFlag::kTimeServerSilent, "time server: no PPS frame " + since +
+                                              " (CAN bus or board?): new samples cannot be dated; recording goes on");
   }
   if (s.degenerate_now) {
     hold(GuidanceFlag::kDegenerateStretch,

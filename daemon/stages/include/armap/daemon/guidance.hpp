@@ -22,6 +22,7 @@ enum class GuidanceFlag : std::uint8_t {
   kDiskLow,
   kDiskTooSlow,
   kDrops,
+  kTimeServerSilent,
 };
 const char* to_string(GuidanceFlag flag);
 
