@@ -21,7 +21,7 @@ namespace {
 constexpr HostNs kCapturePoseWaitNs = 2'000'000'000;
 
 armap_msg_LidarSync to_message(LidarSyncState s, double silent_s) {
-  if (silent_s < 0 || silent_s > 1.0) return armap_msg_LIDAR_SILENT;
+  if (silent_s < 0 || silent_s > kLidarSilentS) return armap_msg_LIDAR_SILENT;
   switch (s) {
     case LidarSyncState::kSynced:
       return armap_msg_LIDAR_SYNCED;
@@ -94,8 +94,6 @@ armap_msg_PoseHealth pose_health(const PoseItem& p) {
   }
   return armap_msg_POSE_OK;
 }
-
-std::string session_reason(const SessionAnswer& a) { return a.reason; }
 
 }  // namespace
 
@@ -237,7 +235,7 @@ void DdsStage::take_session_answers() {
     result.kind = a->kind == SessionRequest::Kind::kStart ? dds::CommandKind::kStartSession
                                                           : dds::CommandKind::kStopSession;
     result.ok = a->ok;
-    result.reason = session_reason(*a);
+    result.reason = a->reason;
     result.bundle_path = a->bundle_dir;
     answer(result);
   }

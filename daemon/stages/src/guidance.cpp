@@ -6,8 +6,6 @@
 namespace armap::daemon {
 namespace {
 
-// A lidar sends ~750 datagrams/s: a second without one is a cable, a power or an address problem.
-constexpr double kLidarSilentS = 1.0;
 // The IMU sends 100 messages/s; half a second without one is past any serial hiccup.
 constexpr double kImuSilentS = 0.5;
 // The time server sends TS_PPS once a second: two missed are a bus or a board problem, not a

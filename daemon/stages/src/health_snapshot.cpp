@@ -45,8 +45,8 @@ HealthSnapshot take_snapshot(const DaemonHealth& h, const config::RigConfig& rig
 
   s.imu_state = static_cast<ImuLinkState>(h.imu.state.load(std::memory_order_relaxed));
   const std::uint64_t samples = read(h.imu.samples);
-  s.imu_samples_per_s = prev ? rate(samples, prev->imu_stamped_raw_, dt) : 0.0;
-  s.imu_stamped_raw_ = samples;
+  s.imu_samples_per_s = prev ? rate(samples, prev->imu_samples_raw_, dt) : 0.0;
+  s.imu_samples_raw_ = samples;
   s.imu_silent_s = age_s(read(h.imu.last_sample_host_ns), now_ns);
   s.imu_drops = read(h.imu.pipeline_drops) + read(h.imu.recorder_drops);
   s.imu_configure_failures = read(h.imu.configure_failures);

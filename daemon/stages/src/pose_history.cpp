@@ -20,7 +20,7 @@ std::optional<Pose3d> PoseHistory::at(TstUs tst_us) const {
     const PoseItem& b = poses_[i];
     if (tst_us > b.tst_us) continue;
     const double f = static_cast<double>(tst_us - a.tst_us) / static_cast<double>(b.tst_us - a.tst_us);
-    return Pose3d(a.orientation.slerp(f, b.orientation), a.position + f * (b.position - a.position));
+    return interpolate(Pose3d(a.orientation, a.position), Pose3d(b.orientation, b.position), f);
   }
   return Pose3d(poses_.front().orientation, poses_.front().position);
 }

@@ -14,15 +14,14 @@
 #include "armap/camera/lens_image.hpp"
 #include "armap/daemon/host_clock.hpp"
 #include "armap/io/durable_file.hpp"
+#include "armap/io/xbus_message.hpp"
 #include "armap/timeserver/can_log_frames.hpp"
+#include "armap/xsens/message_ids.hpp"
 
 namespace armap::daemon {
 namespace {
 
 namespace fs = std::filesystem;
-
-// Xbus MTData2 message start: preamble, bus id, MID (sensors.md §2.1).
-constexpr std::uint8_t kXbusPreamble = 0xFA, kXbusBusId = 0xFF, kMtData2 = 0x36;
 
 std::string session_folder_name(HostNs now) {
   const std::time_t t = static_cast<std::time_t>(now / 1'000'000'000);
@@ -228,7 +227,7 @@ bool RecorderStage::write_imu(const ImuBytesItem& item) {
     // The first message read after the first pulse answers it: start at its preamble.
     std::size_t i = 0;
     while (i + 2 < bytes.size() &&
-           !(bytes[i] == kXbusPreamble && bytes[i + 1] == kXbusBusId && bytes[i + 2] == kMtData2)) {
+           !(bytes[i] == io::kXbusPreamble && bytes[i + 1] == io::kXbusMasterBusId && bytes[i + 2] == xsens::mid::kMtData2)) {
       ++i;
     }
     if (i + 2 >= bytes.size()) return true;  // no message starts in this read

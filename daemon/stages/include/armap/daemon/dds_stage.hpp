@@ -49,7 +49,6 @@ class DdsStage {
   void run(const std::atomic<bool>& stop);
   // From another thread: ends the DDS thread's wait at once (a pose is ready).
   void wake();
-  std::uint64_t heartbeat() const { return heartbeat_.load(std::memory_order_relaxed); }
   // "pose latency p50 4.1 ms, p99 12.0 ms, max 30.2 ms over 600 sweeps": from the kernel receive
   // time of a sweep's newest datagram to its pose leaving on DDS. Call after run() returned.
   std::string latency_summary() const;

@@ -26,6 +26,10 @@ enum class GuidanceFlag : std::uint8_t {
 };
 const char* to_string(GuidanceFlag flag);
 
+// A lidar sends ~750 datagrams/s: a second without one is a cable, a power or an address
+// problem (LIDAR_SILENT, and the lidar's state on the pad).
+inline constexpr double kLidarSilentS = 1.0;
+
 struct GuidanceItem {
   GuidanceFlag flag = GuidanceFlag::kDrops;
   std::string reason;

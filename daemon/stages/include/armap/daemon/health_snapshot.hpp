@@ -53,7 +53,7 @@ struct HealthSnapshot {
   std::uint64_t total_drops = 0;  // every drop counter of every stage summed
 
   // Raw counts kept for the next snapshot's rates.
-  std::uint64_t imu_stamped_raw_ = 0, pulses_raw_ = 0;
+  std::uint64_t imu_samples_raw_ = 0, pulses_raw_ = 0;
 };
 
 HealthSnapshot take_snapshot(const DaemonHealth& health, const config::RigConfig& rig, HostNs now_ns,
