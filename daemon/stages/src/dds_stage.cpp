@@ -1,16 +1,16 @@
 #include "armap/daemon/dds_stage.hpp"
 
 #include <algorithm>
-#include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
-#include <unistd.h>
 #include <thread>
 
 #include "armap/daemon/dds/dds_bridge.hpp"
 #include "armap/daemon/dds/fields.hpp"
 #include "armap/daemon/host_clock.hpp"
+#include "armap/io/tum.hpp"
 #include "armap/odometry/odometry_result.hpp"
 
 namespace armap::daemon {
@@ -108,27 +108,19 @@ DdsStage::DdsStage(const config::RigConfig& rig, DdsStageOptions options, Daemon
     // Often inside the --record folder, which the recorder creates a moment later.
     std::error_code ec;
     std::filesystem::create_directories(std::filesystem::path(options_.pose_log).parent_path(), ec);
-    pose_log_ = std::fopen(options_.pose_log.c_str(), "w");
-    if (pose_log_ == nullptr) {
-      throw std::runtime_error("--pose-log " + options_.pose_log + ": cannot create: " + std::strerror(errno));
-    }
-    std::fprintf(pose_log_, "# armapd online trajectory: t x y z qx qy qz qw (TST seconds, T_map_base)\n");
+    pose_log_ = std::make_unique<io::TumWriter>(options_.pose_log);  // IoError naming the file
   }
   started_ns_ = realtime_ns();
 }
 
-DdsStage::~DdsStage() {
-  if (pose_log_ != nullptr) std::fclose(pose_log_);
-}
+DdsStage::~DdsStage() = default;
 
 void DdsStage::take_poses() {
   while (PoseItem* p = rings_.poses.front()) {
     poses_.add(*p);
-    if (pose_log_ != nullptr) {
-      const Eigen::Quaterniond& q = p->orientation;
-      std::fprintf(pose_log_, "%.6f %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", static_cast<double>(p->tst_us) * 1e-6,
-                   p->position.x(), p->position.y(), p->position.z(), q.x(), q.y(), q.z(), q.w());
-      std::fflush(pose_log_);
+    if (pose_log_) {
+      pose_log_->write({static_cast<double>(p->tst_us) * 1e-6, Pose3d(p->orientation, p->position)});
+      pose_log_->flush();
     }
     if (bridge_) {
       auto m = bridge_->new_pose();
@@ -371,10 +363,7 @@ void DdsStage::run(const std::atomic<bool>& stop) {
   take_session_answers();
   take_capture_outcomes(realtime_ns() + kCapturePoseWaitNs);
   publish_state(realtime_ns() + static_cast<HostNs>(1e9));
-  if (pose_log_ != nullptr) {
-    std::fflush(pose_log_);
-    ::fsync(::fileno(pose_log_));
-  }
+  if (pose_log_) pose_log_->sync();
 }
 
 }  // namespace armap::daemon

@@ -11,7 +11,6 @@
 
 #include <array>
 #include <atomic>
-#include <cstdio>
 #include <deque>
 #include <memory>
 #include <optional>
@@ -25,6 +24,10 @@
 #include "armap/daemon/health_snapshot.hpp"
 #include "armap/daemon/pose_history.hpp"
 #include "armap/daemon/session_control.hpp"
+
+namespace armap::io {
+class TumWriter;
+}  // namespace armap::io
 
 namespace armap::daemon {
 
@@ -75,7 +78,7 @@ class DdsStage {
   DaemonHealth& health_;
   SessionControl& session_;
   std::unique_ptr<dds::DdsBridge> bridge_;
-  std::FILE* pose_log_ = nullptr;
+  std::unique_ptr<io::TumWriter> pose_log_;  // TST seconds, T_map_base
   PoseHistory poses_;
   std::deque<PendingCapture> pending_captures_;
   GuidanceTracker guidance_;
