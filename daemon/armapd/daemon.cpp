@@ -111,6 +111,16 @@ std::vector<std::string> Daemon::run_summary() const {
   lines.push_back(drops);
   lines.push_back(dds_->latency_summary() + "; " + std::to_string(read(health_.pipeline.sweeps)) + " sweeps, " +
                   std::to_string(read(health_.pipeline.lost)) + " lost");
+  const PipelineHealth& p = health_.pipeline;
+  char clock_text[200];
+  std::snprintf(clock_text, sizeof clock_text,
+                "host clock vs TST: drift %.2f ppm, lower-envelope residual %.1f us rms, %llu outlier seconds, "
+                "%llu steps",
+                static_cast<double>(p.host_tst_drift_ppb.load()) * 1e-3,
+                static_cast<double>(read(p.host_tst_residual_ns)) * 1e-3,
+                static_cast<unsigned long long>(read(p.host_tst_outliers)),
+                static_cast<unsigned long long>(read(p.host_tst_resets)));
+  lines.push_back(clock_text);
   rusage u{};
   ::getrusage(RUSAGE_SELF, &u);
   const double cpu_s = static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +

@@ -16,5 +16,6 @@ armap_library(armap_daemon_runtime
     src/repeat_suppressor.cpp
     src/sd_notify.cpp
     src/watchdog_gate.cpp
+    src/latency_histogram.cpp
   DEPS spdlog::spdlog Threads::Threads
   PRIVATE_DEPS PkgConfig::SYSTEMD)

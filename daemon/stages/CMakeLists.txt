@@ -8,6 +8,7 @@ armap_library(armap_daemon_stages
     src/imu_stage.cpp
     src/time_server_stage.cpp
     src/pipeline_stage.cpp
+    src/mount_solve_thread.cpp
     src/recorder_stage.cpp
     src/health_snapshot.cpp
     src/guidance.cpp

@@ -2,6 +2,7 @@
 # test also runs under -DARMAP_SANITIZER=thread: ctest -L tsan), thread and memory set-up against
 # the real kernel, logging in a child process, the notify protocol against fake managers.
 armap_test(daemon_spsc_ring_test SOURCES spsc_ring_test.cpp DEPS armap_daemon_runtime LABELS daemon)
+armap_test(daemon_latency_histogram_test SOURCES latency_histogram_test.cpp DEPS armap_daemon_runtime LABELS daemon)
 armap_test(daemon_spsc_ring_stress_test SOURCES spsc_ring_stress_test.cpp DEPS armap_daemon_runtime
            LABELS daemon tsan TIMEOUT 120)
 armap_test(daemon_monitored_ring_test SOURCES monitored_ring_test.cpp DEPS armap_daemon_runtime LABELS daemon tsan)

@@ -117,9 +117,9 @@ PipelineRun run_pipeline(const Fixture& f, DaemonHealth& health, DaemonRings& ri
       item.host_ns = r.host_ns + 6'000'000;
       rings.imu_to_pipeline.try_push(item);
     }
-    const std::uint64_t allocations_before = test::allocation_count();
+    const std::uint64_t allocations_before = test::thread_allocation_count();
     stage.drain_once();
-    const std::uint64_t allocations = test::allocation_count() - allocations_before;
+    const std::uint64_t allocations = test::thread_allocation_count() - allocations_before;
     std::uint64_t scans = 0;
     for (const auto& s : health.pipeline.scans) scans += s.load();
     const bool finished_rotation = scans != scans_before;
@@ -214,10 +214,10 @@ TEST(PipelineStage, OnlinePosesAreTheOfflineOdometrysAndNoPacketAllocates) {
   }
   EXPECT_EQ(matched, online.poses.size());
   std::printf("online vs offline: %zu poses, worst position difference %.4f m\n", matched, worst_m);
-  // The same samples reach the same front end (counts and stamps equal, see the test above), yet
-  // the poses part after ~3 s and differ by millimetres (measured: 6.5 mm over 20 s; the cause is
-  // not found yet, docs/daemon.md). The requirement bounds online against offline by 1 cm.
-  EXPECT_LT(worst_m, 0.01) << "online and offline poses differ by up to " << worst_m << " m";
+  // The same samples reach the same front end in the same order (counts and stamps equal, see the
+  // test above), and the mount calibration's solves, on a thread of their own online, are decided on
+  // the same sweep as inline: the poses are the same bit for bit.
+  EXPECT_EQ(worst_m, 0.0) << "online and offline poses differ by up to " << worst_m << " m";
   EXPECT_GT(online.datagrams, 85000U);
   EXPECT_GT(online.rotation_calls, 1100U);
   EXPECT_EQ(online.datagram_calls_with_allocations, 0U)

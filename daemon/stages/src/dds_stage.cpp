@@ -137,11 +137,9 @@ void DdsStage::take_poses() {
       bridge_->publish_pose(s);
     }
     // Measured as the pose leaves: after the pose log and the DDS write.
-    const double latency_ms = static_cast<double>(realtime_ns() - p->last_packet_host_ns) * 1e-6;
-    const auto bin = static_cast<std::size_t>(std::clamp(latency_ms * 10.0, 0.0, 10000.0));
-    ++latency_bins_[bin];
-    ++latency_count_;
-    latency_max_ms_ = std::max(latency_max_ms_, latency_ms);
+    const HostNs now = realtime_ns();
+    receive_to_pose_.add(static_cast<double>(now - p->last_packet_host_ns) * 1e-6);
+    if (p->measured_host_ns != 0) measured_to_pose_.add(static_cast<double>(now - p->measured_host_ns) * 1e-6);
     rings_.poses.pop();
   }
 }
@@ -151,20 +149,9 @@ void DdsStage::wake() {
 }
 
 std::string DdsStage::latency_summary() const {
-  if (latency_count_ == 0) return "pose latency: no poses";
-  const auto quantile = [&](double q) {
-    const auto rank = static_cast<std::uint64_t>(q * static_cast<double>(latency_count_ - 1));
-    std::uint64_t seen = 0;
-    for (std::size_t i = 0; i < latency_bins_.size(); ++i) {
-      seen += latency_bins_[i];
-      if (seen > rank) return static_cast<double>(i) / 10.0;
-    }
-    return 1000.0;
-  };
-  char text[160];
-  std::snprintf(text, sizeof text, "pose latency p50 %.1f ms, p99 %.1f ms, max %.1f ms over %llu sweeps",
-                quantile(0.5), quantile(0.99), latency_max_ms_, static_cast<unsigned long long>(latency_count_));
-  return text;
+  if (receive_to_pose_.count() == 0) return "pose latency: no poses";
+  return "pose latency " + receive_to_pose_.describe() + " over " + std::to_string(receive_to_pose_.count()) +
+         " sweeps; from the last point's measurement (host-TST model) " + measured_to_pose_.describe();
 }
 
 void DdsStage::take_previews() {

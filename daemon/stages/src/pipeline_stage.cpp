@@ -24,6 +24,7 @@ PipelineStage::PipelineStage(const config::RigConfig& rig, std::span<const net::
       }()),
       front_end_(rig),
       warned_unsynced_(rig.lidars.size(), false) {
+  front_end_.odometry().set_mount_solve_runner(&mount_solver_);
   // rig.md: ~750.8 packets/s of 384 returns at 600 rpm, twice that in dual-return mode; 10 %
   // headroom for a rotation cut a little late.
   for (const config::LidarConfig& l : rig.lidars) {
@@ -67,7 +68,9 @@ void PipelineStage::take_scans(std::size_t lidar, HostNs host_ns) {
     if (clock.state == robosense::LidarClockState::kNotSynced) sync = LidarSyncState::kUnsynced;
     if (have_timeline) {
       // The scan ended about when this datagram arrived; its stamp is its start, a rotation earlier.
-      const TstUs tst_now = a.tst_us() + (host_ns - a.host_ns) / 1000;
+      // The model takes out the host's drift and the frames' jitter; before its first second, the
+      // newest time-server frame and the host time since (also while the model restarts after a step).
+      const TstUs tst_now = host_tst_.settled() ? host_tst_.to_tst(host_ns) : a.tst_us() + (host_ns - a.host_ns) / 1000;
       const TstUs expected_start = tst_now - odometry::rotation_period_us(rig_);
       const double off_s = static_cast<double>(scan_.stamp_tst_us - expected_start) * 1e-6;
       if (std::abs(off_s) > options_.unsynced_after_s) {
@@ -103,6 +106,16 @@ void PipelineStage::on_can(const CanFrameItem& item) {
   if (item.sent_by_host) return;
   const bundle_input::CanFrameOutcome out = stamper_.on_can_frame(item.frame, item.host_ns);
   if (out.pulse_seq) pairing_.on_pulse(*out.pulse_seq, item.host_ns);
+  if (out.pulse_tst_us) {
+    host_tst_.add(item.host_ns, *out.pulse_tst_us);
+    const clock::HostTstModelStats& s = host_tst_.stats();
+    PipelineHealth& h = health_.pipeline;
+    h.host_tst_drift_ppb.store(std::llround(host_tst_.drift_ppm() * 1e3), std::memory_order_relaxed);
+    h.host_tst_residual_ns.store(static_cast<std::uint64_t>(host_tst_.residual_rms_us() * 1e3),
+                                 std::memory_order_relaxed);
+    h.host_tst_resets.store(s.resets, std::memory_order_relaxed);
+    h.host_tst_outliers.store(s.outliers, std::memory_order_relaxed);
+  }
 }
 
 void PipelineStage::on_imu(const ImuSampleItem& item) {
@@ -157,6 +170,8 @@ void PipelineStage::publish(const odometry::OdometryResult& r) {
     p.speed_m_s = speed;
     p.yaw_rate_rad_s = yaw_rate;
     p.last_packet_host_ns = newest_datagram_host_ns_;
+    // The lead lidar's last point of the sweep: half a rotation after the reference (its middle).
+    p.measured_host_ns = host_tst_.to_host(r.stamp_tst_us + odometry::rotation_period_us(rig_) / 2);
     p.done_host_ns = realtime_ns();
   });
   if (!pushed) bump(h.pose_drops);

@@ -2,6 +2,6 @@ armap_test(test_odometry_imu_buffer SOURCES imu_buffer_test.cpp DEPS armap_odome
 armap_test(test_odometry_sweep_assembler SOURCES sweep_assembler_test.cpp DEPS armap_odometry)
 armap_test(test_odometry_sweep_motion SOURCES sweep_motion_test.cpp DEPS armap_odometry)
 armap_test(test_odometry_motion_filter SOURCES motion_filter_test.cpp DEPS armap_odometry)
-armap_test(test_odometry_lidar_odometry SOURCES lidar_odometry_test.cpp DEPS armap_odometry)
+armap_test(test_odometry_lidar_odometry SOURCES lidar_odometry_test.cpp DEPS armap_odometry Threads::Threads)
 armap_test(test_odometry_output SOURCES odometry_output_test.cpp
   DEPS armap_odometry armap_io armap_test_support nlohmann_json::nlohmann_json)

@@ -5,10 +5,12 @@
 // gyro bias is learnt while standing still.
 #include "armap/odometry/odometry_front_end.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
 #include <numbers>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -233,17 +235,25 @@ TEST(LidarOdometry, LearnsTheGyroBiasWhileStandingStill) {
   EXPECT_GE(still, 10);
 }
 
-TEST(LidarOdometry, CalibratesTheTiltedLidarsMountWhileWalking) {
-  // Two lidars as on the rig (horizontal, and tilted 25 deg), the tilted one mounted 8 mm / 0.3 deg
-  // off its nominal pose (the size of a real backpack's error); the walk starts after half a
-  // second, too short a stand for any stand-time calibration.
+// Two lidars as on the rig (horizontal, and tilted 25 deg), the tilted one mounted 8 mm / 0.3 deg
+// off its nominal pose (the size of a real backpack's error); the walk starts after half a second,
+// too short a stand for any stand-time calibration.
+struct CalibrationWalk {
+  Pose3d mount_error = Pose3d::from_xyz_rpy({0.005, -0.004, 0.004}, 0.003, -0.003, 0.0035);
+  Pose3d true_mount;
+  std::vector<OdometryResult> results;
+  MountCalibrationResult calibration;
+  Pose3d calibrated_mount;
+};
+
+CalibrationWalk walk_with_a_mount_error(MountSolveRunner* runner) {
   config::RigConfig rig = one_lidar_rig();
   rig.lidars.resize(2);
   rig.lidars[1] = rig.lidars[0];
   rig.lidars[1].id = "lidar_t";
   rig.lidars[1].T_base_lidar = Pose3d::from_xyz_rpy({0.12, 0.0, -0.15}, 0.0, 25.0 * std::numbers::pi / 180.0, 0.0);
-  const Pose3d mount_error = Pose3d::from_xyz_rpy({0.005, -0.004, 0.004}, 0.003, -0.003, 0.0035);
-  const Pose3d true_mount = mount_error * rig.lidars[1].T_base_lidar;
+  CalibrationWalk walk;
+  walk.true_mount = walk.mount_error * rig.lidars[1].T_base_lidar;
   Motion m;
   m.start_s = 0.5;
   OdometryParams params;
@@ -252,23 +262,31 @@ TEST(LidarOdometry, CalibratesTheTiltedLidarsMountWhileWalking) {
   params.mount_calibration.attempt_every_s = 2.0;
   params.mount_calibration.give_up_s = 7.5;
   OdometryFrontEnd front(rig, params);
+  front.odometry().set_mount_solve_runner(runner);
   OdometryResult out;
   int next_imu = 0;
   for (int k = 0; k < 80; ++k) {
     for (; next_imu * 0.01 + 0.006 <= (k + 1) * 0.1; ++next_imu) front.add_imu(imu_at(m, next_imu * 0.01));
     front.add_scan(rotation(m, k * 0.1));
-    front.add_scan(rotation(m, k * 0.1 + 0.037, true_mount, 1));
-    while (front.poll(out)) {
-    }
+    front.add_scan(rotation(m, k * 0.1 + 0.037, walk.true_mount, 1));
+    while (front.poll(out)) walk.results.push_back(out);
   }
-  const auto& calibration = front.odometry().mount_calibration();
+  walk.calibration = front.odometry().mount_calibration();
+  walk.calibrated_mount = front.odometry().rig().lidars[1].T_base_lidar;
+  return walk;
+}
+
+TEST(LidarOdometry, CalibratesTheTiltedLidarsMountWhileWalking) {
+  const CalibrationWalk walk = walk_with_a_mount_error(nullptr);
+  const auto& calibration = walk.calibration;
   ASSERT_EQ(calibration.state, MountCalibrationState::kCalibrated);
-  const Pose3d residual = front.odometry().rig().lidars[1].T_base_lidar * true_mount.inverse();
+  const Pose3d residual = walk.calibrated_mount * walk.true_mount.inverse();
   // The tilted lidar is matched against the lead lidar's map built at the lead lidar's poses, so
   // what remains is of the order of the lead lidar's own pose error in this room (up to 5 mm,
   // LidarOdometry.FollowsAWalkingAndTurningLidarWithinTheBudget), worst along z, which only the
   // far floor observes here (measured 7.55 mm / 0.315 deg -> 2.2 mm / 0.005 deg). At least half of
   // the translation error and nine tenths of the rotation error must go.
+  const Pose3d& mount_error = walk.mount_error;
   EXPECT_LT(residual.translation().norm(), 0.5 * mount_error.translation().norm())
       << residual.translation().transpose();
   EXPECT_LT(so3_log(residual.rotation()).norm(), 0.1 * so3_log(mount_error.rotation()).norm());
@@ -277,6 +295,42 @@ TEST(LidarOdometry, CalibratesTheTiltedLidarsMountWhileWalking) {
               mount_error.translation().norm() * 1e3, so3_log(mount_error.rotation()).norm() * 180 / std::numbers::pi,
               calibration.elapsed_s, residual.translation().norm() * 1e3,
               so3_log(residual.rotation()).norm() * 180 / std::numbers::pi);
+}
+
+// Solves on a thread of its own, late on purpose (as a loaded machine would be): the daemon's way.
+class SlowThreadRunner final : public MountSolveRunner {
+ public:
+  void start(MountSolveJob& job) override {
+    ++started;
+    worker_ = std::thread([&job] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(150));
+      solve(job);
+    });
+  }
+  void wait() override {
+    if (worker_.joinable()) worker_.join();
+  }
+  ~SlowThreadRunner() override { wait(); }
+  int started = 0;
+
+ private:
+  std::thread worker_;
+};
+
+TEST(LidarOdometry, AMountSolveOnAnotherThreadGivesTheSamePosesAsInline) {
+  SlowThreadRunner runner;
+  const CalibrationWalk threaded = walk_with_a_mount_error(&runner);
+  const CalibrationWalk inline_walk = walk_with_a_mount_error(nullptr);
+  EXPECT_GE(runner.started, 2);
+  ASSERT_EQ(threaded.calibration.state, MountCalibrationState::kCalibrated);
+  EXPECT_EQ(threaded.calibration.attempts, inline_walk.calibration.attempts);
+  EXPECT_EQ(threaded.calibration.elapsed_s, inline_walk.calibration.elapsed_s);
+  EXPECT_EQ(threaded.calibrated_mount.translation(), inline_walk.calibrated_mount.translation());
+  ASSERT_EQ(threaded.results.size(), inline_walk.results.size());
+  for (std::size_t i = 0; i < threaded.results.size(); ++i) {
+    EXPECT_EQ(threaded.results[i].T_map_base.translation(), inline_walk.results[i].T_map_base.translation()) << i;
+    EXPECT_EQ(threaded.results[i].flags, inline_walk.results[i].flags) << i;
+  }
 }
 
 TEST(LidarOdometry, SameInputSameOutput) {

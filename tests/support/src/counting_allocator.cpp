@@ -6,15 +6,18 @@
 
 namespace {
 std::atomic<std::uint64_t> g_allocations{0};
+thread_local std::uint64_t t_allocations = 0;
 }
 
 namespace armap::test {
 std::uint64_t allocation_count() { return g_allocations.load(std::memory_order_relaxed); }
+std::uint64_t thread_allocation_count() { return t_allocations; }
 }  // namespace armap::test
 
 // new[] and the default nothrow forms call this one, so every operator new counts once.
 void* operator new(std::size_t n) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
+  ++t_allocations;
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
   throw std::bad_alloc();
 }

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "armap/types/pose.hpp"
@@ -40,6 +41,10 @@ struct MountCalibrationParams {
   double max_translation_m = 0.05;
   double max_rotation_rad = 0.035;  // 2 deg
   int max_iterations = 30;
+  // An attempt is decided this many sweeps after it starts, wherever it ran (inline, or on a
+  // MountSolveRunner's thread): the same sweep sees the same decision, so the poses do not depend
+  // on how fast the solve was. 0: decided on the sweep it started (inline only).
+  int decide_after_sweeps = 5;
   // Features match only map surfaces this close: a mounting error moves a point by centimetres, and
   // a feature whose surface the lead lidar has not mapped must not borrow a neighbouring one.
   float max_correspondence_m = 0.3f;
@@ -60,9 +65,39 @@ struct MountCalibrationResult {
   double planar_rms_m = 0;
 };
 
+// One attempt's solve, self-contained: its own copy of the lead lidar's map and of the kept
+// sweeps, so it can run on another thread while the odometry goes on changing both.
+struct MountSolveJob {
+  registration::FeatureMap lead_map;
+  std::vector<registration::MountObservation> kept;
+  registration::RegistrationParams params;
+  int max_iterations = 0;
+  bool last = false;  // the deadline's attempt: decides either way
+  // Filled by solve(): all kept sweeps, and the odd and even halves from the full solution.
+  registration::MountRegistrationResult full, odd, even;
+};
+void solve(MountSolveJob& job);
+
+// Where attempts run. start() may return before the job is solved; wait() returns once it is.
+// Without a runner the calibration solves inline, on the odometry's thread.
+class MountSolveRunner {
+ public:
+  virtual ~MountSolveRunner() = default;
+  virtual void start(MountSolveJob& job) = 0;
+  virtual void wait() = 0;
+};
+
 class LidarMountCalibration {
  public:
   explicit LidarMountCalibration(const MountCalibrationParams& params = {});
+  ~LidarMountCalibration();
+  LidarMountCalibration(const LidarMountCalibration&) = delete;
+  LidarMountCalibration& operator=(const LidarMountCalibration&) = delete;
+  LidarMountCalibration(LidarMountCalibration&&) = delete;
+  LidarMountCalibration& operator=(LidarMountCalibration&&) = delete;
+
+  // nullptr: inline. The runner must outlive the calibration (or its last attempt).
+  void set_runner(MountSolveRunner* runner) { runner_ = runner; }
 
   bool collecting() const { return result_.state == MountCalibrationState::kCollecting; }
   // One sweep while collecting: its stamp (s since the first sweep), whether the lead lidar tracked
@@ -77,8 +112,11 @@ class LidarMountCalibration {
   const MountCalibrationResult& result() const { return result_; }
 
  private:
-  // Solves on the kept sweeps and decides if it can (or must: `last`); true when decided.
-  bool attempt(const registration::FeatureMap& lead_map, const registration::RegistrationParams& params, bool last);
+  // Starts a solve on the kept sweeps (on the runner, if any).
+  void start_attempt(const registration::FeatureMap& lead_map, const registration::RegistrationParams& params,
+                     bool last);
+  // Waits for the started solve and decides if it can (or must: `last`); true when decided.
+  bool decide_attempt();
   void finish(MountCalibrationState state);
 
   MountCalibrationParams params_;
@@ -86,6 +124,9 @@ class LidarMountCalibration {
   int sweeps_seen_ = 0;
   double next_attempt_s_ = 0;
   MountCalibrationResult result_;
+  MountSolveRunner* runner_ = nullptr;
+  std::unique_ptr<MountSolveJob> job_;  // the attempt started and not yet decided
+  int sweeps_since_start_ = 0;
 };
 
 }  // namespace armap::odometry

@@ -49,6 +49,9 @@ class LidarOdometry {
   void end_of_input();
 
   void set_observer(StageObserver* observer) { observer_ = observer; }
+  // Where the mount calibration's solves run (lidar_mount_calibration.hpp); nullptr: inline. The
+  // poses are the same either way: each solve is decided on a fixed later sweep.
+  void set_mount_solve_runner(MountSolveRunner* runner) { mount_.set_runner(runner); }
   const registration::FeatureMap& map() const { return map_; }
   const ImuBufferCounters& imu_counters() const { return imu_.counters(); }
   const OdometryParams& params() const { return params_; }

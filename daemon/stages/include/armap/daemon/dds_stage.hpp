@@ -21,6 +21,7 @@
 #include "armap/daemon/daemon_health.hpp"
 #include "armap/daemon/daemon_rings.hpp"
 #include "armap/daemon/guidance.hpp"
+#include "armap/daemon/latency_histogram.hpp"
 #include "armap/daemon/health_snapshot.hpp"
 #include "armap/daemon/pose_history.hpp"
 #include "armap/daemon/session_control.hpp"
@@ -53,7 +54,9 @@ class DdsStage {
   // From another thread: ends the DDS thread's wait at once (a pose is ready).
   void wake();
   // "pose latency p50 4.1 ms, p99 12.0 ms, max 30.2 ms over 600 sweeps": from the kernel receive
-  // time of a sweep's newest datagram to its pose leaving on DDS. Call after run() returned.
+  // time of a sweep's newest datagram to its pose leaving on DDS; then the same from the instant
+  // the sweep's last point was measured (its TST on the host clock through the host-TST model),
+  // which adds the lidar's packet and network time. Call after run() returned.
   std::string latency_summary() const;
   const std::atomic<std::uint64_t>& heartbeat_counter() const { return heartbeat_; }
 
@@ -87,10 +90,7 @@ class DdsStage {
   std::uint64_t state_seq_ = 0, preview_seq_ = 0;
   HostNs started_ns_ = 0, next_state_ns_ = 0;
   std::atomic<std::uint64_t> heartbeat_{0};
-  // Pose latency in 0.1 ms bins up to 1 s (the last bin takes the rest): no allocation per pose.
-  std::array<std::uint32_t, 10001> latency_bins_{};
-  std::uint64_t latency_count_ = 0;
-  double latency_max_ms_ = 0;
+  LatencyHistogram receive_to_pose_, measured_to_pose_;
 };
 
 }  // namespace armap::daemon

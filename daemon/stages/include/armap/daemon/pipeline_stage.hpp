@@ -7,6 +7,10 @@
 //   IMU sample -> LivePulsePairing (which pulse it answers) -> SensorStamper (TST) -----+
 //   OdometryFrontEnd.poll -> PoseItem (DDS thread), PreviewItem (decimated map points)
 //
+// The time-server pulses also feed a host-TST model (clock::HostTstModel): an unsynced lidar's
+// receive times go through it onto the TST timeline, and each pose carries the host instant its
+// sweep's last point was measured, for the latency from measurement to pose.
+//
 // A lidar whose MSOP header time is not TST (never synced, or far from the time server's clock at
 // the datagram's receive time) is flagged, and its scans are stamped from the host receive time on
 // the TST timeline instead, so the odometry still gets a consistent clock.
@@ -19,10 +23,12 @@
 
 #include "armap/bundle_input/lidar_datagram_router.hpp"
 #include "armap/bundle_input/sensor_stamper.hpp"
+#include "armap/clock/host_tst_model.hpp"
 #include "armap/clock/live_pulse_pairing.hpp"
 #include "armap/config/rig_config.hpp"
 #include "armap/daemon/daemon_health.hpp"
 #include "armap/daemon/daemon_rings.hpp"
+#include "armap/daemon/mount_solve_thread.hpp"
 #include "armap/net/datagram.hpp"
 #include "armap/odometry/odometry_front_end.hpp"
 
@@ -66,6 +72,8 @@ class PipelineStage {
   bundle_input::LidarDatagramRouter router_;
   bundle_input::SensorStamper stamper_;
   clock::LivePulsePairing pairing_;
+  clock::HostTstModel host_tst_;  // the host clock on the TST timeline: fallback stamps, latency figures
+  MountSolveThread mount_solver_;  // before front_end_: it must outlive the solve the odometry started
   odometry::OdometryFrontEnd front_end_;
   net::DatagramBatch one_datagram_{1, LidarDatagramItem::kCapacity};
   Scan scan_;

@@ -75,6 +75,7 @@ struct PoseItem {
   double speed_m_s = 0;
   double yaw_rate_rad_s = 0;
   HostNs last_packet_host_ns = 0;  // kernel receive time of the sweep's newest datagram
+  HostNs measured_host_ns = 0;     // when the sweep's last point was measured, on the host clock (0: no model yet)
   HostNs done_host_ns = 0;         // CLOCK_REALTIME when the pose was ready
 };
 

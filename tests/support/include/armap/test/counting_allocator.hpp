@@ -11,5 +11,8 @@ namespace armap::test {
 
 // Heap allocations through operator new / new[] since the program started.
 std::uint64_t allocation_count();
+// Those made by the calling thread: what a stage's own path allocates while other threads of the
+// process (a background solve) allocate as they please.
+std::uint64_t thread_allocation_count();
 
 }  // namespace armap::test
