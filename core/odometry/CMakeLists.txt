@@ -10,6 +10,7 @@ armap_library(armap_odometry
     src/odometry_front_end.cpp
     src/odometry_output.cpp
     src/odometry_tally.cpp
+    src/tilted_coverage.cpp
     src/decimated_map.cpp
     src/run_summary.cpp
   DEPS armap_core armap_io armap_config armap_features armap_registration

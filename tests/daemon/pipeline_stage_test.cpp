@@ -54,8 +54,15 @@ int binding_of(const std::vector<net::UdpBinding>& bindings, int lidar, std::uin
   return -1;
 }
 
+struct CoverageSample {
+  TstUs tst_us = 0;
+  bool missing = false, uncovered = false;
+  std::uint64_t uncovered_permille = 0;
+};
+
 struct PipelineRun {
   std::vector<PoseItem> poses;
+  std::vector<CoverageSample> coverage;  // the tilted lidar's, as the health said when each pose came
   std::uint64_t datagrams = 0;
   std::uint64_t datagram_calls_with_allocations = 0;  // calls that finished no rotation
   std::uint64_t rotation_calls = 0;
@@ -74,6 +81,9 @@ PipelineRun run_pipeline(const Fixture& f, DaemonHealth& health, DaemonRings& ri
   const auto take_poses = [&] {
     while (PoseItem* p = rings.poses.front()) {
       run.poses.push_back(*p);
+      const PipelineHealth& h = health.pipeline;
+      run.coverage.push_back({p->tst_us, h.tilted_missing.load() != 0, h.tilted_uncovered.load() != 0,
+                              h.tilted_uncovered_permille.load()});
       rings.poses.pop();
     }
     while (rings.previews.front()) rings.previews.pop();
@@ -250,6 +260,53 @@ TEST(PipelineStage, UnsyncedLidarIsFlaggedAndStampedFromReceiveTime) {
   EXPECT_NE(notices[0].find("lidar lidar_t: header clock"), std::string::npos) << notices[0];
   EXPECT_GT(run.poses.size(), 150U);
   EXPECT_EQ(health.pipeline.lost.load(), 0U);
+}
+
+// NOT_COVERED_BY_TILTED from coverage, not only from a missing lidar: the floor around the operator
+// is not covered at the start (the tilted fan meets it ~2 m ahead), is covered once the walk has
+// gone on, and is not covered again where the operator walked while the tilted lidar was blocked.
+TEST(PipelineStage, TheFloorTheTiltedLidarNeverSawIsFlagged) {
+  const Fixture& f = office();
+  const auto timeline = [](const PipelineRun& run) {
+    std::string text;
+    for (std::size_t i = 0; i < run.coverage.size(); i += 10) {
+      text += std::to_string(run.coverage[i].uncovered_permille / 10) + (run.coverage[i].missing ? "m " : " ");
+    }
+    return text;
+  };
+  {
+    DaemonHealth health;
+    DaemonRings rings(RingSizes{});
+    const PipelineRun run = run_pipeline(f, health, rings);
+    ASSERT_GT(run.coverage.size(), 500U);
+    EXPECT_TRUE(run.coverage.front().uncovered) << timeline(run);
+    std::size_t uncovered_after_10_s = 0;
+    for (std::size_t i = 100; i < run.coverage.size(); ++i) uncovered_after_10_s += run.coverage[i].uncovered;
+    // The office walk goes forward (it turns, it never walks backwards): the flag is the exception.
+    EXPECT_LT(uncovered_after_10_s, (run.coverage.size() - 100) / 10) << timeline(run);
+    std::printf("office: uncovered share per second (%%): %s\n", timeline(run).c_str());
+  }
+  {
+    // The tilted lidar blocked from ~20 s to ~40 s (its datagrams unreadable).
+    std::uint64_t tilted_datagrams = 0;
+    const auto block = [&](int lidar, std::span<std::uint8_t> bytes) {
+      if (lidar != 1) return;
+      ++tilted_datagrams;
+      if (tilted_datagrams > 760 * 20 && tilted_datagrams < 760 * 40) bytes[0] = 0;
+    };
+    DaemonHealth health;
+    DaemonRings rings(RingSizes{});
+    const PipelineRun run = run_pipeline(f, health, rings, block);
+    // The first sweeps with both lidars again: the operator stands where only the horizontal lidar
+    // looked, and the flag says so for coverage (the lidar is not missing any more).
+    std::size_t first_back = 0;
+    for (std::size_t i = 1; i < run.coverage.size(); ++i) {
+      if (run.coverage[i - 1].missing && !run.coverage[i].missing) first_back = i;
+    }
+    ASSERT_GT(first_back, 150U) << timeline(run);
+    EXPECT_TRUE(run.coverage[first_back].uncovered) << timeline(run);
+    std::printf("tilted blocked 20-40 s: uncovered share per second (%%, m = missing): %s\n", timeline(run).c_str());
+  }
 }
 
 }  // namespace

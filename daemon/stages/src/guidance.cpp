@@ -93,7 +93,14 @@ std::vector<GuidanceItem> GuidanceTracker::update(const HealthSnapshot& s, const
     hold(GuidanceFlag::kDegenerateStretch,
          "corridor-like stretch: the odometry holds some directions at its prior; walk on steadily");
   }
-  if (s.tilted_missing) hold(GuidanceFlag::kNotCoveredByTilted, "the tilted lidar is missing from the latest sweeps");
+  if (s.tilted_missing) {
+    hold(GuidanceFlag::kNotCoveredByTilted, "the tilted lidar is missing from the latest sweeps");
+  } else if (s.tilted_uncovered) {
+    hold(GuidanceFlag::kNotCoveredByTilted,
+         format("the tilted lidar has not scanned %.0f %% of the floor around you: walk forward through this place "
+                "(walking backwards or sideways leaves it unscanned)",
+                100.0 * s.tilted_uncovered_share));
+  }
   const double limit = static_cast<double>(min_free_disk_mb) * 1048576.0;
   if (s.disk_low) {
     hold(GuidanceFlag::kDiskLow, format("disk almost full: %.0f MB free (limit %.0f MB)", static_cast<double>(s.free_bytes) / 1048576.0,

@@ -78,6 +78,8 @@ HealthSnapshot take_snapshot(const DaemonHealth& h, const config::RigConfig& rig
   s.degenerate_now = read(p.degenerate_now) != 0;
   s.walking_too_fast = read(p.walking_too_fast) != 0;
   s.tilted_missing = read(p.tilted_missing) != 0;
+  s.tilted_uncovered = read(p.tilted_uncovered) != 0;
+  s.tilted_uncovered_share = static_cast<double>(read(p.tilted_uncovered_permille)) / 1000.0;
   s.imu_stamped = read(p.imu_stamped);
   s.imu_unpaired = read(p.imu_unpaired);
 

@@ -1,5 +1,6 @@
 #include "armap/daemon/pipeline_stage.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -8,6 +9,25 @@
 #include "armap/daemon/host_clock.hpp"
 
 namespace armap::daemon {
+namespace {
+
+// The lidar whose spin axis leans most from the base's z (rig.md: lidar_t, 25 deg), if any leans
+// more than 10 deg.
+int tilted_lidar_index(const config::RigConfig& rig) {
+  int best = -1;
+  double best_angle = 10.0 * M_PI / 180.0;
+  for (std::size_t i = 0; i < rig.lidars.size(); ++i) {
+    const Eigen::Vector3d axis = rig.lidars[i].T_base_lidar.rotation() * Eigen::Vector3d::UnitZ();
+    const double angle = std::acos(std::clamp(axis.z(), -1.0, 1.0));
+    if (angle > best_angle) {
+      best_angle = angle;
+      best = static_cast<int>(i);
+    }
+  }
+  return best;
+}
+
+}  // namespace
 
 PipelineStage::PipelineStage(const config::RigConfig& rig, std::span<const net::UdpBinding> bindings,
                              DaemonRings& rings, DaemonHealth& health, PipelineOptions options)
@@ -25,6 +45,7 @@ PipelineStage::PipelineStage(const config::RigConfig& rig, std::span<const net::
       front_end_(rig),
       warned_unsynced_(rig.lidars.size(), false) {
   front_end_.odometry().set_mount_solve_runner(&mount_solver_);
+  if (const int tilted = tilted_lidar_index(rig); tilted >= 0) tilted_coverage_.emplace(static_cast<std::uint8_t>(tilted));
   // rig.md: ~750.8 packets/s of 384 returns at 600 rpm, twice that in dual-return mode; 10 %
   // headroom for a rotation cut a little late.
   for (const config::LidarConfig& l : rig.lidars) {
@@ -144,6 +165,14 @@ void PipelineStage::publish(const odometry::OdometryResult& r) {
   h.degenerate_now.store(degenerate ? 1 : 0, std::memory_order_relaxed);
   h.tilted_missing.store(rig_.lidars.size() > 1 && r.lidars < static_cast<int>(rig_.lidars.size()) ? 1 : 0,
                          std::memory_order_relaxed);
+  if (tilted_coverage_ && r.health != odometry::Health::kLost) {
+    tilted_coverage_->add_sweep(r.deskewed, r.T_map_base);
+    const double share = tilted_coverage_->uncovered_share(r.T_map_base.translation());
+    if (share > options_.uncovered_raise) tilted_uncovered_ = true;
+    if (share < options_.uncovered_clear) tilted_uncovered_ = false;
+    h.tilted_uncovered_permille.store(static_cast<std::uint64_t>(std::lround(share * 1000.0)), std::memory_order_relaxed);
+    h.tilted_uncovered.store(tilted_uncovered_ ? 1 : 0, std::memory_order_relaxed);
+  }
 
   const Eigen::Matrix3d R = r.T_map_base.rotation().toRotationMatrix();
   const double yaw = std::atan2(R(1, 0), R(0, 0));

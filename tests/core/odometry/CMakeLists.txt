@@ -5,3 +5,4 @@ armap_test(test_odometry_motion_filter SOURCES motion_filter_test.cpp DEPS armap
 armap_test(test_odometry_lidar_odometry SOURCES lidar_odometry_test.cpp DEPS armap_odometry Threads::Threads)
 armap_test(test_odometry_output SOURCES odometry_output_test.cpp
   DEPS armap_odometry armap_io armap_test_support nlohmann_json::nlohmann_json)
+armap_test(test_odometry_tilted_coverage SOURCES tilted_coverage_test.cpp DEPS armap_odometry)

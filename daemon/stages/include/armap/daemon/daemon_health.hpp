@@ -74,6 +74,8 @@ struct PipelineHealth {
   std::atomic<std::uint64_t> walking_too_fast{0};  // 1 while the latest sweep was too fast to de-skew well
   std::atomic<std::uint64_t> degenerate_now{0};    // 1 while the latest sweep held directions at the prior
   std::atomic<std::uint64_t> tilted_missing{0};    // 1 while the tilted lidar is not in the sweeps
+  std::atomic<std::uint64_t> tilted_uncovered{0};  // 1 while the floor around the operator is not covered by it
+  std::atomic<std::uint64_t> tilted_uncovered_permille{0};  // share of that floor not covered, 0..1000
   // The host clock against TST (clock::HostTstModel, fed by the time-server pulses).
   std::atomic<std::int64_t> host_tst_drift_ppb{0};
   std::atomic<std::uint64_t> host_tst_residual_ns{0}, host_tst_resets{0}, host_tst_outliers{0};

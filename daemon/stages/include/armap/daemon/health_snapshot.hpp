@@ -42,6 +42,8 @@ struct HealthSnapshot {
   // odometry
   std::uint64_t sweeps = 0, degenerate = 0, degraded = 0, lost = 0;
   bool degenerate_now = false, walking_too_fast = false, tilted_missing = false;
+  bool tilted_uncovered = false;
+  double tilted_uncovered_share = 0;  // of the floor within 1.5 m of the operator (odometry/tilted_coverage.hpp)
   std::uint64_t imu_stamped = 0, imu_unpaired = 0;
   // recorder
   RecorderState recorder = RecorderState::kIdle;

@@ -19,6 +19,7 @@
 #include <atomic>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "armap/bundle_input/lidar_datagram_router.hpp"
@@ -31,6 +32,7 @@
 #include "armap/daemon/mount_solve_thread.hpp"
 #include "armap/net/datagram.hpp"
 #include "armap/odometry/odometry_front_end.hpp"
+#include "armap/odometry/tilted_coverage.hpp"
 
 namespace armap::daemon {
 
@@ -43,6 +45,10 @@ struct PipelineOptions {
   // past a fast walk or a quick turn the residual motion blur exceeds the map's ~2 cm.
   double too_fast_m_s = 2.0;
   double too_fast_yaw_rad_s = 1.5;
+  // NOT_COVERED_BY_TILTED: raised when more than this share of the floor around the operator is
+  // not covered by the tilted lidar, cleared below the lower one (no flicker at the edge).
+  double uncovered_raise = 0.5;
+  double uncovered_clear = 0.25;
   // Called after each pose is pushed (the DDS thread's wake-up: it would otherwise see the pose
   // only at its next 10 ms turn). Once per sweep, off the packet path.
   std::function<void()> on_pose;
@@ -79,6 +85,8 @@ class PipelineStage {
   Scan scan_;
   std::size_t points_per_rotation_ = 0;
   odometry::OdometryResult result_;
+  std::optional<odometry::TiltedCoverage> tilted_coverage_;  // none on a rig without a tilted lidar
+  bool tilted_uncovered_ = false;
   std::uint64_t sweeps_ = 0;
   HostNs newest_datagram_host_ns_ = 0;
   std::vector<bool> warned_unsynced_;
