@@ -7,8 +7,11 @@
   - a second armapd on the same ports is refused, naming the port;
   - a rig file with an error is refused with file:line: key;
   - an IMU that never answers its configuration: the daemon retries, says so, and keeps recording
-    the lidars.
+    the lidars;
+  - a CAN transport that is gone mid-session (the UNIX socket's file removed, as a USB CAN adapter
+    unplugged): the daemon says so, opens it again, and every frame that reached it is recorded.
 Run inside a private network namespace (tests/daemon/run_in_netns.sh)."""
+import json
 import os
 import signal
 import socket
@@ -129,6 +132,33 @@ try:
     check("IMU" in out and ("timeout" in out or "failed" in out), "silent IMU: the daemon says the IMU does not answer")
     c = counts(rec)
     check(c["lidar.pcap"] > 10000 and c["imu.xbus"] == 0, f"silent IMU: the lidars were recorded ({c})")
+
+    # The CAN transport gone mid-session: its socket file removed under the running daemon.
+    can_sock = os.path.join(work, "can.sock")
+    file_rig = derive_rig(bundle, work, name="file-can.yaml", **{"time_server.unix_address": can_sock,
+                                                                 "time_server.unix_peer_address": os.path.join(work, "ts.sock")})
+    rec = os.path.join(work, "scans", "can-gone")
+    daemon = start([tool("armapd"), "--rig", file_rig, "--record", rec, "--no-dds"])
+    wait_for(lambda: os.path.exists(can_sock), 20, "the daemon's CAN socket")
+    replay = start([tool("armap-replay"), bundle, "--rig", file_rig, "--quiet", "--json"])
+    wait_for(lambda: os.path.exists(os.path.join(rec, "can.log")) and os.path.getsize(os.path.join(rec, "can.log")) > 2000,
+             30, "the first CAN frames recorded")
+    time.sleep(1)
+    os.unlink(can_sock)  # the replayer's time server now sends into nothing until the daemon binds again
+    gone_at = time.monotonic()
+    wait_for(lambda: os.path.exists(can_sock), 10, "the daemon's CAN socket bound again")
+    print(f"CAN socket back after {time.monotonic() - gone_at:.2f} s", flush=True)
+    replay_out, _ = replay.communicate(timeout=120)
+    daemon.send_signal(signal.SIGTERM)
+    out, _ = daemon.communicate(timeout=30)
+    print(out)
+    check(replay.returncode == 0, "CAN gone: the replay went on through the gap")
+    sent = json.loads(replay_out)["can"]["frames"]
+    check("CAN transport can0: no frame for 1 s: closed and opened again" in out,
+          "CAN gone: the daemon says its CAN transport was reopened")
+    c = counts(rec)
+    check(c["can.log"] == sent, f"CAN gone: every frame that got through is recorded ({c['can.log']} of {sent} sent)")
+    check(c["can.log"] > 900, f"CAN gone: the frames after the gap were recorded too ({c['can.log']})")
 finally:
     for p in procs:
         if p.poll() is None:

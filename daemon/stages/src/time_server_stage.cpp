@@ -38,11 +38,18 @@ std::unique_ptr<camera::CameraBackend> open_camera_backend(const config::RigConf
 
 // The transport as the capture sequence sees it: every frame it sends also goes to the recorder,
 // so can.log holds the host's triggers beside the time server's frames.
+// It reaches the transport through the stage's pointer, so a transport reopened underneath it
+// (reopen_if_gone) is the one used; while there is none, sends fail and nothing is received.
 class TimeServerStage::LoggingTransport final : public timeserver::CanTransport {
  public:
-  LoggingTransport(timeserver::CanTransport& inner, TimeServerStage& stage) : inner_(inner), stage_(stage) {}
+  LoggingTransport(std::unique_ptr<timeserver::CanTransport>& inner, TimeServerStage& stage)
+      : inner_(inner), stage_(stage), name_(stage.rig_.time_server.can_interface) {}
   timeserver::CanSendStatus send(const struct can_frame& frame) override {
-    const timeserver::CanSendStatus status = inner_.send(frame);
+    if (!inner_) {
+      ++failed_.sends_failed;
+      return timeserver::CanSendStatus::kFailed;
+    }
+    const timeserver::CanSendStatus status = inner_->send(frame);
     if (status == timeserver::CanSendStatus::kSent && stage_.recording_.load(std::memory_order_relaxed)) {
       const HostNs now = realtime_ns();
       const bool pushed = stage_.rings_.can_to_recorder.try_emplace_with([&](CanFrameItem& item) {
@@ -54,14 +61,18 @@ class TimeServerStage::LoggingTransport final : public timeserver::CanTransport 
     }
     return status;
   }
-  std::size_t receive(std::span<timeserver::ReceivedCanFrame> out) override { return inner_.receive(out); }
-  int poll_fd() const override { return inner_.poll_fd(); }
-  const timeserver::CanTransportStats& stats() const override { return inner_.stats(); }
-  const std::string& interface_name() const override { return inner_.interface_name(); }
+  std::size_t receive(std::span<timeserver::ReceivedCanFrame> out) override {
+    return inner_ ? inner_->receive(out) : 0;
+  }
+  int poll_fd() const override { return inner_ ? inner_->poll_fd() : -1; }  // poll() skips a negative fd
+  const timeserver::CanTransportStats& stats() const override { return inner_ ? inner_->stats() : failed_; }
+  const std::string& interface_name() const override { return name_; }
 
  private:
-  timeserver::CanTransport& inner_;
+  std::unique_ptr<timeserver::CanTransport>& inner_;
   TimeServerStage& stage_;
+  std::string name_;
+  timeserver::CanTransportStats failed_;  // sends refused while there is no transport
 };
 
 TimeServerStage::TimeServerStage(const config::RigConfig& rig, DaemonRings& rings, DaemonHealth& health,
@@ -71,11 +82,12 @@ TimeServerStage::TimeServerStage(const config::RigConfig& rig, DaemonRings& ring
       health_(health),
       recording_(recording),
       transport_(open_can_transport(rig)),
-      logging_transport_(std::make_unique<LoggingTransport>(*transport_, *this)),
+      logging_transport_(std::make_unique<LoggingTransport>(transport_, *this)),
       camera_(open_camera_backend(rig)),
       resolver_(rig.time_server.imu_pulse_hz),
       capture_(std::make_unique<camera::CaptureSequence>(camera::capture_sequence_config(rig), *logging_transport_,
-                                                         *camera_, resolver_)) {}
+                                                         *camera_, resolver_)),
+      last_frame_mono_ns_(monotonic_ns()) {}
 
 TimeServerStage::~TimeServerStage() = default;
 
@@ -165,12 +177,48 @@ void TimeServerStage::finish_capture() {
   }
 }
 
+void TimeServerStage::reopen_if_gone(HostNs now_mono) {
+  if (static_cast<double>(now_mono - last_frame_mono_ns_) * 1e-9 < kReopenAfterSilentS) return;
+  last_frame_mono_ns_ = now_mono;  // the next attempt no sooner than the same wait
+  // A frame that arrived since the last read is not left in the socket being closed.
+  bool any = false;
+  for (std::size_t n; (n = logging_transport_->receive(frames_)) > 0; any = true) {
+    for (std::size_t i = 0; i < n; ++i) handle(frames_[i]);
+  }
+  if (any) return;
+  const std::string& name = rig_.time_server.can_interface;
+  if (transport_) closed_transport_errors_ += transport_->stats().receive_errors + transport_->stats().sends_failed;
+  transport_.reset();  // first: a UNIX socket's name must be free before it binds again
+  try {
+    transport_ = open_can_transport(rig_);
+  } catch (const std::exception& e) {
+    if (!reopen_failing_) {
+      rings_.time_server_notices.post(NoticeLevel::kError, "CAN transport %s: silent for %.1f s and cannot be opened "
+                                      "again (%s); retrying every %.1f s", name.c_str(), kReopenAfterSilentS, e.what(),
+                                      kReopenAfterSilentS);
+      reopen_failing_ = true;
+    }
+    return;
+  }
+  bump(health_.time_server.transport_reopens);
+  // Said when frames had come since the last reopen (the transport went quiet after working) or it
+  // could not be opened: a bus that stays quiet (board off: TIME_SERVER_SILENT on the pad) is
+  // reopened every second without a line each time.
+  const std::uint64_t frames = read(health_.time_server.frames);
+  if (frames > frames_at_last_reopen_ || reopen_failing_) {
+    rings_.time_server_notices.post(NoticeLevel::kWarning, "CAN transport %s: %s: closed and opened again",
+                                    name.c_str(), reopen_failing_ ? "could be opened again" : "no frame for 1 s");
+  }
+  reopen_failing_ = false;
+  frames_at_last_reopen_ = frames;
+}
+
 void TimeServerStage::run(const std::atomic<bool>& stop) {
   std::vector<pollfd> fds;
   while (!stop.load(std::memory_order_relaxed)) {
     bump(health_.time_server.heartbeat);
     fds.clear();
-    fds.push_back({transport_->poll_fd(), POLLIN, 0});
+    fds.push_back({logging_transport_->poll_fd(), POLLIN, 0});
     for (int fd : capture_->poll_fds()) fds.push_back({fd, POLLIN, 0});
     int timeout_ms = 20;  // capture requests arrive through a ring, not an fd: looked at this often
     if (const auto deadline = capture_->deadline_mono_ns()) {
@@ -178,15 +226,17 @@ void TimeServerStage::run(const std::atomic<bool>& stop) {
       timeout_ms = static_cast<int>(std::clamp<HostNs>(left / 1'000'000 + 1, 0, timeout_ms));
     }
     ::poll(fds.data(), fds.size(), timeout_ms);
-    for (std::size_t n; (n = transport_->receive(frames_)) > 0;) {
+    for (std::size_t n; (n = logging_transport_->receive(frames_)) > 0;) {
       for (std::size_t i = 0; i < n; ++i) handle(frames_[i]);
+      last_frame_mono_ns_ = monotonic_ns();
     }
-    const timeserver::CanTransportStats& s = transport_->stats();
-    const std::uint64_t errors = s.receive_errors + s.sends_failed;
+    reopen_if_gone(monotonic_ns());
+    const timeserver::CanTransportStats& s = logging_transport_->stats();
+    const std::uint64_t errors = closed_transport_errors_ + s.receive_errors + s.sends_failed;
     if (errors != last_transport_errors_) {
       health_.time_server.transport_errors.store(errors, std::memory_order_relaxed);
       rings_.time_server_notices.post(NoticeLevel::kWarning, "CAN transport %s: error (errno %d)",
-                                      transport_->interface_name().c_str(), s.last_errno);
+                                      logging_transport_->interface_name().c_str(), s.last_errno);
       last_transport_errors_ = errors;
     }
     serve_capture_requests();

@@ -56,6 +56,7 @@ struct TimeServerHealth {
   std::atomic<std::uint64_t> last_pps_host_ns{0}, last_pulse_host_ns{0};
   std::atomic<std::uint64_t> captures_ok{0}, captures_failed{0}, stray_fired{0};
   std::atomic<std::uint64_t> transport_errors{0};
+  std::atomic<std::uint64_t> transport_reopens{0};  // the transport closed and opened again (gone, or silent)
   std::atomic<std::uint64_t> heartbeat{0};
 };
 

@@ -4,6 +4,12 @@
 // capture sequence, which drivers/camera designed to run here: it sends HOST_CAM_TRIGGER on this
 // transport and dates TS_CAM_FIRED with this thread's PPS resolver. A finished capture goes to the
 // recorder (images, captures.jsonl) and to the DDS thread (the pad's answer).
+//
+// A transport that is gone (a USB CAN adapter unplugged, the UNIX socket's file removed) goes
+// silent or fails; the time server sends ~100 frames a second, so after `kReopenAfterSilentS`
+// without one the stage closes the transport and opens it again (SocketCAN finds the interface
+// anew, a UNIX socket binds its address anew), retrying at that pace while it cannot, and says so
+// once per change. The capture sequence keeps its transport through the swap.
 #pragma once
 
 #include <array>
@@ -29,6 +35,8 @@ std::unique_ptr<camera::CameraBackend> open_camera_backend(const config::RigConf
 
 class TimeServerStage {
  public:
+  static constexpr double kReopenAfterSilentS = 1.0;
+
   TimeServerStage(const config::RigConfig& rig, DaemonRings& rings, DaemonHealth& health,
                   const std::atomic<bool>& recording);
   ~TimeServerStage();
@@ -40,6 +48,8 @@ class TimeServerStage {
   void handle(const timeserver::ReceivedCanFrame& f);
   void serve_capture_requests();
   void finish_capture();
+  // Closes and opens the transport when it has been silent too long (or could not be opened).
+  void reopen_if_gone(HostNs now_mono);
 
   config::RigConfig rig_;
   DaemonRings& rings_;
@@ -53,6 +63,10 @@ class TimeServerStage {
   std::optional<std::uint64_t> capture_request_id_;  // of the capture running now
   std::array<timeserver::ReceivedCanFrame, 32> frames_{};
   std::uint64_t last_transport_errors_ = 0;
+  std::uint64_t closed_transport_errors_ = 0;  // of the transports closed by reopen_if_gone
+  HostNs last_frame_mono_ns_ = 0;  // or of the last (re)open
+  bool reopen_failing_ = false;    // said once until it opens again
+  std::uint64_t frames_at_last_reopen_ = 0;
 };
 
 }  // namespace armap::daemon
