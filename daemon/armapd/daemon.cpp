@@ -2,6 +2,9 @@
 
 #include <sys/resource.h>
 
+#include <chrono>
+#include <thread>
+
 #include "armap/daemon/host_clock.hpp"
 #include "armap/daemon/thread_setup.hpp"
 
@@ -86,6 +89,16 @@ void Daemon::stop() {
   input_threads_.clear();
   stop_pipeline_.store(true);
   if (pipeline_thread_.joinable()) pipeline_thread_.join();
+  // The DDS thread writes the pose log (online_trajectory.tum, a file of the bundle): let it take
+  // the last poses before the recorder closes the bundle and lists the file's size. It takes them
+  // within its 10 ms turn; 2 s bounds the wait should it be stuck.
+  if (dds_thread_.joinable()) {
+    const HostNs give_up = monotonic_ns() + 2'000'000'000;
+    while (rings_->poses.size_approx() > 0 && monotonic_ns() < give_up) {
+      dds_->wake();
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  }
   stop_recorder_.store(true);
   if (recorder_thread_.joinable()) recorder_thread_.join();
   stop_dds_.store(true);

@@ -87,7 +87,7 @@ void FakeRig::fill_state(armap_msg_DaemonState& s, std::uint64_t seq, std::int64
     dds::set_string(l.id, ids[i], "lidar id");
     l.packets_per_s = 754.0F;
     l.datagrams_received = static_cast<std::uint64_t>(t_s * 754.0);
-    l.drops = {0, 0, 0, 0};
+    l.drops = {0, 0, 0};
     l.sync = armap_msg_LIDAR_SYNCED;
     l.lost_packets = 0;
   }

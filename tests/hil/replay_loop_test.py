@@ -27,7 +27,16 @@ try:
         check(p.returncode == 0, f"{speed}x: armap-replay found everything it sent in the recording")
         run([tool("armap-bundle"), "check", rec])
         with open(os.path.join(rec, "manifest.json")) as f:
-            check(json.load(f)["closing_state"] == "clean", f"{speed}x: the recording is closed clean")
+            m = json.load(f)
+        check(m["closing_state"] == "clean", f"{speed}x: the recording is closed clean")
+        # The pose log is listed as it is on disk: the daemon's last poses were written before the close.
+        pose_log = os.path.join(rec, "online_trajectory.tum")
+        with open(pose_log) as f:
+            poses = sum(1 for line in f if line.strip() and not line.startswith("#"))
+        listed = m["files"]["online_trajectory.tum"]
+        check(listed == {"bytes": os.path.getsize(pose_log), "records": poses},
+              f"{speed}x: online_trajectory.tum listed as on disk ({listed}, {poses} poses, "
+              f"{os.path.getsize(pose_log)} bytes)")
         online = ate_m(truth, os.path.join(rec, "online_trajectory.tum"))
         odom = os.path.join(work, f"odom-{speed}x")
         run([tool("armap-odom"), rec, "-o", odom, "--no-map", "--quiet"])

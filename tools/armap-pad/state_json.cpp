@@ -17,7 +17,6 @@ nlohmann::json lidar_json(const armap_msg_LidarHealth& l) {
           {"datagrams_received", l.datagrams_received},
           {"drops",
            {{"kernel", l.drops.kernel},
-            {"receive_ring", l.drops.receive_ring},
             {"pipeline", l.drops.pipeline},
             {"recorder", l.drops.recorder}}},
           {"sync", dds::lidar_sync_name(l.sync)},

@@ -33,9 +33,8 @@ __attribute__((format(printf, 1, 2))) std::string format(const char* fmt, ...) {
 std::string yes_no(bool v) { return v ? "yes" : "no"; }
 
 std::string drops_text(const armap_msg_DropCounts& d) {
-  return format("drops kernel %llu ring %llu pipeline %llu recorder %llu", static_cast<unsigned long long>(d.kernel),
-                static_cast<unsigned long long>(d.receive_ring), static_cast<unsigned long long>(d.pipeline),
-                static_cast<unsigned long long>(d.recorder));
+  return format("drops kernel %llu pipeline %llu recorder %llu", static_cast<unsigned long long>(d.kernel),
+                static_cast<unsigned long long>(d.pipeline), static_cast<unsigned long long>(d.recorder));
 }
 
 // Yaw in degrees of a quaternion x y z w (Rz(yaw) Ry(pitch) Rx(roll), ARCHITECTURE conventions).

@@ -292,8 +292,7 @@ void DdsStage::publish_state(HostNs now) {
     o.packets_per_s = static_cast<float>(l.packets_per_s);
     o.datagrams_received = l.datagrams;
     o.drops.kernel = l.kernel_drops;
-    o.drops.receive_ring = l.pipeline_drops;  // the receive thread found the pipeline's ring full
-    o.drops.pipeline = l.pipeline_drops;
+    o.drops.pipeline = l.pipeline_drops;  // the receive thread found the pipeline's ring full
     o.drops.recorder = l.recorder_drops;
     o.sync = to_message(l.sync, l.silent_s);
     o.lost_packets = l.lost_packets;

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <thread>
 
 #include "armap/bundle/bundle_layout.hpp"
@@ -22,6 +23,14 @@ namespace armap::daemon {
 namespace {
 
 namespace fs = std::filesystem;
+
+// A text file's records: its lines that are not comments (the pose log: one TUM pose a line).
+std::uint64_t count_records(const fs::path& path) {
+  std::ifstream in(path);
+  std::uint64_t records = 0;
+  for (std::string line; std::getline(in, line);) records += !line.empty() && line[0] != '#' ? 1 : 0;
+  return records;
+}
 
 std::string session_folder_name(HostNs now) {
   const std::time_t t = static_cast<std::time_t>(now / 1'000'000'000);
@@ -175,7 +184,7 @@ void RecorderStage::stop_session(std::uint64_t request_id, const std::string& wh
   const std::string dir = writer_->dir();
   try {
     for (const std::string& f : extra_files_) {
-      if (fs::exists(fs::path(dir) / f)) writer_->register_file(f, 0);
+      if (fs::exists(fs::path(dir) / f)) writer_->register_file(f, count_records(fs::path(dir) / f));
     }
     writer_->close();
     const double seconds = static_cast<double>(realtime_ns() - static_cast<HostNs>(read(health_.recorder.started_host_ns))) * 1e-9;
