@@ -1,28 +1,43 @@
 #!/usr/bin/env bash
-# run_in_netns.sh [--multicast] COMMAND [ARG...]
+# run_in_netns.sh [--multicast] [--addresses "ADDR ADDR ..."] COMMAND [ARG...]
 # Runs a command in a network namespace of its own, with only a loopback that is up. DDS tests
 # run in it so their discovery never leaves this machine's loopback and two test runs never
 # meet. The loopback is not multicast-capable, so Cyclone discovers by unicast (architecture.md
 # §3); --multicast switches multicast on for it, which Fast DDS's default discovery needs.
+# --addresses puts each ADDR on the loopback as a /32 (the rig's lidar and host addresses), so the
+# replay's network tests send only inside the namespace, never onto the machine's own network.
 # Needs root or unprivileged user namespaces; when unshare is refused this fails loudly (exit 1),
-# it never skips: a DDS test that did not run must not look like one that passed.
+# it never skips: a network test that did not run must not look like one that passed.
 set -euo pipefail
 multicast=off
-if [[ "${1:-}" == --multicast ]]; then
-  multicast=on
-  shift
-fi
+addresses=""
+while (($# > 0)); do
+  case "$1" in
+    --multicast) multicast=on; shift ;;
+    --addresses) addresses="$2"; shift 2 ;;
+    *) break ;;
+  esac
+done
 if (($# == 0)); then
-  echo "usage: run_in_netns.sh [--multicast] COMMAND [ARG...]" >&2
+  echo "usage: run_in_netns.sh [--multicast] [--addresses \"ADDR ...\"] COMMAND [ARG...]" >&2
   exit 2
+fi
+if ! command -v ip >/dev/null 2>&1; then
+  echo "run_in_netns.sh: 'ip' (iproute2) is not installed: scripts/install-deps.sh installs it" >&2
+  exit 1
 fi
 # As root a plain network namespace; otherwise map the user to root in a user namespace first.
 unshare_args=(--net)
 if [[ $(id -u) -ne 0 ]]; then unshare_args=(--user --map-root-user --net); fi
 if ! unshare "${unshare_args[@]}" true 2>/dev/null; then
   echo "run_in_netns.sh: 'unshare ${unshare_args[*]}' is refused here (not root, user namespaces disabled" \
-       "or a container without CAP_SYS_ADMIN); the DDS tests need a private network namespace." >&2
+       "or a container without CAP_SYS_ADMIN); the network tests need a private network namespace." >&2
   exit 1
 fi
-exec unshare "${unshare_args[@]}" bash -c "ip link set lo up && ip link set lo multicast $multicast && exec \"\$@\"" \
-  run_in_netns "$@"
+exec unshare "${unshare_args[@]}" bash -c '
+  set -euo pipefail
+  ip link set lo up
+  ip link set lo multicast "$1"
+  for a in $2; do ip addr add "$a/32" dev lo; done
+  shift 2
+  exec "$@"' run_in_netns "$multicast" "$addresses" "$@"

@@ -1,6 +1,6 @@
 # tests of drivers/replay (label `replay`). The ones that send run inside a network namespace made
-# for them, with the default rig's addresses on lo (run_in_netns.sh): nothing leaves the test.
-set(ARMAP_REPLAY_NETNS ${CMAKE_CURRENT_SOURCE_DIR}/run_in_netns.sh "192.168.1.200 192.168.1.201 192.168.1.102")
+# for them, with the default rig's addresses on lo (tests/daemon/run_in_netns.sh --addresses): nothing leaves the test.
+set(ARMAP_REPLAY_NETNS ${PROJECT_SOURCE_DIR}/tests/daemon/run_in_netns.sh --addresses "192.168.1.200 192.168.1.201 192.168.1.102")
 armap_test(drivers_replay_schedule_test SOURCES replay_schedule_test.cpp DEPS armap_replay LABELS replay)
 armap_test(drivers_replay_camera_timing_test SOURCES camera_timing_test.cpp DEPS armap_replay armap_test_support
   LABELS replay)
