@@ -16,3 +16,8 @@ add_test(NAME hil_full_disk COMMAND ${PROJECT_SOURCE_DIR}/tests/daemon/run_in_ne
          /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/full_disk_test.py)
 set_tests_properties(hil_full_disk PROPERTIES LABELS "hil;e2e" TIMEOUT 900 ENVIRONMENT "${_hil_env}")
 armap_hil_test(hil_pad_session pad_session_test.py)
+# A real slow disk: a loop device in the test's own mount namespace, blkio-throttled (77: skipped
+# where the kernel has neither).
+add_test(NAME hil_slow_disk COMMAND ${PROJECT_SOURCE_DIR}/tests/daemon/run_in_netns.sh unshare -m --propagation private
+         /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/slow_disk_test.py)
+set_tests_properties(hil_slow_disk PROPERTIES LABELS "hil;e2e" TIMEOUT 900 ENVIRONMENT "${_hil_env}" SKIP_RETURN_CODE 77)

@@ -43,4 +43,11 @@ DaemonRings::DaemonRings(const RingSizes& sizes)
       poses(sizes.poses),
       previews(sizes.previews) {}
 
+std::uint64_t recorder_backlog_permille(const DaemonRings& r) {
+  const auto fill = [](std::size_t size, std::size_t capacity) { return size * 1000 / std::max<std::size_t>(capacity, 1); };
+  return std::max({fill(r.lidar_to_recorder.size_approx(), r.lidar_to_recorder.capacity()),
+                   fill(r.imu_to_recorder.size_approx(), r.imu_to_recorder.capacity()),
+                   fill(r.can_to_recorder.size_approx(), r.can_to_recorder.capacity())});
+}
+
 }  // namespace armap::daemon

@@ -264,6 +264,11 @@ void DdsStage::publish_state(HostNs now) {
   // ms off.
   now = std::max(now, realtime_ns());
   HealthSnapshot s = take_snapshot(health_, rig_, now, started_ns_, previous_ ? &*previous_ : nullptr);
+  // The recorder updates its backlog between writes; blocked in an fsync on a slow disk it cannot,
+  // so the rings' fill is read here too: DISK_TOO_SLOW the moment they pass half full.
+  const double live_backlog = static_cast<double>(recorder_backlog_permille(rings_)) / 1000.0;
+  s.backlog_fraction = std::max(s.backlog_fraction, live_backlog);
+  if (s.recorder == RecorderState::kRecording && live_backlog > 0.5) s.disk_slow = true;
   std::vector<GuidanceItem> guidance = guidance_.update(s, previous_ ? &*previous_ : nullptr, rig_.daemon.min_free_disk_mb);
   std::vector<GuidanceFlag> flags;
   for (const GuidanceItem& g : guidance) flags.push_back(g.flag);

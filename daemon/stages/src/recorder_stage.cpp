@@ -47,14 +47,6 @@ std::optional<std::uint64_t> free_bytes(const std::string& dir) {
   return static_cast<std::uint64_t>(s.f_bavail) * s.f_frsize;
 }
 
-// Fill of the fullest of the recorder's rings, per mille.
-std::uint64_t backlog_permille(const DaemonRings& r) {
-  const auto fill = [](std::size_t size, std::size_t capacity) { return size * 1000 / std::max<std::size_t>(capacity, 1); };
-  return std::max({fill(r.lidar_to_recorder.size_approx(), r.lidar_to_recorder.capacity()),
-                   fill(r.imu_to_recorder.size_approx(), r.imu_to_recorder.capacity()),
-                   fill(r.can_to_recorder.size_approx(), r.can_to_recorder.capacity())});
-}
-
 }  // namespace
 
 std::vector<std::string> recover_interrupted_bundles(const std::string& root) {
@@ -329,10 +321,23 @@ void RecorderStage::run(const std::atomic<bool>& stop) {
     bump(health_.recorder.heartbeat);
     if (control_.pending()) handle_requests();
     const HostNs now = realtime_ns();
-    const std::uint64_t backlog = backlog_permille(rings_);
+    const std::uint64_t backlog = recorder_backlog_permille(rings_);
     health_.recorder.backlog_permille.store(backlog);
-    // Half full: at this rate the rings overflow within backlog_s / 2 seconds.
-    health_.recorder.disk_slow.store(writer_ && backlog > 500 ? 1 : 0);
+    // Half full: at this rate the rings overflow within backlog_s / 2 seconds. Said when it starts
+    // and when it ends (the pad shows DISK_TOO_SLOW meanwhile).
+    const bool slow = writer_ && backlog > 500;
+    if (slow != (read(health_.recorder.disk_slow) != 0)) {
+      if (slow) {
+        rings_.recorder_notices.post(NoticeLevel::kError,
+                                     "recorder: the disk is not keeping up: its rings are %.0f %% full (they hold %.1f s); "
+                                     "what does not fit is dropped and counted",
+                                     static_cast<double>(backlog) / 10.0, rig_.daemon.recorder_backlog_s);
+      } else {
+        rings_.recorder_notices.post(NoticeLevel::kInfo, "recorder: the disk keeps up again (rings %.0f %% full)",
+                                     static_cast<double>(backlog) / 10.0);
+      }
+    }
+    health_.recorder.disk_slow.store(slow ? 1 : 0);
     std::size_t n = 0;
     try {
       n = drain(4096);

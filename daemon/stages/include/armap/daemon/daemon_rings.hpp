@@ -50,4 +50,8 @@ struct DaemonRings {
   NoticeRing receive_notices, imu_notices, time_server_notices, pipeline_notices, recorder_notices, dds_notices;
 };
 
+// Fill of the fullest of the recorder's rings, per mille. Any thread may ask (the sizes are
+// approximate): the DDS thread does, so a recorder blocked in a slow fsync is seen at once.
+std::uint64_t recorder_backlog_permille(const DaemonRings& rings);
+
 }  // namespace armap::daemon
