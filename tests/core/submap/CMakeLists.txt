@@ -1,0 +1,1 @@
+armap_test(test_submap SOURCES submap_test.cpp DEPS armap_submap)
