@@ -7,5 +7,6 @@ add_subdirectory(bundle)   # armap_bundle: capture bundle reader, writer, manife
 add_subdirectory(clock)         # armap_clock: TST stamps for the IMU's samples (SendLatest pulses + SampleTimeFine)
 add_subdirectory(features)      # armap_features: edge/planar features per ring (paper eq. 1-4)
 add_subdirectory(registration)  # armap_registration: local feature map, point-to-line/plane scan-to-map
+add_subdirectory(gicp)          # armap_gicp: voxel grid, k-d tree, GICP between submaps (loop closure)
 add_subdirectory(odometry)      # armap_odometry: de-skew, prior, health: the lidar-inertial odometry
 add_subdirectory(eval)          # armap_eval: ATE/RPE against ground truth (Umeyama)
