@@ -30,9 +30,8 @@ void validate(const GicpParams& p) {
 
 // rho(u) of the kernel, u = r^2: its derivative rho'(u) is registration::robust_weight(r), so the
 // weighted normal equations below are Gauss-Newton on this cost.
-double robust_cost(const std::optional<registration::RobustKernel>& kernel, double u, double scale) {
-  if (!kernel) return u;
-  switch (*kernel) {
+double robust_cost(registration::RobustKernel kernel, double u, double scale) {
+  switch (kernel) {
     case registration::RobustKernel::kHuber: {
       const double r = std::sqrt(u);
       return r <= scale ? u : 2.0 * scale * r - scale * scale;
@@ -74,55 +73,89 @@ void Gicp::search(const PreparedCloud& target, const PreparedCloud& source, cons
   const Eigen::Matrix3f R = T.rotation_matrix().cast<float>();
   const Eigen::Vector3f t = T.translation().cast<float>();
   const float max_sq = max_distance_m * max_distance_m;
-  for (std::size_t i = 0; i < source.size(); ++i) {
-    const Neighbour n = target.tree.nearest(R * source.points[i] + t, max_sq, match_[i]);
+  // In the source tree's leaf order, so a point without a match of its own starts from its
+  // predecessor's, which is near (PreparedCloud::nearest: hints never change an answer).
+  std::int32_t previous = -1;
+  for (const std::int32_t si : source.tree.leaf_order()) {
+    const auto i = static_cast<std::size_t>(si);
+    const Neighbour n = target.nearest(R * source.points[i] + t, max_sq, match_[i] >= 0 ? match_[i] : previous);
     match_[i] = n.index;
     distance_sq_[i] = n.distance_sq;
+    if (n.index >= 0) previous = n.index;
   }
 }
 
-// In source axes: e = s - R^T (p - t) is R^T (T s - p), and C = C_s + R^T C_t R, so e^T C^-1 e is
-// the Mahalanobis distance of the paper's d = T s - p under C_t + R C_s R^T. With J = de/dxi =
-// [-[s]x, I] (perturbation in gicp.hpp) the normal equations are H = J^T W J, b = J^T W e.
-Gicp::Normal Gicp::linearise(const PreparedCloud& target, const PreparedCloud& source, const Pose3d& T,
-                             bool derivatives) const {
-  const Eigen::Matrix3d Rt = T.rotation_matrix().transpose();
+// In target axes, with u = R s: e = u + t - p, M = (C_t + R C_s R^T)^-1 (R C_s R^T from R n_s),
+// and for the update R <- so3_exp(w) R, t <- t + v the Jacobian de/d(w, v) = [-[u]x, I], so
+// H = J^T W J has blocks [u]x^T M [u]x, [u]x M, M and b = (u x Me, Me). Each correspondence's M is
+// kept for cost_at(): Gauss-Newton treats it as constant, and so does the step's cost test.
+Gicp::Normal Gicp::linearise(const PreparedCloud& target, const PreparedCloud& source, const Pose3d& T) {
+  const Eigen::Matrix3d R = T.rotation_matrix();
   const Eigen::Vector3d t = T.translation();
   const double a_s = 1.0 - source.plane_epsilon, a_t = 1.0 - target.plane_epsilon;
-  const double eps_sum = source.plane_epsilon + target.plane_epsilon;
   const auto max_sq = static_cast<float>(params_.max_correspondence_distance_m * params_.max_correspondence_distance_m);
-  const double scale = params_.robust_scale_m;
+  terms_.clear();
   Normal n;
   for (std::size_t i = 0; i < source.size(); ++i) {
     const std::int32_t j = match_[i];
     if (j < 0 || distance_sq_[i] > max_sq) continue;
-    const auto u = static_cast<std::size_t>(j);
-    const Eigen::Vector3d s = source.points[i].cast<double>();
-    const Eigen::Vector3d ns = source.normals[i].cast<double>();
-    const Eigen::Vector3d m = Rt * target.normals[u].cast<double>();
-    const Eigen::Vector3d e = s - Rt * (target.points[u].cast<double>() - t);
+    const auto tj = static_cast<std::size_t>(j);
+    const Eigen::Vector3d u = R * source.points[i].cast<double>();
+    const Eigen::Vector3d e = u + t - target.points[tj].cast<double>();
+    const Eigen::Vector3d ms = R * source.normals[i].cast<double>();
+    const Eigen::Vector3d nt = target.normals[tj].cast<double>();
     Eigen::Matrix3d C = 2.0 * Eigen::Matrix3d::Identity();
-    C.noalias() -= a_s * ns * ns.transpose();
-    C.noalias() -= a_t * m * m.transpose();
+    C.noalias() -= a_t * nt * nt.transpose();
+    C.noalias() -= a_s * ms * ms.transpose();
     const Eigen::Matrix3d M = inverse_spd(C);
+    terms_.push_back({static_cast<std::int32_t>(i), j, {M(0, 0), M(0, 1), M(0, 2), M(1, 1), M(1, 2), M(2, 2)}});
     const Eigen::Vector3d Me = M * e;
     const double d2 = e.dot(Me);
-    const double w = params_.kernel ? registration::robust_weight(*params_.kernel, std::sqrt(eps_sum * d2), scale) : 1.0;
-    n.cost += robust_cost(params_.kernel, eps_sum * d2, scale) / eps_sum;
+    const double w = weight(d2, source, target);
+    n.cost += cost_of(d2, source, target);
     ++n.count;
-    if (!derivatives) continue;
-    // J^T W J with J = [-S, I], S = [s]x: blocks S^T M S, S M (= -S^T M), M; b = (s x Me, Me).
-    Eigen::Matrix3d SM;  // S * M, column k = s x M.col(k)
-    for (int k = 0; k < 3; ++k) SM.col(k) = s.cross(M.col(k));
-    const Eigen::Matrix3d SMSt = -SM * Eigen::Matrix3d{{0, -s.z(), s.y()}, {s.z(), 0, -s.x()}, {-s.y(), s.x(), 0}};
-    n.H.topLeftCorner<3, 3>() += w * SMSt;
-    n.H.topRightCorner<3, 3>() += w * SM;
+    Eigen::Matrix3d X;  // [u]x M: column k = u x M.col(k)
+    for (int k = 0; k < 3; ++k) X.col(k) = u.cross(M.col(k));
+    Eigen::Matrix3d Hrr;  // [u]x^T M [u]x = [u]x X^T: column k = u x X.row(k)
+    for (int k = 0; k < 3; ++k) Hrr.col(k) = u.cross(X.row(k).transpose());
+    n.H.topLeftCorner<3, 3>() += w * Hrr;
+    n.H.topRightCorner<3, 3>() += w * X;
     n.H.bottomRightCorner<3, 3>() += w * M;
-    n.b.head<3>() += w * s.cross(Me);
+    n.b.head<3>() += w * u.cross(Me);
     n.b.tail<3>() += w * Me;
   }
   n.H.bottomLeftCorner<3, 3>() = n.H.topRightCorner<3, 3>().transpose();
   return n;
+}
+
+// The cost at T of the last linearisation's correspondences, each with its M.
+double Gicp::cost_at(const PreparedCloud& target, const PreparedCloud& source, const Pose3d& T) const {
+  const Eigen::Matrix3d R = T.rotation_matrix();
+  const Eigen::Vector3d t = T.translation();
+  double cost = 0.0;
+  for (const Term& term : terms_) {
+    const Eigen::Vector3d e = R * source.points[static_cast<std::size_t>(term.source)].cast<double>() + t -
+                              target.points[static_cast<std::size_t>(term.target)].cast<double>();
+    const auto& m = term.m;
+    const double d2 = m[0] * e.x() * e.x() + m[3] * e.y() * e.y() + m[5] * e.z() * e.z() +
+                      2.0 * (m[1] * e.x() * e.y() + m[2] * e.x() * e.z() + m[4] * e.y() * e.z());
+    cost += cost_of(d2, source, target);
+  }
+  return cost;
+}
+
+// The robust kernel acts on r = sqrt((eps_s + eps_t) d2): the point-to-plane distance when the
+// normals agree. cost_of(d2) = rho(r^2) / (eps_s + eps_t), whose derivative in d2 is weight(d2).
+double Gicp::weight(double d2, const PreparedCloud& source, const PreparedCloud& target) const {
+  if (!params_.kernel) return 1.0;
+  const double eps_sum = source.plane_epsilon + target.plane_epsilon;
+  return registration::robust_weight(*params_.kernel, std::sqrt(eps_sum * d2), params_.robust_scale_m);
+}
+
+double Gicp::cost_of(double d2, const PreparedCloud& source, const PreparedCloud& target) const {
+  if (!params_.kernel) return d2;
+  const double eps_sum = source.plane_epsilon + target.plane_epsilon;
+  return robust_cost(*params_.kernel, eps_sum * d2, params_.robust_scale_m) / eps_sum;
 }
 
 GicpResult Gicp::align(const PreparedCloud& target, const PreparedCloud& source, const Pose3d& initial_T_target_source) {
@@ -135,7 +168,7 @@ GicpResult Gicp::align(const PreparedCloud& target, const PreparedCloud& source,
   distance_sq_.assign(source.size(), 0.0f);
   const auto min_points = static_cast<std::size_t>(params_.min_correspondences);
   if (source.size() < min_points || target.size() < min_points) {
-    fill_signals(target, source, r);
+    fill_signals(target, source, r, false);
     r.status = GicpStatus::kTooFewPoints;
     return r;
   }
@@ -143,42 +176,55 @@ GicpResult Gicp::align(const PreparedCloud& target, const PreparedCloud& source,
   Pose3d T = initial_T_target_source;
   double lambda = params_.lm_initial_lambda;
   r.status = GicpStatus::kMaxIterations;
+  bool searched_at_T = false;
   for (int it = 0; it < params_.max_iterations; ++it) {
     search(target, source, T, static_cast<float>(params_.max_correspondence_distance_m));
     ++r.iterations;
-    const Normal n = linearise(target, source, T, true);
+    const Normal n = linearise(target, source, T);
     if (n.count < params_.min_correspondences) {
       r.status = GicpStatus::kTooFewCorrespondences;
+      searched_at_T = true;
       break;
     }
-    bool accepted = false;
-    Vector6d delta = Vector6d::Zero();
-    for (int k = 0; k < params_.lm_max_tries && !accepted; ++k) {
-      Matrix6d A = n.H;
-      A.diagonal() *= 1.0 + lambda;
-      delta = -A.ldlt().solve(n.b);
-      if (!delta.allFinite()) break;
-      const Pose3d candidate = T * Pose3d(so3_exp(delta.head<3>()), delta.tail<3>());
-      if (linearise(target, source, candidate, false).cost <= n.cost) {
-        T = candidate;
-        lambda /= 10.0;
-        accepted = true;
-      } else {
-        lambda = std::max(lambda * 10.0, 1e-6);
-      }
-    }
-    // No damped step lowers the cost: T is a minimum for these correspondences, found at T.
-    if (!accepted || (delta.head<3>().norm() < params_.converged_rotation_rad &&
-                      delta.tail<3>().norm() < params_.converged_translation_m)) {
-      r.status = GicpStatus::kConverged;
+    const Step outcome = step(target, source, n, T, lambda);
+    if (outcome != Step::kMoved) {
+      r.status = outcome == Step::kConverged ? GicpStatus::kConverged : GicpStatus::kNoDescent;
+      searched_at_T = true;  // T was not moved since the search
       break;
     }
   }
   r.T_target_source = T;
   r.converged = r.status == GicpStatus::kConverged;
-  fill_signals(target, source, r);
+  fill_signals(target, source, r, searched_at_T);
   return r;
 }
+
+// Levenberg-Marquardt on the correspondences of the last search: (H + lambda diag(H)) delta = -b.
+// A first step below both thresholds is convergence, and T is left where it is (within the
+// thresholds of the minimum, and where the last search was). Otherwise a step is taken when it
+// lowers the cost at fixed correspondences, lambda growing tenfold per refusal.
+Gicp::Step Gicp::step(const PreparedCloud& target, const PreparedCloud& source, const Normal& n, Pose3d& T,
+                      double& lambda) const {
+  for (int k = 0; k < params_.lm_max_tries; ++k) {
+    Matrix6d A = n.H;
+    A.diagonal() *= 1.0 + lambda;
+    const Vector6d delta = -A.ldlt().solve(n.b);
+    if (!delta.allFinite()) return Step::kNoDescent;
+    if (k == 0 && delta.head<3>().norm() < params_.converged_rotation_rad &&
+        delta.tail<3>().norm() < params_.converged_translation_m) {
+      return Step::kConverged;
+    }
+    const Pose3d candidate(so3_exp(delta.head<3>()) * T.rotation(), T.translation() + delta.tail<3>());
+    if (cost_at(target, source, candidate) <= n.cost) {
+      T = candidate;
+      lambda /= 10.0;
+      return Step::kMoved;
+    }
+    lambda = std::max(lambda * 10.0, 1e-6);
+  }
+  return Step::kNoDescent;
+}
+
 
 GicpResult Gicp::evaluate(const PreparedCloud& target, const PreparedCloud& source, const Pose3d& T_target_source) {
   if (!pose_finite(T_target_source)) throw std::invalid_argument("Gicp::evaluate: pose not finite");
@@ -189,18 +235,19 @@ GicpResult Gicp::evaluate(const PreparedCloud& target, const PreparedCloud& sour
   r.target_points = static_cast<int>(target.size());
   match_.assign(source.size(), -1);
   distance_sq_.assign(source.size(), 0.0f);
-  fill_signals(target, source, r);
+  fill_signals(target, source, r, false);
   return r;
 }
 
-// The signals at r.T_target_source: one search out to the largest of the three distances, then
-// the counts, the fitness and the information of that search's correspondences.
-void Gicp::fill_signals(const PreparedCloud& target, const PreparedCloud& source, GicpResult& r) {
+// The signals at r.T_target_source: one search out to the largest of the three distances (the
+// optimisation's last one when it was at this pose and reached as far), then the counts, the
+// fitness and the information of that search's correspondences.
+void Gicp::fill_signals(const PreparedCloud& target, const PreparedCloud& source, GicpResult& r, bool searched) {
   if (target.empty() || source.empty()) return;
   const Pose3d& T = r.T_target_source;
   const double reach = std::max({params_.max_correspondence_distance_m, params_.inlier_distance_m,
                                  params_.fitness_distance_m});
-  search(target, source, T, static_cast<float>(reach));
+  if (!searched || reach > params_.max_correspondence_distance_m) search(target, source, T, static_cast<float>(reach));
   const auto inlier_sq = static_cast<float>(params_.inlier_distance_m * params_.inlier_distance_m);
   const auto fitness_sq = static_cast<float>(params_.fitness_distance_m * params_.fitness_distance_m);
   const auto corr_sq = static_cast<float>(params_.max_correspondence_distance_m * params_.max_correspondence_distance_m);
@@ -222,10 +269,13 @@ void Gicp::fill_signals(const PreparedCloud& target, const PreparedCloud& source
   r.inlier_rmse_m = r.inliers > 0 ? std::sqrt(inlier_sum_sq / r.inliers) : 0.0;
   r.fitness_mean_m2 = r.fitness_count > 0 ? r.fitness_sum_m2 / r.fitness_count : 0.0;
 
-  const Normal n = linearise(target, source, T, true);
-  r.cost = n.cost;
-  r.information = n.H;
-  const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(n.H, Eigen::EigenvaluesOnly);
+  const Normal lin = linearise(target, source, T);
+  r.cost = lin.cost;
+  // From the solver's target axes to the result's source axes: xi_target = diag(R, R) xi_source.
+  Matrix6d B = Matrix6d::Zero();
+  B.topLeftCorner<3, 3>() = B.bottomRightCorner<3, 3>() = T.rotation_matrix();
+  r.information = B.transpose() * lin.H * B;
+  const Eigen::SelfAdjointEigenSolver<Matrix6d> eig(r.information, Eigen::EigenvaluesOnly);
   if (eig.info() == Eigen::Success) r.information_eigenvalues = eig.eigenvalues();
   r.min_eigenvalue = r.information_eigenvalues(0);
 
@@ -233,8 +283,21 @@ void Gicp::fill_signals(const PreparedCloud& target, const PreparedCloud& source
   const Pose3d inv = T.inverse();
   const Eigen::Matrix3f Ri = inv.rotation_matrix().cast<float>();
   const Eigen::Vector3f ti = inv.translation().cast<float>();
+  // Hints: a source point matched to the target point, else the predecessor's answer.
+  std::vector<std::int32_t> hint(target.size(), -1);
+  for (std::size_t i = 0; i < source.size(); ++i) {
+    if (match_[i] >= 0 && hint[static_cast<std::size_t>(match_[i])] < 0) hint[static_cast<std::size_t>(match_[i])] = static_cast<std::int32_t>(i);
+  }
   int covered = 0;
-  for (const Eigen::Vector3f& p : target.points) covered += source.tree.nearest(Ri * p + ti, inlier_sq).index >= 0 ? 1 : 0;
+  std::int32_t previous = -1;
+  for (const std::int32_t tj : target.tree.leaf_order()) {
+    const auto j = static_cast<std::size_t>(tj);
+    const Neighbour n = source.nearest(Ri * target.points[j] + ti, inlier_sq, hint[j] >= 0 ? hint[j] : previous);
+    if (n.index >= 0) {
+      ++covered;
+      previous = n.index;
+    }
+  }
   r.target_overlap = static_cast<double>(covered) / static_cast<double>(target.size());
 }
 

@@ -7,9 +7,9 @@
 namespace armap::gicp {
 namespace {
 
-// Accumulated float rounding of the incremental cell distance is far below this share of a squared
-// distance; visiting a cell that is 1e-6 farther than the bound costs nothing and keeps the answer
-// independent of the bound a search started from (with or without a hint).
+// A box's distance is rounded differently from a point's; visiting a box 1e-6 farther than the
+// bound costs nothing and keeps the answer independent of the bound a search started from (with or
+// without a hint).
 constexpr float kPruneSlack = 1.0f + 1e-6f;
 
 // (distance, index) order: the smaller index wins a tie, so the answer is unique.
@@ -80,27 +80,22 @@ KdTree::KdTree(std::span<const Eigen::Vector3f> points, int leaf_size) : leaf_si
     position_[static_cast<std::size_t>(order[i])] = static_cast<std::int32_t>(i);
   }
   index_ = std::move(order);
-  min_ = max_ = points_.front();
-  for (const auto& p : points_) {
-    min_ = min_.cwiseMin(p);
-    max_ = max_.cwiseMax(p);
-  }
 }
 
 std::uint32_t KdTree::build(std::uint32_t begin, std::uint32_t end, std::vector<std::int32_t>& order,
                             std::span<const Eigen::Vector3f> points) {
   const auto self = static_cast<std::uint32_t>(nodes_.size());
-  nodes_.push_back({0.0f, begin, kLeaf, static_cast<std::uint16_t>(std::min<std::uint32_t>(end - begin, 65535))});
   const auto at = [&](std::uint32_t i) -> const Eigen::Vector3f& { return points[static_cast<std::size_t>(order[i])]; };
   Eigen::Vector3f lo = at(begin), hi = at(begin);
   for (std::uint32_t i = begin + 1; i < end; ++i) {
     lo = lo.cwiseMin(at(i));
     hi = hi.cwiseMax(at(i));
   }
+  const std::uint32_t count = end - begin;
+  nodes_.push_back({{lo.x(), lo.y(), lo.z()}, begin, {hi.x(), hi.y(), hi.z()}, count});
   Eigen::Index axis = 0;
   const float extent = (hi - lo).maxCoeff(&axis);
-  const std::uint32_t count = end - begin;
-  if (count <= static_cast<std::uint32_t>(leaf_size_) || (extent == 0.0f && count <= 65535)) return self;
+  if (count <= static_cast<std::uint32_t>(leaf_size_) || extent == 0.0f) return self;
 
   // Median on the widest axis, ties by index: the tree depends on the input alone, not on how the
   // standard library's nth_element orders equal keys.
@@ -111,42 +106,44 @@ std::uint32_t KdTree::build(std::uint32_t begin, std::uint32_t end, std::vector<
                      const float cb = points[static_cast<std::size_t>(b)][axis];
                      return ca < cb || (ca == cb && a < b);
                    });
-  const float split = at(mid)[axis];
   build(begin, mid, order, points);
   const std::uint32_t right = build(mid, end, order, points);
-  nodes_[self] = {split, right, static_cast<std::uint16_t>(axis), 0};
+  nodes_[self].right = right;
+  nodes_[self].count = 0;
   return self;
 }
 
+
+
+inline float KdTree::box_distance_sq(const Node& n, const Eigen::Vector3f& q) {
+  const float gx = std::max(std::max(n.lo[0] - q.x(), q.x() - n.hi[0]), 0.0f);
+  const float gy = std::max(std::max(n.lo[1] - q.y(), q.y() - n.hi[1]), 0.0f);
+  const float gz = std::max(std::max(n.lo[2] - q.z(), q.z() - n.hi[2]), 0.0f);
+  return gx * gx + gy * gy + gz * gz;
+}
+
+// Called for a node whose box may hold a closer point.
 template <class Collector>
-void KdTree::search(std::uint32_t n, const Eigen::Vector3f& q, Eigen::Vector3f& offsets, float cell_distance_sq,
-                    Collector& c) const {
+void KdTree::search(std::uint32_t n, const Eigen::Vector3f& q, Collector& c) const {
   const Node& node = nodes_[n];
-  if (node.axis == kLeaf) {
+  if (node.count > 0) {
     const std::uint32_t end = node.right + node.count;
     for (std::uint32_t i = node.right; i < end; ++i) c.offer((points_[i] - q).squaredNorm(), index_[i]);
     return;
   }
-  // Left points are <= split, right points >= split: the far side is at least |diff| away on axis.
-  const float diff = q[node.axis] - node.split;
-  const std::uint32_t near_child = diff < 0.0f ? n + 1 : node.right;
-  const std::uint32_t far_child = diff < 0.0f ? node.right : n + 1;
-  search(near_child, q, offsets, cell_distance_sq, c);
-  const float old = offsets[node.axis];
-  const float far_distance_sq = cell_distance_sq - old * old + diff * diff;
-  if (far_distance_sq <= c.bound() * kPruneSlack) {
-    offsets[node.axis] = diff;
-    search(far_child, q, offsets, far_distance_sq, c);
-    offsets[node.axis] = old;
+  std::uint32_t near_child = n + 1, far_child = node.right;
+  float near_d2 = box_distance_sq(nodes_[near_child], q), far_d2 = box_distance_sq(nodes_[far_child], q);
+  if (far_d2 < near_d2) {
+    std::swap(near_child, far_child);
+    std::swap(near_d2, far_d2);
   }
+  if (near_d2 <= c.bound() * kPruneSlack) search(near_child, q, c);
+  if (far_d2 <= c.bound() * kPruneSlack) search(far_child, q, c);
 }
 
 template <class Collector>
 void KdTree::start(const Eigen::Vector3f& q, Collector& c) const {
-  if (nodes_.empty()) return;
-  Eigen::Vector3f offsets = (min_ - q).cwiseMax(q - max_).cwiseMax(0.0f);
-  const float d2 = offsets.squaredNorm();
-  if (d2 <= c.bound() * kPruneSlack) search(0, q, offsets, d2, c);
+  if (!nodes_.empty() && box_distance_sq(nodes_[0], q) <= c.bound() * kPruneSlack) search(0, q, c);
 }
 
 int KdTree::knn(const Eigen::Vector3f& q, int k, float max_distance_sq, Neighbour* out) const {

@@ -3,4 +3,5 @@
 armap_test(test_gicp_kd_tree SOURCES kd_tree_test.cpp DEPS armap_gicp)
 armap_test(test_gicp_voxel_grid SOURCES voxel_grid_test.cpp DEPS armap_gicp)
 armap_test(test_gicp_covariance SOURCES covariance_test.cpp DEPS armap_gicp)
+armap_test(test_gicp_neighbour_graph SOURCES neighbour_graph_test.cpp DEPS armap_gicp)
 armap_test(test_gicp_align SOURCES gicp_test.cpp DEPS armap_gicp armap_registration_test_scenes)

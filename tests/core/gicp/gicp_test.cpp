@@ -168,6 +168,39 @@ TEST(Information, TheCorridorAxisIsTheWeakDirection) {
   EXPECT_TRUE(room.information.isApprox(room.information.transpose()));
 }
 
+// The information is J^T W J in the documented perturbation T <- T * (so3_exp(w), v): along any xi
+// the cost's symmetric second difference is 2 xi^T I xi (no kernel: cost = sum e^T M e; the linear
+// term cancels). The source is the target's own points seen from the truth (no voxelisation), so
+// at the truth every nearest point is unique (the next is 10 cm away) and steps of 1e-5 change none.
+TEST(Information, IsTheCostsCurvatureInSourceAxes) {
+  const FeatureScene room = registration::testing::make_room_with_box(0.1, 0.0);
+  const Pose3d truth = Pose3d::from_xyz_rpy({1.0, 0.5, 1.2}, 0.02, -0.01, 0.3);
+  PreprocessParams raw;
+  raw.voxel_size_m = 0.0;
+  const PreparedCloud target = preprocess(all_points(room), raw);
+  const PreparedCloud source = preprocess(all_points(registration::testing::observe(room, truth, 30.0, 0.0, 1, 1)), raw);
+  GicpParams params;
+  params.kernel.reset();
+  Gicp gicp(params);
+  const GicpResult r = gicp.evaluate(target, source, truth);
+  EXPECT_EQ(r.correspondences, r.source_points);
+  const auto cost = [&](const Vector6d& xi) {
+    return gicp.evaluate(target, source, truth * Pose3d(so3_exp(xi.head<3>()), xi.tail<3>())).cost;
+  };
+  std::vector<Vector6d> directions;
+  for (int i = 0; i < 6; ++i) directions.push_back(Vector6d::Unit(i));
+  directions.push_back((Vector6d() << 0.3, -0.5, 1.0, 0.7, 0.2, -0.4).finished().normalized());
+  for (const Vector6d& d : directions) {
+    const Vector6d xi = 1e-5 * d;
+    const double second = cost(xi) + cost(-xi) - 2.0 * r.cost;
+    EXPECT_NEAR(second, 2.0 * xi.dot(r.information * xi), 1e-3 * second) << d.transpose();
+  }
+  // The target-axes reading of the same matrix is a different one: the convention matters.
+  Matrix6d B = Matrix6d::Zero();
+  B.topLeftCorner<3, 3>() = B.bottomRightCorner<3, 3>() = truth.rotation_matrix();
+  EXPECT_FALSE((B * r.information * B.transpose()).isApprox(r.information, 1e-2));
+}
+
 TEST_F(Room, TheSameInputGivesBitIdenticalResults) {
   auto pts = source_points(0.01);
   const PreparedCloud source = preprocess(pts);

@@ -28,10 +28,21 @@ void validate(const CovarianceParams& params);
 bool estimate_normal(const KdTree& tree, std::span<const Eigen::Vector3f> points, const Eigen::Vector3f& q,
                      const CovarianceParams& params, Eigen::Vector3f& normal);
 
+// Each point's lists->k nearest points (-1 past the last found) and r^2, the squared distance of
+// the k-th, or max_neighbour_distance_m^2 when fewer were found: every point nearer than r is in
+// the list (neighbour_graph.hpp).
+struct NeighbourLists {
+  int k = 0;  // in [0, 64]
+  std::vector<std::int32_t> index;
+  std::vector<float> radius_sq;
+};
+
 // The normal of every point (tree built over points) in `normals`, and 1 in `valid` where it
-// exists; queries are issued in the tree's leaf order.
+// exists; queries are issued in the tree's leaf order. With `lists`, the same queries also fill
+// each point's nearest neighbours.
 void estimate_normals(const KdTree& tree, std::span<const Eigen::Vector3f> points, const CovarianceParams& params,
-                      std::vector<Eigen::Vector3f>& normals, std::vector<std::uint8_t>& valid);
+                      std::vector<Eigen::Vector3f>& normals, std::vector<std::uint8_t>& valid,
+                      NeighbourLists* lists = nullptr);
 
 // The regularised covariance of a point with this unit normal: eigenvalues (epsilon, 1, 1).
 inline Eigen::Matrix3d plane_covariance(const Eigen::Vector3d& normal, double epsilon) {

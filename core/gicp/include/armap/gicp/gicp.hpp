@@ -30,8 +30,8 @@ struct GicpParams {
   double converged_rotation_rad = 1e-4, converged_translation_m = 1e-4;
   // IRLS on r = sqrt((eps_s + eps_t) d^T M d), which is the point-to-plane distance [m] when the
   // two normals agree. Empty: plain least squares (README: "Robust kernel").
-  std::optional<registration::RobustKernel> kernel;
-  double robust_scale_m = 0.1;
+  std::optional<registration::RobustKernel> kernel = registration::RobustKernel::kCauchy;
+  double robust_scale_m = 0.05;
   int min_correspondences = 20;          // fewer: no step, not converged; in [6, 2^31)
   double inlier_distance_m = 0.2;        // inlier_ratio and target_overlap count points this close
   double fitness_distance_m = 0.5;       // the paper's fitness counts correspondences this close
@@ -40,8 +40,9 @@ struct GicpParams {
 };
 
 enum class GicpStatus {
-  kConverged,              // the last accepted step was below both thresholds, or no step descends
+  kConverged,              // a step was below both thresholds: the pose is where the last search was
   kMaxIterations,          // max_iterations searches without converging
+  kNoDescent,              // no damped step lowered the cost (lm_max_tries refusals): stopped there
   kTooFewPoints,           // a cloud has fewer than min_correspondences points: no step taken
   kTooFewCorrespondences,  // a search found fewer than min_correspondences: stopped there
   kEvaluated,              // Gicp::evaluate: the signals of a given pose, no optimisation
@@ -90,13 +91,24 @@ class Gicp {
 
  private:
   struct Normal;
+  struct Term {
+    std::int32_t source, target;
+    double m[6];  // M = (C_t + R C_s R^T)^-1 at the linearisation, target axes: 00 01 02 11 12 22
+  };
+  enum class Step { kMoved, kConverged, kNoDescent };
+  Step step(const PreparedCloud& target, const PreparedCloud& source, const Normal& n, Pose3d& T, double& lambda) const;
   void search(const PreparedCloud& target, const PreparedCloud& source, const Pose3d& T, float max_distance_m);
-  Normal linearise(const PreparedCloud& target, const PreparedCloud& source, const Pose3d& T, bool derivatives) const;
-  void fill_signals(const PreparedCloud& target, const PreparedCloud& source, GicpResult& r);
+  Normal linearise(const PreparedCloud& target, const PreparedCloud& source, const Pose3d& T);
+  double cost_at(const PreparedCloud& target, const PreparedCloud& source, const Pose3d& T) const;
+  double weight(double d2, const PreparedCloud& source, const PreparedCloud& target) const;
+  double cost_of(double d2, const PreparedCloud& source, const PreparedCloud& target) const;
+  // searched: the last search was at r.T_target_source, out to max_correspondence_distance_m.
+  void fill_signals(const PreparedCloud& target, const PreparedCloud& source, GicpResult& r, bool searched);
 
   GicpParams params_;
   std::vector<std::int32_t> match_;   // per source point: nearest target point, -1 none
   std::vector<float> distance_sq_;    // and its squared distance
+  std::vector<Term> terms_;           // the last linearisation's correspondences
 };
 
 }  // namespace armap::gicp

@@ -3,10 +3,10 @@
 // Why a tree and not core/registration's VoxelHash (README, "k-NN structure"): a submap is built
 // once and queried ~10^5 times, never edited, so a structure that adapts to the point density
 // (median splits) beats fixed cells, and it has no radius cap.
-// Layout: one array of 12-byte nodes in depth-first order (an inner node's left child is the next
-// node, so only the right child is stored), and the points copied into leaf order so a leaf's
-// points are contiguous. Queries keep the per-axis offsets from the query to the current cell and
-// visit the far child only when the cell can still hold a closer point.
+// Layout: one array of nodes in depth-first order (an inner node's left child is the next node, so
+// only the right child is stored), each with the bounding box of its points, and the points copied
+// into leaf order so a leaf's points are contiguous. A query visits the child whose box is nearer
+// first and the other only if its box can still hold a closer point.
 // Ties: of two points at the same distance the one with the smaller index is nearer, so every
 // answer is the unique (distance, index) order and does not depend on how the tree was walked.
 #pragma once
@@ -37,8 +37,8 @@ class KdTree {
 
   KdTree() = default;
   // Builds over the usable points (usable_point()); the rest are not in the tree. leaf_size in
-  // [1, 255] (README: 8 was measured fastest for both query kinds).
-  explicit KdTree(std::span<const Eigen::Vector3f> points, int leaf_size = 8);
+  // [1, 255] (README: "k-NN structure").
+  explicit KdTree(std::span<const Eigen::Vector3f> points, int leaf_size = 16);
 
   // Up to k (in [1, kMaxK]) points within max_distance_sq of q, nearest first, written to out
   // (which must hold k). Returns the count.
@@ -55,28 +55,28 @@ class KdTree {
   std::size_t memory_bytes() const;
 
  private:
+  // 32 bytes: the tight bounding box of the node's points, so a query far from every surface
+  // prunes whole subtrees (README: "k-NN structure").
   struct Node {
-    float split;              // inner: coordinate of the median point on axis
-    std::uint32_t right;      // inner: index of the right child; leaf: first point
-    std::uint16_t axis;       // 0..2, or kLeaf
-    std::uint16_t count;      // leaf: number of points
+    float lo[3];
+    std::uint32_t right;  // inner: index of the right child (the left one is the next node); leaf: first point
+    float hi[3];
+    std::uint32_t count;  // leaf: number of points; inner: 0
   };
-  static constexpr std::uint16_t kLeaf = 3;
 
   std::uint32_t build(std::uint32_t begin, std::uint32_t end, std::vector<std::int32_t>& order,
                       std::span<const Eigen::Vector3f> points);
   template <class Collector>
-  void search(std::uint32_t node, const Eigen::Vector3f& q, Eigen::Vector3f& offsets, float cell_distance_sq,
-              Collector& c) const;
+  void search(std::uint32_t node, const Eigen::Vector3f& q, Collector& c) const;
   template <class Collector>
   void start(const Eigen::Vector3f& q, Collector& c) const;
+  static float box_distance_sq(const Node& n, const Eigen::Vector3f& q);
 
   int leaf_size_ = 8;
   std::vector<Node> nodes_;
   std::vector<Eigen::Vector3f> points_;  // in leaf order
   std::vector<std::int32_t> index_;      // leaf order -> input index
   std::vector<std::int32_t> position_;   // input index -> leaf order (-1: not in the tree)
-  Eigen::Vector3f min_ = Eigen::Vector3f::Zero(), max_ = Eigen::Vector3f::Zero();  // bounding box
 };
 
 }  // namespace armap::gicp

@@ -11,13 +11,17 @@
 
 #include "armap/gicp/covariance.hpp"
 #include "armap/gicp/kd_tree.hpp"
+#include "armap/gicp/neighbour_graph.hpp"
 
 namespace armap::gicp {
 
 struct PreprocessParams {
   double voxel_size_m = 0.1;  // 0: the input is used as it is (already voxelised); else [0.001, 100]
   CovarianceParams covariance;
-  int leaf_size = 8;  // k-d tree leaf, [1, 255]
+  int leaf_size = 16;  // k-d tree leaf, [1, 255] (README: "k-NN structure")
+  // Neighbours kept per point for the nearest-point shortcut (neighbour_graph.hpp), [0, 64]; 0: the
+  // k-d tree answers every query. README: "Nearest-point search".
+  int graph_neighbours = 10;
 };
 
 struct PreprocessCounts {
@@ -32,8 +36,16 @@ struct PreparedCloud {
   std::vector<Eigen::Vector3f> normals;  // unit, one per point
   double plane_epsilon = 1e-3;           // covariance of point i: plane_covariance(normals[i], plane_epsilon)
   KdTree tree;                           // over points
+  NeighbourGraph graph;                  // over points (empty when graph_neighbours is 0)
   PreprocessCounts counts;
 
+  // The nearest point within max_distance_sq of q (index -1: none), exactly the tree's answer;
+  // hint: a point likely near q (makes it faster, never changes it).
+  Neighbour nearest(const Eigen::Vector3f& q, float max_distance_sq, std::int32_t hint = -1) const {
+    Neighbour best;
+    if (graph.nearest(points, q, max_distance_sq, hint, best)) return best;
+    return tree.nearest(q, max_distance_sq, best.index >= 0 ? best.index : hint);
+  }
   std::size_t size() const { return points.size(); }
   bool empty() const { return points.empty(); }
   Eigen::Matrix3d covariance(std::size_t i) const {
