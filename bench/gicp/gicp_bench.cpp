@@ -41,6 +41,34 @@ Pose3d initial_guess(const Pose3d& truth, double shift_m = 0.3, double angle_deg
                         shift_m * Eigen::Vector3d(1.0, 1.0, -0.5).normalized());
 }
 
+double error_mm(const Pose3d& result, const Pose3d& truth) {
+  return 1e3 * (result.translation() - truth.translation()).norm();
+}
+double error_deg(const Pose3d& result, const Pose3d& truth) {
+  return rotation_angle_between(result.rotation(), truth.rotation()) / kDeg;
+}
+void report_error(benchmark::State& state, const Pose3d& result, const Pose3d& truth) {
+  state.counters["err_mm"] = error_mm(result, truth);
+  state.counters["err_deg"] = error_deg(result, truth);
+}
+
+// A counter of time per item (query, point), n items per benchmark iteration.
+void time_per_item(benchmark::State& state, const char* name, std::size_t n) {
+  state.counters[name] = benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate |
+                                                                         benchmark::Counter::kInvert);
+}
+
+// The defaults but for the kernel (0 none, 1 Huber, 2 Cauchy), its scale and the correspondence distance.
+GicpParams gicp_params(std::int64_t kernel, std::int64_t scale_mm, std::int64_t correspondence_mm = 1000) {
+  GicpParams gp;
+  gp.kernel.reset();
+  if (kernel == 1) gp.kernel = registration::RobustKernel::kHuber;
+  if (kernel == 2) gp.kernel = registration::RobustKernel::kCauchy;
+  gp.robust_scale_m = static_cast<double>(scale_mm) * 1e-3;
+  gp.max_correspondence_distance_m = static_cast<double>(correspondence_mm) * 1e-3;
+  return gp;
+}
+
 struct Fixture {
   SubmapPair pair = make_submap_pair();  // t = 10 s and its revisit: 21.7k / 21.7k points at 0.1 m
   Pose3d initial = initial_guess(pair.T_target_source);
@@ -72,8 +100,7 @@ struct SweepErrors {
   double sum_mm = 0, max_mm = 0, sum_deg = 0, max_deg = 0;
   int pairs = 0, over_1cm = 0;
   void add(const Pose3d& result, const Pose3d& truth) {
-    const double mm = 1e3 * (result.translation() - truth.translation()).norm();
-    const double deg = rotation_angle_between(result.rotation(), truth.rotation()) / kDeg;
+    const double mm = error_mm(result, truth), deg = error_deg(result, truth);
     sum_mm += mm;
     sum_deg += deg;
     max_mm = std::max(max_mm, mm);
@@ -101,9 +128,7 @@ const std::array<std::vector<Eigen::Vector3f>, 2>& voxelised(int voxel_mm) {
 }
 
 void report(benchmark::State& state, const Pose3d& result, int iterations, int target_points, int source_points) {
-  const Pose3d& truth = fixture().pair.T_target_source;
-  state.counters["err_mm"] = 1e3 * (result.translation() - truth.translation()).norm();
-  state.counters["err_deg"] = rotation_angle_between(result.rotation(), truth.rotation()) / kDeg;
+  report_error(state, result, fixture().pair.T_target_source);
   state.counters["iterations"] = iterations;
   state.counters["target_pts"] = target_points;
   state.counters["source_pts"] = source_points;
@@ -146,12 +171,7 @@ void BM_Pair(benchmark::State& state) {
   const Fixture& f = fixture();
   const auto& clouds = voxelised(static_cast<int>(state.range(0)));
   PreprocessParams p = preprocess_params(0, static_cast<int>(state.range(1)));
-  GicpParams gp;
-  if (state.range(2) == 0) gp.kernel.reset();
-  if (state.range(2) == 1) gp.kernel = registration::RobustKernel::kHuber;
-  if (state.range(2) == 2) gp.kernel = registration::RobustKernel::kCauchy;
-  gp.robust_scale_m = static_cast<double>(state.range(3)) * 1e-3;
-  Gicp gicp(gp);
+  Gicp gicp(gicp_params(state.range(2), state.range(3)));
   GicpResult r;
   for (auto _ : state) {
     const PreparedCloud t = preprocess(clouds[0], p);
@@ -168,14 +188,8 @@ void BM_Pair(benchmark::State& state) {
 // many tenths of a degree: 30 = 0.3 m / 3 deg).
 void BM_Sweep(benchmark::State& state) {
   const PreprocessParams p = preprocess_params(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
-  GicpParams gp;
-  if (state.range(2) == 0) gp.kernel.reset();
-  if (state.range(2) == 1) gp.kernel = registration::RobustKernel::kHuber;
-  if (state.range(2) == 2) gp.kernel = registration::RobustKernel::kCauchy;
-  gp.robust_scale_m = static_cast<double>(state.range(3)) * 1e-3;
-  gp.max_correspondence_distance_m = static_cast<double>(state.range(4)) * 1e-3;
+  Gicp gicp(gicp_params(state.range(2), state.range(3), state.range(4)));
   const double shift_m = static_cast<double>(state.range(5)) * 1e-2, angle_deg = static_cast<double>(state.range(5)) * 0.1;
-  Gicp gicp(gp);
   SweepErrors errors;
   double points = 0;
   sweep_pairs();  // cast before the clock starts
@@ -206,8 +220,7 @@ void BM_SweepPair(benchmark::State& state) {
     r = gicp.align(preprocess(target, p), preprocess(source, p), initial_guess(pair.T_target_source));
     benchmark::DoNotOptimize(r.T_target_source);
   }
-  state.counters["err_mm"] = 1e3 * (r.T_target_source.translation() - pair.T_target_source.translation()).norm();
-  state.counters["err_deg"] = rotation_angle_between(r.T_target_source.rotation(), pair.T_target_source.rotation()) / kDeg;
+  report_error(state, r.T_target_source, pair.T_target_source);
   state.counters["t_s"] = pair.target_time_s;
   state.counters["revisit_s"] = pair.source_time_s;
   state.counters["revisit_m"] = pair.revisit_distance_m;
@@ -277,9 +290,7 @@ void BM_NormalSolver(benchmark::State& state) {
     worst = std::max(worst, std::acos(std::min(1.0, std::abs(eig.eigenvectors().col(0).dot(other.eigenvectors().col(0))))));
   }
   state.counters["max_angle_deg"] = worst / kDeg;
-  state.counters["ns_per_point"] = benchmark::Counter(static_cast<double>(covariances.size()),
-                                                      benchmark::Counter::kIsIterationInvariantRate |
-                                                          benchmark::Counter::kInvert);
+  time_per_item(state, "ns_per_point", covariances.size());
 }
 
 // The k-NN structure for covariances: k nearest within 1 m of every target point (arg 0: k,
@@ -293,9 +304,7 @@ void BM_KnnKdTree(benchmark::State& state) {
     for (const std::int32_t i : tree.leaf_order())
       benchmark::DoNotOptimize(tree.knn(pts[static_cast<std::size_t>(i)], k, 1.0f, out.data()));
   }
-  state.counters["ns_per_query"] = benchmark::Counter(static_cast<double>(pts.size()),
-                                                      benchmark::Counter::kIsIterationInvariantRate |
-                                                          benchmark::Counter::kInvert);
+  time_per_item(state, "ns_per_query", pts.size());
 }
 
 void BM_KnnVoxelHash(benchmark::State& state) {
@@ -311,9 +320,7 @@ void BM_KnnVoxelHash(benchmark::State& state) {
     hash.insert(pts);
     for (const auto& q : pts) benchmark::DoNotOptimize(hash.nearest(q, k, 1.0f, out.data()));
   }
-  state.counters["ns_per_query"] = benchmark::Counter(static_cast<double>(pts.size()),
-                                                      benchmark::Counter::kIsIterationInvariantRate |
-                                                          benchmark::Counter::kInvert);
+  time_per_item(state, "ns_per_query", pts.size());
 }
 
 // Correspondence search: the nearest target point within 1 m of every source point at the initial
@@ -334,9 +341,7 @@ void BM_NearestKdTree(benchmark::State& state) {
     for (std::size_t i = 0; i < q.size(); ++i) hint[i] = tree.nearest(q_near[i], 1.0f).index;
   for (auto _ : state)
     for (std::size_t i = 0; i < q.size(); ++i) benchmark::DoNotOptimize(tree.nearest(q[i], 1.0f, hint[i]));
-  state.counters["ns_per_query"] = benchmark::Counter(static_cast<double>(q.size()),
-                                                      benchmark::Counter::kIsIterationInvariantRate |
-                                                          benchmark::Counter::kInvert);
+  time_per_item(state, "ns_per_query", q.size());
 }
 
 void BM_NearestVoxelHash(benchmark::State& state) {
@@ -353,9 +358,7 @@ void BM_NearestVoxelHash(benchmark::State& state) {
   Eigen::Vector3f out;
   for (auto _ : state)
     for (const auto& x : q) benchmark::DoNotOptimize(hash.nearest(x, 1, 1.0f, &out));
-  state.counters["ns_per_query"] = benchmark::Counter(static_cast<double>(q.size()),
-                                                      benchmark::Counter::kIsIterationInvariantRate |
-                                                          benchmark::Counter::kInvert);
+  time_per_item(state, "ns_per_query", q.size());
 }
 
 #ifdef ARMAP_WITH_PCL
@@ -368,46 +371,49 @@ PclCloud::Ptr to_pcl(const std::vector<Eigen::Vector3f>& pts) {
   return c;
 }
 
-// PCL 1.13's GICP from the same voxelised clouds: its kd-trees, covariances (k = 20, as ours) and
-// BFGS-in-Gauss-Newton loop, 1 m correspondences as ours, its default convergence thresholds.
+// PCL 1.13's GICP: its kd-trees, covariances (k = 20, as ours) and BFGS-in-Gauss-Newton loop,
+// 1 m correspondences as ours, its default convergence thresholds. Setting the inputs drops its
+// trees and covariances, so each align computes them from the voxelised clouds, as BM_Pair does.
+struct PclGicp {
+  pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> gicp;
+  PclCloud aligned;
+  PclGicp() {
+    gicp.setMaxCorrespondenceDistance(1.0);
+    gicp.setCorrespondenceRandomness(20);
+  }
+  Pose3d align(const PclCloud::Ptr& target, const PclCloud::Ptr& source, const Pose3d& initial) {
+    gicp.setInputTarget(target);
+    gicp.setInputSource(source);
+    gicp.align(aligned, initial.matrix().cast<float>());
+    const Eigen::Matrix4d T = gicp.getFinalTransformation().cast<double>();
+    return Pose3d(Eigen::Matrix3d(T.topLeftCorner<3, 3>()), Eigen::Vector3d(T.topRightCorner<3, 1>()));
+  }
+};
+
 void BM_PclGicp(benchmark::State& state) {
   const Fixture& f = fixture();
   const auto& clouds = voxelised(static_cast<int>(state.range(0)));
   const PclCloud::Ptr target = to_pcl(clouds[0]);
   const PclCloud::Ptr source = to_pcl(clouds[1]);
-  pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> gicp;
-  gicp.setMaxCorrespondenceDistance(1.0);
-  gicp.setCorrespondenceRandomness(20);
-  PclCloud aligned;
-  for (auto _ : state) {
-    gicp.setInputTarget(target);
-    gicp.setInputSource(source);
-    gicp.align(aligned, f.initial.matrix().cast<float>());
-  }
-  const Eigen::Matrix4d T = gicp.getFinalTransformation().cast<double>();
-  report(state, Pose3d(Eigen::Matrix3d(T.topLeftCorner<3, 3>()), Eigen::Vector3d(T.topRightCorner<3, 1>())),
-         gicp.nr_iterations_, static_cast<int>(target->size()), static_cast<int>(source->size()));
-  state.counters["converged"] = gicp.hasConverged() ? 1 : 0;
+  PclGicp pcl_gicp;
+  Pose3d result;
+  for (auto _ : state) result = pcl_gicp.align(target, source, f.initial);
+  report(state, result, pcl_gicp.gicp.nr_iterations_, static_cast<int>(target->size()), static_cast<int>(source->size()));
+  state.counters["converged"] = pcl_gicp.gicp.hasConverged() ? 1 : 0;
 }
 
 // PCL on the sweep's pairs, voxelised by us as for BM_Sweep.
 void BM_PclSweep(benchmark::State& state) {
   const double voxel = static_cast<double>(state.range(0)) * 1e-3;
-  pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> gicp;
-  gicp.setMaxCorrespondenceDistance(1.0);
-  gicp.setCorrespondenceRandomness(20);
+  PclGicp pcl_gicp;
   SweepErrors errors;
   sweep_pairs();
   for (auto _ : state) {
     errors = {};
     for (const SubmapPair& pair : sweep_pairs()) {
-      gicp.setInputTarget(to_pcl(voxel_downsample(pair.target, voxel)));
-      gicp.setInputSource(to_pcl(voxel_downsample(pair.source, voxel)));
-      PclCloud aligned;
-      gicp.align(aligned, initial_guess(pair.T_target_source).matrix().cast<float>());
-      const Eigen::Matrix4d T = gicp.getFinalTransformation().cast<double>();
-      errors.add(Pose3d(Eigen::Matrix3d(T.topLeftCorner<3, 3>()), Eigen::Vector3d(T.topRightCorner<3, 1>())),
-                 pair.T_target_source);
+      const Pose3d result = pcl_gicp.align(to_pcl(voxel_downsample(pair.target, voxel)),
+                                           to_pcl(voxel_downsample(pair.source, voxel)), initial_guess(pair.T_target_source));
+      errors.add(result, pair.T_target_source);
     }
   }
   errors.report(state);
@@ -417,19 +423,10 @@ void BM_PclSweepPair(benchmark::State& state) {
   const SubmapPair& pair = sweep_pairs()[static_cast<std::size_t>(state.range(0))];
   const PclCloud::Ptr target = to_pcl(voxel_downsample(pair.target, 0.1));
   const PclCloud::Ptr source = to_pcl(voxel_downsample(pair.source, 0.1));
-  pcl::GeneralizedIterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> gicp;
-  gicp.setMaxCorrespondenceDistance(1.0);
-  gicp.setCorrespondenceRandomness(20);
-  PclCloud aligned;
-  for (auto _ : state) {
-    gicp.setInputTarget(target);
-    gicp.setInputSource(source);
-    gicp.align(aligned, initial_guess(pair.T_target_source).matrix().cast<float>());
-  }
-  const Eigen::Matrix4d T = gicp.getFinalTransformation().cast<double>();
-  const Pose3d r(Eigen::Matrix3d(T.topLeftCorner<3, 3>()), Eigen::Vector3d(T.topRightCorner<3, 1>()));
-  state.counters["err_mm"] = 1e3 * (r.translation() - pair.T_target_source.translation()).norm();
-  state.counters["err_deg"] = rotation_angle_between(r.rotation(), pair.T_target_source.rotation()) / kDeg;
+  PclGicp pcl_gicp;
+  Pose3d result;
+  for (auto _ : state) result = pcl_gicp.align(target, source, initial_guess(pair.T_target_source));
+  report_error(state, result, pair.T_target_source);
 }
 
 void BM_PclVoxelGrid(benchmark::State& state) {

@@ -63,7 +63,7 @@ Eigen::Matrix3d inverse_spd(const Eigen::Matrix3d& m) {
 struct Gicp::Normal {
   Matrix6d H = Matrix6d::Zero();
   Vector6d b = Vector6d::Zero();
-  double cost = 0.0;
+  double cost = 0.0;  // sum of rho(d2) (d2 itself without a kernel)
   int count = 0;
 };
 
@@ -87,14 +87,15 @@ void Gicp::search(const PreparedCloud& target, const PreparedCloud& source, cons
 
 // In target axes, with u = R s: e = u + t - p, M = (C_t + R C_s R^T)^-1 (R C_s R^T from R n_s),
 // and for the update R <- so3_exp(w) R, t <- t + v the Jacobian de/d(w, v) = [-[u]x, I], so
-// H = J^T W J has blocks [u]x^T M [u]x, [u]x M, M and b = (u x Me, Me). Each correspondence's M is
-// kept for cost_at(): Gauss-Newton treats it as constant, and so does the step's cost test.
-Gicp::Normal Gicp::linearise(const PreparedCloud& target, const PreparedCloud& source, const Pose3d& T) {
+// H = J^T W J has blocks [u]x^T M [u]x, [u]x M, M and b = (u x Me, Me). Without derivatives: the
+// robust cost alone, for a step's acceptance (keeping each M from the linearisation instead was
+// measured slower: writing that 1.4 MB array cold cost more than recomputing, README).
+Gicp::Normal Gicp::linearise(const PreparedCloud& target, const PreparedCloud& source, const Pose3d& T,
+                             bool derivatives) const {
   const Eigen::Matrix3d R = T.rotation_matrix();
   const Eigen::Vector3d t = T.translation();
   const double a_s = 1.0 - source.plane_epsilon, a_t = 1.0 - target.plane_epsilon;
   const auto max_sq = static_cast<float>(params_.max_correspondence_distance_m * params_.max_correspondence_distance_m);
-  terms_.clear();
   Normal n;
   for (std::size_t i = 0; i < source.size(); ++i) {
     const std::int32_t j = match_[i];
@@ -108,12 +109,12 @@ Gicp::Normal Gicp::linearise(const PreparedCloud& target, const PreparedCloud& s
     C.noalias() -= a_t * nt * nt.transpose();
     C.noalias() -= a_s * ms * ms.transpose();
     const Eigen::Matrix3d M = inverse_spd(C);
-    terms_.push_back({static_cast<std::int32_t>(i), j, {M(0, 0), M(0, 1), M(0, 2), M(1, 1), M(1, 2), M(2, 2)}});
     const Eigen::Vector3d Me = M * e;
     const double d2 = e.dot(Me);
-    const double w = weight(d2, source, target);
     n.cost += cost_of(d2, source, target);
     ++n.count;
+    if (!derivatives) continue;
+    const double w = weight(d2, source, target);
     Eigen::Matrix3d X;  // [u]x M: column k = u x M.col(k)
     for (int k = 0; k < 3; ++k) X.col(k) = u.cross(M.col(k));
     Eigen::Matrix3d Hrr;  // [u]x^T M [u]x = [u]x X^T: column k = u x X.row(k)
@@ -126,22 +127,6 @@ Gicp::Normal Gicp::linearise(const PreparedCloud& target, const PreparedCloud& s
   }
   n.H.bottomLeftCorner<3, 3>() = n.H.topRightCorner<3, 3>().transpose();
   return n;
-}
-
-// The cost at T of the last linearisation's correspondences, each with its M.
-double Gicp::cost_at(const PreparedCloud& target, const PreparedCloud& source, const Pose3d& T) const {
-  const Eigen::Matrix3d R = T.rotation_matrix();
-  const Eigen::Vector3d t = T.translation();
-  double cost = 0.0;
-  for (const Term& term : terms_) {
-    const Eigen::Vector3d e = R * source.points[static_cast<std::size_t>(term.source)].cast<double>() + t -
-                              target.points[static_cast<std::size_t>(term.target)].cast<double>();
-    const auto& m = term.m;
-    const double d2 = m[0] * e.x() * e.x() + m[3] * e.y() * e.y() + m[5] * e.z() * e.z() +
-                      2.0 * (m[1] * e.x() * e.y() + m[2] * e.x() * e.z() + m[4] * e.y() * e.z());
-    cost += cost_of(d2, source, target);
-  }
-  return cost;
 }
 
 // The robust kernel acts on r = sqrt((eps_s + eps_t) d2): the point-to-plane distance when the
@@ -173,36 +158,43 @@ GicpResult Gicp::align(const PreparedCloud& target, const PreparedCloud& source,
     return r;
   }
 
-  Pose3d T = initial_T_target_source;
+  optimise(target, source, r);
+  r.converged = r.status == GicpStatus::kConverged;
+  return r;
+}
+
+// Levenberg-Marquardt, one nearest-point search per step (a schedule that searched again only
+// once points may have moved 5-50 mm was measured and dropped: README, "When to search"). The run
+// ends when a step from the pose's own correspondences is below the thresholds.
+void Gicp::optimise(const PreparedCloud& target, const PreparedCloud& source, GicpResult& r) {
+  Pose3d T = r.T_target_source;
   double lambda = params_.lm_initial_lambda;
-  r.status = GicpStatus::kMaxIterations;
   bool searched_at_T = false;
+  r.status = GicpStatus::kMaxIterations;
   for (int it = 0; it < params_.max_iterations; ++it) {
     search(target, source, T, static_cast<float>(params_.max_correspondence_distance_m));
+    searched_at_T = true;
     ++r.iterations;
-    const Normal n = linearise(target, source, T);
+    const Normal n = linearise(target, source, T, true);
     if (n.count < params_.min_correspondences) {
       r.status = GicpStatus::kTooFewCorrespondences;
-      searched_at_T = true;
       break;
     }
     const Step outcome = step(target, source, n, T, lambda);
     if (outcome != Step::kMoved) {
       r.status = outcome == Step::kConverged ? GicpStatus::kConverged : GicpStatus::kNoDescent;
-      searched_at_T = true;  // T was not moved since the search
       break;
     }
+    searched_at_T = false;
   }
   r.T_target_source = T;
-  r.converged = r.status == GicpStatus::kConverged;
   fill_signals(target, source, r, searched_at_T);
-  return r;
 }
 
-// Levenberg-Marquardt on the correspondences of the last search: (H + lambda diag(H)) delta = -b.
-// A first step below both thresholds is convergence, and T is left where it is (within the
-// thresholds of the minimum, and where the last search was). Otherwise a step is taken when it
-// lowers the cost at fixed correspondences, lambda growing tenfold per refusal.
+// One Levenberg-Marquardt step on the last search's correspondences: (H + lambda diag(H)) delta =
+// -b. A first step below both thresholds is convergence and leaves T where it is (within the
+// thresholds of the minimum). Otherwise the step is taken when it lowers the robust cost on these
+// correspondences, lambda growing tenfold per refusal.
 Gicp::Step Gicp::step(const PreparedCloud& target, const PreparedCloud& source, const Normal& n, Pose3d& T,
                       double& lambda) const {
   for (int k = 0; k < params_.lm_max_tries; ++k) {
@@ -215,7 +207,7 @@ Gicp::Step Gicp::step(const PreparedCloud& target, const PreparedCloud& source, 
       return Step::kConverged;
     }
     const Pose3d candidate(so3_exp(delta.head<3>()) * T.rotation(), T.translation() + delta.tail<3>());
-    if (cost_at(target, source, candidate) <= n.cost) {
+    if (linearise(target, source, candidate, false).cost <= n.cost) {
       T = candidate;
       lambda /= 10.0;
       return Step::kMoved;
@@ -269,7 +261,7 @@ void Gicp::fill_signals(const PreparedCloud& target, const PreparedCloud& source
   r.inlier_rmse_m = r.inliers > 0 ? std::sqrt(inlier_sum_sq / r.inliers) : 0.0;
   r.fitness_mean_m2 = r.fitness_count > 0 ? r.fitness_sum_m2 / r.fitness_count : 0.0;
 
-  const Normal lin = linearise(target, source, T);
+  const Normal lin = linearise(target, source, T, true);
   r.cost = lin.cost;
   // From the solver's target axes to the result's source axes: xi_target = diag(R, R) xi_source.
   Matrix6d B = Matrix6d::Zero();

@@ -37,6 +37,14 @@ Pose3d perturbed(const Pose3d& truth, double shift_m = 0.5, double angle_deg = 1
   return Pose3d(so3_exp(angle_deg * kDeg * axis) * truth.rotation(), truth.translation() + shift);
 }
 
+// Converged to within max_m and max_deg of the truth.
+void expect_recovered(const GicpResult& r, const Pose3d& truth, double max_m, double max_deg) {
+  EXPECT_TRUE(r.converged);
+  EXPECT_EQ(r.status, GicpStatus::kConverged);
+  EXPECT_LT(translation_error_m(r.T_target_source, truth), max_m);
+  EXPECT_LT(rotation_error_deg(r.T_target_source, truth), max_deg);
+}
+
 bool all_finite(const GicpResult& r) {
   return pose_finite(r.T_target_source) && std::isfinite(r.inlier_ratio) && std::isfinite(r.inlier_rmse_m) &&
          std::isfinite(r.target_overlap) && std::isfinite(r.fitness_sum_m2) && std::isfinite(r.fitness_mean_m2) &&
@@ -67,32 +75,30 @@ class Room : public ::testing::Test {
   }
 };
 
-TEST_F(Room, RecoversHalfAMetreAndTenDegreesWithoutNoise) {
-  const PreparedCloud source = preprocess(source_points(0.0));
+// Noise on every source point (1 cm: the RS-16's range noise), and the error, inlier ratio and
+// overlap the 0.5 m / 10 degree perturbation is recovered with; the estimate averages ~30k residuals.
+struct NoiseCase {
+  double noise_m, max_error_m, max_error_deg, min_inlier_ratio;
+};
+
+class RoomWithNoise : public Room, public ::testing::WithParamInterface<NoiseCase> {};
+
+TEST_P(RoomWithNoise, RecoversHalfAMetreAndTenDegrees) {
+  const NoiseCase c = GetParam();
+  const PreparedCloud source = preprocess(source_points(c.noise_m));
   Gicp gicp;
   const GicpResult r = gicp.align(target, source, perturbed(truth));
-  EXPECT_TRUE(r.converged);
-  EXPECT_EQ(r.status, GicpStatus::kConverged);
-  EXPECT_LT(translation_error_m(r.T_target_source, truth), 1e-3);
-  EXPECT_LT(rotation_error_deg(r.T_target_source, truth), 0.01);
-  EXPECT_GT(r.inlier_ratio, 0.99);
-  EXPECT_GT(r.target_overlap, 0.99);
+  expect_recovered(r, truth, c.max_error_m, c.max_error_deg);
+  EXPECT_GT(r.inlier_ratio, c.min_inlier_ratio);
+  EXPECT_GT(r.target_overlap, c.min_inlier_ratio);
   EXPECT_EQ(r.correspondences, r.source_points);
   EXPECT_LT(r.inlier_rmse_m, 0.05);
+  EXPECT_LT(r.fitness_mean_m2, 0.01);
   EXPECT_TRUE(all_finite(r));
 }
 
-// 1 cm noise on every point, the RS-16's range noise: the estimate averages ~30k residuals.
-TEST_F(Room, RecoversHalfAMetreAndTenDegreesWithCentimetreNoise) {
-  const PreparedCloud source = preprocess(source_points(0.01));
-  Gicp gicp;
-  const GicpResult r = gicp.align(target, source, perturbed(truth));
-  EXPECT_TRUE(r.converged);
-  EXPECT_LT(translation_error_m(r.T_target_source, truth), 3e-3);
-  EXPECT_LT(rotation_error_deg(r.T_target_source, truth), 0.03);
-  EXPECT_GT(r.inlier_ratio, 0.95);
-  EXPECT_LT(r.fitness_mean_m2, 0.01);
-}
+INSTANTIATE_TEST_SUITE_P(Gicp, RoomWithNoise,
+                         ::testing::Values(NoiseCase{0.0, 1e-3, 0.01, 0.99}, NoiseCase{0.01, 3e-3, 0.03, 0.95}));
 
 TEST_F(Room, ARobustKernelKeepsThirtyPercentOutliersOut) {
   auto pts = source_points(0.01);
@@ -102,9 +108,7 @@ TEST_F(Room, ARobustKernelKeepsThirtyPercentOutliersOut) {
   params.kernel = registration::RobustKernel::kCauchy;
   Gicp gicp(params);
   const GicpResult r = gicp.align(target, source, perturbed(truth, 0.3, 5.0));
-  EXPECT_TRUE(r.converged);
-  EXPECT_LT(translation_error_m(r.T_target_source, truth), 5e-3);
-  EXPECT_LT(rotation_error_deg(r.T_target_source, truth), 0.05);
+  expect_recovered(r, truth, 5e-3, 0.05);
   // The outliers are counted: fewer inliers than the clean scan's.
   EXPECT_LT(r.inlier_ratio, 0.9);
 }

@@ -8,16 +8,12 @@
 #include <random>
 #include <vector>
 
+#include "armap/test/random_points.hpp"
+
 namespace armap::gicp {
 namespace {
 
-std::vector<Eigen::Vector3f> random_points(int n, float extent, std::uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> u(-extent, extent);
-  std::vector<Eigen::Vector3f> pts;
-  for (int i = 0; i < n; ++i) pts.emplace_back(u(rng), u(rng), u(rng));
-  return pts;
-}
+using test::random_points;
 
 // Points on two crossing planes with a few duplicates: the kind of cloud a voxelised room gives,
 // with exact ties.

@@ -2,7 +2,7 @@
 add_library(armap_registration_test_scenes STATIC synthetic_scene.cpp)
 target_include_directories(armap_registration_test_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(armap_registration_test_scenes PUBLIC armap_registration PRIVATE armap_warnings)
-armap_test(test_registration_voxel_hash SOURCES voxel_hash_test.cpp DEPS armap_registration)
+armap_test(test_registration_voxel_hash SOURCES voxel_hash_test.cpp DEPS armap_registration armap_test_support)
 armap_test(test_registration_feature_map SOURCES feature_map_test.cpp DEPS armap_registration_test_scenes)
 armap_test(test_registration_local_geometry SOURCES local_geometry_test.cpp DEPS armap_registration)
 armap_test(test_registration_scan_to_map SOURCES scan_to_map_test.cpp DEPS armap_registration_test_scenes)

@@ -8,16 +8,12 @@
 #include <random>
 #include <vector>
 
+#include "armap/test/random_points.hpp"
+
 namespace armap::registration {
 namespace {
 
-std::vector<Eigen::Vector3f> random_points(int n, float extent, std::uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> u(-extent, extent);
-  std::vector<Eigen::Vector3f> pts;
-  for (int i = 0; i < n; ++i) pts.emplace_back(u(rng), u(rng), u(rng));
-  return pts;
-}
+using test::random_points;
 
 // Reference answer by brute force over what the hash actually stored.
 std::vector<float> brute_force_d2(const std::vector<Eigen::Vector3f>& stored, const Eigen::Vector3f& q, int k,

@@ -25,7 +25,7 @@ using Vector6d = Eigen::Matrix<double, 6, 1>;
 
 struct GicpParams {
   double max_correspondence_distance_m = 1.0;  // no correspondence beyond (README: "Parameters")
-  int max_iterations = 30;                     // correspondence searches, in [1, 1000]
+  int max_iterations = 30;                     // Levenberg-Marquardt steps (one search each), in [1, 1000]
   // Converged when an accepted step is below both (README: "Convergence").
   double converged_rotation_rad = 1e-4, converged_translation_m = 1e-4;
   // IRLS on r = sqrt((eps_s + eps_t) d^T M d), which is the point-to-plane distance [m] when the
@@ -54,7 +54,7 @@ struct GicpResult {
   Pose3d T_target_source;  // the initial pose when no step was taken
   GicpStatus status = GicpStatus::kTooFewPoints;
   bool converged = false;  // status == kConverged
-  int iterations = 0;      // correspondence searches during the optimisation (the final one not counted)
+  int iterations = 0;      // Levenberg-Marquardt steps, one nearest-point search each (the final one not counted)
   int source_points = 0, target_points = 0;
   int correspondences = 0;  // source points whose nearest target point is within max_correspondence_distance_m
   int inliers = 0;          // ... within inlier_distance_m
@@ -91,15 +91,11 @@ class Gicp {
 
  private:
   struct Normal;
-  struct Term {
-    std::int32_t source, target;
-    double m[6];  // M = (C_t + R C_s R^T)^-1 at the linearisation, target axes: 00 01 02 11 12 22
-  };
   enum class Step { kMoved, kConverged, kNoDescent };
+  void optimise(const PreparedCloud& target, const PreparedCloud& source, GicpResult& r);
   Step step(const PreparedCloud& target, const PreparedCloud& source, const Normal& n, Pose3d& T, double& lambda) const;
   void search(const PreparedCloud& target, const PreparedCloud& source, const Pose3d& T, float max_distance_m);
-  Normal linearise(const PreparedCloud& target, const PreparedCloud& source, const Pose3d& T);
-  double cost_at(const PreparedCloud& target, const PreparedCloud& source, const Pose3d& T) const;
+  Normal linearise(const PreparedCloud& target, const PreparedCloud& source, const Pose3d& T, bool derivatives) const;
   double weight(double d2, const PreparedCloud& source, const PreparedCloud& target) const;
   double cost_of(double d2, const PreparedCloud& source, const PreparedCloud& target) const;
   // searched: the last search was at r.T_target_source, out to max_correspondence_distance_m.
@@ -108,7 +104,6 @@ class Gicp {
   GicpParams params_;
   std::vector<std::int32_t> match_;   // per source point: nearest target point, -1 none
   std::vector<float> distance_sq_;    // and its squared distance
-  std::vector<Term> terms_;           // the last linearisation's correspondences
 };
 
 }  // namespace armap::gicp
