@@ -19,6 +19,9 @@ void validate(const GicpParams& p) {
     throw std::invalid_argument("convergence thresholds >= 0");
   }
   if (!positive(p.robust_scale_m)) throw std::invalid_argument("robust_scale_m > 0");
+  if (!(p.robust_scale_anneal >= 0.0 && p.robust_scale_anneal < 1.0)) {
+    throw std::invalid_argument("robust_scale_anneal in [0, 1)");
+  }
   if (p.min_correspondences < 6) throw std::invalid_argument("min_correspondences >= 6 (six degrees of freedom)");
   if (!positive(p.inlier_distance_m)) throw std::invalid_argument("inlier_distance_m > 0");
   if (!positive(p.fitness_distance_m)) throw std::invalid_argument("fitness_distance_m > 0");
@@ -67,7 +70,7 @@ struct Gicp::Normal {
   int count = 0;
 };
 
-Gicp::Gicp(const GicpParams& params) : params_(params) { validate(params_); }
+Gicp::Gicp(const GicpParams& params) : params_(params), scale_m_(params.robust_scale_m) { validate(params_); }
 
 void Gicp::search(const PreparedCloud& target, const PreparedCloud& source, const Pose3d& T, float max_distance_m) {
   const Eigen::Matrix3f R = T.rotation_matrix().cast<float>();
@@ -88,10 +91,12 @@ void Gicp::search(const PreparedCloud& target, const PreparedCloud& source, cons
 // In target axes, with u = R s: e = u + t - p, M = (C_t + R C_s R^T)^-1 (R C_s R^T from R n_s),
 // and for the update R <- so3_exp(w) R, t <- t + v the Jacobian de/d(w, v) = [-[u]x, I], so
 // H = J^T W J has blocks [u]x^T M [u]x, [u]x M, M and b = (u x Me, Me). Without derivatives: the
-// robust cost alone, for a step's acceptance (keeping each M from the linearisation instead was
-// measured slower: writing that 1.4 MB array cold cost more than recomputing, README).
+// robust cost alone, for a step's acceptance. M is built with R_covariance: the linearisation's
+// rotation for a step's test, so the test's cost holds M fixed as Gauss-Newton does (M at the
+// candidate's rotation refused large rotation steps: README, "What was tried"; keeping each M in an
+// array instead cost more, written cold, than rebuilding it).
 Gicp::Normal Gicp::linearise(const PreparedCloud& target, const PreparedCloud& source, const Pose3d& T,
-                             bool derivatives) const {
+                             const Eigen::Matrix3d& R_covariance, bool derivatives) const {
   const Eigen::Matrix3d R = T.rotation_matrix();
   const Eigen::Vector3d t = T.translation();
   const double a_s = 1.0 - source.plane_epsilon, a_t = 1.0 - target.plane_epsilon;
@@ -103,7 +108,7 @@ Gicp::Normal Gicp::linearise(const PreparedCloud& target, const PreparedCloud& s
     const auto tj = static_cast<std::size_t>(j);
     const Eigen::Vector3d u = R * source.points[i].cast<double>();
     const Eigen::Vector3d e = u + t - target.points[tj].cast<double>();
-    const Eigen::Vector3d ms = R * source.normals[i].cast<double>();
+    const Eigen::Vector3d ms = R_covariance * source.normals[i].cast<double>();
     const Eigen::Vector3d nt = target.normals[tj].cast<double>();
     Eigen::Matrix3d C = 2.0 * Eigen::Matrix3d::Identity();
     C.noalias() -= a_t * nt * nt.transpose();
@@ -134,13 +139,13 @@ Gicp::Normal Gicp::linearise(const PreparedCloud& target, const PreparedCloud& s
 double Gicp::weight(double d2, const PreparedCloud& source, const PreparedCloud& target) const {
   if (!params_.kernel) return 1.0;
   const double eps_sum = source.plane_epsilon + target.plane_epsilon;
-  return registration::robust_weight(*params_.kernel, std::sqrt(eps_sum * d2), params_.robust_scale_m);
+  return registration::robust_weight(*params_.kernel, std::sqrt(eps_sum * d2), scale_m_);
 }
 
 double Gicp::cost_of(double d2, const PreparedCloud& source, const PreparedCloud& target) const {
   if (!params_.kernel) return d2;
   const double eps_sum = source.plane_epsilon + target.plane_epsilon;
-  return robust_cost(*params_.kernel, eps_sum * d2, params_.robust_scale_m) / eps_sum;
+  return robust_cost(*params_.kernel, eps_sum * d2, scale_m_) / eps_sum;
 }
 
 GicpResult Gicp::align(const PreparedCloud& target, const PreparedCloud& source, const Pose3d& initial_T_target_source) {
@@ -164,30 +169,36 @@ GicpResult Gicp::align(const PreparedCloud& target, const PreparedCloud& source,
 }
 
 // Levenberg-Marquardt, one nearest-point search per step (a schedule that searched again only
-// once points may have moved 5-50 mm was measured and dropped: README, "When to search"). The run
-// ends when a step from the pose's own correspondences is below the thresholds.
+// once points may have moved 5-50 mm was measured and dropped: README, "What was tried"). The
+// kernel's scale starts at the correspondence distance and shrinks by robust_scale_anneal a step to
+// robust_scale_m; the run ends when, at that scale, a step from the pose's own correspondences is
+// below the thresholds.
 void Gicp::optimise(const PreparedCloud& target, const PreparedCloud& source, GicpResult& r) {
   Pose3d T = r.T_target_source;
   double lambda = params_.lm_initial_lambda;
   bool searched_at_T = false;
   r.status = GicpStatus::kMaxIterations;
+  scale_m_ = params_.robust_scale_anneal > 0.0 ? params_.max_correspondence_distance_m : params_.robust_scale_m;
   for (int it = 0; it < params_.max_iterations; ++it) {
     search(target, source, T, static_cast<float>(params_.max_correspondence_distance_m));
     searched_at_T = true;
     ++r.iterations;
-    const Normal n = linearise(target, source, T, true);
+    const Normal n = linearise(target, source, T, T.rotation_matrix(), true);
     if (n.count < params_.min_correspondences) {
       r.status = GicpStatus::kTooFewCorrespondences;
       break;
     }
     const Step outcome = step(target, source, n, T, lambda);
-    if (outcome != Step::kMoved) {
+    const bool final_scale = scale_m_ <= params_.robust_scale_m;
+    scale_m_ = std::max(params_.robust_scale_m, scale_m_ * params_.robust_scale_anneal);
+    if (outcome == Step::kNoDescent || (outcome == Step::kConverged && final_scale)) {
       r.status = outcome == Step::kConverged ? GicpStatus::kConverged : GicpStatus::kNoDescent;
       break;
     }
-    searched_at_T = false;
+    searched_at_T = outcome == Step::kConverged;  // not moved: converged at a wider scale only
   }
   r.T_target_source = T;
+  scale_m_ = params_.robust_scale_m;
   fill_signals(target, source, r, searched_at_T);
 }
 
@@ -207,7 +218,7 @@ Gicp::Step Gicp::step(const PreparedCloud& target, const PreparedCloud& source, 
       return Step::kConverged;
     }
     const Pose3d candidate(so3_exp(delta.head<3>()) * T.rotation(), T.translation() + delta.tail<3>());
-    if (linearise(target, source, candidate, false).cost <= n.cost) {
+    if (linearise(target, source, candidate, T.rotation_matrix(), false).cost <= n.cost) {
       T = candidate;
       lambda /= 10.0;
       return Step::kMoved;
@@ -261,7 +272,7 @@ void Gicp::fill_signals(const PreparedCloud& target, const PreparedCloud& source
   r.inlier_rmse_m = r.inliers > 0 ? std::sqrt(inlier_sum_sq / r.inliers) : 0.0;
   r.fitness_mean_m2 = r.fitness_count > 0 ? r.fitness_sum_m2 / r.fitness_count : 0.0;
 
-  const Normal lin = linearise(target, source, T, true);
+  const Normal lin = linearise(target, source, T, T.rotation_matrix(), true);
   r.cost = lin.cost;
   // From the solver's target axes to the result's source axes: xi_target = diag(R, R) xi_source.
   Matrix6d B = Matrix6d::Zero();

@@ -32,6 +32,9 @@ struct GicpParams {
   // two normals agree. Empty: plain least squares (README: "Robust kernel").
   std::optional<registration::RobustKernel> kernel = registration::RobustKernel::kCauchy;
   double robust_scale_m = 0.05;
+  // The first step's scale is max_correspondence_distance_m, each next one this much smaller, down
+  // to robust_scale_m (README: "Robust kernel"); 0: robust_scale_m from the start. In [0, 1).
+  double robust_scale_anneal = 0.1;
   int min_correspondences = 20;          // fewer: no step, not converged; in [6, 2^31)
   double inlier_distance_m = 0.2;        // inlier_ratio and target_overlap count points this close
   double fitness_distance_m = 0.5;       // the paper's fitness counts correspondences this close
@@ -95,13 +98,15 @@ class Gicp {
   void optimise(const PreparedCloud& target, const PreparedCloud& source, GicpResult& r);
   Step step(const PreparedCloud& target, const PreparedCloud& source, const Normal& n, Pose3d& T, double& lambda) const;
   void search(const PreparedCloud& target, const PreparedCloud& source, const Pose3d& T, float max_distance_m);
-  Normal linearise(const PreparedCloud& target, const PreparedCloud& source, const Pose3d& T, bool derivatives) const;
+  Normal linearise(const PreparedCloud& target, const PreparedCloud& source, const Pose3d& T,
+                   const Eigen::Matrix3d& R_covariance, bool derivatives) const;
   double weight(double d2, const PreparedCloud& source, const PreparedCloud& target) const;
   double cost_of(double d2, const PreparedCloud& source, const PreparedCloud& target) const;
   // searched: the last search was at r.T_target_source, out to max_correspondence_distance_m.
   void fill_signals(const PreparedCloud& target, const PreparedCloud& source, GicpResult& r, bool searched);
 
   GicpParams params_;
+  double scale_m_;  // the kernel's scale at this step
   std::vector<std::int32_t> match_;   // per source point: nearest target point, -1 none
   std::vector<float> distance_sq_;    // and its squared distance
 };
