@@ -61,8 +61,9 @@ void time_per_item(benchmark::State& state, const char* name, std::size_t n) {
 // The defaults but for the kernel (0 none, 1 Huber, 2 Cauchy), its scale, the correspondence
 // distance and the scale's annealing factor (percent).
 GicpParams gicp_params(std::int64_t kernel, std::int64_t scale_mm, std::int64_t correspondence_mm = 1000,
-                       std::int64_t anneal_percent = 10) {
+                       std::int64_t anneal_percent = 10, std::int64_t coarse_stride = 4) {
   GicpParams gp;
+  gp.coarse_stride = static_cast<int>(coarse_stride);
   gp.robust_scale_anneal = static_cast<double>(anneal_percent) * 0.01;
   gp.kernel.reset();
   if (kernel == 1) gp.kernel = registration::RobustKernel::kHuber;
@@ -188,10 +189,11 @@ void BM_Pair(benchmark::State& state) {
 
 // Voxelise + normals + align over the sweep's ten pairs. Args: voxel mm, k, kernel (0 none,
 // 1 Huber, 2 Cauchy), robust scale mm, max correspondence distance mm, initial error (cm, and as
-// many tenths of a degree: 30 = 0.3 m / 3 deg), the scale's annealing factor in percent.
+// many tenths of a degree: 30 = 0.3 m / 3 deg), the scale's annealing factor in percent, the
+// coarse steps' stride.
 void BM_Sweep(benchmark::State& state) {
   const PreprocessParams p = preprocess_params(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
-  Gicp gicp(gicp_params(state.range(2), state.range(3), state.range(4), state.range(6)));
+  Gicp gicp(gicp_params(state.range(2), state.range(3), state.range(4), state.range(6), state.range(7)));
   const double shift_m = static_cast<double>(state.range(5)) * 1e-2, angle_deg = static_cast<double>(state.range(5)) * 0.1;
   SweepErrors errors;
   double points = 0;
@@ -471,41 +473,45 @@ BENCHMARK(BM_Pair)
     ->Args({100, 20, 0, 50})  // no kernel, as PCL
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Sweep)
-    ->ArgNames({"voxel_mm", "k", "kernel", "scale_mm", "corr_mm", "init", "anneal_pct"})
-    ->Args({100, 20, 2, 50, 1000, 30, 10})  // the defaults
-    ->Args({100, 20, 0, 50, 1000, 30, 10})  // no kernel
-    ->Args({100, 20, 1, 20, 1000, 30, 10})
-    ->Args({100, 20, 1, 50, 1000, 30, 10})
-    ->Args({100, 20, 1, 100, 1000, 30, 10})
-    ->Args({100, 20, 2, 20, 1000, 30, 10})
-    ->Args({100, 20, 2, 30, 1000, 30, 10})
-    ->Args({100, 20, 2, 100, 1000, 30, 10})
-    ->Args({100, 20, 2, 200, 1000, 30, 10})
-    ->Args({100, 10, 2, 50, 1000, 30, 10})  // k
-    ->Args({100, 15, 2, 50, 1000, 30, 10})
-    ->Args({100, 30, 2, 50, 1000, 30, 10})
-    ->Args({50, 20, 2, 50, 1000, 30, 10})  // voxel size
-    ->Args({150, 20, 2, 50, 1000, 30, 10})
-    ->Args({200, 20, 2, 50, 1000, 30, 10})
-    ->Args({250, 20, 2, 50, 1000, 30, 10})
-    ->Args({100, 20, 0, 50, 500, 30, 10})  // correspondence distance
-    ->Args({100, 20, 2, 50, 500, 30, 10})
-    ->Args({100, 20, 2, 50, 2000, 30, 10})
-    ->Args({100, 20, 2, 50, 1000, 50, 10})  // initial error: 0.5 m / 5 deg, 1 m / 10 deg, 1.5 m / 15 deg
-    ->Args({100, 20, 0, 50, 1000, 50, 10})
-    ->Args({100, 20, 2, 20, 1000, 50, 10})
-    ->Args({100, 20, 2, 50, 1000, 100, 10})
-    ->Args({100, 20, 0, 50, 1000, 100, 10})
-    ->Args({100, 20, 2, 20, 1000, 100, 10})
-    ->Args({100, 20, 2, 30, 1000, 100, 10})
-    ->Args({100, 20, 2, 50, 1000, 150, 10})
-    ->Args({100, 20, 0, 50, 1000, 150, 10})
-    ->Args({100, 20, 2, 20, 1000, 150, 10})
-    ->Args({100, 20, 2, 50, 1000, 30, 0})  // no annealing
-    ->Args({100, 20, 2, 50, 1000, 100, 0})
-    ->Args({100, 20, 2, 50, 1000, 150, 0})
-    ->Args({100, 20, 2, 20, 1000, 30, 0})
-    ->Args({100, 20, 2, 20, 1000, 150, 0})
+    ->ArgNames({"voxel_mm", "k", "kernel", "scale_mm", "corr_mm", "init", "anneal_pct", "coarse"})
+    ->Args({100, 20, 2, 50, 1000, 30, 10, 4})  // the defaults
+    ->Args({100, 20, 0, 50, 1000, 30, 10, 4})  // no kernel
+    ->Args({100, 20, 1, 20, 1000, 30, 10, 4})
+    ->Args({100, 20, 1, 50, 1000, 30, 10, 4})
+    ->Args({100, 20, 1, 100, 1000, 30, 10, 4})
+    ->Args({100, 20, 2, 20, 1000, 30, 10, 4})
+    ->Args({100, 20, 2, 30, 1000, 30, 10, 4})
+    ->Args({100, 20, 2, 100, 1000, 30, 10, 4})
+    ->Args({100, 20, 2, 200, 1000, 30, 10, 4})
+    ->Args({100, 10, 2, 50, 1000, 30, 10, 4})  // k
+    ->Args({100, 15, 2, 50, 1000, 30, 10, 4})
+    ->Args({100, 30, 2, 50, 1000, 30, 10, 4})
+    ->Args({50, 20, 2, 50, 1000, 30, 10, 4})  // voxel size
+    ->Args({150, 20, 2, 50, 1000, 30, 10, 4})
+    ->Args({200, 20, 2, 50, 1000, 30, 10, 4})
+    ->Args({250, 20, 2, 50, 1000, 30, 10, 4})
+    ->Args({100, 20, 0, 50, 500, 30, 10, 4})  // correspondence distance
+    ->Args({100, 20, 2, 50, 500, 30, 10, 4})
+    ->Args({100, 20, 2, 50, 2000, 30, 10, 4})
+    ->Args({100, 20, 2, 50, 1000, 50, 10, 4})  // initial error: 0.5 m / 5 deg, 1 m / 10 deg, 1.5 m / 15 deg
+    ->Args({100, 20, 0, 50, 1000, 50, 10, 4})
+    ->Args({100, 20, 2, 20, 1000, 50, 10, 4})
+    ->Args({100, 20, 2, 50, 1000, 100, 10, 4})
+    ->Args({100, 20, 0, 50, 1000, 100, 10, 4})
+    ->Args({100, 20, 2, 20, 1000, 100, 10, 4})
+    ->Args({100, 20, 2, 30, 1000, 100, 10, 4})
+    ->Args({100, 20, 2, 50, 1000, 150, 10, 4})
+    ->Args({100, 20, 0, 50, 1000, 150, 10, 4})
+    ->Args({100, 20, 2, 20, 1000, 150, 10, 4})
+    ->Args({100, 20, 2, 50, 1000, 30, 0, 4})  // no annealing
+    ->Args({100, 20, 2, 50, 1000, 100, 0, 4})
+    ->Args({100, 20, 2, 50, 1000, 150, 0, 4})
+    ->Args({100, 20, 2, 20, 1000, 30, 0, 4})
+    ->Args({100, 20, 2, 20, 1000, 150, 0, 4})
+    ->Args({100, 20, 2, 50, 1000, 30, 10, 1})  // coarse steps' stride
+    ->Args({100, 20, 2, 50, 1000, 150, 10, 1})
+    ->Args({100, 20, 2, 50, 1000, 30, 10, 8})
+    ->Args({100, 20, 2, 50, 1000, 150, 10, 8})
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NormalSolver)->ArgName("direct")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);

@@ -19,6 +19,7 @@ void validate(const GicpParams& p) {
     throw std::invalid_argument("convergence thresholds >= 0");
   }
   if (!positive(p.robust_scale_m)) throw std::invalid_argument("robust_scale_m > 0");
+  if (p.coarse_stride < 1 || p.coarse_stride > 64) throw std::invalid_argument("coarse_stride in [1, 64]");
   if (!(p.robust_scale_anneal >= 0.0 && p.robust_scale_anneal < 1.0)) {
     throw std::invalid_argument("robust_scale_anneal in [0, 1)");
   }
@@ -66,21 +67,25 @@ Eigen::Matrix3d inverse_spd(const Eigen::Matrix3d& m) {
 struct Gicp::Normal {
   Matrix6d H = Matrix6d::Zero();
   Vector6d b = Vector6d::Zero();
-  double cost = 0.0;  // sum of rho(d2) (d2 itself without a kernel)
+  double surrogate = 0.0;  // sum of w d2, the weights of the linearisation
+  double cost = 0.0;       // sum of rho(d2) (d2 itself without a kernel); Pass::kResult only
   int count = 0;
 };
 
 Gicp::Gicp(const GicpParams& params) : params_(params), scale_m_(params.robust_scale_m) { validate(params_); }
 
-void Gicp::search(const PreparedCloud& target, const PreparedCloud& source, const Pose3d& T, float max_distance_m) {
+void Gicp::search(const PreparedCloud& target, const PreparedCloud& source, const Pose3d& T, float max_distance_m,
+                  std::size_t stride) {
   const Eigen::Matrix3f R = T.rotation_matrix().cast<float>();
   const Eigen::Vector3f t = T.translation().cast<float>();
   const float max_sq = max_distance_m * max_distance_m;
   // In the source tree's leaf order, so a point without a match of its own starts from its
-  // predecessor's, which is near (PreparedCloud::nearest: hints never change an answer).
+  // predecessor's, which is near (PreparedCloud::nearest: hints never change an answer); every
+  // stride-th point of that order (the others keep no match).
   std::int32_t previous = -1;
-  for (const std::int32_t si : source.tree.leaf_order()) {
-    const auto i = static_cast<std::size_t>(si);
+  const std::span<const std::int32_t> order = source.tree.leaf_order();
+  for (std::size_t k = 0; k < order.size(); k += stride) {
+    const auto i = static_cast<std::size_t>(order[k]);
     const Neighbour n = target.nearest(R * source.points[i] + t, max_sq, match_[i] >= 0 ? match_[i] : previous);
     match_[i] = n.index;
     distance_sq_[i] = n.distance_sq;
@@ -90,13 +95,13 @@ void Gicp::search(const PreparedCloud& target, const PreparedCloud& source, cons
 
 // In target axes, with u = R s: e = u + t - p, M = (C_t + R C_s R^T)^-1 (R C_s R^T from R n_s),
 // and for the update R <- so3_exp(w) R, t <- t + v the Jacobian de/d(w, v) = [-[u]x, I], so
-// H = J^T W J has blocks [u]x^T M [u]x, [u]x M, M and b = (u x Me, Me). Without derivatives: the
-// robust cost alone, for a step's acceptance. M is built with R_covariance: the linearisation's
-// rotation for a step's test, so the test's cost holds M fixed as Gauss-Newton does (M at the
-// candidate's rotation refused large rotation steps: README, "What was tried"; keeping each M in an
-// array instead cost more, written cold, than rebuilding it).
+// H = J^T W J has blocks [u]x^T M [u]x, [u]x M, M and b = (u x Me, Me).
+// kStep: H, b and the IRLS cost sum w d2 at T, the weights kept. kTest: that cost at a candidate T
+// with the kept weights and M built with R_covariance, the linearisation's rotation: what the step
+// minimises, M and w held as Gauss-Newton holds them (README: "Solver"). kResult: kStep plus the
+// robust cost itself.
 Gicp::Normal Gicp::linearise(const PreparedCloud& target, const PreparedCloud& source, const Pose3d& T,
-                             const Eigen::Matrix3d& R_covariance, bool derivatives) const {
+                             const Eigen::Matrix3d& R_covariance, Pass pass) {
   const Eigen::Matrix3d R = T.rotation_matrix();
   const Eigen::Vector3d t = T.translation();
   const double a_s = 1.0 - source.plane_epsilon, a_t = 1.0 - target.plane_epsilon;
@@ -116,10 +121,15 @@ Gicp::Normal Gicp::linearise(const PreparedCloud& target, const PreparedCloud& s
     const Eigen::Matrix3d M = inverse_spd(C);
     const Eigen::Vector3d Me = M * e;
     const double d2 = e.dot(Me);
-    n.cost += cost_of(d2, source, target);
     ++n.count;
-    if (!derivatives) continue;
-    const double w = weight(d2, source, target);
+    if (pass == Pass::kTest) {
+      n.surrogate += static_cast<double>(weight_[i]) * d2;
+      continue;
+    }
+    weight_[i] = static_cast<float>(weight(d2, source, target));
+    const double w = weight_[i];
+    n.surrogate += w * d2;
+    if (pass == Pass::kResult) n.cost += cost_of(d2, source, target);
     Eigen::Matrix3d X;  // [u]x M: column k = u x M.col(k)
     for (int k = 0; k < 3; ++k) X.col(k) = u.cross(M.col(k));
     Eigen::Matrix3d Hrr;  // [u]x^T M [u]x = [u]x X^T: column k = u x X.row(k)
@@ -156,6 +166,7 @@ GicpResult Gicp::align(const PreparedCloud& target, const PreparedCloud& source,
   r.target_points = static_cast<int>(target.size());
   match_.assign(source.size(), -1);
   distance_sq_.assign(source.size(), 0.0f);
+  weight_.assign(source.size(), 1.0f);
   const auto min_points = static_cast<std::size_t>(params_.min_correspondences);
   if (source.size() < min_points || target.size() < min_points) {
     fill_signals(target, source, r, false);
@@ -171,19 +182,23 @@ GicpResult Gicp::align(const PreparedCloud& target, const PreparedCloud& source,
 // Levenberg-Marquardt, one nearest-point search per step (a schedule that searched again only
 // once points may have moved 5-50 mm was measured and dropped: README, "What was tried"). The
 // kernel's scale starts at the correspondence distance and shrinks by robust_scale_anneal a step to
-// robust_scale_m; the run ends when, at that scale, a step from the pose's own correspondences is
-// below the thresholds.
+// robust_scale_m, and until it is there only every coarse_stride-th source point takes part
+// (when that leaves kMinCoarsePoints). The run ends when, at the final scale and with every point,
+// a step from the pose's own correspondences is below the thresholds.
 void Gicp::optimise(const PreparedCloud& target, const PreparedCloud& source, GicpResult& r) {
   Pose3d T = r.T_target_source;
   double lambda = params_.lm_initial_lambda;
   bool searched_at_T = false;
   r.status = GicpStatus::kMaxIterations;
   scale_m_ = params_.robust_scale_anneal > 0.0 ? params_.max_correspondence_distance_m : params_.robust_scale_m;
+  const auto coarse = static_cast<std::size_t>(params_.coarse_stride);
+  const bool use_coarse = source.size() / coarse >= kMinCoarsePoints;
   for (int it = 0; it < params_.max_iterations; ++it) {
-    search(target, source, T, static_cast<float>(params_.max_correspondence_distance_m));
+    const bool coarse_step = use_coarse && scale_m_ > params_.robust_scale_m;
+    search(target, source, T, static_cast<float>(params_.max_correspondence_distance_m), coarse_step ? coarse : 1);
     searched_at_T = true;
     ++r.iterations;
-    const Normal n = linearise(target, source, T, T.rotation_matrix(), true);
+    const Normal n = linearise(target, source, T, T.rotation_matrix(), Pass::kStep);
     if (n.count < params_.min_correspondences) {
       r.status = GicpStatus::kTooFewCorrespondences;
       break;
@@ -204,10 +219,11 @@ void Gicp::optimise(const PreparedCloud& target, const PreparedCloud& source, Gi
 
 // One Levenberg-Marquardt step on the last search's correspondences: (H + lambda diag(H)) delta =
 // -b. A first step below both thresholds is convergence and leaves T where it is (within the
-// thresholds of the minimum). Otherwise the step is taken when it lowers the robust cost on these
-// correspondences, lambda growing tenfold per refusal.
+// thresholds of the minimum). Otherwise the step is taken when it lowers the IRLS cost on these
+// correspondences (which lowers the robust cost: rho is concave in d2, so rho(u') <= rho(u) +
+// w (u' - u)), lambda growing tenfold per refusal.
 Gicp::Step Gicp::step(const PreparedCloud& target, const PreparedCloud& source, const Normal& n, Pose3d& T,
-                      double& lambda) const {
+                      double& lambda) {
   for (int k = 0; k < params_.lm_max_tries; ++k) {
     Matrix6d A = n.H;
     A.diagonal() *= 1.0 + lambda;
@@ -218,7 +234,7 @@ Gicp::Step Gicp::step(const PreparedCloud& target, const PreparedCloud& source, 
       return Step::kConverged;
     }
     const Pose3d candidate(so3_exp(delta.head<3>()) * T.rotation(), T.translation() + delta.tail<3>());
-    if (linearise(target, source, candidate, T.rotation_matrix(), false).cost <= n.cost) {
+    if (linearise(target, source, candidate, T.rotation_matrix(), Pass::kTest).surrogate <= n.surrogate) {
       T = candidate;
       lambda /= 10.0;
       return Step::kMoved;
@@ -238,6 +254,7 @@ GicpResult Gicp::evaluate(const PreparedCloud& target, const PreparedCloud& sour
   r.target_points = static_cast<int>(target.size());
   match_.assign(source.size(), -1);
   distance_sq_.assign(source.size(), 0.0f);
+  weight_.assign(source.size(), 1.0f);
   fill_signals(target, source, r, false);
   return r;
 }
@@ -250,7 +267,7 @@ void Gicp::fill_signals(const PreparedCloud& target, const PreparedCloud& source
   const Pose3d& T = r.T_target_source;
   const double reach = std::max({params_.max_correspondence_distance_m, params_.inlier_distance_m,
                                  params_.fitness_distance_m});
-  if (!searched || reach > params_.max_correspondence_distance_m) search(target, source, T, static_cast<float>(reach));
+  if (!searched || reach > params_.max_correspondence_distance_m) search(target, source, T, static_cast<float>(reach), 1);
   const auto inlier_sq = static_cast<float>(params_.inlier_distance_m * params_.inlier_distance_m);
   const auto fitness_sq = static_cast<float>(params_.fitness_distance_m * params_.fitness_distance_m);
   const auto corr_sq = static_cast<float>(params_.max_correspondence_distance_m * params_.max_correspondence_distance_m);
@@ -272,7 +289,7 @@ void Gicp::fill_signals(const PreparedCloud& target, const PreparedCloud& source
   r.inlier_rmse_m = r.inliers > 0 ? std::sqrt(inlier_sum_sq / r.inliers) : 0.0;
   r.fitness_mean_m2 = r.fitness_count > 0 ? r.fitness_sum_m2 / r.fitness_count : 0.0;
 
-  const Normal lin = linearise(target, source, T, T.rotation_matrix(), true);
+  const Normal lin = linearise(target, source, T, T.rotation_matrix(), Pass::kResult);
   r.cost = lin.cost;
   // From the solver's target axes to the result's source axes: xi_target = diag(R, R) xi_source.
   Matrix6d B = Matrix6d::Zero();

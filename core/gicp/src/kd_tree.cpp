@@ -74,9 +74,12 @@ KdTree::KdTree(std::span<const Eigen::Vector3f> points, int leaf_size) : leaf_si
   if (order.empty()) return;
   nodes_.reserve(2 * order.size() / static_cast<std::size_t>(leaf_size_) + 1);
   build(0, static_cast<std::uint32_t>(order.size()), order, points);
-  points_.reserve(order.size());
+  for (auto* axis : {&xs_, &ys_, &zs_}) axis->reserve(order.size());
   for (std::size_t i = 0; i < order.size(); ++i) {
-    points_.push_back(points[static_cast<std::size_t>(order[i])]);
+    const Eigen::Vector3f& p = points[static_cast<std::size_t>(order[i])];
+    xs_.push_back(p.x());
+    ys_.push_back(p.y());
+    zs_.push_back(p.z());
     position_[static_cast<std::size_t>(order[i])] = static_cast<std::int32_t>(i);
   }
   index_ = std::move(order);
@@ -128,7 +131,22 @@ void KdTree::search(std::uint32_t n, const Eigen::Vector3f& q, Collector& c) con
   const Node& node = nodes_[n];
   if (node.count > 0) {
     const std::uint32_t end = node.right + node.count;
-    for (std::uint32_t i = node.right; i < end; ++i) c.offer((points_[i] - q).squaredNorm(), index_[i]);
+    // In chunks: the distance loop over three coordinate arrays vectorises, the offers do not.
+    // dx^2 + (dy^2 + dz^2) in float, the order of Eigen's squaredNorm of a 3-vector: the same value
+    // as every other distance in this library (the neighbour graph's), bit for bit.
+    constexpr std::uint32_t kChunk = 16;
+    float d2[kChunk];
+    for (std::uint32_t base = node.right; base < end; base += kChunk) {
+      const std::uint32_t count = std::min(kChunk, end - base);
+      const float* x = xs_.data() + base;
+      const float* y = ys_.data() + base;
+      const float* z = zs_.data() + base;
+      for (std::uint32_t k = 0; k < count; ++k) {
+        const float dx = x[k] - q.x(), dy = y[k] - q.y(), dz = z[k] - q.z();
+        d2[k] = dx * dx + (dy * dy + dz * dz);
+      }
+      for (std::uint32_t k = 0; k < count; ++k) c.offer(d2[k], index_[base + k]);
+    }
     return;
   }
   std::uint32_t near_child = n + 1, far_child = node.right;
@@ -158,14 +176,15 @@ Neighbour KdTree::nearest(const Eigen::Vector3f& q, float max_distance_sq, std::
   if (!usable_point(q) || !(max_distance_sq >= 0.0f)) return {};
   NearestCollector c(max_distance_sq);
   if (hint >= 0 && static_cast<std::size_t>(hint) < position_.size() && position_[static_cast<std::size_t>(hint)] >= 0) {
-    c.offer((points_[static_cast<std::size_t>(position_[static_cast<std::size_t>(hint)])] - q).squaredNorm(), hint);
+    const auto at = static_cast<std::size_t>(position_[static_cast<std::size_t>(hint)]);
+    c.offer((Eigen::Vector3f(xs_[at], ys_[at], zs_[at]) - q).squaredNorm(), hint);
   }
   start(q, c);
   return c.result();
 }
 
 std::size_t KdTree::memory_bytes() const {
-  return nodes_.capacity() * sizeof(Node) + points_.capacity() * sizeof(Eigen::Vector3f) +
+  return nodes_.capacity() * sizeof(Node) + (xs_.capacity() + ys_.capacity() + zs_.capacity()) * sizeof(float) +
          (index_.capacity() + position_.capacity()) * sizeof(std::int32_t);
 }
 

@@ -263,6 +263,7 @@ TEST(GicpParams, InvalidParametersAndPosesThrow) {
   bad([](GicpParams& p) { p.robust_scale_m = 0.0; });
   bad([](GicpParams& p) { p.robust_scale_anneal = 1.0; });
   bad([](GicpParams& p) { p.robust_scale_anneal = -0.1; });
+  bad([](GicpParams& p) { p.coarse_stride = 0; });
   bad([](GicpParams& p) { p.min_correspondences = 5; });
   bad([&](GicpParams& p) { p.inlier_distance_m = nan; });
   bad([](GicpParams& p) { p.fitness_distance_m = -0.5; });

@@ -35,6 +35,9 @@ struct GicpParams {
   // The first step's scale is max_correspondence_distance_m, each next one this much smaller, down
   // to robust_scale_m (README: "Robust kernel"); 0: robust_scale_m from the start. In [0, 1).
   double robust_scale_anneal = 0.1;
+  // While the scale anneals, every coarse_stride-th source point only (README: "Solver"); 1: all.
+  // In [1, 64].
+  int coarse_stride = 4;
   int min_correspondences = 20;          // fewer: no step, not converged; in [6, 2^31)
   double inlier_distance_m = 0.2;        // inlier_ratio and target_overlap count points this close
   double fitness_distance_m = 0.5;       // the paper's fitness counts correspondences this close
@@ -95,11 +98,15 @@ class Gicp {
  private:
   struct Normal;
   enum class Step { kMoved, kConverged, kNoDescent };
+  enum class Pass { kStep, kTest, kResult };
   void optimise(const PreparedCloud& target, const PreparedCloud& source, GicpResult& r);
-  Step step(const PreparedCloud& target, const PreparedCloud& source, const Normal& n, Pose3d& T, double& lambda) const;
-  void search(const PreparedCloud& target, const PreparedCloud& source, const Pose3d& T, float max_distance_m);
+  Step step(const PreparedCloud& target, const PreparedCloud& source, const Normal& n, Pose3d& T, double& lambda);
+  // Fewer points than this in the coarse steps' subset: no coarse steps.
+  static constexpr std::size_t kMinCoarsePoints = 1000;
+  void search(const PreparedCloud& target, const PreparedCloud& source, const Pose3d& T, float max_distance_m,
+              std::size_t stride);
   Normal linearise(const PreparedCloud& target, const PreparedCloud& source, const Pose3d& T,
-                   const Eigen::Matrix3d& R_covariance, bool derivatives) const;
+                   const Eigen::Matrix3d& R_covariance, Pass pass);
   double weight(double d2, const PreparedCloud& source, const PreparedCloud& target) const;
   double cost_of(double d2, const PreparedCloud& source, const PreparedCloud& target) const;
   // searched: the last search was at r.T_target_source, out to max_correspondence_distance_m.
@@ -109,6 +116,7 @@ class Gicp {
   double scale_m_;  // the kernel's scale at this step
   std::vector<std::int32_t> match_;   // per source point: nearest target point, -1 none
   std::vector<float> distance_sq_;    // and its squared distance
+  std::vector<float> weight_;         // and its robust weight at the last linearisation
 };
 
 }  // namespace armap::gicp

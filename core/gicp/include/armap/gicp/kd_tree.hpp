@@ -5,7 +5,8 @@
 // (median splits) beats fixed cells, and it has no radius cap.
 // Layout: one array of nodes in depth-first order (an inner node's left child is the next node, so
 // only the right child is stored), each with the bounding box of its points, and the points copied
-// into leaf order so a leaf's points are contiguous. A query visits the child whose box is nearer
+// into leaf order as three coordinate arrays, so a leaf's points are contiguous and its distance
+// loop vectorises. A query visits the child whose box is nearer
 // first and the other only if its box can still hold a closer point.
 // Ties: of two points at the same distance the one with the smaller index is nearer, so every
 // answer is the unique (distance, index) order and does not depend on how the tree was walked.
@@ -74,7 +75,7 @@ class KdTree {
 
   int leaf_size_ = 8;
   std::vector<Node> nodes_;
-  std::vector<Eigen::Vector3f> points_;  // in leaf order
+  std::vector<float> xs_, ys_, zs_;      // coordinates in leaf order (README: "k-NN structure")
   std::vector<std::int32_t> index_;      // leaf order -> input index
   std::vector<std::int32_t> position_;   // input index -> leaf order (-1: not in the tree)
 };
