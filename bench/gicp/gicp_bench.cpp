@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <array>
+#include <initializer_list>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -149,15 +150,17 @@ PreprocessParams preprocess_params(int voxel_mm, int k) {
 void BM_Preprocess(benchmark::State& state) {
   const Fixture& f = fixture();
   const PreprocessParams p = preprocess_params(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
-  std::size_t n = 0;
+  std::size_t n = 0, bytes = 0;
   for (auto _ : state) {
     const PreparedCloud t = preprocess(f.pair.target, p);
     const PreparedCloud s = preprocess(f.pair.source, p);
     n = t.size() + s.size();
+    bytes = t.memory_bytes() + s.memory_bytes();
     benchmark::DoNotOptimize(n);
   }
   state.counters["raw_pts"] = static_cast<double>(f.pair.target.size() + f.pair.source.size());
   state.counters["kept_pts"] = static_cast<double>(n);
+  state.counters["bytes_per_pt"] = static_cast<double>(bytes) / static_cast<double>(n);
 }
 
 void BM_Voxelise(benchmark::State& state) {
@@ -210,6 +213,16 @@ void BM_Sweep(benchmark::State& state) {
   }
   errors.report(state);
   state.counters["pts_per_pair"] = points / static_cast<double>(state.iterations() * static_cast<int>(sweep_pairs().size()));
+}
+
+// A BM_Sweep row: the library's defaults (GicpParams, PreprocessParams) but for the fields named.
+struct SweepRow {
+  std::int64_t voxel_mm = 100, k = 20, kernel = 2, scale_mm = 50, corr_mm = 1000, init = 30, anneal_pct = 10,
+               coarse = 4;
+};
+
+void add_sweep_rows(benchmark::internal::Benchmark* b, std::initializer_list<SweepRow> rows) {
+  for (const SweepRow& r : rows) b->Args({r.voxel_mm, r.k, r.kernel, r.scale_mm, r.corr_mm, r.init, r.anneal_pct, r.coarse});
 }
 
 // One sweep pair (arg: its number), defaults: its figures, and the time of normals + align.
@@ -474,44 +487,48 @@ BENCHMARK(BM_Pair)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Sweep)
     ->ArgNames({"voxel_mm", "k", "kernel", "scale_mm", "corr_mm", "init", "anneal_pct", "coarse"})
-    ->Args({100, 20, 2, 50, 1000, 30, 10, 4})  // the defaults
-    ->Args({100, 20, 0, 50, 1000, 30, 10, 4})  // no kernel
-    ->Args({100, 20, 1, 20, 1000, 30, 10, 4})
-    ->Args({100, 20, 1, 50, 1000, 30, 10, 4})
-    ->Args({100, 20, 1, 100, 1000, 30, 10, 4})
-    ->Args({100, 20, 2, 20, 1000, 30, 10, 4})
-    ->Args({100, 20, 2, 30, 1000, 30, 10, 4})
-    ->Args({100, 20, 2, 100, 1000, 30, 10, 4})
-    ->Args({100, 20, 2, 200, 1000, 30, 10, 4})
-    ->Args({100, 10, 2, 50, 1000, 30, 10, 4})  // k
-    ->Args({100, 15, 2, 50, 1000, 30, 10, 4})
-    ->Args({100, 30, 2, 50, 1000, 30, 10, 4})
-    ->Args({50, 20, 2, 50, 1000, 30, 10, 4})  // voxel size
-    ->Args({150, 20, 2, 50, 1000, 30, 10, 4})
-    ->Args({200, 20, 2, 50, 1000, 30, 10, 4})
-    ->Args({250, 20, 2, 50, 1000, 30, 10, 4})
-    ->Args({100, 20, 0, 50, 500, 30, 10, 4})  // correspondence distance
-    ->Args({100, 20, 2, 50, 500, 30, 10, 4})
-    ->Args({100, 20, 2, 50, 2000, 30, 10, 4})
-    ->Args({100, 20, 2, 50, 1000, 50, 10, 4})  // initial error: 0.5 m / 5 deg, 1 m / 10 deg, 1.5 m / 15 deg
-    ->Args({100, 20, 0, 50, 1000, 50, 10, 4})
-    ->Args({100, 20, 2, 20, 1000, 50, 10, 4})
-    ->Args({100, 20, 2, 50, 1000, 100, 10, 4})
-    ->Args({100, 20, 0, 50, 1000, 100, 10, 4})
-    ->Args({100, 20, 2, 20, 1000, 100, 10, 4})
-    ->Args({100, 20, 2, 30, 1000, 100, 10, 4})
-    ->Args({100, 20, 2, 50, 1000, 150, 10, 4})
-    ->Args({100, 20, 0, 50, 1000, 150, 10, 4})
-    ->Args({100, 20, 2, 20, 1000, 150, 10, 4})
-    ->Args({100, 20, 2, 50, 1000, 30, 0, 4})  // no annealing
-    ->Args({100, 20, 2, 50, 1000, 100, 0, 4})
-    ->Args({100, 20, 2, 50, 1000, 150, 0, 4})
-    ->Args({100, 20, 2, 20, 1000, 30, 0, 4})
-    ->Args({100, 20, 2, 20, 1000, 150, 0, 4})
-    ->Args({100, 20, 2, 50, 1000, 30, 10, 1})  // coarse steps' stride
-    ->Args({100, 20, 2, 50, 1000, 150, 10, 1})
-    ->Args({100, 20, 2, 50, 1000, 30, 10, 8})
-    ->Args({100, 20, 2, 50, 1000, 150, 10, 8})
+    ->Apply([](benchmark::internal::Benchmark* b) {
+      add_sweep_rows(b, {
+                            {},                         // the defaults
+                            {.kernel = 0},              // kernel and scale
+                            {.kernel = 1, .scale_mm = 20},
+                            {.kernel = 1},
+                            {.kernel = 1, .scale_mm = 100},
+                            {.scale_mm = 20},
+                            {.scale_mm = 30},
+                            {.scale_mm = 100},
+                            {.scale_mm = 200},
+                            {.k = 10},  // neighbours for the covariances
+                            {.k = 15},
+                            {.k = 30},
+                            {.voxel_mm = 50},  // voxel size
+                            {.voxel_mm = 150},
+                            {.voxel_mm = 200},
+                            {.voxel_mm = 250},
+                            {.kernel = 0, .corr_mm = 500},  // correspondence distance
+                            {.corr_mm = 500},
+                            {.corr_mm = 2000},
+                            {.init = 50},  // initial error: 0.5 m / 5 deg, 1 m / 10 deg, 1.5 m / 15 deg
+                            {.kernel = 0, .init = 50},
+                            {.scale_mm = 20, .init = 50},
+                            {.init = 100},
+                            {.kernel = 0, .init = 100},
+                            {.scale_mm = 20, .init = 100},
+                            {.scale_mm = 30, .init = 100},
+                            {.init = 150},
+                            {.kernel = 0, .init = 150},
+                            {.scale_mm = 20, .init = 150},
+                            {.anneal_pct = 0},  // no annealing
+                            {.init = 100, .anneal_pct = 0},
+                            {.init = 150, .anneal_pct = 0},
+                            {.scale_mm = 20, .anneal_pct = 0},
+                            {.scale_mm = 20, .init = 150, .anneal_pct = 0},
+                            {.coarse = 1},  // coarse steps' stride
+                            {.init = 150, .coarse = 1},
+                            {.coarse = 8},
+                            {.init = 150, .coarse = 8},
+                        });
+    })
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NormalSolver)->ArgName("direct")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);

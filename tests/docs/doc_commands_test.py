@@ -60,6 +60,7 @@ COMMANDS = {
         ("run", "{build}/bench/odometry/odometry_oracle --bundle {bundle} --seconds 2"),
     "build/bench/features/features_bench": ("bench", "{build}/bench/features/features_bench"),
     "build/bench/registration/registration_bench": ("bench", "{build}/bench/registration/registration_bench"),
+    "build/bench/gicp/gicp_bench": ("bench", "{build}/bench/gicp/gicp_bench"),
     "build/bench/clock/clock_bench": ("bench", "{build}/bench/clock/clock_bench"),
     "scripts/odom-accuracy.sh": ("bench", "{source}/scripts/odom-accuracy.sh"),
     "bench/daemon/daemon_replay_bench.py --speeds 1,5,6":

@@ -48,6 +48,11 @@ struct PreparedCloud {
   }
   std::size_t size() const { return points.size(); }
   bool empty() const { return points.empty(); }
+  // Heap bytes held (capacity): points, normals, tree and graph.
+  std::size_t memory_bytes() const {
+    return (points.capacity() + normals.capacity()) * sizeof(Eigen::Vector3f) + tree.memory_bytes() +
+           graph.memory_bytes();
+  }
   Eigen::Matrix3d covariance(std::size_t i) const {
     return plane_covariance(normals[i].cast<double>(), plane_epsilon);
   }
