@@ -9,3 +9,4 @@ add_subdirectory(features)      # armap_features: edge/planar features per ring 
 add_subdirectory(registration)  # armap_registration: local feature map, point-to-line/plane scan-to-map
 add_subdirectory(odometry)      # armap_odometry: de-skew, prior, health: the lidar-inertial odometry
 add_subdirectory(eval)          # armap_eval: ATE/RPE against ground truth (Umeyama)
+add_subdirectory(stable_map)    # armap_stable_map: map fusion (stitch, LOAM eq. 8, stable map eq. 9-10) and its evaluation

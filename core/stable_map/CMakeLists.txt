@@ -1,0 +1,9 @@
+# armap_stable_map: map fusion of posed scans (plain stitching, LOAM eq. 8, the paper's stable map
+# eq. 9-10 with free-space evidence) and its evaluation against the simulator's ground truth.
+armap_library(armap_stable_map
+  SOURCES
+    src/voxel_index.cpp
+    src/map_fusion.cpp
+    src/map_eval.cpp
+  DEPS Eigen3::Eigen
+  PRIVATE_DEPS nlohmann_json::nlohmann_json)

@@ -1,0 +1,103 @@
+// Map fusion (paper IV-D): de-skewed scans already in the map frame, one scan at a time, into one
+// of three maps: plain stitching, LOAM's voxel-grid update (eq. 8) or the paper's stable map
+// (eq. 9-10: count-weighted centroid, only voxels with N > tau), optionally with free-space
+// evidence (a voxel that later rays pass through is not static). README.md has the measured
+// choices behind every default.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "armap/stable_map/voxel_index.hpp"
+
+namespace armap::stable_map {
+
+enum class Policy { kStitch, kLoam, kStable };
+enum class CountUnit { kPoints, kScans };  // N of eq. 10: points (the paper) or distinct scans
+
+struct FusionParams {
+  Policy policy = Policy::kStable;
+  double voxel_m = 0.05;           // eq. 8-10 grid (the paper's 5 cm)
+  double stitch_grid_m = 0.0;      // kStitch: 0 keeps every point, > 0 the first point of each cell
+  CountUnit count_unit = CountUnit::kScans;
+  std::uint32_t tau = 2;           // kStable: a voxel is output when N > tau
+  bool free_space = true;          // kStable: rays through a voxel are evidence against it
+  double free_margin_m = 0.3;      // the last metres of a ray are never evidence (noise, grazing)
+  std::uint32_t free_min_scans = 2;  // voxel dropped after this many scans passed through it since its last hit
+  std::uint32_t ray_every = 1;     // cast one ray per this many points of a scan
+  std::size_t max_voxels = 200'000'000;  // beyond this, points of new voxels are dropped (counted)
+};
+
+// std::invalid_argument naming the field when a parameter is out of range.
+void validate(const FusionParams& params);
+const char* policy_name(Policy policy);
+const char* count_unit_name(CountUnit unit);
+
+struct MapPoint {
+  Eigen::Vector3f p;
+  std::uint32_t points = 0;  // points fused into it
+  std::uint32_t scans = 0;   // distinct scans that hit it
+};
+
+struct FusionStats {
+  std::size_t scans = 0;
+  std::size_t points_in = 0;
+  std::size_t points_rejected = 0;  // non-finite or beyond kMaxAbsCoordinateM
+  std::size_t points_dropped = 0;   // max_voxels reached
+  std::size_t rays_cast = 0;
+  std::size_t ray_steps = 0;
+};
+
+class MapFusion {
+ public:
+  explicit MapFusion(const FusionParams& params);  // std::invalid_argument on bad params
+
+  // One scan, map frame. `origins` holds the ray origin of each point (size points.size()), one
+  // origin for the whole scan (size 1), or nothing (no free-space evidence from this scan). A
+  // non-finite origin casts no ray; a non-finite or huge point is ignored.
+  void add_scan(std::span<const Eigen::Vector3f> points, std::span<const Eigen::Vector3f> origins = {});
+
+  // The map: every point (kStitch), every voxel (kLoam), the voxels that pass (kStable); in the
+  // order the voxels were first seen.
+  std::vector<MapPoint> output() const;
+  // Whether the output holds the voxel (cell for kStitch with a grid) that contains p: the
+  // evaluation's "kept". kStitch without a grid keeps everything.
+  bool keeps(const Eigen::Vector3f& p) const;
+
+  const FusionParams& params() const { return params_; }
+  const FusionStats& stats() const { return stats_; }
+  std::size_t voxels() const { return voxels_.size(); }
+  // Heap bytes held (voxels, index, stitched points).
+  std::size_t bytes() const;
+
+ private:
+  struct Voxel {
+    Eigen::Vector3f c;                 // centroid (eq. 9) or LOAM point (eq. 8)
+    std::uint32_t points = 0;          // N in points
+    std::uint32_t scans = 0;           // N in scans
+    std::uint32_t last_hit_scan = 0;   // 1-based scan number of the last hit
+    std::uint32_t last_free_scan = 0;  // 1-based scan number of the last ray through it
+    std::uint32_t free_since_hit = 0;  // scans whose rays passed through it since its last hit
+  };
+  bool passes(const Voxel& v) const;
+  void add_stitch(std::span<const Eigen::Vector3f> points);
+  void add_voxels(std::span<const Eigen::Vector3f> points);
+  void cast_rays(std::span<const Eigen::Vector3f> points, std::span<const Eigen::Vector3f> origins);
+  void cast_ray(const Eigen::Vector3f& o, const Eigen::Vector3f& p);
+
+  FusionParams params_;
+  float inv_voxel_;
+  FusionStats stats_;
+  std::uint32_t scan_number_ = 0;
+  std::vector<Voxel> voxels_;
+  VoxelIndex index_;
+  std::vector<Eigen::Vector3f> stitched_;                    // kStitch
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> scratch_;  // (voxel, point) of one scan
+};
+
+}  // namespace armap::stable_map

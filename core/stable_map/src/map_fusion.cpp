@@ -1,0 +1,223 @@
+#include "armap/stable_map/map_fusion.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace armap::stable_map {
+namespace {
+
+void require(bool ok, const char* field, const char* expected) {
+  if (!ok) throw std::invalid_argument(std::string("FusionParams.") + field + ": expected " + expected);
+}
+
+}  // namespace
+
+void validate(const FusionParams& p) {
+  require(std::isfinite(p.voxel_m) && p.voxel_m >= 0.005 && p.voxel_m <= 10.0, "voxel_m", "0.005..10 m");
+  require(std::isfinite(p.stitch_grid_m) && (p.stitch_grid_m == 0.0 || (p.stitch_grid_m >= 0.005 && p.stitch_grid_m <= 10.0)),
+          "stitch_grid_m", "0 or 0.005..10 m");
+  require(std::isfinite(p.free_margin_m) && p.free_margin_m >= 0.0 && p.free_margin_m <= 100.0, "free_margin_m",
+          "0..100 m");
+  require(p.free_min_scans >= 1, "free_min_scans", ">= 1");
+  require(p.ray_every >= 1, "ray_every", ">= 1");
+  require(p.max_voxels >= 1 && p.max_voxels < kNoIndex, "max_voxels", "1..2^32-2");
+  require(p.policy == Policy::kStitch || p.policy == Policy::kLoam || p.policy == Policy::kStable, "policy",
+          "stitch, loam or stable");
+  require(p.count_unit == CountUnit::kPoints || p.count_unit == CountUnit::kScans, "count_unit", "points or scans");
+}
+
+const char* policy_name(Policy policy) {
+  switch (policy) {
+    case Policy::kStitch: return "stitch";
+    case Policy::kLoam: return "loam";
+    case Policy::kStable: return "stable";
+  }
+  return "?";
+}
+
+const char* count_unit_name(CountUnit unit) { return unit == CountUnit::kPoints ? "points" : "scans"; }
+
+MapFusion::MapFusion(const FusionParams& params) : params_(params) {
+  validate(params_);
+  const double cell = params_.policy == Policy::kStitch ? params_.stitch_grid_m : params_.voxel_m;
+  inv_voxel_ = cell > 0.0 ? static_cast<float>(1.0 / cell) : 0.0f;
+}
+
+void MapFusion::add_scan(std::span<const Eigen::Vector3f> points, std::span<const Eigen::Vector3f> origins) {
+  if (origins.size() > 1 && origins.size() != points.size()) {
+    throw std::invalid_argument("MapFusion::add_scan: origins must hold 0, 1 or points.size() entries");
+  }
+  ++scan_number_;
+  ++stats_.scans;
+  stats_.points_in += points.size();
+  if (params_.policy == Policy::kStitch) {
+    add_stitch(points);
+    return;
+  }
+  add_voxels(points);
+  if (params_.policy == Policy::kStable && params_.free_space && !origins.empty()) cast_rays(points, origins);
+}
+
+void MapFusion::add_stitch(std::span<const Eigen::Vector3f> points) {
+  for (const Eigen::Vector3f& p : points) {
+    if (!acceptable_point(p)) {
+      ++stats_.points_rejected;
+      continue;
+    }
+    if (inv_voxel_ == 0.0f) {
+      stitched_.push_back(p);
+      continue;
+    }
+    const VoxelKey key = key_of(cell_of(p, inv_voxel_));
+    if (index_.find(key) != kNoIndex) continue;
+    if (stitched_.size() >= params_.max_voxels) {
+      ++stats_.points_dropped;
+      continue;
+    }
+    index_.insert(key, static_cast<std::uint32_t>(stitched_.size()));
+    stitched_.push_back(p);
+  }
+}
+
+void MapFusion::add_voxels(std::span<const Eigen::Vector3f> points) {
+  // Group the scan's points by voxel first: eq. 8 weighs the scan's points in a voxel together.
+  scratch_.clear();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3f& p = points[i];
+    if (!acceptable_point(p)) {
+      ++stats_.points_rejected;
+      continue;
+    }
+    const VoxelKey key = key_of(cell_of(p, inv_voxel_));
+    std::uint32_t v = index_.find(key);
+    if (v == kNoIndex) {
+      if (voxels_.size() >= params_.max_voxels) {
+        ++stats_.points_dropped;
+        continue;
+      }
+      v = static_cast<std::uint32_t>(voxels_.size());
+      voxels_.push_back(Voxel{p, 0, 0, 0, 0, 0});
+      index_.insert(key, v);
+    }
+    scratch_.emplace_back(v, static_cast<std::uint32_t>(i));
+  }
+  std::sort(scratch_.begin(), scratch_.end());  // by voxel, then point index: deterministic sums
+  for (std::size_t b = 0; b < scratch_.size();) {
+    std::size_t e = b;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (; e < scratch_.size() && scratch_[e].first == scratch_[b].first; ++e) sum += points[scratch_[e].second].cast<double>();
+    const auto n = static_cast<double>(e - b);
+    Voxel& v = voxels_[scratch_[b].first];
+    const Eigen::Vector3d c = v.c.cast<double>();
+    if (v.points == 0) {
+      v.c = (sum / n).cast<float>();  // a new voxel: the centroid of its first points (both equations)
+    } else if (params_.policy == Policy::kLoam) {
+      v.c = ((c + sum) / (1.0 + n)).cast<float>();  // eq. 8
+    } else {
+      const auto N = static_cast<double>(v.points);
+      v.c = ((N * c + sum) / (N + n)).cast<float>();  // eq. 9
+    }
+    v.points += static_cast<std::uint32_t>(e - b);  // eq. 10
+    if (v.last_hit_scan != scan_number_) {
+      ++v.scans;
+      v.last_hit_scan = scan_number_;
+      v.free_since_hit = 0;
+    }
+    b = e;
+  }
+}
+
+void MapFusion::cast_rays(std::span<const Eigen::Vector3f> points, std::span<const Eigen::Vector3f> origins) {
+  const bool one_origin = origins.size() == 1;
+  for (std::size_t i = 0; i < points.size(); i += params_.ray_every) {
+    const Eigen::Vector3f& o = one_origin ? origins[0] : origins[i];
+    if (!acceptable_point(points[i]) || !acceptable_point(o)) continue;
+    cast_ray(o, points[i]);
+  }
+}
+
+// Amanatides & Woo's voxel walk from o to the point free_margin_m short of p.
+void MapFusion::cast_ray(const Eigen::Vector3f& o, const Eigen::Vector3f& p) {
+  const Eigen::Vector3f d = p - o;
+  const float len = d.norm();
+  const auto margin = static_cast<float>(params_.free_margin_m);
+  if (!(len > margin)) return;
+  ++stats_.rays_cast;
+  const Eigen::Vector3f dir = d / len;
+  const float t_end = (len - margin) * inv_voxel_;  // in voxel units
+  const Eigen::Vector3f start = o * inv_voxel_;
+  Eigen::Vector3i cell = start.array().floor().cast<int>();
+  const VoxelKey end_key = key_of(cell_of(p, inv_voxel_));
+  Eigen::Vector3i step;
+  Eigen::Vector3f t_max, t_delta;
+  for (int a = 0; a < 3; ++a) {
+    if (dir[a] > 0.0f) {
+      step[a] = 1;
+      t_delta[a] = 1.0f / dir[a];
+      t_max[a] = (static_cast<float>(cell[a]) + 1.0f - start[a]) * t_delta[a];
+    } else if (dir[a] < 0.0f) {
+      step[a] = -1;
+      t_delta[a] = -1.0f / dir[a];
+      t_max[a] = (start[a] - static_cast<float>(cell[a])) * t_delta[a];
+    } else {
+      step[a] = 0;
+      t_delta[a] = t_max[a] = std::numeric_limits<float>::infinity();
+    }
+  }
+  for (float t = 0.0f; t < t_end;) {
+    const VoxelKey key = key_of(cell);
+    ++stats_.ray_steps;
+    if (key == end_key) return;
+    const std::uint32_t vi = index_.find(key);
+    if (vi != kNoIndex) {
+      Voxel& v = voxels_[vi];
+      if (v.last_hit_scan != scan_number_ && v.last_free_scan != scan_number_) {
+        v.last_free_scan = scan_number_;
+        ++v.free_since_hit;
+      }
+    }
+    int a = 0;
+    if (t_max[1] < t_max[a]) a = 1;
+    if (t_max[2] < t_max[a]) a = 2;
+    t = t_max[a];
+    t_max[a] += t_delta[a];
+    cell[a] += step[a];
+  }
+}
+
+bool MapFusion::passes(const Voxel& v) const {
+  if (params_.policy != Policy::kStable) return true;
+  const std::uint32_t n = params_.count_unit == CountUnit::kPoints ? v.points : v.scans;
+  if (n <= params_.tau) return false;
+  return !params_.free_space || v.free_since_hit < params_.free_min_scans;
+}
+
+std::vector<MapPoint> MapFusion::output() const {
+  std::vector<MapPoint> out;
+  if (params_.policy == Policy::kStitch) {
+    out.reserve(stitched_.size());
+    for (const Eigen::Vector3f& p : stitched_) out.push_back({p, 1, 1});
+    return out;
+  }
+  for (const Voxel& v : voxels_) {
+    if (passes(v)) out.push_back({v.c, v.points, v.scans});
+  }
+  return out;
+}
+
+bool MapFusion::keeps(const Eigen::Vector3f& p) const {
+  if (!acceptable_point(p)) return false;
+  if (params_.policy == Policy::kStitch && inv_voxel_ == 0.0f) return true;
+  const std::uint32_t i = index_.find(key_of(cell_of(p, inv_voxel_)));
+  if (i == kNoIndex) return false;
+  return params_.policy == Policy::kStitch || passes(voxels_[i]);
+}
+
+std::size_t MapFusion::bytes() const {
+  return voxels_.capacity() * sizeof(Voxel) + index_.bytes() + stitched_.capacity() * sizeof(Eigen::Vector3f) +
+         scratch_.capacity() * sizeof(scratch_[0]);
+}
+
+}  // namespace armap::stable_map

@@ -1,0 +1,2 @@
+armap_test(test_stable_map_fusion SOURCES map_fusion_test.cpp DEPS armap_stable_map)
+armap_test(test_stable_map_room SOURCES room_test.cpp DEPS armap_stable_map)
