@@ -5,6 +5,7 @@
 // the same stamps (pose error then removed, the odometry's de-skew kept), with every variant, and
 // scores each against BUNDLE/ground_truth (core/stable_map/map_eval.hpp). Rays start at each
 // lidar's mount (ground_truth/extrinsics.yaml) moved with the pose at the point's own time.
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -36,6 +37,7 @@ struct Options {
   std::string bundle, odom, json;
   bool truth_poses = false;
   double d_m = 0.05;
+  float floor_z = 0.0f;  // for the lost-points diagnostic
   std::vector<std::string> only;
 };
 
@@ -55,24 +57,35 @@ std::vector<Variant> variants() {
   add("stitch", [](FusionParams& p) { p.policy = Policy::kStitch; });
   add("stitch-1cm", [](FusionParams& p) { p.policy = Policy::kStitch; p.stitch_grid_m = 0.01; });
   add("loam-5cm", [](FusionParams& p) { p.policy = Policy::kLoam; });
-  for (std::uint32_t tau : {1u, 3u, 10u, 30u}) {
+  for (std::uint32_t tau : {1u, 3u, 10u}) {
     add("stable-pts-t" + std::to_string(tau), [&](FusionParams& p) { p.count_unit = CountUnit::kPoints; p.tau = tau; });
   }
-  for (std::uint32_t tau : {1u, 2u, 4u, 8u}) {
+  for (std::uint32_t tau : {1u, 2u, 4u}) {
     add("stable-scans-t" + std::to_string(tau), [&](FusionParams& p) { p.count_unit = CountUnit::kScans; p.tau = tau; });
   }
-  for (std::uint32_t fmin : {1u, 2u, 4u}) {
-    for (double margin : {0.2, 0.5}) {
-      char name[64];
-      std::snprintf(name, sizeof name, "stable-scans-t2-free%u-m%.1f", fmin, margin);
-      add(name, [&](FusionParams& p) {
-        p.count_unit = CountUnit::kScans;
-        p.tau = 2;
-        p.free_space = true;
-        p.free_min_scans = fmin;
-        p.free_margin_m = margin;
-      });
-    }
+  // Free-space evidence: tau, free_min_scans, free_margin_m, free_radius_m.
+  struct Free {
+    std::uint32_t tau, fmin;
+    double margin, radius;
+    bool inflate;
+    std::uint32_t ray_every;
+  };
+  for (const Free f : {Free{0, 2, 1.0, 0.025, false, 1}, Free{0, 2, 1.0, 0.025, true, 1}, Free{0, 1, 1.0, 0.025, true, 1},
+                       Free{0, 2, 0.5, 0.0, true, 1}, Free{0, 1, 0.5, 0.0, true, 1}, Free{0, 1, 0.5, 0.0, true, 2},
+                       Free{1, 1, 0.5, 0.0, true, 1}}) {
+    char name[80];
+    std::snprintf(name, sizeof name, "free-t%u-f%u-m%.1f-r%.3f%s-e%u", f.tau, f.fmin, f.margin, f.radius,
+                  f.inflate ? "-inf" : "", f.ray_every);
+    add(name, [&](FusionParams& p) {
+      p.count_unit = CountUnit::kScans;
+      p.tau = f.tau;
+      p.free_space = true;
+      p.free_min_scans = f.fmin;
+      p.free_margin_m = f.margin;
+      p.free_radius_m = f.radius;
+      p.free_inflate = f.inflate;
+      p.ray_every = f.ray_every;
+    });
   }
   return v;
 }
@@ -92,6 +105,8 @@ Options parse(int argc, char** argv) {
       o.truth_poses = v == "truth";
     } else if (a == "--d") {
       o.d_m = std::stod(value());
+    } else if (a == "--floor-z") {
+      o.floor_z = std::stof(value());
     } else if (a == "--json") {
       o.json = value();
     } else if (a == "--only") {
@@ -212,6 +227,8 @@ int run(const Options& o) {
   const io::PointCloud gt = io::read_ply(o.bundle + "/ground_truth/map.ply");
   const MapLabeler labeler(gt.points, load_person_tracks(o.bundle + "/ground_truth/dynamic.jsonl"), o.d_m);
   std::vector<MapScore> scores(vs.size());
+  std::vector<std::array<std::size_t, 3>> lost_by_height(vs.size(), {0, 0, 0});  // floor, between, ceiling
+  const float floor_z = o.floor_z;
   std::size_t stitch_ghosts = 0, stitch_static = 0, stitch_noise = 0, stitch_points = 0;
   for (std::size_t k = 0; k < source.size(); ++k) {
     const Scan s = source.load(k);
@@ -223,7 +240,14 @@ int run(const Options& o) {
       stitch_static += swept == Label::kStatic;
       stitch_ghosts += swept == Label::kDynamic;
       stitch_noise += swept == Label::kNoise;
-      for (std::size_t m = 0; m < maps.size(); ++m) tally_stitched(scores[m], l, maps[m].keeps(s.points[i]));
+      for (std::size_t m = 0; m < maps.size(); ++m) {
+        const bool kept = maps[m].keeps(s.points[i]);
+        tally_stitched(scores[m], l, kept);
+        if (l == Label::kStatic && !kept) {
+          const float z = s.points[i].z() - floor_z;
+          lost_by_height[m][z < 0.15f ? 0 : z < 2.5f ? 1 : 2]++;
+        }
+      }
     }
   }
   std::fprintf(stderr, "labelled in %.1f s\n", seconds_since(t_start));
@@ -261,6 +285,8 @@ int run(const Options& o) {
     std::printf("%-28s %10zu %8.3f %8.3f %8.3f %8.3f %8.3f %9zu %8.1f %8.2f\n", vs[m].name.c_str(), sc.output_points,
                 100 * sc.sa(), 100 * sc.da(), 100 * sc.aa(), 100 * sc.ghost_share(), 100 * sc.coverage(), maps[m].voxels(),
                 mb, ms);
+    std::fprintf(stderr, "%-28s static points lost near the floor %zu, between %zu, near the ceiling %zu\n",
+                 vs[m].name.c_str(), lost_by_height[m][0], lost_by_height[m][1], lost_by_height[m][2]);
     j["variants"].push_back({{"name", vs[m].name},
                              {"points", sc.output_points},
                              {"sa", sc.sa()},

@@ -5,6 +5,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include <Eigen/Geometry>
+
 namespace armap::stable_map {
 namespace {
 
@@ -20,6 +22,8 @@ void validate(const FusionParams& p) {
           "stitch_grid_m", "0 or 0.005..10 m");
   require(std::isfinite(p.free_margin_m) && p.free_margin_m >= 0.0 && p.free_margin_m <= 100.0, "free_margin_m",
           "0..100 m");
+  require(std::isfinite(p.free_radius_m) && p.free_radius_m >= 0.0 && p.free_radius_m <= 10.0, "free_radius_m",
+          "0..10 m");
   require(p.free_min_scans >= 1, "free_min_scans", ">= 1");
   require(p.ray_every >= 1, "ray_every", ">= 1");
   require(p.max_voxels >= 1 && p.max_voxels < kNoIndex, "max_voxels", "1..2^32-2");
@@ -98,7 +102,7 @@ void MapFusion::add_voxels(std::span<const Eigen::Vector3f> points) {
         continue;
       }
       v = static_cast<std::uint32_t>(voxels_.size());
-      voxels_.push_back(Voxel{p, 0, 0, 0, 0, 0});
+      voxels_.push_back(Voxel{p, 0, 0, 0, 0, 0, 0});
       index_.insert(key, v);
     }
     scratch_.emplace_back(v, static_cast<std::uint32_t>(i));
@@ -127,6 +131,28 @@ void MapFusion::add_voxels(std::span<const Eigen::Vector3f> points) {
     }
     b = e;
   }
+  if (params_.policy == Policy::kStable && params_.free_space && params_.free_inflate) {
+    std::uint32_t last = kNoIndex;
+    for (const auto& [v, i] : scratch_) {
+      if (v == last) continue;
+      last = v;
+      mark_neighbours(v, cell_of(points[i], inv_voxel_));
+    }
+  }
+}
+
+// DUFOMap's inflation of the hits: a ray that passes next to what this scan hit is grazing a surface
+// (a wall far down a corridor, the silhouette of a box), not seeing through it.
+void MapFusion::mark_neighbours(std::uint32_t voxel, const Eigen::Vector3i& cell) {
+  voxels_[voxel].last_near_scan = scan_number_;
+  for (int dx = -1; dx <= 1; ++dx) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dz = -1; dz <= 1; ++dz) {
+        const std::uint32_t n = index_.find(pack_key(cell.x() + dx, cell.y() + dy, cell.z() + dz));
+        if (n != kNoIndex) voxels_[n].last_near_scan = scan_number_;
+      }
+    }
+  }
 }
 
 void MapFusion::cast_rays(std::span<const Eigen::Vector3f> points, std::span<const Eigen::Vector3f> origins) {
@@ -146,6 +172,7 @@ void MapFusion::cast_ray(const Eigen::Vector3f& o, const Eigen::Vector3f& p) {
   if (!(len > margin)) return;
   ++stats_.rays_cast;
   const Eigen::Vector3f dir = d / len;
+  const auto radius2 = static_cast<float>(params_.free_radius_m * params_.free_radius_m);
   const float t_end = (len - margin) * inv_voxel_;  // in voxel units
   const Eigen::Vector3f start = o * inv_voxel_;
   Eigen::Vector3i cell = start.array().floor().cast<int>();
@@ -173,7 +200,9 @@ void MapFusion::cast_ray(const Eigen::Vector3f& o, const Eigen::Vector3f& p) {
     const std::uint32_t vi = index_.find(key);
     if (vi != kNoIndex) {
       Voxel& v = voxels_[vi];
-      if (v.last_hit_scan != scan_number_ && v.last_free_scan != scan_number_) {
+      if (v.last_hit_scan != scan_number_ && v.last_free_scan != scan_number_ &&
+          (!params_.free_inflate || v.last_near_scan != scan_number_) &&
+          (radius2 == 0.0f || Eigen::Vector3f(v.c - o).cross(dir).squaredNorm() <= radius2)) {
         v.last_free_scan = scan_number_;
         ++v.free_since_hit;
       }

@@ -32,7 +32,11 @@ struct Person {
 
 D walker(double t) { return {1.0 + 1.3 * t, 4.5, 0.0}; }                              // walks past
 D stander(double t) { return {t < 3.0 ? 8.5 : 8.5 - 1.0 * (t - 3.0), 1.0, 0.0}; }  // stands 3 s, leaves
-D sensor(double t) { return {2.0 + 1.0 * t, 2.0, kSensorZ}; }
+// The operator's gait as the simulator's (docs/simulator.md): 2 cm bob, ~1 deg of pitch and roll at
+// the step frequency, so the rings sweep over the surfaces from scan to scan.
+D sensor(double t) { return {2.0 + 1.0 * t, 2.0, kSensorZ + 0.02 * std::sin(2 * std::numbers::pi * 1.8 * t)}; }
+double pitch(double t) { return 0.012 * std::sin(2 * std::numbers::pi * 1.8 * t + 0.5); }
+double roll(double t) { return 0.017 * std::sin(2 * std::numbers::pi * 0.9 * t); }
 
 // Distance along o + s d to the inside of the room's box.
 double room_hit(const D& o, const D& d) {
@@ -84,7 +88,8 @@ Scene make_scene() {
       const D o = sensor(t);
       const double yaw = 2 * std::numbers::pi * az / 900.0;
       for (int ring = 0; ring < 16; ++ring) {
-        const double el = (-15.0 + 2.0 * ring) * std::numbers::pi / 180.0;
+        const double el = (-15.0 + 2.0 * ring) * std::numbers::pi / 180.0 + pitch(t) * std::cos(yaw) +
+                          roll(t) * std::sin(yaw);
         const D d(std::cos(el) * std::cos(yaw), std::cos(el) * std::sin(yaw), std::sin(el));
         double s = room_hit(o, d);
         for (const Person& p : people) {

@@ -29,6 +29,8 @@ struct FusionParams {
   bool free_space = true;          // kStable: rays through a voxel are evidence against it
   double free_margin_m = 0.3;      // the last metres of a ray are never evidence (noise, grazing)
   std::uint32_t free_min_scans = 2;  // voxel dropped after this many scans passed through it since its last hit
+  double free_radius_m = 0.025;    // a ray is evidence only when it passes this close to the voxel's centroid (0: anywhere in the voxel)
+  bool free_inflate = true;        // no evidence against a voxel next to (26-neighbourhood) one the same scan hit
   std::uint32_t ray_every = 1;     // cast one ray per this many points of a scan
   std::size_t max_voxels = 200'000'000;  // beyond this, points of new voxels are dropped (counted)
 };
@@ -82,6 +84,7 @@ class MapFusion {
     std::uint32_t scans = 0;           // N in scans
     std::uint32_t last_hit_scan = 0;   // 1-based scan number of the last hit
     std::uint32_t last_free_scan = 0;  // 1-based scan number of the last ray through it
+    std::uint32_t last_near_scan = 0;  // 1-based scan number of the last hit in its 26-neighbourhood
     std::uint32_t free_since_hit = 0;  // scans whose rays passed through it since its last hit
   };
   bool passes(const Voxel& v) const;
@@ -89,6 +92,7 @@ class MapFusion {
   void add_voxels(std::span<const Eigen::Vector3f> points);
   void cast_rays(std::span<const Eigen::Vector3f> points, std::span<const Eigen::Vector3f> origins);
   void cast_ray(const Eigen::Vector3f& o, const Eigen::Vector3f& p);
+  void mark_neighbours(std::uint32_t voxel, const Eigen::Vector3i& cell);
 
   FusionParams params_;
   float inv_voxel_;
