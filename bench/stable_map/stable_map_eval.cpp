@@ -72,7 +72,7 @@ std::vector<Variant> variants() {
   };
   for (const Free f : {Free{0, 2, 1.0, 0.025, false, 1}, Free{0, 2, 1.0, 0.025, true, 1}, Free{0, 1, 1.0, 0.025, true, 1},
                        Free{0, 2, 0.5, 0.0, true, 1}, Free{0, 1, 0.5, 0.0, true, 1}, Free{0, 1, 0.5, 0.0, true, 2},
-                       Free{1, 1, 0.5, 0.0, true, 1}}) {
+                       Free{1, 1, 0.5, 0.0, true, 1}, Free{2, 2, 1.0, 0.025, true, 1}}) {
     char name[80];
     std::snprintf(name, sizeof name, "free-t%u-f%u-m%.1f-r%.3f%s-e%u", f.tau, f.fmin, f.margin, f.radius,
                   f.inflate ? "-inf" : "", f.ray_every);
