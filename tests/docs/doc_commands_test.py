@@ -62,6 +62,16 @@ COMMANDS = {
     "build/bench/registration/registration_bench": ("bench", "{build}/bench/registration/registration_bench"),
     "build/bench/gicp/gicp_bench": ("bench", "{build}/bench/gicp/gicp_bench"),
     "build/bench/clock/clock_bench": ("bench", "{build}/bench/clock/clock_bench"),
+    # core/stable_map/README.md, README.md: the map-fusion evaluation
+    "build/bench/stable_map/stable_map_eval BUNDLE ODOM_DIR --poses truth":
+        ("run", "{build}/bench/stable_map/stable_map_eval {bundle} {odom} --poses truth"),
+    "build/bench/stable_map/stable_map_eval BUNDLE ODOM_DIR --poses truth|odometry [--only A,B] [--json F]":
+        ("run", "{build}/bench/stable_map/stable_map_eval {bundle} {odom} --poses odometry --json {work}/fusion.json"),
+    "scripts/stable-map-eval.sh": ("bench", "{source}/scripts/stable-map-eval.sh"),
+    "scripts/stable-map-eval.sh --scenes \"office campus corridor_ring\" --seeds \"1 2\" --duration 60":
+        ("bench", "{source}/scripts/stable-map-eval.sh"),
+    "cmake --build build -j2 --target armap-sim armap-odom stable_map_eval":
+        ("ctest", "test_stable_map_fusion"),
     "scripts/odom-accuracy.sh": ("bench", "{source}/scripts/odom-accuracy.sh"),
     "bench/daemon/daemon_replay_bench.py --speeds 1,5,6":
         ("bench", "{source}/bench/daemon/daemon_replay_bench.py"),
