@@ -177,7 +177,9 @@ TEST(StableMapRoom, TheSceneHasPeopleInIt) {
 // The room's floor far from the walk is seen by one scan per voxel (16 rings, 6 s): tau = 2 scans
 // drops those, ~5 % of the static points, with or without free space (measured: SA 0.9458 both).
 TEST(StableMapRoom, FreeSpaceEvidenceRemovesBothPeopleAndKeepsTheWalls) {
-  const MapScore s = score(FusionParams{});  // measured: SA 0.9458, DA 0.9467, ghost 0.0044, coverage 0.6805
+  FusionParams p;
+  p.free_space = true;
+  const MapScore s = score(p);  // measured: SA 0.9458, DA 0.9467, ghost 0.0044, coverage 0.6805
   EXPECT_LT(s.ghost_share(), 0.005);
   EXPECT_GE(s.da(), 0.93);
   EXPECT_GE(s.sa(), 0.94);
@@ -196,7 +198,9 @@ TEST(StableMapRoom, TheCountThresholdAloneKeepsThePersonWhoStoodStill) {
 TEST(StableMapRoom, TheSameScansGiveTheSameMap) {
   const Scene& sc = scene();
   auto run = [&] {
-    MapFusion map(FusionParams{});
+    FusionParams p;
+    p.free_space = true;
+    MapFusion map(p);
     for (int k = 0; k < kScans; ++k) map.add_scan(sc.scans[k], sc.origins[k]);
     return map.output();
   };
