@@ -90,7 +90,6 @@ class HostTstModel {
   std::int64_t bucket_index_ = -1;
   Minimum bucket_min_;
   double bucket_key_ = 0;  // bucket_min_'s y against the line
-  bool bucket_detrended_ = false;
   bool bucket_open_ = false;
   // Outliers in a row (kept, to restart from them if they are a step).
   std::array<Minimum, 8> pending_{};
