@@ -4,12 +4,13 @@
 
 namespace armap::submap {
 
-SubmapBuilder::SubmapBuilder(const SubmapParams& params) : params_(params) {
+SubmapBuilder::SubmapBuilder(const SubmapParams& params)
+    : params_(params), grid_params_{params.voxel_m, 2'000'000} {
   if (!(params_.max_length_m > 0) || !(params_.max_turn_rad > 0) || !(params_.max_duration_s > 0) ||
       params_.max_scans == 0) {
     throw std::invalid_argument("SubmapParams: max_length_m, max_turn_rad, max_duration_s and max_scans must be > 0");
   }
-  odometry::DecimatedMap{odometry::DecimatedMapParams{params_.voxel_m, 2'000'000}};  // validates voxel_m
+  odometry::DecimatedMap{grid_params_};  // throws for a voxel outside its range
 }
 
 bool SubmapBuilder::full(TstUs stamp_tst_us, const Pose3d& T_map_base) const {
@@ -29,7 +30,7 @@ std::optional<Submap> SubmapBuilder::add_scan(std::size_t scan_index, TstUs stam
   have_last_ = true;
   std::optional<Submap> closed;
   if (full(stamp_tst_us, T_map_base)) closed = close();
-  if (scans_.empty()) grid_ = std::make_unique<odometry::DecimatedMap>(odometry::DecimatedMapParams{params_.voxel_m, 2'000'000});
+  if (scans_.empty()) grid_ = std::make_unique<odometry::DecimatedMap>(grid_params_);
   scans_.push_back(scan_index);
   stamps_.push_back(stamp_tst_us);
   T_map_scan_.push_back(T_map_base);

@@ -41,6 +41,7 @@ class SubmapBuilder {
   Submap close();
 
   SubmapParams params_;
+  odometry::DecimatedMapParams grid_params_;  // one grid per submap, at params_.voxel_m
   std::size_t next_index_ = 0;
   double walked_m_ = 0;
   bool have_last_ = false;
