@@ -17,6 +17,7 @@ CloudField cloud_field_for(std::string_view name, bool is_float) {
   if (name == "nz" || name == "normal_z") return CloudField::kNz;
   if (name == "intensity") return CloudField::kIntensity;
   if (name == "ring" || name == "channel") return CloudField::kRing;
+  if (name == "observations") return CloudField::kObservations;
   if (is_float && (name == "t" || name == "time" || name == "timestamp")) return CloudField::kTime;
   return CloudField::kIgnore;
 }
@@ -51,6 +52,7 @@ void CloudBuilder::reserve(std::size_t n) {
   if (normals_) cloud_.normals.reserve(n);
   if (present_[idx(CloudField::kIntensity)]) cloud_.intensity.reserve(n);
   if (present_[idx(CloudField::kRing)]) cloud_.ring.reserve(n);
+  if (present_[idx(CloudField::kObservations)]) cloud_.observations.reserve(n);
   if (present_[idx(CloudField::kTime)]) cloud_.time_s.reserve(n);
 }
 
@@ -60,6 +62,11 @@ std::string CloudBuilder::commit() {
     const double r = v[idx(CloudField::kRing)];
     if (!(r >= 0.0 && r <= 65535.0) || r != std::floor(r)) return "ring value not an integer in 0..65535";
     cloud_.ring.push_back(static_cast<std::uint16_t>(r));
+  }
+  if (present_[idx(CloudField::kObservations)]) {
+    const double n = v[idx(CloudField::kObservations)];
+    if (!(n >= 0.0 && n <= 4294967295.0) || n != std::floor(n)) return "observations value not an integer in 0..2^32-1";
+    cloud_.observations.push_back(static_cast<std::uint32_t>(n));
   }
   cloud_.points.emplace_back(static_cast<float>(v[idx(CloudField::kX)]), static_cast<float>(v[idx(CloudField::kY)]),
                              static_cast<float>(v[idx(CloudField::kZ)]));

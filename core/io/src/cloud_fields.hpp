@@ -2,7 +2,7 @@
 // accumulation shared by both readers.
 //
 // Names: x y z; nx ny nz or normal_x normal_y normal_z; intensity; ring or channel (nebula's name
-// for the laser index); t, time or timestamp as seconds, but only when stored as float/double:
+// for the laser index); observations (a fused map's scan count); t, time or timestamp as seconds, but only when stored as float/double:
 // integer time fields have no agreed unit (Ouster's uint32 "t" is ns, nebula's uint32
 // "time_stamp" is ns in one version and epoch seconds in another), so they are ignored like any
 // unknown field rather than guessed.
@@ -18,7 +18,7 @@
 
 namespace armap::io::detail {
 
-enum class CloudField : std::uint8_t { kIgnore, kX, kY, kZ, kNx, kNy, kNz, kIntensity, kRing, kTime, kCount };
+enum class CloudField : std::uint8_t { kIgnore, kX, kY, kZ, kNx, kNy, kNz, kIntensity, kRing, kTime, kObservations, kCount };
 
 CloudField cloud_field_for(std::string_view name, bool is_float);
 

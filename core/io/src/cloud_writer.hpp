@@ -44,6 +44,9 @@ class CloudOutput {
   // Appends every point in column order, as one text line of shortest round-trip numbers or as one
   // packed binary record, and closes the file.
   void write_points_and_close(bool ascii, bool big_endian);
+  // PCL's binary_compressed: the points field by field (every x, then every y, ...), LZF-packed
+  // after two little-endian u32 words, packed and unpacked size.
+  void write_compressed_points_and_close();
 
  private:
   void ascii_row(std::size_t i);
@@ -51,6 +54,7 @@ class CloudOutput {
   void f32(float v, bool big) { scalar<4>(big ? store_be_f32 : store_le_f32, v); }
   void f64(double v, bool big) { scalar<8>(big ? store_be_f64 : store_le_f64, v); }
   void u16(std::uint16_t v, bool big) { scalar<2>(big ? store_be16 : store_le16, v); }
+  void u32(std::uint32_t v, bool big) { scalar<4>(big ? store_be32 : store_le32, v); }
   template <std::size_t N, typename T>
   void scalar(void (*store)(std::uint8_t*, T), T v) {
     std::uint8_t b[N];
@@ -61,7 +65,7 @@ class CloudOutput {
 
   static constexpr std::size_t kFlushAt = std::size_t{1} << 20;
   const PointCloud& cloud_;
-  bool normals_, intensity_, ring_, time_;  // columns_, ascii_row and binary_row follow these
+  bool normals_, intensity_, ring_, observations_, time_;  // columns_, ascii_row and binary_row follow these
   std::vector<CloudColumn> columns_;
   FileHandle file_;
   std::string buf_;

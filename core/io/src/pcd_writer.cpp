@@ -24,9 +24,15 @@ void write_pcd(const std::string& path, const PointCloud& c, PcdFormat format) {
   h += "VERSION 0.7\n";
   h += "FIELDS " + fields + "\nSIZE " + sizes + "\nTYPE " + types + "\nCOUNT " + counts + "\n";
   h += "WIDTH " + n + "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " + n + "\n";
-  h += format == PcdFormat::kAscii ? "DATA ascii\n" : "DATA binary\n";
-  // PCD binary data is the packed little-endian record per point, fields in FIELDS order.
-  out.write_points_and_close(format == PcdFormat::kAscii, false);
+  h += format == PcdFormat::kAscii ? "DATA ascii\n"
+       : format == PcdFormat::kBinaryCompressed ? "DATA binary_compressed\n"
+                                                : "DATA binary\n";
+  if (format == PcdFormat::kBinaryCompressed) {
+    out.write_compressed_points_and_close();
+  } else {
+    // PCD binary data is the packed little-endian record per point, fields in FIELDS order.
+    out.write_points_and_close(format == PcdFormat::kAscii, false);
+  }
 }
 
 }  // namespace armap::io

@@ -17,6 +17,7 @@ std::string point_cloud_problem(const PointCloud& c) {
   check(why, c.normals.size(), c.points.size(), "normals");
   check(why, c.intensity.size(), c.points.size(), "intensity values");
   check(why, c.ring.size(), c.points.size(), "ring values");
+  check(why, c.observations.size(), c.points.size(), "observation counts");
   check(why, c.time_s.size(), c.points.size(), "time values");
   if (!why.empty()) return why;
   for (std::size_t i = 0; i < c.time_s.size(); ++i) {

@@ -51,7 +51,8 @@ std::string io_error_of(Read read, const std::string& path) {
   return "";
 }
 
-// n random points (seeded by n), with normals, intensity, ring, time and stamp when all_fields.
+// n random points (seeded by n), with normals, intensity, ring, observations, time and stamp when
+// all_fields.
 // Times are float32 seconds from the stamp (what the files store) with sub-microsecond parts and
 // point 1 holds float extremes (denormal, -0, near FLT_MAX), so a lossy text or binary path shows.
 inline PointCloud sample_cloud(std::size_t n, bool all_fields) {
@@ -64,6 +65,7 @@ inline PointCloud sample_cloud(std::size_t n, bool all_fields) {
       c.normals.push_back(Eigen::Vector3f(u(rng), u(rng), u(rng)).normalized());
       c.intensity.push_back(std::abs(u(rng)));
       c.ring.push_back(static_cast<std::uint16_t>(i % 16));
+      c.observations.push_back(i == 0 ? 0xFFFFFFFFu : static_cast<std::uint32_t>(rng() % 5000));
       c.time_s.push_back(static_cast<double>(static_cast<float>(static_cast<double>(i) * 1.234567e-6 - 1e-3)));
     }
   }
@@ -79,6 +81,7 @@ inline void expect_equal(const PointCloud& a, const PointCloud& b) {
   EXPECT_EQ(a.normals, b.normals);
   EXPECT_EQ(a.intensity, b.intensity);
   EXPECT_EQ(a.ring, b.ring);
+  EXPECT_EQ(a.observations, b.observations);
   EXPECT_EQ(a.time_s, b.time_s);
   EXPECT_EQ(a.stamp_tst_us, b.stamp_tst_us);
 }

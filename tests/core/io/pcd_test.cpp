@@ -27,9 +27,9 @@ std::string xyz_header(const std::string& data, std::uint64_t points) {
          "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " + std::to_string(points) + "\nDATA " + data + "\n";
 }
 
-TEST(Pcd, RoundTripBinaryAndAscii) {
+TEST(Pcd, RoundTripBinaryAsciiAndCompressed) {
   test::TempDir dir;
-  for (auto format : {PcdFormat::kBinary, PcdFormat::kAscii}) {
+  for (auto format : {PcdFormat::kBinary, PcdFormat::kAscii, PcdFormat::kBinaryCompressed}) {
     for (bool all : {false, true}) {
       const PointCloud in = sample_cloud(2000, all);
       const std::string path = dir.path("c.pcd");
@@ -329,6 +329,40 @@ TEST(PcdPcl, ReadsTheBinaryCompressedFilesPclWrites) {
     EXPECT_EQ(point_cloud_problem(v), "");
     EXPECT_EQ(v.time_s.size(), all ? v.size() : 0U);
   }
+}
+
+// Our binary_compressed as PCL reads it: converted by PCL to ascii (mode 0) and read back equal;
+// and smaller than binary for a map-like cloud (repeated normals and counts).
+TEST(PcdPcl, PclReadsOurBinaryCompressed) {
+  if (!test::have_program("pcl_convert_pcd_ascii_binary")) {
+    GTEST_SKIP() << "pcl_convert_pcd_ascii_binary not installed (Debian package pcl-tools)";
+  }
+  test::TempDir dir;
+  PointCloud in = sample_cloud(3000, true);
+  in.points[1] = in.points[2];
+  const std::string ours = dir.path("ours.pcd"), ascii = dir.path("ascii.pcd");
+  write_pcd(ours, in, PcdFormat::kBinaryCompressed);
+  ASSERT_NE(test::read_text(ours).find("DATA binary_compressed\n"), std::string::npos);
+  std::string out;
+  ASSERT_EQ(test::run_command("pcl_convert_pcd_ascii_binary " + ours + " " + ascii + " 0 2>&1", out), 0) << out;
+  PointCloud got = read_pcd(ascii);
+  got.stamp_tst_us = in.stamp_tst_us;
+  ASSERT_EQ(got.size(), in.size());
+  for (std::size_t i = 0; i < in.size(); ++i) EXPECT_NEAR((got.points[i] - in.points[i]).norm(), 0.f, 1e-3f) << i;
+  EXPECT_EQ(got.observations, in.observations);
+  EXPECT_EQ(got.ring, in.ring);
+
+  PointCloud map;
+  for (int i = 0; i < 20000; ++i) {
+    map.points.emplace_back(0.05f * static_cast<float>(i % 200), 0.05f * static_cast<float>(i / 200), 0.0f);
+    map.normals.emplace_back(0.0f, 0.0f, 1.0f);
+    map.observations.push_back(3);
+  }
+  const std::string binary = dir.path("map.pcd"), packed = dir.path("map_c.pcd");
+  write_pcd(binary, map);
+  write_pcd(packed, map, PcdFormat::kBinaryCompressed);
+  EXPECT_LT(std::filesystem::file_size(packed) * 2, std::filesystem::file_size(binary));
+  expect_equal(read_pcd(packed), map);
 }
 
 void check_real_pcd(const std::string& path, std::size_t points, const Eigen::Vector3f& first, float first_intensity,

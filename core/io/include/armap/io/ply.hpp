@@ -10,8 +10,8 @@ namespace armap::io {
 enum class PlyFormat { kBinaryLittleEndian, kBinaryBigEndian, kAscii };
 
 // Vertex properties, in this order: float x y z, [float nx ny nz], [float intensity],
-// [ushort ring], [double t]. Only the cloud's present fields are written. IoError for an
-// inconsistent cloud (see point_cloud_problem) or a write failure.
+// [ushort ring], [uint observations], [float t]. Only the cloud's present fields are written.
+// IoError for an inconsistent cloud (see point_cloud_problem) or a write failure.
 void write_ply(const std::string& path, const PointCloud& cloud, PlyFormat format = PlyFormat::kBinaryLittleEndian);
 
 // Reads the vertex element of an ascii, binary_little_endian or binary_big_endian file: any

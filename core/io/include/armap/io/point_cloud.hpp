@@ -24,6 +24,9 @@ struct PointCloud {
   std::vector<Eigen::Vector3f> normals;  // unit vectors
   std::vector<float> intensity;          // sensor units, as stored
   std::vector<std::uint16_t> ring;       // laser index
+  // How many scans saw the point (a fused map's voxel: the N of paper eq. 10); uint32
+  // "observations" in PLY and PCD, a scalar field CloudCompare shows and filters on.
+  std::vector<std::uint32_t> observations;
   // s from stamp_tst_us when the file has one; otherwise as the producer stored it (absolute TST
   // seconds in armap's files before the stamp, relative in others'; double, so neither loses bits).
   std::vector<double> time_s;
