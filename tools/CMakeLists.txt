@@ -1,6 +1,7 @@
 # tools/: thin front ends (arguments, progress, output) over the libraries; common/ is what they
 # share (the command-line policy).
 add_subdirectory(common)
+add_subdirectory(bundle_odometry)
 armap_tool(armap-sim SOURCES armap-sim/main.cpp DEPS armap_sim_scan)
 armap_tool(armap-bundle SOURCES armap-bundle/main.cpp DEPS armap_bundle)
 armap_tool(armap-mti3-emulator SOURCES armap-mti3-emulator/main.cpp DEPS armap_xsens_emulator)

@@ -1,2 +1,2 @@
-armap_tool(armap-odom SOURCES main.cpp stage_timer.cpp
-  DEPS armap_odometry armap_drivers_bundle_input nlohmann_json::nlohmann_json)
+armap_tool(armap-odom SOURCES main.cpp
+  DEPS armap_bundle_odometry armap_odometry nlohmann_json::nlohmann_json)

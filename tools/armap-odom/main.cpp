@@ -11,13 +11,11 @@
 #include <string>
 
 #include "armap/config/shipped_files.hpp"
-#include "armap/bundle_input/sensor_input.hpp"
-#include "armap/odometry/odometry_front_end.hpp"
 #include "armap/odometry/odometry_output.hpp"
+#include "armap/tools/bundle_odometry.hpp"
 #include "armap/tools/number_options.hpp"
 #include "armap/tools/progress.hpp"
 #include "armap/tools/tool_cli.hpp"
-#include "stage_timer.hpp"
 
 namespace {
 
@@ -87,51 +85,24 @@ void declare_options(CLI::App& app, Options& o) {
 ExitCode run(Options o) {
   if (o.msop_port != 0) o.input.msop_port = o.msop_port;
   if (o.difop_port != 0) o.input.difop_port = o.difop_port;
-  armap::bundle_input::SensorInput reader(o.bundle, o.input);
-  if (reader.is_pcap()) {
-    // One lidar, no IMU: the odometry runs on that lidar's rotations alone.
-    o.params.use_imu = false;
-    o.params.lidar_mask = 1u << reader.pcap_lidar_index();
-  }
-  odo::OdometryFrontEnd front(reader.rig(), o.params);
+  tools::BundleOdometry odometry({o.bundle, o.input, o.params});
+  const armap::bundle_input::SensorInput& reader = odometry.input();
+  odo::OdometryFrontEnd& front = odometry.front_end();
   odo::OdometryOutputWriter writer(o.out_dir, o.output);
-  armap::tools::StageTimer timer;
-  front.odometry().set_observer(&timer);
   const odo::OdometryTally& tally = writer.tally();
-  odo::OdometryResult result;
   const auto started = std::chrono::steady_clock::now();
   tools::ProgressReporter progress("armap-odom", o.quiet);
-
-  auto drain = [&] {
-    for (;;) {
-      timer.begin_sweep();
-      if (!front.poll(result)) break;
-      timer.end_sweep();
-      writer.write(result);
-    }
-  };
-
-  armap::bundle_input::SensorEvent event;
-  while (reader.next(event)) {
-    using Kind = armap::bundle_input::SensorEvent::Kind;
-    if (event.kind == Kind::kScan) {
-      front.add_scan(std::move(event.scan));
-    } else if (event.kind == Kind::kImu) {
-      front.add_imu(event.imu);
-    }
-    const std::uint64_t sweeps_before = tally.sweeps();
-    drain();
-    if (tally.sweeps() != sweeps_before) {
-      char health[96];
-      std::snprintf(health, sizeof health, "%" PRIu64 " tracking, %" PRIu64 " degraded, %" PRIu64 " lost",
-                    tally.health(odo::Health::kTracking), tally.health(odo::Health::kDegraded),
-                    tally.health(odo::Health::kLost));
-      progress.update(reader.progress(), "odometry", static_cast<double>(tally.sweeps()), "sweeps", health);
-    }
-  }
-  front.finish();
-  drain();
+  odometry.run([&](odo::OdometryResult& result) { writer.write(result); },
+               [&](double fraction) {
+                 char health[96];
+                 std::snprintf(health, sizeof health, "%" PRIu64 " tracking, %" PRIu64 " degraded, %" PRIu64 " lost",
+                               tally.health(odo::Health::kTracking), tally.health(odo::Health::kDegraded),
+                               tally.health(odo::Health::kLost));
+                 progress.update(fraction, "odometry", static_cast<double>(tally.sweeps()), "sweeps", health);
+               });
   progress.finish();
+  const armap::tools::StageTimer& timer = odometry.timer();
+  o.params = odometry.params();
 
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   const auto& ms = timer.sweep_ms();

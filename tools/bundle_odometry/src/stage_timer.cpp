@@ -1,4 +1,4 @@
-#include "stage_timer.hpp"
+#include "armap/tools/stage_timer.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
-// Wall-clock time per odometry stage and per sweep, for armap-odom's summary (the odometry itself
-// never reads a clock: it tells a StageObserver when a stage ends).
+// Wall-clock time per odometry stage and per sweep, for the summaries of armap-odom and armap-map
+// (the odometry itself never reads a clock: it tells a StageObserver when a stage ends).
 #pragma once
 
 #include <array>
