@@ -8,6 +8,6 @@ armap_tool(armap-mti3-emulator SOURCES armap-mti3-emulator/main.cpp DEPS armap_x
 armap_tool(armap-decode SOURCES armap-decode/main.cpp DEPS armap_drivers_bundle_input armap_io)
 # Tools with several sources have a folder and a CMakeLists.txt of their own. Their build folders
 # are named NAME.build so that every executable can land in <build>/tools/ beside the others.
-foreach(_armap_tool armap-eval armap-odom armap-features armap-pad armap-replay)
+foreach(_armap_tool armap-eval armap-odom armap-map armap-features armap-pad armap-replay)
   add_subdirectory(${_armap_tool} ${CMAKE_CURRENT_BINARY_DIR}/${_armap_tool}.build)
 endforeach()

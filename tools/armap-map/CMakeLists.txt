@@ -1,0 +1,2 @@
+armap_tool(armap-map SOURCES main.cpp mapping_run.cpp map_summary.cpp stage_clock.cpp
+  DEPS armap_bundle_odometry armap_mapping armap_submap armap_stable_map armap_io nlohmann_json::nlohmann_json)

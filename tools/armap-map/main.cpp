@@ -1,0 +1,71 @@
+// armap-map: the offline AR mapping of a capture bundle (docs/mapping.md).
+//   armap-map BUNDLE [--rig FILE] -o DIR [options]
+// Odometry at full quality, submaps, the stable voxel map; writes DIR/map.ply, map.pcd,
+// trajectory.tum and summary.json, shows progress per stage and ends with a summary table.
+#include <cstdio>
+#include <string>
+
+#include "armap/tools/number_options.hpp"
+#include "armap/tools/progress.hpp"
+#include "armap/tools/tool_cli.hpp"
+#include "map_summary.hpp"
+#include "mapping_run.hpp"
+
+namespace {
+
+namespace tools = armap::tools;
+using tools::ExitCode;
+
+struct Options {
+  tools::MappingOptions mapping;
+  bool quiet = false;
+};
+
+void declare_options(CLI::App& app, Options& o) {
+  tools::MappingOptions& m = o.mapping;
+  app.add_option("BUNDLE", m.bundle, "a capture bundle folder (simulated, or recorded by armapd)")->required();
+  app.add_option("--rig", m.sensors.rig_path, "rig file instead of the bundle manifest's");
+  app.add_option("-o,--out", m.out_dir, "output folder (created): map.ply, map.pcd, trajectory.tum, summary.json")
+      ->required();
+  tools::add_real_option(app, "--map-voxel", m.fusion.voxel_m, "stable map voxel, m (paper IV-D: 5 cm)",
+                         {0.01, 1.0, false, false, "a voxel between 1 cm and 1 m"});
+  tools::add_uint_option(app, "--tau", m.fusion.tau, "a voxel is kept when more than tau scans saw it (eq. 10)",
+                         {0, 1000, "0 keeps every voxel a scan hit"});
+  app.add_flag("!--no-free-space", m.fusion.free_space,
+               "no free-space evidence (rays through a voxel do not remove it): moving people stay");
+  app.add_flag("--keep-spool", m.keep_spool, "keep DIR/sweeps.spool, the de-skewed sweeps");
+  app.add_flag("--allow-nominal-angles", m.sensors.allow_nominal_angles,
+               "decode before the first DIFOP with the rig's nominal angles (warned)");
+  app.add_flag("--quiet", o.quiet, "no progress on stderr");
+}
+
+ExitCode run(Options& o) {
+  tools::ProgressReporter progress("armap-map", o.quiet);
+  tools::MappingRun mapping(o.mapping, progress);
+  try {
+    mapping.run();
+  } catch (const std::exception& e) {
+    progress.finish();
+    // What was done is still worth a summary: the error, the stages, the flags.
+    try {
+      tools::write_summary_json(o.mapping.out_dir + "/summary.json", mapping.report(), false, e.what());
+    } catch (const std::exception&) {
+      // The folder itself may be the problem (full disk): the error below says the original cause.
+    }
+    throw;
+  }
+  progress.finish();
+  tools::print_summary_table(stdout, mapping.report(), o.mapping.out_dir);
+  return ExitCode::kOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  tools::ToolCli cli("armap-map",
+                     "Offline mapping of a capture bundle: odometry, submaps, the stable map; map.ply, map.pcd, "
+                     "trajectory.tum, summary.json (docs/mapping.md).");
+  Options o;
+  declare_options(cli.app(), o);
+  return cli.run(argc, argv, [&] { return run(o); });
+}

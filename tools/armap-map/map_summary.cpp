@@ -1,0 +1,75 @@
+#include "map_summary.hpp"
+
+#include "armap/io/durable_file.hpp"
+#include "armap/tools/json_output.hpp"
+
+namespace armap::tools {
+
+nlohmann::json summary_json(const MappingReport& r, bool complete, const std::string& error) {
+  nlohmann::json j = json_document("armap-map");
+  j["complete"] = complete;
+  if (!error.empty()) j["error"] = error;
+  j["input"] = r.input;
+  j["flags"] = r.flags;
+  j["notices"] = r.notices;
+  j["sweeps"] = {{"count", r.sweeps},
+                 {"duration_s", r.duration_s},
+                 {"path_m", r.path_m},
+                 {"tracking", r.tracking},
+                 {"degraded", r.degraded},
+                 {"lost", r.lost},
+                 {"missing_a_lidar", r.sweeps_missing_a_lidar},
+                 {"rig_lidars", r.rig_lidars}};
+  j["submaps"] = r.submaps;
+  j["map"] = {{"points", r.map_points},
+              {"without_normal", r.map_points_without_normal},
+              {"fused_points", r.fused_points},
+              {"rays_cast", r.rays_cast}};
+  nlohmann::json stages = nlohmann::json::array();
+  for (const StageTime& s : r.stages) {
+    stages.push_back({{"name", s.name}, {"wall_s", s.wall_s}, {"cpu_s", s.cpu_s}, {"peak_rss_mb", s.peak_rss_mb}});
+  }
+  j["stages"] = stages;
+  double wall = 0, cpu = 0;
+  for (const StageTime& s : r.stages) wall += s.wall_s, cpu += s.cpu_s;
+  j["wall_s"] = wall;
+  j["cpu_s"] = cpu;
+  j["peak_rss_mb"] = r.peak_rss_mb;
+  j["spool_bytes"] = r.spool_bytes;
+  j["outputs"] = r.outputs;
+  return j;
+}
+
+void write_summary_json(const std::string& path, const MappingReport& r, bool complete, const std::string& error) {
+  io::write_file_durably(path, summary_json(r, complete, error).dump(2) + "\n");
+}
+
+void print_summary_table(std::FILE* out, const MappingReport& r, const std::string& out_dir) {
+  std::fprintf(out, "input       %s\n", r.input.c_str());
+  for (const std::string& n : r.notices) std::fprintf(out, "warning     %s\n", n.c_str());
+  std::fprintf(out, "sweeps      %llu over %.1f s, path %.1f m (tracking %llu, degraded %llu, lost %llu)\n",
+               static_cast<unsigned long long>(r.sweeps), r.duration_s, r.path_m,
+               static_cast<unsigned long long>(r.tracking), static_cast<unsigned long long>(r.degraded),
+               static_cast<unsigned long long>(r.lost));
+  std::fprintf(out, "submaps     %zu\n", r.submaps);
+  std::fprintf(out, "map         %zu points (%zu without a normal) from %zu fused points, %zu rays\n", r.map_points,
+               r.map_points_without_normal, r.fused_points, r.rays_cast);
+  std::fprintf(out, "%-11s %9s %9s %10s\n", "stage", "wall s", "cpu s", "peak MB");
+  double wall = 0, cpu = 0;
+  for (const StageTime& s : r.stages) {
+    std::fprintf(out, "  %-9s %9.2f %9.2f %10.0f\n", s.name.c_str(), s.wall_s, s.cpu_s, s.peak_rss_mb);
+    wall += s.wall_s;
+    cpu += s.cpu_s;
+  }
+  std::fprintf(out, "  %-9s %9.2f %9.2f %10.0f\n", "total", wall, cpu, r.peak_rss_mb);
+  if (!r.flags.empty()) {
+    std::string f;
+    for (const std::string& flag : r.flags) f += (f.empty() ? "" : ", ") + flag;
+    std::fprintf(out, "flags       %s\n", f.c_str());
+  }
+  std::fprintf(out, "output      %s: ", out_dir.c_str());
+  for (std::size_t i = 0; i < r.outputs.size(); ++i) std::fprintf(out, "%s%s", i ? ", " : "", r.outputs[i].c_str());
+  std::fprintf(out, "\n");
+}
+
+}  // namespace armap::tools

@@ -1,0 +1,86 @@
+// The offline mapping of one capture bundle, stage by stage (docs/mapping.md):
+//   odometry   the bundle decoded and registered sweep by sweep (armap_bundle_odometry); each
+//              de-skewed sweep goes to the submap builder and to a scratch spool on disk
+//   map        every sweep from the spool at its final pose into the stable map (core/stable_map),
+//              with its rays' origins for the free-space evidence; normals and counts
+//   outputs    map.ply, map.pcd, trajectory.tum, summary.json
+// The front end (main.cpp) owns the arguments, the progress display and the printed table.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "armap/bundle_input/sensor_input.hpp"
+#include "armap/mapping/map_cloud.hpp"
+#include "armap/odometry/odometry_params.hpp"
+#include "armap/odometry/odometry_result.hpp"
+#include "armap/stable_map/map_fusion.hpp"
+#include "armap/submap/submap.hpp"
+#include "armap/submap/submap_builder.hpp"
+#include "armap/tools/progress.hpp"
+#include "armap/types/pose.hpp"
+#include "stage_clock.hpp"
+
+namespace armap::tools {
+
+struct MappingOptions {
+  std::string bundle, out_dir;
+  bundle_input::SensorInputOptions sensors;
+  odometry::OdometryParams odometry;
+  submap::SubmapParams submaps;
+  stable_map::FusionParams fusion;
+  mapping::MapCloudParams cloud;
+  bool keep_spool = false;  // keep DIR/sweeps.spool (the de-skewed sweeps) after the run
+};
+
+// What the run found, for summary.json and the table.
+struct MappingReport {
+  std::string input;
+  std::uint64_t sweeps = 0;
+  double duration_s = 0, path_m = 0;
+  std::uint64_t tracking = 0, degraded = 0, lost = 0;
+  std::uint64_t sweeps_missing_a_lidar = 0;  // fewer lidars than the rig has (one silent for a stretch)
+  std::size_t rig_lidars = 0;
+  std::size_t submaps = 0;
+  std::size_t map_points = 0, map_points_without_normal = 0;
+  std::size_t fused_points = 0, rays_cast = 0;
+  std::uint64_t spool_bytes = 0;
+  std::string spool_damage;
+  std::vector<std::string> notices;  // the input's warnings (truncated tail, nominal angles, clock)
+  std::vector<std::string> flags;    // what a reader of the map must know ("no_imu", "lidar_gap", ...)
+  std::vector<StageTime> stages;
+  double peak_rss_mb = 0;
+  std::vector<std::string> outputs;  // files written, relative to the output folder
+};
+
+class MappingRun {
+ public:
+  MappingRun(MappingOptions options, ProgressReporter& progress);
+  // Runs every stage; std::runtime_error / io::IoError with a message naming the input on failure
+  // (the report then holds what was done).
+  void run();
+  const MappingReport& report() const { return report_; }
+
+ private:
+  void odometry_stage();
+  void map_stage();
+  void write_outputs();
+  std::string out(const std::string& name) const { return options_.out_dir + "/" + name; }
+  void add_flag(const std::string& flag);
+
+  MappingOptions options_;
+  ProgressReporter& progress_;
+  StageClock clock_;
+  MappingReport report_;
+  std::vector<Eigen::Vector3d> lidar_in_base_;
+  // Per sweep, in order.
+  std::vector<TstUs> stamps_;
+  std::vector<Pose3d> odometry_poses_, final_poses_;
+  std::vector<submap::Submap> submaps_;
+  std::vector<stable_map::MapPoint> map_;
+};
+
+}  // namespace armap::tools
