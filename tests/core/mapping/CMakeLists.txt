@@ -1,0 +1,1 @@
+armap_test(test_mapping SOURCES mapping_test.cpp DEPS armap_mapping)
