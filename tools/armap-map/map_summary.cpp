@@ -19,6 +19,7 @@ nlohmann::json summary_json(const MappingReport& r, bool complete, const std::st
                  {"degraded", r.degraded},
                  {"lost", r.lost},
                  {"missing_a_lidar", r.sweeps_missing_a_lidar},
+                 {"longest_lidar_gap", r.longest_lidar_gap},
                  {"rig_lidars", r.rig_lidars}};
   j["submaps"] = r.submaps;
   j["map"] = {{"points", r.map_points},

@@ -22,6 +22,7 @@ namespace {
 constexpr const char* kSpoolFile = "sweeps.spool";
 // Shares of the progress bar: the odometry is most of a run.
 constexpr double kOdometryShare = 0.6, kMapShare = 0.35;
+constexpr std::uint64_t kLidarGapSweeps = 10;
 }  // namespace
 
 MappingRun::MappingRun(MappingOptions options, ProgressReporter& progress)
@@ -76,6 +77,7 @@ void MappingRun::odometry_stage() {
   io::ScanSpoolWriter spool(out(kSpoolFile));
   bool have_last = false;
   Pose3d last;
+  std::uint64_t gap = 0;
   const std::size_t lidars_used = std::min<std::size_t>(
       rig.lidars.size(), static_cast<std::size_t>(std::popcount(odometry.params().lidar_mask)));
   odometry.run(
@@ -92,7 +94,12 @@ void MappingRun::odometry_stage() {
           case odometry::Health::kDegraded: ++report_.degraded; break;
           case odometry::Health::kLost: ++report_.lost; break;
         }
-        if (static_cast<std::size_t>(r.lidars) < lidars_used) ++report_.sweeps_missing_a_lidar;
+        if (static_cast<std::size_t>(r.lidars) < lidars_used) {
+          ++report_.sweeps_missing_a_lidar;
+          report_.longest_lidar_gap = std::max(report_.longest_lidar_gap, ++gap);
+        } else {
+          gap = 0;
+        }
         spool.append(n, r.deskewed);
         if (auto closed = builder.add_scan(n, r.stamp_tst_us, r.T_map_base, r.deskewed)) {
           submaps_.push_back(std::move(*closed));
@@ -112,7 +119,8 @@ void MappingRun::odometry_stage() {
   if (const std::string w = odometry.input().clock_warning(); !w.empty()) report_.notices.push_back(w);
   for (const std::string& n : odometry.input().input_notices()) report_.notices.push_back(n);
   if (!odometry.params().use_imu || odometry.front_end().counters().imu_in == 0) add_flag("no_imu");
-  if (report_.sweeps_missing_a_lidar > 0) add_flag("lidar_gap");
+  // A sweep at either end of the walk may hold one lidar only; a second of them is a lidar gone.
+  if (report_.longest_lidar_gap >= kLidarGapSweeps) add_flag("lidar_gap");
   if (report_.lost > 0) add_flag("odometry_lost");
   if (!report_.notices.empty()) add_flag("input_notices");
 }

@@ -43,6 +43,7 @@ struct MappingReport {
   double duration_s = 0, path_m = 0;
   std::uint64_t tracking = 0, degraded = 0, lost = 0;
   std::uint64_t sweeps_missing_a_lidar = 0;  // fewer lidars than the rig has (one silent for a stretch)
+  std::uint64_t longest_lidar_gap = 0;       // consecutive such sweeps: the walk's edges miss one at times
   std::size_t rig_lidars = 0;
   std::size_t submaps = 0;
   std::size_t map_points = 0, map_points_without_normal = 0;

@@ -17,17 +17,23 @@
 namespace armap::bundle_input {
 namespace {
 
-bundle::BundleOpenOptions open_options(const BundleInputOptions& o) {
+// A bundle whose imu.xbus is gone (deleted, or from a rig whose IMU was unplugged before the
+// recorder created its files) still holds a walk: it is read without IMU samples, and said so,
+// rather than refused (issue 10, "a bundle without IMU"). The lidar and CAN streams stay required.
+bundle::BundleOpenOptions open_options(const std::string& dir, const BundleInputOptions& o) {
   bundle::BundleOpenOptions b;
   b.rig_path = o.rig_path;
   b.streams = bundle::kAllStreams & ~bundle::kLidarStream;  // lidar.pcap comes through net::PcapSource
+  if (std::filesystem::is_directory(dir) && !std::filesystem::exists(std::filesystem::path(dir) / bundle::kImuXbus)) {
+    b.streams &= ~bundle::kImuStream;
+  }
   return b;
 }
 
 }  // namespace
 
 BundleSensorReader::BundleSensorReader(const std::string& bundle_dir, const BundleInputOptions& options)
-    : reader_(bundle_dir, open_options(options)),
+    : reader_(bundle_dir, open_options(bundle_dir, options)),
       stamper_(reader_.rig(), options.imu_clock) {
   const config::RigConfig& rig = reader_.rig();
   const std::string pcap = (std::filesystem::path(bundle_dir) / bundle::kLidarPcap).string();
@@ -41,9 +47,18 @@ BundleSensorReader::BundleSensorReader(const std::string& bundle_dir, const Bund
   std::stable_sort(captures_.begin(), captures_.end(),
                    [](const CaptureEvent& a, const CaptureEvent& b) { return a.tst_us < b.tst_us; });
   progress_ = std::make_unique<detail::PcapProgress>(pcap);
+  if (!std::filesystem::exists(std::filesystem::path(bundle_dir) / bundle::kImuXbus)) {
+    own_warnings_.push_back(std::string(bundle::kImuXbus) + " is missing: no IMU samples, the lidars alone");
+  }
 }
 
 BundleSensorReader::~BundleSensorReader() = default;
+
+std::vector<std::string> BundleSensorReader::warnings() const {
+  std::vector<std::string> out = reader_.warnings();
+  out.insert(out.end(), own_warnings_.begin(), own_warnings_.end());
+  return out;
+}
 
 std::vector<bundle::StreamTail> BundleSensorReader::tails() const {
   std::vector<bundle::StreamTail> out = reader_.tails();

@@ -108,9 +108,10 @@ class BundleSensorReader {
   std::vector<std::string> dropped_tails() const;
   std::vector<bundle::StreamTail> tails() const;
   // What the bundle reader tolerated (manifest under --rig, capture log), one sentence each.
-  const std::vector<std::string>& warnings() const { return reader_.warnings(); }
+  std::vector<std::string> warnings() const;  // the bundle reader's, then this reader's own
 
  private:
+  std::vector<std::string> own_warnings_;  // a missing imu.xbus
   void on_lidar(const net::Datagram& d);
   void on_can(const bundle::BundleRecord& r);
   void on_imu(const bundle::BundleRecord& r);
