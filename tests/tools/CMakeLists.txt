@@ -14,7 +14,7 @@ add_dependencies(test_tools_readers armap-sim armap-bundle armap-decode armap-od
 function(armap_tool_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;RUN_WITH" ${ARGN})
   set(ARMAP_TOOL_TARGETS armap-sim armap-bundle armap-decode armap-mti3-emulator armap-odom armap-eval armap-features
-    armap-replay)
+    armap-replay armap-map)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
   endif()
@@ -28,6 +28,6 @@ function(armap_tool_test name)
   add_dependencies(${name} ${ARMAP_TOOL_TARGETS})
 endfunction()
 
-foreach(_armap_dir common armap-sim armap-bundle armap-decode armap-mti3-emulator armap-features armap-eval armap-pad armap-replay install)
+foreach(_armap_dir common armap-sim armap-bundle armap-decode armap-mti3-emulator armap-features armap-eval armap-map armap-pad armap-replay install)
   add_subdirectory(${_armap_dir})
 endforeach()

@@ -24,6 +24,7 @@ inline const std::vector<ToolExe>& all_tools() {
       {"armap-decode", ARMAP_DECODE_EXE},   {"armap-mti3-emulator", ARMAP_MTI3_EMULATOR_EXE},
       {"armap-odom", ARMAP_ODOM_EXE},       {"armap-eval", ARMAP_EVAL_EXE},
       {"armap-features", ARMAP_FEATURES_EXE}, {"armap-replay", ARMAP_REPLAY_EXE},
+      {"armap-map", ARMAP_MAP_EXE},
   };
   return tools;
 }

@@ -1,0 +1,3 @@
+# armap-map end to end on simulated bundles: the products, their formats, and the bad inputs of
+# issue 10 (truncated tail, a lidar gone for a stretch, no IMU, no lidar data, a missing bundle).
+armap_tool_test(test_tools_map_e2e SOURCES map_e2e_test.cpp DEPS armap_io armap_eval TIMEOUT 1500)

@@ -1,0 +1,154 @@
+// armap-map as a user runs it, on simulated bundles: what a clean run writes, and what each bad
+// input of issue 10 gives: a clear message, a result where one is possible, flagged in
+// summary.json, never a crash.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "armap/eval/association.hpp"
+#include "armap/eval/ate.hpp"
+#include "armap/eval/trajectory.hpp"
+#include "armap/io/pcd.hpp"
+#include "armap/io/ply.hpp"
+#include "armap/io/tum.hpp"
+#include "armap/test/file_bytes.hpp"
+#include "armap/test/run_command.hpp"
+#include "armap/test/scratch_dir.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using armap::test::CommandResult;
+using armap::test::run_command;
+
+fs::path work_dir() {
+  static const armap::test::ScratchDir dir("armap_map_e2e");
+  return dir.root();
+}
+
+fs::path office() {
+  const fs::path out = work_dir() / "office";
+  if (fs::exists(out / "manifest.json")) return out;
+  const CommandResult r = run_command(std::string(ARMAP_SIM_EXE) +
+                                      " --scene office --seed 5 --duration 25 --quiet --no-map --out " + out.string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  return out;
+}
+
+fs::path copy_of_office(const std::string& name) {
+  const fs::path to = work_dir() / name;
+  fs::remove_all(to);
+  fs::copy(office(), to, fs::copy_options::recursive);
+  return to;
+}
+
+struct MapRun {
+  CommandResult command;
+  fs::path out;
+  nlohmann::json summary;
+};
+
+MapRun map(const fs::path& bundle, const std::string& name) {
+  MapRun r;
+  r.out = work_dir() / ("map_" + name);
+  r.command = run_command(std::string(ARMAP_MAP_EXE) + " " + bundle.string() + " -o " + r.out.string() + " --quiet 2>&1");
+  if (fs::exists(r.out / "summary.json")) {
+    r.summary = nlohmann::json::parse(armap::test::read_text((r.out / "summary.json").string()));
+  }
+  return r;
+}
+
+bool has_flag(const MapRun& r, const std::string& flag) {
+  for (const auto& f : r.summary["flags"]) {
+    if (f == flag) return true;
+  }
+  return false;
+}
+
+double ate_rmse(const fs::path& bundle, const MapRun& r) {
+  const auto est = armap::eval::load_tum_trajectory((r.out / "trajectory.tum").string());
+  const auto ref = armap::eval::load_tum_trajectory((bundle / "ground_truth/trajectory.tum").string());
+  return armap::eval::compute_ate(armap::eval::associate(est, ref), armap::eval::AlignMode::kSE3).translation_m.rmse;
+}
+
+TEST(MapE2e, CleanWalkWritesEveryProduct) {
+  const MapRun r = map(office(), "clean");
+  ASSERT_EQ(r.command.exit_code, 0) << r.command.output;
+  EXPECT_TRUE(r.summary["complete"].get<bool>());
+  EXPECT_EQ(r.summary["tool"], "armap-map");
+  EXPECT_TRUE(r.summary["flags"].empty()) << r.summary["flags"];
+  const std::uint64_t sweeps = r.summary["sweeps"]["count"];
+  EXPECT_GT(sweeps, 240U);
+  EXPECT_EQ(armap::io::read_tum((r.out / "trajectory.tum").string()).size(), sweeps);  // every scan's pose
+  EXPECT_LT(ate_rmse(office(), r), 0.03);
+
+  const armap::io::PointCloud ply = armap::io::read_ply((r.out / "map.ply").string());
+  EXPECT_GT(ply.size(), 50'000U);
+  ASSERT_EQ(ply.normals.size(), ply.size());
+  ASSERT_EQ(ply.observations.size(), ply.size());
+  EXPECT_EQ(ply.size(), r.summary["map"]["points"].get<std::size_t>());
+  std::size_t unit = 0;
+  for (std::size_t i = 0; i < ply.size(); ++i) unit += std::abs(ply.normals[i].norm() - 1.0f) < 1e-3f;
+  EXPECT_GT(unit, ply.size() * 95 / 100);  // a few isolated voxels have no plane
+  const std::string header = armap::test::read_text((r.out / "map.pcd").string()).substr(0, 400);
+  EXPECT_NE(header.find("DATA binary_compressed"), std::string::npos) << header;
+  const armap::io::PointCloud pcd = armap::io::read_pcd((r.out / "map.pcd").string());
+  EXPECT_EQ(pcd.size(), ply.size());
+  EXPECT_EQ(pcd.observations, ply.observations);
+
+  std::vector<std::string> stages;
+  for (const auto& s : r.summary["stages"]) {
+    stages.push_back(s["name"]);
+    EXPECT_GE(s["wall_s"].get<double>(), 0.0);
+  }
+  EXPECT_EQ(stages, (std::vector<std::string>{"odometry", "map", "outputs"}));
+  EXPECT_GT(r.summary["peak_rss_mb"].get<double>(), 10.0);
+  EXPECT_FALSE(fs::exists(r.out / "sweeps.spool"));  // the scratch file is gone
+}
+
+TEST(MapE2e, TruncatedTailMapsWhatIsThereAndSaysSo) {
+  const fs::path bundle = copy_of_office("truncated");
+  const fs::path pcap = bundle / "lidar.pcap";
+  fs::resize_file(pcap, fs::file_size(pcap) / 2 + 17);  // cut mid-record
+  const MapRun r = map(bundle, "truncated");
+  ASSERT_EQ(r.command.exit_code, 0) << r.command.output;
+  EXPECT_TRUE(has_flag(r, "input_notices")) << r.summary;
+  bool dropped = false;
+  for (const auto& n : r.summary["notices"]) dropped |= n.get<std::string>().find("lidar.pcap") != std::string::npos;
+  EXPECT_TRUE(dropped) << r.summary["notices"];
+  EXPECT_GT(r.summary["sweeps"]["count"].get<int>(), 100);
+  EXPECT_LT(r.summary["sweeps"]["count"].get<int>(), 150);
+}
+
+TEST(MapE2e, BundleWithoutImuMapsOnTheLidarsAndIsFlagged) {
+  const fs::path bundle = copy_of_office("no_imu");
+  fs::remove(bundle / "imu.xbus");
+  const MapRun r = map(bundle, "no_imu");
+  ASSERT_EQ(r.command.exit_code, 0) << r.command.output;
+  EXPECT_TRUE(has_flag(r, "no_imu")) << r.summary;
+  EXPECT_LT(ate_rmse(bundle, r), 0.10);  // lidar-only odometry: looser (docs/odometry.md)
+}
+
+TEST(MapE2e, NoLidarDataIsAClearErrorWithASummary) {
+  const fs::path bundle = copy_of_office("no_lidar");
+  fs::resize_file(bundle / "lidar.pcap", 24);  // the pcap header only
+  const MapRun r = map(bundle, "no_lidar");
+  EXPECT_EQ(r.command.exit_code, 1) << r.command.output;
+  EXPECT_NE(r.command.output.find("0 sweeps"), std::string::npos) << r.command.output;
+  ASSERT_TRUE(r.summary.is_object());
+  EXPECT_FALSE(r.summary["complete"].get<bool>());
+  EXPECT_NE(r.summary["error"].get<std::string>().find("0 sweeps"), std::string::npos);
+  EXPECT_FALSE(fs::exists(r.out / "map.ply"));
+}
+
+TEST(MapE2e, MissingBundleIsAnError) {
+  const MapRun r = map(work_dir() / "does_not_exist", "missing");
+  EXPECT_EQ(r.command.exit_code, 1) << r.command.output;
+  EXPECT_NE(r.command.output.find("does_not_exist"), std::string::npos) << r.command.output;
+}
+
+}  // namespace
