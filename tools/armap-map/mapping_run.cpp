@@ -5,7 +5,10 @@
 #include <cinttypes>
 #include <cstdio>
 #include <filesystem>
+#include <exception>
+#include <optional>
 #include <stdexcept>
+#include <thread>
 
 #include "armap/io/pcd.hpp"
 #include "armap/io/ply.hpp"
@@ -15,6 +18,7 @@
 #include "armap/mapping/scan_poses.hpp"
 #include "armap/tools/bundle_odometry.hpp"
 #include "map_summary.hpp"
+#include "sweep_queue.hpp"
 
 namespace armap::tools {
 
@@ -23,6 +27,7 @@ constexpr const char* kSpoolFile = "sweeps.spool";
 // Shares of the progress bar: the odometry is most of a run.
 constexpr double kOdometryShare = 0.6, kMapShare = 0.35;
 constexpr std::uint64_t kLidarGapSweeps = 10;
+constexpr std::size_t kQueuedSweeps = 16;  // ~16 MB of sweeps in flight at most
 }  // namespace
 
 MappingRun::MappingRun(MappingOptions options, ProgressReporter& progress)
@@ -67,51 +72,89 @@ void MappingRun::run() {
   if (!options_.keep_spool) std::filesystem::remove(out(kSpoolFile));
 }
 
+namespace {
+struct SweepForSubmaps {
+  std::size_t index = 0;
+  TstUs stamp_tst_us = 0;
+  Pose3d T_map_base;
+  Scan deskewed;
+};
+// The submap thread stopped on an error: the odometry thread stops too, and the error is rethrown.
+struct SubmapThreadStopped {};
+}  // namespace
+
+// Two threads: this one decodes and runs the odometry (the long pole, ~12-18 ms a sweep); the
+// submap thread writes each de-skewed sweep to the spool and merges it into its submap
+// (~4-5 ms a sweep), so the two cores of the backpack computer both work.
 void MappingRun::odometry_stage() {
   clock_.start("odometry");
   BundleOdometry odometry({options_.bundle, options_.sensors, options_.odometry});
   const config::RigConfig& rig = odometry.input().rig();
   report_.rig_lidars = rig.lidars.size();
   for (const auto& lidar : rig.lidars) lidar_in_base_.push_back(lidar.T_base_lidar.translation());
-  submap::SubmapBuilder builder(options_.submaps);
   io::ScanSpoolWriter spool(out(kSpoolFile));
+  SweepQueue<SweepForSubmaps> queue(kQueuedSweeps);
+  std::exception_ptr submap_error;
+  std::thread submap_thread([&] {
+    try {
+      submap::SubmapBuilder builder(options_.submaps);
+      while (std::optional<SweepForSubmaps> s = queue.pop()) {
+        spool.append(s->index, s->deskewed);
+        if (auto closed = builder.add_scan(s->index, s->stamp_tst_us, s->T_map_base, s->deskewed)) {
+          submaps_.push_back(std::move(*closed));
+        }
+      }
+      if (auto last_submap = builder.finish()) submaps_.push_back(std::move(*last_submap));
+      spool.close();
+    } catch (...) {
+      submap_error = std::current_exception();
+      queue.stop();
+    }
+  });
   bool have_last = false;
   Pose3d last;
   std::uint64_t gap = 0;
   const std::size_t lidars_used = std::min<std::size_t>(
       rig.lidars.size(), static_cast<std::size_t>(std::popcount(odometry.params().lidar_mask)));
-  odometry.run(
-      [&](odometry::OdometryResult& r) {
-        const std::size_t n = stamps_.size();
-        if (n > 0 && r.stamp_tst_us <= stamps_.back()) return;  // never seen: the front end orders sweeps
-        stamps_.push_back(r.stamp_tst_us);
-        odometry_poses_.push_back(r.T_map_base);
-        if (have_last) report_.path_m += (r.T_map_base.translation() - last.translation()).norm();
-        last = r.T_map_base;
-        have_last = true;
-        switch (r.health) {
-          case odometry::Health::kTracking: ++report_.tracking; break;
-          case odometry::Health::kDegraded: ++report_.degraded; break;
-          case odometry::Health::kLost: ++report_.lost; break;
-        }
-        if (static_cast<std::size_t>(r.lidars) < lidars_used) {
-          ++report_.sweeps_missing_a_lidar;
-          report_.longest_lidar_gap = std::max(report_.longest_lidar_gap, ++gap);
-        } else {
-          gap = 0;
-        }
-        spool.append(n, r.deskewed);
-        if (auto closed = builder.add_scan(n, r.stamp_tst_us, r.T_map_base, r.deskewed)) {
-          submaps_.push_back(std::move(*closed));
-        }
-      },
-      [&](double fraction) {
-        char detail[96];
-        std::snprintf(detail, sizeof detail, "%zu submaps, %" PRIu64 " lost", submaps_.size(), report_.lost);
-        progress_.update(kOdometryShare * fraction, "odometry", static_cast<double>(stamps_.size()), "sweeps", detail);
-      });
-  if (auto last_submap = builder.finish()) submaps_.push_back(std::move(*last_submap));
-  spool.close();
+  try {
+    odometry.run(
+        [&](odometry::OdometryResult& r) {
+          const std::size_t n = stamps_.size();
+          if (n > 0 && r.stamp_tst_us <= stamps_.back()) return;  // never seen: the front end orders sweeps
+          stamps_.push_back(r.stamp_tst_us);
+          odometry_poses_.push_back(r.T_map_base);
+          if (have_last) report_.path_m += (r.T_map_base.translation() - last.translation()).norm();
+          last = r.T_map_base;
+          have_last = true;
+          switch (r.health) {
+            case odometry::Health::kTracking: ++report_.tracking; break;
+            case odometry::Health::kDegraded: ++report_.degraded; break;
+            case odometry::Health::kLost: ++report_.lost; break;
+          }
+          if (static_cast<std::size_t>(r.lidars) < lidars_used) {
+            ++report_.sweeps_missing_a_lidar;
+            report_.longest_lidar_gap = std::max(report_.longest_lidar_gap, ++gap);
+          } else {
+            gap = 0;
+          }
+          if (!queue.push({n, r.stamp_tst_us, r.T_map_base, std::move(r.deskewed)})) throw SubmapThreadStopped{};
+        },
+        [&](double fraction) {
+          char detail[96];
+          std::snprintf(detail, sizeof detail, "%" PRIu64 " lost", report_.lost);
+          progress_.update(kOdometryShare * fraction, "odometry", static_cast<double>(stamps_.size()), "sweeps",
+                           detail);
+        });
+  } catch (const SubmapThreadStopped&) {
+    // submap_error holds why.
+  } catch (...) {
+    queue.stop();
+    submap_thread.join();
+    throw;
+  }
+  queue.close();
+  submap_thread.join();
+  if (submap_error) std::rethrow_exception(submap_error);
   report_.spool_bytes = spool.bytes();
   report_.sweeps = stamps_.size();
   report_.submaps = submaps_.size();
