@@ -11,4 +11,5 @@ add_subdirectory(gicp)          # armap_gicp: voxel grid, k-d tree, GICP between
 add_subdirectory(odometry)      # armap_odometry: de-skew, prior, health: the lidar-inertial odometry
 add_subdirectory(eval)          # armap_eval: ATE/RPE against ground truth (Umeyama)
 add_subdirectory(submap)        # armap_submap: submaps of consecutive sweeps, loop-closure candidates
+add_subdirectory(loop)          # armap_loop: loop-closure registration, verification, pairwise consistency, loops.json
 add_subdirectory(stable_map)    # armap_stable_map: map fusion (stitch, LOAM eq. 8, stable map eq. 9-10) and its evaluation

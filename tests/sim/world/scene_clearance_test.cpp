@@ -82,7 +82,7 @@ TEST_P(SceneClearance, PeopleWalkInFreeSpace) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenes, SceneClearance, ::testing::Values("office", "campus", "outdoor"));
+INSTANTIATE_TEST_SUITE_P(Scenes, SceneClearance, ::testing::Values("office", "campus", "outdoor", "twin_rooms", "repeating_bays"));
 
 }  // namespace
 }  // namespace armap::sim

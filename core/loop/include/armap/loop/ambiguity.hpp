@@ -1,0 +1,49 @@
+// Is the registered pose the only one that fits? Repeating bays, a row of identical doors or a
+// corridor give several poses that explain the same two clouds about equally well; GICP returns
+// the one whose basin its start was in. The test registers again from starts moved off the result
+// along the registration's two weakest translation directions (those least pinned down: a
+// corridor's axis, a hall's bay direction) and rotated about the vertical, and calls the place
+// ambiguous when a start converges to a clearly different pose that fits about as well.
+#pragma once
+
+#include "armap/gicp/gicp.hpp"
+
+namespace armap::loop {
+
+struct AmbiguityParams {
+  bool enabled = true;
+  double shift_m = 1.5;           // along each weak direction, both signs: beyond GICP's ~1 m basin, within 2 m
+  double yaw_rad = 0.35;          // 20 deg both ways about the source's z (up for a backpack submap)
+  // A converged alternative further than this from the registered pose is "clearly different".
+  double distinct_translation_m = 0.3;
+  double distinct_rotation_rad = 0.035;  // 2 deg
+  // ... and makes the place ambiguous when it has at least this share of the registration's inliers.
+  double min_inlier_share = 0.9;
+  int max_iterations = 15;        // per restart (the main registration converges in 4-8 steps)
+};
+
+struct AmbiguityResult {
+  bool tested = false;
+  int starts = 0;                // restarts made
+  int distinct = 0;              // restarts that converged clearly elsewhere
+  // The distinct alternative with the most inliers: its inliers over the registration's, and how far
+  // it is from the registered pose (zero when there is none).
+  double best_alternative_inlier_share = 0;
+  double best_alternative_translation_m = 0, best_alternative_rotation_rad = 0;
+  bool ambiguous = false;
+};
+
+// std::invalid_argument for non-positive or non-finite sizes, a share outside (0, 1], iterations < 1.
+void validate(const AmbiguityParams& params);
+
+// The weakest translation directions of a registration: eigenvectors of the translation's marginal
+// information (the Schur complement of the rotation block), in source axes, weakest first.
+Eigen::Matrix3d weak_translation_directions(const gicp::Matrix6d& information);
+
+// `registered` is gicp.align's result for (target, source). `gicp` is used for the restarts (its
+// parameters with max_iterations replaced by params.max_iterations).
+AmbiguityResult test_ambiguity(const gicp::PreparedCloud& target, const gicp::PreparedCloud& source,
+                               const gicp::GicpResult& registered, const gicp::GicpParams& gicp_params,
+                               const AmbiguityParams& params);
+
+}  // namespace armap::loop
