@@ -1,5 +1,5 @@
 // loop_precision BUNDLE ODOM_DIR [--inject-wrong N] [--json FILE] [--no-odometry-check]
-//                [--no-ambiguity] [--revisit-overlap R] [--rows]
+//                [--no-ambiguity] [--revisit-overlap R] [--voxel M] [--submaps-cache FILE] [--rows]
 //
 // Cuts an armap-odom output folder into submaps, takes the loop candidates find_loop_candidates
 // finds, adds N deliberately wrong ones (pairs of submaps that are NOT the same place, proposed with
@@ -14,10 +14,12 @@
 // Prints precision, recall, the odometry's drift over the true revisits, the information's
 // calibration against the true errors, the time per candidate, and with --rows one row per candidate.
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <stdexcept>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -36,14 +38,19 @@
 
 namespace fs = std::filesystem;
 using namespace armap;
-using Clock = std::chrono::steady_clock;
 
 namespace {
 
 constexpr double kRad2Deg = 180.0 / std::numbers::pi;
 constexpr double kWrongTranslationM = 0.1, kWrongRotationDeg = 1.0;
 
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+// CPU seconds of this process: the machine is shared, so wall time says more about the other jobs.
+double cpu_now() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+double seconds_since(double t0) { return cpu_now() - t0; }
 
 std::vector<submap::Submap> build_submaps(const fs::path& dir) {
   const std::vector<eval::StampedPose> poses = eval::load_tum_trajectory((dir / "trajectory.tum").string());
@@ -68,6 +75,63 @@ std::vector<submap::Submap> build_submaps(const fs::path& dir) {
       submaps.push_back(std::move(*closed));
   }
   if (auto last = builder.finish()) submaps.push_back(std::move(*last));
+  return submaps;
+}
+
+// The submaps of a walk in a small binary file (what this bench reads of them: index, stamp,
+// pose, path position, voxel points), so the odometry's scans (1.5-2.6 GB a walk) need not be kept
+// to run the bench again. Native byte order: a cache of this machine, not an exchange format.
+constexpr char kCacheMagic[8] = {'A', 'R', 'L', 'O', 'O', 'P', 'S', '1'};
+
+void write_cache(const fs::path& path, const std::vector<submap::Submap>& submaps) {
+  std::ofstream out(path, std::ios::binary);
+  out.write(kCacheMagic, sizeof kCacheMagic);
+  const std::uint64_t n = submaps.size();
+  out.write(reinterpret_cast<const char*>(&n), sizeof n);
+  for (const auto& s : submaps) {
+    const std::uint64_t index = s.index, points = s.points.size();
+    const std::int64_t stamp = s.stamp_tst_us;
+    const double pose[8] = {s.T_map_submap.translation().x(), s.T_map_submap.translation().y(),
+                            s.T_map_submap.translation().z(), s.T_map_submap.rotation().x(),
+                            s.T_map_submap.rotation().y(),    s.T_map_submap.rotation().z(),
+                            s.T_map_submap.rotation().w(),    s.path_m};
+    out.write(reinterpret_cast<const char*>(&index), sizeof index);
+    out.write(reinterpret_cast<const char*>(&stamp), sizeof stamp);
+    out.write(reinterpret_cast<const char*>(pose), sizeof pose);
+    out.write(reinterpret_cast<const char*>(&points), sizeof points);
+    out.write(reinterpret_cast<const char*>(s.points.data()), static_cast<std::streamsize>(points * sizeof(Eigen::Vector3f)));
+  }
+  if (!out) throw std::runtime_error("cannot write " + path.string());
+}
+
+std::vector<submap::Submap> read_cache(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  char magic[8] = {};
+  in.read(magic, sizeof magic);
+  if (!in || std::memcmp(magic, kCacheMagic, sizeof magic) != 0)
+    throw std::runtime_error(path.string() + " is not a loop_precision submap cache");
+  std::uint64_t n = 0;
+  in.read(reinterpret_cast<char*>(&n), sizeof n);
+  std::vector<submap::Submap> submaps;
+  for (std::uint64_t k = 0; k < n && in; ++k) {
+    submap::Submap s;
+    std::uint64_t index = 0, points = 0;
+    std::int64_t stamp = 0;
+    double pose[8] = {};
+    in.read(reinterpret_cast<char*>(&index), sizeof index);
+    in.read(reinterpret_cast<char*>(&stamp), sizeof stamp);
+    in.read(reinterpret_cast<char*>(pose), sizeof pose);
+    in.read(reinterpret_cast<char*>(&points), sizeof points);
+    if (!in || points > 100'000'000) throw std::runtime_error(path.string() + ": truncated or corrupt");
+    s.index = index;
+    s.stamp_tst_us = stamp;
+    s.T_map_submap = Pose3d(Eigen::Quaterniond(pose[6], pose[3], pose[4], pose[5]), {pose[0], pose[1], pose[2]});
+    s.path_m = pose[7];
+    s.points.resize(points);
+    in.read(reinterpret_cast<char*>(s.points.data()), static_cast<std::streamsize>(points * sizeof(Eigen::Vector3f)));
+    submaps.push_back(std::move(s));
+  }
+  if (!in || submaps.size() != n) throw std::runtime_error(path.string() + ": truncated");
   return submaps;
 }
 
@@ -98,7 +162,7 @@ int main(int argc, char** argv) {
   if (argc < 3) {
     std::fprintf(stderr,
                  "usage: loop_precision BUNDLE ODOM_DIR [--inject-wrong N] [--json FILE] [--no-odometry-check] "
-                 "[--no-ambiguity] [--revisit-overlap R] [--rows]\n");
+                 "[--no-ambiguity] [--revisit-overlap R] [--voxel M] [--submaps-cache FILE] [--rows]\n");
     return 2;
   }
   const fs::path bundle = argv[1], odom = argv[2];
@@ -107,6 +171,8 @@ int main(int argc, char** argv) {
   bool rows = false;
   double revisit_overlap = 0.5;
   loop::VerifierParams params;
+  gicp::PreprocessParams prepare;
+  std::string cache_path;
   for (int i = 3; i < argc; ++i) {
     const std::string key = argv[i];
     const bool has_value = i + 1 < argc;
@@ -120,6 +186,10 @@ int main(int argc, char** argv) {
       params.check_odometry = false;
     } else if (key == "--no-ambiguity") {
       params.ambiguity.enabled = false;
+    } else if (key == "--submaps-cache" && has_value) {
+      cache_path = argv[++i];
+    } else if (key == "--voxel" && has_value) {
+      prepare.voxel_size_m = std::atof(argv[++i]);
     } else if (key == "--rows") {
       rows = true;
     } else {
@@ -129,8 +199,14 @@ int main(int argc, char** argv) {
   }
 
   try {
-    auto t0 = Clock::now();
-    const std::vector<submap::Submap> submaps = build_submaps(odom);
+    double t0 = cpu_now();
+    std::vector<submap::Submap> submaps;
+    if (!cache_path.empty() && fs::exists(cache_path)) {
+      submaps = read_cache(cache_path);
+    } else {
+      submaps = build_submaps(odom);
+      if (!cache_path.empty()) write_cache(cache_path, submaps);
+    }
     const double build_s = seconds_since(t0);
     if (submaps.empty()) {
       std::fprintf(stderr, "loop_precision: no submap in %s (no scans/*.pcd with a pose)\n", odom.c_str());
@@ -151,9 +227,9 @@ int main(int argc, char** argv) {
     std::vector<Pose3d> T_true(submaps.size());
     for (std::size_t k = 0; k < submaps.size(); ++k) T_true[k] = pairs[k].ref;
 
-    t0 = Clock::now();
+    t0 = cpu_now();
     std::vector<gicp::PreparedCloud> clouds;
-    for (const auto& s : submaps) clouds.push_back(gicp::preprocess(s.points));
+    for (const auto& s : submaps) clouds.push_back(gicp::preprocess(s.points, prepare));
     const double prepare_s = seconds_since(t0);
 
     gicp::Gicp evaluator(params.gicp);
@@ -206,14 +282,14 @@ int main(int argc, char** argv) {
       }
     }
 
-    t0 = Clock::now();
+    t0 = cpu_now();
     loop::LoopVerifier verifier(params);
     std::vector<loop::LoopResult> results;
     for (const auto& c : candidates) results.push_back(verifier.verify(clouds[c.older], clouds[c.newer], c));
     const double verify_s = seconds_since(t0);
     std::vector<loop::SubmapOdometry> odometry;
     for (const auto& s : submaps) odometry.push_back({s.T_map_submap, s.path_m});
-    t0 = Clock::now();
+    t0 = cpu_now();
     loop::PairwiseParams pcm;
     pcm.drift = params.drift;
     const loop::PairwiseOutcome outcome = loop::apply_pairwise_consistency(results, odometry, pcm);
@@ -224,9 +300,9 @@ int main(int argc, char** argv) {
     std::vector<double> drift_t_per_m, drift_r_per_m, mahalanobis;
     double worst_drift_t = 0, worst_drift_r = 0;
     if (rows)
-      std::printf("%5s %5s %-6s %6s %6s %5s %5s | %5s %5s %6s %6s %6s %6s %5s | %-22s %7s %6s %s\n", "older", "newer",
-                  "origin", "path", "true_d", "ovN", "ovO", "inl", "ovl", "rmse", "eig/c", "corr", "bound", "amb",
-                  "verdict", "err_mm", "errdeg", "score");
+      std::printf("%5s %5s %-6s %6s %6s %5s %5s | %5s %5s %5s %6s %6s %6s %6s %5s | %-22s %7s %6s %s\n", "older",
+                  "newer", "origin", "path", "true_d", "ovN", "ovO", "inl", "ovl", "wall", "p_rmse", "eig/c", "corr",
+                  "bound", "amb", "verdict", "err_mm", "errdeg", "score");
     std::vector<std::string> row_score(results.size());
     for (std::size_t k = 0; k < results.size(); ++k) {
       const loop::LoopResult& r = results[k];
@@ -266,22 +342,23 @@ int main(int argc, char** argv) {
       row_score[k] = score;
       if (rows) {
         const auto& s = r.signals;
-        std::printf("%5zu %5zu %-6s %6.1f %6.2f %5.2f %5.2f | %5.2f %5.2f %6.3f %6.1f %6.3f %6.3f %5.2f | %-22s %7.1f %6.2f %s\n",
+        std::printf("%5zu %5zu %-6s %6.1f %6.2f %5.2f %5.2f | %5.2f %5.2f %5.2f %6.3f %6.1f %6.3f %6.3f %5.2f | %-22s %7.1f %6.2f %s\n",
                     r.candidate.older, r.candidate.newer, is_natural ? "odom" : "inject", r.candidate.path_between_m,
-                    t.distance_m, t.overlap_newer, t.overlap_older, s.inlier_ratio, s.target_overlap, s.inlier_rmse_m,
+                    t.distance_m, t.overlap_newer, t.overlap_older, s.inlier_ratio, s.target_overlap,
+                    s.surface.wall_overlap(), s.surface.plane_rmse_m,
                     s.min_eigenvalue_per_correspondence, s.odometry_correction.translation_m,
                     s.odometry_bound.translation_m, s.ambiguity.best_alternative_inlier_share,
                     std::string(loop::verdict_name(r.verdict)).c_str(), err_m * 1e3, err_deg, score.c_str());
       }
     }
-    std::printf("bundle %s: %zu submaps (built in %.1f s, prepared in %.1f s)\n", bundle.c_str(), submaps.size(),
+    std::printf("bundle %s: %zu submaps (built in %.1f s, prepared in %.1f s CPU)\n", bundle.c_str(), submaps.size(),
                 build_s, prepare_s);
     std::printf("candidates: %zu from the odometry (%zu true revisits), %zu injected wrong\n", natural, revisits,
                 candidates.size() - natural);
     std::printf("verdicts:");
     for (const loop::Verdict v :
          {loop::Verdict::kAccepted, loop::Verdict::kRegistrationFailed, loop::Verdict::kLowOverlap,
-          loop::Verdict::kHighRmse, loop::Verdict::kWeakConstraint, loop::Verdict::kOdometryInconsistent,
+          loop::Verdict::kLowWallOverlap, loop::Verdict::kHighRmse, loop::Verdict::kWeakConstraint, loop::Verdict::kOdometryInconsistent,
           loop::Verdict::kAmbiguous, loop::Verdict::kPairwiseInconsistent}) {
       std::size_t n = 0, n_inj = 0;
       for (std::size_t k = 0; k < results.size(); ++k)
@@ -312,7 +389,7 @@ int main(int argc, char** argv) {
                   median(mahalanobis), *std::max_element(mahalanobis.begin(), mahalanobis.end()), mahalanobis.size(),
                   5.35 / std::max(median(mahalanobis), 1e-12));
     }
-    std::printf("time: verification %.2f s for %zu candidates (%.1f ms each)\n", verify_s, candidates.size(),
+    std::printf("time (CPU): verification %.2f s for %zu candidates (%.1f ms each)\n", verify_s, candidates.size(),
                 candidates.empty() ? 0.0 : verify_s * 1e3 / static_cast<double>(candidates.size()));
 
     if (!json_path.empty()) {

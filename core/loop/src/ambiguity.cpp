@@ -33,11 +33,12 @@ Eigen::Matrix3d weak_translation_directions(const gicp::Matrix6d& information) {
 }
 
 AmbiguityResult test_ambiguity(const gicp::PreparedCloud& target, const gicp::PreparedCloud& source,
-                               const gicp::GicpResult& registered, const gicp::GicpParams& gicp_params,
-                               const AmbiguityParams& params) {
+                               const gicp::GicpResult& registered, const SurfaceAgreement& agreement,
+                               const gicp::GicpParams& gicp_params, const AmbiguityParams& params,
+                               const SurfaceAgreementParams& surface) {
   validate(params);
   AmbiguityResult out;
-  if (!params.enabled || registered.inliers <= 0) return out;
+  if (!params.enabled || agreement.wall_inliers_newer + agreement.wall_inliers_older <= 0) return out;
   out.tested = true;
   gicp::GicpParams restart = gicp_params;
   restart.max_iterations = params.max_iterations;
@@ -59,7 +60,19 @@ AmbiguityResult test_ambiguity(const gicp::PreparedCloud& target, const gicp::Pr
     const PoseDifference d = pose_difference(T, alt.T_target_source);
     if (d.translation_m <= params.distinct_translation_m && d.rotation_rad <= params.distinct_rotation_rad) continue;
     ++out.distinct;
-    const double share = static_cast<double>(alt.inliers) / static_cast<double>(registered.inliers);
+    // Compare the two poses on what notices the move between them: the faces across it for a
+    // shift, the vertical surfaces for a turn on the spot.
+    double share = 0;
+    const Eigen::Vector3d move = alt.T_target_source.translation() - T.translation();
+    if (d.translation_m > params.distinct_translation_m) {
+      const int here = facing_inliers(target, source, T, move, surface);
+      const int there = facing_inliers(target, source, alt.T_target_source, move, surface);
+      share = here > 0 ? static_cast<double>(there) / static_cast<double>(here) : 1.0;
+    } else {
+      const SurfaceAgreement a = surface_agreement(target, source, alt.T_target_source, surface);
+      share = static_cast<double>(a.wall_inliers_newer + a.wall_inliers_older) /
+              static_cast<double>(agreement.wall_inliers_newer + agreement.wall_inliers_older);
+    }
     if (share > out.best_alternative_inlier_share) {
       out.best_alternative_inlier_share = share;
       out.best_alternative_translation_m = d.translation_m;

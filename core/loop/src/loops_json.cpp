@@ -116,6 +116,14 @@ json to_json(const LoopResult& r) {
                   {"odometry_correction", difference_json(s.odometry_correction)},
                   {"odometry_bound", {{"translation_m", s.odometry_bound.translation_m},
                                       {"rotation_deg", s.odometry_bound.rotation_rad * 180.0 / std::numbers::pi}}},
+                  {"surface", {{"matched", s.surface.matched},
+                               {"plane_rmse_m", s.surface.plane_rmse_m},
+                               {"wall_points_newer", s.surface.wall_points_newer},
+                               {"wall_inliers_newer", s.surface.wall_inliers_newer},
+                               {"wall_points_older", s.surface.wall_points_older},
+                               {"wall_inliers_older", s.surface.wall_inliers_older},
+                               {"wall_overlap_newer", s.surface.wall_overlap_newer},
+                               {"wall_overlap_older", s.surface.wall_overlap_older}}},
                   {"ambiguity", {{"tested", s.ambiguity.tested},
                                  {"starts", s.ambiguity.starts},
                                  {"distinct", s.ambiguity.distinct},
@@ -179,6 +187,16 @@ LoopResult loop_result_from_json(const json& j) {
   s.odometry_correction = difference_from(sig, "odometry_correction", ws);
   const PoseDifference bound = difference_from(sig, "odometry_bound", ws);
   s.odometry_bound = {bound.translation_m, bound.rotation_rad};
+  const json& surf = field(sig, "surface", ws);
+  const std::string wf = ws + ".surface";
+  s.surface.matched = static_cast<int>(number(surf, "matched", wf));
+  s.surface.plane_rmse_m = number(surf, "plane_rmse_m", wf);
+  s.surface.wall_points_newer = static_cast<int>(number(surf, "wall_points_newer", wf));
+  s.surface.wall_inliers_newer = static_cast<int>(number(surf, "wall_inliers_newer", wf));
+  s.surface.wall_points_older = static_cast<int>(number(surf, "wall_points_older", wf));
+  s.surface.wall_inliers_older = static_cast<int>(number(surf, "wall_inliers_older", wf));
+  s.surface.wall_overlap_newer = number(surf, "wall_overlap_newer", wf);
+  s.surface.wall_overlap_older = number(surf, "wall_overlap_older", wf);
   const json& amb = field(sig, "ambiguity", ws);
   const std::string wa = ws + ".ambiguity";
   const json& tested = field(amb, "tested", wa);
@@ -208,7 +226,8 @@ json loops_document(std::span<const LoopResult> results, const VerifierParams& p
   doc["version"] = 1;
   doc["params"] = {{"min_inlier_ratio", p.min_inlier_ratio},
                    {"min_target_overlap", p.min_target_overlap},
-                   {"max_inlier_rmse_m", p.max_inlier_rmse_m},
+                   {"min_wall_overlap", p.min_wall_overlap},
+                   {"max_plane_rmse_m", p.max_plane_rmse_m},
                    {"min_eigenvalue_per_correspondence", p.min_eigenvalue_per_correspondence},
                    {"check_odometry", p.check_odometry},
                    {"drift", {{"translation_floor_m", p.drift.translation_floor_m},

@@ -8,10 +8,11 @@
 namespace armap::loop {
 namespace {
 
-constexpr std::array<std::pair<Verdict, std::string_view>, 8> kNames{{
+constexpr std::array<std::pair<Verdict, std::string_view>, 9> kNames{{
     {Verdict::kAccepted, "accepted"},
     {Verdict::kRegistrationFailed, "registration_failed"},
     {Verdict::kLowOverlap, "low_overlap"},
+    {Verdict::kLowWallOverlap, "low_wall_overlap"},
     {Verdict::kHighRmse, "high_rmse"},
     {Verdict::kWeakConstraint, "weak_constraint"},
     {Verdict::kOdometryInconsistent, "odometry_inconsistent"},
@@ -29,7 +30,9 @@ void check_positive(double v, const char* name) {
 const VerifierParams& validated(const VerifierParams& p) {
   check_share(p.min_inlier_ratio, "min_inlier_ratio");
   check_share(p.min_target_overlap, "min_target_overlap");
-  check_positive(p.max_inlier_rmse_m, "max_inlier_rmse_m");
+  check_share(p.min_wall_overlap, "min_wall_overlap");
+  check_positive(p.max_plane_rmse_m, "max_plane_rmse_m");
+  validate(p.surface);
   if (!std::isfinite(p.min_eigenvalue_per_correspondence) || p.min_eigenvalue_per_correspondence < 0)
     throw std::invalid_argument("loop verifier: min_eigenvalue_per_correspondence must be finite and >= 0");
   check_positive(p.information_scale, "information_scale");
@@ -80,20 +83,23 @@ LoopResult LoopVerifier::verify(const gicp::PreparedCloud& older, const gicp::Pr
   s.initial_to_registered = pose_difference(candidate.T_older_newer_initial, r.T_target_source);
   s.odometry_correction = pose_difference(candidate.T_older_newer_odometry, r.T_target_source);
   s.odometry_bound = drift_bound(params_.drift, candidate.path_between_m);
+  if (r.converged) s.surface = surface_agreement(older, newer, r.T_target_source, params_.surface);
 
   // Cheapest and most basic first; the ambiguity restarts last, only for what passed the rest.
   if (!r.converged) {
     out.verdict = Verdict::kRegistrationFailed;
   } else if (s.inlier_ratio < params_.min_inlier_ratio || s.target_overlap < params_.min_target_overlap) {
     out.verdict = Verdict::kLowOverlap;
-  } else if (s.inlier_rmse_m > params_.max_inlier_rmse_m) {
+  } else if (s.surface.wall_overlap() < params_.min_wall_overlap) {
+    out.verdict = Verdict::kLowWallOverlap;
+  } else if (s.surface.plane_rmse_m > params_.max_plane_rmse_m) {
     out.verdict = Verdict::kHighRmse;
   } else if (s.min_eigenvalue_per_correspondence < params_.min_eigenvalue_per_correspondence) {
     out.verdict = Verdict::kWeakConstraint;
   } else if (params_.check_odometry && !within(s.odometry_correction, s.odometry_bound)) {
     out.verdict = Verdict::kOdometryInconsistent;
   } else {
-    s.ambiguity = test_ambiguity(older, newer, r, params_.gicp, params_.ambiguity);
+    s.ambiguity = test_ambiguity(older, newer, r, s.surface, params_.gicp, params_.ambiguity, params_.surface);
     out.verdict = s.ambiguity.ambiguous ? Verdict::kAmbiguous : Verdict::kAccepted;
   }
   if (out.accepted()) out.information = params_.information_scale * r.information;

@@ -47,7 +47,8 @@ TEST(PairwiseConsistency, TwoTrueLoopsCloseTheirCycle) {
   EXPECT_NEAR(cycle_error(a, b, odom).rotation_rad, 0.0, 1e-9);
   EXPECT_TRUE(pairwise_consistent(a, b, odom, DriftModel{}));
   // Its bound: the drift model over the two odometry stretches, 6 m each.
-  EXPECT_NEAR(cycle_bound(a, b, odom, DriftModel{}).translation_m, 0.10 + 0.02 * 12.0, 1e-9);
+  const DriftModel drift;
+  EXPECT_NEAR(cycle_bound(a, b, odom, drift).translation_m, drift.translation_floor_m + drift.translation_per_m * 12.0, 1e-9);
 }
 
 TEST(PairwiseConsistency, AWrongLoopAmongConsistentOnesIsRejected) {

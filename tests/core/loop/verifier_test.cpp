@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <numbers>
+
+#include <Eigen/Eigenvalues>
 #include <stdexcept>
 
 #include "loop_test_scenes.hpp"
@@ -47,7 +50,8 @@ TEST_F(RoomLoop, AGoodLoopIsAcceptedAtTheTruthWithItsInformation) {
   EXPECT_FALSE(r.signals.ambiguity.ambiguous);
   // The correction is the odometry's drift, within the bound for 40 m.
   EXPECT_NEAR(r.signals.odometry_correction.translation_m, 0.039, 0.01);
-  EXPECT_NEAR(r.signals.odometry_bound.translation_m, 0.10 + 0.02 * 40.0, 1e-9);
+  const DriftModel drift;
+  EXPECT_NEAR(r.signals.odometry_bound.translation_m, drift.translation_floor_m + drift.translation_per_m * 40.0, 1e-9);
   // information = scale * GICP's J^T W J: symmetric positive definite.
   EXPECT_TRUE(r.information.isApprox(r.information.transpose()));
   const Eigen::SelfAdjointEigenSolver<gicp::Matrix6d> es(r.information);
@@ -58,7 +62,9 @@ TEST_F(RoomLoop, AGoodLoopIsAcceptedAtTheTruthWithItsInformation) {
 TEST_F(RoomLoop, TooFewPointsIsARegistrationFailure) {
   LoopVerifier verifier;
   std::vector<Eigen::Vector3f> few(older.points.begin(), older.points.begin() + 10);
-  const LoopResult r = verifier.verify(older, gicp::preprocess(few, {.voxel_size_m = 0.0}), candidate());
+  gicp::PreprocessParams as_is;
+  as_is.voxel_size_m = 0.0;
+  const LoopResult r = verifier.verify(older, gicp::preprocess(few, as_is), candidate());
   EXPECT_EQ(r.verdict, Verdict::kRegistrationFailed);
   EXPECT_TRUE(r.information.isZero());
 }
@@ -69,7 +75,7 @@ TEST_F(RoomLoop, APartialViewIsLowOverlap) {
   std::vector<Eigen::Vector3f> part;
   const auto full = all_points(registration::testing::make_room_with_box(0.05, 0.5));
   for (const auto& p : full)
-    if (p.x() > 4.5) part.push_back(p);
+    if (p.x() > 4.5f) part.push_back(p);
   LoopVerifier verifier;
   const LoopResult r = verifier.verify(older, gicp::preprocess(observe(part, truth, 30.0)), candidate());
   EXPECT_EQ(r.verdict, Verdict::kLowOverlap) << verdict_name(r.verdict);
@@ -78,11 +84,36 @@ TEST_F(RoomLoop, APartialViewIsLowOverlap) {
 }
 
 TEST_F(RoomLoop, ThickSurfacesAreHighRmse) {
-  // 8 cm noise: surfaces a few centimetres thick, as when a submap's sweeps were badly de-skewed.
-  LoopVerifier verifier;
-  const LoopResult r = verifier.verify(older, newer_cloud(0.08), candidate());
-  EXPECT_EQ(r.verdict, Verdict::kHighRmse) << verdict_name(r.verdict) << " rmse " << r.signals.inlier_rmse_m;
-  EXPECT_GT(r.signals.inlier_rmse_m, 0.06);
+  // 4 cm noise: surfaces a few centimetres thick, as when a submap's sweeps disagree. A verifier
+  // that asks for 3 cm (the default is 5 cm, README "Signals") rejects them; the walls still overlap.
+  VerifierParams params;
+  params.max_plane_rmse_m = 0.03;
+  LoopVerifier verifier(params);
+  const LoopResult r = verifier.verify(older, newer_cloud(0.04), candidate());
+  EXPECT_EQ(r.verdict, Verdict::kHighRmse) << verdict_name(r.verdict) << " rmse " << r.signals.surface.plane_rmse_m;
+  EXPECT_GT(r.signals.surface.plane_rmse_m, 0.03);
+  EXPECT_GT(r.signals.surface.wall_overlap(), 0.5);
+  // 1 cm noise: 1 cm across the surfaces, although the nearest voxel centre is 4 cm away on average.
+  const LoopResult sharp = verifier.verify(older, newer_cloud(0.01), candidate());
+  EXPECT_LT(sharp.signals.surface.plane_rmse_m, 0.012);
+  EXPECT_GT(sharp.signals.inlier_rmse_m, 0.03);
+}
+
+TEST_F(RoomLoop, ASubmapInTheWrongPlaceOfTheRoomIsLowWallOverlap) {
+  // The newer submap placed 2 m off, upside up: floor and ceiling still coincide (GICP's inlier
+  // ratio stays high), the walls do not. The registration is held there (one iteration).
+  VerifierParams params;
+  params.gicp.max_iterations = 1;
+  params.gicp.converged_translation_m = 10.0;  // "converged" after the one step
+  params.gicp.converged_rotation_rad = 10.0;
+  params.gicp.robust_scale_anneal = 0.0;
+  LoopVerifier verifier(params);
+  LoopCandidate c = candidate();
+  c.T_older_newer_initial = Pose3d(truth.rotation(), truth.translation() + Eigen::Vector3d(2.0, 0.0, 0.0));
+  const LoopResult r = verifier.verify(older, newer_cloud(0.01), c);
+  EXPECT_EQ(r.verdict, Verdict::kLowWallOverlap) << verdict_name(r.verdict) << " inl " << r.signals.inlier_ratio
+                                                 << " wall " << r.signals.surface.wall_overlap();
+  EXPECT_LT(r.signals.surface.wall_overlap(), 0.5);
 }
 
 TEST(Corridor, ABareCorridorIsAWeakConstraint) {
@@ -149,7 +180,7 @@ TEST(Verifier, InvalidParametersAndCandidatesThrow) {
   p.min_inlier_ratio = 1.5;
   EXPECT_THROW(LoopVerifier{p}, std::invalid_argument);
   p = {};
-  p.max_inlier_rmse_m = 0;
+  p.max_plane_rmse_m = 0;
   EXPECT_THROW(LoopVerifier{p}, std::invalid_argument);
   p = {};
   p.drift.translation_per_m = -1;
@@ -167,7 +198,8 @@ TEST(Verifier, InvalidParametersAndCandidatesThrow) {
 }
 
 TEST(Verdicts, NamesRoundTrip) {
-  for (const Verdict v : {Verdict::kAccepted, Verdict::kRegistrationFailed, Verdict::kLowOverlap, Verdict::kHighRmse,
+  for (const Verdict v : {Verdict::kAccepted, Verdict::kRegistrationFailed, Verdict::kLowOverlap,
+                          Verdict::kLowWallOverlap, Verdict::kHighRmse,
                           Verdict::kWeakConstraint, Verdict::kOdometryInconsistent, Verdict::kAmbiguous,
                           Verdict::kPairwiseInconsistent})
     EXPECT_EQ(verdict_from_name(verdict_name(v)), v);

@@ -3,10 +3,14 @@
 // the one whose basin its start was in. The test registers again from starts moved off the result
 // along the registration's two weakest translation directions (those least pinned down: a
 // corridor's axis, a hall's bay direction) and rotated about the vertical, and calls the place
-// ambiguous when a start converges to a clearly different pose that fits about as well.
+// ambiguous when a start converges to a clearly different pose that fits about as well. "Fits" is
+// counted on the surfaces that notice the move between the two poses (surface_agreement.hpp,
+// facing_inliers): with all points counted, a pose 1.5 m off in an office kept 76-82 % of GICP's
+// inliers, with the vertical surfaces 64-78 % (README "Ambiguity").
 #pragma once
 
 #include "armap/gicp/gicp.hpp"
+#include "armap/loop/surface_agreement.hpp"
 
 namespace armap::loop {
 
@@ -17,8 +21,9 @@ struct AmbiguityParams {
   // A converged alternative further than this from the registered pose is "clearly different".
   double distinct_translation_m = 0.3;
   double distinct_rotation_rad = 0.035;  // 2 deg
-  // ... and makes the place ambiguous when it has at least this share of the registration's inliers.
-  double min_inlier_share = 0.9;
+  // ... and makes the place ambiguous when it keeps at least this share of the registration's
+  // inliers on the faces across the move (a turn on the spot: on the vertical surfaces).
+  double min_inlier_share = 0.8;
   int max_iterations = 15;        // per restart (the main registration converges in 4-8 steps)
 };
 
@@ -26,8 +31,8 @@ struct AmbiguityResult {
   bool tested = false;
   int starts = 0;                // restarts made
   int distinct = 0;              // restarts that converged clearly elsewhere
-  // The distinct alternative with the most inliers: its inliers over the registration's, and how far
-  // it is from the registered pose (zero when there is none).
+  // The distinct alternative that fits best: its share (above), and how far it is from the
+  // registered pose (zero when there is none).
   double best_alternative_inlier_share = 0;
   double best_alternative_translation_m = 0, best_alternative_rotation_rad = 0;
   bool ambiguous = false;
@@ -40,10 +45,11 @@ void validate(const AmbiguityParams& params);
 // information (the Schur complement of the rotation block), in source axes, weakest first.
 Eigen::Matrix3d weak_translation_directions(const gicp::Matrix6d& information);
 
-// `registered` is gicp.align's result for (target, source). `gicp` is used for the restarts (its
-// parameters with max_iterations replaced by params.max_iterations).
+// `registered` is GICP's result for (target, source) and `agreement` its surface agreement. The
+// restarts use gicp_params with max_iterations replaced by params.max_iterations.
 AmbiguityResult test_ambiguity(const gicp::PreparedCloud& target, const gicp::PreparedCloud& source,
-                               const gicp::GicpResult& registered, const gicp::GicpParams& gicp_params,
-                               const AmbiguityParams& params);
+                               const gicp::GicpResult& registered, const SurfaceAgreement& agreement,
+                               const gicp::GicpParams& gicp_params, const AmbiguityParams& params,
+                               const SurfaceAgreementParams& surface = {});
 
 }  // namespace armap::loop

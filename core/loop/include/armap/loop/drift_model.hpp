@@ -11,7 +11,7 @@ namespace armap::loop {
 
 struct DriftModel {
   double translation_floor_m = 0.10;    // allowed at zero path: registration error and the submap's own extent
-  double translation_per_m = 0.02;      // of the path walked between the two submaps
+  double translation_per_m = 0.01;      // of the path walked between the two submaps
   double rotation_floor_rad = 0.0175;   // 1 deg
   double rotation_per_m = 0.00087;      // 0.05 deg per metre walked
 };

@@ -3,7 +3,10 @@
 //   1. the registration converged;
 //   2. overlap: enough of the newer submap lies on the older one's surfaces and the other way round
 //      (a far pass down a corridor shares only part of the view: 0.15-0.56 in the GICP bench);
-//   3. inlier RMSE: the shared surfaces coincide (a pose a few cm off leaves a few cm);
+//   2b. wall overlap: the same for the vertical surfaces alone, which say where in the plan a place
+//      is (floor and ceiling are everywhere; surface_agreement.hpp);
+//   3. inlier RMSE, across the surfaces: the shared surfaces coincide (a pose a few cm off leaves a
+//      few cm);
 //   4. the information's weakest eigenvalue per correspondence: a corridor slides along its axis;
 //   5. consistency with the odometry: the correction the loop implies is within the drift the
 //      odometry can have gathered over the path between the two submaps (drift_model.hpp);
@@ -21,6 +24,7 @@
 #include "armap/loop/ambiguity.hpp"
 #include "armap/loop/candidate.hpp"
 #include "armap/loop/drift_model.hpp"
+#include "armap/loop/surface_agreement.hpp"
 
 namespace armap::loop {
 
@@ -28,13 +32,14 @@ enum class Verdict {
   kAccepted,
   kRegistrationFailed,     // GICP did not converge (or had too few points / correspondences)
   kLowOverlap,             // inlier_ratio or target_overlap below the minimum
-  kHighRmse,               // inlier RMSE above the maximum
+  kLowWallOverlap,         // the vertical surfaces' overlap (either way) below the minimum
+  kHighRmse,               // point-to-plane RMSE of the matched points above the maximum
   kWeakConstraint,         // min eigenvalue per correspondence below the minimum
   kOdometryInconsistent,   // the implied correction exceeds the odometry's drift bound
   kAmbiguous,              // another pose fits about as well
   kPairwiseInconsistent,   // outside the largest mutually consistent set of loops (pairwise_consistency.hpp)
 };
-// "accepted", "registration_failed", "low_overlap", "high_rmse", "weak_constraint",
+// "accepted", "registration_failed", "low_overlap", "low_wall_overlap", "high_rmse", "weak_constraint",
 // "odometry_inconsistent", "ambiguous", "pairwise_inconsistent".
 std::string_view verdict_name(Verdict v);
 std::optional<Verdict> verdict_from_name(std::string_view name);
@@ -43,7 +48,9 @@ struct VerifierParams {
   gicp::GicpParams gicp;                        // the registration (core/gicp defaults)
   double min_inlier_ratio = 0.5;                // newer's voxels within 0.2 m of older's surfaces
   double min_target_overlap = 0.5;              // older's voxels within 0.2 m of newer's
-  double max_inlier_rmse_m = 0.06;              // RMS of those inliers' nearest-point distances
+  double min_wall_overlap = 0.5;                // vertical-surface points on the other's, both ways
+  double max_plane_rmse_m = 0.05;               // RMS point-to-plane distance of the matched points
+  SurfaceAgreementParams surface;
   double min_eigenvalue_per_correspondence = 4;  // a corridor's axis reads ~0.5, a room's weakest 20-40
   bool check_odometry = true;                   // off: geometry and other loops only (the bench's long-walk case)
   DriftModel drift;
@@ -65,6 +72,7 @@ struct LoopSignals {
   PoseDifference initial_to_registered;         // how far GICP moved from the initial pose
   PoseDifference odometry_correction;           // registered against the odometry's relative pose
   DriftBound odometry_bound;                    // allowed after the path between the two
+  SurfaceAgreement surface;                     // at the registered pose
   AmbiguityResult ambiguity;
 };
 
