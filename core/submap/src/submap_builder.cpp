@@ -1,5 +1,6 @@
 #include "armap/submap/submap_builder.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace armap::submap {
@@ -30,12 +31,32 @@ std::optional<Submap> SubmapBuilder::add_scan(std::size_t scan_index, TstUs stam
   have_last_ = true;
   std::optional<Submap> closed;
   if (full(stamp_tst_us, T_map_base)) closed = close();
-  if (scans_.empty()) grid_ = std::make_unique<odometry::DecimatedMap>(grid_params_);
+  const float position = static_cast<float>(scans_.size());
   scans_.push_back(scan_index);
   stamps_.push_back(stamp_tst_us);
   T_map_scan_.push_back(T_map_base);
   path_at_scan_.push_back(walked_m_);
-  grid_->add(deskewed_base, T_map_scan_.front().inverse() * T_map_base);
+  const Pose3d T_first_scan = T_map_scan_.front().inverse() * T_map_base;
+  // Lidar ids in the order they appear; a sweep holds one or two lidars, so the scans are few.
+  std::vector<std::uint8_t> ids;
+  for (const LidarPoint& p : deskewed_base.points) {
+    if (ids.empty() || (ids.back() != p.lidar_id && std::find(ids.begin(), ids.end(), p.lidar_id) == ids.end())) {
+      ids.push_back(p.lidar_id);
+    }
+  }
+  for (const std::uint8_t id : ids) {
+    split_.points.clear();
+    split_.stamp_tst_us = deskewed_base.stamp_tst_us;
+    split_.frame = deskewed_base.frame;
+    for (const LidarPoint& p : deskewed_base.points) {
+      if (p.lidar_id != id) continue;
+      split_.points.push_back(p);
+      split_.points.back().intensity = position;
+    }
+    auto& grid = grids_[id];
+    if (!grid) grid = std::make_unique<odometry::DecimatedMap>(grid_params_);
+    grid->add(split_, T_first_scan);
+  }
   return closed;
 }
 
@@ -58,16 +79,27 @@ Submap SubmapBuilder::close() {
   const Pose3d T_submap_first = s.T_submap_scan.front();
   const Eigen::Matrix3f r = T_submap_first.rotation_matrix().cast<float>();
   const Eigen::Vector3f t = T_submap_first.translation().cast<float>();
-  const io::PointCloud cloud = grid_->cloud();
-  s.points.reserve(cloud.points.size());
-  for (const Eigen::Vector3f& p : cloud.points) s.points.push_back(r * p + t);
+  std::size_t total = 0;
+  for (const auto& [id, grid] : grids_) total += grid->voxels();
+  s.points.reserve(total);
+  s.point_scan.reserve(total);
+  for (const auto& [id, grid] : grids_) {
+    const io::PointCloud cloud = grid->cloud();
+    if (cloud.points.empty()) continue;
+    Submap::LidarRange range{id, s.points.size(), s.points.size() + cloud.points.size()};
+    for (std::size_t i = 0; i < cloud.points.size(); ++i) {
+      s.points.push_back(r * cloud.points[i] + t);
+      s.point_scan.push_back(cloud.intensity[i]);
+    }
+    s.lidars.push_back(range);
+  }
   s.scans = std::move(scans_);
   s.scan_stamps_tst_us = std::move(stamps_);
   scans_ = {};
   stamps_ = {};
   T_map_scan_.clear();
   path_at_scan_.clear();
-  grid_.reset();
+  grids_.clear();
   return s;
 }
 

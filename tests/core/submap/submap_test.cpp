@@ -133,6 +133,54 @@ TEST(LoopCandidates, StandingStillForMinutesIsNoLoop) {
   EXPECT_TRUE(find_loop_candidates(submaps).empty());
 }
 
+TEST(SubmapBuilder, KeepsEachLidarsPointsApartWithTheSweepTheyCameFrom) {
+  SubmapParams p;
+  p.max_length_m = 100.0;
+  p.max_duration_s = 100.0;
+  SubmapBuilder builder(p);
+  // Four sweeps standing still: lidar 0 sees (2, 0, 0) in every one, lidar 1 the same place in
+  // sweeps 2 and 3 only and (0, 1, 1) in sweep 3 only.
+  for (std::size_t k = 0; k < 4; ++k) {
+    Scan s;
+    s.frame = ScanFrame::kBase;
+    LidarPoint a;
+    a.x = 2.0f;
+    s.points.push_back(a);
+    if (k >= 2) {
+      LidarPoint b = a;
+      b.lidar_id = 1;
+      s.points.push_back(b);
+    }
+    if (k == 3) {
+      LidarPoint c;
+      c.y = 1.0f;
+      c.z = 1.0f;
+      c.lidar_id = 1;
+      s.points.push_back(c);
+    }
+    EXPECT_FALSE(builder.add_scan(k, kT0 + static_cast<TstUs>(k) * 100'000, Pose3d{}, s));
+  }
+  const auto submap = builder.finish();
+  ASSERT_TRUE(submap);
+  ASSERT_EQ(submap->points.size(), 3U);
+  ASSERT_EQ(submap->point_scan.size(), 3U);
+  ASSERT_EQ(submap->lidars.size(), 2U);
+  EXPECT_EQ(submap->lidars[0].lidar_id, 0);
+  EXPECT_EQ(submap->lidars[0].begin, 0U);
+  EXPECT_EQ(submap->lidars[0].end, 1U);
+  EXPECT_EQ(submap->lidars[1].lidar_id, 1);
+  EXPECT_EQ(submap->lidars[1].begin, 1U);
+  EXPECT_EQ(submap->lidars[1].end, 3U);
+  // Lidar 0's point: sweeps 0..3, mean position 1.5.
+  EXPECT_NEAR(submap->points[0].x(), 2.0f, 1e-5f);
+  EXPECT_NEAR(submap->point_scan[0], 1.5f, 1e-5f);
+  // Lidar 1's: the shared place from sweeps 2 and 3 (2.5), the other from sweep 3 alone.
+  for (std::size_t i = 1; i < 3; ++i) {
+    const bool shared = submap->points[i].x() > 1.0f;
+    EXPECT_NEAR(submap->point_scan[i], shared ? 2.5f : 3.0f, 1e-5f);
+  }
+}
+
 TEST(Submaps, InvalidParametersThrow) {
   SubmapParams p;
   p.max_length_m = 0;

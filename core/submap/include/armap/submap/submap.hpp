@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Core>
@@ -24,7 +25,20 @@ struct Submap {
   TstUs stamp_tst_us = 0;                // the middle sweep's stamp
   Pose3d T_map_submap;                   // the middle sweep's pose (from the odometry)
   double path_m = 0;                     // distance walked from the walk's first sweep to the middle one
-  std::vector<Eigen::Vector3f> points;   // the sweeps' points in the submap frame, one per voxel (mean)
+  // The sweeps' points in the submap frame, one per voxel and lidar (the mean of that lidar's points
+  // in the voxel), grouped by lidar: a place both lidars saw is one point of each, so the global
+  // optimisation can tell the tilted lidar's points (whose mount it estimates) from the horizontal
+  // one's (the reference) at a cost of the voxels they share.
+  std::vector<Eigen::Vector3f> points;
+  struct LidarRange {
+    std::uint8_t lidar_id = 0;
+    std::size_t begin = 0, end = 0;  // points[begin, end) came from this lidar
+  };
+  std::vector<LidarRange> lidars;  // ascending lidar_id, covering `points`, only lidars with points
+  // Per point: the count-weighted mean position in `scans` of the sweeps whose points made it
+  // (0 .. scans.size() - 1, fractional). The viewpoint it was seen from, T_submap_scan interpolated
+  // there: a correction of the lidar's mount acts in that sweep's frame (core/global_opt).
+  std::vector<float> point_scan;
 };
 
 }  // namespace armap::submap

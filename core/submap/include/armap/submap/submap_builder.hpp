@@ -1,11 +1,13 @@
 // Cuts the odometry's sweeps into submaps as they come: a submap closes when the walk has gone
 // max_length_m or turned max_turn_rad since its first sweep, when it spans max_duration_s (standing
 // still), or at max_scans. Its points are merged on a voxel grid as they arrive
-// (odometry::DecimatedMap: one mean per voxel) in the frame of the submap's first sweep and moved
+// (odometry::DecimatedMap: one mean per voxel, one grid per lidar) in the frame of the submap's first sweep and moved
 // into the middle sweep's frame when it closes, so no sweep is held whole: memory is one voxel grid
 // being filled plus the closed submaps' voxels.
 #pragma once
 
+#include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -51,7 +53,10 @@ class SubmapBuilder {
   std::vector<TstUs> stamps_;
   std::vector<Pose3d> T_map_scan_;
   std::vector<double> path_at_scan_;
-  std::unique_ptr<odometry::DecimatedMap> grid_;  // in the first sweep's frame
+  // One grid per lidar_id, in the first sweep's frame. Each point enters with its sweep's position
+  // in the submap as its intensity, so the grid's mean intensity is the mean position (point_scan).
+  std::map<std::uint8_t, std::unique_ptr<odometry::DecimatedMap>> grids_;
+  Scan split_;  // scratch: one lidar's points of the sweep being added
 };
 
 }  // namespace armap::submap

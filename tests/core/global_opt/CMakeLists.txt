@@ -1,0 +1,1 @@
+armap_test(test_global_opt SOURCES global_optimizer_test.cpp DEPS armap_global_opt)
