@@ -1,5 +1,8 @@
-// global_opt_eval BUNDLE ODOM_DIR [--loops truth|gicp] [--outer N] [--outer-sweep] [--out DIR]
+// global_opt_eval BUNDLE [ODOM_DIR] [--no-mount-calibration] [--loops truth|gicp] [--outer N]
+//                 [--outer-sweep] [--weight W] [--out DIR]
 //
+// Without ODOM_DIR the odometry runs here on the bundle (armap-odom's defaults; with
+// --no-mount-calibration the rig's nominal mount stays), so nothing is written but --out.
 // The paper's figure 7 on one simulated walk: the ATE of every sweep's pose against
 // BUNDLE/ground_truth/trajectory.tum (SE(3)-aligned) for odometry only, the pose graph only,
 // + point-to-plane, + mount estimation, with the time of each stage, and the tilted lidar's mount
@@ -81,26 +84,38 @@ void print_mount(const char* what, const MountError& e) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 3) {
-    std::fprintf(stderr, "usage: global_opt_eval BUNDLE ODOM_DIR [--loops truth|gicp] [--outer N] [--outer-sweep] "
-                         "[--weight W] [--out DIR]\n");
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: global_opt_eval BUNDLE [ODOM_DIR] [--no-mount-calibration] [--loops truth|gicp] "
+                         "[--outer N] [--outer-sweep] [--weight W] [--plane-offset M] [--points N] [--out DIR]\n");
     return 2;
   }
-  const std::string bundle_dir = argv[1], odom_dir = argv[2];
+  const std::string bundle_dir = argv[1];
+  int first_option = 2;
+  std::string odom_dir;
+  if (argc > 2 && argv[2][0] != '-') {
+    odom_dir = argv[2];
+    first_option = 3;
+  }
   std::string loops_mode = "gicp", out_dir;
   GlobalOptParams params;
-  bool outer_sweep = false;
-  for (int i = 3; i < argc; ++i) {
+  bool outer_sweep = false, mount_calibration = true;
+  for (int i = first_option; i < argc; ++i) {
     const std::string key = argv[i];
     const bool has_value = i + 1 < argc;
     if (key == "--loops" && has_value) {
       loops_mode = argv[++i];
     } else if (key == "--outer" && has_value) {
       params.outer_iterations = std::atoi(argv[++i]);
+    } else if (key == "--points" && has_value) {
+      params.planes.max_points_per_pair = params.planes.max_points_per_submap = std::strtoul(argv[++i], nullptr, 10);
+    } else if (key == "--plane-offset" && has_value) {
+      params.planes.max_plane_offset_m = std::atof(argv[++i]);
     } else if (key == "--weight" && has_value) {
       params.pose_weight = std::atof(argv[++i]);
     } else if (key == "--out" && has_value) {
       out_dir = argv[++i];
+    } else if (key == "--no-mount-calibration") {
+      mount_calibration = false;
     } else if (key == "--outer-sweep") {
       outer_sweep = true;
     } else {
@@ -123,16 +138,20 @@ int main(int argc, char** argv) {
 
     // Sweeps -> submaps.
     auto t0 = Clock::now();
-    const bench::OdometryRun run = bench::read_odometry_run(odom_dir);
-    const double read_s = since(t0);
-    t0 = Clock::now();
     submap::SubmapBuilder builder;
     std::vector<submap::Submap> submaps;
-    for (const auto& s : run.sweeps) {
+    double submap_s = 0;
+    std::size_t sweeps = 0;
+    const auto sink = [&](const bench::OdometrySweep& s) {
+      const auto ts = Clock::now();
       if (auto c = builder.add_scan(s.index, s.stamp_tst_us, s.T_map_base, s.points)) submaps.push_back(std::move(*c));
-    }
+      submap_s += since(ts);
+      ++sweeps;
+    };
+    const bench::MountState run = odom_dir.empty() ? bench::run_odometry(bundle_dir, mount_calibration, sink)
+                                                   : bench::read_odometry_dir(odom_dir, sink);
     if (auto c = builder.finish()) submaps.push_back(std::move(*c));
-    const double submap_s = since(t0);
+    const double read_s = since(t0) - submap_s;
     std::vector<Pose3d> odom_poses;
     for (const auto& s : submaps) odom_poses.push_back(s.T_map_submap);
 
@@ -169,14 +188,14 @@ int main(int argc, char** argv) {
     const auto odometry = odometry_edges(submaps);
     // The mounts the odometry's points are in: lidar 0 nominal, lidar 1 calibrated (or nominal).
     const Pose3d T_l0 = nominal.lidars[0].T_base_lidar;
-    const Pose3d T_l1_used = run.mount_correction * nominal.lidars[1].T_base_lidar;
+    const Pose3d T_l1_used = run.correction * nominal.lidars[1].T_base_lidar;
 
     std::printf("walk %s, odometry %s: %zu sweeps, %zu submaps, %zu candidates, %zu loops (%s%s), mount state '%s'\n",
-                bundle_dir.c_str(), odom_dir.c_str(), run.sweeps.size(), submaps.size(), candidates.size(),
+                bundle_dir.c_str(), odom_dir.empty() ? (mount_calibration ? "in process" : "in process, nominal mounts") : odom_dir.c_str(), sweeps, submaps.size(), candidates.size(),
                 loops.size(), loops_mode.c_str(),
                 loops_mode == "gicp" ? (", " + std::to_string(wrong) + " off the truth by > 5 cm / 0.5 deg").c_str() : "",
-                run.mount_state.c_str());
-    std::printf("time: read %.2f s, submaps %.2f s, loops %.2f s\n", read_s, submap_s, loops_s);
+                run.state.c_str());
+    std::printf("time: odometry (or reading it) %.2f s, submaps %.2f s, loops %.2f s\n", read_s, submap_s, loops_s);
 
     struct Stage {
       const char* name;

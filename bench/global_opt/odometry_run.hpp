@@ -1,12 +1,16 @@
-// An armap-odom output folder read back for the global optimisation: every sweep's pose and
-// de-skewed points (lidar id from the ring: 16 and above are lidar 1), with the tilted lidar's
-// points of the sweeps before the mount calibration moved onto the calibrated mount, so that one
-// mount holds for the whole walk.
+// The odometry's sweeps for the global optimisation, streamed one at a time (a 3-minute walk's
+// de-skewed sweeps are ~1.3 GB): every sweep's pose and points in base, lidar id kept, with the
+// tilted lidar's points of the sweeps before the mount calibration decided moved onto the
+// calibrated mount, so that one mount holds for the whole walk.
+//
+// Two sources: an armap-odom output folder (trajectory.tum, summary.json, sweeps.jsonl, scans/*.pcd
+// whose rings 16 and above are lidar 1), or the odometry run here on the bundle, in process, which
+// writes nothing to disk (the bench's default: the PCDs of one run take 2 GB).
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <string>
-#include <vector>
 
 #include "armap/types/pose.hpp"
 #include "armap/types/scan.hpp"
@@ -20,15 +24,17 @@ struct OdometrySweep {
   Scan points;  // base frame
 };
 
-struct OdometryRun {
-  std::vector<OdometrySweep> sweeps;  // those with a scans/ file, in order
-  std::string mount_state;            // summary.json's mount_calibration.state ("" without one)
-  Pose3d mount_correction;            // base frame: calibrated = correction * nominal (identity if not calibrated)
-  std::size_t calibrated_after = 0;   // sweeps up to this number were de-skewed on the nominal mount
-  bool calibrated = false;
+struct MountState {
+  std::string state;         // the odometry's mount calibration: calibrated, refused, skipped
+  Pose3d correction;         // base frame: calibrated = correction * nominal (identity unless calibrated)
+  double odometry_s = 0;     // wall time of the in-process odometry (0 for a folder)
 };
 
-// Throws std::runtime_error naming the file when something is missing or malformed.
-OdometryRun read_odometry_run(const std::string& dir, std::size_t tilted_lidar_id = 1);
+using SweepSink = std::function<void(const OdometrySweep&)>;
+
+// std::runtime_error naming the file when something is missing or malformed.
+MountState read_odometry_dir(const std::string& dir, const SweepSink& sink, std::size_t tilted_lidar_id = 1);
+MountState run_odometry(const std::string& bundle, bool mount_calibration, const SweepSink& sink,
+                        std::size_t tilted_lidar_id = 1);
 
 }  // namespace armap::global_opt::bench

@@ -64,9 +64,10 @@ void validate(std::span<const submap::Submap> submaps, std::span<const OdometryE
   require(p.outer_iterations >= 1 && p.max_solver_iterations >= 1, "outer_iterations and max_solver_iterations must be >= 1");
   const PlaneTermParams& q = p.planes;
   require(q.neighbours >= 3 && q.neighbours <= gicp::KdTree::kMaxK, "planes.neighbours must be in [3, 64]");
-  require(positive(q.max_plane_offset_m) && positive(q.max_neighbour_distance_m) && positive(q.sigma_m) &&
-              positive(q.robust_scale),
-          "planes: distances, sigma_m and robust_scale must be > 0");
+  require(positive(q.max_plane_offset_m) && positive(q.max_neighbour_distance_m) && positive(q.max_point_distance_m) &&
+              positive(q.sigma_m) &&
+              positive(q.robust_scale_m),
+          "planes: distances, sigma_m and robust_scale_m must be > 0");
   require(q.max_points_per_pair > 0 && q.max_points_per_submap > 0, "planes: point limits must be > 0");
   if (p.estimate_mount) {
     require(p.point_to_plane, "estimate_mount needs point_to_plane");
@@ -125,7 +126,7 @@ class Optimiser {
   Optimiser(std::span<const submap::Submap> submaps, std::span<const OdometryEdge> odometry,
             std::span<const LoopEdge> loops, const GlobalOptParams& p)
       : submaps_(submaps), odometry_(odometry), loops_(loops), p_(p),
-        plane_loss_(p.planes.robust_scale), loop_loss_(p.loop_robust_scale),
+        plane_loss_(p.planes.robust_scale_m / p.planes.sigma_m), loop_loss_(p.loop_robust_scale),
         loop_scaled_(&loop_loss_, p.pose_weight, ceres::DO_NOT_TAKE_OWNERSHIP),
         odometry_scaled_(nullptr, p.pose_weight, ceres::DO_NOT_TAKE_OWNERSHIP) {
     for (const submap::Submap& s : submaps) poses_.emplace_back(s.T_map_submap);
@@ -249,7 +250,7 @@ class Optimiser {
           target_submap.points[target.target.begin + static_cast<std::size_t>(nn[static_cast<std::size_t>(k)].index)];
     }
     auto plane = fit_plane(std::span(pts.data(), static_cast<std::size_t>(found)), q.max_plane_offset_m);
-    if (!plane || std::abs(plane->distance(p)) > q.max_neighbour_distance_m) return std::nullopt;
+    if (!plane || std::abs(plane->distance(p)) > q.max_point_distance_m) return std::nullopt;
     return plane;
   }
 
@@ -375,7 +376,8 @@ class Optimiser {
   std::span<const LoopEdge> loops_;
   GlobalOptParams p_;
   ceres::EigenQuaternionManifold quaternion_;
-  ceres::CauchyLoss plane_loss_, loop_loss_;
+  ceres::CauchyLoss plane_loss_;
+  ceres::HuberLoss loop_loss_;  // convex: a drift many loop sigmas long still pulls the whole way (a Cauchy gave up on it)
   ceres::ScaledLoss loop_scaled_, odometry_scaled_;
   std::vector<PoseBlock> poses_;
   std::vector<Matrix6d> odometry_sqrt_, loop_sqrt_;

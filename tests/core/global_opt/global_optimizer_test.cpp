@@ -80,11 +80,11 @@ double rotation_error_deg(const Pose3d& a, const Pose3d& b) {
 }
 
 TEST(PlaneFit, RejectsANeighbourhoodWithAPointOffThePlane) {
-  std::vector<Eigen::Vector3f> pts = {{0, 0, 0}, {0.1f, 0, 0}, {0, 0.1f, 0}, {0.1f, 0.1f, 0}, {0.05f, 0.05f, 0.05f}};
+  std::vector<Eigen::Vector3f> pts = {{0, 0, 0}, {0.4f, 0, 0}, {0, 0.4f, 0}, {0.4f, 0.4f, 0}, {0.2f, 0.2f, 0.05f}};
   const auto plane = fit_plane(pts, 0.1);
   ASSERT_TRUE(plane);
   EXPECT_NEAR(std::abs(plane->normal.z()), 1.0, 1e-3);
-  pts[4].z() = 0.5f;  // more than 0.1 m off any plane through the five
+  pts[4].z() = 0.3f;  // more than 0.1 m off the best plane through the five
   EXPECT_FALSE(fit_plane(pts, 0.1));
   EXPECT_FALSE(fit_plane(std::span(pts).first(2), 0.1));
   const std::vector<Eigen::Vector3f> line = {{0, 0, 0}, {0.1f, 0, 0}, {0.2f, 0, 0}, {0.3f, 0, 0}, {0.4f, 0, 0}};
@@ -92,8 +92,9 @@ TEST(PlaneFit, RejectsANeighbourhoodWithAPointOffThePlane) {
 }
 
 TEST(GlobalOpt, PoseGraphRemovesTheDriftOfALoop) {
-  // A square of 16 submaps, 2 m apart; the odometry turns 0.5 deg too far at every step and
-  // stretches by 1 %, so it comes back 0.5 m off; one loop edge (the truth) closes it.
+  // A square of 16 submaps, 2 m apart; the odometry turns 0.2 deg too far at every step and
+  // stretches by 1 % (about its edges' sigmas), so it comes back 0.2 m off; one loop edge (the
+  // truth) closes it.
   std::vector<Pose3d> truth;
   for (int i = 0; i < 16; ++i) {
     const int side = i / 4, k = i % 4;
@@ -107,24 +108,28 @@ TEST(GlobalOpt, PoseGraphRemovesTheDriftOfALoop) {
   for (std::size_t i = 0; i < truth.size(); ++i) {
     if (i > 0) {
       const Pose3d step = truth[i - 1].inverse() * truth[i];
-      drifted = drifted * Pose3d(step.rotation() * so3_exp({0, 0, 0.5 * kDeg}), step.translation() * 1.01);
+      drifted = drifted * Pose3d(step.rotation() * so3_exp({0, 0, 0.2 * kDeg}), step.translation() * 1.01);
     }
     submaps[i].index = i;
     submaps[i].T_map_submap = drifted;
     submaps[i].path_m = 2.0 * static_cast<double>(i);
   }
   const double before = translation_error(submaps.back().T_map_submap, truth.back());
-  ASSERT_GT(before, 0.3);
+  ASSERT_GT(before, 0.15);
   LoopEdge loop{0, 15, truth[0].inverse() * truth[15], Matrix6d::Identity() * 1e4};
   GlobalOptParams p;
   p.point_to_plane = false;
   const auto odometry = odometry_edges(submaps);
   const GlobalOptResult r = optimise(submaps, odometry, std::span(&loop, 1), p);
   ASSERT_EQ(r.T_map_submap.size(), truth.size());
-  double worst = 0;
-  for (std::size_t i = 0; i < truth.size(); ++i) worst = std::max(worst, translation_error(r.T_map_submap[i], truth[i]));
-  EXPECT_LT(translation_error(r.T_map_submap.back(), truth.back()), 0.05) << "before " << before;
-  EXPECT_LT(worst, 0.25);
+  double worst = 0, worst_before = 0;
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    worst = std::max(worst, translation_error(r.T_map_submap[i], truth[i]));
+    worst_before = std::max(worst_before, translation_error(submaps[i].T_map_submap, truth[i]));
+  }
+  EXPECT_LT(translation_error(r.T_map_submap.back(), truth.back()), 0.02) << "before " << before;
+  // The odometry's bias bends the square between the fixed ends: less, not away.
+  EXPECT_LT(worst, 0.75 * worst_before) << "before " << worst_before;
   // The first pose is the gauge.
   EXPECT_EQ(r.T_map_submap[0].translation(), submaps[0].T_map_submap.translation());
   EXPECT_EQ(r.T_map_submap[0].rotation().coeffs(), submaps[0].T_map_submap.rotation().coeffs());
@@ -135,8 +140,8 @@ TEST(GlobalOpt, PointToPlanePullsAMisalignedPairTogether) {
   const Rig rig;
   const Pose3d T0 = Pose3d::from_xyz_rpy({-2, -1, 1.2}, 0, 0, 0.3);
   const Pose3d T1 = Pose3d::from_xyz_rpy({1, 1, 1.2}, 0, 0, 0.9);
-  // The odometry put the second submap 6 cm and 1 deg off.
-  const Pose3d T1_est = T1 * Pose3d::from_xyz_rpy({0.04, -0.03, 0.03}, 0.3 * kDeg, -0.5 * kDeg, 0.7 * kDeg);
+  // The odometry put the second submap 6 cm and 0.35 deg off (two sigmas of its edge).
+  const Pose3d T1_est = T1 * Pose3d::from_xyz_rpy({0.04, -0.03, 0.03}, 0.1 * kDeg, -0.2 * kDeg, 0.25 * kDeg);
   std::vector<submap::Submap> submaps = {room_submap(0, T0, T0, rig, false, rng),
                                          room_submap(1, T1, T1_est, rig, false, rng)};
   const auto odometry = odometry_edges(submaps);  // 3 m apart: sigma 3 cm, 0.17 deg

@@ -35,11 +35,17 @@ namespace armap::global_opt {
 struct PlaneTermParams {
   int neighbours = 5;                  // the paper's
   double max_plane_offset_m = 0.1;     // the paper's: a neighbour farther off rejects the plane
-  double max_neighbour_distance_m = 0.5;  // k-NN search radius (5 voxels of 0.1 m)
-  std::size_t max_points_per_pair = 1500;    // source points per pair, evenly strided
-  std::size_t max_points_per_submap = 1500;  // tilted-lidar points per submap for the mount's own terms
+  double max_neighbour_distance_m = 0.3;  // k-NN search radius (3 voxels of 0.1 m)
+  // The source point itself must be this close to the plane: where two surfaces meet, the 5
+  // neighbours of a point on one of them can pass the plane test with a plane between the two,
+  // 10-20 cm from the point, and such pairs pull the submaps askew (README: "Plane terms").
+  double max_point_distance_m = 0.1;
+  std::size_t max_points_per_pair = 500;    // source points per pair, evenly strided (README: "Plane terms")
+  std::size_t max_points_per_submap = 500;  // tilted-lidar points per submap for the mount's own terms
   double sigma_m = 0.01;               // a point-to-plane residual's scale: residual / sigma enters E_loop
-  double robust_scale = 1.0;           // Cauchy on residual / sigma_m
+  // Cauchy at this distance: a point that far off a plane weighs half; the pose graph leaves the
+  // submaps a few cm apart, so a scale of sigma_m would ignore most of a pair before its first step.
+  double robust_scale_m = 0.05;
 };
 
 struct MountParams {
@@ -50,7 +56,7 @@ struct MountParams {
 
 struct GlobalOptParams {
   double pose_weight = 1.0;   // w1 of eq. 7
-  double loop_robust_scale = 1.0;  // Cauchy on the whitened loop residual (units of sigma)
+  double loop_robust_scale = 3.0;  // Huber on the whitened loop residual (units of sigma)
   bool point_to_plane = true;      // false: the pose graph alone
   int outer_iterations = 3;        // associate + solve rounds (README: "Outer iterations")
   int max_solver_iterations = 15;  // Levenberg-Marquardt iterations per solve
