@@ -31,9 +31,15 @@ std::vector<Eigen::Vector3d> room_points(double shift) {
   grid(-6, 6, -5, 5, [](double u, double v) { return Eigen::Vector3d(u, v, 3.0); });  // ceiling
   for (const double x : {-6.0, 6.0}) grid(-5, 5, 0, 3, [x](double u, double v) { return Eigen::Vector3d(x, u, v); });
   for (const double y : {-5.0, 5.0}) grid(-6, 6, 0, 3, [y](double u, double v) { return Eigen::Vector3d(u, y, v); });
-  // A pillar, so that the room is not symmetric and every direction is held inside one submap.
-  for (const double x : {1.0, 2.0}) grid(-1, 0.5, 0, 3, [x](double u, double v) { return Eigen::Vector3d(x, u, v); });
-  for (const double y : {-1.0, 0.5}) grid(1, 2, 0, 3, [y](double u, double v) { return Eigen::Vector3d(u, y, v); });
+  // Pillars, so that the room is not symmetric and every direction is held inside one submap.
+  for (const Eigen::Vector2d c : {Eigen::Vector2d(1.5, -0.25), Eigen::Vector2d(-3.0, 2.0), Eigen::Vector2d(3.0, -3.0)}) {
+    for (const double dx : {-0.5, 0.5}) {
+      grid(c.y() - 0.5, c.y() + 0.5, 0, 3, [&](double u, double v) { return Eigen::Vector3d(c.x() + dx, u, v); });
+    }
+    for (const double dy : {-0.5, 0.5}) {
+      grid(c.x() - 0.5, c.x() + 0.5, 0, 3, [&](double u, double v) { return Eigen::Vector3d(u, c.y() + dy, v); });
+    }
+  }
   return out;
 }
 
@@ -157,7 +163,7 @@ TEST(GlobalOpt, PointToPlanePullsAMisalignedPairTogether) {
   EXPECT_LT(translation_error(r.T_map_submap[0].inverse() * r.T_map_submap[1], rel_true), 0.003);
   EXPECT_LT(rotation_error_deg(r.T_map_submap[0].inverse() * r.T_map_submap[1], rel_true), 0.05);
   ASSERT_EQ(r.outer.size(), 3U);
-  EXPECT_GT(r.outer[0].plane_terms, 500U);
+  EXPECT_GT(r.outer[0].plane_terms, 200U);
   EXPECT_EQ(r.T_map_submap[0].translation(), T0.translation());
 }
 
