@@ -13,4 +13,5 @@ add_subdirectory(eval)          # armap_eval: ATE/RPE against ground truth (Umey
 add_subdirectory(submap)        # armap_submap: submaps of consecutive sweeps, loop-closure candidates
 add_subdirectory(loop)          # armap_loop: loop-closure registration, verification, pairwise consistency, loops.json
 add_subdirectory(stable_map)    # armap_stable_map: map fusion (stitch, LOAM eq. 8, stable map eq. 9-10) and its evaluation
+add_subdirectory(global_opt)      # armap_global_opt: pose graph + point-to-plane + mount estimation in Ceres (paper eq. 5-7)
 add_subdirectory(mapping)       # armap_mapping: sweep poses from optimised submaps, ray origins, the map cloud
