@@ -25,6 +25,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(PCAP REQUIRED IMPORTED_TARGET libpcap)
 find_package(embree 3 REQUIRED)
 find_package(liblzf REQUIRED)  # PCL's binary_compressed PCD (core/io)
+find_package(PNG REQUIRED)  # libpng: the maps' and charts' PNG pictures (core/io png.hpp)
 find_package(CycloneDDS 0.10 REQUIRED)  # the daemon <-> pad messages (proto/, daemon/dds)
 
 add_subdirectory(core)

@@ -1,6 +1,7 @@
 # armap_io: the file formats of a capture bundle and of the mapper's products (capture-bundle.md):
 # pcap + Ethernet/IPv4/UDP frames, candump logs, raw Xbus streams, TUM trajectories, PLY, PCD.
-# liblzf (Debian's liblzf-dev, found in the top CMakeLists.txt) expands PCL's binary_compressed PCD.
+# liblzf (Debian's liblzf-dev, found in the top CMakeLists.txt) expands PCL's binary_compressed PCD;
+# libpng (libpng-dev) encodes the PNG pictures.
 armap_library(armap_io
   SOURCES
     src/io_error.cpp
@@ -28,5 +29,6 @@ armap_library(armap_io
     src/pcd_writer.cpp
     src/kitti_bin.cpp
     src/kitti_rings.cpp
+    src/png_writer.cpp
   DEPS armap_core Eigen3::Eigen
-  PRIVATE_DEPS liblzf::liblzf)
+  PRIVATE_DEPS liblzf::liblzf PNG::PNG)
