@@ -12,3 +12,4 @@ add_subdirectory(odometry)      # armap_odometry: de-skew, prior, health: the li
 add_subdirectory(eval)          # armap_eval: ATE/RPE against ground truth (Umeyama)
 add_subdirectory(submap)        # armap_submap: submaps of consecutive sweeps, loop-closure candidates
 add_subdirectory(stable_map)    # armap_stable_map: map fusion (stitch, LOAM eq. 8, stable map eq. 9-10) and its evaluation
+add_subdirectory(render)        # armap_render: top views, histograms, colour maps (the PNG pictures)
