@@ -6,6 +6,7 @@ armap_library(armap_config
     src/rig_config_loader.cpp
     src/rig_config_emitter.cpp
     src/scalar_text.cpp
+    src/mounts_file.cpp
     src/shipped_files.cpp
     src/yaml_reader.cpp
     src/utf8_text.cpp

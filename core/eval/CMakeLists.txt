@@ -12,5 +12,6 @@ armap_library(armap_eval
     src/map_sharpness.cpp
     src/odometry_map.cpp
     src/map_accuracy.cpp
+    src/visible_surface.cpp
   DEPS armap_core armap_gicp Eigen3::Eigen
   PRIVATE_DEPS armap_io)

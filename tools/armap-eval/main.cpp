@@ -14,7 +14,10 @@
 #include "armap/io/tum.hpp"
 #include "armap/tools/number_options.hpp"
 #include "armap/tools/tool_cli.hpp"
+#include "armap/tools/progress.hpp"
+#include "map_command.hpp"
 #include "report.hpp"
+#include "run_evaluation.hpp"
 #include "sharpness_command.hpp"
 
 namespace {
@@ -29,12 +32,14 @@ struct Options {
   std::string bundle_dir, odom_dir;
   double segment_m = 10.0, delta_s = 1.0, max_gap_s = 0.02;
   bool allow_partial = false;
+  bool no_map = false, map_icp = false, quiet = false;
 };
 
 void declare_options(CLI::App& app, Options& o) {
   app.add_option("BUNDLE_DIR", o.bundle_dir, "a simulated bundle: ref = BUNDLE_DIR/ground_truth/trajectory.tum");
   app.add_option("ODOM_DIR", o.odom_dir,
-                 "an armap-odom output: est = ODOM_DIR/trajectory.tum, JSON to ODOM_DIR/eval.json unless --json");
+                 "an armap-odom or armap-map output: est = ODOM_DIR/trajectory.tum, and map.ply, mounts.yaml, "
+                 "loops.json when there; JSON to ODOM_DIR/eval.json unless --json");
   app.add_option("--ref", o.ref_path, "reference trajectory (TUM)");
   app.add_option("--est", o.est_path, "estimated trajectory (TUM)");
   app.add_option("--align", o.align, "alignment of the estimate before ATE and RPE (as evo_ape -a)")
@@ -48,6 +53,10 @@ void declare_options(CLI::App& app, Options& o) {
                          {0.0, 60.0, true, false, "an association tolerance"});
   app.add_option("--json", o.json_path, "write all figures as JSON to this file");
   app.add_option("--aligned", o.aligned_path, "write the whole estimate moved by the alignment (TUM)");
+  app.add_flag("--no-map", o.no_map, "BUNDLE_DIR DIR: do not evaluate DIR/map.ply (the slow part)");
+  app.add_flag("--map-icp", o.map_icp,
+               "BUNDLE_DIR DIR: refine the map's alignment (the trajectory's) by point-to-plane ICP onto the truth");
+  app.add_flag("--quiet", o.quiet, "no progress on stderr");
   app.add_flag("--allow-partial", o.allow_partial,
                "score a run that did not complete (ODOM_DIR/trajectory.tum.partial); without it such a run is "
                "refused with exit status 1");
@@ -111,9 +120,24 @@ ExitCode run(const Options& o) {
   r.rpe = eval::compute_rpe_delta(aligned, delta_s);
 
   std::fputs(armap::tools::format_table(r).c_str(), stdout);
+  nlohmann::json doc = armap::tools::to_json(r);
+  if (!o.bundle_dir.empty()) {
+    // The rest of the run: the map, ghosts, mounts and loops, each where DIR has it.
+    armap::tools::RunEvalRequest run_request;
+    run_request.bundle_dir = o.bundle_dir;
+    run_request.run_dir = o.odom_dir;
+    run_request.T_gt_est = r.ate.alignment.T;
+    run_request.align_map = o.map_icp;
+    run_request.skip_map = o.no_map;
+    std::string table;
+    tools::ProgressReporter progress("armap-eval", o.quiet);
+    armap::tools::evaluate_run_pieces(run_request, doc, table, progress);
+    progress.finish();
+    std::fputs(table.c_str(), stdout);
+  }
   if (!json_path.empty()) {
     std::ofstream f(json_path, std::ios::trunc);
-    f << armap::tools::to_json(r).dump(2) << '\n';
+    f << doc.dump(2) << '\n';
     f.close();
     if (!f) throw std::runtime_error("cannot write " + json_path);
   }
@@ -131,5 +155,11 @@ int main(int argc, char** argv) {
   declare_options(cli.app(), o);
   tools::SharpnessOptions sharpness;
   CLI::App* sharpness_cmd = tools::declare_sharpness(cli.app(), sharpness);
-  return cli.run(argc, argv, [&] { return sharpness_cmd->parsed() ? tools::run_sharpness(sharpness) : run(o); });
+  tools::MapCommandOptions map_options;
+  CLI::App* map_cmd = tools::declare_map(cli.app(), map_options);
+  return cli.run(argc, argv, [&] {
+    if (sharpness_cmd->parsed()) return tools::run_sharpness(sharpness);
+    if (map_cmd->parsed()) return tools::run_map(map_options);
+    return run(o);
+  });
 }

@@ -35,8 +35,9 @@ void print_summary(const ScanSimulationSummary& s, const std::string& out) {
   std::printf("can         %llu frames logged, %llu lost on the way\n",
               static_cast<unsigned long long>(s.can_frames_logged), static_cast<unsigned long long>(s.can_frames_lost));
   std::printf("captures    %llu\n", static_cast<unsigned long long>(s.captures));
-  std::printf("truth       %llu poses, %llu map points\n", static_cast<unsigned long long>(s.gt_poses),
-              static_cast<unsigned long long>(s.gt_map_points));
+  std::printf("truth       %llu poses, %llu map points (%llu seen by the walk)\n",
+              static_cast<unsigned long long>(s.gt_poses), static_cast<unsigned long long>(s.gt_map_points),
+              static_cast<unsigned long long>(s.gt_visible_points));
   std::printf("sizes       lidar.pcap %.1f MiB, imu.xbus %.2f MiB, can.log %.2f MiB, map.ply %.1f MiB\n",
               static_cast<double>(s.lidar_pcap_bytes) / mib, static_cast<double>(s.imu_bytes) / mib,
               static_cast<double>(s.can_log_bytes) / mib, static_cast<double>(s.map_bytes) / mib);
@@ -59,7 +60,7 @@ nlohmann::json summary_json(const ScanSimulationSummary& s, const std::string& o
   j["imu"] = {{"messages", s.imu_messages}, {"repeats", s.imu_repeats}, {"skips", s.imu_skips}};
   j["can"] = {{"frames_logged", s.can_frames_logged}, {"frames_lost", s.can_frames_lost}};
   j["captures"] = s.captures;
-  j["ground_truth"] = {{"poses", s.gt_poses}, {"map_points", s.gt_map_points}};
+  j["ground_truth"] = {{"poses", s.gt_poses}, {"map_points", s.gt_map_points}, {"visible_map_points", s.gt_visible_points}};
   j["bytes"] = {{"lidar_pcap", s.lidar_pcap_bytes},
                 {"imu_xbus", s.imu_bytes},
                 {"can_log", s.can_log_bytes},
@@ -94,7 +95,7 @@ int main(int argc, char** argv) {
                          {0.0, armap::sim::kMaxScanDurationS, true, false, "at most an hour of scanning"});
   app.add_option("--out", opt.out_dir, "folder to write the bundle into (must not hold a bundle already)")->required();
   app.add_option("--rig", opt.rig_path, "nominal rig file (default " + armap::config::default_rig_path() + ")");
-  app.add_flag("--no-map", no_map, "skip ground_truth/map.ply");
+  app.add_flag("--no-map", no_map, "skip ground_truth/map.ply and visible_map.ply");
   tools::add_real_option(app, "--map-spacing", opt.map_spacing_m,
                          "ground-truth map sample spacing in metres; its lower bound is the scene's (at most 1e8 "
                          "samples: sqrt(surface area / 1e8))",

@@ -32,6 +32,7 @@
 #include "armap/sim/scan/session_imu.hpp"
 #include "armap/sim/world/surface_sampler.hpp"
 #include "armap/sim/sensors/time_server_simulator.hpp"
+#include "hit_voxels.hpp"
 #include "true_rig.hpp"
 
 namespace armap::sim {
@@ -43,6 +44,7 @@ namespace {
 constexpr double kGtTrajectoryHz = 200.0;
 constexpr double kDynamicTrackHz = 10.0;
 constexpr const char* kGtSimulation = "ground_truth/simulation.json";
+constexpr const char* kGtVisibleMap = "ground_truth/visible_map.ply";
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
@@ -370,6 +372,11 @@ ScanSimulationSummary run_scan_simulation(const ScanSimulationOptions& opt) {
     src_difop.push_back({cfg.difop.lidar_ip, l.difop_port});
     dst_difop.push_back({cfg.difop.host_ip, l.difop_port});
   }
+  // What the walk saw: every static return's voxel (only needed for visible_map.ply).
+  HitVoxels hit_voxels;
+  if (opt.write_map) {
+    for (auto& lidar : lidars) lidar.set_static_hit_observer([&](const Eigen::Vector3d& p) { hit_voxels.add(p); });
+  }
   std::vector<LidarDatagram> batch;
   std::uint16_t ip_id[2] = {0, 0};
   const double chunk_s = 1.0;
@@ -386,6 +393,7 @@ ScanSimulationSummary run_scan_simulation(const ScanSimulationOptions& opt) {
       writer.write_lidar_frame(host_clock.udp_receive(d.sent_tst_us), frame);
       ++(d.is_difop ? sum.difop_packets : sum.msop_packets)[i];
     }
+    if (opt.write_map) hit_voxels.consolidate();
     progress.report(Stage::kLidars, t1 / opt.duration_s, t1, "sim-s");
   }
   for (const auto& lidar : lidars) sum.rays_cast += lidar.rays_cast();
@@ -453,7 +461,7 @@ ScanSimulationSummary run_scan_simulation(const ScanSimulationOptions& opt) {
   if (opt.write_map) {
     // Sampled in chunks (the same samples in the same order as sample_surfaces) so only the
     // cloud is held and the sampling reports progress; writing map.ply is the last tenth.
-    io::PointCloud cloud;
+    io::PointCloud cloud, visible;
     // About the count: cells round up per face, the visibility test drops some samples.
     cloud.points.reserve(static_cast<std::size_t>(expected_map_samples));
     cloud.normals.reserve(static_cast<std::size_t>(expected_map_samples));
@@ -463,6 +471,10 @@ ScanSimulationSummary run_scan_simulation(const ScanSimulationOptions& opt) {
       for (std::size_t k = 0; k < chunk.points.size(); ++k) {
         cloud.points.push_back(R * chunk.points[k] + tr);
         cloud.normals.push_back(R * chunk.normals[k]);
+        if (hit_voxels.contains(chunk.points[k])) {
+          visible.points.push_back(cloud.points.back());
+          visible.normals.push_back(cloud.normals.back());
+        }
       }
       const auto n = static_cast<double>(cloud.points.size());
       progress.report(Stage::kMap, 0.9 * std::min(1.0, n / expected_map_samples), n, "samples");
@@ -470,6 +482,9 @@ ScanSimulationSummary run_scan_simulation(const ScanSimulationOptions& opt) {
     io::write_ply((root / bundle::kGtMap).string(), cloud, io::PlyFormat::kBinaryLittleEndian);
     sum.gt_map_points = cloud.points.size();
     writer.register_file(bundle::kGtMap, cloud.points.size());
+    io::write_ply((root / kGtVisibleMap).string(), visible, io::PlyFormat::kBinaryLittleEndian);
+    sum.gt_visible_points = visible.points.size();
+    writer.register_file(kGtVisibleMap, visible.points.size());
   }
   sum.seconds_ground_truth = seconds_since(t_gt);
   if (opt.write_map) progress.report(Stage::kMap, 1.0, static_cast<double>(sum.gt_map_points), "samples");

@@ -181,6 +181,7 @@ void Rs16Simulator::emit_msop(std::int64_t k, TstUs tst_origin_us,
       const long r = std::lround(reflectivity + config_.reflectivity_noise_sigma * rng.normal());
       channel.reflectivity = static_cast<std::uint8_t>(std::clamp(r, 0L, 255L));
       ++returns_;
+      if (static_hit_observer_ && !hit.dynamic) static_hit_observer_(origin_w + hit.range_m * dir_w);
     }
   }
   LidarDatagram out;

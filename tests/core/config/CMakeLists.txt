@@ -6,3 +6,4 @@ armap_test(test_core_config_rig_roundtrip SOURCES rig_config_roundtrip_test.cpp 
 # The strict scalar syntax is internal to armap_config, so this test sees its private headers.
 armap_test(test_core_config_scalar_text SOURCES scalar_text_test.cpp DEPS armap_config)
 target_include_directories(test_core_config_scalar_text PRIVATE ${PROJECT_SOURCE_DIR}/core/config/src)
+armap_test(test_core_config_mounts_file SOURCES mounts_file_test.cpp DEPS armap_config)

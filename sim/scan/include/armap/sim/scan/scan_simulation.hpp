@@ -70,6 +70,7 @@ struct ScanSimulationSummary {
   std::uint64_t can_frames_logged = 0, can_frames_lost = 0;
   std::uint64_t captures = 0;
   std::uint64_t gt_poses = 0, gt_map_points = 0;
+  std::uint64_t gt_visible_points = 0;  // ground_truth/visible_map.ply: the map samples the walk's returns hit
   std::uint64_t lidar_pcap_bytes = 0, imu_bytes = 0, can_log_bytes = 0, map_bytes = 0;
   double seconds_world_setup = 0, seconds_lidar = 0, seconds_imu_can = 0, seconds_ground_truth = 0;
   double seconds_total = 0;

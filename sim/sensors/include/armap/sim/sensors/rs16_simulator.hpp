@@ -79,6 +79,11 @@ class Rs16Simulator {
   void run(double t_begin_s, double t_end_s, TstUs tst_origin_us,
            const std::function<void(const LidarDatagram&)>& sink);
   std::uint64_t rays_cast() const { return rays_cast_; }
+  // Called with the exact (noise-free) world point of every return the unit reports on a static
+  // surface (not on a person): what ground_truth/visible_map.ply is made of. Empty: not called.
+  void set_static_hit_observer(std::function<void(const Eigen::Vector3d& world_point)> observer) {
+    static_hit_observer_ = std::move(observer);
+  }
   std::uint64_t returns() const { return returns_; }
 
   // Send time (µs after t = 0) of MSOP packet k; header time of packet k is k * period rounded.
@@ -95,6 +100,7 @@ class Rs16Simulator {
   std::uint64_t stream_seed_ = 0;
   std::uint32_t packet_index_ = 0;
   std::uint64_t rays_cast_ = 0, returns_ = 0;
+  std::function<void(const Eigen::Vector3d&)> static_hit_observer_;
   std::array<double, 16> cos_vertical_{}, sin_vertical_{};
   std::array<double, kRs16ChannelsPerBlock> channel_offset_us_{};
   std::array<double, kRs16ChannelsPerBlock> turn_cos_{}, turn_sin_{};  // head turn at each channel

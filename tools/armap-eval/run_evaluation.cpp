@@ -1,0 +1,244 @@
+#include "run_evaluation.hpp"
+
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <stdexcept>
+
+#include "armap/config/mounts_file.hpp"
+#include "armap/config/rig_config.hpp"
+#include "armap/eval/association.hpp"
+#include "armap/eval/map_accuracy.hpp"
+#include "armap/eval/trajectory.hpp"
+#include "armap/io/ply.hpp"
+#include "armap/stable_map/map_eval.hpp"
+#include "map_evaluation.hpp"
+
+namespace armap::tools {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+
+__attribute__((format(printf, 1, 2))) std::string line(const char* fmt, ...) {
+  char buf[320];
+  va_list args;
+  va_start(args, fmt);
+  std::vsnprintf(buf, sizeof(buf), fmt, args);
+  va_end(args);
+  return buf;
+}
+
+std::string path_in(const std::string& dir, const char* name) { return (fs::path(dir) / name).string(); }
+
+void require_truth(const std::string& truth, const std::string& estimate) {
+  if (!fs::is_regular_file(truth)) {
+    throw std::runtime_error("ground truth " + truth + ": no such file, but " + estimate +
+                             " is there to be measured against it");
+  }
+}
+
+nlohmann::json pose_error(const Pose3d& truth, const Pose3d& est) {
+  const Pose3d e = truth.inverse() * est;
+  return {{"translation_m", e.translation().norm()}, {"rotation_deg", so3_log(e.rotation()).norm() * kRadToDeg}};
+}
+
+// The mounts piece: each lidar of mounts.yaml against the true mount, and (two or more lidars) each
+// one relative to the first, which is what a mapping can observe without an external reference.
+nlohmann::json evaluate_mounts(const std::string& mounts_path, const std::string& truth_path, std::string& table) {
+  const std::vector<config::MountEstimate> est = config::load_mounts(mounts_path);
+  const config::RigConfig truth = config::load_rig_config(truth_path);
+  nlohmann::json lidars = nlohmann::json::array();
+  const Pose3d* first_est = nullptr;
+  const config::LidarConfig* first_truth = nullptr;
+  for (const config::MountEstimate& m : est) {
+    const int k = truth.lidar_index(m.id);
+    if (k < 0) throw std::runtime_error(mounts_path + ": lidar " + m.id + " is not in " + truth_path);
+    const config::LidarConfig& t = truth.lidars[static_cast<std::size_t>(k)];
+    nlohmann::json j = {{"id", m.id}, {"absolute", pose_error(t.T_base_lidar, m.T_base_lidar)}};
+    if (first_est == nullptr) {
+      first_est = &m.T_base_lidar;
+      first_truth = &t;
+    } else {
+      j["relative_to"] = first_truth->id;
+      j["relative"] = pose_error(first_truth->T_base_lidar.inverse() * t.T_base_lidar,
+                                 first_est->inverse() * m.T_base_lidar);
+    }
+    const nlohmann::json& a = j["absolute"];
+    table += line("%-22s %s: %.2f mm  %.3f deg off the true mount", "mount", m.id.c_str(),
+                  1000 * a["translation_m"].get<double>(), a["rotation_deg"].get<double>());
+    if (j.contains("relative")) {
+      table += line("; relative to %s %.2f mm  %.3f deg", first_truth->id.c_str(),
+                    1000 * j["relative"]["translation_m"].get<double>(), j["relative"]["rotation_deg"].get<double>());
+    }
+    table += "\n";
+    lidars.push_back(j);
+  }
+  return {{"file", mounts_path}, {"lidars", lidars}};
+}
+
+Pose3d truth_at(const std::vector<eval::StampedPose>& gt, double t_s, const std::string& what) {
+  const eval::StampedPose probe{t_s, Pose3d::identity()};
+  const std::vector<eval::PosePair> pair = eval::associate(std::span(&probe, 1), gt, 0.02);
+  if (pair.empty()) throw std::runtime_error(what + ": stamp " + std::to_string(t_s) + " s is outside the ground truth");
+  return pair.front().ref;
+}
+
+std::array<double, 4> numbers(const nlohmann::json& j, std::size_t n, const std::string& what) {
+  if (!j.is_array() || j.size() != n) throw std::runtime_error(what + ": expected " + std::to_string(n) + " numbers");
+  std::array<double, 4> v{};
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!j[i].is_number()) throw std::runtime_error(what + ": expected numbers");
+    v[i] = j[i].get<double>();
+  }
+  return v;
+}
+
+// The loops piece: every candidate's registered T_older_newer against the true relative pose of
+// the base at its two stamps; precision over the accepted, and the verification's recall over
+// the candidates whose registration was right.
+nlohmann::json evaluate_loops(const std::string& loops_path, const std::string& truth_path, std::string& table) {
+  std::ifstream f(loops_path);
+  nlohmann::json loops;
+  try {
+    f >> loops;
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(loops_path + ": not JSON: " + e.what());
+  }
+  if (!loops.is_array()) throw std::runtime_error(loops_path + ": expected a JSON array of loop candidates");
+  const std::vector<eval::StampedPose> gt = eval::load_tum_trajectory(truth_path);
+  std::size_t accepted = 0, accepted_wrong = 0, right = 0, right_accepted = 0;
+  nlohmann::json wrong = nlohmann::json::array();
+  for (std::size_t i = 0; i < loops.size(); ++i) {
+    const nlohmann::json& c = loops[i];
+    const std::string what = loops_path + ": candidate " + std::to_string(i);
+    for (const char* key : {"older", "newer", "accepted", "T_older_newer", "older_stamp_s", "newer_stamp_s"}) {
+      if (!c.is_object() || !c.contains(key)) throw std::runtime_error(what + ": no \"" + key + "\"");
+    }
+    if (!c["accepted"].is_boolean() || !c["older_stamp_s"].is_number() || !c["newer_stamp_s"].is_number()) {
+      throw std::runtime_error(what + ": accepted must be true/false and the stamps numbers");
+    }
+    const auto t = numbers(c["T_older_newer"].value("t", nlohmann::json()), 3, what + " T_older_newer.t");
+    const auto q = numbers(c["T_older_newer"].value("q", nlohmann::json()), 4, what + " T_older_newer.q");
+    const Eigen::Quaterniond rot(q[3], q[0], q[1], q[2]);
+    if (std::abs(rot.norm() - 1.0) > 1e-3) throw std::runtime_error(what + ": T_older_newer.q is not a unit quaternion");
+    const Pose3d est(rot, Eigen::Vector3d(t[0], t[1], t[2]));
+    const Pose3d truth = truth_at(gt, c["older_stamp_s"].get<double>(), what).inverse() *
+                         truth_at(gt, c["newer_stamp_s"].get<double>(), what);
+    const nlohmann::json err = pose_error(truth, est);
+    const bool is_right = err["translation_m"].get<double>() <= kLoopWrongTranslationM &&
+                          err["rotation_deg"].get<double>() <= kLoopWrongRotationDeg;
+    const bool is_accepted = c["accepted"].get<bool>();
+    right += is_right;
+    accepted += is_accepted;
+    right_accepted += is_right && is_accepted;
+    if (is_accepted && !is_right) {
+      ++accepted_wrong;
+      wrong.push_back({{"index", i}, {"older", c["older"]}, {"newer", c["newer"]}, {"error", err}});
+    }
+  }
+  const double precision = accepted > 0 ? double(accepted - accepted_wrong) / double(accepted) : 1.0;
+  const double recall = right > 0 ? double(right_accepted) / double(right) : 0.0;
+  table += line("%-22s %zu candidates, %zu accepted, %zu wrong accepted (> %.2f m or %.1f deg): precision %.3f\n",
+                "loops", loops.size(), accepted, accepted_wrong, kLoopWrongTranslationM, kLoopWrongRotationDeg,
+                precision);
+  table += line("%-22s %zu of %zu candidates registered right were accepted: recall %.3f\n", "loops recall",
+                right_accepted, right, recall);
+  return {{"file", loops_path},
+          {"candidates", loops.size()},
+          {"accepted", accepted},
+          {"accepted_wrong", accepted_wrong},
+          {"precision", precision},
+          {"registered_right", right},
+          {"registered_right_accepted", right_accepted},
+          {"recall", recall},
+          {"wrong_translation_m", kLoopWrongTranslationM},
+          {"wrong_rotation_deg", kLoopWrongRotationDeg},
+          {"wrong_accepted", wrong}};
+}
+
+// The ghosts piece: map points near a person's swept cylinder and far from the static surface.
+nlohmann::json evaluate_ghosts(const std::string& map_path, const std::string& gt_map, const std::string& dynamic,
+                               const Pose3d& T_gt_est, std::string& table) {
+  const std::vector<Eigen::Vector3f> points = eval::transform_points(io::read_ply(map_path).points, T_gt_est);
+  const stable_map::MapLabeler labeler(io::read_ply(gt_map).points, stable_map::load_person_tracks(dynamic), 0.05);
+  std::size_t n = 0, ghosts = 0, noise = 0;
+  for (const Eigen::Vector3f& p : points) {
+    if (!p.allFinite()) continue;
+    ++n;
+    const stable_map::Label l = labeler.label_swept(p);
+    ghosts += l == stable_map::Label::kDynamic;
+    noise += l == stable_map::Label::kNoise;
+  }
+  const double ghost_share = n > 0 ? double(ghosts) / double(n) : 0.0;
+  const double noise_share = n > 0 ? double(noise) / double(n) : 0.0;
+  table += line("%-22s %.3f %% ghosts (%zu), %.3f %% neither static nor near a person (%zu), of %zu points\n",
+                "map ghosts", 100 * ghost_share, ghosts, 100 * noise_share, noise, n);
+  return {{"points", n},
+          {"ghosts", ghosts},
+          {"ghost_share", ghost_share},
+          {"noise", noise},
+          {"noise_share", noise_share},
+          {"match_distance_m", 0.05},
+          {"sa_da", "skipped: SA and DA need the stitched scans before fusion, which DIR does not hold"}};
+}
+
+}  // namespace
+
+void evaluate_run_pieces(const RunEvalRequest& r, nlohmann::json& json, std::string& table,
+                         ProgressReporter& progress) {
+  const std::string truth = path_in(r.bundle_dir, "ground_truth");
+  nlohmann::json skipped = nlohmann::json::object();
+  const std::string map_ply = path_in(r.run_dir, "map.ply");
+  if (r.skip_map) {
+    skipped["map"] = "--no-map";
+  } else if (fs::is_regular_file(map_ply)) {
+    const std::string gt_map = path_in(truth, "map.ply");
+    require_truth(gt_map, map_ply);
+    MapEvalRequest m;
+    m.gt_path = gt_map;
+    m.est_path = map_ply;
+    m.T_gt_est_initial = r.T_gt_est;
+    m.align = r.align_map;
+    m.out_dir = r.run_dir;
+    MapEvalOutcome out = evaluate_map_files(m, progress, 0.1, 0.8);
+    json["map"] = out.json;
+    table += out.table;
+    const std::string dynamic = path_in(truth, "dynamic.jsonl");
+    if (fs::is_regular_file(dynamic)) {
+      progress.update(0.85, "ghosts", 0, "points");
+      json["ghosts"] = evaluate_ghosts(map_ply, gt_map, dynamic, out.T_gt_est, table);
+    } else {
+      skipped["ghosts"] = "no " + dynamic;
+    }
+  } else {
+    skipped["map"] = "no " + map_ply;
+    skipped["ghosts"] = "no " + map_ply;
+  }
+
+  const std::string mounts = path_in(r.run_dir, "mounts.yaml");
+  if (fs::is_regular_file(mounts)) {
+    const std::string extrinsics = path_in(truth, "extrinsics.yaml");
+    require_truth(extrinsics, mounts);
+    json["mounts"] = evaluate_mounts(mounts, extrinsics, table);
+  } else {
+    skipped["mounts"] = "no " + mounts;
+  }
+
+  const std::string loops = path_in(r.run_dir, "loops.json");
+  if (fs::is_regular_file(loops)) {
+    progress.update(0.95, "loops", 0, "candidates");
+    json["loops"] = evaluate_loops(loops, path_in(truth, "trajectory.tum"), table);
+  } else {
+    skipped["loops"] = "no " + loops;
+  }
+  for (const auto& [piece, why] : skipped.items()) {
+    table += line("%-22s skipped (%s)\n", piece.c_str(), why.get<std::string>().c_str());
+  }
+  json["skipped"] = skipped;
+}
+
+}  // namespace armap::tools
