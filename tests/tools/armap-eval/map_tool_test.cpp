@@ -48,18 +48,40 @@ io::PointCloud corner() {
   return c;
 }
 
-// 9000 points on the corner away from its edges: a third 1 cm off the planes, a third 3 cm off,
-// and every tenth 50 cm off (ignored). Mean 2 cm over the kept ones, 10 % ignored.
+// 9000 points on the corner away from its edges, moved along the normal: every tenth 60 cm
+// (ignored, and beyond the ICP's reach), the others 1 or 3 cm to either side, so the truth is
+// where the ICP's optimum lies.
+float offset_of(int k) {
+  if (k % 10 == 0) return 0.6f;
+  const float sign = (k / 6) % 2 ? 1.0f : -1.0f;
+  return sign * ((k / 3) % 2 ? 0.01f : 0.03f);
+}
+
 io::PointCloud estimate() {
   std::mt19937 rng(5);
   std::uniform_real_distribution<float> u(0.8f, 3.5f);
   io::PointCloud c;
   for (int k = 0; k < 9000; ++k) {
-    const float d = k % 10 == 0 ? 0.5f : (k / 3) % 2 ? 0.01f : 0.03f;
+    const float d = offset_of(k);
     const float a = u(rng), b = u(rng);
     c.points.push_back(k % 3 == 0 ? V(a, b, d) : k % 3 == 1 ? V(d, a, b) : V(a, d, b));
   }
   return c;
+}
+
+// The mean and RMS of the kept offsets, as the metric must find them.
+void expected_stats(double& mean, double& rms) {
+  double sum = 0, sum_sq = 0;
+  int n = 0;
+  for (int k = 0; k < 9000; ++k) {
+    const double d = std::abs(offset_of(k));
+    if (d > 0.2) continue;
+    sum += d;
+    sum_sq += d * d;
+    ++n;
+  }
+  mean = sum / n;
+  rms = std::sqrt(sum_sq / n);
 }
 
 bool png_decodes(const std::string& path, int& w, int& h) {
@@ -100,12 +122,14 @@ TEST(EvalMapTool, KnownOffsetsGiveKnownFiguresAndTwoPictures) {
   const nlohmann::json j = read_json(f.out + "/eval_map.json");
   EXPECT_EQ(j["tool"], "armap-eval");
   EXPECT_EQ(j["distance"], "point_to_plane");
-  EXPECT_NEAR(j["error"]["mean_m"].get<double>(), 0.02, 1e-4);
-  EXPECT_NEAR(j["error"]["rms_m"].get<double>(), std::sqrt(0.0005), 1e-4);
+  double mean = 0, rms = 0;
+  expected_stats(mean, rms);
+  EXPECT_NEAR(j["error"]["mean_m"].get<double>(), mean, 1e-6);
+  EXPECT_NEAR(j["error"]["rms_m"].get<double>(), rms, 1e-6);
   EXPECT_NEAR(j["error"]["ignored_fraction"].get<double>(), 0.1, 1e-9);
   EXPECT_EQ(j["completeness"]["source"], f.dir.path("gt/visible_map.ply"));  // found beside --gt
   EXPECT_EQ(j["completeness"]["visible_samples"].get<int>(), 40000);
-  // 3000 random floor points 1-3 cm above it over [0.8, 3.5]^2: some coverage, far from all of it.
+  // 3000 random floor points 1-3 cm off it over [0.8, 3.5]^2: some coverage, far from all of it.
   const double c = j["completeness"]["completeness"].get<double>();
   EXPECT_GT(c, 0.2);
   EXPECT_LT(c, 0.46);
@@ -129,7 +153,9 @@ TEST(EvalMapTool, AlignRemovesAKnownSmallMisalignment) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const nlohmann::json j = read_json(f.out + "/eval_map.json");
   EXPECT_TRUE(j["alignment"]["converged"].get<bool>());
-  EXPECT_NEAR(j["error"]["mean_m"].get<double>(), 0.02, 5e-4);
+  double mean = 0, rms = 0;
+  expected_stats(mean, rms);
+  EXPECT_NEAR(j["error"]["mean_m"].get<double>(), mean, 5e-4);
   EXPECT_NEAR(j["alignment"]["translation_m"].get<double>(), (error.inverse().translation()).norm(), 1e-3);
   // No visible surface, no trajectory to cast it from: completeness skipped, and said why.
   EXPECT_EQ(j["completeness"]["source"], "skipped");
@@ -231,7 +257,9 @@ TEST(EvalRunTool, MapMountsAndLoopsAgainstTheTruth) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const nlohmann::json j = read_json(f.run + "/eval.json");
   // The map came back through the trajectory's alignment: the known figures again.
-  EXPECT_NEAR(j["map"]["error"]["mean_m"].get<double>(), 0.02, 1e-4);
+  double mean = 0, rms = 0;
+  expected_stats(mean, rms);
+  EXPECT_NEAR(j["map"]["error"]["mean_m"].get<double>(), mean, 1e-5);
   EXPECT_NEAR(j["map"]["error"]["ignored_fraction"].get<double>(), 0.1, 1e-9);
   EXPECT_TRUE(fs::exists(f.run + "/error_topview.png"));
   EXPECT_EQ(j["skipped"]["ghosts"], "no " + f.bundle + "/ground_truth/dynamic.jsonl");
