@@ -71,18 +71,20 @@ TEST(SimBundle, SimulatedOfficeValidatesWithGroundTruth) {
   EXPECT_NE(r.output.find("OK: 0 errors"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("truth map"), std::string::npos) << r.output;
   for (const char* f : {armap::bundle::kGtTrajectory, armap::bundle::kGtMap, armap::bundle::kGtExtrinsics,
-                        armap::bundle::kGtDynamic, armap::bundle::kCapturesJsonl}) {
+                        armap::bundle::kGtDynamic, armap::bundle::kCapturesJsonl, "ground_truth/visible_map.ply"}) {
     EXPECT_TRUE(fs::exists(fs::path(dir) / f)) << f;
   }
 }
 
 TEST(SimBundle, SameSeedSameBytesOtherSeedOtherBytes) {
-  const std::string a = simulate("det_a", 5, 4.0);
-  const std::string b = simulate("det_b", 5, 4.0);
+  // With a coarse map, so the ground-truth maps (map.ply, visible_map.ply) are compared too.
+  const std::string a = simulate("det_a", 5, 4.0, "--map-spacing 0.1");
+  const std::string b = simulate("det_b", 5, 4.0, "--map-spacing 0.1");
   const std::string c = simulate("det_c", 6, 4.0);
   for (const char* f :
        {armap::bundle::kLidarPcap, armap::bundle::kImuXbus, armap::bundle::kCanLog, armap::bundle::kCapturesJsonl,
-        armap::bundle::kGtTrajectory, armap::bundle::kGtExtrinsics, armap::bundle::kGtDynamic}) {
+        armap::bundle::kGtTrajectory, armap::bundle::kGtExtrinsics, armap::bundle::kGtDynamic, armap::bundle::kGtMap,
+        "ground_truth/visible_map.ply"}) {
     const std::string fa = slurp(fs::path(a) / f);
     EXPECT_FALSE(fa.empty()) << f;
     EXPECT_TRUE(fa == slurp(fs::path(b) / f)) << f << " differs between two runs with seed 5";
