@@ -14,7 +14,14 @@ std::uint64_t HitVoxels::key(double x, double y, double z) {
   return axis(x) << 42 | axis(y) << 21 | axis(z);
 }
 
-void HitVoxels::add(const Eigen::Vector3d& p) { pending_.push_back(key(p.x(), p.y(), p.z())); }
+void HitVoxels::add(const Eigen::Vector3d& p) {
+  // Keys are never 0 (each axis is offset by 2^20), so the zeroed slots match nothing.
+  const std::uint64_t k = key(p.x(), p.y(), p.z());
+  std::uint64_t& slot = recent_[(k * 0x9E3779B97F4A7C15ULL) >> (64 - kRecentBits)];
+  if (slot == k) return;
+  slot = k;
+  pending_.push_back(k);
+}
 
 void HitVoxels::consolidate() {
   std::sort(pending_.begin(), pending_.end());
@@ -24,7 +31,6 @@ void HitVoxels::consolidate() {
   std::set_union(sorted_.begin(), sorted_.end(), pending_.begin(), pending_.end(), std::back_inserter(merged));
   sorted_.swap(merged);
   pending_.clear();
-  pending_.shrink_to_fit();
 }
 
 bool HitVoxels::contains(const Eigen::Vector3f& p) const {

@@ -3,6 +3,7 @@
 // simulated second keeps ~10^6 voxels in a few MB, where 10^8 raw hits would take gigabytes.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -24,6 +25,11 @@ class HitVoxels {
  private:
   static std::uint64_t key(double x, double y, double z);
   std::vector<std::uint64_t> sorted_, pending_;
+  // The last key seen in each of 2^16 slots: a wall is hit again by every rotation while the
+  // operator passes, so most hits repeat a recent voxel and never reach pending_ (the output is
+  // the same set either way; only the sorting work shrinks).
+  static constexpr int kRecentBits = 16;
+  std::array<std::uint64_t, std::size_t{1} << kRecentBits> recent_{};
 };
 
 }  // namespace armap::sim
