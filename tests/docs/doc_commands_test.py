@@ -101,6 +101,22 @@ COMMANDS = {
         ("run", "armap-eval --ref {bundle}/ground_truth/trajectory.tum --est {odom}/trajectory.tum --align sim3 "
                 "--segment 5 --delta 1 --max-gap 0.02 --json {work}/e.json --aligned {work}/a.tum"),
     "armap-eval BUNDLE_DIR ODOM_DIR": ("run", "armap-eval {bundle} {odom}"),
+    # core/eval/README.md: the map metric (armap-eval map, and the whole run with the map's ICP)
+    "armap-eval map --gt BUNDLE/ground_truth/map.ply --est DIR/map.ply --align --out DIR":
+        ("run", "armap-eval map --gt {bundle}/ground_truth/map.ply --est {odom}/map.ply --align --out {work}/mapeval "
+                "--quiet"),
+    "armap-eval BUNDLE DIR --map-icp": ("run", "armap-eval {bundle} {odom} --map-icp --quiet"),
+    "build/tools/armap-sim --scene office --seed 1 --duration 120 --out /tmp/mapeval/office1":
+        ("run", "{build}/tools/armap-sim --scene office --seed 1 --duration 3 --map-spacing 0.2 "
+                "--out {work}/mapeval-office --quiet"),
+    "build/tools/armap-odom /tmp/mapeval/office1 -o /tmp/mapeval/office1-odom --no-scans":
+        ("run", "{build}/tools/armap-odom {work}/mapeval-office -o {work}/mapeval-office-odom --no-scans --quiet"),
+    "build/tools/armap-eval map --gt /tmp/mapeval/office1/ground_truth/map.ply --est /tmp/mapeval/office1-odom/map.ply "
+    "--align --out /tmp/mapeval/mapmode":
+        ("run", "{build}/tools/armap-eval map --gt {work}/mapeval-office/ground_truth/map.ply "
+                "--est {work}/mapeval-office-odom/map.ply --align --out {work}/mapeval-mapmode --quiet"),
+    "build/tools/armap-eval /tmp/mapeval/office1 /tmp/mapeval/office1-odom":
+        ("run", "{build}/tools/armap-eval {work}/mapeval-office {work}/mapeval-office-odom --quiet"),
     "evo_ape tum REF.tum EST.tum -a -r trans_part": ("evo", "evo_ape tum {ref} {est} -a -r trans_part"),
     "evo_ape tum REF.tum EST.tum -as -r angle_deg": ("evo", "evo_ape tum {ref} {est} -as -r angle_deg"),
     "evo_rpe tum REF.tum EST.tum -a --delta 10 --delta_unit f --all_pairs -r trans_part":

@@ -22,6 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+constexpr double kGhostMatchM = 0.05;  // map_eval.hpp's d: a point this near the static surface is static
 
 __attribute__((format(printf, 1, 2))) std::string line(const char* fmt, ...) {
   char buf[320];
@@ -164,7 +165,7 @@ nlohmann::json evaluate_loops(const std::string& loops_path, const std::string& 
 nlohmann::json evaluate_ghosts(const std::string& map_path, const std::string& gt_map, const std::string& dynamic,
                                const Pose3d& T_gt_est, std::string& table) {
   const std::vector<Eigen::Vector3f> points = eval::transform_points(io::read_ply(map_path).points, T_gt_est);
-  const stable_map::MapLabeler labeler(io::read_ply(gt_map).points, stable_map::load_person_tracks(dynamic), 0.05);
+  const stable_map::MapLabeler labeler(io::read_ply(gt_map).points, stable_map::load_person_tracks(dynamic), kGhostMatchM);
   std::size_t n = 0, ghosts = 0, noise = 0;
   for (const Eigen::Vector3f& p : points) {
     if (!p.allFinite()) continue;
@@ -182,7 +183,7 @@ nlohmann::json evaluate_ghosts(const std::string& map_path, const std::string& g
           {"ghost_share", ghost_share},
           {"noise", noise},
           {"noise_share", noise_share},
-          {"match_distance_m", 0.05},
+          {"match_distance_m", kGhostMatchM},
           {"sa_da", "skipped: SA and DA need the stitched scans before fusion, which DIR does not hold"}};
 }
 
@@ -208,7 +209,14 @@ void evaluate_run_pieces(const RunEvalRequest& r, nlohmann::json& json, std::str
     json["map"] = out.json;
     table += out.table;
     const std::string dynamic = path_in(truth, "dynamic.jsonl");
-    if (fs::is_regular_file(dynamic)) {
+    // A point on the surface is within s / sqrt(2) of a sample of a grid of spacing s: beyond
+    // 5 cm * sqrt(2) the labeler would call static points noise.
+    const double spacing = out.json["gt_spacing_m"].get<double>();
+    if (spacing > kGhostMatchM * std::numbers::sqrt2) {
+      skipped["ghosts"] = line("the truth is sampled every %.3f m, too coarse to tell a static point within %.2f m "
+                               "(simulate with --map-spacing %.2f or finer)",
+                               spacing, kGhostMatchM, kGhostMatchM);
+    } else if (fs::is_regular_file(dynamic)) {
       progress.update(0.85, "ghosts", 0, "points");
       json["ghosts"] = evaluate_ghosts(map_ply, gt_map, dynamic, out.T_gt_est, table);
     } else {
