@@ -101,6 +101,11 @@ COMMANDS = {
         ("run", "armap-eval --ref {bundle}/ground_truth/trajectory.tum --est {odom}/trajectory.tum --align sim3 "
                 "--segment 5 --delta 1 --max-gap 0.02 --json {work}/e.json --aligned {work}/a.tum"),
     "armap-eval BUNDLE_DIR ODOM_DIR": ("run", "armap-eval {bundle} {odom}"),
+    # core/render/README.md: the mapper's top view on a real map
+    "build/bench/render/topview_bench /tmp/mapeval/office1-odom/map.ply /tmp/mapeval/office1-odom/trajectory.tum "
+    "/tmp/mapeval/topview.png --clip-above 1.5":
+        ("run", "{build}/bench/render/topview_bench {odom}/map.ply {odom}/trajectory.tum {work}/topview.png "
+                "--clip-above 1.5"),
     # core/eval/README.md: the map metric (armap-eval map, and the whole run with the map's ICP)
     "armap-eval map --gt BUNDLE/ground_truth/map.ply --est DIR/map.ply --align --out DIR":
         ("run", "armap-eval map --gt {bundle}/ground_truth/map.ply --est {odom}/map.ply --align --out {work}/mapeval "
