@@ -112,7 +112,7 @@ COMMANDS = {
                 "--quiet"),
     "armap-eval BUNDLE DIR --map-icp": ("run", "armap-eval {bundle} {odom} --map-icp --quiet"),
     "build/tools/armap-sim --scene office --seed 1 --duration 120 --out /tmp/mapeval/office1":
-        ("run", "{build}/tools/armap-sim --scene office --seed 1 --duration 3 --map-spacing 0.2 "
+        ("run", "{build}/tools/armap-sim --scene office --seed 1 --duration 4 --map-spacing 0.2 "
                 "--out {work}/mapeval-office --quiet"),
     "build/tools/armap-odom /tmp/mapeval/office1 -o /tmp/mapeval/office1-odom --no-scans":
         ("run", "{build}/tools/armap-odom {work}/mapeval-office -o {work}/mapeval-office-odom --no-scans --quiet"),
