@@ -12,7 +12,8 @@
 
 namespace armap::tools {
 
-// Five sweeps apart: 0.6 m of walking, which the other 31 rings cover (README "Visible surface").
+// Five sweeps apart: about half a metre of walking (the office walk: 0.86 m/s), which the other
+// rings cover (core/eval README, the fallback's row and its measured effect).
 inline constexpr double kVisibilityPoseStepS = 0.5;
 
 // Throws with the file's name when the trajectory or the extrinsics cannot be read.

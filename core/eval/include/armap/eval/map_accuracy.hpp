@@ -1,5 +1,5 @@
 // How far a map is from the ground-truth surface, the paper's table I metric, and how much of the
-// surface the walk could see it covers. README "Map accuracy" gives the definitions and why.
+// surface the walk could see it covers. README "Map accuracy against the ground-truth surface" gives the definitions and why.
 //
 //   GroundTruthSurface gt(gt_points, gt_normals);       // ground_truth/map.ply (xyz + normal)
 //   MapAlignment a = align_map(gt, estimate);           // optional: ICP from the given pose

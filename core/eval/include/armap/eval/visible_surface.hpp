@@ -1,7 +1,7 @@
 // Which ground-truth samples a walk could see, when the simulator did not write
 // ground_truth/visible_map.ply (bundles from before it did): rays of every lidar are cast from the
 // true trajectory into a voxelised ground-truth map, and the samples of every voxel a ray stops in
-// are visible. An approximation of the simulator's own list (README "Visible surface"): coarser
+// are visible. An approximation of the simulator's own list (README "Map accuracy ...", the ray-cast row): coarser
 // in time and azimuth, and people do not block rays here.
 #pragma once
 
