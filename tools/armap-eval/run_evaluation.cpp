@@ -109,21 +109,25 @@ nlohmann::json evaluate_loops(const std::string& loops_path, const std::string& 
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error(loops_path + ": not JSON: " + e.what());
   }
-  if (!loops.is_array()) throw std::runtime_error(loops_path + ": expected a JSON array of loop candidates");
+  // armap-map writes core/loop's document ({"format": "armap-loops", "candidates": [...]}); a bare
+  // array of candidates is read too.
+  if (loops.is_object() && loops.contains("candidates")) loops = nlohmann::json(loops["candidates"]);
+  if (!loops.is_array()) throw std::runtime_error(loops_path + ": expected an armap-loops document or an array of loop candidates");
   const std::vector<eval::StampedPose> gt = eval::load_tum_trajectory(truth_path);
   std::size_t accepted = 0, accepted_wrong = 0, right = 0, right_accepted = 0;
   nlohmann::json wrong = nlohmann::json::array();
   for (std::size_t i = 0; i < loops.size(); ++i) {
     const nlohmann::json& c = loops[i];
     const std::string what = loops_path + ": candidate " + std::to_string(i);
-    for (const char* key : {"older", "newer", "accepted", "T_older_newer", "older_stamp_s", "newer_stamp_s"}) {
+    const char* pose_key = c.is_object() && c.contains("registered_T_older_newer") ? "registered_T_older_newer" : "T_older_newer";
+    for (const char* key : {"older", "newer", "accepted", pose_key, "older_stamp_s", "newer_stamp_s"}) {
       if (!c.is_object() || !c.contains(key)) throw std::runtime_error(what + ": no \"" + key + "\"");
     }
     if (!c["accepted"].is_boolean() || !c["older_stamp_s"].is_number() || !c["newer_stamp_s"].is_number()) {
       throw std::runtime_error(what + ": accepted must be true/false and the stamps numbers");
     }
-    const auto t = numbers(c["T_older_newer"].value("t", nlohmann::json()), 3, what + " T_older_newer.t");
-    const auto q = numbers(c["T_older_newer"].value("q", nlohmann::json()), 4, what + " T_older_newer.q");
+    const auto t = numbers(c[pose_key].value("t", nlohmann::json()), 3, what + " T_older_newer.t");
+    const auto q = numbers(c[pose_key].value("q", nlohmann::json()), 4, what + " T_older_newer.q");
     const Eigen::Quaterniond rot(q[3], q[0], q[1], q[2]);
     if (std::abs(rot.norm() - 1.0) > 1e-3) throw std::runtime_error(what + ": T_older_newer.q is not a unit quaternion");
     const Pose3d est(rot, Eigen::Vector3d(t[0], t[1], t[2]));

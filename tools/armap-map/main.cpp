@@ -1,7 +1,9 @@
 // armap-map: the offline AR mapping of a capture bundle (docs/mapping.md).
 //   armap-map BUNDLE [--rig FILE] -o DIR [options]
-// Odometry at full quality, submaps, the stable voxel map; writes DIR/map.ply, map.pcd,
-// trajectory.tum and summary.json, shows progress per stage and ends with a summary table.
+// Odometry at full quality, submaps, verified loop closures, the global optimisation with the
+// tilted lidar's mount, the stable voxel map; writes DIR/map.ply, map.pcd, trajectory.tum,
+// loops.json, mounts.yaml, mount_rig_fragment.yaml, topview.png and summary.json, shows progress
+// per stage and ends with a summary table.
 #include <cstdio>
 #include <string>
 
@@ -25,7 +27,8 @@ void declare_options(CLI::App& app, Options& o) {
   tools::MappingOptions& m = o.mapping;
   app.add_option("BUNDLE", m.bundle, "a capture bundle folder (simulated, or recorded by armapd)")->required();
   app.add_option("--rig", m.sensors.rig_path, "rig file instead of the bundle manifest's");
-  app.add_option("-o,--out", m.out_dir, "output folder (created): map.ply, map.pcd, trajectory.tum, summary.json")
+  app.add_option("-o,--out", m.out_dir, "output folder (created): map.ply, map.pcd, trajectory.tum, loops.json, mounts.yaml, topview.png, "
+                 "summary.json")
       ->required();
   tools::add_real_option(app, "--map-voxel", m.fusion.voxel_m, "stable map voxel, m (paper IV-D: 5 cm)",
                          {0.01, 1.0, false, false, "a voxel between 1 cm and 1 m"});
@@ -33,6 +36,21 @@ void declare_options(CLI::App& app, Options& o) {
                          {0, 1000, "0 keeps every voxel a scan hit"});
   app.add_flag("!--no-free-space", m.fusion.free_space,
                "no free-space evidence (rays through a voxel do not remove it): moving people stay");
+  app.add_option_function<std::string>(
+         "--optimisation",
+         [&m](const std::string& v) {
+           using tools::Optimisation;
+           for (Optimisation choice : {Optimisation::kOdometry, Optimisation::kPoseGraph, Optimisation::kPointToPlane,
+                                  Optimisation::kFull}) {
+             if (v == tools::optimisation_name(choice)) {
+               m.optimisation = choice;
+               return;
+             }
+           }
+           throw CLI::ValidationError("--optimisation", "expected odometry, pose-graph, point-to-plane or full, got " + v);
+         },
+         "odometry (no loops) | pose-graph | point-to-plane (pose graph + eq. 6) | full (+ the tilted lidar's mount)")
+      ->default_str("full");
   app.add_flag("--keep-spool", m.keep_spool, "keep DIR/sweeps.spool, the de-skewed sweeps");
   app.add_flag("--allow-nominal-angles", m.sensors.allow_nominal_angles,
                "decode before the first DIFOP with the rig's nominal angles (warned)");
@@ -63,8 +81,9 @@ ExitCode run(Options& o) {
 
 int main(int argc, char** argv) {
   tools::ToolCli cli("armap-map",
-                     "Offline mapping of a capture bundle: odometry, submaps, the stable map; map.ply, map.pcd, "
-                     "trajectory.tum, summary.json (docs/mapping.md).");
+                     "Offline mapping of a capture bundle: odometry, submaps, loop closure, global optimisation with "
+                     "the lidar mount, the stable map; map.ply, map.pcd, trajectory.tum, loops.json, mounts.yaml, "
+                     "topview.png, summary.json (docs/mapping.md).");
   Options o;
   declare_options(cli.app(), o);
   return cli.run(argc, argv, [&] { return run(o); });

@@ -22,6 +22,37 @@ nlohmann::json summary_json(const MappingReport& r, bool complete, const std::st
                  {"longest_lidar_gap", r.longest_lidar_gap},
                  {"rig_lidars", r.rig_lidars}};
   j["submaps"] = r.submaps;
+  j["optimisation"] = r.optimisation;
+  nlohmann::json verdicts = nlohmann::json::object();
+  for (const auto& [name, n] : r.loop_verdicts) verdicts[name] = n;
+  j["loops"] = {{"candidates", r.loop_candidates}, {"accepted", r.loops_accepted}, {"verdicts", verdicts}};
+  auto solve = [](const global_opt::SolveStats& s) {
+    return nlohmann::json{{"plane_terms", s.plane_terms}, {"pairs", s.pairs},         {"initial_cost", s.initial_cost},
+                          {"final_cost", s.final_cost},   {"iterations", s.solver_iterations},
+                          {"associate_s", s.associate_s}, {"solve_s", s.solve_s}};
+  };
+  nlohmann::json outer = nlohmann::json::array();
+  for (const auto& s : r.point_to_plane) outer.push_back(solve(s));
+  j["global_optimisation"] = {{"pose_graph", solve(r.pose_graph)}, {"point_to_plane", outer}};
+  auto pose = [](const Pose3d& T) {
+    const Eigen::Vector3d rpy = T.rpy() * (180.0 / 3.14159265358979323846);
+    return nlohmann::json{{"translation_mm", {1e3 * T.translation().x(), 1e3 * T.translation().y(), 1e3 * T.translation().z()}},
+                          {"rpy_deg", {rpy.x(), rpy.y(), rpy.z()}}};
+  };
+  nlohmann::json mount = {{"lidar", r.mount_lidar_id},
+                          {"online_calibration", r.mount_calibration_online},
+                          {"online_correction", pose(r.online_mount_correction)},
+                          {"held_sweeps", r.held_sweeps}};
+  if (r.mount) {
+    mount["estimated_correction"] = pose(r.mount->correction);
+    mount["T_base_lidar"] = pose(r.mount->T_base_lidar);
+    mount["covariance_ok"] = r.mount->covariance_ok;
+    mount["sigma_lidar_axes"] = {{"rotation_deg", {r.mount->sigma(0) * 57.29577951308232, r.mount->sigma(1) * 57.29577951308232,
+                                                   r.mount->sigma(2) * 57.29577951308232}},
+                                 {"translation_mm", {1e3 * r.mount->sigma(3), 1e3 * r.mount->sigma(4), 1e3 * r.mount->sigma(5)}}};
+    mount["terms"] = r.mount->terms;
+  }
+  j["mount"] = mount;
   j["map"] = {{"points", r.map_points},
               {"without_normal", r.map_points_without_normal},
               {"fused_points", r.fused_points},
@@ -52,7 +83,18 @@ void print_summary_table(std::FILE* out, const MappingReport& r, const std::stri
                static_cast<unsigned long long>(r.sweeps), r.duration_s, r.path_m,
                static_cast<unsigned long long>(r.tracking), static_cast<unsigned long long>(r.degraded),
                static_cast<unsigned long long>(r.lost));
-  std::fprintf(out, "submaps     %zu\n", r.submaps);
+  std::fprintf(out, "submaps     %zu, optimisation %s\n", r.submaps, r.optimisation.c_str());
+  std::string verdicts;
+  for (const auto& [name, n] : r.loop_verdicts) verdicts += (verdicts.empty() ? "" : ", ") + name + " " + std::to_string(n);
+  std::fprintf(out, "loops       %zu accepted of %zu candidates%s%s%s\n", r.loops_accepted, r.loop_candidates,
+               verdicts.empty() ? "" : " (", verdicts.c_str(), verdicts.empty() ? "" : ")");
+  if (r.mount) {
+    const Eigen::Vector3d t = r.mount->correction.translation() * 1e3;
+    const Eigen::Vector3d rpy = r.mount->correction.rpy() * 57.29577951308232;
+    std::fprintf(out, "mount       %s corrected by %.1f %.1f %.1f mm, roll %.3f pitch %.3f yaw %.3f deg (sigma %.1f mm, %.3f deg)\n",
+                 r.mount_lidar_id.c_str(), t.x(), t.y(), t.z(), rpy.x(), rpy.y(), rpy.z(),
+                 1e3 * r.mount->sigma.tail<3>().maxCoeff(), 57.29577951308232 * r.mount->sigma.head<3>().maxCoeff());
+  }
   std::fprintf(out, "map         %zu points (%zu without a normal) from %zu fused points, %zu rays\n", r.map_points,
                r.map_points_without_normal, r.fused_points, r.rays_cast);
   std::fprintf(out, "%-11s %9s %9s %10s\n", "stage", "wall s", "cpu s", "peak MB");

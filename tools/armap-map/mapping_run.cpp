@@ -5,12 +5,25 @@
 #include <cinttypes>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <exception>
 #include <optional>
 #include <stdexcept>
 #include <thread>
 
+#include "armap/config/mounts_file.hpp"
+#include "armap/global_opt/edges.hpp"
+#include "armap/global_opt/mount_report.hpp"
+#include "armap/gicp/prepared_cloud.hpp"
+#include "armap/io/durable_file.hpp"
 #include "armap/io/pcd.hpp"
+#include "armap/io/png.hpp"
+#include "armap/loop/candidate.hpp"
+#include "armap/loop/loops_json.hpp"
+#include "armap/loop/pairwise_consistency.hpp"
+#include "armap/mapping/mount_uncertainty.hpp"
+#include "armap/mapping/top_view_picture.hpp"
+#include "armap/submap/loop_candidates.hpp"
 #include "armap/io/ply.hpp"
 #include "armap/io/scan_spool.hpp"
 #include "armap/io/tum.hpp"
@@ -25,10 +38,20 @@ namespace armap::tools {
 namespace {
 constexpr const char* kSpoolFile = "sweeps.spool";
 // Shares of the progress bar: the odometry is most of a run.
-constexpr double kOdometryShare = 0.6, kMapShare = 0.35;
+constexpr double kOdometryShare = 0.55, kLoopShare = 0.05, kOptimiseShare = 0.05, kMapShare = 0.3;
 constexpr std::uint64_t kLidarGapSweeps = 10;
 constexpr std::size_t kQueuedSweeps = 16;  // ~16 MB of sweeps in flight at most
 }  // namespace
+
+const char* optimisation_name(Optimisation o) {
+  switch (o) {
+    case Optimisation::kOdometry: return "odometry";
+    case Optimisation::kPoseGraph: return "pose-graph";
+    case Optimisation::kPointToPlane: return "point-to-plane";
+    case Optimisation::kFull: return "full";
+  }
+  return "?";
+}
 
 MappingRun::MappingRun(MappingOptions options, ProgressReporter& progress)
     : options_(std::move(options)), progress_(progress) {
@@ -46,7 +69,8 @@ void MappingRun::add_flag(const std::string& flag) {
 void MappingRun::run() {
   std::filesystem::create_directories(options_.out_dir);
   // A folder that held an earlier run: its products go first, so nothing stale passes for this run's.
-  for (const char* name : {"map.ply", "map.pcd", "trajectory.tum", "summary.json", "topview.png", kSpoolFile}) {
+  for (const char* name : {"map.ply", "map.pcd", "trajectory.tum", "summary.json", "topview.png", "loops.json",
+                           "mounts.yaml", "mount_rig_fragment.yaml", kSpoolFile}) {
     std::filesystem::remove(out(name));
   }
   try {
@@ -54,12 +78,9 @@ void MappingRun::run() {
     if (report_.sweeps == 0) {
       throw std::runtime_error("0 sweeps: no lidar rotation was decoded from " + options_.bundle);
     }
-    // The global optimisation moves the submaps; until it has run, the sweeps keep the odometry's poses.
-    final_poses_ = mapping::scan_poses_from_submaps(submaps_, [&] {
-      std::vector<Pose3d> T;
-      for (const submap::Submap& s : submaps_) T.push_back(s.T_map_submap);
-      return T;
-    }(), odometry_poses_);
+    loop_stage();
+    optimise_stage();
+    final_poses_ = mapping::scan_poses_from_submaps(submaps_, T_map_submap_, odometry_poses_);
     map_stage();
     write_outputs();
   } catch (...) {
@@ -114,6 +135,32 @@ void MappingRun::odometry_stage() {
   bool have_last = false;
   Pose3d last;
   std::uint64_t gap = 0;
+  // The odometry calibrates the tilted lidar's mount in its first seconds and de-skews the sweeps
+  // after its decision with the corrected mount, those before with the rig's: the sweeps are held
+  // until the decision and then given the same mount, so every submap and the spool agree on one
+  // mount, the one the global optimisation then refines (~20 s of sweeps, ~1 MB each, at most
+  // give_up_s).
+  const odometry::LidarOdometry& lio = odometry.front_end().odometry();
+  std::vector<SweepForSubmaps> held;
+  const std::uint8_t tilted = rig.lidars.size() > 1 ? 1 : 0;
+  auto release_held = [&] {
+    const odometry::MountCalibrationResult& mc = lio.mount_calibration();
+    if (mc.state == odometry::MountCalibrationState::kCalibrated) {
+      const Eigen::Matrix3f R = mc.correction.rotation_matrix().cast<float>();
+      const Eigen::Vector3f t = mc.correction.translation().cast<float>();
+      for (SweepForSubmaps& h : held) {
+        for (LidarPoint& p : h.deskewed.points) {
+          if (p.lidar_id != tilted) continue;
+          const Eigen::Vector3f q = R * Eigen::Vector3f(p.x, p.y, p.z) + t;
+          p.x = q.x(), p.y = q.y(), p.z = q.z();
+        }
+      }
+    }
+    for (SweepForSubmaps& h : held) {
+      if (!queue.push(std::move(h))) throw SubmapThreadStopped{};
+    }
+    held.clear();
+  };
   const std::size_t lidars_used = std::min<std::size_t>(
       rig.lidars.size(), static_cast<std::size_t>(std::popcount(odometry.params().lidar_mask)));
   try {
@@ -137,7 +184,16 @@ void MappingRun::odometry_stage() {
           } else {
             gap = 0;
           }
-          if (!queue.push({n, r.stamp_tst_us, r.T_map_base, std::move(r.deskewed)})) throw SubmapThreadStopped{};
+          SweepForSubmaps sweep{n, r.stamp_tst_us, r.T_map_base, std::move(r.deskewed)};
+          if (lio.mount_calibration().state == odometry::MountCalibrationState::kCollecting) {
+            held.push_back(std::move(sweep));
+            report_.held_sweeps = std::max(report_.held_sweeps, held.size());
+          } else if (!held.empty()) {
+            held.push_back(std::move(sweep));  // de-skewed with the rig's mount too: the decision came after
+            release_held();
+          } else if (!queue.push(std::move(sweep))) {
+            throw SubmapThreadStopped{};
+          }
         },
         [&](double fraction) {
           char detail[96];
@@ -145,6 +201,7 @@ void MappingRun::odometry_stage() {
           progress_.update(kOdometryShare * fraction, "odometry", static_cast<double>(stamps_.size()), "sweeps",
                            detail);
         });
+    release_held();  // never decided (a short walk): the rig's mount throughout
   } catch (const SubmapThreadStopped&) {
     // submap_error holds why.
   } catch (...) {
@@ -155,6 +212,15 @@ void MappingRun::odometry_stage() {
   queue.close();
   submap_thread.join();
   if (submap_error) std::rethrow_exception(submap_error);
+  const odometry::MountCalibrationResult& mc = lio.mount_calibration();
+  report_.mount_calibration_online = odometry::to_string(mc.state);
+  report_.online_mount_correction = mc.correction;
+  if (rig.lidars.size() > 1) {
+    report_.mount_lidar_id = rig.lidars[tilted].id;
+    T_base_tilted_used_ = (mc.state == odometry::MountCalibrationState::kCalibrated ? mc.correction : Pose3d{}) *
+                          rig.lidars[tilted].T_base_lidar;
+    lidar_in_base_[tilted] = T_base_tilted_used_.translation();
+  }
   report_.spool_bytes = spool.bytes();
   report_.sweeps = stamps_.size();
   report_.submaps = submaps_.size();
@@ -168,8 +234,85 @@ void MappingRun::odometry_stage() {
   if (!report_.notices.empty()) add_flag("input_notices");
 }
 
+void MappingRun::loop_stage() {
+  clock_.start("loops");
+  report_.optimisation = optimisation_name(options_.optimisation);
+  if (options_.optimisation == Optimisation::kOdometry) return;
+  const std::vector<submap::LoopCandidate> pairs = submap::find_loop_candidates(submaps_);
+  report_.loop_candidates = pairs.size();
+  // Each submap prepared for GICP once (voxels, k-d tree, covariances), when a candidate needs it.
+  std::vector<std::optional<gicp::PreparedCloud>> prepared(submaps_.size());
+  auto cloud = [&](std::size_t i) -> const gicp::PreparedCloud& {
+    if (!prepared[i]) prepared[i] = gicp::preprocess(submaps_[i].points);
+    return *prepared[i];
+  };
+  loop::LoopVerifier verifier(options_.loops);
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const submap::Submap& older = submaps_[pairs[k].older];
+    const submap::Submap& newer = submaps_[pairs[k].newer];
+    loops_.push_back(verifier.verify(cloud(older.index), cloud(newer.index), loop::odometry_candidate(older, newer)));
+    progress_.update(kOdometryShare + kLoopShare * static_cast<double>(k + 1) / static_cast<double>(pairs.size()),
+                     "loops", static_cast<double>(k + 1), "candidates");
+  }
+  std::vector<loop::SubmapOdometry> odometry;
+  for (const submap::Submap& s : submaps_) odometry.push_back({s.T_map_submap, s.path_m});
+  loop::apply_pairwise_consistency(loops_, odometry);
+  std::map<std::string, std::size_t> verdicts;
+  for (const loop::LoopResult& r : loops_) {
+    ++verdicts[std::string(loop::verdict_name(r.verdict))];
+    report_.loops_accepted += r.accepted() ? 1 : 0;
+  }
+  report_.loop_verdicts.assign(verdicts.begin(), verdicts.end());
+  // Each candidate also carries its submaps' middle stamps, so that an evaluator can look up the
+  // true relative pose (armap-eval BUNDLE DIR: a loop's precision against ground truth).
+  nlohmann::json document = loop::loops_document(loops_, options_.loops);
+  for (std::size_t k = 0; k < loops_.size(); ++k) {
+    document["candidates"][k]["older_stamp_s"] = tst_to_seconds(submaps_[loops_[k].candidate.older].stamp_tst_us);
+    document["candidates"][k]["newer_stamp_s"] = tst_to_seconds(submaps_[loops_[k].candidate.newer].stamp_tst_us);
+  }
+  io::write_file_durably(out("loops.json"), document.dump(2) + "\n");
+  report_.outputs.push_back("loops.json");
+  if (report_.loops_accepted == 0) add_flag("no_loop");
+}
+
+void MappingRun::optimise_stage() {
+  clock_.start("optimise");
+  T_map_submap_.clear();
+  for (const submap::Submap& s : submaps_) T_map_submap_.push_back(s.T_map_submap);
+  if (options_.optimisation == Optimisation::kOdometry) return;
+  std::vector<global_opt::LoopEdge> edges;
+  for (const loop::LoopResult& r : loops_) {
+    if (r.accepted()) edges.push_back({r.candidate.older, r.candidate.newer, r.T_older_newer, r.information});
+  }
+  global_opt::GlobalOptParams params = options_.global;
+  params.point_to_plane = options_.optimisation >= Optimisation::kPointToPlane;
+  params.estimate_mount = options_.optimisation == Optimisation::kFull && !report_.mount_lidar_id.empty();
+  if (params.estimate_mount) {
+    params.mount.lidar_id = 1;
+    params.mount.reference_lidar_id = 0;
+    params.mount.T_base_lidar = T_base_tilted_used_;
+  }
+  const global_opt::GlobalOptResult result =
+      global_opt::optimise(submaps_, global_opt::odometry_edges(submaps_), edges, params);
+  T_map_submap_ = result.T_map_submap;
+  progress_.update(kOdometryShare + kLoopShare + kOptimiseShare, "optimise", static_cast<double>(edges.size()), "loops");
+  report_.pose_graph = result.pose_graph;
+  report_.point_to_plane = result.outer;
+  if (result.mount) {
+    report_.mount = result.mount;
+    io::write_file_durably(out("mounts.yaml"),
+                           config::emit_mounts_yaml({mapping::mount_in_rig_terms(report_.mount_lidar_id, *result.mount)}));
+    io::write_file_durably(out("mount_rig_fragment.yaml"),
+                           global_opt::mount_rig_fragment(report_.mount_lidar_id, *result.mount));
+    report_.outputs.push_back("mounts.yaml");
+    report_.outputs.push_back("mount_rig_fragment.yaml");
+    if (!result.mount->covariance_ok) add_flag("mount_uncertainty_unknown");
+  }
+}
+
 void MappingRun::map_stage() {
   clock_.start("map");
+  if (report_.mount && lidar_in_base_.size() > 1) lidar_in_base_[1] = report_.mount->T_base_lidar.translation();
   const mapping::RayOrigins rays(stamps_, final_poses_, lidar_in_base_);
   stable_map::MapFusion fusion(options_.fusion);
   io::ScanSpoolReader spool(out(kSpoolFile));
@@ -177,12 +320,24 @@ void MappingRun::map_stage() {
   Scan scan;
   std::vector<Eigen::Vector3f> points, origins;
   std::uint64_t fused = 0;
+  // The optimisation's mount: the tilted lidar's points move by its base-frame correction.
+  const bool remount = report_.mount.has_value();
+  const Pose3d mount_correction = remount ? report_.mount->correction : Pose3d{};
+  const Eigen::Matrix3f mount_R = mount_correction.rotation_matrix().cast<float>();
+  const Eigen::Vector3f mount_t = mount_correction.translation().cast<float>();
   while (spool.next(index, scan)) {
+    if (remount) {
+      for (LidarPoint& p : scan.points) {
+        if (p.lidar_id != 1) continue;
+        const Eigen::Vector3f q = mount_R * Eigen::Vector3f(p.x, p.y, p.z) + mount_t;
+        p.x = q.x(), p.y = q.y(), p.z = q.z();
+      }
+    }
     rays.to_map(static_cast<std::size_t>(index), scan, points, origins);
     fusion.add_scan(points, origins);
     ++fused;
     if (fused % 20 == 0 || fused == report_.sweeps) {
-      progress_.update(kOdometryShare + kMapShare * static_cast<double>(fused) / static_cast<double>(report_.sweeps),
+      progress_.update(kOdometryShare + kLoopShare + kOptimiseShare + kMapShare * static_cast<double>(fused) / static_cast<double>(report_.sweeps),
                        "map", static_cast<double>(fused), "sweeps");
     }
   }
@@ -213,7 +368,16 @@ void MappingRun::write_outputs() {
     trajectory.push_back({tst_to_seconds(stamps_[i]), final_poses_[i]});
   }
   io::write_tum(out("trajectory.tum"), trajectory);
-  report_.outputs = {"map.ply", "map.pcd", "trajectory.tum", "summary.json"};
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> loop_segments;
+  for (const loop::LoopResult& r : loops_) {
+    if (!r.accepted()) continue;
+    loop_segments.emplace_back(T_map_submap_[r.candidate.older].translation(), T_map_submap_[r.candidate.newer].translation());
+  }
+  const render::Image picture = mapping::top_view_picture(cloud.points, path, loop_segments);
+  io::write_png(out("topview.png"), picture.width(), picture.height(), picture.pixels());
+  for (const char* name : {"map.ply", "map.pcd", "trajectory.tum", "topview.png", "summary.json"}) {
+    report_.outputs.emplace_back(name);
+  }
   progress_.update(1.0, "outputs", 1, "files");
   clock_.stop();
   report_.stages = clock_.stages();

@@ -1,19 +1,27 @@
 // The offline mapping of one capture bundle, stage by stage (docs/mapping.md):
 //   odometry   the bundle decoded and registered sweep by sweep (armap_bundle_odometry); each
 //              de-skewed sweep goes to the submap builder and to a scratch spool on disk
+//   loops      loop candidates between submaps registered and verified (core/loop), pairwise
+//              consistency; loops.json
+//   optimise   pose graph + point-to-plane + the tilted lidar's mount in Ceres (core/global_opt);
+//              mounts.yaml and a rig-file fragment
 //   map        every sweep from the spool at its final pose into the stable map (core/stable_map),
 //              with its rays' origins for the free-space evidence; normals and counts
-//   outputs    map.ply, map.pcd, trajectory.tum, summary.json
+//   outputs    map.ply, map.pcd, trajectory.tum, topview.png, summary.json
 // The front end (main.cpp) owns the arguments, the progress display and the printed table.
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "armap/bundle_input/sensor_input.hpp"
+#include "armap/global_opt/global_optimizer.hpp"
+#include "armap/loop/verifier.hpp"
 #include "armap/mapping/map_cloud.hpp"
 #include "armap/odometry/odometry_params.hpp"
 #include "armap/odometry/odometry_result.hpp"
@@ -26,6 +34,10 @@
 
 namespace armap::tools {
 
+// How far the optimisation goes: the variants of the paper's figure 7, for comparisons on one bundle.
+enum class Optimisation { kOdometry, kPoseGraph, kPointToPlane, kFull };
+const char* optimisation_name(Optimisation o);  // "odometry", "pose-graph", "point-to-plane", "full"
+
 struct MappingOptions {
   std::string bundle, out_dir;
   bundle_input::SensorInputOptions sensors;
@@ -33,6 +45,9 @@ struct MappingOptions {
   submap::SubmapParams submaps;
   stable_map::FusionParams fusion;
   mapping::MapCloudParams cloud;
+  Optimisation optimisation = Optimisation::kFull;
+  loop::VerifierParams loops;
+  global_opt::GlobalOptParams global;
   bool keep_spool = false;  // keep DIR/sweeps.spool (the de-skewed sweeps) after the run
 };
 
@@ -46,9 +61,19 @@ struct MappingReport {
   std::uint64_t longest_lidar_gap = 0;       // consecutive such sweeps: the walk's edges miss one at times
   std::size_t rig_lidars = 0;
   std::size_t submaps = 0;
+  std::string optimisation;
+  std::size_t loop_candidates = 0, loops_accepted = 0;
+  std::vector<std::pair<std::string, std::size_t>> loop_verdicts;  // verdict name, count
+  std::string mount_calibration_online;  // the odometry's own (armap-odom's) decision
+  Pose3d online_mount_correction;
+  std::optional<global_opt::MountEstimate> mount;  // the optimisation's, when estimated
+  std::string mount_lidar_id;
+  global_opt::SolveStats pose_graph;
+  std::vector<global_opt::SolveStats> point_to_plane;
   std::size_t map_points = 0, map_points_without_normal = 0;
   std::size_t fused_points = 0, rays_cast = 0;
   std::uint64_t spool_bytes = 0;
+  std::size_t held_sweeps = 0;  // most sweeps held while the odometry decided the mount
   std::string spool_damage;
   std::vector<std::string> notices;  // the input's warnings (truncated tail, nominal angles, clock)
   std::vector<std::string> flags;    // what a reader of the map must know ("no_imu", "lidar_gap", ...)
@@ -67,6 +92,8 @@ class MappingRun {
 
  private:
   void odometry_stage();
+  void loop_stage();
+  void optimise_stage();
   void map_stage();
   void write_outputs();
   std::string out(const std::string& name) const { return options_.out_dir + "/" + name; }
@@ -81,6 +108,9 @@ class MappingRun {
   std::vector<TstUs> stamps_;
   std::vector<Pose3d> odometry_poses_, final_poses_;
   std::vector<submap::Submap> submaps_;
+  std::vector<loop::LoopResult> loops_;
+  std::vector<Pose3d> T_map_submap_;  // optimised
+  Pose3d T_base_tilted_used_;         // the tilted lidar's mount in the spooled sweeps
   std::vector<stable_map::MapPoint> map_;
 };
 
