@@ -3,6 +3,7 @@
 armap_library(armap_stable_map
   SOURCES
     src/voxel_index.cpp
+    src/occupancy_blocks.cpp
     src/map_fusion.cpp
     src/map_eval.cpp
   DEPS Eigen3::Eigen

@@ -26,6 +26,7 @@ void validate(const FusionParams& p) {
           "0..10 m");
   require(p.free_min_scans >= 1, "free_min_scans", ">= 1");
   require(p.ray_every >= 1, "ray_every", ">= 1");
+  require(p.ray_scan_every >= 1, "ray_scan_every", ">= 1");
   require(p.max_voxels >= 1 && p.max_voxels < kNoIndex, "max_voxels", "1..2^32-2");
   require(p.policy == Policy::kStitch || p.policy == Policy::kLoam || p.policy == Policy::kStable, "policy",
           "stitch, loam or stable");
@@ -86,85 +87,98 @@ void MapFusion::add_stitch(std::span<const Eigen::Vector3f> points) {
 }
 
 void MapFusion::add_voxels(std::span<const Eigen::Vector3f> points) {
-  // Group the scan's points by voxel first: eq. 8 weighs the scan's points in a voxel together.
-  scratch_.clear();
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const Eigen::Vector3f& p = points[i];
+  // Sum the scan's points per voxel first (eq. 8 weighs the scan's points in a voxel together), each
+  // sum in point order so that every run forms it the same way; consecutive points often share a
+  // voxel, so the last key is remembered.
+  const bool track_blocks = params_.policy == Policy::kStable && params_.free_space;
+  sums_.clear();
+  VoxelKey last_key = ~VoxelKey{0};
+  std::uint32_t last_voxel = kNoIndex;
+  for (const Eigen::Vector3f& p : points) {
     if (!acceptable_point(p)) {
       ++stats_.points_rejected;
       continue;
     }
-    const VoxelKey key = key_of(cell_of(p, inv_voxel_));
-    std::uint32_t v = index_.find(key);
-    if (v == kNoIndex) {
-      if (voxels_.size() >= params_.max_voxels) {
-        ++stats_.points_dropped;
-        continue;
+    const Eigen::Vector3i cell = cell_of(p, inv_voxel_);
+    const VoxelKey key = key_of(cell);
+    std::uint32_t vi = last_voxel;
+    if (key != last_key) {
+      vi = index_.find(key);
+      if (vi == kNoIndex) {
+        if (voxels_.size() >= params_.max_voxels) {
+          ++stats_.points_dropped;
+          continue;
+        }
+        vi = static_cast<std::uint32_t>(voxels_.size());
+        voxels_.push_back(Voxel{p, 0, 0, 0, 0, 0, 0, 0});
+        index_.insert(key, vi);
+        if (track_blocks) blocks_.set(cell);
       }
-      v = static_cast<std::uint32_t>(voxels_.size());
-      voxels_.push_back(Voxel{p, 0, 0, 0, 0, 0, 0});
-      index_.insert(key, v);
+      last_key = key;
+      last_voxel = vi;
     }
-    scratch_.emplace_back(v, static_cast<std::uint32_t>(i));
+    Voxel& v = voxels_[vi];
+    if (v.last_hit_scan != scan_number_) {
+      v.last_hit_scan = scan_number_;
+      v.slot = static_cast<std::uint32_t>(sums_.size());
+      sums_.push_back({vi, 0, Eigen::Vector3d::Zero()});
+    }
+    ScanSum& s = sums_[v.slot];
+    s.sum += p.cast<double>();
+    ++s.n;
   }
-  std::sort(scratch_.begin(), scratch_.end());  // by voxel, then point index: deterministic sums
-  for (std::size_t b = 0; b < scratch_.size();) {
-    std::size_t e = b;
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    for (; e < scratch_.size() && scratch_[e].first == scratch_[b].first; ++e) sum += points[scratch_[e].second].cast<double>();
-    const auto n = static_cast<double>(e - b);
-    Voxel& v = voxels_[scratch_[b].first];
+  for (const ScanSum& s : sums_) {
+    Voxel& v = voxels_[s.voxel];
+    const auto n = static_cast<double>(s.n);
     const Eigen::Vector3d c = v.c.cast<double>();
     if (v.points == 0) {
-      v.c = (sum / n).cast<float>();  // a new voxel: the centroid of its first points (both equations)
+      v.c = (s.sum / n).cast<float>();  // a new voxel: the centroid of its first points (both equations)
     } else if (params_.policy == Policy::kLoam) {
-      v.c = ((c + sum) / (1.0 + n)).cast<float>();  // eq. 8
+      v.c = ((c + s.sum) / (1.0 + n)).cast<float>();  // eq. 8
     } else {
       const auto N = static_cast<double>(v.points);
-      v.c = ((N * c + sum) / (N + n)).cast<float>();  // eq. 9
+      v.c = ((N * c + s.sum) / (N + n)).cast<float>();  // eq. 9
     }
-    v.points += static_cast<std::uint32_t>(e - b);  // eq. 10
-    if (v.last_hit_scan != scan_number_) {
-      ++v.scans;
-      v.last_hit_scan = scan_number_;
-      v.free_since_hit = 0;
-    }
-    b = e;
-  }
-  if (params_.policy == Policy::kStable && params_.free_space && params_.free_inflate) {
-    std::uint32_t last = kNoIndex;
-    for (const auto& [v, i] : scratch_) {
-      if (v == last) continue;
-      last = v;
-      mark_neighbours(v, cell_of(points[i], inv_voxel_));
-    }
+    v.points += s.n;  // eq. 10
+    ++v.scans;
+    v.free_since_hit = 0;
   }
 }
 
 // DUFOMap's inflation of the hits: a ray that passes next to what this scan hit is grazing a surface
-// (a wall far down a corridor, the silhouette of a box), not seeing through it.
-void MapFusion::mark_neighbours(std::uint32_t voxel, const Eigen::Vector3i& cell) {
-  voxels_[voxel].last_near_scan = scan_number_;
+// (a wall far down a corridor, the silhouette of a box), not seeing through it. Asked only of a voxel
+// a ray is about to count against, which is rare, instead of marking the neighbourhood of every hit.
+bool MapFusion::next_to_a_hit(Voxel& v, const Eigen::Vector3i& cell) {
+  if (v.last_near_scan == scan_number_) return true;
   for (int dx = -1; dx <= 1; ++dx) {
     for (int dy = -1; dy <= 1; ++dy) {
       for (int dz = -1; dz <= 1; ++dz) {
+        if (dx == 0 && dy == 0 && dz == 0) continue;
         const std::uint32_t n = index_.find(pack_key(cell.x() + dx, cell.y() + dy, cell.z() + dz));
-        if (n != kNoIndex) voxels_[n].last_near_scan = scan_number_;
+        if (n != kNoIndex && voxels_[n].last_hit_scan == scan_number_) {
+          v.last_near_scan = scan_number_;
+          return true;
+        }
       }
     }
   }
+  return false;
 }
 
 void MapFusion::cast_rays(std::span<const Eigen::Vector3f> points, std::span<const Eigen::Vector3f> origins) {
+  if ((scan_number_ - 1) % params_.ray_scan_every != 0) return;
   const bool one_origin = origins.size() == 1;
-  for (std::size_t i = 0; i < points.size(); i += params_.ray_every) {
+  // The first ray rotates with the scan so that every point index (ring, azimuth) gets its turn.
+  const std::size_t first = ((scan_number_ - 1) / params_.ray_scan_every) % params_.ray_every;
+  for (std::size_t i = first; i < points.size(); i += params_.ray_every) {
     const Eigen::Vector3f& o = one_origin ? origins[0] : origins[i];
     if (!acceptable_point(points[i]) || !acceptable_point(o)) continue;
     cast_ray(o, points[i]);
   }
 }
 
-// Amanatides & Woo's voxel walk from o to the point free_margin_m short of p.
+// Amanatides & Woo's voxel walk from o to the point free_margin_m short of p, jumping over the 8^3
+// blocks that hold no voxel.
 void MapFusion::cast_ray(const Eigen::Vector3f& o, const Eigen::Vector3f& p) {
   const Eigen::Vector3f d = p - o;
   const float len = d.norm();
@@ -193,18 +207,55 @@ void MapFusion::cast_ray(const Eigen::Vector3f& o, const Eigen::Vector3f& p) {
       t_delta[a] = t_max[a] = std::numeric_limits<float>::infinity();
     }
   }
+  Eigen::Vector3i block = OccupancyBlocks::block_of(cell);
+  const OccupancyBlocks::Bits* bits = blocks_.find(block);
   for (float t = 0.0f; t < t_end;) {
-    const VoxelKey key = key_of(cell);
+    const Eigen::Vector3i b = OccupancyBlocks::block_of(cell);
+    if (b != block) {
+      block = b;
+      bits = blocks_.find(block);
+    }
+    if (bits == nullptr) {
+      // No voxel in this block: continue from where the ray leaves it.
+      float t_exit = std::numeric_limits<float>::infinity();
+      int axis = 0;
+      for (int a = 0; a < 3; ++a) {
+        if (step[a] == 0) continue;
+        const int face = step[a] > 0 ? (block[a] + 1) * OccupancyBlocks::kSide : block[a] * OccupancyBlocks::kSide;
+        const float ta = (static_cast<float>(face) - start[a]) * (static_cast<float>(step[a]) * t_delta[a]);
+        if (ta < t_exit) {
+          t_exit = ta;
+          axis = a;
+        }
+      }
+      if (!(t_exit < t_end)) return;
+      ++stats_.block_skips;
+      const Eigen::Vector3f q = start + dir * t_exit;
+      for (int a = 0; a < 3; ++a) {
+        const int lo = block[a] * OccupancyBlocks::kSide;
+        cell[a] = std::clamp(static_cast<int>(std::floor(q[a])), lo, lo + OccupancyBlocks::kSide - 1);
+      }
+      cell[axis] = step[axis] > 0 ? (block[axis] + 1) * OccupancyBlocks::kSide : block[axis] * OccupancyBlocks::kSide - 1;
+      for (int a = 0; a < 3; ++a) {
+        if (step[a] > 0) t_max[a] = (static_cast<float>(cell[a]) + 1.0f - start[a]) * t_delta[a];
+        if (step[a] < 0) t_max[a] = (start[a] - static_cast<float>(cell[a])) * t_delta[a];
+      }
+      t = t_exit;
+      continue;
+    }
     ++stats_.ray_steps;
-    if (key == end_key) return;
-    const std::uint32_t vi = index_.find(key);
-    if (vi != kNoIndex) {
-      Voxel& v = voxels_[vi];
-      if (v.last_hit_scan != scan_number_ && v.last_free_scan != scan_number_ &&
-          (!params_.free_inflate || v.last_near_scan != scan_number_) &&
-          (radius2 == 0.0f || Eigen::Vector3f(v.c - o).cross(dir).squaredNorm() <= radius2)) {
-        v.last_free_scan = scan_number_;
-        ++v.free_since_hit;
+    if (OccupancyBlocks::test(*bits, cell)) {
+      const VoxelKey key = key_of(cell);
+      if (key == end_key) return;
+      const std::uint32_t vi = index_.find(key);
+      if (vi != kNoIndex) {
+        Voxel& v = voxels_[vi];
+        if (v.last_hit_scan != scan_number_ && v.last_free_scan != scan_number_ &&
+            (radius2 == 0.0f || Eigen::Vector3f(v.c - o).cross(dir).squaredNorm() <= radius2) &&
+            (!params_.free_inflate || !next_to_a_hit(v, cell))) {
+          v.last_free_scan = scan_number_;
+          ++v.free_since_hit;
+        }
       }
     }
     int a = 0;
@@ -244,9 +295,17 @@ bool MapFusion::keeps(const Eigen::Vector3f& p) const {
   return params_.policy == Policy::kStitch || passes(voxels_[i]);
 }
 
+std::optional<MapPoint> MapFusion::voxel_at(const Eigen::Vector3f& p) const {
+  if (params_.policy == Policy::kStitch || !acceptable_point(p)) return std::nullopt;
+  const std::uint32_t i = index_.find(key_of(cell_of(p, inv_voxel_)));
+  if (i == kNoIndex) return std::nullopt;
+  const Voxel& v = voxels_[i];
+  return MapPoint{v.c, v.points, v.scans};
+}
+
 std::size_t MapFusion::bytes() const {
-  return voxels_.capacity() * sizeof(Voxel) + index_.bytes() + stitched_.capacity() * sizeof(Eigen::Vector3f) +
-         scratch_.capacity() * sizeof(scratch_[0]);
+  return voxels_.capacity() * sizeof(Voxel) + index_.bytes() + blocks_.bytes() +
+         stitched_.capacity() * sizeof(Eigen::Vector3f) + sums_.capacity() * sizeof(ScanSum);
 }
 
 }  // namespace armap::stable_map

@@ -1,2 +1,3 @@
 armap_test(test_stable_map_fusion SOURCES map_fusion_test.cpp DEPS armap_stable_map)
 armap_test(test_stable_map_room SOURCES room_test.cpp DEPS armap_stable_map)
+armap_test(test_stable_map_free_space_walk SOURCES free_space_walk_test.cpp DEPS armap_stable_map)

@@ -7,12 +7,14 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "armap/stable_map/occupancy_blocks.hpp"
 #include "armap/stable_map/voxel_index.hpp"
 
 namespace armap::stable_map {
@@ -31,7 +33,8 @@ struct FusionParams {
   std::uint32_t free_min_scans = 2;  // voxel dropped after this many scans passed through it since its last hit
   double free_radius_m = 0.025;    // a ray is evidence only when it passes this close to the voxel's centroid (0: anywhere in the voxel)
   bool free_inflate = true;        // no evidence against a voxel next to (26-neighbourhood) one the same scan hit
-  std::uint32_t ray_every = 1;     // cast one ray per this many points of a scan
+  std::uint32_t ray_every = 1;       // cast one ray per this many points of a scan (the first one rotates with the scan number)
+  std::uint32_t ray_scan_every = 1;  // only every this many scans cast rays (the others still hit)
   std::size_t max_voxels = 200'000'000;  // beyond this, points of new voxels are dropped (counted)
 };
 
@@ -52,7 +55,8 @@ struct FusionStats {
   std::size_t points_rejected = 0;  // non-finite or beyond kMaxAbsCoordinateM
   std::size_t points_dropped = 0;   // max_voxels reached
   std::size_t rays_cast = 0;
-  std::size_t ray_steps = 0;
+  std::size_t ray_steps = 0;    // voxels a ray visited inside blocks that hold voxels
+  std::size_t block_skips = 0;  // empty 8^3 blocks a ray jumped over
 };
 
 class MapFusion {
@@ -71,6 +75,10 @@ class MapFusion {
   // evaluation's "kept". kStitch without a grid keeps everything.
   bool keeps(const Eigen::Vector3f& p) const;
 
+  // The voxel (kLoam, kStable) that contains p and its counts, whether output or not; nullopt when
+  // no point fell in it (or for kStitch). For diagnostics: why a point was not kept.
+  std::optional<MapPoint> voxel_at(const Eigen::Vector3f& p) const;
+
   const FusionParams& params() const { return params_; }
   const FusionStats& stats() const { return stats_; }
   std::size_t voxels() const { return voxels_.size(); }
@@ -84,15 +92,21 @@ class MapFusion {
     std::uint32_t scans = 0;           // N in scans
     std::uint32_t last_hit_scan = 0;   // 1-based scan number of the last hit
     std::uint32_t last_free_scan = 0;  // 1-based scan number of the last ray through it
-    std::uint32_t last_near_scan = 0;  // 1-based scan number of the last hit in its 26-neighbourhood
+    std::uint32_t last_near_scan = 0;  // 1-based scan number found (lazily) to hit its 26-neighbourhood
     std::uint32_t free_since_hit = 0;  // scans whose rays passed through it since its last hit
+    std::uint32_t slot = 0;            // its entry in sums_ while last_hit_scan is this scan
+  };
+  struct ScanSum {  // one voxel's points in the scan being added
+    std::uint32_t voxel;
+    std::uint32_t n;
+    Eigen::Vector3d sum;
   };
   bool passes(const Voxel& v) const;
   void add_stitch(std::span<const Eigen::Vector3f> points);
   void add_voxels(std::span<const Eigen::Vector3f> points);
   void cast_rays(std::span<const Eigen::Vector3f> points, std::span<const Eigen::Vector3f> origins);
   void cast_ray(const Eigen::Vector3f& o, const Eigen::Vector3f& p);
-  void mark_neighbours(std::uint32_t voxel, const Eigen::Vector3i& cell);
+  bool next_to_a_hit(Voxel& v, const Eigen::Vector3i& cell);
 
   FusionParams params_;
   float inv_voxel_;
@@ -101,7 +115,8 @@ class MapFusion {
   std::vector<Voxel> voxels_;
   VoxelIndex index_;
   std::vector<Eigen::Vector3f> stitched_;                    // kStitch
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> scratch_;  // (voxel, point) of one scan
+  OccupancyBlocks blocks_;                                   // kStable with free space: which voxels exist
+  std::vector<ScanSum> sums_;                                // per voxel hit by the scan being added
 };
 
 }  // namespace armap::stable_map
