@@ -5,6 +5,7 @@ armap_library(armap_stable_map
     src/voxel_index.cpp
     src/occupancy_blocks.cpp
     src/map_fusion.cpp
+    src/map_normals.cpp
     src/map_eval.cpp
   DEPS Eigen3::Eigen
   PRIVATE_DEPS nlohmann_json::nlohmann_json)

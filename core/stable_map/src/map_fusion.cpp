@@ -14,6 +14,12 @@ void require(bool ok, const char* field, const char* expected) {
   if (!ok) throw std::invalid_argument(std::string("FusionParams.") + field + ": expected " + expected);
 }
 
+Eigen::Vector3f view_direction(const std::array<std::int8_t, 3>& q) {
+  const Eigen::Vector3f v(static_cast<float>(q[0]), static_cast<float>(q[1]), static_cast<float>(q[2]));
+  const float n = v.norm();
+  return n > 0.0f ? Eigen::Vector3f(v / n) : Eigen::Vector3f::Zero();
+}
+
 }  // namespace
 
 void validate(const FusionParams& p) {
@@ -61,7 +67,7 @@ void MapFusion::add_scan(std::span<const Eigen::Vector3f> points, std::span<cons
     add_stitch(points);
     return;
   }
-  add_voxels(points);
+  add_voxels(points, origins);
   if (params_.policy == Policy::kStable && params_.free_space && !origins.empty()) cast_rays(points, origins);
 }
 
@@ -86,7 +92,7 @@ void MapFusion::add_stitch(std::span<const Eigen::Vector3f> points) {
   }
 }
 
-void MapFusion::add_voxels(std::span<const Eigen::Vector3f> points) {
+void MapFusion::add_voxels(std::span<const Eigen::Vector3f> points, std::span<const Eigen::Vector3f> origins) {
   // Sum the scan's points per voxel first (eq. 8 weighs the scan's points in a voxel together), each
   // sum in point order so that every run forms it the same way; consecutive points often share a
   // voxel, so the last key is remembered.
@@ -94,7 +100,8 @@ void MapFusion::add_voxels(std::span<const Eigen::Vector3f> points) {
   sums_.clear();
   VoxelKey last_key = ~VoxelKey{0};
   std::uint32_t last_voxel = kNoIndex;
-  for (const Eigen::Vector3f& p : points) {
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3f& p = points[i];
     if (!acceptable_point(p)) {
       ++stats_.points_rejected;
       continue;
@@ -110,7 +117,7 @@ void MapFusion::add_voxels(std::span<const Eigen::Vector3f> points) {
           continue;
         }
         vi = static_cast<std::uint32_t>(voxels_.size());
-        voxels_.push_back(Voxel{p, 0, 0, 0, 0, 0, 0, 0});
+        voxels_.push_back(Voxel{p, 0, 0, 0, 0, 0, 0, 0, {}});
         index_.insert(key, vi);
         if (track_blocks) blocks_.set(cell);
       }
@@ -122,6 +129,14 @@ void MapFusion::add_voxels(std::span<const Eigen::Vector3f> points) {
       v.last_hit_scan = scan_number_;
       v.slot = static_cast<std::uint32_t>(sums_.size());
       sums_.push_back({vi, 0, Eigen::Vector3d::Zero()});
+      if (!origins.empty()) {  // the scan's first point in the voxel says where the sensor was
+        const Eigen::Vector3f& o = origins.size() == 1 ? origins[0] : origins[i];
+        const Eigen::Vector3f to_sensor = o - p;
+        const float len = to_sensor.norm();
+        if (acceptable_point(o) && len > 0.0f) {
+          for (int a = 0; a < 3; ++a) v.view[a] = static_cast<std::int8_t>(std::lround(127.0f * to_sensor[a] / len));
+        }
+      }
     }
     ScanSum& s = sums_[v.slot];
     s.sum += p.cast<double>();
@@ -278,11 +293,11 @@ std::vector<MapPoint> MapFusion::output() const {
   std::vector<MapPoint> out;
   if (params_.policy == Policy::kStitch) {
     out.reserve(stitched_.size());
-    for (const Eigen::Vector3f& p : stitched_) out.push_back({p, 1, 1});
+    for (const Eigen::Vector3f& p : stitched_) out.push_back({p, 1, 1, Eigen::Vector3f::Zero()});
     return out;
   }
   for (const Voxel& v : voxels_) {
-    if (passes(v)) out.push_back({v.c, v.points, v.scans});
+    if (passes(v)) out.push_back({v.c, v.points, v.scans, view_direction(v.view)});
   }
   return out;
 }
@@ -300,7 +315,7 @@ std::optional<MapPoint> MapFusion::voxel_at(const Eigen::Vector3f& p) const {
   const std::uint32_t i = index_.find(key_of(cell_of(p, inv_voxel_)));
   if (i == kNoIndex) return std::nullopt;
   const Voxel& v = voxels_[i];
-  return MapPoint{v.c, v.points, v.scans};
+  return MapPoint{v.c, v.points, v.scans, view_direction(v.view)};
 }
 
 std::size_t MapFusion::bytes() const {

@@ -5,6 +5,7 @@
 // choices behind every default.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -47,6 +48,7 @@ struct MapPoint {
   Eigen::Vector3f p;
   std::uint32_t points = 0;  // points fused into it
   std::uint32_t scans = 0;   // distinct scans that hit it
+  Eigen::Vector3f view = Eigen::Vector3f::Zero();  // unit direction to the sensor of its last hit (zero: no origin given)
 };
 
 struct FusionStats {
@@ -95,6 +97,7 @@ class MapFusion {
     std::uint32_t last_near_scan = 0;  // 1-based scan number found (lazily) to hit its 26-neighbourhood
     std::uint32_t free_since_hit = 0;  // scans whose rays passed through it since its last hit
     std::uint32_t slot = 0;            // its entry in sums_ while last_hit_scan is this scan
+    std::array<std::int8_t, 3> view{};  // direction to the sensor of its last hit, x 127 (for normals' sign)
   };
   struct ScanSum {  // one voxel's points in the scan being added
     std::uint32_t voxel;
@@ -103,7 +106,7 @@ class MapFusion {
   };
   bool passes(const Voxel& v) const;
   void add_stitch(std::span<const Eigen::Vector3f> points);
-  void add_voxels(std::span<const Eigen::Vector3f> points);
+  void add_voxels(std::span<const Eigen::Vector3f> points, std::span<const Eigen::Vector3f> origins);
   void cast_rays(std::span<const Eigen::Vector3f> points, std::span<const Eigen::Vector3f> origins);
   void cast_ray(const Eigen::Vector3f& o, const Eigen::Vector3f& p);
   bool next_to_a_hit(Voxel& v, const Eigen::Vector3i& cell);
