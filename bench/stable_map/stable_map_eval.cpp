@@ -1,6 +1,6 @@
 // Map fusion policies side by side on one simulated bundle and its odometry run:
-//   stable_map_eval BUNDLE ODOM_DIR [--poses odometry|truth] [--d 0.05] [--near 20] [--only a,b]
-//                   [--json FILE]
+//   stable_map_eval BUNDLE ODOM_DIR [--poses odometry|truth] [--d 0.05] [--near 20] [--scans N]
+//                   [--only a,b] [--json FILE]
 // Fuses ODOM_DIR/scans/*.pcd (de-skewed, base frame at the sweep's stamp) with the odometry's poses
 // (aligned SE(3) onto the ground truth, so the map frames agree) or with the ground-truth poses at
 // the same stamps (pose error then removed, the odometry's de-skew kept), with every variant, and
@@ -16,6 +16,7 @@
 // blurred by centimetres at range (the "SA lower with true poses" of the first measurement).
 #include <array>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -50,6 +51,7 @@ struct Options {
   std::string bundle, odom, json;
   bool truth_poses = false;
   double d_m = 0.05;
+  std::size_t max_scans = 0;  // --scans: only the first N (0: all), for quick timing
   double near_m = 20.0;  // the range-limited definition of the walk-visible surface
   std::vector<std::string> only;
 };
@@ -132,6 +134,8 @@ Options parse(int argc, char** argv) {
       o.truth_poses = v == "truth";
     } else if (a == "--d") {
       o.d_m = std::stod(value());
+    } else if (a == "--scans") {
+      o.max_scans = std::stoul(value());
     } else if (a == "--near") {
       o.near_m = std::stod(value());
     } else if (a == "--json") {
@@ -146,7 +150,7 @@ Options parse(int argc, char** argv) {
     }
   }
   if (pos.size() != 2) {
-    throw std::runtime_error("usage: stable_map_eval BUNDLE ODOM_DIR [--poses odometry|truth] [--d M] [--near M] [--only A,B] [--json FILE]");
+    throw std::runtime_error("usage: stable_map_eval BUNDLE ODOM_DIR [--poses odometry|truth] [--d M] [--near M] [--scans N] [--only A,B] [--json FILE]");
   }
   o.bundle = pos[0];
   o.odom = pos[1];
@@ -198,6 +202,7 @@ class ScanSource {
       if (n.size() == 10 && n.ends_with(".pcd")) numbers_.push_back(std::stoul(n.substr(0, 6)));
     }
     std::sort(numbers_.begin(), numbers_.end());
+    if (o.max_scans > 0 && numbers_.size() > o.max_scans) numbers_.resize(o.max_scans);
     dir_ = o.odom + "/scans/";
   }
   std::size_t size() const { return numbers_.size(); }
@@ -241,6 +246,14 @@ class ScanSource {
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// This thread's CPU seconds: the fusion's cost without the other processes sharing the machine's
+// two cores (wall time on a loaded machine was 3-6x the CPU time).
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 // Why a static point was not kept, by range from its lidar: its voxel was seen by too few scans
@@ -299,9 +312,9 @@ int run(const Options& o) {
   for (std::size_t k = 0; k < source.size(); ++k) {
     const Scan s = source.load(k);
     for (Method& m : ms) {
-      const auto t0 = std::chrono::steady_clock::now();
+      const double t0 = cpu_seconds();
       m.fusion.add_scan(s.points, s.origins);
-      m.fuse_s += seconds_since(t0);
+      m.fuse_s += cpu_seconds() - t0;
     }
     twice_map.add_scan(s.points);
     near_points.clear();
@@ -309,6 +322,7 @@ int run(const Options& o) {
       if (static_cast<double>((s.points[i] - s.origins[i]).norm()) <= o.near_m) near_points.push_back(s.points[i]);
     }
     near_map.add_scan(near_points);
+    if ((k + 1) % 100 == 0) std::fprintf(stderr, "fused %zu of %zu scans, %.0f s\n", k + 1, source.size(), seconds_since(t_start));
   }
   std::fprintf(stderr, "fused %zu scans in %.1f s\n", source.size(), seconds_since(t_start));
   for (Method& m : ms) {
@@ -317,9 +331,9 @@ int run(const Options& o) {
     if (!m.variant.pcl_sor) continue;
     std::vector<Eigen::Vector3f> pts;
     for (const MapPoint& p : m.out) pts.push_back(p.p);
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = cpu_seconds();
     const std::vector<bool> inlier = pcl_statistical_inliers(pts, 50, 1.0);  // PCL's tutorial settings
-    m.post_s = seconds_since(t0);
+    m.post_s = cpu_seconds() - t0;
     std::vector<MapPoint> kept;
     const auto inv = static_cast<float>(1.0 / m.fusion.params().voxel_m);
     for (std::size_t i = 0; i < m.out.size(); ++i) {
@@ -369,7 +383,38 @@ int run(const Options& o) {
   }
   std::vector<Eigen::Vector3f> near_pts;
   for (const MapPoint& p : near_map.output()) near_pts.push_back(p.p);
-  const PointGrid visible(all_pts, o.d_m), visible_twice(twice_pts, o.d_m), visible_near(near_pts, o.d_m);
+  // The ground-truth samples the walk saw (each definition), found once for every variant.
+  const float d = labeler.d();
+  std::vector<std::uint32_t> seen;        // samples within d of the stitched map
+  std::vector<std::uint8_t> seen_how;     // bit 0: by a voxel two scans saw, bit 1: within --near
+  {
+    const PointGrid visible(all_pts, o.d_m), visible_twice(twice_pts, o.d_m), visible_near(near_pts, o.d_m);
+    for (std::size_t g = 0; g < gt.points.size(); ++g) {
+      if (!visible.any_within(gt.points[g], d)) continue;
+      seen.push_back(static_cast<std::uint32_t>(g));
+      seen_how.push_back(static_cast<std::uint8_t>((visible_twice.any_within(gt.points[g], d) ? 1 : 0) |
+                                                   (visible_near.any_within(gt.points[g], d) ? 2 : 0)));
+    }
+  }
+  struct Coverage {
+    std::size_t all = 0, twice = 0, near = 0, seen = 0, seen_twice = 0, seen_near = 0;
+  };
+  auto cover = [&](const PointGrid* out) {
+    Coverage c;
+    for (std::size_t k = 0; k < seen.size(); ++k) {
+      const bool hit = out == nullptr || out->any_within(gt.points[seen[k]], d);
+      const bool by_twice = seen_how[k] & 1, by_near = seen_how[k] & 2;
+      c.seen += 1;
+      c.seen_twice += by_twice;
+      c.seen_near += by_near;
+      c.all += hit;
+      c.twice += hit && by_twice;
+      c.near += hit && by_near;
+    }
+    return c;
+  };
+  auto ratio = [](std::size_t a, std::size_t b) { return b == 0 ? 1.0 : static_cast<double>(a) / static_cast<double>(b); };
+  std::fprintf(stderr, "visible surface found in %.1f s\n", seconds_since(t_start));
   nlohmann::json j;
   j["bundle"] = o.bundle;
   j["odom"] = o.odom;
@@ -381,16 +426,14 @@ int run(const Options& o) {
               "cov%", "cov2%", "covN%", "voxels", "MB", "ms/scan", "post_s");
   for (std::size_t m = 0; m < ms.size(); ++m) {
     MapScore& sc = scores[m];
-    MapScore twice_sc, near_sc;
     const Method& me = ms[m];
+    Coverage cov;
     if (me.variant.name == "stitch") {
       sc.output_points = stitch_points;
       sc.output_static = stitch_static;
       sc.output_ghost = stitch_ghosts;
       sc.output_noise = stitch_noise;
-      tally_coverage(sc, gt.points, visible, visible, labeler.d());
-      tally_coverage(twice_sc, gt.points, visible_twice, visible, labeler.d());
-      tally_coverage(near_sc, gt.points, visible_near, visible, labeler.d());
+      cov = cover(nullptr);
     } else {
       tally_output(sc, labeler, me.out);
       std::vector<Eigen::Vector3f> pts;
@@ -402,15 +445,16 @@ int run(const Options& o) {
         }
       }
       const PointGrid out_grid(pts, o.d_m);
-      tally_coverage(sc, gt.points, visible, out_grid, labeler.d());
-      tally_coverage(twice_sc, gt.points, visible_twice, out_grid, labeler.d());
-      tally_coverage(near_sc, gt.points, visible_near, out_grid, labeler.d());
+      cov = cover(&out_grid);
     }
+    sc.visible_surface = cov.seen;
+    sc.covered_surface = cov.all;
+    const double cov_twice = ratio(cov.twice, cov.seen_twice), cov_near = ratio(cov.near, cov.seen_near);
     const double ms_scan = 1e3 * me.fuse_s / static_cast<double>(std::max<std::size_t>(1, source.size()));
     const double mb = static_cast<double>(me.fusion.bytes()) / 1e6;
     std::printf("%-36s %9zu %7.3f %6.2f %6.2f %7.3f %6.2f %6.2f %6.2f %8zu %6.1f %7.2f %6.2f\n", me.variant.name.c_str(),
                 sc.output_points, 100 * sc.sa(), 100 * sc.da(), 100 * sc.aa(), 100 * sc.ghost_share(), 100 * sc.coverage(),
-                100 * twice_sc.coverage(), 100 * near_sc.coverage(), me.fusion.voxels(), mb, ms_scan, me.post_s);
+                100 * cov_twice, 100 * cov_near, me.fusion.voxels(), mb, ms_scan, me.post_s);
     const Diagnosis& dg = diag[m];
     std::fprintf(stderr, "%-36s static by range (<5, <10, <20, <40, more m) %zu %zu %zu %zu %zu; lost to the count %zu %zu %zu %zu %zu; "
                  "to free space %zu %zu %zu %zu %zu; ghosts seen by 1-2, 3-5, 6-20, >20 scans %zu %zu %zu %zu\n",
@@ -426,11 +470,11 @@ int run(const Options& o) {
                              {"aa", sc.aa()},
                              {"ghost_share", sc.ghost_share()},
                              {"coverage", sc.coverage()},
-                             {"coverage_seen_twice", twice_sc.coverage()},
-                             {"coverage_near", near_sc.coverage()},
-                             {"visible_surface", sc.visible_surface},
-                             {"visible_seen_twice", twice_sc.visible_surface},
-                             {"visible_near", near_sc.visible_surface},
+                             {"coverage_seen_twice", cov_twice},
+                             {"coverage_near", cov_near},
+                             {"visible_surface", cov.seen},
+                             {"visible_seen_twice", cov.seen_twice},
+                             {"visible_near", cov.seen_near},
                              {"stitched_static", sc.stitched_static},
                              {"stitched_dynamic", sc.stitched_dynamic},
                              {"stitched_noise", sc.stitched_noise},
