@@ -1,6 +1,6 @@
 // Map fusion policies side by side on one simulated bundle and its odometry run:
 //   stable_map_eval BUNDLE ODOM_DIR [--poses odometry|truth] [--d 0.05] [--near 20] [--scans N]
-//                   [--only a,b] [--json FILE]
+//                   [--fuse-only] [--only a,b] [--json FILE]
 // Fuses ODOM_DIR/scans/*.pcd (de-skewed, base frame at the sweep's stamp) with the odometry's poses
 // (aligned SE(3) onto the ground truth, so the map frames agree) or with the ground-truth poses at
 // the same stamps (pose error then removed, the odometry's de-skew kept), with every variant, and
@@ -52,6 +52,7 @@ struct Options {
   bool truth_poses = false;
   double d_m = 0.05;
   std::size_t max_scans = 0;  // --scans: only the first N (0: all), for quick timing
+  bool fuse_only = false;     // --fuse-only: time the fusion, no scores (a long walk's cost and memory)
   double near_m = 20.0;  // the range-limited definition of the walk-visible surface
   std::vector<std::string> only;
 };
@@ -62,9 +63,9 @@ struct Variant {
   bool pcl_sor = false;  // "+sor": PCL's statistical outlier removal on the output
 };
 
-// stitch | stitch-1cm | loam | stable-{pts|scans}-tN | free-tN-fF-mM-rR[-inf]-eE-sS, then an
-// optional "+sor". free: counting scans, tau N, free_min_scans F, margin M m, radius R m (0: the
-// whole voxel), inflation, a ray every E points from every S-th scan.
+// stitch | stitch-1cm | loam | stable-{pts|scans}-tN | free-tN-fF-mM[pP]-rR[-inf]-eE-sS, then an
+// optional "+sor". free: counting scans, tau N, free_min_scans F, margin M m (plus P m per m of
+// ray), radius R m (0: the whole voxel), inflation, a ray every E points from every S-th scan.
 Variant parse_variant(const std::string& full) {
   Variant v;
   v.name = full;
@@ -99,7 +100,9 @@ Variant parse_variant(const std::string& full) {
     p.free_space = true;
     p.tau = static_cast<std::uint32_t>(num(tok[1], 't'));
     p.free_min_scans = static_cast<std::uint32_t>(num(tok[2], 'f'));
-    p.free_margin_m = num(tok[3], 'm');
+    const std::size_t plus = tok[3].find('p');  // mA or mApB: A m plus B m per m of ray
+    p.free_margin_m = num(tok[3].substr(0, plus), 'm');
+    if (plus != std::string::npos) p.free_margin_per_m = std::stod(tok[3].substr(plus + 1));
     p.free_radius_m = num(tok[4], 'r');
     std::size_t i = 5;
     p.free_inflate = tok.size() == 8;
@@ -134,6 +137,8 @@ Options parse(int argc, char** argv) {
       o.truth_poses = v == "truth";
     } else if (a == "--d") {
       o.d_m = std::stod(value());
+    } else if (a == "--fuse-only") {
+      o.fuse_only = true;
     } else if (a == "--scans") {
       o.max_scans = std::stoul(value());
     } else if (a == "--near") {
@@ -150,7 +155,7 @@ Options parse(int argc, char** argv) {
     }
   }
   if (pos.size() != 2) {
-    throw std::runtime_error("usage: stable_map_eval BUNDLE ODOM_DIR [--poses odometry|truth] [--d M] [--near M] [--scans N] [--only A,B] [--json FILE]");
+    throw std::runtime_error("usage: stable_map_eval BUNDLE ODOM_DIR [--poses odometry|truth] [--d M] [--near M] [--scans N] [--fuse-only] [--only A,B] [--json FILE]");
   }
   o.bundle = pos[0];
   o.odom = pos[1];
@@ -325,6 +330,15 @@ int run(const Options& o) {
     if ((k + 1) % 100 == 0) std::fprintf(stderr, "fused %zu of %zu scans, %.0f s\n", k + 1, source.size(), seconds_since(t_start));
   }
   std::fprintf(stderr, "fused %zu scans in %.1f s\n", source.size(), seconds_since(t_start));
+  if (o.fuse_only) {
+    std::printf("%-36s %9s %9s %8s %8s\n", "variant", "points", "voxels", "MB", "ms/scan");
+    for (const Method& m : ms) {
+      std::printf("%-36s %9zu %9zu %8.1f %8.2f\n", m.variant.name.c_str(), m.fusion.output().size(), m.fusion.voxels(),
+                  static_cast<double>(m.fusion.bytes()) / 1e6,
+                  1e3 * m.fuse_s / static_cast<double>(std::max<std::size_t>(1, source.size())));
+    }
+    return 0;
+  }
   for (Method& m : ms) {
     if (m.variant.params.policy == Policy::kStitch && m.variant.params.stitch_grid_m == 0.0) continue;
     m.out = m.fusion.output();

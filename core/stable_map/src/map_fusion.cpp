@@ -28,6 +28,8 @@ void validate(const FusionParams& p) {
           "stitch_grid_m", "0 or 0.005..10 m");
   require(std::isfinite(p.free_margin_m) && p.free_margin_m >= 0.0 && p.free_margin_m <= 100.0, "free_margin_m",
           "0..100 m");
+  require(std::isfinite(p.free_margin_per_m) && p.free_margin_per_m >= 0.0 && p.free_margin_per_m < 1.0,
+          "free_margin_per_m", "0..1 (m per m of ray)");
   require(std::isfinite(p.free_radius_m) && p.free_radius_m >= 0.0 && p.free_radius_m <= 10.0, "free_radius_m",
           "0..10 m");
   require(p.free_min_scans >= 1, "free_min_scans", ">= 1");
@@ -197,7 +199,7 @@ void MapFusion::cast_rays(std::span<const Eigen::Vector3f> points, std::span<con
 void MapFusion::cast_ray(const Eigen::Vector3f& o, const Eigen::Vector3f& p) {
   const Eigen::Vector3f d = p - o;
   const float len = d.norm();
-  const auto margin = static_cast<float>(params_.free_margin_m);
+  const float margin = static_cast<float>(params_.free_margin_m) + static_cast<float>(params_.free_margin_per_m) * len;
   if (!(len > margin)) return;
   ++stats_.rays_cast;
   const Eigen::Vector3f dir = d / len;

@@ -105,6 +105,25 @@ TEST(MapFusion, ARayThroughAVoxelAfterItsLastHitRemovesIt) {
   EXPECT_TRUE(map.keeps({3.5f, 0.5f, 0.5f}));
 }
 
+TEST(MapFusion, TheMarginGrowsWithTheRayWhenAskedTo) {
+  FusionParams p = one_metre(Policy::kStable);
+  p.count_unit = CountUnit::kScans;
+  p.free_space = true;
+  p.free_margin_m = 1.5;
+  p.free_min_scans = 1;
+  p.free_inflate = false;
+  MapFusion fixed(p);
+  p.free_margin_per_m = 0.7;  // 1.5 + 0.7 * 9 m = 7.8 m: the walk stops at x = 1.7, short of x = 3
+  MapFusion growing(p);
+  const std::vector<V> origin{{0.5f, 0.5f, 0.5f}};
+  for (MapFusion* m : {&fixed, &growing}) {
+    m->add_scan(std::vector<V>{{3.5f, 0.5f, 0.5f}}, origin);
+    m->add_scan(std::vector<V>{{9.5f, 0.5f, 0.5f}}, origin);
+  }
+  EXPECT_FALSE(fixed.keeps({3.5f, 0.5f, 0.5f}));
+  EXPECT_TRUE(growing.keeps({3.5f, 0.5f, 0.5f}));
+}
+
 TEST(MapFusion, StitchKeepsEveryPointOrOnePerCell) {
   FusionParams p = one_metre(Policy::kStitch);
   MapFusion all(p);
@@ -175,6 +194,9 @@ TEST(MapFusion, InvalidParametersThrow) {
   bad([](FusionParams& p) { p.free_margin_m = std::numeric_limits<double>::infinity(); });
   bad([](FusionParams& p) { p.free_min_scans = 0; });
   bad([](FusionParams& p) { p.ray_every = 0; });
+  bad([](FusionParams& p) { p.ray_scan_every = 0; });
+  bad([](FusionParams& p) { p.free_margin_per_m = -0.1; });
+  bad([](FusionParams& p) { p.free_margin_per_m = 1.0; });
   bad([](FusionParams& p) { p.max_voxels = 0; });
   bad([](FusionParams& p) { p.policy = static_cast<Policy>(7); });
   bad([](FusionParams& p) { p.count_unit = static_cast<CountUnit>(7); });

@@ -30,7 +30,8 @@ struct FusionParams {
   CountUnit count_unit = CountUnit::kScans;
   std::uint32_t tau = 2;           // kStable: a voxel is output when N > tau
   bool free_space = true;          // kStable: rays through a voxel are evidence against it
-  double free_margin_m = 1.0;      // the last metres of a ray are never evidence (noise, grazing)
+  double free_margin_m = 1.0;      // the last metres of a ray are never evidence (noise, grazing) ...
+  double free_margin_per_m = 0.0;  // ... plus this much per metre of the ray (grazing gets worse with range)
   std::uint32_t free_min_scans = 2;  // voxel dropped after this many scans passed through it since its last hit
   double free_radius_m = 0.025;    // a ray is evidence only when it passes this close to the voxel's centroid (0: anywhere in the voxel)
   bool free_inflate = true;        // no evidence against a voxel next to (26-neighbourhood) one the same scan hit
