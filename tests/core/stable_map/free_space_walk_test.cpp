@@ -43,6 +43,8 @@ FusionParams any_pass(double voxel_m) {
   p.free_radius_m = 0.0;  // anywhere in the voxel
   p.free_inflate = false;
   p.free_margin_m = 0.5;
+  p.ray_every = 1;
+  p.ray_scan_every = 1;
   return p;
 }
 

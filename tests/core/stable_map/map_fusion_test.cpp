@@ -20,6 +20,8 @@ FusionParams one_metre(Policy policy) {
   p.voxel_m = 1.0;
   p.tau = 0;
   p.free_space = false;
+  p.ray_every = 1;  // every ray of every scan: the tests follow single rays
+  p.ray_scan_every = 1;
   return p;
 }
 

@@ -35,7 +35,7 @@ struct FusionParams {
   std::uint32_t free_min_scans = 2;  // voxel dropped after this many scans passed through it since its last hit
   double free_radius_m = 0.025;    // a ray is evidence only when it passes this close to the voxel's centroid (0: anywhere in the voxel)
   bool free_inflate = true;        // no evidence against a voxel next to (26-neighbourhood) one the same scan hit
-  std::uint32_t ray_every = 1;       // cast one ray per this many points of a scan (the first one rotates with the scan number)
+  std::uint32_t ray_every = 3;       // cast one ray per this many points of a scan (the first one rotates with the scan number)
   std::uint32_t ray_scan_every = 1;  // only every this many scans cast rays (the others still hit)
   std::size_t max_voxels = 200'000'000;  // beyond this, points of new voxels are dropped (counted)
 };
