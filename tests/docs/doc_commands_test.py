@@ -67,6 +67,8 @@ COMMANDS = {
         ("run", "{build}/bench/stable_map/stable_map_eval {bundle} {odom} --poses truth"),
     "build/bench/stable_map/stable_map_eval BUNDLE ODOM_DIR --poses truth|odometry [--only A,B] [--json F]":
         ("run", "{build}/bench/stable_map/stable_map_eval {bundle} {odom} --poses odometry --json {work}/fusion.json"),
+    "build/bench/stable_map/stable_map_eval BUNDLE ODOM_DIR --fuse-only --only loam,stable-scans-t2":
+        ("run", "{build}/bench/stable_map/stable_map_eval {bundle} {odom} --fuse-only --only loam,stable-scans-t2"),
     "scripts/stable-map-eval.sh": ("bench", "{source}/scripts/stable-map-eval.sh"),
     "scripts/stable-map-eval.sh --scenes \"office campus corridor_ring\" --seeds \"1 2\" --duration 60":
         ("bench", "{source}/scripts/stable-map-eval.sh"),
