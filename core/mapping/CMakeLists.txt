@@ -3,4 +3,4 @@
 # ray origin at its firing time, and the map as a cloud with normals and observation counts.
 armap_library(armap_mapping
   SOURCES src/scan_poses.cpp src/ray_origins.cpp src/map_cloud.cpp src/top_view_picture.cpp src/mount_uncertainty.cpp
-  DEPS armap_core armap_io armap_submap armap_gicp armap_stable_map armap_render armap_config armap_global_opt)
+  DEPS armap_core armap_io armap_submap armap_stable_map armap_render armap_config armap_global_opt)

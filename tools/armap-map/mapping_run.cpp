@@ -357,7 +357,7 @@ void MappingRun::write_outputs() {
   path.reserve(final_poses_.size());
   for (const Pose3d& T : final_poses_) path.push_back(T.translation());
   mapping::MapCloudStats cloud_stats;
-  const io::PointCloud cloud = mapping::map_cloud(map_, path, options_.cloud, &cloud_stats);
+  const io::PointCloud cloud = mapping::map_cloud(map_, options_.normals, &cloud_stats);
   report_.map_points = cloud_stats.points;
   report_.map_points_without_normal = cloud_stats.without_normal;
   io::write_ply(out("map.ply"), cloud);

@@ -44,7 +44,7 @@ struct MappingOptions {
   odometry::OdometryParams odometry;
   submap::SubmapParams submaps;
   stable_map::FusionParams fusion;
-  mapping::MapCloudParams cloud;
+  stable_map::NormalParams normals;
   Optimisation optimisation = Optimisation::kFull;
   loop::VerifierParams loops;
   global_opt::GlobalOptParams global;

@@ -105,25 +105,28 @@ TEST(RayOrigins, StampsMustIncrease) {
   EXPECT_THROW(RayOrigins(stamps, std::vector<Pose3d>(1), {}), std::invalid_argument);
 }
 
-TEST(MapCloud, NormalsFaceTheWalkAndCountsAreKept) {
-  // A floor below the walk and a wall at x = 2 beside it.
+TEST(MapCloud, NormalsFaceTheSensorAndCountsAreKept) {
+  // A floor seen from above and a wall at x = 2 seen from x < 2.
   std::vector<stable_map::MapPoint> map;
   for (int i = 0; i < 40; ++i) {
     for (int j = 0; j < 40; ++j) {
-      map.push_back({Eigen::Vector3f(0.05f * i - 1.0f, 0.05f * j - 1.0f, -1.3f), 5, static_cast<std::uint32_t>(i)});
-      map.push_back({Eigen::Vector3f(2.0f, 0.05f * i - 1.0f, 0.05f * j - 1.0f), 4, 3});
+      stable_map::MapPoint floor{Eigen::Vector3f(0.05f * i - 1.0f, 0.05f * j - 1.0f, -1.3f), 5, static_cast<std::uint32_t>(i)};
+      floor.view = Eigen::Vector3f(0.f, 0.6f, 0.8f);
+      stable_map::MapPoint wall{Eigen::Vector3f(2.0f, 0.05f * i - 1.0f, 0.05f * j - 1.0f), 4, 3};
+      wall.view = Eigen::Vector3f(-0.8f, 0.f, 0.6f);
+      map.push_back(floor);
+      map.push_back(wall);
     }
   }
   map.push_back({Eigen::Vector3f(40.f, 40.f, 40.f), 1, 1});  // alone: no plane
-  const std::vector<Eigen::Vector3d> walk = {Eigen::Vector3d(0, -0.5, 0), Eigen::Vector3d(0, 0.5, 0)};
   MapCloudStats stats;
-  const io::PointCloud c = map_cloud(map, walk, {}, &stats);
+  const io::PointCloud c = map_cloud(map, {}, &stats);
   ASSERT_EQ(c.size(), map.size());
   EXPECT_EQ(io::point_cloud_problem(c), "");
   EXPECT_EQ(stats.without_normal, 1U);
   for (std::size_t k = 0; k + 1 < map.size(); k += 2) {
-    EXPECT_GT(c.normals[k].z(), 0.99f) << k;       // the floor's normal points up, to the walk
-    EXPECT_LT(c.normals[k + 1].x(), -0.99f) << k;  // the wall's points back to x < 2
+    EXPECT_GT(c.normals[k].z(), 0.99f) << k;       // the floor's normal points up, to the sensor
+    EXPECT_LT(c.normals[k + 1].x(), -0.99f) << k;  // the wall's back to x < 2
     EXPECT_EQ(c.observations[k], map[k].scans);
   }
   EXPECT_EQ(c.normals.back(), Eigen::Vector3f::Zero());
