@@ -1,11 +1,17 @@
 #!/usr/bin/env bash
 # run_walk.sh SCENE SEED DURATION_S WORK_DIR [global_opt_eval options...]
-# Simulates one walk (no ground-truth map: the bench needs the trajectory and the mounts only),
-# runs armap-odom on it twice (default: the tilted lidar's mount calibrated while walking; and
-# --no-mount-calibration: the rig's nominal mount, the larger start error), evaluates each with
-# global_opt_eval and removes the de-skewed sweeps afterwards (1-2 GB per run). Prints the two
-# reports into WORK_DIR/SCENE-seedSEED-DURATIONs/{default,nomount}.txt and on stdout.
+# Simulates one walk (no ground-truth map: the bench needs the trajectory and the mounts only) and
+# evaluates the global optimisation on it twice, the odometry run in process each time: with the
+# tilted lidar's mount calibrated while walking (armap-odom's default) and with
+# --no-mount-calibration (the rig's nominal mount: the larger start error). The reports go to
+# WORK_DIR/SCENE-seedSEED-DURATIONs/{default,nomount}.txt and stdout, the mounts and trajectory
+# to out-{default,nomount}/. The bundle is removed afterwards unless KEEP_BUNDLE=1 (0.35 GB per
+# 3 minutes); its ground_truth/ is kept.
 set -euo pipefail
+if [[ $# -lt 4 ]]; then
+  echo "usage: run_walk.sh SCENE SEED DURATION_S WORK_DIR [global_opt_eval options...]" >&2
+  exit 2
+fi
 scene=$1 seed=$2 duration=$3 work=$4
 shift 4
 build=${BUILD:-build}
@@ -17,8 +23,9 @@ fi
 for mode in default nomount; do
   extra=()
   [[ $mode == nomount ]] && extra=(--no-mount-calibration)
-  "$build"/tools/armap-odom "$walk/bundle" -o "$walk/odom-$mode" --no-map --quiet "${extra[@]}"
-  "$build"/bench/global_opt/global_opt_eval "$walk/bundle" "$walk/odom-$mode" --out "$walk/out-$mode" "$@" |
+  "$build"/bench/global_opt/global_opt_eval "$walk/bundle" "${extra[@]}" --out "$walk/out-$mode" "$@" |
     tee "$walk/$mode.txt"
-  rm -rf "$walk/odom-$mode/scans"
 done
+if [[ ${KEEP_BUNDLE:-0} != 1 ]]; then
+  rm -f "$walk/bundle/lidar.pcap" "$walk/bundle/imu.xbus" "$walk/bundle/can.log"
+fi

@@ -330,9 +330,10 @@ class Optimiser {
     o.logging_type = ceres::SILENT;
     o.minimizer_progress_to_stdout = false;
     ceres::Solver::Summary summary;
+    SolveStats s;
+    if (problem.NumResiduals() == 0) return s;  // one submap and nothing else: nothing to move
     const auto t0 = Clock::now();
     ceres::Solve(o, &problem, &summary);
-    SolveStats s;
     s.solve_s = seconds_since(t0);
     s.initial_cost = summary.initial_cost;
     s.final_cost = summary.final_cost;

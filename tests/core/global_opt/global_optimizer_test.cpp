@@ -205,6 +205,22 @@ TEST(GlobalOpt, RecoversAKnownMountErrorWithACovarianceThatHoldsIt) {
   EXPECT_NE(fragment.find("  - id: lidar_t\n    T_base_lidar:\n      xyz: ["), std::string::npos);
 }
 
+TEST(GlobalOpt, OneSubmapStaysWhereItIsAndGivesNoMount) {
+  std::mt19937 rng(3);
+  const Rig rig;
+  const Pose3d T = Pose3d::from_xyz_rpy({0.5, 0.2, 1.2}, 0, 0, 0.4);
+  const std::vector<submap::Submap> submaps = {room_submap(0, T, T, rig, false, rng)};
+  GlobalOptParams p;
+  p.estimate_mount = true;  // no tilted-lidar point: no mount term
+  p.mount.T_base_lidar = rig.T_base_used;
+  const GlobalOptResult r = optimise(submaps, {}, {}, p);
+  ASSERT_EQ(r.T_map_submap.size(), 1U);
+  EXPECT_EQ(r.T_map_submap[0].translation(), T.translation());
+  ASSERT_TRUE(r.mount);
+  EXPECT_EQ(r.mount->terms, 0U);
+  EXPECT_FALSE(r.mount->covariance_ok);
+}
+
 TEST(GlobalOpt, ScanPosesComposeTheSubmapPoseWithEachSweepsPoseInIt) {
   submap::Submap s;
   s.scans = {4, 5};
