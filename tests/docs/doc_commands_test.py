@@ -68,6 +68,10 @@ COMMANDS = {
     "build/bench/stable_map/stable_map_eval BUNDLE ODOM_DIR --poses truth|odometry [--only A,B] [--json F]":
         ("run", "{build}/bench/stable_map/stable_map_eval {bundle} {odom} --poses odometry --json {work}/fusion.json"),
     "scripts/stable-map-eval.sh": ("bench", "{source}/scripts/stable-map-eval.sh"),
+    # core/global_opt/README.md: the global optimisation's evaluation
+    "build/bench/global_opt/global_opt_eval BUNDLE [ODOM_DIR] [--no-mount-calibration] [--loops truth|gicp] [--out DIR]":
+        ("run", "{build}/bench/global_opt/global_opt_eval {bundle} {odom} --loops truth --out {work}/global-opt"),
+    "bench/global_opt/run_walk.sh office 1 180 /tmp/go": ("bench", "{source}/bench/global_opt/run_walk.sh"),
     "scripts/stable-map-eval.sh --scenes \"office campus corridor_ring\" --seeds \"1 2\" --duration 60":
         ("bench", "{source}/scripts/stable-map-eval.sh"),
     "cmake --build build -j2 --target armap-sim armap-odom stable_map_eval":
