@@ -57,9 +57,14 @@ Pose3d pose_at(const std::vector<eval::StampedPose>& ref, double t_s) {
   return interpolate(ref[lo].pose, ref[hi].pose, (t_s - ref[lo].t_s) / (ref[hi].t_s - ref[lo].t_s));
 }
 
-double ate_cm(const std::vector<ScanPose>& poses, const std::vector<eval::StampedPose>& ref) {
+// ATE of base (the IMU frame, as the ground truth is); with a lidar's mounts (used, true), of that
+// lidar's frame instead: what is left once the lidar's own mount against the IMU is taken out.
+double ate_cm(const std::vector<ScanPose>& poses, const std::vector<eval::StampedPose>& ref_base,
+              const Pose3d& T_base_lidar_used = {}, const Pose3d& T_base_lidar_true = {}) {
+  std::vector<eval::StampedPose> ref;
+  for (const auto& r : ref_base) ref.push_back({r.t_s, r.pose * T_base_lidar_true});
   std::vector<eval::StampedPose> est;
-  for (const ScanPose& p : poses) est.push_back({tst_to_seconds(p.stamp_tst_us), p.T_map_base});
+  for (const ScanPose& p : poses) est.push_back({tst_to_seconds(p.stamp_tst_us), p.T_map_base * T_base_lidar_used});
   std::sort(est.begin(), est.end(), [](const auto& a, const auto& b) { return a.t_s < b.t_s; });
   const auto pairs = eval::associate(est, ref);
   return eval::compute_ate(pairs).translation_m.rmse * 100.0;
@@ -204,8 +209,11 @@ int main(int argc, char** argv) {
     const Stage stages[] = {{"pose graph only", false, false},
                             {"+ point-to-plane", true, false},
                             {"+ mount", true, true}};
-    std::printf("| stage | ATE cm | time s | plane terms (last round) |\n|---|---|---|---|\n");
-    std::printf("| odometry only | %.2f | - | - |\n", ate_cm(scan_poses(submaps, odom_poses), ref));
+    const Pose3d T_l0_true = truth.lidars[0].T_base_lidar;
+    std::printf("| stage | ATE cm | ATE of %s cm | time s | plane terms (last round) |\n|---|---|---|---|---|\n",
+                nominal.lidars[0].id.c_str());
+    const auto odom_scans = scan_poses(submaps, odom_poses);
+    std::printf("| odometry only | %.2f | %.2f | - | - |\n", ate_cm(odom_scans, ref), ate_cm(odom_scans, ref, T_l0, T_l0_true));
     GlobalOptResult last;
     for (const Stage& st : stages) {
       GlobalOptParams p = params;
@@ -215,7 +223,8 @@ int main(int argc, char** argv) {
       t0 = Clock::now();
       GlobalOptResult r = optimise(submaps, odometry, loops, p);
       const double s = since(t0);
-      std::printf("| %s | %.2f | %.2f | %zu |\n", st.name, ate_cm(scan_poses(submaps, r.T_map_submap), ref), s,
+      const auto scans = scan_poses(submaps, r.T_map_submap);
+      std::printf("| %s | %.2f | %.2f | %.2f | %zu |\n", st.name, ate_cm(scans, ref), ate_cm(scans, ref, T_l0, T_l0_true), s,
                   r.outer.empty() ? 0 : r.outer.back().plane_terms);
       for (std::size_t k = 0; k < r.outer.size(); ++k) {
         std::printf("    round %zu: %zu terms in %zu pairs, cost %.4g -> %.4g, %d iterations, associate %.2f s, solve %.2f s\n",
