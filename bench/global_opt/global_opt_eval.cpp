@@ -214,6 +214,15 @@ int main(int argc, char** argv) {
                 nominal.lidars[0].id.c_str());
     const auto odom_scans = scan_poses(submaps, odom_poses);
     std::printf("| odometry only | %.2f | %.2f | - | - |\n", ate_cm(odom_scans, ref), ate_cm(odom_scans, ref, T_l0, T_l0_true));
+    {
+      // The floor of anything that moves submaps only: every submap at its true pose, the sweeps
+      // inside it where the odometry put them.
+      std::vector<Pose3d> truth_poses;
+      for (const auto& s : submaps) truth_poses.push_back(pose_at(ref, tst_to_seconds(s.stamp_tst_us)));
+      const auto scans = scan_poses(submaps, truth_poses);
+      std::printf("| submaps at their true poses | %.2f | %.2f | - | - |\n", ate_cm(scans, ref),
+                  ate_cm(scans, ref, T_l0, T_l0_true));
+    }
     GlobalOptResult last;
     for (const Stage& st : stages) {
       GlobalOptParams p = params;
