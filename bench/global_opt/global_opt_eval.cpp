@@ -222,6 +222,8 @@ int main(int argc, char** argv) {
       const auto scans = scan_poses(submaps, truth_poses);
       std::printf("| submaps at their true poses | %.2f | %.2f | - | - |\n", ate_cm(scans, ref),
                   ate_cm(scans, ref, T_l0, T_l0_true));
+      std::printf("| submaps at their true poses, corrections blended | %.2f | - | - | - |\n",
+                  ate_cm(scan_poses_blended(submaps, truth_poses), ref));
     }
     GlobalOptResult last;
     for (const Stage& st : stages) {
@@ -235,6 +237,8 @@ int main(int argc, char** argv) {
       const auto scans = scan_poses(submaps, r.T_map_submap);
       std::printf("| %s | %.2f | %.2f | %.2f | %zu |\n", st.name, ate_cm(scans, ref), ate_cm(scans, ref, T_l0, T_l0_true), s,
                   r.outer.empty() ? 0 : r.outer.back().plane_terms);
+      std::printf("| %s, corrections blended | %.2f | - | - | - |\n", st.name,
+                  ate_cm(scan_poses_blended(submaps, r.T_map_submap), ref));
       for (std::size_t k = 0; k < r.outer.size(); ++k) {
         std::printf("    round %zu: %zu terms in %zu pairs, cost %.4g -> %.4g, %d iterations, associate %.2f s, solve %.2f s\n",
                     k + 1, r.outer[k].plane_terms, r.outer[k].pairs, r.outer[k].initial_cost, r.outer[k].final_cost,

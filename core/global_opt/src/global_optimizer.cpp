@@ -415,3 +415,29 @@ std::vector<ScanPose> scan_poses(std::span<const submap::Submap> submaps, std::s
 }
 
 }  // namespace armap::global_opt
+
+namespace armap::global_opt {
+
+std::vector<ScanPose> scan_poses_blended(std::span<const submap::Submap> submaps, std::span<const Pose3d> T_map_submap) {
+  std::vector<ScanPose> out = scan_poses(submaps, T_map_submap);  // validates; T_map_base replaced below
+  std::vector<Pose3d> C;
+  for (std::size_t i = 0; i < submaps.size(); ++i) C.push_back(T_map_submap[i] * submaps[i].T_map_submap.inverse());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < submaps.size(); ++i) {
+    const submap::Submap& s = submaps[i];
+    for (std::size_t j = 0; j < s.scans.size(); ++j, ++k) {
+      const TstUs t = s.scan_stamps_tst_us[j];
+      const Pose3d T_odom = s.T_map_submap * s.T_submap_scan[j];
+      // The two submaps whose middle sweeps bracket this sweep.
+      std::size_t a = i, b = i;
+      if (t < s.stamp_tst_us && i > 0) a = i - 1;
+      if (t > s.stamp_tst_us && i + 1 < submaps.size()) b = i + 1;
+      const TstUs ta = submaps[a].stamp_tst_us, tb = submaps[b].stamp_tst_us;
+      const double f = tb > ta ? static_cast<double>(t - ta) / static_cast<double>(tb - ta) : 0.0;
+      out[k].T_map_base = interpolate(C[a], C[b], std::clamp(f, 0.0, 1.0)) * T_odom;
+    }
+  }
+  return out;
+}
+
+}  // namespace armap::global_opt

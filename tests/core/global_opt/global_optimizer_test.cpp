@@ -32,7 +32,7 @@ std::vector<Eigen::Vector3d> room_points(double shift) {
   for (const double x : {-6.0, 6.0}) grid(-5, 5, 0, 3, [x](double u, double v) { return Eigen::Vector3d(x, u, v); });
   for (const double y : {-5.0, 5.0}) grid(-6, 6, 0, 3, [y](double u, double v) { return Eigen::Vector3d(u, y, v); });
   // Pillars, so that the room is not symmetric and every direction is held inside one submap.
-  for (const Eigen::Vector2d c : {Eigen::Vector2d(1.5, -0.25), Eigen::Vector2d(-3.0, 2.0), Eigen::Vector2d(3.0, -3.0)}) {
+  for (const Eigen::Vector2d& c : {Eigen::Vector2d(1.5, -0.25), Eigen::Vector2d(-3.0, 2.0), Eigen::Vector2d(3.0, -3.0)}) {
     for (const double dx : {-0.5, 0.5}) {
       grid(c.y() - 0.5, c.y() + 0.5, 0, 3, [&](double u, double v) { return Eigen::Vector3d(c.x() + dx, u, v); });
     }
@@ -233,6 +233,39 @@ TEST(GlobalOpt, ScanPosesComposeTheSubmapPoseWithEachSweepsPoseInIt) {
   EXPECT_EQ(poses[0].stamp_tst_us, 40);
   EXPECT_NEAR((poses[0].T_map_base.translation() - Eigen::Vector3d(1, 1.9, 3)).norm(), 0.0, 1e-12);
   EXPECT_THROW(scan_poses(std::span(&s, 1), {}), std::invalid_argument);
+}
+
+TEST(GlobalOpt, BlendedScanPosesMoveLinearlyBetweenTheSubmapsCorrections) {
+  // Two submaps of three sweeps 1 m apart each, middles at x = 1 and x = 4; the second is moved
+  // 0.3 m in y by the optimisation, the first not.
+  std::vector<submap::Submap> submaps(2);
+  for (std::size_t i = 0; i < 2; ++i) {
+    submap::Submap& s = submaps[i];
+    s.index = i;
+    s.middle = 1;
+    for (std::size_t j = 0; j < 3; ++j) {
+      s.scans.push_back(3 * i + j);
+      s.scan_stamps_tst_us.push_back(static_cast<TstUs>(3 * i + j) * 1'000'000);
+      s.T_submap_scan.push_back(Pose3d::from_xyz_rpy({static_cast<double>(j) - 1.0, 0, 0}, 0, 0, 0));
+    }
+    s.stamp_tst_us = s.scan_stamps_tst_us[1];
+    s.T_map_submap = Pose3d::from_xyz_rpy({1.0 + 3.0 * static_cast<double>(i), 0, 0}, 0, 0, 0);
+  }
+  const std::vector<Pose3d> T = {submaps[0].T_map_submap,
+                                 Pose3d::from_xyz_rpy({4.0, 0.3, 0}, 0, 0, 0)};
+  const auto rigid = scan_poses(submaps, T);
+  const auto blended = scan_poses_blended(submaps, T);
+  ASSERT_EQ(blended.size(), 6U);
+  // Sweep 2 (x = 2) is a third of the way from the first middle (x = 1, stamp 1 s) to the second
+  // (x = 4, stamp 4 s): a third of the correction. Rigidly it had none.
+  EXPECT_NEAR(blended[2].T_map_base.translation().y(), 0.1, 1e-9);
+  EXPECT_NEAR(rigid[2].T_map_base.translation().y(), 0.0, 1e-12);
+  // Sweep 3 (x = 3): two thirds; the middles and the ends keep their submap's correction.
+  EXPECT_NEAR(blended[3].T_map_base.translation().y(), 0.2, 1e-9);
+  EXPECT_NEAR(blended[1].T_map_base.translation().y(), 0.0, 1e-12);
+  EXPECT_NEAR(blended[4].T_map_base.translation().y(), 0.3, 1e-12);
+  EXPECT_NEAR(blended[5].T_map_base.translation().y(), 0.3, 1e-12);
+  EXPECT_NEAR(blended[0].T_map_base.translation().y(), 0.0, 1e-12);
 }
 
 TEST(GlobalOpt, BadInputsThrowClearly) {

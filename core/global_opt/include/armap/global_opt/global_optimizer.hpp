@@ -111,4 +111,10 @@ struct ScanPose {
 };
 std::vector<ScanPose> scan_poses(std::span<const submap::Submap> submaps, std::span<const Pose3d> T_map_submap);
 
+// The same with the correction blended between neighbouring submaps instead of a step at each
+// submap's border: a sweep between the middle sweeps of submaps i and i+1 (by stamp) gets
+// C = interpolate(C_i, C_i+1, s) * T_map_base_odometry with C_k = T_map_submap[k] * odometry's
+// T_map_submap_k^-1; before the first and after the last middle sweep, that submap's C.
+std::vector<ScanPose> scan_poses_blended(std::span<const submap::Submap> submaps, std::span<const Pose3d> T_map_submap);
+
 }  // namespace armap::global_opt
