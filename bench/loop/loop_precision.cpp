@@ -297,7 +297,7 @@ int main(int argc, char** argv) {
 
     // Score.
     std::size_t accepted = 0, wrong = 0, revisits = 0, found = 0, injected_accepted = 0, injected_wrong = 0;
-    std::vector<double> drift_t_per_m, drift_r_per_m, mahalanobis;
+    std::vector<double> drift_t_per_m, drift_r_per_m, mahalanobis, accepted_err_mm, accepted_err_deg;
     double worst_drift_t = 0, worst_drift_r = 0;
     if (rows)
       std::printf("%5s %5s %-6s %6s %6s %5s %5s | %5s %5s %5s %6s %6s %6s %6s %5s | %-22s %7s %6s %s\n", "older",
@@ -332,6 +332,8 @@ int main(int argc, char** argv) {
           score = "WRONG";
         } else {
           score = "ok";
+          accepted_err_mm.push_back(err_m * 1e3);
+          accepted_err_deg.push_back(err_deg);
           const gicp::Vector6d e = right_error(t.T_older_newer, r.T_older_newer);
           mahalanobis.push_back(e.dot((r.information / params.information_scale) * e));
         }
@@ -382,6 +384,11 @@ int main(int argc, char** argv) {
                   median(drift_t_per_m), *std::max_element(drift_t_per_m.begin(), drift_t_per_m.end()),
                   worst_drift_t, median(drift_r_per_m) * kRad2Deg,
                   *std::max_element(drift_r_per_m.begin(), drift_r_per_m.end()) * kRad2Deg, worst_drift_r * kRad2Deg);
+    }
+    if (!accepted_err_mm.empty()) {
+      std::printf("right loops' error against the truth: median %.1f / max %.1f mm, median %.3f / max %.3f deg\n",
+                  median(accepted_err_mm), *std::max_element(accepted_err_mm.begin(), accepted_err_mm.end()),
+                  median(accepted_err_deg), *std::max_element(accepted_err_deg.begin(), accepted_err_deg.end()));
     }
     if (!mahalanobis.empty()) {
       std::printf("information: e^T H e of accepted loops against the truth (GICP's H, unscaled): median %.1f, "

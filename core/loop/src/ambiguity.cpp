@@ -1,5 +1,6 @@
 #include "armap/loop/ambiguity.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -35,7 +36,7 @@ Eigen::Matrix3d weak_translation_directions(const gicp::Matrix6d& information) {
 AmbiguityResult test_ambiguity(const gicp::PreparedCloud& target, const gicp::PreparedCloud& source,
                                const gicp::GicpResult& registered, const SurfaceAgreement& agreement,
                                const gicp::GicpParams& gicp_params, const AmbiguityParams& params,
-                               const SurfaceAgreementParams& surface) {
+                               const SurfaceAgreementParams& surface, const std::optional<DriftBound>& odometry_bound) {
   validate(params);
   AmbiguityResult out;
   if (!params.enabled || agreement.wall_inliers_newer + agreement.wall_inliers_older <= 0) return out;
@@ -46,12 +47,16 @@ AmbiguityResult test_ambiguity(const gicp::PreparedCloud& target, const gicp::Pr
 
   const Pose3d& T = registered.T_target_source;
   const Eigen::Matrix3d weak = weak_translation_directions(registered.information);
+  const double shift = odometry_bound ? std::min(params.shift_m, odometry_bound->translation_m) : params.shift_m;
+  const double yaw = odometry_bound ? std::min(params.yaw_rad, odometry_bound->rotation_rad) : params.yaw_rad;
   std::vector<Pose3d> starts;
-  for (int k = 0; k < 2; ++k)
+  if (shift > params.distinct_translation_m)
+    for (int k = 0; k < 2; ++k)
+      for (const double sign : {1.0, -1.0})
+        starts.push_back(T * Pose3d(Eigen::Quaterniond::Identity(), sign * shift * weak.col(k)));
+  if (yaw > params.distinct_rotation_rad)
     for (const double sign : {1.0, -1.0})
-      starts.push_back(T * Pose3d(Eigen::Quaterniond::Identity(), sign * params.shift_m * weak.col(k)));
-  for (const double sign : {1.0, -1.0})
-    starts.push_back(T * Pose3d(so3_exp(Eigen::Vector3d(0, 0, sign * params.yaw_rad)), Eigen::Vector3d::Zero()));
+      starts.push_back(T * Pose3d(so3_exp(Eigen::Vector3d(0, 0, sign * yaw)), Eigen::Vector3d::Zero()));
 
   for (const Pose3d& start : starts) {
     const gicp::GicpResult alt = gicp.align(target, source, start);
@@ -59,6 +64,7 @@ AmbiguityResult test_ambiguity(const gicp::PreparedCloud& target, const gicp::Pr
     if (alt.status != gicp::GicpStatus::kConverged && alt.status != gicp::GicpStatus::kMaxIterations) continue;
     const PoseDifference d = pose_difference(T, alt.T_target_source);
     if (d.translation_m <= params.distinct_translation_m && d.rotation_rad <= params.distinct_rotation_rad) continue;
+    if (odometry_bound && !within(d, *odometry_bound)) continue;  // the odometry check would refuse it
     ++out.distinct;
     // Compare the two poses on what notices the move between them: the faces across it for a
     // shift, the vertical surfaces for a turn on the spot.

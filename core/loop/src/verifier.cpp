@@ -99,7 +99,8 @@ LoopResult LoopVerifier::verify(const gicp::PreparedCloud& older, const gicp::Pr
   } else if (params_.check_odometry && !within(s.odometry_correction, s.odometry_bound)) {
     out.verdict = Verdict::kOdometryInconsistent;
   } else {
-    s.ambiguity = test_ambiguity(older, newer, r, s.surface, params_.gicp, params_.ambiguity, params_.surface);
+    s.ambiguity = test_ambiguity(older, newer, r, s.surface, params_.gicp, params_.ambiguity, params_.surface,
+                                 params_.check_odometry ? std::optional<DriftBound>(s.odometry_bound) : std::nullopt);
     out.verdict = s.ambiguity.ambiguous ? Verdict::kAmbiguous : Verdict::kAccepted;
   }
   if (out.accepted()) out.information = params_.information_scale * r.information;

@@ -10,6 +10,9 @@
 #pragma once
 
 #include "armap/gicp/gicp.hpp"
+#include <optional>
+
+#include "armap/loop/drift_model.hpp"
 #include "armap/loop/surface_agreement.hpp"
 
 namespace armap::loop {
@@ -24,7 +27,7 @@ struct AmbiguityParams {
   // ... and makes the place ambiguous when it keeps at least this share of the registration's
   // inliers on the faces across the move (a turn on the spot: on the vertical surfaces).
   double min_inlier_share = 0.8;
-  int max_iterations = 15;        // per restart (the main registration converges in 4-8 steps)
+  int max_iterations = 10;        // per restart (the main registration converges in 4-8 steps)
 };
 
 struct AmbiguityResult {
@@ -47,9 +50,15 @@ Eigen::Matrix3d weak_translation_directions(const gicp::Matrix6d& information);
 
 // `registered` is GICP's result for (target, source) and `agreement` its surface agreement. The
 // restarts use gicp_params with max_iterations replaced by params.max_iterations.
+// odometry_bound: when the odometry check is on, only alternatives the odometry cannot rule out
+// matter: the starts are moved by at most the bound (shift and yaw), a kind of start the bound
+// leaves no room for (not beyond the distinct thresholds) is skipped, and an alternative beyond the
+// bound from the registered pose is not counted. On a short walk the bound is 0.4-0.9 m, so the
+// restarts are short and cheap; on a long walk, or without the odometry, they are the full 1.5 m.
 AmbiguityResult test_ambiguity(const gicp::PreparedCloud& target, const gicp::PreparedCloud& source,
                                const gicp::GicpResult& registered, const SurfaceAgreement& agreement,
                                const gicp::GicpParams& gicp_params, const AmbiguityParams& params,
-                               const SurfaceAgreementParams& surface = {});
+                               const SurfaceAgreementParams& surface = {},
+                               const std::optional<DriftBound>& odometry_bound = std::nullopt);
 
 }  // namespace armap::loop

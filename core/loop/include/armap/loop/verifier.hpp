@@ -55,9 +55,11 @@ struct VerifierParams {
   bool check_odometry = true;                   // off: geometry and other loops only (the bench's long-walk case)
   DriftModel drift;
   AmbiguityParams ambiguity;
-  // Pose-graph information = information_scale * GICP's J^T W J (README "Information"): measured so
-  // that accepted loops' errors against ground truth have the chi-square(6) mean.
-  double information_scale = 1.0;
+  // Pose-graph information = information_scale * GICP's J^T W J (README "Information"): GICP's
+  // matrix counts every voxel as an independent measurement and is 20-300x too confident. 0.01 is
+  // the smallest scale measured on the simulated walks for clouds prepared at 0.2 m voxels (0.0104-0.05,
+  // scale = 5.35 / median of e^T H e of accepted loops against the truth, chi-square(6) median 5.35).
+  double information_scale = 0.01;
   double paper_fitness_m2 = 0.1;                // the paper's threshold, for the recorded signal only
 };
 
