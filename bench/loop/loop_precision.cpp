@@ -172,6 +172,7 @@ int main(int argc, char** argv) {
   double revisit_overlap = 0.5;
   loop::VerifierParams params;
   gicp::PreprocessParams prepare;
+  prepare.voxel_size_m = 0.2;  // README "Speed": the voxel the verification is measured and scaled at
   std::string cache_path;
   for (int i = 3; i < argc; ++i) {
     const std::string key = argv[i];

@@ -73,6 +73,15 @@ COMMANDS = {
     "cmake --build build -j2 --target armap-sim armap-odom stable_map_eval":
         ("ctest", "test_stable_map_fusion"),
     "scripts/odom-accuracy.sh": ("bench", "{source}/scripts/odom-accuracy.sh"),
+    # core/loop/README.md
+    "scripts/loop-precision.sh": ("bench", "{source}/scripts/loop-precision.sh"),
+    "scripts/loop-precision.sh --seeds \"1 2\" --inject 20": ("bench", "{source}/scripts/loop-precision.sh"),
+    "build/bench/loop/loop_precision BUNDLE ODOM_DIR [--inject-wrong N] [--json F] [--rows]":
+        ("run", "{build}/bench/loop/loop_precision {bundle} {odom} --inject-wrong 3 --json {work}/loops.json --rows"),
+    "build/bench/loop/loop_precision BUNDLE ODOM_DIR --inject-wrong 20 --no-odometry-check":
+        ("run", "{build}/bench/loop/loop_precision {bundle} {odom} --inject-wrong 20 --no-odometry-check"),
+    "cmake --build build -j2 --target armap-sim armap-odom loop_precision":
+        ("ctest", "test_loop_verifier"),
     "bench/daemon/daemon_replay_bench.py --speeds 1,5,6":
         ("bench", "{source}/bench/daemon/daemon_replay_bench.py"),
     "bench/daemon/daemon_replay_bench.py --duration 1800 --speeds 6 --soak":
