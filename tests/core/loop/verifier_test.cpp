@@ -157,13 +157,19 @@ TEST(PillarHall, RepeatingPillarsAreAmbiguous) {
   VerifierParams params;
   params.ambiguity.shift_m = pitch;
   LoopVerifier verifier(params);
+  // 200 m walked: the odometry may have drifted 2.1 m, more than a pitch, so it cannot tell.
   const LoopResult r = verifier.verify(
-      older, newer, odometry_candidate(submap_at(0, Pose3d::identity(), 0.0), submap_at(9, truth, 30.0)));
+      older, newer, odometry_candidate(submap_at(0, Pose3d::identity(), 0.0), submap_at(9, truth, 200.0)));
   EXPECT_EQ(r.verdict, Verdict::kAmbiguous) << verdict_name(r.verdict) << " eig/corr "
                                             << r.signals.min_eigenvalue_per_correspondence;
   EXPECT_GE(r.signals.ambiguity.distinct, 1);
   EXPECT_GE(r.signals.ambiguity.best_alternative_inlier_share, 0.9);
   EXPECT_NEAR(r.signals.ambiguity.best_alternative_translation_m, pitch, 0.1);
+  // After 30 m the odometry is good to 0.4 m: a pitch away is ruled out, the restarts stay within
+  // the bound, and the loop is accepted.
+  const LoopResult short_walk = verifier.verify(
+      older, newer, odometry_candidate(submap_at(0, Pose3d::identity(), 0.0), submap_at(9, truth, 30.0)));
+  EXPECT_EQ(short_walk.verdict, Verdict::kAccepted) << verdict_name(short_walk.verdict);
 }
 
 TEST(WeakDirections, AreTheMarginalTranslationInformationsEigenvectors) {

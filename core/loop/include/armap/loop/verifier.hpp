@@ -56,10 +56,10 @@ struct VerifierParams {
   DriftModel drift;
   AmbiguityParams ambiguity;
   // Pose-graph information = information_scale * GICP's J^T W J (README "Information"): GICP's
-  // matrix counts every voxel as an independent measurement and is 20-300x too confident. 0.01 is
-  // the smallest scale measured on the simulated walks for clouds prepared at 0.2 m voxels (0.0104-0.05,
-  // scale = 5.35 / median of e^T H e of accepted loops against the truth, chi-square(6) median 5.35).
-  double information_scale = 0.01;
+  // matrix counts every voxel as an independent measurement and is 20-250x too confident at 0.2 m
+  // voxels. 0.0035: just below the smallest scale measured on the simulated walks (0.0039-0.050,
+  // scale = 5.35 / median of e^T H e of right loops against the truth; chi-square(6) median 5.35).
+  double information_scale = 0.0035;
   double paper_fitness_m2 = 0.1;                // the paper's threshold, for the recorded signal only
 };
 
