@@ -56,10 +56,10 @@ struct VerifierParams {
   DriftModel drift;
   AmbiguityParams ambiguity;
   // Pose-graph information = information_scale * GICP's J^T W J (README "Information"): GICP's
-  // matrix counts every voxel as an independent measurement and is 20-250x too confident at 0.2 m
-  // voxels. 0.0035: just below the smallest scale measured on the simulated walks (0.0039-0.050,
+  // matrix counts every voxel as an independent measurement and is 20-470x too confident at 0.2 m
+  // voxels. 0.002: just below the smallest scale measured on the simulated walks (0.0021-0.050,
   // scale = 5.35 / median of e^T H e of right loops against the truth; chi-square(6) median 5.35).
-  double information_scale = 0.0035;
+  double information_scale = 0.002;
   double paper_fitness_m2 = 0.1;                // the paper's threshold, for the recorded signal only
 };
 
