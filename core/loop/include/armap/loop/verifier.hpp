@@ -55,9 +55,11 @@ struct VerifierParams {
   bool check_odometry = true;                   // off: geometry and other loops only (the bench's long-walk case)
   DriftModel drift;
   AmbiguityParams ambiguity;
-  // Pose-graph information = information_scale * GICP's J^T W J (README "Information"): measured so
-  // that accepted loops' errors against ground truth have the chi-square(6) mean.
-  double information_scale = 1.0;
+  // Pose-graph information = information_scale * GICP's J^T W J (README "Information"): GICP's
+  // matrix counts every voxel as an independent measurement and is 20-470x too confident at 0.2 m
+  // voxels. 0.002: just below the smallest scale measured on the simulated walks (0.0021-0.050,
+  // scale = 5.35 / median of e^T H e of right loops against the truth; chi-square(6) median 5.35).
+  double information_scale = 0.002;
   double paper_fitness_m2 = 0.1;                // the paper's threshold, for the recorded signal only
 };
 
