@@ -40,6 +40,7 @@ constexpr const char* kSpoolFile = "sweeps.spool";
 // Shares of the progress bar: the odometry is most of a run.
 constexpr double kOdometryShare = 0.55, kLoopShare = 0.05, kOptimiseShare = 0.05, kMapShare = 0.3;
 constexpr std::uint64_t kLidarGapSweeps = 10;
+constexpr double kLoopVoxelM = 0.2;
 constexpr std::size_t kQueuedSweeps = 16;  // ~16 MB of sweeps in flight at most
 }  // namespace
 
@@ -217,6 +218,8 @@ void MappingRun::odometry_stage() {
   report_.online_mount_correction = mc.correction;
   if (rig.lidars.size() > 1) {
     report_.mount_lidar_id = rig.lidars[tilted].id;
+    reference_lidar_id_ = rig.lidars[0].id;
+    T_base_reference_ = rig.lidars[0].T_base_lidar;
     T_base_tilted_used_ = (mc.state == odometry::MountCalibrationState::kCalibrated ? mc.correction : Pose3d{}) *
                           rig.lidars[tilted].T_base_lidar;
     lidar_in_base_[tilted] = T_base_tilted_used_.translation();
@@ -243,7 +246,13 @@ void MappingRun::loop_stage() {
   // Each submap prepared for GICP once (voxels, k-d tree, covariances), when a candidate needs it.
   std::vector<std::optional<gicp::PreparedCloud>> prepared(submaps_.size());
   auto cloud = [&](std::size_t i) -> const gicp::PreparedCloud& {
-    if (!prepared[i]) prepared[i] = gicp::preprocess(submaps_[i].points);
+    // At 0.2 m voxels: the verification's thresholds and its information scale were measured there
+    // (core/loop/README.md "Speed"), at a third of the cost of 0.1 m.
+    if (!prepared[i]) {
+      gicp::PreprocessParams params;
+      params.voxel_size_m = kLoopVoxelM;
+      prepared[i] = gicp::preprocess(submaps_[i].points, params);
+    }
     return *prepared[i];
   };
   loop::LoopVerifier verifier(options_.loops);
@@ -300,8 +309,14 @@ void MappingRun::optimise_stage() {
   report_.point_to_plane = result.outer;
   if (result.mount) {
     report_.mount = result.mount;
-    io::write_file_durably(out("mounts.yaml"),
-                           config::emit_mounts_yaml({mapping::mount_in_rig_terms(report_.mount_lidar_id, *result.mount)}));
+    // The reference (horizontal) lidar first, at the rig's mount: lidar-to-lidar terms cannot move it
+    // (it and the IMU define the base frame), so it carries no sigma; the tilted lidar's estimate
+    // is then read relative to it, which is what the map observes.
+    config::MountEstimate reference;
+    reference.id = reference_lidar_id_;
+    reference.T_base_lidar = T_base_reference_;
+    io::write_file_durably(out("mounts.yaml"), config::emit_mounts_yaml({reference, mapping::mount_in_rig_terms(
+                                                                                         report_.mount_lidar_id, *result.mount)}));
     io::write_file_durably(out("mount_rig_fragment.yaml"),
                            global_opt::mount_rig_fragment(report_.mount_lidar_id, *result.mount));
     report_.outputs.push_back("mounts.yaml");

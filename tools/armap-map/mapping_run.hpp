@@ -111,6 +111,8 @@ class MappingRun {
   std::vector<loop::LoopResult> loops_;
   std::vector<Pose3d> T_map_submap_;  // optimised
   Pose3d T_base_tilted_used_;         // the tilted lidar's mount in the spooled sweeps
+  std::string reference_lidar_id_;    // the horizontal lidar (rig lidar 0), the mount's reference
+  Pose3d T_base_reference_;
   std::vector<stable_map::MapPoint> map_;
 };
 
