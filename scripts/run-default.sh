@@ -3,20 +3,23 @@
 # bundle with ground truth, validated against the bundle spec), replayed through armapd by
 # armap-replay (UDP from the lidars' addresses, the MTi-3 on a pseudo-terminal, the time server's
 # frames), which records it; then the offline odometry on that recording, and both trajectories,
-# the daemon's online one and the offline one, evaluated against the ground truth side by side.
+# the daemon's online one and the offline one, evaluated against the ground truth side by side;
+# last the offline mapping of the recording (armap-map: loops, global optimisation with the tilted
+# lidar's mount, the stable map) evaluated against the ground truth, and where its pictures are.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build_dir=${ARMAP_BUILD_DIR:-$here/build}
 out=${ARMAP_OUT:-$here/out/office-seed1}
 recorded=${out}-recorded
 odom=${out}-recorded-odom
+map=${out}-recorded-map
 
 "$here/scripts/install-deps.sh"
 ARMAP_BUILD_DIR=$build_dir "$here/scripts/build.sh"
 tools=$build_dir/tools
 
 # Bundles are never rewritten: this script owns its output folders and starts them afresh.
-rm -rf "$out" "$recorded" "$odom"
+rm -rf "$out" "$recorded" "$odom" "$map"
 "$tools/armap-sim" --scene office --seed 1 --duration 60 --out "$out"
 "$tools/armap-bundle" check "$out"
 
@@ -45,3 +48,13 @@ print(f"{'':10s} {'ATE t':>11s} {'ATE r':>13s} {'drift':>10s} {'poses':>8s}")
 row("online", online)
 row("offline", offline)
 PY
+
+echo
+echo "== the map (armap-map on the recording): $map"
+"$tools/armap-map" "$recorded" -o "$map"
+echo
+"$tools/armap-eval" "$out" "$map" --json "$map/eval.json"
+echo
+echo "top view:        $map/topview.png"
+echo "map error view:  $map/error_topview.png"
+echo "map:             $map/map.ply (and map.pcd), trajectory $map/trajectory.tum"

@@ -137,6 +137,15 @@ COMMANDS = {
                 "--est {work}/mapeval-office-odom/map.ply --align --out {work}/mapeval-mapmode --quiet"),
     "build/tools/armap-eval /tmp/mapeval/office1 /tmp/mapeval/office1-odom":
         ("run", "{build}/tools/armap-eval {work}/mapeval-office {work}/mapeval-office-odom --quiet"),
+    # docs/mapping.md: the offline mapping on a short office walk
+    "build/tools/armap-sim --scene office --seed 1 --duration 60 --out /tmp/office1":
+        ("run", "{build}/tools/armap-sim --scene office --seed 1 --duration 8 --map-spacing 0.2 "
+                "--out {work}/mapping-office --quiet"),
+    "build/tools/armap-map /tmp/office1 -o /tmp/office1-map":
+        ("run", "{build}/tools/armap-map {work}/mapping-office -o {work}/mapping-office-map --quiet"),
+    "build/tools/armap-eval /tmp/office1 /tmp/office1-map":
+        ("run", "{build}/tools/armap-eval {work}/mapping-office {work}/mapping-office-map --quiet"),
+    "scripts/mapping-compare.sh /tmp/office1 /tmp/office1-cmp": ("bench", "{source}/scripts/mapping-compare.sh"),
     "evo_ape tum REF.tum EST.tum -a -r trans_part": ("evo", "evo_ape tum {ref} {est} -a -r trans_part"),
     "evo_ape tum REF.tum EST.tum -as -r angle_deg": ("evo", "evo_ape tum {ref} {est} -as -r angle_deg"),
     "evo_rpe tum REF.tum EST.tum -a --delta 10 --delta_unit f --all_pairs -r trans_part":
