@@ -11,6 +11,7 @@
 #include "armap/eval/map_accuracy.hpp"
 #include "armap/io/ply.hpp"
 #include "map_pictures.hpp"
+#include "report.hpp"
 #include "visible_fallback.hpp"
 
 namespace armap::tools {
@@ -18,15 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using SteadyClock = std::chrono::steady_clock;
-
-__attribute__((format(printf, 1, 2))) std::string line(const char* fmt, ...) {
-  char buf[320];
-  va_list args;
-  va_start(args, fmt);
-  std::vsnprintf(buf, sizeof(buf), fmt, args);
-  va_end(args);
-  return buf;
-}
 
 double seconds_since(SteadyClock::time_point t) {
   return std::chrono::duration<double>(SteadyClock::now() - t).count();

@@ -6,16 +6,16 @@
 
 namespace armap::tools {
 
-namespace {
-
-__attribute__((format(printf, 1, 2))) std::string line(const char* fmt, ...) {
-  char buf[256];
+std::string line(const char* fmt, ...) {
+  char buf[320];
   va_list args;
   va_start(args, fmt);
   std::vsnprintf(buf, sizeof(buf), fmt, args);
   va_end(args);
   return buf;
 }
+
+namespace {
 
 // "rmse mean median max" of one error, or why there is none.
 std::string stats_row(const char* label, const eval::ErrorStats& s, const char* unit, const char* none_reason) {

@@ -22,6 +22,8 @@ struct EvalReport {
 };
 
 std::string format_table(const EvalReport& r);
+// One printf-formatted line of a table (at most 320 characters), for every armap-eval table.
+__attribute__((format(printf, 1, 2))) std::string line(const char* fmt, ...);
 nlohmann::json to_json(const EvalReport& r);
 
 }  // namespace armap::tools

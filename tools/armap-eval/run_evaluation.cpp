@@ -16,6 +16,7 @@
 #include "armap/io/ply.hpp"
 #include "armap/stable_map/map_eval.hpp"
 #include "map_evaluation.hpp"
+#include "report.hpp"
 
 namespace armap::tools {
 namespace {
@@ -23,15 +24,6 @@ namespace {
 namespace fs = std::filesystem;
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 constexpr double kGhostMatchM = 0.05;  // map_eval.hpp's d: a point this near the static surface is static
-
-__attribute__((format(printf, 1, 2))) std::string line(const char* fmt, ...) {
-  char buf[320];
-  va_list args;
-  va_start(args, fmt);
-  std::vsnprintf(buf, sizeof(buf), fmt, args);
-  va_end(args);
-  return buf;
-}
 
 std::string path_in(const std::string& dir, const char* name) { return (fs::path(dir) / name).string(); }
 

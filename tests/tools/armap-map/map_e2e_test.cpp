@@ -75,12 +75,21 @@ double ate_rmse(const fs::path& bundle, const MapRun& r) {
   return armap::eval::compute_ate(armap::eval::associate(est, ref), armap::eval::AlignMode::kSE3).translation_m.rmse;
 }
 
-TEST(MapE2e, CleanWalkWritesEveryProduct) {
+// 25 s of the office close no loop (its first revisit is at ~55 s): the walk without a loop is
+// mapped all the same, flagged no_loop, with the mount estimated from consecutive submaps.
+TEST(MapE2e, CleanWalkWithoutALoopWritesEveryProduct) {
   const MapRun r = map(office(), "clean");
   ASSERT_EQ(r.command.exit_code, 0) << r.command.output;
   EXPECT_TRUE(r.summary["complete"].get<bool>());
   EXPECT_EQ(r.summary["tool"], "armap-map");
-  EXPECT_TRUE(r.summary["flags"].empty()) << r.summary["flags"];
+  EXPECT_EQ(r.summary["flags"], nlohmann::json::array({"no_loop"})) << r.summary["flags"];
+  EXPECT_EQ(r.summary["loops"]["accepted"].get<int>(), 0);
+  const nlohmann::json loops = nlohmann::json::parse(armap::test::read_text((r.out / "loops.json").string()));
+  EXPECT_EQ(loops["format"], "armap-loops");
+  EXPECT_TRUE(fs::exists(r.out / "mounts.yaml"));
+  EXPECT_TRUE(fs::exists(r.out / "mount_rig_fragment.yaml"));
+  const std::string png = armap::test::read_text((r.out / "topview.png").string());
+  EXPECT_EQ(png.substr(1, 3), "PNG");
   const std::uint64_t sweeps = r.summary["sweeps"]["count"];
   EXPECT_GT(sweeps, 240U);
   EXPECT_EQ(armap::io::read_tum((r.out / "trajectory.tum").string()).size(), sweeps);  // every scan's pose
@@ -105,7 +114,7 @@ TEST(MapE2e, CleanWalkWritesEveryProduct) {
     stages.push_back(s["name"]);
     EXPECT_GE(s["wall_s"].get<double>(), 0.0);
   }
-  EXPECT_EQ(stages, (std::vector<std::string>{"odometry", "map", "outputs"}));
+  EXPECT_EQ(stages, (std::vector<std::string>{"odometry", "loops", "optimise", "map", "outputs"}));
   EXPECT_GT(r.summary["peak_rss_mb"].get<double>(), 10.0);
   EXPECT_FALSE(fs::exists(r.out / "sweeps.spool"));  // the scratch file is gone
 }
