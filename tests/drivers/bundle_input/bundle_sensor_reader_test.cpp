@@ -212,17 +212,27 @@ TEST_F(BundleSensorReaderTest, TruncatedStreamsReadToTheirEnd) {
   for (std::size_t l = 0; l < 2; ++l) EXPECT_GT(s.scans_per_lidar[l], 50u);
 }
 
-TEST_F(BundleSensorReaderTest, MissingImuOrCanStreamIsAClearError) {
-  for (const char* f : {bundle::kImuXbus, bundle::kCanLog}) {
-    const std::string dir = copy_bundle(std::string("missing-") + f);
-    fs::remove(dir + "/" + f);
-    try {
-      BundleSensorReader reader(dir);
-      ADD_FAILURE() << "no error for a bundle without " << f;
-    } catch (const std::runtime_error& e) {
-      EXPECT_NE(std::string(e.what()).find(f), std::string::npos) << e.what();
-    }
+// can.log places every IMU sample and lidar stamp on the TST timeline: without it there is
+// nothing to read. Without imu.xbus the walk is still there (issue 10, "a bundle without IMU"):
+// the lidars are read, no IMU sample comes, and the reader says why.
+TEST_F(BundleSensorReaderTest, MissingCanStreamIsAClearErrorMissingImuIsAWarning) {
+  const std::string no_can = copy_bundle(std::string("missing-") + bundle::kCanLog);
+  fs::remove(no_can + "/" + bundle::kCanLog);
+  try {
+    BundleSensorReader reader(no_can);
+    ADD_FAILURE() << "no error for a bundle without " << bundle::kCanLog;
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(bundle::kCanLog), std::string::npos) << e.what();
   }
+  const std::string no_imu = copy_bundle(std::string("missing-") + bundle::kImuXbus);
+  fs::remove(no_imu + "/" + bundle::kImuXbus);
+  BundleSensorReader reader(no_imu);
+  bool warned = false;
+  for (const std::string& w : reader.warnings()) warned |= w.find("imu.xbus is missing") != std::string::npos;
+  EXPECT_TRUE(warned);
+  const ReadSummary s = read_all(reader, nullptr);
+  EXPECT_EQ(s.imu, 0u);
+  for (std::size_t l = 0; l < 2; ++l) EXPECT_GT(s.scans_per_lidar[l], 50u);
 }
 
 // The time server's pulse frames lost for 3 s (a CAN stretch the host did not receive): the IMU
