@@ -27,13 +27,6 @@ constexpr double kGhostMatchM = 0.05;  // map_eval.hpp's d: a point this near th
 
 std::string path_in(const std::string& dir, const char* name) { return (fs::path(dir) / name).string(); }
 
-void require_truth(const std::string& truth, const std::string& estimate) {
-  if (!fs::is_regular_file(truth)) {
-    throw std::runtime_error("ground truth " + truth + ": no such file, but " + estimate +
-                             " is there to be measured against it");
-  }
-}
-
 nlohmann::json pose_error(const Pose3d& truth, const Pose3d& est) {
   const Pose3d e = truth.inverse() * est;
   return {{"translation_m", e.translation().norm()}, {"rotation_deg", so3_log(e.rotation()).norm() * kRadToDeg}};
@@ -192,9 +185,15 @@ void evaluate_run_pieces(const RunEvalRequest& r, nlohmann::json& json, std::str
   const std::string map_ply = path_in(r.run_dir, "map.ply");
   if (r.skip_map) {
     skipped["map"] = "--no-map";
+  } else if (fs::is_regular_file(map_ply) && !fs::is_regular_file(path_in(truth, "map.ply"))) {
+    // A bundle simulated with --no-map has a true trajectory but no true surface: the trajectory
+    // is still measured, and the map is said to be unmeasured, not passed off as measured.
+    const std::string why = "no ground truth " + path_in(truth, "map.ply") + " to measure " + map_ply + " against";
+    skipped["map"] = why;
+    skipped["ghosts"] = why;
+    table += line("%-22s skipped: %s\n", "map", why.c_str());
   } else if (fs::is_regular_file(map_ply)) {
     const std::string gt_map = path_in(truth, "map.ply");
-    require_truth(gt_map, map_ply);
     MapEvalRequest m;
     m.gt_path = gt_map;
     m.est_path = map_ply;
@@ -226,8 +225,12 @@ void evaluate_run_pieces(const RunEvalRequest& r, nlohmann::json& json, std::str
   const std::string mounts = path_in(r.run_dir, "mounts.yaml");
   if (fs::is_regular_file(mounts)) {
     const std::string extrinsics = path_in(truth, "extrinsics.yaml");
-    require_truth(extrinsics, mounts);
-    json["mounts"] = evaluate_mounts(mounts, extrinsics, table);
+    if (fs::is_regular_file(extrinsics)) {
+      json["mounts"] = evaluate_mounts(mounts, extrinsics, table);
+    } else {
+      skipped["mounts"] = "no ground truth " + extrinsics + " to measure " + mounts + " against";
+      table += line("%-22s skipped: %s\n", "mounts", skipped["mounts"].get<std::string>().c_str());
+    }
   } else {
     skipped["mounts"] = "no " + mounts;
   }

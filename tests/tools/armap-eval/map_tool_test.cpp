@@ -275,16 +275,18 @@ TEST(EvalRunTool, MapMountsAndLoopsAgainstTheTruth) {
   EXPECT_NE(r.output.find("precision 0.500"), std::string::npos) << r.output;
 }
 
-TEST(EvalRunTool, AnEstimateWithoutItsTruthOrMalformedPiecesAreErrors) {
+// A bundle simulated with --no-map: the trajectory is measured, the map said to be unmeasured
+// (in the table and as "skipped" in the JSON), never an exit 0 that looks like a measured map.
+TEST(EvalRunTool, AnEstimateWithoutItsTruthIsSkippedAndMalformedPiecesAreErrors) {
   RunFixture f;
   f.write_maps();
   fs::remove(f.bundle + "/ground_truth/map.ply");
   auto r = run_eval(f.bundle + " " + f.run);
-  EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.output.find("ground truth " + f.bundle + "/ground_truth/map.ply: no such file, but " + f.run +
-                          "/map.ply is there"),
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("map                    skipped: no ground truth " + f.bundle + "/ground_truth/map.ply"),
             std::string::npos)
       << r.output;
+  EXPECT_EQ(r.output.find("map error"), std::string::npos) << r.output;
   EXPECT_EQ(run_eval(f.bundle + " " + f.run + " --no-map").exit_code, 0);
   std::ofstream(f.run + "/loops.json") << R"([{"older": 1, "newer": 2, "accepted": true}])";
   r = run_eval(f.bundle + " " + f.run + " --no-map");
