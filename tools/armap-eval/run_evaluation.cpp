@@ -191,7 +191,6 @@ void evaluate_run_pieces(const RunEvalRequest& r, nlohmann::json& json, std::str
     const std::string why = "no ground truth " + path_in(truth, "map.ply") + " to measure " + map_ply + " against";
     skipped["map"] = why;
     skipped["ghosts"] = why;
-    table += line("%-22s skipped: %s\n", "map", why.c_str());
   } else if (fs::is_regular_file(map_ply)) {
     const std::string gt_map = path_in(truth, "map.ply");
     MapEvalRequest m;
@@ -229,7 +228,6 @@ void evaluate_run_pieces(const RunEvalRequest& r, nlohmann::json& json, std::str
       json["mounts"] = evaluate_mounts(mounts, extrinsics, table);
     } else {
       skipped["mounts"] = "no ground truth " + extrinsics + " to measure " + mounts + " against";
-      table += line("%-22s skipped: %s\n", "mounts", skipped["mounts"].get<std::string>().c_str());
     }
   } else {
     skipped["mounts"] = "no " + mounts;

@@ -283,7 +283,7 @@ TEST(EvalRunTool, AnEstimateWithoutItsTruthIsSkippedAndMalformedPiecesAreErrors)
   fs::remove(f.bundle + "/ground_truth/map.ply");
   auto r = run_eval(f.bundle + " " + f.run);
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("map                    skipped: no ground truth " + f.bundle + "/ground_truth/map.ply"),
+  EXPECT_NE(r.output.find("map                    skipped (no ground truth " + f.bundle + "/ground_truth/map.ply"),
             std::string::npos)
       << r.output;
   EXPECT_EQ(r.output.find("map error"), std::string::npos) << r.output;
