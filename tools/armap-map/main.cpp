@@ -51,6 +51,8 @@ void declare_options(CLI::App& app, Options& o) {
          },
          "odometry (no loops) | pose-graph | point-to-plane (pose graph + eq. 6) | full (+ the tilted lidar's mount)")
       ->default_str("full");
+  tools::add_uint_option(app, "--threads", m.threads, "threads for the loop verification (0: one per core)",
+                         {0, 64, "0 for one per core"});
   app.add_flag("--keep-spool", m.keep_spool, "keep DIR/sweeps.spool, the de-skewed sweeps");
   app.add_flag("--allow-nominal-angles", m.sensors.allow_nominal_angles,
                "decode before the first DIFOP with the rig's nominal angles (warned)");

@@ -1,6 +1,7 @@
 #include "mapping_run.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cinttypes>
 #include <cstdio>
@@ -31,6 +32,7 @@
 #include "armap/mapping/scan_poses.hpp"
 #include "armap/tools/bundle_odometry.hpp"
 #include "map_summary.hpp"
+#include "parallel_for.hpp"
 #include "sweep_queue.hpp"
 
 namespace armap::tools {
@@ -55,7 +57,9 @@ const char* optimisation_name(Optimisation o) {
 }
 
 MappingRun::MappingRun(MappingOptions options, ProgressReporter& progress)
-    : options_(std::move(options)), progress_(progress) {
+    : options_(std::move(options)),
+      progress_(progress),
+      workers_(options_.threads > 0 ? options_.threads : std::max(1u, std::thread::hardware_concurrency())) {
   stable_map::validate(options_.fusion);
   report_.input = options_.bundle;
 }
@@ -243,26 +247,34 @@ void MappingRun::loop_stage() {
   if (options_.optimisation == Optimisation::kOdometry) return;
   const std::vector<submap::LoopCandidate> pairs = submap::find_loop_candidates(submaps_);
   report_.loop_candidates = pairs.size();
-  // Each submap prepared for GICP once (voxels, k-d tree, covariances), when a candidate needs it.
+  // Each submap a candidate needs, prepared for GICP once, then every candidate verified; both on
+  // every core (candidates are independent and each writes its own slot: the same loops.json on
+  // one thread or two). At 0.2 m voxels: the verification's thresholds and its information scale
+  // were measured there (core/loop/README.md "Speed"), at a third of the cost of 0.1 m.
+  std::vector<std::size_t> needed;
+  for (const submap::LoopCandidate& c : pairs) needed.insert(needed.end(), {c.older, c.newer});
+  std::sort(needed.begin(), needed.end());
+  needed.erase(std::unique(needed.begin(), needed.end()), needed.end());
   std::vector<std::optional<gicp::PreparedCloud>> prepared(submaps_.size());
-  auto cloud = [&](std::size_t i) -> const gicp::PreparedCloud& {
-    // At 0.2 m voxels: the verification's thresholds and its information scale were measured there
-    // (core/loop/README.md "Speed"), at a third of the cost of 0.1 m.
-    if (!prepared[i]) {
-      gicp::PreprocessParams params;
-      params.voxel_size_m = kLoopVoxelM;
-      prepared[i] = gicp::preprocess(submaps_[i].points, params);
-    }
-    return *prepared[i];
-  };
-  loop::LoopVerifier verifier(options_.loops);
-  for (std::size_t k = 0; k < pairs.size(); ++k) {
+  gicp::PreprocessParams preprocess;
+  preprocess.voxel_size_m = kLoopVoxelM;
+  parallel_for(needed.size(), workers_, [&](std::size_t k, unsigned) {
+    prepared[needed[k]] = gicp::preprocess(submaps_[needed[k]].points, preprocess);
+  });
+  std::vector<loop::LoopVerifier> verifiers(std::max(1u, workers_), loop::LoopVerifier(options_.loops));
+  loops_.assign(pairs.size(), loop::LoopResult{});
+  std::atomic<std::size_t> done{0};
+  parallel_for(pairs.size(), workers_, [&](std::size_t k, unsigned worker) {
     const submap::Submap& older = submaps_[pairs[k].older];
     const submap::Submap& newer = submaps_[pairs[k].newer];
-    loops_.push_back(verifier.verify(cloud(older.index), cloud(newer.index), loop::odometry_candidate(older, newer)));
-    progress_.update(kOdometryShare + kLoopShare * static_cast<double>(k + 1) / static_cast<double>(pairs.size()),
-                     "loops", static_cast<double>(k + 1), "candidates");
-  }
+    loops_[k] = verifiers[worker].verify(*prepared[older.index], *prepared[newer.index],
+                                         loop::odometry_candidate(older, newer));
+    const std::size_t n = ++done;
+    if (worker == 0) {  // the progress display is the calling thread's alone
+      progress_.update(kOdometryShare + kLoopShare * static_cast<double>(n) / static_cast<double>(pairs.size()),
+                       "loops", static_cast<double>(n), "candidates");
+    }
+  });
   std::vector<loop::SubmapOdometry> odometry;
   for (const submap::Submap& s : submaps_) odometry.push_back({s.T_map_submap, s.path_m});
   loop::apply_pairwise_consistency(loops_, odometry);

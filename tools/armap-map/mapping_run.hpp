@@ -48,7 +48,8 @@ struct MappingOptions {
   Optimisation optimisation = Optimisation::kFull;
   loop::VerifierParams loops;
   global_opt::GlobalOptParams global;
-  bool keep_spool = false;  // keep DIR/sweeps.spool (the de-skewed sweeps) after the run
+  bool keep_spool = false;
+  unsigned threads = 0;     // for the loop verification; 0: one per core  // keep DIR/sweeps.spool (the de-skewed sweeps) after the run
 };
 
 // What the run found, for summary.json and the table.
@@ -101,6 +102,7 @@ class MappingRun {
 
   MappingOptions options_;
   ProgressReporter& progress_;
+  unsigned workers_;
   StageClock clock_;
   MappingReport report_;
   std::vector<Eigen::Vector3d> lidar_in_base_;
