@@ -105,6 +105,19 @@ struct SweepForSubmaps {
   Pose3d T_map_base;
   Scan deskewed;
 };
+// A base-frame correction of one lidar's mount, on that lidar's de-skewed points in base:
+// p' = correction * p (the odometry's MountCalibrationResult and global_opt's MountEstimate
+// both give theirs in this form).
+void move_lidar_points(Scan& scan, std::uint8_t lidar_id, const Pose3d& correction) {
+  const Eigen::Matrix3f R = correction.rotation_matrix().cast<float>();
+  const Eigen::Vector3f t = correction.translation().cast<float>();
+  for (LidarPoint& p : scan.points) {
+    if (p.lidar_id != lidar_id) continue;
+    const Eigen::Vector3f q = R * Eigen::Vector3f(p.x, p.y, p.z) + t;
+    p.x = q.x(), p.y = q.y(), p.z = q.z();
+  }
+}
+
 // The submap thread stopped on an error: the odometry thread stops too, and the error is rethrown.
 struct SubmapThreadStopped {};
 }  // namespace
@@ -147,19 +160,10 @@ void MappingRun::odometry_stage() {
   // give_up_s).
   const odometry::LidarOdometry& lio = odometry.front_end().odometry();
   std::vector<SweepForSubmaps> held;
-  const std::uint8_t tilted = rig.lidars.size() > 1 ? 1 : 0;
   auto release_held = [&] {
     const odometry::MountCalibrationResult& mc = lio.mount_calibration();
     if (mc.state == odometry::MountCalibrationState::kCalibrated) {
-      const Eigen::Matrix3f R = mc.correction.rotation_matrix().cast<float>();
-      const Eigen::Vector3f t = mc.correction.translation().cast<float>();
-      for (SweepForSubmaps& h : held) {
-        for (LidarPoint& p : h.deskewed.points) {
-          if (p.lidar_id != tilted) continue;
-          const Eigen::Vector3f q = R * Eigen::Vector3f(p.x, p.y, p.z) + t;
-          p.x = q.x(), p.y = q.y(), p.z = q.z();
-        }
-      }
+      for (SweepForSubmaps& h : held) move_lidar_points(h.deskewed, kTiltedLidar, mc.correction);
     }
     for (SweepForSubmaps& h : held) {
       if (!queue.push(std::move(h))) throw SubmapThreadStopped{};
@@ -221,12 +225,12 @@ void MappingRun::odometry_stage() {
   report_.mount_calibration_online = odometry::to_string(mc.state);
   report_.online_mount_correction = mc.correction;
   if (rig.lidars.size() > 1) {
-    report_.mount_lidar_id = rig.lidars[tilted].id;
-    reference_lidar_id_ = rig.lidars[0].id;
-    T_base_reference_ = rig.lidars[0].T_base_lidar;
+    report_.mount_lidar_id = rig.lidars[kTiltedLidar].id;
+    reference_lidar_id_ = rig.lidars[kReferenceLidar].id;
+    T_base_reference_ = rig.lidars[kReferenceLidar].T_base_lidar;
     T_base_tilted_used_ = (mc.state == odometry::MountCalibrationState::kCalibrated ? mc.correction : Pose3d{}) *
-                          rig.lidars[tilted].T_base_lidar;
-    lidar_in_base_[tilted] = T_base_tilted_used_.translation();
+                          rig.lidars[kTiltedLidar].T_base_lidar;
+    lidar_in_base_[kTiltedLidar] = T_base_tilted_used_.translation();
   }
   report_.spool_bytes = spool.bytes();
   report_.sweeps = stamps_.size();
@@ -309,8 +313,8 @@ void MappingRun::optimise_stage() {
   params.point_to_plane = options_.optimisation >= Optimisation::kPointToPlane;
   params.estimate_mount = options_.optimisation == Optimisation::kFull && !report_.mount_lidar_id.empty();
   if (params.estimate_mount) {
-    params.mount.lidar_id = 1;
-    params.mount.reference_lidar_id = 0;
+    params.mount.lidar_id = kTiltedLidar;
+    params.mount.reference_lidar_id = kReferenceLidar;
     params.mount.T_base_lidar = T_base_tilted_used_;
   }
   const global_opt::GlobalOptResult result =
@@ -339,7 +343,7 @@ void MappingRun::optimise_stage() {
 
 void MappingRun::map_stage() {
   clock_.start("map");
-  if (report_.mount && lidar_in_base_.size() > 1) lidar_in_base_[1] = report_.mount->T_base_lidar.translation();
+  if (report_.mount) lidar_in_base_[kTiltedLidar] = report_.mount->T_base_lidar.translation();
   const mapping::RayOrigins rays(stamps_, final_poses_, lidar_in_base_);
   stable_map::MapFusion fusion(options_.fusion);
   io::ScanSpoolReader spool(out(kSpoolFile));
@@ -348,18 +352,8 @@ void MappingRun::map_stage() {
   std::vector<Eigen::Vector3f> points, origins;
   std::uint64_t fused = 0;
   // The optimisation's mount: the tilted lidar's points move by its base-frame correction.
-  const bool remount = report_.mount.has_value();
-  const Pose3d mount_correction = remount ? report_.mount->correction : Pose3d{};
-  const Eigen::Matrix3f mount_R = mount_correction.rotation_matrix().cast<float>();
-  const Eigen::Vector3f mount_t = mount_correction.translation().cast<float>();
   while (spool.next(index, scan)) {
-    if (remount) {
-      for (LidarPoint& p : scan.points) {
-        if (p.lidar_id != 1) continue;
-        const Eigen::Vector3f q = mount_R * Eigen::Vector3f(p.x, p.y, p.z) + mount_t;
-        p.x = q.x(), p.y = q.y(), p.z = q.z();
-      }
-    }
+    if (report_.mount) move_lidar_points(scan, kTiltedLidar, report_.mount->correction);
     rays.to_map(static_cast<std::size_t>(index), scan, points, origins);
     fusion.add_scan(points, origins);
     ++fused;

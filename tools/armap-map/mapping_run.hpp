@@ -112,6 +112,9 @@ class MappingRun {
   std::vector<submap::Submap> submaps_;
   std::vector<loop::LoopResult> loops_;
   std::vector<Pose3d> T_map_submap_;  // optimised
+  // The rig's lidar 0 is the horizontal one (the mount's reference), lidar 1 the tilted one.
+  static constexpr std::uint8_t kReferenceLidar = 0;
+  static constexpr std::uint8_t kTiltedLidar = 1;
   Pose3d T_base_tilted_used_;         // the tilted lidar's mount in the spooled sweeps
   std::string reference_lidar_id_;    // the horizontal lidar (rig lidar 0), the mount's reference
   Pose3d T_base_reference_;
