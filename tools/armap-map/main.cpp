@@ -51,6 +51,9 @@ void declare_options(CLI::App& app, Options& o) {
          },
          "odometry (no loops) | pose-graph | point-to-plane (pose graph + eq. 6) | full (+ the tilted lidar's mount)")
       ->default_str("full");
+  tools::add_real_option(app, "--loop-information-scale", m.loops.information_scale,
+                         "a loop edge's information is this times GICP's J^T W J (core/loop/README.md \"Information\")",
+                         {1e-6, 1.0, false, false, "a scale between 1e-6 and 1"});
   tools::add_uint_option(app, "--threads", m.threads, "threads for the loop verification (0: one per core)",
                          {0, 64, "0 for one per core"});
   app.add_flag("--keep-spool", m.keep_spool, "keep DIR/sweeps.spool, the de-skewed sweeps");

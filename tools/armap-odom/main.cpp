@@ -67,6 +67,8 @@ void declare_options(CLI::App& app, Options& o) {
   app.add_flag("!--no-deskew", o.params.deskew, "take every point at the sweep's reference time (ablation)");
   app.add_flag("!--no-curve-angle", o.params.features.use_curve_angle,
                "features from c1 only, as in LOAM (ablation of paper eq. 2)");
+  app.add_flag("!--no-wall-sides", o.params.registration.match.wall_sides,
+               "match map points seen from either side of a wall (ablation: a thin wall's faces merge)");
   app.add_flag("!--no-filters", o.params.features.use_filters,
                "no outlier / depth-discontinuity / occlusion filters (ablation of eq. 4)");
   app.add_flag("!--no-mount-calibration", o.params.mount_calibration.enabled,

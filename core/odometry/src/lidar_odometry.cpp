@@ -210,8 +210,14 @@ void LidarOdometry::judge(const Prior& prior, int enabled_lidars, OdometryResult
 void LidarOdometry::update_map(const Pose3d& T_map_base) {
   transform_all(T_map_base, edges_base_, edges_map_);
   transform_all(T_map_base, planars_base_, planars_map_);
-  map_.insert(FeatureKind::kEdge, edges_map_);
-  map_.insert(FeatureKind::kPlanar, planars_map_);
+  if (params_.registration.match.wall_sides) {
+    const Eigen::Vector3f sensor = T_map_base.translation().cast<float>();
+    map_.insert(FeatureKind::kEdge, edges_map_, sensor);
+    map_.insert(FeatureKind::kPlanar, planars_map_, sensor);
+  } else {
+    map_.insert(FeatureKind::kEdge, edges_map_);
+    map_.insert(FeatureKind::kPlanar, planars_map_);
+  }
   map_.crop(T_map_base.translation());
 }
 

@@ -27,6 +27,17 @@ void FeatureMap::insert(FeatureKind kind, std::span<const Eigen::Vector3f> point
   hashes_[kind].insert(points_map);
 }
 
+void FeatureMap::insert(FeatureKind kind, std::span<const Eigen::Vector3f> points_map,
+                        const Eigen::Vector3f& sensor_map) {
+  views_.resize(points_map.size());
+  for (std::size_t i = 0; i < points_map.size(); ++i) {
+    const Eigen::Vector3f d = sensor_map - points_map[i];
+    const float n = d.norm();
+    views_[i] = n > 0.0f ? Eigen::Vector3f(d / n) : Eigen::Vector3f::Zero();
+  }
+  hashes_[kind].insert(points_map, views_);
+}
+
 void FeatureMap::crop(const Eigen::Vector3d& center_map) {
   for (auto& h : hashes_.of_kind) h.crop(center_map, params_.radius_m);
 }

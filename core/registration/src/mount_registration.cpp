@@ -47,7 +47,10 @@ MountRegistrationResult register_mount(const FeatureMap& map, std::span<const Mo
         const auto& points = features_of(observations[i], kind);
         for (std::size_t j = 0; j < points.size(); ++j) {
           if (!points[j].allFinite()) continue;
-          const auto target = matcher.match(map, kind, R * points[j] + t);
+          const Eigen::Vector3f r = R * points[j];  // from the lidar, whose origin is t
+          const float range = r.norm();
+          const Eigen::Vector3f view = range > 0.0f ? Eigen::Vector3f(-r / range) : Eigen::Vector3f::Zero();
+          const auto target = matcher.match(map, kind, r + t, &view);
           if (!target) continue;
           max_range_m = std::max(max_range_m, static_cast<double>(points[j].norm()));
           matches.push_back({static_cast<int>(i), kind, static_cast<int>(j), *target});

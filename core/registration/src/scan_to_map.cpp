@@ -85,7 +85,12 @@ void ScanToMapRegistration::search(const FeatureMap& map,
     const auto points = features[kind];
     for (std::size_t i = 0; i < points.size(); ++i) {
       if (!points[i].allFinite()) continue;
-      const auto target = matcher_.match(map, kind, R * points[i] + t);
+      // The sensor is at base's origin to within the lidars' lever arm (~0.2 m), plenty to tell
+      // which side of a wall a feature at >= 1 m was seen from.
+      const Eigen::Vector3f r = R * points[i];
+      const float range = r.norm();
+      const Eigen::Vector3f view = range > 0.0f ? Eigen::Vector3f(-r / range) : Eigen::Vector3f::Zero();
+      const auto target = matcher_.match(map, kind, r + t, &view);
       if (!target) continue;
       max_range_m_ = std::max(max_range_m_, static_cast<double>(points[i].norm()));
       matches_.push_back({kind, static_cast<int>(i), *target});

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
+#include <string>
 #include <stdexcept>
 #include <tuple>
 
@@ -102,9 +104,7 @@ std::int32_t VoxelHash::find_or_add(const Key& k) {
   } else {
     cell = static_cast<std::int32_t>(cells_.size());
     cells_.push_back({});
-    xs_.resize(xs_.size() + cap_);
-    ys_.resize(ys_.size() + cap_);
-    zs_.resize(zs_.size() + cap_);
+    for (std::vector<float>* a : {&xs_, &ys_, &zs_, &vxs_, &vys_, &vzs_}) a->resize(a->size() + cap_);
   }
   cells_[static_cast<std::size_t>(cell)] = {k, 0};
   slots_[i] = {k, cell};
@@ -138,10 +138,16 @@ void VoxelHash::grow_table() {
   }
 }
 
-std::size_t VoxelHash::insert(std::span<const Eigen::Vector3f> points) {
+std::size_t VoxelHash::insert(std::span<const Eigen::Vector3f> points, std::span<const Eigen::Vector3f> views) {
+  if (!views.empty() && views.size() != points.size()) {
+    throw std::invalid_argument("VoxelHash::insert: " + std::to_string(views.size()) + " views for " +
+                                std::to_string(points.size()) + " points");
+  }
   std::size_t stored = 0;
-  for (const Eigen::Vector3f& p : points) {
+  for (std::size_t n = 0; n < points.size(); ++n) {
+    const Eigen::Vector3f& p = points[n];
     if (!usable(p)) continue;
+    const Eigen::Vector3f u = views.empty() || !views[n].allFinite() ? Eigen::Vector3f::Zero() : views[n];
     const std::int32_t cell = find_or_add(key_of(p));
     Cell& c = cells_[static_cast<std::size_t>(cell)];
     const auto count = static_cast<std::size_t>(c.count);
@@ -150,17 +156,25 @@ std::size_t VoxelHash::insert(std::span<const Eigen::Vector3f> points) {
     const float* xs = xs_.data() + base;
     const float* ys = ys_.data() + base;
     const float* zs = zs_.data() + base;
+    const float* vxs = vxs_.data() + base;
+    const float* vys = vys_.data() + base;
+    const float* vzs = vzs_.data() + base;
     // One point per min_point_spacing_m neighbourhood: the map keeps the first observation, so
-    // re-observing a surface every scan does not grow the map (the walk's memory bound).
+    // re-observing a surface every scan does not grow the map (the walk's memory bound). Only a
+    // point seen from the same side crowds: the far face of a 15 cm wall must get in.
     int crowded = 0;
     for (std::size_t i = 0; i < count; ++i) {
       const float dx = xs[i] - p.x(), dy = ys[i] - p.y(), dz = zs[i] - p.z();
-      crowded |= (dx * dx + dy * dy + dz * dz < min_spacing_sq_) ? 1 : 0;
+      const float facing = vxs[i] * u.x() + vys[i] * u.y() + vzs[i] * u.z();
+      crowded |= (dx * dx + dy * dy + dz * dz < min_spacing_sq_ && facing >= 0.0f) ? 1 : 0;
     }
     if (crowded != 0) continue;
     xs_[base + count] = p.x();
     ys_[base + count] = p.y();
     zs_[base + count] = p.z();
+    vxs_[base + count] = u.x();
+    vys_[base + count] = u.y();
+    vzs_[base + count] = u.z();
     ++c.count;
     ++stored;
   }
@@ -192,15 +206,14 @@ void VoxelHash::crop(const Eigen::Vector3d& center, double radius_m) {
 void VoxelHash::clear() {
   std::fill(slots_.begin(), slots_.end(), Slot{{0, 0, 0}, -1});
   cells_.clear();
-  xs_.clear();
-  ys_.clear();
-  zs_.clear();
+  for (std::vector<float>* a : {&xs_, &ys_, &zs_, &vxs_, &vys_, &vzs_}) a->clear();
   free_cells_.clear();
   live_cells_ = 0;
   point_count_ = 0;
 }
 
-int VoxelHash::nearest(const Eigen::Vector3f& q, int k, float max_dist_m, Eigen::Vector3f* out) const {
+int VoxelHash::nearest(const Eigen::Vector3f& q, int k, float max_dist_m, Eigen::Vector3f* out,
+                       const Eigen::Vector3f* view, Eigen::Vector3f* out_views) const {
   k = std::min(k, kMaxNeighbours);
   if (k <= 0 || live_cells_ == 0 || !usable(q) || !(max_dist_m > 0.0f)) return 0;
   const float radius = std::min(max_dist_m, static_cast<float>(kReachCells) * cell_f_);
@@ -241,6 +254,15 @@ int VoxelHash::nearest(const Eigen::Vector3f& q, int k, float max_dist_m, Eigen:
       const float dx = xs[j] - q.x(), dy = ys[j] - q.y(), dz = zs[j] - q.z();
       d2s[j] = dx * dx + dy * dy + dz * dz;
     }
+    if (view != nullptr) {  // seen from the other side: not a candidate
+      const float* vxs = vxs_.data() + base;
+      const float* vys = vys_.data() + base;
+      const float* vzs = vzs_.data() + base;
+      for (std::size_t j = 0; j < count; ++j) {
+        const float facing = vxs[j] * view->x() + vys[j] * view->y() + vzs[j] * view->z();
+        d2s[j] = facing < 0.0f ? std::numeric_limits<float>::infinity() : d2s[j];
+      }
+    }
     for (std::size_t j = 0; j < count; ++j) {
       const float d2 = d2s[j];
       if (d2 > bound_d2) continue;
@@ -261,13 +283,15 @@ int VoxelHash::nearest(const Eigen::Vector3f& q, int k, float max_dist_m, Eigen:
   for (int i = 0; i < found; ++i) {
     const std::size_t idx = best_i[static_cast<std::size_t>(i)];
     out[i] = Eigen::Vector3f(xs_[idx], ys_[idx], zs_[idx]);
+    if (out_views != nullptr) out_views[i] = Eigen::Vector3f(vxs_[idx], vys_[idx], vzs_[idx]);
   }
   return found;
 }
 
 std::size_t VoxelHash::memory_bytes() const {
   return slots_.capacity() * sizeof(Slot) + cells_.capacity() * sizeof(Cell) +
-         (xs_.capacity() + ys_.capacity() + zs_.capacity()) * sizeof(float) +
+         (xs_.capacity() + ys_.capacity() + zs_.capacity() + vxs_.capacity() + vys_.capacity() + vzs_.capacity()) *
+             sizeof(float) +
          free_cells_.capacity() * sizeof(std::int32_t) + offsets_.capacity() * sizeof(Offset);
 }
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <vector>
 
+#include "armap/registration/feature_matcher.hpp"
 #include "synthetic_scene.hpp"
 
 namespace armap::registration {
@@ -89,6 +90,30 @@ TEST(FeatureMap, RejectsInvalidParameters) {
   p = {};
   p.planar_voxel_m = 5.0;  // larger than a cell
   EXPECT_THROW(FeatureMap{p}, std::invalid_argument);
+}
+
+// The doorway case (office walk, issue 10): the map holds a 15 cm partition's corridor face only;
+// a planar feature on its office face, seen from the office, is 15 cm from that plane. Matching it
+// there pulls the pose 15 cm across the wall; with views it is no match.
+TEST(FeatureMatcher, AThinWallsFarFaceIsNoMatchForTheNearOne) {
+  FeatureMap map;
+  std::vector<Eigen::Vector3f> corridor_face;
+  for (float x = 0.05f; x < 4.0f; x += 0.2f) {
+    for (float z = 0.05f; z < 2.5f; z += 0.2f) corridor_face.emplace_back(x, 0.0f, z);
+  }
+  map.insert(FeatureKind::kPlanar, corridor_face, Eigen::Vector3f(2.0f, -1.25f, 1.3f));
+  FeatureMatcher matcher;
+  const Eigen::Vector3f on_office_face(2.0f, 0.15f, 1.3f);
+  const Eigen::Vector3f from_office = (Eigen::Vector3f(2.5f, 2.0f, 1.3f) - on_office_face).normalized();
+  EXPECT_FALSE(matcher.match(map, FeatureKind::kPlanar, on_office_face, &from_office).has_value());
+  // Without the view it matches the wrong face (what the odometry did before views).
+  const auto blind = matcher.match(map, FeatureKind::kPlanar, on_office_face);
+  ASSERT_TRUE(blind.has_value());
+  EXPECT_NEAR(blind->point.y(), 0.0, 1e-6);
+  // Seen from the corridor, a point 1 cm off the corridor face matches it.
+  const Eigen::Vector3f near(2.0f, -0.01f, 1.3f);
+  const Eigen::Vector3f from_corridor = (Eigen::Vector3f(1.0f, -1.25f, 1.3f) - near).normalized();
+  ASSERT_TRUE(matcher.match(map, FeatureKind::kPlanar, near, &from_corridor).has_value());
 }
 
 }  // namespace

@@ -152,5 +152,71 @@ TEST(VoxelHash, RejectsInvalidParameters) {
   EXPECT_THROW(VoxelHash{p}, std::invalid_argument);
 }
 
+// The two faces of a 15 cm partition, sampled every 0.25 m (just over the planar map's 0.2 m
+// spacing), each with the direction it was seen from: from the corridor (y < 0) and from the office
+// (y > 0.15).
+struct ThinWall {
+  std::vector<Eigen::Vector3f> near_face, far_face, near_views, far_views;
+  ThinWall() {
+    for (int i = 0; i < 16; ++i) {
+      for (int j = 0; j < 10; ++j) {
+        const float x = 0.1f + 0.25f * static_cast<float>(i), z = 0.1f + 0.25f * static_cast<float>(j);
+        near_face.emplace_back(x, 0.0f, z);
+        near_views.emplace_back(0.0f, -1.0f, 0.0f);
+        far_face.emplace_back(x, 0.15f, z);
+        far_views.emplace_back(0.0f, 1.0f, 0.0f);
+      }
+    }
+  }
+};
+
+TEST(VoxelHash, BothFacesOfAThinWallGetInWhenTheirViewsAreKnown) {
+  VoxelHashParams params;
+  params.min_point_spacing_m = 0.2;
+  params.max_points_per_cell = 100;
+  const ThinWall wall;
+  VoxelHash blind(params);
+  blind.insert(wall.near_face);
+  // Without views the far face is crowded out by the near one: the map cannot hold the wall.
+  EXPECT_EQ(blind.insert(wall.far_face), 0u);
+  VoxelHash seeing(params);
+  EXPECT_EQ(seeing.insert(wall.near_face, wall.near_views), wall.near_face.size());
+  EXPECT_EQ(seeing.insert(wall.far_face, wall.far_views), wall.far_face.size());
+  // Re-observing a face from its own side still does not grow the map.
+  EXPECT_EQ(seeing.insert(wall.far_face, wall.far_views), 0u);
+}
+
+TEST(VoxelHash, AQueryWithAViewMeetsOnlyPointsSeenFromItsSide) {
+  VoxelHashParams params;
+  params.min_point_spacing_m = 0.2;
+  params.max_points_per_cell = 100;
+  const ThinWall wall;
+  VoxelHash hash(params);
+  hash.insert(wall.near_face, wall.near_views);
+  hash.insert(wall.far_face, wall.far_views);
+  const Eigen::Vector3f q(2.0f, 0.16f, 1.2f);
+  std::vector<Eigen::Vector3f> out(8), views(8);
+  const Eigen::Vector3f from_office(0.0f, 1.0f, 0.0f);
+  ASSERT_EQ(hash.nearest(q, 8, 1.0f, out.data(), &from_office, views.data()), 8);
+  for (int i = 0; i < 8; ++i) {
+    EXPECT_NEAR(out[static_cast<std::size_t>(i)].y(), 0.15f, 1e-6f);
+    EXPECT_EQ(views[static_cast<std::size_t>(i)], from_office);
+  }
+  // Without a view both faces answer: the 8 nearest straddle the wall.
+  ASSERT_EQ(hash.nearest(q, 8, 1.0f, out.data()), 8);
+  EXPECT_TRUE(std::any_of(out.begin(), out.end(), [](const Eigen::Vector3f& p) { return p.y() < 0.01f; }));
+  // A point stored without a view (zero) meets every query.
+  VoxelHash unknown(params);
+  unknown.insert(wall.near_face);
+  EXPECT_EQ(unknown.nearest(q, 8, 1.0f, out.data(), &from_office), 8);
+}
+
+TEST(VoxelHash, ViewsMustMatchThePoints) {
+  VoxelHash hash;
+  const std::vector<Eigen::Vector3f> points = {{0, 0, 0}, {1, 0, 0}};
+  const std::vector<Eigen::Vector3f> views = {{0, 0, 1}};
+  EXPECT_THROW(hash.insert(points, views), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace armap::registration

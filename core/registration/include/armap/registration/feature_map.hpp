@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <span>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -25,8 +26,12 @@ class FeatureMap {
  public:
   explicit FeatureMap(const FeatureMapParams& params = {});
 
-  // Points already in the map frame. Non-finite points are ignored.
+  // Points already in the map frame. Non-finite points are ignored. Without a sensor position the
+  // points carry no view direction (they meet queries from either side).
   void insert(FeatureKind kind, std::span<const Eigen::Vector3f> points_map);
+  // Points seen from sensor_map (map frame): each keeps its direction toward it, so the two faces of
+  // a thin wall stay two surfaces (VoxelHash).
+  void insert(FeatureKind kind, std::span<const Eigen::Vector3f> points_map, const Eigen::Vector3f& sensor_map);
   // Bounded memory: drop every cell farther than radius_m from center_map.
   void crop(const Eigen::Vector3d& center_map);
   void clear();
@@ -36,8 +41,10 @@ class FeatureMap {
   bool empty() const { return hashes_[FeatureKind::kEdge].empty() && hashes_[FeatureKind::kPlanar].empty(); }
 
   // Up to k nearest stored points of `kind` within max_dist_m of q, nearest first; returns how many.
-  int nearest(FeatureKind kind, const Eigen::Vector3f& q, int k, float max_dist_m, Eigen::Vector3f* out) const {
-    return hashes_[kind].nearest(q, k, max_dist_m, out);
+  // With view (unit, q -> sensor): only points seen from its side, their views into out_views.
+  int nearest(FeatureKind kind, const Eigen::Vector3f& q, int k, float max_dist_m, Eigen::Vector3f* out,
+              const Eigen::Vector3f* view = nullptr, Eigen::Vector3f* out_views = nullptr) const {
+    return hashes_[kind].nearest(q, k, max_dist_m, out, view, out_views);
   }
 
   const FeatureMapParams& params() const { return params_; }
@@ -45,6 +52,7 @@ class FeatureMap {
  private:
   FeatureMapParams params_;
   PerFeatureKind<VoxelHash> hashes_;
+  std::vector<Eigen::Vector3f> views_;  // insert()'s scratch
 };
 
 }  // namespace armap::registration

@@ -23,6 +23,9 @@ struct MatchParams {
   float max_correspondence_m = 1.0f;  // every neighbour within this of the feature
   double line_eigen_ratio = 3.0;      // LOAM: largest neighbour eigenvalue > 3x the middle one
   double plane_max_distance_m = 0.03;  // every neighbour within this of the fitted plane (README)
+  // Tell a thin wall's two faces apart by the side each was seen from (README "Sides of thin
+  // walls"); off: every map point meets every query (the ablation, and LOAM's behaviour).
+  bool wall_sides = true;
 };
 
 struct Correspondence {
@@ -35,15 +38,21 @@ class FeatureMatcher {
  public:
   explicit FeatureMatcher(const MatchParams& params = {});
 
-  // q_map: the feature in the map frame. No match: too few neighbours within reach, or they are not
-  // a line / plane.
-  std::optional<Correspondence> match(const FeatureMap& map, FeatureKind kind, const Eigen::Vector3f& q_map);
+  // q_map: the feature in the map frame; view, when given, the unit direction from it to the sensor
+  // that saw it. No match: too few neighbours within reach, or they are not a line / plane, or (with
+  // a view) the plane was seen from its other side: a thin wall's far face is not the near one.
+  std::optional<Correspondence> match(const FeatureMap& map, FeatureKind kind, const Eigen::Vector3f& q_map,
+                                      const Eigen::Vector3f* view = nullptr);
 
   const MatchParams& params() const { return params_; }
 
  private:
+  std::optional<Correspondence> match_plane(const FeatureMap& map, const Eigen::Vector3f& q_map,
+                                           const Eigen::Vector3f* view, bool own_side_only);
+
   MatchParams params_;
   std::vector<Eigen::Vector3f> neighbours_;
+  std::vector<Eigen::Vector3f> neighbour_views_;
 };
 
 }  // namespace armap::registration

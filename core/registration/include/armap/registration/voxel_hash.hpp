@@ -7,6 +7,11 @@
 // shift deletion) maps a cell index to a slot in one array of fixed-capacity cells, so a cell's points
 // are contiguous and a lookup is one probe in the common case. A query visits the neighbouring cells in
 // order of their smallest possible distance and stops as soon as that exceeds its k-th best distance.
+//
+// Each point may carry the unit direction it was seen from (point -> sensor). A thin wall seen from
+// both sides has two faces closer together than the point spacing; the view directions keep them
+// apart: a point does not crowd out one seen from the other side, and a query with a view direction
+// only meets points seen from its own half-space (README "Sides of thin walls").
 #pragma once
 
 #include <cstddef>
@@ -30,7 +35,9 @@ class VoxelHash {
 
   // Adds finite points (|coordinate| < kMaxAbsCoordinateM); others are ignored. Returns how many
   // were stored (the rest were too close to a stored point, in a full cell, or not usable).
-  std::size_t insert(std::span<const Eigen::Vector3f> points);
+  // views: empty, or one unit direction (point -> sensor) per point; a zero direction is "unknown"
+  // and meets every view.
+  std::size_t insert(std::span<const Eigen::Vector3f> points, std::span<const Eigen::Vector3f> views = {});
   // Drops every cell whose centre is farther than radius_m from center.
   void crop(const Eigen::Vector3d& center, double radius_m);
   void clear();
@@ -38,7 +45,10 @@ class VoxelHash {
   // Up to k stored points within max_dist_m of q, nearest first (equal distances: the one met first,
   // in a fixed cell order, so the answer is deterministic). max_dist_m is clamped to 2 cell sizes and
   // k to 64. Returns the count written to out (which must hold k points).
-  int nearest(const Eigen::Vector3f& q, int k, float max_dist_m, Eigen::Vector3f* out) const;
+  // With view (a unit direction q -> sensor), only points whose own view is not against it
+  // (dot >= 0) are candidates; out_views, when given, receives their views (k of them).
+  int nearest(const Eigen::Vector3f& q, int k, float max_dist_m, Eigen::Vector3f* out,
+              const Eigen::Vector3f* view = nullptr, Eigen::Vector3f* out_views = nullptr) const;
 
   std::size_t point_count() const { return point_count_; }
   std::size_t cell_count() const { return live_cells_; }
@@ -88,6 +98,7 @@ class VoxelHash {
   // over a cell vectorises; measured within 3 % of xyz storage per query (the cost is in the selection
   // and the cell visits), kept because it is no slower and 4 bytes a point smaller than padded xyz.
   std::vector<float> xs_, ys_, zs_;
+  std::vector<float> vxs_, vys_, vzs_;  // view directions, the same layout; zero when unknown
   std::vector<std::int32_t> free_cells_;
   std::vector<Offset> offsets_;  // neighbour cells within 2 cells, sorted by lower_bound_m
   std::size_t live_cells_ = 0;
