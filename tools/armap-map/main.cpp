@@ -51,6 +51,9 @@ void declare_options(CLI::App& app, Options& o) {
          },
          "odometry (no loops) | pose-graph | point-to-plane (pose graph + eq. 6) | full (+ the tilted lidar's mount)")
       ->default_str("full");
+  tools::add_real_option(app, "--pose-weight", m.global.pose_weight,
+                         "w1 of the paper's eq. 7: the weight of the pose-graph edges against the point-to-plane terms",
+                         {1e-3, 1e3, false, false, "a weight between 0.001 and 1000"});
   tools::add_real_option(app, "--loop-information-scale", m.loops.information_scale,
                          "a loop edge's information is this times GICP's J^T W J (core/loop/README.md \"Information\")",
                          {1e-6, 1.0, false, false, "a scale between 1e-6 and 1"});

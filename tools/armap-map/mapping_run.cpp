@@ -319,7 +319,12 @@ void MappingRun::optimise_stage() {
   }
   const global_opt::GlobalOptResult result =
       global_opt::optimise(submaps_, global_opt::odometry_edges(submaps_), edges, params);
-  T_map_submap_ = result.T_map_submap;
+  // Without a loop there is nothing global to close: the consecutive point-to-plane terms only
+  // re-register what the odometry registered, and on both loop-free walks measured they made the
+  // poses worse (campus seed 1, 180 s: odometry 1.05 cm ATE, + point-to-plane 1.60, + mount 2.22;
+  // outdoor seed 1, 120 s: 0.73 -> 1.03 cm). The odometry's poses stay; the mount estimate
+  // (sub-millimetre on both) is still used.
+  if (!edges.empty()) T_map_submap_ = result.T_map_submap;
   progress_.update(kOdometryShare + kLoopShare + kOptimiseShare, "optimise", static_cast<double>(edges.size()), "loops");
   report_.pose_graph = result.pose_graph;
   report_.point_to_plane = result.outer;
