@@ -350,31 +350,52 @@ void MappingRun::map_stage() {
   clock_.start("map");
   if (report_.mount) lidar_in_base_[kTiltedLidar] = report_.mount->T_base_lidar.translation();
   const mapping::RayOrigins rays(stamps_, final_poses_, lidar_in_base_);
-  stable_map::MapFusion fusion(options_.fusion);
+  // One fusion per core, each owning alternate x slabs of the map and fed every sweep
+  // (stable_map::FusionParams::partitions): the merged map is the one-thread map voxel for voxel.
+  const unsigned parts = std::max(1u, workers_);
+  std::vector<stable_map::MapFusion> fusions;
+  for (unsigned k = 0; k < parts; ++k) {
+    stable_map::FusionParams params = options_.fusion;
+    params.partitions = parts;
+    params.partition = k;
+    fusions.emplace_back(params);
+  }
   io::ScanSpoolReader spool(out(kSpoolFile));
   std::uint64_t index = 0;
   Scan scan;
-  std::vector<Eigen::Vector3f> points, origins;
+  // Sweeps go to the fusions a batch at a time: a sweep's points fall mostly in the slab the
+  // operator stands in, so one sweep at a time would leave the other partitions waiting.
+  constexpr std::size_t kBatch = 32;
+  std::vector<std::vector<Eigen::Vector3f>> points(kBatch), origins(kBatch);
+  std::size_t batched = 0;
   std::uint64_t fused = 0;
+  const auto fuse_batch = [&] {
+    parallel_for(fusions.size(), parts, [&](std::size_t k, unsigned) {
+      for (std::size_t b = 0; b < batched; ++b) fusions[k].add_scan(points[b], origins[b]);
+    });
+    fused += batched;
+    batched = 0;
+    progress_.update(kOdometryShare + kLoopShare + kOptimiseShare + kMapShare * static_cast<double>(fused) / static_cast<double>(std::max<std::size_t>(report_.sweeps, 1)),
+                     "map", static_cast<double>(fused), "sweeps");
+  };
   // The optimisation's mount: the tilted lidar's points move by its base-frame correction.
   while (spool.next(index, scan)) {
     if (report_.mount) move_lidar_points(scan, kTiltedLidar, report_.mount->correction);
-    rays.to_map(static_cast<std::size_t>(index), scan, points, origins);
-    fusion.add_scan(points, origins);
-    ++fused;
-    if (fused % 20 == 0 || fused == report_.sweeps) {
-      progress_.update(kOdometryShare + kLoopShare + kOptimiseShare + kMapShare * static_cast<double>(fused) / static_cast<double>(report_.sweeps),
-                       "map", static_cast<double>(fused), "sweeps");
-    }
+    rays.to_map(static_cast<std::size_t>(index), scan, points[batched], origins[batched]);
+    if (++batched == kBatch) fuse_batch();
   }
+  if (batched > 0) fuse_batch();
   report_.spool_damage = spool.damage();
   if (!report_.spool_damage.empty() || fused != report_.sweeps) {
     throw std::runtime_error(out(kSpoolFile) + ": " + std::to_string(fused) + " of " + std::to_string(report_.sweeps) +
                              " sweeps read back" + (report_.spool_damage.empty() ? "" : ": " + report_.spool_damage));
   }
-  map_ = fusion.output();
-  report_.fused_points = fusion.stats().points_in;
-  report_.rays_cast = fusion.stats().rays_cast;
+  std::vector<std::vector<stable_map::MapPoint>> outputs;
+  for (const stable_map::MapFusion& f : fusions) outputs.push_back(f.output());
+  map_ = stable_map::merge_partitions(outputs);
+  // Every partition is fed every point and casts every ray: any one of them counts them all.
+  report_.fused_points = fusions.front().stats().points_in;
+  report_.rays_cast = fusions.front().stats().rays_cast;
 }
 
 void MappingRun::write_outputs() {

@@ -39,6 +39,10 @@ void validate(const FusionParams& p) {
   require(p.policy == Policy::kStitch || p.policy == Policy::kLoam || p.policy == Policy::kStable, "policy",
           "stitch, loam or stable");
   require(p.count_unit == CountUnit::kPoints || p.count_unit == CountUnit::kScans, "count_unit", "points or scans");
+  require(p.partitions >= 1 && p.partitions <= 64, "partitions", "1..64");
+  require(p.partition < p.partitions, "partition", "below partitions");
+  require(p.partition_slab_voxels >= 2, "partition_slab_voxels", ">= 2 (wider than the one-voxel margin)");
+  require(p.partitions == 1 || p.policy != Policy::kStitch, "partitions", "1 for stitch");
 }
 
 const char* policy_name(Policy policy) {
@@ -112,6 +116,8 @@ void MapFusion::add_voxels(std::span<const Eigen::Vector3f> points, std::span<co
     const VoxelKey key = key_of(cell);
     std::uint32_t vi = last_voxel;
     if (key != last_key) {
+      const int owns = ownership(cell);
+      if (owns < 0) continue;  // another partition's
       vi = index_.find(key);
       if (vi == kNoIndex) {
         if (voxels_.size() >= params_.max_voxels) {
@@ -119,7 +125,8 @@ void MapFusion::add_voxels(std::span<const Eigen::Vector3f> points, std::span<co
           continue;
         }
         vi = static_cast<std::uint32_t>(voxels_.size());
-        voxels_.push_back(Voxel{p, 0, 0, 0, 0, 0, 0, 0, {}});
+        voxels_.push_back(Voxel{p, 0, 0, 0, 0, 0, 0, 0, {}, owns == 1,
+                                (static_cast<std::uint64_t>(scan_number_) << 32) | static_cast<std::uint64_t>(i)});
         index_.insert(key, vi);
         if (track_blocks) blocks_.set(cell);
       }
@@ -160,6 +167,28 @@ void MapFusion::add_voxels(std::span<const Eigen::Vector3f> points, std::span<co
     ++v.scans;
     v.free_since_hit = 0;
   }
+}
+
+int MapFusion::ownership(const Eigen::Vector3i& cell) const {
+  if (params_.partitions == 1) return 1;
+  const auto owner = [&](int x) {
+    const int slab = x >= 0 ? x / params_.partition_slab_voxels : -((-x - 1) / params_.partition_slab_voxels) - 1;
+    const auto n = static_cast<int>(params_.partitions);
+    return static_cast<std::uint32_t>(((slab % n) + n) % n);
+  };
+  if (owner(cell.x()) == params_.partition) return 1;
+  return owner(cell.x() - 1) == params_.partition || owner(cell.x() + 1) == params_.partition ? 0 : -1;
+}
+
+std::vector<MapPoint> merge_partitions(std::span<const std::vector<MapPoint>> outputs) {
+  std::size_t total = 0;
+  for (const auto& o : outputs) total += o.size();
+  std::vector<MapPoint> merged;
+  merged.reserve(total);
+  for (const auto& o : outputs) merged.insert(merged.end(), o.begin(), o.end());
+  // Each partition's output is already in first_seen order, and first_seen is unique per voxel.
+  std::sort(merged.begin(), merged.end(), [](const MapPoint& a, const MapPoint& b) { return a.first_seen < b.first_seen; });
+  return merged;
 }
 
 // DUFOMap's inflation of the hits: a ray that passes next to what this scan hit is grazing a surface
@@ -299,7 +328,7 @@ std::vector<MapPoint> MapFusion::output() const {
     return out;
   }
   for (const Voxel& v : voxels_) {
-    if (passes(v)) out.push_back({v.c, v.points, v.scans, view_direction(v.view)});
+    if (v.owned && passes(v)) out.push_back({v.c, v.points, v.scans, view_direction(v.view), v.first_seen});
   }
   return out;
 }
@@ -317,7 +346,7 @@ std::optional<MapPoint> MapFusion::voxel_at(const Eigen::Vector3f& p) const {
   const std::uint32_t i = index_.find(key_of(cell_of(p, inv_voxel_)));
   if (i == kNoIndex) return std::nullopt;
   const Voxel& v = voxels_[i];
-  return MapPoint{v.c, v.points, v.scans, view_direction(v.view)};
+  return MapPoint{v.c, v.points, v.scans, view_direction(v.view), v.first_seen};
 }
 
 std::size_t MapFusion::bytes() const {

@@ -209,5 +209,42 @@ TEST(StableMapRoom, TheSameScansGiveTheSameMap) {
   for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i].p, b[i].p);
 }
 
+// Partitions (one MapFusion per thread, each owning alternate x slabs) merge into exactly the map
+// one instance makes: every voxel, its centroid, counts, view and order.
+TEST(StableMapRoom, PartitionsMergeIntoTheOneInstanceMap) {
+  const Scene& sc = scene();
+  FusionParams p;
+  p.free_space = true;
+  p.partition_slab_voxels = 16;  // 0.8 m: a dozen slab borders across the room
+  MapFusion one(p);
+  for (int k = 0; k < kScans; ++k) one.add_scan(sc.scans[k], sc.origins[k]);
+  const auto expected = one.output();
+  for (std::uint32_t parts : {2u, 3u}) {
+    std::vector<std::vector<MapPoint>> outputs;
+    for (std::uint32_t i = 0; i < parts; ++i) {
+      FusionParams q = p;
+      q.partitions = parts;
+      q.partition = i;
+      MapFusion part(q);
+      for (int k = 0; k < kScans; ++k) part.add_scan(sc.scans[k], sc.origins[k]);
+      outputs.push_back(part.output());
+      EXPECT_LT(outputs.back().size(), expected.size());
+    }
+    const auto merged = merge_partitions(outputs);
+    ASSERT_EQ(merged.size(), expected.size()) << parts << " partitions";
+    for (std::size_t i = 0; i < merged.size(); ++i) {
+      ASSERT_EQ(merged[i].p, expected[i].p) << i;
+      ASSERT_EQ(merged[i].points, expected[i].points) << i;
+      ASSERT_EQ(merged[i].scans, expected[i].scans) << i;
+      ASSERT_EQ(merged[i].view, expected[i].view) << i;
+      ASSERT_EQ(merged[i].first_seen, expected[i].first_seen) << i;
+    }
+  }
+  FusionParams bad = p;
+  bad.partitions = 2;
+  bad.partition = 2;
+  EXPECT_THROW(MapFusion{bad}, std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace armap::stable_map

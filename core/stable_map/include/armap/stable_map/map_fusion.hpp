@@ -38,6 +38,15 @@ struct FusionParams {
   std::uint32_t ray_every = 3;       // cast one ray per this many points of a scan (the first one rotates with the scan number)
   std::uint32_t ray_scan_every = 1;  // only every this many scans cast rays (the others still hit)
   std::size_t max_voxels = 200'000'000;  // beyond this, points of new voxels are dropped (counted)
+  // Spatial partitions, so that several MapFusion instances can fuse the same scans on several
+  // threads (kLoam, kStable): instance `partition` of `partitions` owns the voxels whose x slab
+  // (partition_slab_voxels wide) is partition modulo partitions, and keeps a one-voxel margin
+  // around them so that its inflation test sees the same hits. Every instance walks every ray; its
+  // owned voxels meet exactly the events they meet in one instance, so merge_partitions() of the
+  // outputs is output() of one instance, voxel for voxel.
+  std::uint32_t partitions = 1;
+  std::uint32_t partition = 0;
+  std::int32_t partition_slab_voxels = 64;  // 3.2 m at 5 cm: short rays cross few boundaries
 };
 
 // std::invalid_argument naming the field when a parameter is out of range.
@@ -50,7 +59,12 @@ struct MapPoint {
   std::uint32_t points = 0;  // points fused into it
   std::uint32_t scans = 0;   // distinct scans that hit it
   Eigen::Vector3f view = Eigen::Vector3f::Zero();  // unit direction to the sensor of its last hit (zero: no origin given)
+  std::uint64_t first_seen = 0;  // (scan number << 32) | index of the first point in it: output()'s order
 };
+
+// The outputs of the partitions of one fusion (FusionParams::partitions), merged into the order one
+// instance would have output them (by first_seen).
+std::vector<MapPoint> merge_partitions(std::span<const std::vector<MapPoint>> outputs);
 
 struct FusionStats {
   std::size_t scans = 0;
@@ -99,6 +113,8 @@ class MapFusion {
     std::uint32_t free_since_hit = 0;  // scans whose rays passed through it since its last hit
     std::uint32_t slot = 0;            // its entry in sums_ while last_hit_scan is this scan
     std::array<std::int8_t, 3> view{};  // direction to the sensor of its last hit, x 127 (for normals' sign)
+    bool owned = true;                  // false: a margin voxel of another partition (never output)
+    std::uint64_t first_seen = 0;
   };
   struct ScanSum {  // one voxel's points in the scan being added
     std::uint32_t voxel;
@@ -111,6 +127,8 @@ class MapFusion {
   void cast_rays(std::span<const Eigen::Vector3f> points, std::span<const Eigen::Vector3f> origins);
   void cast_ray(const Eigen::Vector3f& o, const Eigen::Vector3f& p);
   bool next_to_a_hit(Voxel& v, const Eigen::Vector3i& cell);
+  // 1: this partition's voxel, 0: a margin voxel (next to one), -1: neither (not tracked here).
+  int ownership(const Eigen::Vector3i& cell) const;
 
   FusionParams params_;
   float inv_voxel_;
