@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <exception>
 #include <optional>
 #include <stdexcept>
@@ -133,6 +134,9 @@ void MappingRun::odometry_stage() {
   for (const auto& lidar : rig.lidars) lidar_in_base_.push_back(lidar.T_base_lidar.translation());
   io::ScanSpoolWriter spool(out(kSpoolFile));
   SweepQueue<SweepForSubmaps> queue(kQueuedSweeps);
+  if (options_.optimisation != Optimisation::kOdometry) {
+    incremental_loops_ = std::make_unique<IncrementalLoops>(options_.loops, loop_preprocess());
+  }
   std::exception_ptr submap_error;
   std::thread submap_thread([&] {
     try {
@@ -141,9 +145,13 @@ void MappingRun::odometry_stage() {
         spool.append(s->index, s->deskewed);
         if (auto closed = builder.add_scan(s->index, s->stamp_tst_us, s->T_map_base, s->deskewed)) {
           submaps_.push_back(std::move(*closed));
+          if (incremental_loops_) incremental_loops_->push(submaps_.back());
         }
       }
-      if (auto last_submap = builder.finish()) submaps_.push_back(std::move(*last_submap));
+      if (auto last_submap = builder.finish()) {
+        submaps_.push_back(std::move(*last_submap));
+        if (incremental_loops_) incremental_loops_->push(submaps_.back());
+      }
       spool.close();
     } catch (...) {
       submap_error = std::current_exception();
@@ -245,37 +253,60 @@ void MappingRun::odometry_stage() {
   if (!report_.notices.empty()) add_flag("input_notices");
 }
 
+gicp::PreprocessParams MappingRun::loop_preprocess() {
+  gicp::PreprocessParams preprocess;
+  preprocess.voxel_size_m = kLoopVoxelM;
+  return preprocess;
+}
+
 void MappingRun::loop_stage() {
   clock_.start("loops");
   report_.optimisation = optimisation_name(options_.optimisation);
   if (options_.optimisation == Optimisation::kOdometry) return;
   const std::vector<submap::LoopCandidate> pairs = submap::find_loop_candidates(submaps_);
   report_.loop_candidates = pairs.size();
-  // Each submap a candidate needs, prepared for GICP once, then every candidate verified; both on
-  // every core (candidates are independent and each writes its own slot: the same loops.json on
-  // one thread or two). At 0.2 m voxels: the verification's thresholds and its information scale
-  // were measured there (core/loop/README.md "Speed"), at a third of the cost of 0.1 m.
+  loops_.assign(pairs.size(), loop::LoopResult{});
+  // Most candidates were verified while the odometry ran (IncrementalLoops): the same pairs in the
+  // same order, so their results are taken as they are.
+  std::vector<std::size_t> todo;
+  const std::vector<submap::LoopCandidate>* early = nullptr;
+  if (incremental_loops_) {
+    incremental_loops_->finish();
+    early = &incremental_loops_->candidates();
+  }
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    if (early != nullptr && k < early->size() && (*early)[k].older == pairs[k].older &&
+        (*early)[k].newer == pairs[k].newer) {
+      loops_[k] = std::move(incremental_loops_->results()[k]);
+    } else {
+      todo.push_back(k);
+    }
+  }
+  incremental_loops_.reset();
+  // The rest (none when the odometry stage handed every submap over), on every core: each submap a
+  // candidate needs prepared for GICP once, then every candidate verified, each in its own slot (the
+  // same loops.json on one thread or two). At 0.2 m voxels: the verification's thresholds and its
+  // information scale were measured there (core/loop/README.md "Speed"), at a third of the cost of
+  // 0.1 m.
   std::vector<std::size_t> needed;
-  for (const submap::LoopCandidate& c : pairs) needed.insert(needed.end(), {c.older, c.newer});
+  for (const std::size_t k : todo) needed.insert(needed.end(), {pairs[k].older, pairs[k].newer});
   std::sort(needed.begin(), needed.end());
   needed.erase(std::unique(needed.begin(), needed.end()), needed.end());
   std::vector<std::optional<gicp::PreparedCloud>> prepared(submaps_.size());
-  gicp::PreprocessParams preprocess;
-  preprocess.voxel_size_m = kLoopVoxelM;
   parallel_for(needed.size(), workers_, [&](std::size_t k, unsigned) {
-    prepared[needed[k]] = gicp::preprocess(submaps_[needed[k]].points, preprocess);
+    prepared[needed[k]] = gicp::preprocess(submaps_[needed[k]].points, loop_preprocess());
   });
   std::vector<loop::LoopVerifier> verifiers(std::max(1u, workers_), loop::LoopVerifier(options_.loops));
-  loops_.assign(pairs.size(), loop::LoopResult{});
   std::atomic<std::size_t> done{0};
-  parallel_for(pairs.size(), workers_, [&](std::size_t k, unsigned worker) {
+  parallel_for(todo.size(), workers_, [&](std::size_t t, unsigned worker) {
+    const std::size_t k = todo[t];
     const submap::Submap& older = submaps_[pairs[k].older];
     const submap::Submap& newer = submaps_[pairs[k].newer];
     loops_[k] = verifiers[worker].verify(*prepared[older.index], *prepared[newer.index],
                                          loop::odometry_candidate(older, newer));
     const std::size_t n = ++done;
     if (worker == 0) {  // the progress display is the calling thread's alone
-      progress_.update(kOdometryShare + kLoopShare * static_cast<double>(n) / static_cast<double>(pairs.size()),
+      progress_.update(kOdometryShare + kLoopShare * static_cast<double>(n) / static_cast<double>(todo.size()),
                        "loops", static_cast<double>(n), "candidates");
     }
   });
@@ -361,15 +392,22 @@ void MappingRun::map_stage() {
     fusions.emplace_back(params);
   }
   io::ScanSpoolReader spool(out(kSpoolFile));
-  std::uint64_t index = 0;
-  Scan scan;
   // Sweeps go to the fusions a batch at a time: a sweep's points fall mostly in the slab the
-  // operator stands in, so one sweep at a time would leave the other partitions waiting.
+  // operator stands in, so one sweep at a time would leave the other partitions waiting. A batch
+  // is read from the spool in order, moved into the map frame on every core (each sweep its own
+  // slot), then fused on every core.
   constexpr std::size_t kBatch = 32;
+  std::vector<Scan> scans(kBatch);
+  std::vector<std::uint64_t> indices(kBatch);
   std::vector<std::vector<Eigen::Vector3f>> points(kBatch), origins(kBatch);
   std::size_t batched = 0;
   std::uint64_t fused = 0;
   const auto fuse_batch = [&] {
+    parallel_for(batched, parts, [&](std::size_t b, unsigned) {
+      // The optimisation's mount: the tilted lidar's points move by its base-frame correction.
+      if (report_.mount) move_lidar_points(scans[b], kTiltedLidar, report_.mount->correction);
+      rays.to_map(static_cast<std::size_t>(indices[b]), scans[b], points[b], origins[b]);
+    });
     parallel_for(fusions.size(), parts, [&](std::size_t k, unsigned) {
       for (std::size_t b = 0; b < batched; ++b) fusions[k].add_scan(points[b], origins[b]);
     });
@@ -378,10 +416,7 @@ void MappingRun::map_stage() {
     progress_.update(kOdometryShare + kLoopShare + kOptimiseShare + kMapShare * static_cast<double>(fused) / static_cast<double>(std::max<std::size_t>(report_.sweeps, 1)),
                      "map", static_cast<double>(fused), "sweeps");
   };
-  // The optimisation's mount: the tilted lidar's points move by its base-frame correction.
-  while (spool.next(index, scan)) {
-    if (report_.mount) move_lidar_points(scan, kTiltedLidar, report_.mount->correction);
-    rays.to_map(static_cast<std::size_t>(index), scan, points[batched], origins[batched]);
+  while (spool.next(indices[batched], scans[batched])) {
     if (++batched == kBatch) fuse_batch();
   }
   if (batched > 0) fuse_batch();

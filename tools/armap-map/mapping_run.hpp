@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -30,6 +31,7 @@
 #include "armap/submap/submap_builder.hpp"
 #include "armap/tools/progress.hpp"
 #include "armap/types/pose.hpp"
+#include "incremental_loops.hpp"
 #include "stage_clock.hpp"
 
 namespace armap::tools {
@@ -94,6 +96,7 @@ class MappingRun {
  private:
   void odometry_stage();
   void loop_stage();
+  static gicp::PreprocessParams loop_preprocess();  // the loop registration's 0.2 m voxels
   void optimise_stage();
   void map_stage();
   void write_outputs();
@@ -111,6 +114,7 @@ class MappingRun {
   std::vector<Pose3d> odometry_poses_, final_poses_;
   std::vector<submap::Submap> submaps_;
   std::vector<loop::LoopResult> loops_;
+  std::unique_ptr<IncrementalLoops> incremental_loops_;  // from the odometry stage to the loop stage
   std::vector<Pose3d> T_map_submap_;  // optimised
   // The rig's lidar 0 is the horizontal one (the mount's reference), lidar 1 the tilted one.
   static constexpr std::uint8_t kReferenceLidar = 0;

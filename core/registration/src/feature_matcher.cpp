@@ -58,14 +58,18 @@ std::optional<Correspondence> FeatureMatcher::match(const FeatureMap& map, Featu
   // ahead and from behind: opposite views, one side); where they straddle a thin wall and fit no
   // plane, again among the points seen from the feature's side only.
   auto c = match_plane(map, q_map, view, false);
-  if (!c && view != nullptr) c = match_plane(map, q_map, view, true);
-  return c;
+  if (c || view == nullptr) return c;
+  // The filtered search can only differ when one of the nearest was seen from the other side.
+  bool opposed = false;
+  for (int i = 0; i < last_found_; ++i) opposed |= neighbour_views_[static_cast<std::size_t>(i)].dot(*view) < 0.0f;
+  return opposed ? match_plane(map, q_map, view, true) : c;
 }
 
 std::optional<Correspondence> FeatureMatcher::match_plane(const FeatureMap& map, const Eigen::Vector3f& q_map,
                                                           const Eigen::Vector3f* view, bool own_side_only) {
   const int n = map.nearest(FeatureKind::kPlanar, q_map, params_.neighbours, params_.max_correspondence_m,
                             neighbours_.data(), own_side_only ? view : nullptr, neighbour_views_.data());
+  last_found_ = n;
   if (n < params_.neighbours) return std::nullopt;  // LOAM: all k neighbours or no match
   const auto plane = fit_plane(std::span<const Eigen::Vector3f>(neighbours_.data(), static_cast<std::size_t>(n)),
                                params_.plane_max_distance_m);

@@ -169,15 +169,20 @@ void MapFusion::add_voxels(std::span<const Eigen::Vector3f> points, std::span<co
   }
 }
 
+int MapFusion::slab_of(int x) const {
+  const int w = params_.partition_slab_voxels;
+  return x >= 0 ? x / w : -((-x - 1) / w) - 1;  // floor division
+}
+
+bool MapFusion::owns_slab(int x) const {
+  const auto n = static_cast<int>(params_.partitions);
+  return static_cast<std::uint32_t>(((slab_of(x) % n) + n) % n) == params_.partition;
+}
+
 int MapFusion::ownership(const Eigen::Vector3i& cell) const {
   if (params_.partitions == 1) return 1;
-  const auto owner = [&](int x) {
-    const int slab = x >= 0 ? x / params_.partition_slab_voxels : -((-x - 1) / params_.partition_slab_voxels) - 1;
-    const auto n = static_cast<int>(params_.partitions);
-    return static_cast<std::uint32_t>(((slab % n) + n) % n);
-  };
-  if (owner(cell.x()) == params_.partition) return 1;
-  return owner(cell.x() - 1) == params_.partition || owner(cell.x() + 1) == params_.partition ? 0 : -1;
+  if (owns_slab(cell.x())) return 1;
+  return owns_slab(cell.x() - 1) || owns_slab(cell.x() + 1) ? 0 : -1;
 }
 
 std::vector<MapPoint> merge_partitions(std::span<const std::vector<MapPoint>> outputs) {
@@ -255,7 +260,28 @@ void MapFusion::cast_ray(const Eigen::Vector3f& o, const Eigen::Vector3f& p) {
   }
   Eigen::Vector3i block = OccupancyBlocks::block_of(cell);
   const OccupancyBlocks::Bits* bits = blocks_.find(block);
+  const bool partitioned = params_.partitions > 1;
   for (float t = 0.0f; t < t_end;) {
+    if (partitioned && !owns_slab(cell.x())) {
+      // Another partition's slab: nothing of this one's is there but margin voxels, which are
+      // never output, so the ray jumps to where it leaves the slab along x.
+      if (step.x() == 0) return;
+      const int slab = slab_of(cell.x());
+      const int face = (step.x() > 0 ? slab + 1 : slab) * params_.partition_slab_voxels;
+      const float t_exit = (static_cast<float>(face) - start.x()) * (static_cast<float>(step.x()) * t_delta.x());
+      if (!(t_exit < t_end)) return;
+      const Eigen::Vector3f q = start + dir * t_exit;
+      for (int a = 1; a < 3; ++a) cell[a] = static_cast<int>(std::floor(q[a]));
+      cell.x() = step.x() > 0 ? face : face - 1;
+      for (int a = 0; a < 3; ++a) {
+        if (step[a] > 0) t_max[a] = (static_cast<float>(cell[a]) + 1.0f - start[a]) * t_delta[a];
+        if (step[a] < 0) t_max[a] = (start[a] - static_cast<float>(cell[a])) * t_delta[a];
+      }
+      t = t_exit;
+      block = OccupancyBlocks::block_of(cell);
+      bits = blocks_.find(block);
+      continue;
+    }
     const Eigen::Vector3i b = OccupancyBlocks::block_of(cell);
     if (b != block) {
       block = b;

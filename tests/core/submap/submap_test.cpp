@@ -127,6 +127,27 @@ TEST(LoopCandidates, ARevisitIsACandidateAndTheWalkItselfIsNot) {
   EXPECT_GT(older_matched, 5U);
 }
 
+// armap-map verifies each submap's candidates as it closes: submap by submap they must be
+// find_loop_candidates' pairs, in its order.
+TEST(LoopCandidates, EachSubmapsCandidatesAreTheWholeWalksInOrder) {
+  SubmapBuilder builder;
+  const std::vector<Submap> submaps = walk(builder, 1.0, 40.0, true);
+  const std::vector<LoopCandidate> all = find_loop_candidates(submaps);
+  std::vector<LoopCandidate> incremental;
+  for (std::size_t i = 0; i < submaps.size(); ++i) {
+    // Only the submaps closed so far, as the walk has them.
+    const std::span<const Submap> so_far(submaps.data(), i + 1);
+    for (const LoopCandidate& c : loop_candidates_of(so_far, i)) incremental.push_back(c);
+  }
+  ASSERT_EQ(incremental.size(), all.size());
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    EXPECT_EQ(incremental[k].newer, all[k].newer);
+    EXPECT_EQ(incremental[k].older, all[k].older);
+    EXPECT_EQ(incremental[k].distance_m, all[k].distance_m);
+  }
+  EXPECT_THROW(loop_candidates_of(submaps, submaps.size()), std::invalid_argument);
+}
+
 TEST(LoopCandidates, StandingStillForMinutesIsNoLoop) {
   SubmapBuilder builder;
   const std::vector<Submap> submaps = walk(builder, 0.0, 120.0, false);

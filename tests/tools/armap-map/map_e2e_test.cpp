@@ -12,7 +12,10 @@
 #include "armap/eval/association.hpp"
 #include "armap/eval/ate.hpp"
 #include "armap/eval/trajectory.hpp"
+#include "armap/io/pcap_reader.hpp"
+#include "armap/io/pcap_writer.hpp"
 #include "armap/io/pcd.hpp"
+#include "armap/io/udp_frame.hpp"
 #include "armap/io/ply.hpp"
 #include "armap/io/tum.hpp"
 #include "armap/test/file_bytes.hpp"
@@ -131,6 +134,41 @@ TEST(MapE2e, TruncatedTailMapsWhatIsThereAndSaysSo) {
   EXPECT_TRUE(dropped) << r.summary["notices"];
   EXPECT_GT(r.summary["sweeps"]["count"].get<int>(), 100);
   EXPECT_LT(r.summary["sweeps"]["count"].get<int>(), 150);
+}
+
+// The tilted lidar silent for 4 s in the middle of the walk (its MSOP port, 6700 in the rig file,
+// cut from lidar.pcap, as a pulled cable would): mapped on the other lidar meanwhile, flagged.
+TEST(MapE2e, ALidarSilentForAStretchIsMappedAndFlagged) {
+  const fs::path bundle = copy_of_office("lidar_gap");
+  const fs::path pcap = bundle / "lidar.pcap";
+  const fs::path cut = bundle / "lidar.pcap.cut";
+  std::uint64_t dropped = 0;
+  {
+    armap::io::PcapReader in(pcap.string());
+    armap::io::PcapWriter out(cut.string(), in.linktype());
+    armap::io::PcapRecord rec;
+    armap::io::UdpView udp;
+    armap::HostNs first = 0;
+    while (in.next(rec)) {
+      if (first == 0) first = rec.host_ns;
+      const double t = static_cast<double>(rec.host_ns - first) * 1e-9;
+      const bool tilted = armap::io::parse_udp_frame(rec.data, in.linktype(), udp, nullptr) && udp.dst.port == 6700;
+      if (tilted && t > 10.0 && t < 14.0) {
+        ++dropped;
+        continue;
+      }
+      out.write(rec.host_ns, rec.data);
+    }
+    out.close();
+  }
+  ASSERT_GT(dropped, 2500U);  // 4 s of 750 packets a second
+  fs::rename(cut, pcap);
+  const MapRun r = map(bundle, "lidar_gap");
+  ASSERT_EQ(r.command.exit_code, 0) << r.command.output;
+  EXPECT_TRUE(r.summary["complete"].get<bool>());
+  EXPECT_TRUE(has_flag(r, "lidar_gap")) << r.summary["flags"];
+  EXPECT_LT(ate_rmse(bundle, r), 0.05);
+  EXPECT_GT(armap::io::read_ply((r.out / "map.ply").string()).size(), 50'000U);
 }
 
 TEST(MapE2e, BundleWithoutImuMapsOnTheLidarsAndIsFlagged) {

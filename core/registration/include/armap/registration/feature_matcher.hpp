@@ -53,6 +53,7 @@ class FeatureMatcher {
   MatchParams params_;
   std::vector<Eigen::Vector3f> neighbours_;
   std::vector<Eigen::Vector3f> neighbour_views_;
+  int last_found_ = 0;  // neighbours the last plane search found
 };
 
 }  // namespace armap::registration

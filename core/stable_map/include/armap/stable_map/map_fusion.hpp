@@ -129,6 +129,8 @@ class MapFusion {
   bool next_to_a_hit(Voxel& v, const Eigen::Vector3i& cell);
   // 1: this partition's voxel, 0: a margin voxel (next to one), -1: neither (not tracked here).
   int ownership(const Eigen::Vector3i& cell) const;
+  int slab_of(int x) const;      // the x slab (partition_slab_voxels wide) of voxel column x
+  bool owns_slab(int x) const;   // whether this partition owns that slab
 
   FusionParams params_;
   float inv_voxel_;

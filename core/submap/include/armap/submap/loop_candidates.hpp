@@ -28,4 +28,10 @@ struct LoopCandidate {
 // non-positive or non-finite parameters.
 std::vector<LoopCandidate> find_loop_candidates(std::span<const Submap> submaps, const LoopCandidateParams& params = {});
 
+// The candidates whose newer submap is submaps[newer], against every earlier one, ordered by older:
+// what find_loop_candidates gives for it, so a caller can verify each submap's candidates as soon
+// as it is built (the pairs depend on the two submaps only).
+std::vector<LoopCandidate> loop_candidates_of(std::span<const Submap> submaps, std::size_t newer,
+                                              const LoopCandidateParams& params = {});
+
 }  // namespace armap::submap
