@@ -54,6 +54,16 @@ void declare_options(CLI::App& app, Options& o) {
   tools::add_real_option(app, "--pose-weight", m.global.pose_weight,
                          "w1 of the paper's eq. 7: the weight of the pose-graph edges against the point-to-plane terms",
                          {1e-3, 1e3, false, false, "a weight between 0.001 and 1000"});
+  app.add_option_function<double>(
+         "--odometry-edge-sigma",
+         [&m](double v) {
+           if (!(v >= 1e-4 && v <= 0.1)) throw CLI::ValidationError("--odometry-edge-sigma", "expected 0.0001 .. 0.1 m per m");
+           // The rotation rate keeps the defaults' ratio (1 cm and 0.001 rad per metre walked).
+           m.odometry_edges.translation_sigma_per_m = v;
+           m.odometry_edges.rotation_sigma_per_m_rad = v * 0.1;
+         },
+         "the odometry edges' translation sigma per metre walked (rotation: a tenth of it in rad)")
+      ->default_str("0.01");
   tools::add_real_option(app, "--loop-information-scale", m.loops.information_scale,
                          "a loop edge's information is this times GICP's J^T W J (core/loop/README.md \"Information\")",
                          {1e-6, 1.0, false, false, "a scale between 1e-6 and 1"});

@@ -349,7 +349,7 @@ void MappingRun::optimise_stage() {
     params.mount.T_base_lidar = T_base_tilted_used_;
   }
   const global_opt::GlobalOptResult result =
-      global_opt::optimise(submaps_, global_opt::odometry_edges(submaps_), edges, params);
+      global_opt::optimise(submaps_, global_opt::odometry_edges(submaps_, options_.odometry_edges), edges, params);
   // Without a loop there is nothing global to close: the consecutive point-to-plane terms only
   // re-register what the odometry registered, and on both loop-free walks measured they made the
   // poses worse (campus seed 1, 180 s: odometry 1.05 cm ATE, + point-to-plane 1.60, + mount 2.22;

@@ -21,6 +21,7 @@
 #include <Eigen/Core>
 
 #include "armap/bundle_input/sensor_input.hpp"
+#include "armap/global_opt/edges.hpp"
 #include "armap/global_opt/global_optimizer.hpp"
 #include "armap/loop/verifier.hpp"
 #include "armap/mapping/map_cloud.hpp"
@@ -50,6 +51,7 @@ struct MappingOptions {
   Optimisation optimisation = Optimisation::kFull;
   loop::VerifierParams loops;
   global_opt::GlobalOptParams global;
+  global_opt::OdometryEdgeParams odometry_edges;  // the odometry edges' sigma per metre walked
   bool keep_spool = false;
   unsigned threads = 0;     // for the loop verification; 0: one per core  // keep DIR/sweeps.spool (the de-skewed sweeps) after the run
 };
