@@ -30,11 +30,7 @@ void FeatureMap::insert(FeatureKind kind, std::span<const Eigen::Vector3f> point
 void FeatureMap::insert(FeatureKind kind, std::span<const Eigen::Vector3f> points_map,
                         const Eigen::Vector3f& sensor_map) {
   views_.resize(points_map.size());
-  for (std::size_t i = 0; i < points_map.size(); ++i) {
-    const Eigen::Vector3f d = sensor_map - points_map[i];
-    const float n = d.norm();
-    views_[i] = n > 0.0f ? Eigen::Vector3f(d / n) : Eigen::Vector3f::Zero();
-  }
+  for (std::size_t i = 0; i < points_map.size(); ++i) views_[i] = view_direction(sensor_map - points_map[i]);
   hashes_[kind].insert(points_map, views_);
 }
 

@@ -48,8 +48,7 @@ MountRegistrationResult register_mount(const FeatureMap& map, std::span<const Mo
         for (std::size_t j = 0; j < points.size(); ++j) {
           if (!points[j].allFinite()) continue;
           const Eigen::Vector3f r = R * points[j];  // from the lidar, whose origin is t
-          const float range = r.norm();
-          const Eigen::Vector3f view = range > 0.0f ? Eigen::Vector3f(-r / range) : Eigen::Vector3f::Zero();
+          const Eigen::Vector3f view = view_direction(-r);
           const auto target = matcher.match(map, kind, r + t, &view);
           if (!target) continue;
           max_range_m = std::max(max_range_m, static_cast<double>(points[j].norm()));

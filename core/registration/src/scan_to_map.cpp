@@ -88,8 +88,7 @@ void ScanToMapRegistration::search(const FeatureMap& map,
       // The sensor is at base's origin to within the lidars' lever arm (~0.2 m), plenty to tell
       // which side of a wall a feature at >= 1 m was seen from.
       const Eigen::Vector3f r = R * points[i];
-      const float range = r.norm();
-      const Eigen::Vector3f view = range > 0.0f ? Eigen::Vector3f(-r / range) : Eigen::Vector3f::Zero();
+      const Eigen::Vector3f view = view_direction(-r);
       const auto target = matcher_.match(map, kind, r + t, &view);
       if (!target) continue;
       max_range_m_ = std::max(max_range_m_, static_cast<double>(points[i].norm()));

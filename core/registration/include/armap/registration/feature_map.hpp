@@ -13,6 +13,13 @@
 
 namespace armap::registration {
 
+// The view direction of a point seen along `to_sensor` (point -> sensor): the unit vector, or zero
+// (unknown, meets every view) for a point at the sensor.
+inline Eigen::Vector3f view_direction(const Eigen::Vector3f& to_sensor) {
+  const float n = to_sensor.norm();
+  return n > 0.0f ? Eigen::Vector3f(to_sensor / n) : Eigen::Vector3f::Zero();
+}
+
 struct FeatureMapParams {
   double edge_voxel_m = 0.1;    // spacing of stored edge points (README: "Map spacing")
   double planar_voxel_m = 0.2;  // spacing of stored planar points (README: "Map spacing")
