@@ -2,5 +2,5 @@
 # + point-to-plane, + mount estimation, scored against the simulator's ground truth
 # (core/global_opt/README.md has the table and how to rerun it).
 add_executable(global_opt_eval global_opt_eval.cpp odometry_run.cpp)
-target_link_libraries(global_opt_eval PRIVATE armap_warnings armap_global_opt armap_submap armap_gicp armap_eval
+target_link_libraries(global_opt_eval PRIVATE armap_warnings armap_bench_odometry_folder armap_global_opt armap_submap armap_gicp armap_eval
                       armap_io armap_config armap_bundle armap_odometry armap_drivers_bundle_input nlohmann_json::nlohmann_json)

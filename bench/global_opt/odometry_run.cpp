@@ -11,9 +11,9 @@
 #include <nlohmann/json.hpp>
 
 #include "armap/bundle_input/sensor_input.hpp"
-#include "armap/eval/trajectory.hpp"
 #include "armap/io/pcd.hpp"
 #include "armap/odometry/odometry_front_end.hpp"
+#include "odometry_folder.hpp"
 
 namespace armap::global_opt::bench {
 namespace fs = std::filesystem;
@@ -36,7 +36,6 @@ void correct_tilted(Scan& scan, const Pose3d& correction, std::size_t tilted) {
 
 MountState read_odometry_dir(const std::string& dir, const SweepSink& sink, std::size_t tilted_lidar_id) {
   MountState mount;
-  const auto poses = eval::load_tum_trajectory(dir + "/trajectory.tum");
   {
     std::ifstream in(dir + "/summary.json");
     if (!in) throw std::runtime_error(dir + "/summary.json: cannot open");
@@ -71,18 +70,18 @@ MountState read_odometry_dir(const std::string& dir, const SweepSink& sink, std:
     }
     if (!any_nominal) throw std::runtime_error(dir + ": summary says calibrated but no sweep is flagged mount_calibrated");
   }
-  std::size_t read = 0;
-  for (std::size_t n = 0; n < poses.size(); ++n) {
-    char name[32];
-    std::snprintf(name, sizeof name, "%06zu.pcd", n);
-    const fs::path pcd = fs::path(dir) / "scans" / name;
-    if (!fs::exists(pcd)) continue;
-    const io::PointCloud cloud = io::read_pcd(pcd.string());
-    if (cloud.ring.size() != cloud.points.size()) throw std::runtime_error(pcd.string() + ": no ring field");
+  const std::size_t read = armap::bench::for_each_odometry_scan(dir, [&](const armap::bench::OdometryFolderScan& f) {
+    const io::PointCloud& cloud = *f.cloud;
+    const std::size_t n = f.index;
+    if (cloud.ring.size() != cloud.points.size()) {
+      char name[32];
+      std::snprintf(name, sizeof name, "%06zu.pcd", n);
+      throw std::runtime_error((fs::path(dir) / "scans" / name).string() + ": no ring field");
+    }
     OdometrySweep s;
     s.index = n;
-    s.stamp_tst_us = seconds_to_tst(poses[n].t_s);
-    s.T_map_base = poses[n].pose;
+    s.stamp_tst_us = f.stamp_tst_us;
+    s.T_map_base = f.T_map_base;
     s.points.frame = ScanFrame::kBase;
     s.points.stamp_tst_us = s.stamp_tst_us;
     s.points.points.reserve(cloud.points.size());
@@ -97,8 +96,7 @@ MountState read_odometry_dir(const std::string& dir, const SweepSink& sink, std:
     }
     if (any_nominal && n <= nominal_until) correct_tilted(s.points, mount.correction, tilted_lidar_id);
     sink(s);
-    ++read;
-  }
+  });
   if (read == 0) throw std::runtime_error(dir + "/scans: no sweep");
   return mount;
 }

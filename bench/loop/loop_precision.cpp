@@ -35,6 +35,7 @@
 #include "armap/loop/verifier.hpp"
 #include "armap/submap/loop_candidates.hpp"
 #include "armap/submap/submap_builder.hpp"
+#include "odometry_folder.hpp"
 
 namespace fs = std::filesystem;
 using namespace armap;
@@ -53,27 +54,12 @@ double cpu_now() {
 double seconds_since(double t0) { return cpu_now() - t0; }
 
 std::vector<submap::Submap> build_submaps(const fs::path& dir) {
-  const std::vector<eval::StampedPose> poses = eval::load_tum_trajectory((dir / "trajectory.tum").string());
   submap::SubmapBuilder builder;
   std::vector<submap::Submap> submaps;
-  for (std::size_t n = 0; n < poses.size(); ++n) {
-    char name[32];
-    std::snprintf(name, sizeof name, "%06zu.pcd", n);
-    const fs::path pcd = dir / "scans" / name;
-    if (!fs::exists(pcd)) continue;
-    const io::PointCloud cloud = io::read_pcd(pcd.string());
-    Scan scan;
-    scan.frame = ScanFrame::kBase;
-    for (const Eigen::Vector3f& p : cloud.points) {
-      LidarPoint q;
-      q.x = p.x();
-      q.y = p.y();
-      q.z = p.z();
-      scan.points.push_back(q);
-    }
-    if (auto closed = builder.add_scan(n, seconds_to_tst(poses[n].t_s), poses[n].pose, scan))
+  bench::for_each_odometry_scan(dir, [&](const bench::OdometryFolderScan& s) {
+    if (auto closed = builder.add_scan(s.index, s.stamp_tst_us, s.T_map_base, bench::xyz_scan(*s.cloud)))
       submaps.push_back(std::move(*closed));
-  }
+  });
   if (auto last = builder.finish()) submaps.push_back(std::move(*last));
   return submaps;
 }

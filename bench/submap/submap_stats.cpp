@@ -14,6 +14,7 @@
 #include "armap/io/pcd.hpp"
 #include "armap/submap/loop_candidates.hpp"
 #include "armap/submap/submap_builder.hpp"
+#include "odometry_folder.hpp"
 
 namespace fs = std::filesystem;
 using namespace armap;
@@ -30,32 +31,16 @@ int main(int argc, char** argv) {
     if (key == "--length") params.max_length_m = std::atof(argv[i + 1]);
     if (key == "--voxel") params.voxel_m = std::atof(argv[i + 1]);
   }
-  const std::vector<eval::StampedPose> poses = eval::load_tum_trajectory((dir / "trajectory.tum").string());
   submap::SubmapBuilder builder(params);
   std::vector<submap::Submap> submaps;
   double build_s = 0;
-  std::size_t sweeps = 0;
-  for (std::size_t n = 0; n < poses.size(); ++n) {
-    char name[32];
-    std::snprintf(name, sizeof name, "%06zu.pcd", n);
-    const fs::path pcd = dir / "scans" / name;
-    if (!fs::exists(pcd)) continue;
-    const io::PointCloud cloud = io::read_pcd(pcd.string());
-    Scan scan;
-    scan.frame = ScanFrame::kBase;
-    for (const Eigen::Vector3f& p : cloud.points) {
-      LidarPoint q;
-      q.x = p.x();
-      q.y = p.y();
-      q.z = p.z();
-      scan.points.push_back(q);
-    }
+  const std::size_t sweeps = bench::for_each_odometry_scan(dir, [&](const bench::OdometryFolderScan& s) {
+    const Scan scan = bench::xyz_scan(*s.cloud);
     const auto t0 = std::chrono::steady_clock::now();
-    auto closed = builder.add_scan(n, seconds_to_tst(poses[n].t_s), poses[n].pose, scan);
+    auto closed = builder.add_scan(s.index, s.stamp_tst_us, s.T_map_base, scan);
     build_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    ++sweeps;
     if (closed) submaps.push_back(std::move(*closed));
-  }
+  });
   if (auto last = builder.finish()) submaps.push_back(std::move(*last));
   std::vector<std::size_t> sizes;
   for (const auto& s : submaps) sizes.push_back(s.points.size());
