@@ -64,7 +64,7 @@ struct Variant {
 };
 
 // stitch | stitch-1cm | loam | stable-{pts|scans}-tN | free-tN-fF-mM[pP]-rR[-inf]-eE-sS, then an
-// optional "+sor". free: counting scans, tau N, free_min_scans F, margin M m (plus P m per m of
+// optional "+sup" (surface support at FusionParams' defaults; without it none) and "+sor". free: counting scans, tau N, free_min_scans F, margin M m (plus P m per m of
 // ray), radius R m (0: the whole voxel), inflation, a ray every E points from every S-th scan.
 Variant parse_variant(const std::string& full) {
   Variant v;
@@ -76,6 +76,11 @@ Variant parse_variant(const std::string& full) {
   }
   FusionParams& p = v.params;
   p.free_space = false;
+  if (name.ends_with("+sup")) {
+    name.resize(name.size() - 4);
+  } else {
+    p.support_radius_voxels = 0;  // the paper's rule alone
+  }
   std::vector<std::string> tok;
   std::stringstream ss(name);
   for (std::string t; std::getline(ss, t, '-');) tok.push_back(t);
@@ -119,7 +124,8 @@ Variant parse_variant(const std::string& full) {
 std::vector<std::string> default_variants() {
   return {"stitch", "stitch-1cm", "loam", "stable-pts-t3", "stable-scans-t1", "stable-scans-t2",
           "free-t2-f2-m1.0-r0.025-inf-e1-s1", "free-t2-f2-m1.0-r0.025-inf-e2-s2", "free-t2-f2-m1.0-r0.025-inf-e3-s3",
-          "free-t0-f2-m1.0-r0.025-inf-e1-s1", "free-t0-f2-m1.0-r0.025-inf-e2-s2"};
+          "free-t0-f2-m1.0-r0.025-inf-e1-s1", "free-t0-f2-m1.0-r0.025-inf-e2-s2",
+          "free-t2-f2-m1.0-r0.025-inf-e3-s1", "free-t2-f2-m1.0-r0.025-inf-e3-s1+sup"};
 }
 
 Options parse(int argc, char** argv) {

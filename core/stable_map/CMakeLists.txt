@@ -6,6 +6,7 @@ armap_library(armap_stable_map
     src/occupancy_blocks.cpp
     src/map_fusion.cpp
     src/map_normals.cpp
+    src/surface_support.cpp
     src/map_eval.cpp
   DEPS Eigen3::Eigen
   PRIVATE_DEPS nlohmann_json::nlohmann_json)

@@ -9,7 +9,10 @@
 # The route walks a figure eight on the road around both islands (lanes x = 20, 50, 80 and
 # y = 20, 40): 200 m a lap, a stop every 25 m.
 name: outdoor
-interior: {min: [0, 0, 0], max: [100, 60, 30]}
+# The interior (what the ground truth samples) is the whole ground slab, not just the square: the
+# lidars see down the streets and the facades' sides through the gaps, and a map point there must
+# have its surface in the truth (with the square alone, 22 % of a map was "more than 0.2 m off").
+interior: {min: [-30, -30, 0], max: [130, 90, 30]}
 base_height_m: 1.3
 
 materials:

@@ -1,5 +1,6 @@
 #include "map_evaluation.hpp"
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdarg>
@@ -9,6 +10,7 @@
 #include <stdexcept>
 
 #include "armap/eval/map_accuracy.hpp"
+#include "armap/eval/trajectory.hpp"
 #include "armap/io/ply.hpp"
 #include "map_pictures.hpp"
 #include "report.hpp"
@@ -111,6 +113,15 @@ MapEvalOutcome evaluate_map_files(const MapEvalRequest& r, ProgressReporter& pro
   params.ignore_above_m = r.ignore_above_m;
   params.complete_within_m = r.complete_within_m;
   const eval::MapAccuracy acc = eval::evaluate_map(gt, estimate, visible, params);
+  // Near the walk and far from it: the far surface is mostly glimpsed by single rings.
+  std::vector<eval::RangeCompleteness> by_range;
+  const std::string walk_path = r.gt_trajectory_path.empty() ? beside(r.gt_path, "trajectory.tum") : r.gt_trajectory_path;
+  if (!visible.empty() && fs::is_regular_file(walk_path)) {
+    std::vector<Eigen::Vector3f> walk;
+    for (const eval::StampedPose& p : eval::load_tum_trajectory(walk_path)) walk.push_back(p.pose.translation().cast<float>());
+    const std::array<double, 2> ranges{10.0, 20.0};
+    by_range = eval::completeness_by_range(visible, acc.visible_covered, walk, ranges);
+  }
   seconds["evaluate"] = seconds_since(t);
 
   nlohmann::json pictures = nlohmann::json::object();
@@ -131,6 +142,14 @@ MapEvalOutcome evaluate_map_files(const MapEvalRequest& r, ProgressReporter& pro
     completeness.update({{"visible_samples", acc.visible_samples},
                          {"covered_samples", acc.covered_samples},
                          {"completeness", acc.completeness}});
+    nlohmann::json bands = nlohmann::json::array();
+    for (const eval::RangeCompleteness& b : by_range) {
+      bands.push_back({{"within_m_of_walk", b.range_m},
+                       {"visible_samples", b.visible_samples},
+                       {"covered_samples", b.covered_samples},
+                       {"completeness", b.completeness}});
+    }
+    completeness["by_range"] = bands;
   }
   out.json = {{"ground_truth", r.gt_path},
               {"estimate", r.est_path},
@@ -165,6 +184,10 @@ MapEvalOutcome evaluate_map_files(const MapEvalRequest& r, ProgressReporter& pro
   } else {
     out.table += line("%-22s %.2f %% of %zu visible samples within %.2f m\n", "map completeness",
                       100.0 * acc.completeness, acc.visible_samples, r.complete_within_m);
+    for (const eval::RangeCompleteness& b : by_range) {
+      out.table += line("%-22s %.2f %% of the %zu within %.0f m of the walk\n", "", 100.0 * b.completeness,
+                        b.visible_samples, b.range_m);
+    }
   }
   return out;
 }

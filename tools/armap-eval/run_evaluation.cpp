@@ -151,25 +151,36 @@ nlohmann::json evaluate_loops(const std::string& loops_path, const std::string& 
 }
 
 // The ghosts piece: map points near a person's swept cylinder and far from the static surface.
+// They are also written to ghosts_path (the map's frame, with their observation counts), for a
+// look in CloudCompare at where the map keeps people.
 nlohmann::json evaluate_ghosts(const std::string& map_path, const std::string& gt_map, const std::string& dynamic,
-                               const Pose3d& T_gt_est, std::string& table) {
-  const std::vector<Eigen::Vector3f> points = eval::transform_points(io::read_ply(map_path).points, T_gt_est);
+                               const Pose3d& T_gt_est, const std::string& ghosts_path, std::string& table) {
+  const io::PointCloud map = io::read_ply(map_path);
+  const std::vector<Eigen::Vector3f> points = eval::transform_points(map.points, T_gt_est);
   const stable_map::MapLabeler labeler(io::read_ply(gt_map).points, stable_map::load_person_tracks(dynamic), kGhostMatchM);
-  std::size_t n = 0, ghosts = 0, noise = 0;
-  for (const Eigen::Vector3f& p : points) {
+  std::size_t n = 0, noise = 0;
+  io::PointCloud ghosts;
+  const bool counts = map.observations.size() == map.points.size();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3f& p = points[i];
     if (!p.allFinite()) continue;
     ++n;
     const stable_map::Label l = labeler.label_swept(p);
-    ghosts += l == stable_map::Label::kDynamic;
     noise += l == stable_map::Label::kNoise;
+    if (l != stable_map::Label::kDynamic) continue;
+    ghosts.points.push_back(map.points[i]);
+    if (counts) ghosts.observations.push_back(map.observations[i]);
   }
-  const double ghost_share = n > 0 ? double(ghosts) / double(n) : 0.0;
+  const std::size_t n_ghosts = ghosts.size();
+  io::write_ply(ghosts_path, ghosts);
+  const double ghost_share = n > 0 ? double(n_ghosts) / double(n) : 0.0;
   const double noise_share = n > 0 ? double(noise) / double(n) : 0.0;
   table += line("%-22s %.3f %% ghosts (%zu), %.3f %% neither static nor near a person (%zu), of %zu points\n",
-                "map ghosts", 100 * ghost_share, ghosts, 100 * noise_share, noise, n);
+                "map ghosts", 100 * ghost_share, n_ghosts, 100 * noise_share, noise, n);
   return {{"points", n},
-          {"ghosts", ghosts},
+          {"ghosts", n_ghosts},
           {"ghost_share", ghost_share},
+          {"ghosts_ply", ghosts_path},
           {"noise", noise},
           {"noise_share", noise_share},
           {"match_distance_m", kGhostMatchM},
@@ -212,7 +223,7 @@ void evaluate_run_pieces(const RunEvalRequest& r, nlohmann::json& json, std::str
                                spacing, kGhostMatchM, kGhostMatchM);
     } else if (fs::is_regular_file(dynamic)) {
       progress.update(0.85, "ghosts", 0, "points");
-      json["ghosts"] = evaluate_ghosts(map_ply, gt_map, dynamic, out.T_gt_est, table);
+      json["ghosts"] = evaluate_ghosts(map_ply, gt_map, dynamic, out.T_gt_est, path_in(r.run_dir, "ghosts.ply"), table);
     } else {
       skipped["ghosts"] = "no " + dynamic;
     }

@@ -34,6 +34,19 @@ void declare_options(CLI::App& app, Options& o) {
                          {0.01, 1.0, false, false, "a voxel between 1 cm and 1 m"});
   tools::add_uint_option(app, "--tau", m.fusion.tau, "a voxel is kept when more than tau scans saw it (eq. 10)",
                          {0, 1000, "0 keeps every voxel a scan hit"});
+  tools::add_uint_option(app, "--support-radius", m.fusion.support_radius_voxels,
+                         "voxels seen by tau scans or fewer are kept when they lie on the plane of the kept voxels "
+                         "within this many voxels (0: off; core/stable_map/README.md \"Surface support\")",
+                         {0, 8, "0 (off) to 8 voxels"});
+  tools::add_uint_option(app, "--support-passes", m.fusion.support_passes,
+                         "passes of the surface support: voxels supported in one support others in the next",
+                         {1, 16, "1 to 16 passes"});
+  tools::add_uint_option(app, "--support-span", m.fusion.support_min_span_scans,
+                         "a plane of voxels seen once or more supports when their hits span this many sweeps (0: never)",
+                         {0, 1000000, "0 (never) or a number of sweeps"});
+  tools::add_real_option(app, "--support-level", m.fusion.support_level_deg,
+                         "a supporting plane within this of level needs no time span (people are upright; 0: every plane does)",
+                         {0.0, 89.0, false, false, "0 to 89 deg"});
   app.add_flag("!--no-free-space", m.fusion.free_space,
                "no free-space evidence (rays through a voxel do not remove it): moving people stay");
   app.add_option_function<std::string>(

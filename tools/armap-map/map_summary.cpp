@@ -55,6 +55,8 @@ nlohmann::json summary_json(const MappingReport& r, bool complete, const std::st
   j["mount"] = mount;
   j["map"] = {{"points", r.map_points},
               {"without_normal", r.map_points_without_normal},
+              {"by_surface_support", r.map_points_by_support},
+              {"merge_and_support_s", r.support_s},
               {"fused_points", r.fused_points},
               {"rays_cast", r.rays_cast}};
   nlohmann::json stages = nlohmann::json::array();
@@ -95,8 +97,8 @@ void print_summary_table(std::FILE* out, const MappingReport& r, const std::stri
                  r.mount_lidar_id.c_str(), t.x(), t.y(), t.z(), rpy.x(), rpy.y(), rpy.z(),
                  1e3 * r.mount->sigma.tail<3>().maxCoeff(), 57.29577951308232 * r.mount->sigma.head<3>().maxCoeff());
   }
-  std::fprintf(out, "map         %zu points (%zu without a normal) from %zu fused points, %zu rays\n", r.map_points,
-               r.map_points_without_normal, r.fused_points, r.rays_cast);
+  std::fprintf(out, "map         %zu points (%zu without a normal, %zu by surface support: %.1f s) from %zu fused points, %zu rays\n",
+               r.map_points, r.map_points_without_normal, r.map_points_by_support, r.support_s, r.fused_points, r.rays_cast);
   std::fprintf(out, "%-11s %9s %9s %10s\n", "stage", "wall s", "cpu s", "peak MB");
   double wall = 0, cpu = 0;
   for (const StageTime& s : r.stages) {

@@ -1,6 +1,8 @@
 #include "mapping_run.hpp"
 
 #include <algorithm>
+#include <chrono>
+#include <functional>
 #include <atomic>
 #include <bit>
 #include <cinttypes>
@@ -425,12 +427,23 @@ void MappingRun::map_stage() {
     throw std::runtime_error(out(kSpoolFile) + ": " + std::to_string(fused) + " of " + std::to_string(report_.sweeps) +
                              " sweeps read back" + (report_.spool_damage.empty() ? "" : ": " + report_.spool_damage));
   }
-  std::vector<std::vector<stable_map::MapPoint>> outputs;
-  for (const stable_map::MapFusion& f : fusions) outputs.push_back(f.output());
-  map_ = stable_map::merge_partitions(outputs);
+  const auto support_start = std::chrono::steady_clock::now();
+  std::vector<std::vector<stable_map::MapPoint>> outputs(fusions.size());
+  parallel_for(fusions.size(), parts, [&](std::size_t k, unsigned) { outputs[k] = fusions[k].output(); });
   // Every partition is fed every point and casts every ray: any one of them counts them all.
   report_.fused_points = fusions.front().stats().points_in;
   report_.rays_cast = fusions.front().stats().rays_cast;
+  fusions.clear();  // the voxels are in the outputs now: their memory goes before the merge needs its own
+  // The surface support's verdicts are independent within a pass: chunks of the map on every core.
+  const stable_map::RangeRunner on_every_core = [this](std::size_t n, const std::function<void(std::size_t, std::size_t)>& f) {
+    constexpr std::size_t kChunk = 1 << 16;
+    parallel_for((n + kChunk - 1) / kChunk, workers_,
+                 [&](std::size_t c, unsigned) { f(c * kChunk, std::min(n, (c + 1) * kChunk)); });
+  };
+  map_ = stable_map::merge_partitions(outputs, options_.fusion, on_every_core);  // and the surface support
+  report_.support_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - support_start).count();
+  report_.map_points_by_support = static_cast<std::size_t>(
+      std::count_if(map_.begin(), map_.end(), [](const stable_map::MapPoint& p) { return p.low_count; }));
 }
 
 void MappingRun::write_outputs() {
@@ -442,21 +455,28 @@ void MappingRun::write_outputs() {
   const io::PointCloud cloud = mapping::map_cloud(map_, options_.normals, &cloud_stats);
   report_.map_points = cloud_stats.points;
   report_.map_points_without_normal = cloud_stats.without_normal;
-  io::write_ply(out("map.ply"), cloud);
-  io::write_pcd(out("map.pcd"), cloud, io::PcdFormat::kBinaryCompressed);
   std::vector<io::TumPose> trajectory;
   trajectory.reserve(final_poses_.size());
   for (std::size_t i = 0; i < final_poses_.size(); ++i) {
     trajectory.push_back({tst_to_seconds(stamps_[i]), final_poses_[i]});
   }
-  io::write_tum(out("trajectory.tum"), trajectory);
   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> loop_segments;
   for (const loop::LoopResult& r : loops_) {
     if (!r.accepted()) continue;
     loop_segments.emplace_back(T_map_submap_[r.candidate.older].translation(), T_map_submap_[r.candidate.newer].translation());
   }
-  const render::Image picture = mapping::top_view_picture(cloud.points, path, loop_segments);
-  io::write_png(out("topview.png"), picture.width(), picture.height(), picture.pixels());
+  // The files are independent: the PCD's compression, the PLY and the picture on every core.
+  parallel_for(3, workers_, [&](std::size_t k, unsigned) {
+    if (k == 0) {
+      io::write_pcd(out("map.pcd"), cloud, io::PcdFormat::kBinaryCompressed);
+    } else if (k == 1) {
+      io::write_ply(out("map.ply"), cloud);
+      io::write_tum(out("trajectory.tum"), trajectory);
+    } else {
+      const render::Image picture = mapping::top_view_picture(cloud.points, path, loop_segments);
+      io::write_png(out("topview.png"), picture.width(), picture.height(), picture.pixels());
+    }
+  });
   for (const char* name : {"map.ply", "map.pcd", "trajectory.tum", "topview.png", "summary.json"}) {
     report_.outputs.emplace_back(name);
   }

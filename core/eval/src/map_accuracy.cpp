@@ -116,19 +116,57 @@ MapAccuracy evaluate_map(const GroundTruthSurface& gt, std::span<const Eigen::Ve
     const gicp::KdTree est_tree(estimate);
     const auto within_sq = static_cast<float>(params.complete_within_m * params.complete_within_m);
     std::int32_t hint = -1;
-    for (const Eigen::Vector3f& v : visible) {
+    r.visible_covered.assign(visible.size(), 0);
+    for (std::size_t i = 0; i < visible.size(); ++i) {
+      const Eigen::Vector3f& v = visible[i];
       if (!gicp::usable_point(v)) continue;
       ++r.visible_samples;
       if (est_tree.empty()) continue;
       const gicp::Neighbour nb = est_tree.nearest(v, within_sq, hint);
       if (nb.index >= 0) {
         ++r.covered_samples;
+        r.visible_covered[i] = 1;
         hint = nb.index;
       }
     }
     r.completeness = r.visible_samples > 0 ? double(r.covered_samples) / double(r.visible_samples) : 0.0;
   }
   return r;
+}
+
+std::vector<RangeCompleteness> completeness_by_range(std::span<const Eigen::Vector3f> visible,
+                                                     std::span<const std::uint8_t> covered,
+                                                     std::span<const Eigen::Vector3f> walk,
+                                                     std::span<const double> ranges_m) {
+  if (covered.size() != visible.size()) throw EvalError("completeness_by_range: one covered flag per visible sample expected");
+  std::vector<RangeCompleteness> out;
+  for (double r : ranges_m) out.push_back({r, 0, 0, 0.0});
+  std::vector<Eigen::Vector3f> path;
+  for (const Eigen::Vector3f& w : walk) {
+    if (gicp::usable_point(w)) path.push_back(w);
+  }
+  if (path.empty() || out.empty()) return out;
+  const gicp::KdTree tree(path);
+  double widest = 0;
+  for (double r : ranges_m) widest = std::max(widest, r);
+  const auto widest_sq = static_cast<float>(widest * widest);
+  std::int32_t hint = -1;
+  for (std::size_t i = 0; i < visible.size(); ++i) {
+    if (!gicp::usable_point(visible[i])) continue;
+    const gicp::Neighbour nb = tree.nearest(visible[i], widest_sq, hint);
+    if (nb.index < 0) continue;
+    hint = nb.index;
+    const double d = std::sqrt(static_cast<double>(nb.distance_sq));
+    for (RangeCompleteness& band : out) {
+      if (d > band.range_m) continue;
+      ++band.visible_samples;
+      band.covered_samples += covered[i];
+    }
+  }
+  for (RangeCompleteness& band : out) {
+    band.completeness = band.visible_samples > 0 ? double(band.covered_samples) / double(band.visible_samples) : 0.0;
+  }
+  return out;
 }
 
 std::vector<Eigen::Vector3f> transform_points(std::span<const Eigen::Vector3f> points, const Pose3d& T) {

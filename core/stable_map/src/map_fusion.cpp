@@ -1,7 +1,10 @@
 #include "armap/stable_map/map_fusion.hpp"
 
+#include "armap/stable_map/surface_support.hpp"
+
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <stdexcept>
 
@@ -43,6 +46,16 @@ void validate(const FusionParams& p) {
   require(p.partition < p.partitions, "partition", "below partitions");
   require(p.partition_slab_voxels >= 2, "partition_slab_voxels", ">= 2 (wider than the one-voxel margin)");
   require(p.partitions == 1 || p.policy != Policy::kStitch, "partitions", "1 for stitch");
+  require(p.support_radius_voxels <= 8, "support_radius_voxels", "0 (off) .. 8");
+  require(p.support_passes >= 1 && p.support_passes <= 16, "support_passes", "1..16");
+  require(p.support_min_span_scans <= 1'000'000, "support_min_span_scans", "0 (never) .. 1000000");
+  require(std::isfinite(p.support_level_deg) && p.support_level_deg >= 0.0 && p.support_level_deg < 90.0,
+          "support_level_deg", "0 (none) .. 90 deg");
+  require(p.support_min_voxels >= 3, "support_min_voxels", ">= 3 (a plane)");
+  require(std::isfinite(p.support_max_thickness_m) && p.support_max_thickness_m > 0.0 && p.support_max_thickness_m <= 1.0,
+          "support_max_thickness_m", "0..1 m");
+  require(std::isfinite(p.support_max_offset_m) && p.support_max_offset_m > 0.0 && p.support_max_offset_m <= 1.0,
+          "support_max_offset_m", "0..1 m");
 }
 
 const char* policy_name(Policy policy) {
@@ -185,14 +198,27 @@ int MapFusion::ownership(const Eigen::Vector3i& cell) const {
   return owns_slab(cell.x() - 1) || owns_slab(cell.x() + 1) ? 0 : -1;
 }
 
-std::vector<MapPoint> merge_partitions(std::span<const std::vector<MapPoint>> outputs) {
+std::vector<MapPoint> merge_partitions(std::span<const std::vector<MapPoint>> outputs, const FusionParams& params,
+                                       const RangeRunner& run) {
   std::size_t total = 0;
   for (const auto& o : outputs) total += o.size();
+  // Each partition's output is already in first_seen order, and first_seen is unique per voxel:
+  // merged pairwise in linear time (a sort of the outdoor walk's 15 M candidates took seconds).
+  const auto earlier = [](const MapPoint& a, const MapPoint& b) { return a.first_seen < b.first_seen; };
   std::vector<MapPoint> merged;
   merged.reserve(total);
-  for (const auto& o : outputs) merged.insert(merged.end(), o.begin(), o.end());
-  // Each partition's output is already in first_seen order, and first_seen is unique per voxel.
-  std::sort(merged.begin(), merged.end(), [](const MapPoint& a, const MapPoint& b) { return a.first_seen < b.first_seen; });
+  if (outputs.size() == 2) {  // armap-map on two cores: one merge, no intermediate
+    std::merge(outputs[0].begin(), outputs[0].end(), outputs[1].begin(), outputs[1].end(), std::back_inserter(merged), earlier);
+  } else {
+    std::vector<MapPoint> both;
+    for (const auto& o : outputs) {
+      both.clear();
+      both.reserve(merged.size() + o.size());
+      std::merge(merged.begin(), merged.end(), o.begin(), o.end(), std::back_inserter(both), earlier);
+      merged.swap(both);
+    }
+  }
+  if (surface_support_on(params)) keep_supported(merged, params, run);
   return merged;
 }
 
@@ -339,11 +365,13 @@ void MapFusion::cast_ray(const Eigen::Vector3f& o, const Eigen::Vector3f& p) {
   }
 }
 
-bool MapFusion::passes(const Voxel& v) const {
-  if (params_.policy != Policy::kStable) return true;
+bool MapFusion::alive(const Voxel& v) const {
+  return v.scans > 0 && (!params_.free_space || v.free_since_hit < params_.free_min_scans);
+}
+
+bool MapFusion::counted(const Voxel& v) const {
   const std::uint32_t n = params_.count_unit == CountUnit::kPoints ? v.points : v.scans;
-  if (n <= params_.tau) return false;
-  return !params_.free_space || v.free_since_hit < params_.free_min_scans;
+  return alive(v) && n > params_.tau;
 }
 
 std::vector<MapPoint> MapFusion::output() const {
@@ -353,18 +381,40 @@ std::vector<MapPoint> MapFusion::output() const {
     for (const Eigen::Vector3f& p : stitched_) out.push_back({p, 1, 1, Eigen::Vector3f::Zero()});
     return out;
   }
+  const bool stable = params_.policy == Policy::kStable;
+  const bool support = surface_support_on(params_);
   for (const Voxel& v : voxels_) {
-    if (v.owned && passes(v)) out.push_back({v.c, v.points, v.scans, view_direction(v.view), v.first_seen});
+    if (!v.owned) continue;
+    const bool low_count = stable && !counted(v);
+    if (low_count && !(support && alive(v))) continue;
+    out.push_back({v.c, v.points, v.scans, view_direction(v.view), v.first_seen, low_count, v.last_hit_scan});
   }
+  // One instance decides here; partitions leave it to merge_partitions, which sees every neighbour.
+  if (support && params_.partitions == 1) keep_supported(out, params_);
   return out;
 }
 
 bool MapFusion::keeps(const Eigen::Vector3f& p) const {
   if (!acceptable_point(p)) return false;
   if (params_.policy == Policy::kStitch && inv_voxel_ == 0.0f) return true;
-  const std::uint32_t i = index_.find(key_of(cell_of(p, inv_voxel_)));
+  const VoxelKey key = key_of(cell_of(p, inv_voxel_));
+  const std::uint32_t i = index_.find(key);
   if (i == kNoIndex) return false;
-  return params_.policy == Policy::kStitch || passes(voxels_[i]);
+  if (params_.policy != Policy::kStable) return true;
+  const Voxel& v = voxels_[i];
+  if (counted(v)) return true;
+  if (!surface_support_on(params_) || !alive(v)) return false;
+  if (supported_scan_ != scan_number_ || scan_number_ == 0) {
+    supported_ = VoxelIndex{};
+    std::uint32_t n = 0;
+    for (const MapPoint& m : output()) {
+      if (!m.low_count) continue;
+      const VoxelKey k = key_of(cell_of(m.p, inv_voxel_));
+      if (supported_.find(k) == kNoIndex) supported_.insert(k, n++);
+    }
+    supported_scan_ = scan_number_;
+  }
+  return supported_.find(key) != kNoIndex;
 }
 
 std::optional<MapPoint> MapFusion::voxel_at(const Eigen::Vector3f& p) const {
@@ -372,7 +422,8 @@ std::optional<MapPoint> MapFusion::voxel_at(const Eigen::Vector3f& p) const {
   const std::uint32_t i = index_.find(key_of(cell_of(p, inv_voxel_)));
   if (i == kNoIndex) return std::nullopt;
   const Voxel& v = voxels_[i];
-  return MapPoint{v.c, v.points, v.scans, view_direction(v.view), v.first_seen};
+  return MapPoint{v.c, v.points, v.scans, view_direction(v.view), v.first_seen,
+                  params_.policy == Policy::kStable && !counted(v), v.last_hit_scan};
 }
 
 std::size_t MapFusion::bytes() const {

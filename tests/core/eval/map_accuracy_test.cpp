@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -118,6 +120,44 @@ TEST(MapAccuracy, CompletenessIsTheShareOfVisibleSamplesNearTheEstimate) {
   // Moved 6 cm off the floor, nothing is within 5 cm any more.
   for (V& p : est) p.z() += 0.06f;
   EXPECT_EQ(evaluate_map(gt, est, floor).covered_samples, 0u);
+}
+
+// By range from the walk: samples along x, the walk at the origin, the first half covered.
+TEST(MapAccuracy, CompletenessByRangeCountsTheSamplesNearTheWalk) {
+  std::vector<V> visible;
+  std::vector<std::uint8_t> covered;
+  for (int i = 0; i < 40; ++i) {  // x = 0.5 .. 39.5 m
+    visible.push_back({0.5f + static_cast<float>(i), 0.0f, 0.0f});
+    covered.push_back(i < 20 ? 1 : 0);
+  }
+  const std::vector<V> walk = {V(0.0f, 0.0f, 0.0f), V(0.0f, 0.0f, std::numeric_limits<float>::quiet_NaN())};
+  const std::vector<double> ranges = {10.0, 30.0};
+  const auto bands = completeness_by_range(visible, covered, walk, ranges);
+  ASSERT_EQ(bands.size(), 2u);
+  EXPECT_EQ(bands[0].visible_samples, 10u);  // x <= 10
+  EXPECT_EQ(bands[0].covered_samples, 10u);
+  EXPECT_DOUBLE_EQ(bands[0].completeness, 1.0);
+  EXPECT_EQ(bands[1].visible_samples, 30u);
+  EXPECT_EQ(bands[1].covered_samples, 20u);
+  EXPECT_NEAR(bands[1].completeness, 20.0 / 30.0, 1e-12);
+  EXPECT_EQ(completeness_by_range(visible, covered, {}, ranges)[1].visible_samples, 0u);  // no walk: nothing
+  covered.pop_back();
+  EXPECT_THROW(completeness_by_range(visible, covered, walk, ranges), EvalError);
+}
+
+// evaluate_map's per-sample flags are what completeness_by_range takes.
+TEST(MapAccuracy, VisibleCoveredFlagsMatchTheCount) {
+  const Surface s = corner();
+  const GroundTruthSurface gt(s.points, s.normals);
+  std::vector<V> floor, est;
+  for (std::size_t i = 0; i < s.points.size(); i += 3) floor.push_back(s.points[i]);
+  for (int i = 0; i < 100; ++i) est.push_back({0.005f + 0.01f * i, 0.5f, 0.0f});
+  const MapAccuracy r = evaluate_map(gt, est, floor);
+  ASSERT_EQ(r.visible_covered.size(), floor.size());
+  std::size_t n = 0;
+  for (std::uint8_t c : r.visible_covered) n += c;
+  EXPECT_EQ(n, r.covered_samples);
+  EXPECT_GT(n, 0u);
 }
 
 TEST(MapAlignment, RemovesAKnownSmallMisalignment) {

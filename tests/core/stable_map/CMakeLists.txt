@@ -2,3 +2,4 @@ armap_test(test_stable_map_fusion SOURCES map_fusion_test.cpp DEPS armap_stable_
 armap_test(test_stable_map_room SOURCES room_test.cpp DEPS armap_stable_map)
 armap_test(test_stable_map_free_space_walk SOURCES free_space_walk_test.cpp DEPS armap_stable_map)
 armap_test(test_stable_map_normals SOURCES map_normals_test.cpp DEPS armap_stable_map)
+armap_test(test_stable_map_surface_support SOURCES surface_support_test.cpp DEPS armap_stable_map)

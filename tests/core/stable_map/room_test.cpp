@@ -175,11 +175,11 @@ TEST(StableMapRoom, TheSceneHasPeopleInIt) {
 }
 
 // The room's floor far from the walk is seen by one scan per voxel (16 rings, 6 s): tau = 2 scans
-// drops those, ~5 % of the static points, with or without free space (measured: SA 0.9458 both).
+// alone drops those, ~5 % of the static points (SA 0.9458); the surface support keeps them.
 TEST(StableMapRoom, FreeSpaceEvidenceRemovesBothPeopleAndKeepsTheWalls) {
   FusionParams p;
   p.free_space = true;
-  const MapScore s = score(p);  // measured: SA 0.9458, DA 0.9467, ghost 0.0044, coverage 0.6805
+  const MapScore s = score(p);  // measured: SA 0.9918, DA 0.9411, ghost 0.0036, coverage 0.9580
   EXPECT_LT(s.ghost_share(), 0.005);
   EXPECT_GE(s.da(), 0.93);
   EXPECT_GE(s.sa(), 0.94);
@@ -189,7 +189,7 @@ TEST(StableMapRoom, FreeSpaceEvidenceRemovesBothPeopleAndKeepsTheWalls) {
 TEST(StableMapRoom, TheCountThresholdAloneKeepsThePersonWhoStoodStill) {
   FusionParams p;
   p.free_space = false;
-  const MapScore s = score(p);  // measured: SA 0.9458, DA 0.7154, ghost 0.0206
+  const MapScore s = score(p);  // measured: SA 0.9918, DA 0.7136, ghost 0.0156
   EXPECT_GE(s.sa(), 0.94);
   EXPECT_GT(s.ghost_share(), 0.01);
   EXPECT_LT(s.da(), 0.8);
@@ -210,40 +210,45 @@ TEST(StableMapRoom, TheSameScansGiveTheSameMap) {
 }
 
 // Partitions (one MapFusion per thread, each owning alternate x slabs) merge into exactly the map
-// one instance makes: every voxel, its centroid, counts, view and order.
+// one instance makes: every voxel, its centroid, counts, view and order; with surface support too,
+// whose neighbourhoods cross the slab borders.
 TEST(StableMapRoom, PartitionsMergeIntoTheOneInstanceMap) {
   const Scene& sc = scene();
-  FusionParams p;
-  p.free_space = true;
-  p.partition_slab_voxels = 16;  // 0.8 m: a dozen slab borders across the room
-  MapFusion one(p);
-  for (int k = 0; k < kScans; ++k) one.add_scan(sc.scans[k], sc.origins[k]);
-  const auto expected = one.output();
-  for (std::uint32_t parts : {2u, 3u}) {
-    std::vector<std::vector<MapPoint>> outputs;
-    for (std::uint32_t i = 0; i < parts; ++i) {
-      FusionParams q = p;
-      q.partitions = parts;
-      q.partition = i;
-      MapFusion part(q);
-      for (int k = 0; k < kScans; ++k) part.add_scan(sc.scans[k], sc.origins[k]);
-      outputs.push_back(part.output());
-      EXPECT_LT(outputs.back().size(), expected.size());
+  for (std::uint32_t support : {0u, 2u}) {
+    SCOPED_TRACE("support_radius_voxels " + std::to_string(support));
+    FusionParams p;
+    p.free_space = true;
+    p.partition_slab_voxels = 16;  // 0.8 m: a dozen slab borders across the room
+    p.support_radius_voxels = support;
+    MapFusion one(p);
+    for (int k = 0; k < kScans; ++k) one.add_scan(sc.scans[k], sc.origins[k]);
+    const auto expected = one.output();
+    for (std::uint32_t parts : {2u, 3u}) {
+      std::vector<std::vector<MapPoint>> outputs;
+      for (std::uint32_t i = 0; i < parts; ++i) {
+        FusionParams q = p;
+        q.partitions = parts;
+        q.partition = i;
+        MapFusion part(q);
+        for (int k = 0; k < kScans; ++k) part.add_scan(sc.scans[k], sc.origins[k]);
+        outputs.push_back(part.output());
+        EXPECT_LT(outputs.back().size(), expected.size());
+      }
+      const auto merged = merge_partitions(outputs, p);
+      ASSERT_EQ(merged.size(), expected.size()) << parts << " partitions";
+      for (std::size_t i = 0; i < merged.size(); ++i) {
+        ASSERT_EQ(merged[i].p, expected[i].p) << i;
+        ASSERT_EQ(merged[i].points, expected[i].points) << i;
+        ASSERT_EQ(merged[i].scans, expected[i].scans) << i;
+        ASSERT_EQ(merged[i].view, expected[i].view) << i;
+        ASSERT_EQ(merged[i].first_seen, expected[i].first_seen) << i;
+      }
     }
-    const auto merged = merge_partitions(outputs);
-    ASSERT_EQ(merged.size(), expected.size()) << parts << " partitions";
-    for (std::size_t i = 0; i < merged.size(); ++i) {
-      ASSERT_EQ(merged[i].p, expected[i].p) << i;
-      ASSERT_EQ(merged[i].points, expected[i].points) << i;
-      ASSERT_EQ(merged[i].scans, expected[i].scans) << i;
-      ASSERT_EQ(merged[i].view, expected[i].view) << i;
-      ASSERT_EQ(merged[i].first_seen, expected[i].first_seen) << i;
-    }
+    FusionParams bad = p;
+    bad.partitions = 2;
+    bad.partition = 2;
+    EXPECT_THROW(MapFusion{bad}, std::invalid_argument);
   }
-  FusionParams bad = p;
-  bad.partitions = 2;
-  bad.partition = 2;
-  EXPECT_THROW(MapFusion{bad}, std::invalid_argument);
 }
 
 }  // namespace

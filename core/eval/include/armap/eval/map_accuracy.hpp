@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -69,7 +70,20 @@ struct MapAccuracy {
   MapErrorStats stats;
   std::size_t visible_samples = 0, covered_samples = 0;
   double completeness = 0;  // covered / visible; 0 when nothing is visible
+  std::vector<std::uint8_t> visible_covered;  // per visible sample: 1 covered, 0 not (or not usable)
 };
+
+// Completeness of the visible samples within `range_m` of a walk (its positions, in the same frame):
+// what a map holds of the surface near the operator, apart from the far surface one ring glimpsed.
+struct RangeCompleteness {
+  double range_m = 0;
+  std::size_t visible_samples = 0, covered_samples = 0;
+  double completeness = 0;
+};
+std::vector<RangeCompleteness> completeness_by_range(std::span<const Eigen::Vector3f> visible,
+                                                     std::span<const std::uint8_t> covered,
+                                                     std::span<const Eigen::Vector3f> walk,
+                                                     std::span<const double> ranges_m);
 
 // Errors of every estimated point and completeness of `visible` (the ground-truth samples the walk
 // could see; empty: completeness is not measured). EvalError for params out of range

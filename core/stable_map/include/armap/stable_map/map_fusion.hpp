@@ -8,6 +8,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -47,6 +48,19 @@ struct FusionParams {
   std::uint32_t partitions = 1;
   std::uint32_t partition = 0;
   std::int32_t partition_slab_voxels = 64;  // 3.2 m at 5 cm: short rays cross few boundaries
+  // Surface support (kStable; support_radius_voxels 0: off, surface_support.hpp, README "Surface
+  // support"): a voxel that tau or fewer scans hit and no rays cleared is still output when it lies
+  // on the plane that the voxels around it form and those voxels were hit over at least
+  // support_min_span_scans scans. A wall at range is hit by one or two scans per 5 cm voxel but
+  // seen again and again as the walk goes on; a person walking by is locally as flat as a wall but
+  // fills a neighbourhood for well under a second.
+  std::uint32_t support_radius_voxels = 3;  // the cube of neighbours asked: (2 r + 1)^3 voxels (15 cm: the ring spacing at 4-5 m)
+  std::uint32_t support_min_voxels = 6;     // neighbours needed for a plane
+  double support_max_thickness_m = 0.01;    // their RMS distance to the fitted plane
+  double support_max_offset_m = 0.02;       // the voxel's centroid to that plane
+  std::uint32_t support_min_span_scans = 10;  // 1 s of 10 Hz sweeps: a person at 1 m/s crosses 0.35 m + 0.5 m in 0.85 s
+  double support_level_deg = 15.0;  // a plane this close to level needs no span: people are upright (0: every plane needs it)
+  std::uint32_t support_passes = 3;         // > 1: voxels supported in a pass support others in the next
 };
 
 // std::invalid_argument naming the field when a parameter is out of range.
@@ -60,11 +74,18 @@ struct MapPoint {
   std::uint32_t scans = 0;   // distinct scans that hit it
   Eigen::Vector3f view = Eigen::Vector3f::Zero();  // unit direction to the sensor of its last hit (zero: no origin given)
   std::uint64_t first_seen = 0;  // (scan number << 32) | index of the first point in it: output()'s order
+  bool low_count = false;  // tau or fewer scans saw it: output for its surface support (FusionParams::support_radius_voxels)
+  std::uint32_t last_scan = 0;  // scan number of its last hit (first_seen >> 32: of its first)
 };
 
 // The outputs of the partitions of one fusion (FusionParams::partitions), merged into the order one
-// instance would have output them (by first_seen).
-std::vector<MapPoint> merge_partitions(std::span<const std::vector<MapPoint>> outputs);
+// instance would have output them (by first_seen). With surface support, a partition's output also
+// holds its low-count voxels (their support may lie in another partition) and the merge keeps the
+// supported ones (keep_supported, on the whole map).
+// `run` (optional) spreads the support's work over the caller's threads (surface_support.hpp).
+using RangeRunner = std::function<void(std::size_t n, const std::function<void(std::size_t begin, std::size_t end)>& f)>;
+std::vector<MapPoint> merge_partitions(std::span<const std::vector<MapPoint>> outputs, const FusionParams& params,
+                                       const RangeRunner& run = {});
 
 struct FusionStats {
   std::size_t scans = 0;
@@ -86,10 +107,13 @@ class MapFusion {
   void add_scan(std::span<const Eigen::Vector3f> points, std::span<const Eigen::Vector3f> origins = {});
 
   // The map: every point (kStitch), every voxel (kLoam), the voxels that pass (kStable); in the
-  // order the voxels were first seen.
+  // order the voxels were first seen. With surface support and partitions > 1: also the low-count
+  // voxels, for merge_partitions to decide.
   std::vector<MapPoint> output() const;
   // Whether the output holds the voxel (cell for kStitch with a grid) that contains p: the
-  // evaluation's "kept". kStitch without a grid keeps everything.
+  // evaluation's "kept". kStitch without a grid keeps everything. With surface support it asks a
+  // cache of output()'s supported voxels (one instance, partitions == 1), built on the first call
+  // after add_scan: not for concurrent calls.
   bool keeps(const Eigen::Vector3f& p) const;
 
   // The voxel (kLoam, kStable) that contains p and its counts, whether output or not; nullopt when
@@ -121,7 +145,8 @@ class MapFusion {
     std::uint32_t n;
     Eigen::Vector3d sum;
   };
-  bool passes(const Voxel& v) const;
+  bool alive(const Voxel& v) const;   // hit, and not cleared by free space since
+  bool counted(const Voxel& v) const; // alive and seen by more than tau (the paper's rule)
   void add_stitch(std::span<const Eigen::Vector3f> points);
   void add_voxels(std::span<const Eigen::Vector3f> points, std::span<const Eigen::Vector3f> origins);
   void cast_rays(std::span<const Eigen::Vector3f> points, std::span<const Eigen::Vector3f> origins);
@@ -141,6 +166,8 @@ class MapFusion {
   std::vector<Eigen::Vector3f> stitched_;                    // kStitch
   OccupancyBlocks blocks_;                                   // kStable with free space: which voxels exist
   std::vector<ScanSum> sums_;                                // per voxel hit by the scan being added
+  mutable VoxelIndex supported_;                             // keeps(): low-count voxels output() keeps
+  mutable std::uint32_t supported_scan_ = 0;                 // the scan number supported_ was built at (0: never)
 };
 
 }  // namespace armap::stable_map
