@@ -9,10 +9,16 @@
 # The route walks a figure eight on the road around both islands (lanes x = 20, 50, 80 and
 # y = 20, 40): 200 m a lap, a stop every 25 m.
 name: outdoor
-# The interior (what the ground truth samples) is the whole ground slab, not just the square: the
-# lidars see down the streets and the facades' sides through the gaps, and a map point there must
-# have its surface in the truth (with the square alone, 22 % of a map was "more than 0.2 m off").
-interior: {min: [-30, -30, 0], max: [130, 90, 30]}
+# The interior is the square and 3 m beyond its edges (facade fronts set back behind steps, the
+# landing, tree crowns over the kerbs); the ground truth (map.ply) also holds what the lidars see
+# through the street gaps, the streets out to the ground slab's edge (interior_openings). With the
+# square alone, 22 % of a map read "more than 0.2 m off" the truth.
+interior: {min: [-3, -3, 0], max: [103, 63, 30]}
+interior_openings:
+  - {min: [40, -30, 0], max: [48, 0, 30]}     # south street
+  - {min: [55, 60, 0], max: [62, 90, 30]}     # north street
+  - {min: [-30, 25, 0], max: [0, 33, 30]}     # west street
+  - {min: [100, 40, 0], max: [130, 47, 30]}   # east street
 base_height_m: 1.3
 
 materials:

@@ -23,7 +23,7 @@ class SceneFileParser {
 
   void parse(const YAML::Node& root) {
     const YamlFields top(file_, root, "");
-    top.only({"name", "interior", "base_height_m", "materials", "geometry", "route", "people"});
+    top.only({"name", "interior", "interior_openings", "base_height_m", "materials", "geometry", "route", "people"});
     scene_.name = top.text("name", std::filesystem::path(file_).stem().string());
     scene_.base_height_m = top.number("base_height_m", 1.3);
     if (top.has("interior")) {
@@ -34,6 +34,16 @@ class SceneFileParser {
     } else {
       scene_.interior_min = Eigen::Vector3d::Constant(-1e9);
       scene_.interior_max = Eigen::Vector3d::Constant(1e9);
+    }
+    if (top.has("interior_openings")) {
+      const YAML::Node openings = top.sequence("interior_openings");
+      for (std::size_t i = 0; i < openings.size(); ++i) {
+        const std::string where = "interior_openings[" + std::to_string(i) + "]";
+        if (!openings[i].IsMap()) top.fail(openings[i], where, "expected {min: [x, y, z], max: [x, y, z]}");
+        const YamlFields box(file_, openings[i], where);
+        box.only({"min", "max"});
+        scene_.interior_openings.push_back({box.vec3("min"), box.vec3("max")});
+      }
     }
     parse_materials(top);
     const YAML::Node geometry = top.sequence("geometry");

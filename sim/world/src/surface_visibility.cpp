@@ -69,7 +69,12 @@ bool SurfaceVisibility::inside_solid(const Eigen::Vector3d& q) const {
 
 bool SurfaceVisibility::visible(const Eigen::Vector3d& p, const Eigen::Vector3d& n) const {
   const Eigen::Vector3d q = p + probe_offset_m * n;
-  if ((q.array() < scene_.interior_min.array()).any() || (q.array() > scene_.interior_max.array()).any()) return false;
+  const auto inside = [&q](const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+    return (q.array() >= lo.array()).all() && (q.array() <= hi.array()).all();
+  };
+  bool in_interior = inside(scene_.interior_min, scene_.interior_max);
+  for (const Scene::Box& b : scene_.interior_openings) in_interior = in_interior || inside(b.min, b.max);
+  if (!in_interior) return false;
   if (n.z() > 0.5 && p.z() > max_up_face_z_m_) return false;
   return !inside_solid(q);
 }

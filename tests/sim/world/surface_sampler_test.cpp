@@ -149,10 +149,41 @@ TEST(SurfaceSampler, SkipsFacesHiddenInsideJoinedWalls) {
     EXPECT_FALSE(std::abs(pf.y() + 0.1f) < 1e-5f && std::abs(pf.x()) < 0.1f - 1e-4f) << pf.transpose();
 }
 
+// A floor reaching beyond the interior: only the part inside the interior or one of its openings
+// (the street leaving a square) is in the truth.
+TEST(SurfaceSampler, InteriorOpeningsAddTheSurfaceSeenThroughThem) {
+  const std::string base =
+      "name: t\ninterior: {min: [0, 0, 0], max: [2, 2, 3]}\nmaterials: [{name: m, reflectivity: 1}]\n"
+      "geometry:\n  - slab: {min: [-2, -2], max: [4, 4], z_m: [-0.2, 0.0], material: m}\n"
+      "route:\n  loop_back_to_start: false\n  waypoints: [[0.5, 0.5], [1.5, 0.5]]\n";
+  auto floor_samples = [](const Scene& scene) {
+    std::size_t n = 0, beyond = 0;
+    for (const auto& p : sample_surfaces(scene, 0.1).points) {
+      if (std::abs(p.z()) > 1e-6f) continue;
+      ++n;
+      beyond += p.x() > 2.0f;
+    }
+    return std::pair{n, beyond};
+  };
+  const auto [inside, none_beyond] = floor_samples(load_scene(test::write_temp_scene("sampler_interior", base)));
+  EXPECT_EQ(none_beyond, 0u);
+  const Scene opened = load_scene(test::write_temp_scene(
+      "sampler_opening", base + "interior_openings:\n  - {min: [2, 0.5, 0], max: [4, 1.5, 3]}\n"));
+  ASSERT_EQ(opened.interior_openings.size(), 1u);
+  const auto [with_street, street] = floor_samples(opened);
+  // The street: 2 m x 1 m of floor at 10 cm, about 200 samples more.
+  EXPECT_GT(street, 150u);
+  EXPECT_LT(street, 260u);
+  EXPECT_EQ(with_street, inside + street);
+  EXPECT_THROW(load_scene(test::write_temp_scene("sampler_bad_opening", base + "interior_openings:\n  - [2, 0.5]\n")),
+               std::exception);
+}
+
 TEST(SurfaceSampler, BuiltInScenesStayWithinSize) {
-  // Counting at 10 cm and scaling by (10 / 2)^2 estimates the 2 cm map.
+  // Counting at 10 cm and scaling by (10 / 2)^2 estimates the 2 cm map. Outdoor's truth holds the
+  // streets seen through the gaps and the set-back facade fronts too (~44 M: a ~0.9 GB map.ply).
   for (const auto& [name, max_points_2cm] :
-       {std::pair{"office", 15e6}, std::pair{"campus", 40e6}, std::pair{"outdoor", 40e6}}) {
+       {std::pair{"office", 15e6}, std::pair{"campus", 40e6}, std::pair{"outdoor", 50e6}}) {
     const Scene scene = load_scene(scene_path(name));
     const SurfaceSamples s = sample_surfaces(scene, 0.1);
     const double estimate_2cm = static_cast<double>(s.points.size()) * 25.0;

@@ -72,6 +72,12 @@ struct Scene {
   // out of it (the outside of the outer walls, the top of the ceiling) are left out of the map.
   Eigen::Vector3d interior_min = Eigen::Vector3d::Zero();
   Eigen::Vector3d interior_max = Eigen::Vector3d::Zero();
+  // More of that space, where the interior opens (`interior_openings`: the streets leaving a
+  // square, seen through the gaps between facades); the route stays in the interior box.
+  struct Box {
+    Eigen::Vector3d min, max;
+  };
+  std::vector<Box> interior_openings;
   std::vector<Occluder> occluders;
   std::vector<Material> materials;
   StaticMesh mesh;
