@@ -379,6 +379,14 @@ void MappingRun::optimise_stage() {
   }
 }
 
+stable_map::RangeRunner MappingRun::on_every_core() const {
+  return [workers = workers_](std::size_t n, const std::function<void(std::size_t, std::size_t)>& f) {
+    constexpr std::size_t kChunk = 1 << 16;
+    parallel_for((n + kChunk - 1) / kChunk, workers,
+                 [&](std::size_t c, unsigned) { f(c * kChunk, std::min(n, (c + 1) * kChunk)); });
+  };
+}
+
 void MappingRun::map_stage() {
   clock_.start("map");
   if (report_.mount) lidar_in_base_[kTiltedLidar] = report_.mount->T_base_lidar.translation();
@@ -435,12 +443,7 @@ void MappingRun::map_stage() {
   report_.rays_cast = fusions.front().stats().rays_cast;
   fusions.clear();  // the voxels are in the outputs now: their memory goes before the merge needs its own
   // The surface support's verdicts are independent within a pass: chunks of the map on every core.
-  const stable_map::RangeRunner on_every_core = [this](std::size_t n, const std::function<void(std::size_t, std::size_t)>& f) {
-    constexpr std::size_t kChunk = 1 << 16;
-    parallel_for((n + kChunk - 1) / kChunk, workers_,
-                 [&](std::size_t c, unsigned) { f(c * kChunk, std::min(n, (c + 1) * kChunk)); });
-  };
-  map_ = stable_map::merge_partitions(outputs, options_.fusion, on_every_core);  // and the surface support
+  map_ = stable_map::merge_partitions(outputs, options_.fusion, on_every_core());  // and the surface support
   report_.support_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - support_start).count();
   report_.map_points_by_support = static_cast<std::size_t>(
       std::count_if(map_.begin(), map_.end(), [](const stable_map::MapPoint& p) { return p.low_count; }));
@@ -452,7 +455,7 @@ void MappingRun::write_outputs() {
   path.reserve(final_poses_.size());
   for (const Pose3d& T : final_poses_) path.push_back(T.translation());
   mapping::MapCloudStats cloud_stats;
-  const io::PointCloud cloud = mapping::map_cloud(map_, options_.normals, &cloud_stats);
+  const io::PointCloud cloud = mapping::map_cloud(map_, options_.normals, &cloud_stats, on_every_core());
   report_.map_points = cloud_stats.points;
   report_.map_points_without_normal = cloud_stats.without_normal;
   std::vector<io::TumPose> trajectory;

@@ -103,6 +103,8 @@ class MappingRun {
   static gicp::PreprocessParams loop_preprocess();  // the loop registration's 0.2 m voxels
   void optimise_stage();
   void map_stage();
+  // Splits [0, n) into chunks for the core libraries' RangeRunner seams, run on workers_ threads.
+  stable_map::RangeRunner on_every_core() const;
   void write_outputs();
   std::string out(const std::string& name) const { return options_.out_dir + "/" + name; }
   void add_flag(const std::string& flag);

@@ -3,7 +3,7 @@
 namespace armap::mapping {
 
 io::PointCloud map_cloud(std::span<const stable_map::MapPoint> map, const stable_map::NormalParams& params,
-                         MapCloudStats* stats) {
+                         MapCloudStats* stats, const stable_map::RangeRunner& run) {
   io::PointCloud cloud;
   cloud.points.reserve(map.size());
   cloud.observations.reserve(map.size());
@@ -11,7 +11,7 @@ io::PointCloud map_cloud(std::span<const stable_map::MapPoint> map, const stable
     cloud.points.push_back(p.p);
     cloud.observations.push_back(p.scans);
   }
-  cloud.normals = stable_map::estimate_normals(map, params);
+  cloud.normals = stable_map::estimate_normals(map, params, run);
   if (stats != nullptr) {
     stats->points = cloud.points.size();
     stats->without_normal = 0;

@@ -10,7 +10,7 @@
 
 namespace armap::stable_map {
 
-std::vector<Eigen::Vector3f> estimate_normals(std::span<const MapPoint> map, const NormalParams& params) {
+std::vector<Eigen::Vector3f> estimate_normals(std::span<const MapPoint> map, const NormalParams& params, const RangeRunner& run) {
   if (!(params.radius_m > 0.0 && params.radius_m <= 10.0)) {
     throw std::invalid_argument("NormalParams.radius_m: expected (0, 10] m");
   }
@@ -35,7 +35,9 @@ std::vector<Eigen::Vector3f> estimate_normals(std::span<const MapPoint> map, con
   begin.push_back(static_cast<std::uint32_t>(keyed.size()));
   const auto r2 = static_cast<float>(params.radius_m * params.radius_m);
   std::vector<Eigen::Vector3f> normals(map.size(), Eigen::Vector3f::Zero());
-  for (std::size_t i = 0; i < map.size(); ++i) {
+  // Each normal is independent of the others: ranges of points may go to the caller's threads.
+  const auto estimate = [&](std::size_t first, std::size_t end) {
+  for (std::size_t i = first; i < end; ++i) {
     const Eigen::Vector3f& q = map[i].p;
     if (!acceptable_point(q)) continue;
     const Eigen::Vector3i c = cell_of(q, inv_cell);
@@ -68,6 +70,12 @@ std::vector<Eigen::Vector3f> estimate_normals(std::span<const MapPoint> map, con
     Eigen::Vector3f nrm = eig.eigenvectors().col(0).cast<float>().normalized();
     if (nrm.dot(map[i].view) < 0.0f) nrm = -nrm;
     normals[i] = nrm;
+  }
+  };
+  if (run) {
+    run(map.size(), estimate);
+  } else {
+    estimate(0, map.size());
   }
   return normals;
 }

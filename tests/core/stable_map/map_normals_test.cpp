@@ -1,6 +1,8 @@
 // Normals of a fused map: a plane's normal from its voxel centroids, turned toward the sensor; no
 // normal where the neighbours are too few or collinear; bad parameters refused.
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <stdexcept>
 #include <vector>
 
@@ -35,6 +37,14 @@ TEST(MapNormals, APlaneSeenFromOneSideHasItsNormalFacingTheSensor) {
   std::size_t good = 0;
   for (std::size_t i = 0; i < n.size(); ++i) good += n[i].dot(expected) > 0.995f;
   EXPECT_GT(good, out.size() * 95 / 100);  // every one but a few at the corners
+
+  // Ranges of points handed out by a runner (armap-map's threads) give the same normals.
+  std::size_t calls = 0;
+  const RangeRunner in_sevens = [&calls](std::size_t count, const std::function<void(std::size_t, std::size_t)>& f) {
+    for (std::size_t b = 0; b < count; b += 7, ++calls) f(b, std::min(count, b + 7));
+  };
+  EXPECT_EQ(estimate_normals(out, NormalParams{}, in_sevens), n);
+  EXPECT_GT(calls, 1u);
 
   // Seen from below, the same plane's normals point down.
   MapFusion below(p);

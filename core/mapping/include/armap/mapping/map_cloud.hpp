@@ -17,7 +17,8 @@ struct MapCloudStats {
   std::size_t points = 0, without_normal = 0;  // without: too few neighbours; written as (0, 0, 0)
 };
 
+// run (optional): the normals' work on the caller's threads (stable_map::estimate_normals).
 io::PointCloud map_cloud(std::span<const stable_map::MapPoint> map, const stable_map::NormalParams& params = {},
-                         MapCloudStats* stats = nullptr);
+                         MapCloudStats* stats = nullptr, const stable_map::RangeRunner& run = {});
 
 }  // namespace armap::mapping

@@ -23,7 +23,8 @@ struct NormalParams {
 
 // One unit normal per map point; (0, 0, 0) where fewer than min_neighbours points are within the
 // radius or they are collinear. std::invalid_argument for radius_m outside (0, 10] or
-// min_neighbours < 3.
-std::vector<Eigen::Vector3f> estimate_normals(std::span<const MapPoint> map, const NormalParams& params = {});
+// min_neighbours < 3. run (optional): spreads ranges of points over the caller's threads.
+std::vector<Eigen::Vector3f> estimate_normals(std::span<const MapPoint> map, const NormalParams& params = {},
+                                              const RangeRunner& run = {});
 
 }  // namespace armap::stable_map
