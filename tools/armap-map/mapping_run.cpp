@@ -1,16 +1,16 @@
 #include "mapping_run.hpp"
 
 #include <algorithm>
-#include <chrono>
-#include <functional>
 #include <atomic>
 #include <bit>
+#include <chrono>
 #include <cinttypes>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
-#include <exception>
 #include <optional>
 #include <stdexcept>
 #include <thread>

@@ -8,6 +8,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "armap/stable_map/voxel_index.hpp"
+#include "point_buckets.hpp"
 
 namespace armap::stable_map {
 namespace {
@@ -53,58 +54,41 @@ struct Span {
   std::uint32_t scans() const { return last - first; }
 };
 
-// The map's points bucketed by 8^3-voxel block, each bucket contiguous: a candidate's (2 r + 1)^3
-// neighbourhood touches 1-2 blocks an axis (r <= 4), so a few lookups and a scan of nearby points
-// replace (2 r + 1)^3 hash lookups (campus, 180 s: the support took 60 s of one core that way).
-class BlockBuckets {
+// A candidate's (2 r + 1)^3 neighbourhood asks the 8^3-voxel blocks it touches (1-2 an axis for
+// r <= 4) and scans their points, instead of (2 r + 1)^3 hash lookups (campus, 180 s: the support
+// took 60 s of one core that way).
+class Neighbourhoods {
  public:
-  static constexpr int kBlock = 8;
-  BlockBuckets(const std::vector<MapPoint>& map, float inv_voxel) {
-    cells_.resize(map.size());
-    std::vector<std::pair<VoxelKey, std::uint32_t>> order(map.size());
-    for (std::size_t i = 0; i < map.size(); ++i) {
-      cells_[i] = cell_of(map[i].p, inv_voxel);
-      order[i] = {block_key(cells_[i]), static_cast<std::uint32_t>(i)};
-    }
-    std::sort(order.begin(), order.end());
-    points_.reserve(order.size());
-    for (std::size_t k = 0; k < order.size(); ++k) {
-      if (k == 0 || order[k].first != order[k - 1].first) {
-        index_.insert(order[k].first, static_cast<std::uint32_t>(begin_.size()));
-        begin_.push_back(static_cast<std::uint32_t>(k));
-      }
-      points_.push_back(order[k].second);
-    }
-    begin_.push_back(static_cast<std::uint32_t>(order.size()));
-  }
-  const Eigen::Vector3i& cell(std::size_t i) const { return cells_[i]; }
-  // Calls f(j) for every point j whose cell is within r (Chebyshev) of c, in a fixed order.
+  Neighbourhoods(const std::vector<MapPoint>& map, float inv_voxel)
+      : cells_(cells_of(map, inv_voxel)), buckets_(blocks_of(cells_)) {}
+  // Calls f(j) for every point j whose cell is within r (Chebyshev) of point i's, in a fixed order.
   template <typename F>
-  void for_each_near(const Eigen::Vector3i& c, int r, F&& f) const {
-    const Eigen::Vector3i lo = block_of(c - Eigen::Vector3i::Constant(r)), hi = block_of(c + Eigen::Vector3i::Constant(r));
-    for (int bz = lo.z(); bz <= hi.z(); ++bz) {
-      for (int by = lo.y(); by <= hi.y(); ++by) {
-        for (int bx = lo.x(); bx <= hi.x(); ++bx) {
-          const std::uint32_t b = index_.find(key_of(Eigen::Vector3i(bx, by, bz)));
-          if (b == kNoIndex) continue;
-          for (std::uint32_t k = begin_[b]; k < begin_[b + 1]; ++k) {
-            const std::uint32_t j = points_[k];
-            if ((cells_[j] - c).cwiseAbs().maxCoeff() <= r) f(j);
-          }
-        }
-      }
-    }
+  void for_each_near(std::size_t i, int r, F&& f) const {
+    const Eigen::Vector3i& c = cells_[i];
+    buckets_.for_each_in(block_of(c - Eigen::Vector3i::Constant(r)), block_of(c + Eigen::Vector3i::Constant(r)),
+                          [&](std::uint32_t j) {
+                            if ((cells_[j] - c).cwiseAbs().maxCoeff() <= r) f(j);
+                          });
   }
+
+ private:
   static Eigen::Vector3i block_of(const Eigen::Vector3i& c) {
     return {c.x() >> 3, c.y() >> 3, c.z() >> 3};  // arithmetic shift: floor division by 8
   }
-  static VoxelKey block_key(const Eigen::Vector3i& c) { return key_of(block_of(c)); }
-
- private:
+  static std::vector<Eigen::Vector3i> cells_of(const std::vector<MapPoint>& map, float inv_voxel) {
+    std::vector<Eigen::Vector3i> cells;
+    cells.reserve(map.size());
+    for (const MapPoint& m : map) cells.push_back(cell_of(m.p, inv_voxel));  // a centroid lies in its voxel
+    return cells;
+  }
+  static std::vector<Eigen::Vector3i> blocks_of(const std::vector<Eigen::Vector3i>& cells) {
+    std::vector<Eigen::Vector3i> blocks;
+    blocks.reserve(cells.size());
+    for (const Eigen::Vector3i& c : cells) blocks.push_back(block_of(c));
+    return blocks;
+  }
   std::vector<Eigen::Vector3i> cells_;
-  VoxelIndex index_;                 // block key -> bucket number
-  std::vector<std::uint32_t> begin_;  // bucket b is points_[begin_[b], begin_[b + 1])
-  std::vector<std::uint32_t> points_;
+  PointBuckets buckets_;
 };
 
 }  // namespace
@@ -112,7 +96,7 @@ class BlockBuckets {
 void keep_supported(std::vector<MapPoint>& map, const FusionParams& params, const RangeRunner& run) {
   const auto inv_voxel = static_cast<float>(1.0 / params.voxel_m);
   const auto r = static_cast<int>(params.support_radius_voxels);
-  const BlockBuckets buckets(map, inv_voxel);
+  const Neighbourhoods near(map, inv_voxel);
   // supported[i]: point i is output and supports others (output for its count, or supported in an
   // earlier pass). Each pass asks only the previous passes' verdicts, so the result does not
   // depend on the order (or the threads) the points are visited in. A later pass asks again only
@@ -130,7 +114,7 @@ void keep_supported(std::vector<MapPoint>& map, const FusionParams& params, cons
       trusted.clear();
       all.clear();
       Span trusted_span{first_scan(map[i]), map[i].last_scan}, all_span = trusted_span;
-      buckets.for_each_near(buckets.cell(i), r, [&](std::uint32_t n) {
+      near.for_each_near(i, r, [&](std::uint32_t n) {
         if (n == i) return;
         const Eigen::Vector3d q = map[n].p.cast<double>();
         all.push_back(q);
@@ -159,7 +143,7 @@ void keep_supported(std::vector<MapPoint>& map, const FusionParams& params, cons
     }
     if (!any) break;
     for (std::size_t i = 0; i < map.size(); ++i) {
-      if (newly[i]) buckets.for_each_near(buckets.cell(i), r, [&](std::uint32_t n) { ask[n] = !supported[n]; });
+      if (newly[i]) near.for_each_near(i, r, [&](std::uint32_t n) { ask[n] = !supported[n]; });
     }
   }
   std::size_t kept = 0;
