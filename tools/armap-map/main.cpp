@@ -80,8 +80,13 @@ void declare_options(CLI::App& app, Options& o) {
   tools::add_real_option(app, "--loop-information-scale", m.loops.information_scale,
                          "a loop edge's information is this times GICP's J^T W J (core/loop/README.md \"Information\")",
                          {1e-6, 1.0, false, false, "a scale between 1e-6 and 1"});
-  tools::add_uint_option(app, "--threads", m.threads, "threads for the loop verification (0: one per core)",
+  tools::add_uint_option(app, "--threads", m.threads, "threads for the loops, the map and the outputs (0: one per core)",
                          {0, 64, "0 for one per core"});
+  app.add_flag_callback("--no-imu-mount", [&m] { m.imu_mount = false; },
+                        "keep the rig file's horizontal-lidar mount: no IMU-against-lidar estimate (trajectory in the rig's base)");
+  tools::add_real_option(app, "--imu-window", m.imu_mount_params.translation_window_s,
+                         "half-width of the IMU mount's second differences, s (core/global_opt/README.md \"IMU mount\")",
+                         {0.2, 5.0, false, false, "seconds between 0.2 and 5"});
   app.add_flag("--keep-spool", m.keep_spool, "keep DIR/sweeps.spool, the de-skewed sweeps");
   app.add_flag("--allow-nominal-angles", m.sensors.allow_nominal_angles,
                "decode before the first DIFOP with the rig's nominal angles (warned)");

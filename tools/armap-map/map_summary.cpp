@@ -53,6 +53,26 @@ nlohmann::json summary_json(const MappingReport& r, bool complete, const std::st
     mount["terms"] = r.mount->terms;
   }
   j["mount"] = mount;
+  nlohmann::json imu = {{"applied", r.imu_mount_applied}};
+  if (!r.imu_mount_why.empty()) imu["why_not"] = r.imu_mount_why;
+  if (r.imu_mount) {
+    const global_opt::ImuMountEstimate& e = *r.imu_mount;
+    auto vec = [](const Eigen::Vector3d& v, double scale) { return nlohmann::json{scale * v.x(), scale * v.y(), scale * v.z()}; };
+    imu["correction"] = pose(e.correction);
+    imu["sigma_translation_mm"] = vec(e.sigma_translation_m, 1e3);
+    imu["sigma_rotation_deg"] = vec(e.sigma_rotation_rad, 57.29577951308232);
+    // false: the walk did not observe that axis and it stays at the rig's value
+    imu["translation_observed"] = e.translation_observed;
+    imu["rotation_observed"] = e.rotation_observed;
+    imu["windows"] = {{"rotation", e.rotation_windows}, {"rotation_outliers", e.rotation_outliers},
+                      {"translation", e.translation_windows}, {"translation_outliers", e.translation_outliers}};
+    imu["residual_rms"] = {{"rotation_deg", e.rotation_rms_rad * 57.29577951308232}, {"translation_mm_s", 1e3 * e.translation_rms_m_s}};
+    imu["gyro_bias_rad_s"] = vec(e.gyro_bias, 1.0);
+    imu["accel_bias_start_m_s2"] = vec(e.accel_bias_start, 1.0);
+    imu["accel_bias_end_m_s2"] = vec(e.accel_bias_end, 1.0);
+    imu["gravity_map_m_s2"] = vec(e.gravity_map, 1.0);
+  }
+  j["imu_mount"] = imu;
   j["map"] = {{"points", r.map_points},
               {"without_normal", r.map_points_without_normal},
               {"by_surface_support", r.map_points_by_support},
@@ -96,6 +116,16 @@ void print_summary_table(std::FILE* out, const MappingReport& r, const std::stri
     std::fprintf(out, "mount       %s corrected by %.1f %.1f %.1f mm, roll %.3f pitch %.3f yaw %.3f deg (sigma %.1f mm, %.3f deg)\n",
                  r.mount_lidar_id.c_str(), t.x(), t.y(), t.z(), rpy.x(), rpy.y(), rpy.z(),
                  1e3 * r.mount->sigma.tail<3>().maxCoeff(), 57.29577951308232 * r.mount->sigma.head<3>().maxCoeff());
+  }
+  if (r.imu_mount) {
+    const Eigen::Vector3d t = r.imu_mount->correction.translation() * 1e3;
+    const Eigen::Vector3d rpy = r.imu_mount->correction.rpy() * 57.29577951308232;
+    const Eigen::Vector3d st = r.imu_mount->sigma_translation_m * 1e3;
+    std::fprintf(out, "imu mount   base %s by %.1f %.1f %.1f mm (sigma %.1f %.1f %.1f), roll %.3f pitch %.3f yaw %.3f deg%s%s\n",
+                 r.imu_mount_applied ? "moved" : "not moved: estimate", t.x(), t.y(), t.z(), st.x(), st.y(), st.z(), rpy.x(),
+                 rpy.y(), rpy.z(), r.imu_mount_why.empty() ? "" : ": ", r.imu_mount_why.c_str());
+  } else if (!r.imu_mount_why.empty()) {
+    std::fprintf(out, "imu mount   not estimated: %s\n", r.imu_mount_why.c_str());
   }
   std::fprintf(out, "map         %zu points (%zu without a normal, %zu by surface support: %.1f s) from %zu fused points, %zu rays\n",
                r.map_points, r.map_points_without_normal, r.map_points_by_support, r.support_s, r.fused_points, r.rays_cast);

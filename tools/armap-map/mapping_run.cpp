@@ -1,6 +1,8 @@
 #include "mapping_run.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <atomic>
 #include <bit>
 #include <chrono>
@@ -17,6 +19,7 @@
 
 #include "armap/config/mounts_file.hpp"
 #include "armap/global_opt/edges.hpp"
+#include "armap/global_opt/imu_mount.hpp"
 #include "armap/global_opt/mount_report.hpp"
 #include "armap/gicp/prepared_cloud.hpp"
 #include "armap/io/durable_file.hpp"
@@ -89,6 +92,8 @@ void MappingRun::run() {
     loop_stage();
     optimise_stage();
     final_poses_ = mapping::scan_poses_from_submaps(submaps_, T_map_submap_, odometry_poses_);
+    imu_mount_stage();
+    write_mount_files();
     map_stage();
     write_outputs();
   } catch (...) {
@@ -219,6 +224,9 @@ void MappingRun::odometry_stage() {
           std::snprintf(detail, sizeof detail, "%" PRIu64 " lost", report_.lost);
           progress_.update(kOdometryShare * fraction, "odometry", static_cast<double>(stamps_.size()), "sweeps",
                            detail);
+        },
+        [&](const ImuSample& s) {
+          if (options_.imu_mount) imu_.push_back(s);
         });
     release_held();  // never decided (a short walk): the rig's mount throughout
   } catch (const SubmapThreadStopped&) {
@@ -234,10 +242,12 @@ void MappingRun::odometry_stage() {
   const odometry::MountCalibrationResult& mc = lio.mount_calibration();
   report_.mount_calibration_online = odometry::to_string(mc.state);
   report_.online_mount_correction = mc.correction;
-  if (rig.lidars.size() > 1) {
-    report_.mount_lidar_id = rig.lidars[kTiltedLidar].id;
+  if (!rig.lidars.empty()) {
     reference_lidar_id_ = rig.lidars[kReferenceLidar].id;
     T_base_reference_ = rig.lidars[kReferenceLidar].T_base_lidar;
+  }
+  if (rig.lidars.size() > 1) {
+    report_.mount_lidar_id = rig.lidars[kTiltedLidar].id;
     T_base_tilted_used_ = (mc.state == odometry::MountCalibrationState::kCalibrated ? mc.correction : Pose3d{}) *
                           rig.lidars[kTiltedLidar].T_base_lidar;
     lidar_in_base_[kTiltedLidar] = T_base_tilted_used_.translation();
@@ -363,20 +373,87 @@ void MappingRun::optimise_stage() {
   report_.point_to_plane = result.outer;
   if (result.mount) {
     report_.mount = result.mount;
-    // The reference (horizontal) lidar first, at the rig's mount: lidar-to-lidar terms cannot move it
-    // (it and the IMU define the base frame), so it carries no sigma; the tilted lidar's estimate
-    // is then read relative to it, which is what the map observes.
-    config::MountEstimate reference;
-    reference.id = reference_lidar_id_;
-    reference.T_base_lidar = T_base_reference_;
-    io::write_file_durably(out("mounts.yaml"), config::emit_mounts_yaml({reference, mapping::mount_in_rig_terms(
-                                                                                         report_.mount_lidar_id, *result.mount)}));
-    io::write_file_durably(out("mount_rig_fragment.yaml"),
-                           global_opt::mount_rig_fragment(report_.mount_lidar_id, *result.mount));
-    report_.outputs.push_back("mounts.yaml");
-    report_.outputs.push_back("mount_rig_fragment.yaml");
     if (!result.mount->covariance_ok) add_flag("mount_uncertainty_unknown");
   }
+}
+
+// The horizontal lidar's rig mount defines the trajectory's base frame; the IMU says where its own
+// frame (the rig's base) really is (core/global_opt/imu_mount.hpp). Applied when it stays within
+// three times the prior of the rig's mounting tolerance: farther, the IMU's signals or their
+// stamps are suspect and the rig file's mount is kept (flag imu_mount_rejected).
+void MappingRun::imu_mount_stage() {
+  clock_.start("imu_mount");
+  if (!options_.imu_mount) {
+    report_.imu_mount_why = "turned off (--no-imu-mount)";
+    return;
+  }
+  if (imu_.empty()) {
+    report_.imu_mount_why = "no IMU samples";
+    return;
+  }
+  std::string why;
+  report_.imu_mount = global_opt::estimate_imu_mount(stamps_, final_poses_, imu_, options_.imu_mount_params, &why);
+  imu_.clear();
+  imu_.shrink_to_fit();
+  if (!report_.imu_mount) {
+    report_.imu_mount_why = why;
+    add_flag("imu_mount_not_estimated");
+    return;
+  }
+  const global_opt::ImuMountParams& p = options_.imu_mount_params;
+  const Pose3d& C = report_.imu_mount->correction;
+  const double angle = so3_log(C.rotation()).norm();
+  if (C.translation().norm() > 3.0 * p.prior_translation_sigma_m || angle > 3.0 * p.prior_rotation_sigma_rad) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "the estimate (%.1f mm, %.2f deg) is beyond 3 sigma of the mounting tolerance: the rig's mount is kept",
+                  1e3 * C.translation().norm(), angle * 180.0 / 3.14159265358979323846);
+    report_.imu_mount_why = buf;
+    add_flag("imu_mount_rejected");
+    return;
+  }
+  base_correction_ = C;
+  report_.imu_mount_applied = true;
+}
+
+// mounts.yaml and the rig-file fragment: the horizontal lidar against the IMU (when estimated) and
+// the tilted lidar against the horizontal one, both in the IMU's base frame.
+void MappingRun::write_mount_files() {
+  if (reference_lidar_id_.empty() || (!report_.mount && !report_.imu_mount_applied)) return;
+  const Pose3d C_inv = base_correction_.inverse();
+  config::MountEstimate reference;
+  reference.id = reference_lidar_id_;
+  reference.T_base_lidar = C_inv * T_base_reference_;
+  if (report_.imu_mount_applied) {
+    // Small angles about a level mount: the rig file's roll / pitch / yaw sigma are the
+    // correction's rotation sigma; its translation sigma adds the rotation's lever on the mount.
+    const global_opt::ImuMountEstimate& m = *report_.imu_mount;
+    std::array<double, 3> st{}, sr{};
+    const Eigen::Vector3d lever = T_base_reference_.translation();
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d axis = Eigen::Vector3d::Unit(k);
+      const double from_rotation = (m.sigma_rotation_rad.cwiseProduct(axis.cross(lever).cwiseAbs())).norm();
+      st[static_cast<std::size_t>(k)] = std::hypot(m.sigma_translation_m(k), from_rotation);
+      sr[static_cast<std::size_t>(k)] = m.sigma_rotation_rad(k) * 180.0 / 3.14159265358979323846;
+    }
+    reference.sigma_translation_m = st;
+    reference.sigma_rpy_deg = sr;
+  }
+  std::vector<config::MountEstimate> mounts = {reference};
+  std::vector<std::pair<std::string, Pose3d>> fragment;
+  if (report_.imu_mount_applied) fragment.emplace_back(reference.id, reference.T_base_lidar);
+  if (report_.mount) {
+    config::MountEstimate tilted = mapping::mount_in_rig_terms(report_.mount_lidar_id, *report_.mount);
+    tilted.T_base_lidar = C_inv * tilted.T_base_lidar;  // its sigma: against the horizontal lidar
+    mounts.push_back(tilted);
+    fragment.emplace_back(tilted.id, tilted.T_base_lidar);
+  }
+  io::write_file_durably(out("mounts.yaml"), config::emit_mounts_yaml(mounts));
+  io::write_file_durably(out("mount_rig_fragment.yaml"),
+                         global_opt::mount_rig_fragment(fragment, report_.imu_mount_applied
+                                                                      ? "mapping (IMU against the horizontal lidar, tilted lidar against it)"
+                                                                      : "global optimisation"));
+  report_.outputs.push_back("mounts.yaml");
+  report_.outputs.push_back("mount_rig_fragment.yaml");
 }
 
 stable_map::RangeRunner MappingRun::on_every_core() const {
@@ -453,7 +530,7 @@ void MappingRun::write_outputs() {
   clock_.start("outputs");
   std::vector<Eigen::Vector3d> path;
   path.reserve(final_poses_.size());
-  for (const Pose3d& T : final_poses_) path.push_back(T.translation());
+  for (const Pose3d& T : final_poses_) path.push_back((T * base_correction_).translation());
   mapping::MapCloudStats cloud_stats;
   const io::PointCloud cloud = mapping::map_cloud(map_, options_.normals, &cloud_stats, on_every_core());
   report_.map_points = cloud_stats.points;
@@ -461,7 +538,8 @@ void MappingRun::write_outputs() {
   std::vector<io::TumPose> trajectory;
   trajectory.reserve(final_poses_.size());
   for (std::size_t i = 0; i < final_poses_.size(); ++i) {
-    trajectory.push_back({tst_to_seconds(stamps_[i]), final_poses_[i]});
+    // In the IMU's base frame: the map and the rays stay in the frame the sweeps were fused in.
+    trajectory.push_back({tst_to_seconds(stamps_[i]), final_poses_[i] * base_correction_});
   }
   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> loop_segments;
   for (const loop::LoopResult& r : loops_) {

@@ -3,8 +3,10 @@
 //              de-skewed sweep goes to the submap builder and to a scratch spool on disk
 //   loops      loop candidates between submaps registered and verified (core/loop), pairwise
 //              consistency; loops.json
-//   optimise   pose graph + point-to-plane + the tilted lidar's mount in Ceres (core/global_opt);
-//              mounts.yaml and a rig-file fragment
+//   optimise   pose graph + point-to-plane + the tilted lidar's mount in Ceres (core/global_opt)
+//   imu mount  where the IMU (the base frame) sits against the horizontal lidar, from the gyro and
+//              accelerometer along the optimised trajectory (core/global_opt imu_mount); the
+//              trajectory and both lidars' mounts are then given in the IMU's frame
 //   map        every sweep from the spool at its final pose into the stable map (core/stable_map),
 //              with its rays' origins for the free-space evidence; normals and counts
 //   outputs    map.ply, map.pcd, trajectory.tum, topview.png, summary.json
@@ -23,6 +25,7 @@
 #include "armap/bundle_input/sensor_input.hpp"
 #include "armap/global_opt/edges.hpp"
 #include "armap/global_opt/global_optimizer.hpp"
+#include "armap/global_opt/imu_mount.hpp"
 #include "armap/loop/verifier.hpp"
 #include "armap/mapping/map_cloud.hpp"
 #include "armap/odometry/odometry_params.hpp"
@@ -52,8 +55,10 @@ struct MappingOptions {
   loop::VerifierParams loops;
   global_opt::GlobalOptParams global;
   global_opt::OdometryEdgeParams odometry_edges;  // the odometry edges' sigma per metre walked
-  bool keep_spool = false;
-  unsigned threads = 0;     // for the loop verification; 0: one per core  // keep DIR/sweeps.spool (the de-skewed sweeps) after the run
+  bool imu_mount = true;  // estimate the IMU's mount against the horizontal lidar and apply it
+  global_opt::ImuMountParams imu_mount_params;
+  bool keep_spool = false;  // keep DIR/sweeps.spool (the de-skewed sweeps) after the run
+  unsigned threads = 0;     // for the loops, the map and the outputs; 0: one per core
 };
 
 // What the run found, for summary.json and the table.
@@ -73,6 +78,11 @@ struct MappingReport {
   Pose3d online_mount_correction;
   std::optional<global_opt::MountEstimate> mount;  // the optimisation's, when estimated
   std::string mount_lidar_id;
+  // The IMU against the horizontal lidar: the estimate when there is one, and whether the
+  // trajectory and mounts were moved by it (imu_mount_why says why not).
+  std::optional<global_opt::ImuMountEstimate> imu_mount;
+  bool imu_mount_applied = false;
+  std::string imu_mount_why;
   global_opt::SolveStats pose_graph;
   std::vector<global_opt::SolveStats> point_to_plane;
   std::size_t map_points = 0, map_points_without_normal = 0;
@@ -102,6 +112,8 @@ class MappingRun {
   void loop_stage();
   static gicp::PreprocessParams loop_preprocess();  // the loop registration's 0.2 m voxels
   void optimise_stage();
+  void imu_mount_stage();
+  void write_mount_files();
   void map_stage();
   // Splits [0, n) into chunks for the core libraries' RangeRunner seams, run on workers_ threads.
   stable_map::RangeRunner on_every_core() const;
@@ -129,6 +141,8 @@ class MappingRun {
   std::string reference_lidar_id_;    // the horizontal lidar (rig lidar 0), the mount's reference
   Pose3d T_base_reference_;
   std::vector<stable_map::MapPoint> map_;
+  std::vector<ImuSample> imu_;              // every IMU sample the odometry was given, for the IMU's mount
+  Pose3d base_correction_;                  // C: the IMU's frame in the trajectory's base (identity unless applied)
 };
 
 }  // namespace armap::tools

@@ -23,11 +23,16 @@ std::string pose_lines(const std::string& indent, const Pose3d& T) {
 }  // namespace
 
 std::string mount_rig_fragment(const std::string& lidar_id, const MountEstimate& mount) {
-  return "# armap global optimisation: the estimated mount of " + lidar_id +
-         " (replace its T_base_lidar in the rig file with this)\n"
-         "lidars:\n"
-         "  - id: " + lidar_id + "\n"
-         "    T_base_lidar:\n" + pose_lines("      ", mount.T_base_lidar);
+  return mount_rig_fragment({{lidar_id, mount.T_base_lidar}}, "global optimisation");
+}
+
+std::string mount_rig_fragment(const std::vector<std::pair<std::string, Pose3d>>& lidars, const std::string& origin) {
+  std::string ids;
+  for (const auto& [id, T] : lidars) ids += (ids.empty() ? "" : ", ") + id;
+  std::string out = "# armap " + origin + ": the estimated mount of " + ids +
+                    " (replace each one's T_base_lidar in the rig file with this)\nlidars:\n";
+  for (const auto& [id, T] : lidars) out += "  - id: " + id + "\n    T_base_lidar:\n" + pose_lines("      ", T);
+  return out;
 }
 
 std::string mounts_yaml(const std::string& lidar_id, const Pose3d& T_base_lidar_before, const MountEstimate& mount) {

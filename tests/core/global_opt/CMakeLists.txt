@@ -1,1 +1,2 @@
 armap_test(test_global_opt SOURCES global_optimizer_test.cpp DEPS armap_global_opt)
+armap_test(test_imu_mount SOURCES imu_mount_test.cpp DEPS armap_global_opt)

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "armap/global_opt/global_optimizer.hpp"
 
@@ -12,6 +14,10 @@ namespace armap::global_opt {
 // "lidars:\n  - id: ID\n    T_base_lidar:\n      xyz: [...]\n      rpy_deg: [...]\n" with a comment
 // saying where it came from: replace that lidar's T_base_lidar in the rig file with it.
 std::string mount_rig_fragment(const std::string& lidar_id, const MountEstimate& mount);
+
+// The same for several lidars (id, corrected T_base_lidar), `origin` saying in the comment what
+// estimated them: replace each listed lidar's T_base_lidar in the rig file.
+std::string mount_rig_fragment(const std::vector<std::pair<std::string, Pose3d>>& lidars, const std::string& origin);
 
 // mounts.yaml: lidar id, the mount used before, the estimate, sigma (lidar axes, deg and mm), the
 // base-frame correction (as armap-odom's summary.json writes it: translation_mm, rpy_deg), the

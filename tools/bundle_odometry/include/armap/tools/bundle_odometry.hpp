@@ -11,6 +11,7 @@
 #include "armap/odometry/odometry_front_end.hpp"
 #include "armap/odometry/odometry_result.hpp"
 #include "armap/tools/stage_timer.hpp"
+#include "armap/types/imu_sample.hpp"
 
 namespace armap::tools {
 
@@ -26,9 +27,11 @@ class BundleOdometry {
   explicit BundleOdometry(BundleOdometryOptions options);
 
   // Every sweep, in order, to on_sweep (which may move from it); then `progress` with the share
-  // of the input read so far. Returns the number of sweeps.
+  // of the input read so far; every IMU sample the odometry is given also to on_imu (armap-map
+  // keeps them for the IMU's mount). Returns the number of sweeps.
   std::uint64_t run(const std::function<void(odometry::OdometryResult&)>& on_sweep,
-                    const std::function<void(double fraction)>& progress = {});
+                    const std::function<void(double fraction)>& progress = {},
+                    const std::function<void(const ImuSample&)>& on_imu = {});
 
   const bundle_input::SensorInput& input() const { return reader_; }
   odometry::OdometryFrontEnd& front_end() { return front_; }
