@@ -8,5 +8,5 @@ armap_library(armap_stable_map
     src/map_normals.cpp
     src/surface_support.cpp
     src/map_eval.cpp
-  DEPS Eigen3::Eigen
+  DEPS armap_core Eigen3::Eigen
   PRIVATE_DEPS nlohmann_json::nlohmann_json)

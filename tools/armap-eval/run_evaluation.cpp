@@ -84,8 +84,12 @@ std::array<double, 4> numbers(const nlohmann::json& j, std::size_t n, const std:
 }
 
 // The loops piece: every candidate's registered T_older_newer against the true relative pose of
-// the base at its two stamps; precision over the accepted, and the verification's recall over
-// the candidates whose registration was right.
+// the base at its two stamps; precision over the accepted, and two recalls: over the candidates
+// whose registration was right, and over the true revisits (core/loop/README.md: at least half of
+// each submap on the other at the true pose). The overlap of a right registration is the one its
+// verification measured (`signals.inlier_ratio`, `signals.target_overlap`: within 0.1 m / 1 deg of
+// the truth it is the overlap there); a wrong registration, or a candidate without signals, counts
+// as a true revisit, missed: what cannot be measured is not let off.
 nlohmann::json evaluate_loops(const std::string& loops_path, const std::string& truth_path, std::string& table) {
   std::ifstream f(loops_path);
   nlohmann::json loops;
@@ -99,7 +103,7 @@ nlohmann::json evaluate_loops(const std::string& loops_path, const std::string& 
   if (loops.is_object() && loops.contains("candidates")) loops = nlohmann::json(loops["candidates"]);
   if (!loops.is_array()) throw std::runtime_error(loops_path + ": expected an armap-loops document or an array of loop candidates");
   const std::vector<eval::StampedPose> gt = eval::load_tum_trajectory(truth_path);
-  std::size_t accepted = 0, accepted_wrong = 0, right = 0, right_accepted = 0;
+  std::size_t accepted = 0, accepted_wrong = 0, right = 0, right_accepted = 0, revisits = 0, revisits_accepted = 0;
   nlohmann::json wrong = nlohmann::json::array();
   for (std::size_t i = 0; i < loops.size(); ++i) {
     const nlohmann::json& c = loops[i];
@@ -125,6 +129,17 @@ nlohmann::json evaluate_loops(const std::string& loops_path, const std::string& 
     right += is_right;
     accepted += is_accepted;
     right_accepted += is_right && is_accepted;
+    bool shares_half = true;
+    if (is_right && c.contains("signals") && c["signals"].is_object()) {
+      const nlohmann::json& s = c["signals"];
+      if (s.contains("inlier_ratio") && s["inlier_ratio"].is_number() && s.contains("target_overlap") &&
+          s["target_overlap"].is_number()) {
+        shares_half = s["inlier_ratio"].get<double>() >= kTrueRevisitOverlap &&
+                      s["target_overlap"].get<double>() >= kTrueRevisitOverlap;
+      }
+    }
+    revisits += shares_half;
+    revisits_accepted += shares_half && is_right && is_accepted;
     if (is_accepted && !is_right) {
       ++accepted_wrong;
       wrong.push_back({{"index", i}, {"older", c["older"]}, {"newer", c["newer"]}, {"error", err}});
@@ -132,11 +147,14 @@ nlohmann::json evaluate_loops(const std::string& loops_path, const std::string& 
   }
   const double precision = accepted > 0 ? double(accepted - accepted_wrong) / double(accepted) : 1.0;
   const double recall = right > 0 ? double(right_accepted) / double(right) : 0.0;
+  const double revisit_recall = revisits > 0 ? double(revisits_accepted) / double(revisits) : 0.0;
   table += line("%-22s %zu candidates, %zu accepted, %zu wrong accepted (> %.2f m or %.1f deg): precision %.3f\n",
                 "loops", loops.size(), accepted, accepted_wrong, kLoopWrongTranslationM, kLoopWrongRotationDeg,
                 precision);
   table += line("%-22s %zu of %zu candidates registered right were accepted: recall %.3f\n", "loops recall",
                 right_accepted, right, recall);
+  table += line("%-22s %zu of %zu true revisits (>= %.0f %% of each submap on the other) were accepted: recall %.3f\n",
+                "loops revisit recall", revisits_accepted, revisits, 100.0 * kTrueRevisitOverlap, revisit_recall);
   return {{"file", loops_path},
           {"candidates", loops.size()},
           {"accepted", accepted},
@@ -145,6 +163,10 @@ nlohmann::json evaluate_loops(const std::string& loops_path, const std::string& 
           {"registered_right", right},
           {"registered_right_accepted", right_accepted},
           {"recall", recall},
+          {"true_revisits", revisits},
+          {"true_revisits_accepted", revisits_accepted},
+          {"revisit_recall", revisit_recall},
+          {"true_revisit_overlap", kTrueRevisitOverlap},
           {"wrong_translation_m", kLoopWrongTranslationM},
           {"wrong_rotation_deg", kLoopWrongRotationDeg},
           {"wrong_accepted", wrong}};

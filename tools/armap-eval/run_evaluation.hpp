@@ -24,6 +24,9 @@ struct RunEvalRequest {
 // Wrong loop: the registered relative pose is farther than this from the true one.
 inline constexpr double kLoopWrongTranslationM = 0.1;
 inline constexpr double kLoopWrongRotationDeg = 1.0;
+// True revisit: at least this share of each submap within 0.2 m of the other at the true pose
+// (core/loop/README.md "true revisit", the loop bench's definition).
+inline constexpr double kTrueRevisitOverlap = 0.5;
 
 // Adds "map", "ghosts", "mounts", "loops" and "skipped" to `json` and their lines to `table`.
 // A piece whose estimate is in DIR but whose ground truth is missing is an error naming the file.

@@ -40,6 +40,7 @@
 #include "map_summary.hpp"
 #include "parallel_for.hpp"
 #include "sweep_queue.hpp"
+#include "worker_pool.hpp"
 
 namespace armap::tools {
 
@@ -135,7 +136,11 @@ struct SubmapThreadStopped {};
 // (~4-5 ms a sweep), so the two cores of the backpack computer both work.
 void MappingRun::odometry_stage() {
   clock_.start("odometry");
+  WorkerPool search_threads(workers_);  // outlives the odometry that holds its runner
   BundleOdometry odometry({options_.bundle, options_.sensors, options_.odometry});
+  // The registration's correspondence search on every core: with the submap thread and the loop
+  // verification beside it the second core was idle ~60 % of this stage.
+  odometry.front_end().odometry().set_range_runner(search_threads.range_runner());
   const config::RigConfig& rig = odometry.input().rig();
   report_.rig_lidars = rig.lidars.size();
   for (const auto& lidar : rig.lidars) lidar_in_base_.push_back(lidar.T_base_lidar.translation());

@@ -70,30 +70,50 @@ void marginal_sigmas(const Matrix6d& information, double& translation_sigma_m, d
 }  // namespace
 
 ScanToMapRegistration::ScanToMapRegistration(const RegistrationParams& params)
-    : params_(params), matcher_(params.match) {
+    : params_(params), pieces_(kSearchPieces, SearchPiece{FeatureMatcher(params.match), {}, 0.0}) {
   validate(params_);
 }
 
 void ScanToMapRegistration::search(const FeatureMap& map,
                                    const PerFeatureKind<std::span<const Eigen::Vector3f>>& features,
                                    const Pose3d& pose) {
-  matches_.clear();
-  max_range_m_ = 0.0;
   const Eigen::Matrix3f R = pose.rotation_matrix().cast<float>();
   const Eigen::Vector3f t = pose.translation().cast<float>();
-  for (const FeatureKind kind : kFeatureKinds) {
-    const auto points = features[kind];
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      if (!points[i].allFinite()) continue;
+  // The features of both kinds in one sequence (kFeatureKinds' order), cut into pieces.
+  const std::size_t first_kind = features[kFeatureKinds[0]].size();
+  const std::size_t total = first_kind + features[kFeatureKinds[1]].size();
+  const std::size_t pieces = run_ && total >= kMinFeaturesToSplit ? kSearchPieces : 1;
+  auto search_piece = [&](std::size_t p) {
+    SearchPiece& piece = pieces_[p];
+    piece.matches.clear();
+    piece.max_range_m = 0.0;
+    for (std::size_t k = total * p / pieces; k < total * (p + 1) / pieces; ++k) {
+      const FeatureKind kind = kFeatureKinds[k < first_kind ? 0 : 1];
+      const std::size_t i = k < first_kind ? k : k - first_kind;
+      const Eigen::Vector3f& point = features[kind][i];
+      if (!point.allFinite()) continue;
       // The sensor is at base's origin to within the lidars' lever arm (~0.2 m), plenty to tell
       // which side of a wall a feature at >= 1 m was seen from.
-      const Eigen::Vector3f r = R * points[i];
+      const Eigen::Vector3f r = R * point;
       const Eigen::Vector3f view = view_direction(-r);
-      const auto target = matcher_.match(map, kind, r + t, &view);
+      const auto target = piece.matcher.match(map, kind, r + t, &view);
       if (!target) continue;
-      max_range_m_ = std::max(max_range_m_, static_cast<double>(points[i].norm()));
-      matches_.push_back({kind, static_cast<int>(i), *target});
+      piece.max_range_m = std::max(piece.max_range_m, static_cast<double>(point.norm()));
+      piece.matches.push_back({kind, static_cast<int>(i), *target});
     }
+  };
+  if (pieces == 1) {
+    search_piece(0);
+  } else {
+    run_(pieces, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t p = begin; p < end; ++p) search_piece(p);
+    });
+  }
+  matches_.clear();
+  max_range_m_ = 0.0;
+  for (std::size_t p = 0; p < pieces; ++p) {
+    matches_.insert(matches_.end(), pieces_[p].matches.begin(), pieces_[p].matches.end());
+    max_range_m_ = std::max(max_range_m_, pieces_[p].max_range_m);
   }
 }
 

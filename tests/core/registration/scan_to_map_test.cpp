@@ -5,7 +5,9 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <functional>
 #include <numbers>
+#include <thread>
 #include <vector>
 
 #include "synthetic_scene.hpp"
@@ -67,6 +69,30 @@ TEST_F(RoomWithBox, RecoversAPerturbationExactlyWithoutNoise) {
   EXPECT_GT(r.edge_matches, 0);
   EXPECT_GT(r.inlier_fraction, 0.8);
   EXPECT_TRUE(all_finite(r));
+}
+
+// The correspondence search split over threads (set_range_runner) gives the one-thread result bit
+// for bit, whatever order and threads the pieces run on.
+TEST_F(RoomWithBox, SearchOnThreadsGivesTheOneThreadResultExactly) {
+  const FeatureScene scan = observe(0.01);
+  ScanToMapRegistration serial;
+  const RegistrationResult a = serial.align(map, scan.edges_map, scan.planars_map, perturbed(truth));
+  ScanToMapRegistration threaded;
+  std::size_t calls = 0;
+  threaded.set_range_runner([&](std::size_t n, const std::function<void(std::size_t, std::size_t)>& f) {
+    ++calls;
+    // Backwards, the last piece on a thread of its own, the rest here.
+    std::thread last([&] { f(n - 1, n); });
+    for (std::size_t k = n - 1; k-- > 0;) f(k, k + 1);
+    last.join();
+  });
+  const RegistrationResult b = threaded.align(map, scan.edges_map, scan.planars_map, perturbed(truth));
+  EXPECT_GT(calls, 0u);
+  EXPECT_EQ(std::memcmp(&a.T_map_base, &b.T_map_base, sizeof(Pose3d)), 0);
+  EXPECT_EQ(a.iterations, b.iterations);
+  EXPECT_EQ(a.planar_matches, b.planar_matches);
+  EXPECT_EQ(a.edge_matches, b.edge_matches);
+  EXPECT_EQ(a.information, b.information);
 }
 
 // 1 cm noise on every scan feature: the estimate averages thousands of residuals, so its error is far

@@ -117,7 +117,15 @@ TEST(MapE2e, CleanWalkWithoutALoopWritesEveryProduct) {
     stages.push_back(s["name"]);
     EXPECT_GE(s["wall_s"].get<double>(), 0.0);
   }
-  EXPECT_EQ(stages, (std::vector<std::string>{"odometry", "loops", "optimise", "map", "outputs"}));
+  EXPECT_EQ(stages, (std::vector<std::string>{"odometry", "loops", "optimise", "imu_mount", "map", "outputs"}));
+  // The IMU against the horizontal lidar: estimated over the whole walk, applied, and written as
+  // the horizontal lidar's mount beside the tilted one's.
+  const nlohmann::json& imu = r.summary["imu_mount"];
+  EXPECT_TRUE(imu["applied"].get<bool>()) << imu;
+  EXPECT_GT(imu["windows"]["translation"].get<int>(), 100) << imu;
+  const std::string mounts = armap::test::read_text((r.out / "mounts.yaml").string());
+  EXPECT_NE(mounts.find("id: lidar_h"), std::string::npos) << mounts;
+  EXPECT_NE(mounts.find("id: lidar_t"), std::string::npos) << mounts;
   EXPECT_GT(r.summary["peak_rss_mb"].get<double>(), 10.0);
   EXPECT_FALSE(fs::exists(r.out / "sweeps.spool"));  // the scratch file is gone
 }
@@ -178,6 +186,8 @@ TEST(MapE2e, BundleWithoutImuMapsOnTheLidarsAndIsFlagged) {
   ASSERT_EQ(r.command.exit_code, 0) << r.command.output;
   EXPECT_TRUE(has_flag(r, "no_imu")) << r.summary;
   EXPECT_LT(ate_rmse(bundle, r), 0.10);  // lidar-only odometry: looser (docs/odometry.md)
+  EXPECT_FALSE(r.summary["imu_mount"]["applied"].get<bool>());
+  EXPECT_EQ(r.summary["imu_mount"]["why_not"], "no IMU samples");
 }
 
 TEST(MapE2e, NoLidarDataIsAClearErrorWithASummary) {

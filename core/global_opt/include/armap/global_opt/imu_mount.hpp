@@ -39,7 +39,7 @@ namespace armap::global_opt {
 
 struct ImuMountParams {
   double rotation_window_s = 0.5;     // the gyro's increments against the trajectory's
-  // h: the half-width of the second differences. 0.5-1 s measured alike on ten walks, 0.3 s lost
+  // h: the half-width of the second differences. 0.5-1 s measured alike on eleven walks, 0.3 s lost
   // half the gain on two, 2 s a third on one (core/global_opt/README.md "IMU mount").
   double translation_window_s = 0.7;
   // The rig's mounting tolerance: what the IMU's signals leave unobserved stays at the rig's value.

@@ -52,6 +52,9 @@ class LidarOdometry {
   // Where the mount calibration's solves run (lidar_mount_calibration.hpp); nullptr: inline. The
   // poses are the same either way: each solve is decided on a fixed later sweep.
   void set_mount_solve_runner(MountSolveRunner* runner) { mount_.set_runner(runner); }
+  // The registration's correspondence search on the caller's threads (scan_to_map.hpp); the poses
+  // are the one-thread poses bit for bit.
+  void set_range_runner(RangeRunner run) { registration_.set_range_runner(std::move(run)); }
   const registration::FeatureMap& map() const { return map_; }
   const ImuBufferCounters& imu_counters() const { return imu_.counters(); }
   const OdometryParams& params() const { return params_; }

@@ -15,6 +15,7 @@
 
 #include <Eigen/Core>
 
+#include "armap/types/range_runner.hpp"
 #include "armap/types/feature_kind.hpp"
 #include "armap/types/pose.hpp"
 #include "armap/registration/degeneracy.hpp"
@@ -85,17 +86,31 @@ class ScanToMapRegistration {
 
   const RegistrationParams& params() const { return params_; }
 
+  // The correspondence search (the k-NN and the line / plane fits, ~40 % of the odometry's time)
+  // in kSearchPieces pieces on the caller's threads; the matches are concatenated in the pieces'
+  // order, so the result is the one-thread result bit for bit. Empty: one thread.
+  void set_range_runner(RangeRunner run) { run_ = std::move(run); }
+  static constexpr std::size_t kSearchPieces = 8;
+  static constexpr std::size_t kMinFeaturesToSplit = 1024;  // fewer: not worth waking a thread
+
  private:
   struct Match {
     FeatureKind kind;
     int index;
     Correspondence target;
   };
+  // One piece of a search: its own matcher (the matcher's neighbour buffers are its scratch).
+  struct SearchPiece {
+    FeatureMatcher matcher;
+    std::vector<Match> matches;
+    double max_range_m = 0.0;
+  };
   void search(const FeatureMap& map, const PerFeatureKind<std::span<const Eigen::Vector3f>>& features,
               const Pose3d& pose);
 
   RegistrationParams params_;
-  FeatureMatcher matcher_;
+  std::vector<SearchPiece> pieces_;
+  RangeRunner run_;
   std::vector<Match> matches_;
   double max_range_m_ = 0.0;  // farthest matched feature from the base origin, last search
 };

@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 
+#include "armap/types/range_runner.hpp"
 #include "armap/stable_map/occupancy_blocks.hpp"
 #include "armap/stable_map/voxel_index.hpp"
 
@@ -83,7 +84,7 @@ struct MapPoint {
 // holds its low-count voxels (their support may lie in another partition) and the merge keeps the
 // supported ones (keep_supported, on the whole map).
 // `run` (optional) spreads the support's work over the caller's threads (surface_support.hpp).
-using RangeRunner = std::function<void(std::size_t n, const std::function<void(std::size_t begin, std::size_t end)>& f)>;
+using RangeRunner = armap::RangeRunner;
 std::vector<MapPoint> merge_partitions(std::span<const std::vector<MapPoint>> outputs, const FusionParams& params,
                                        const RangeRunner& run = {});
 
