@@ -115,7 +115,6 @@ void MapFusion::add_voxels(std::span<const Eigen::Vector3f> points, std::span<co
   // Sum the scan's points per voxel first (eq. 8 weighs the scan's points in a voxel together), each
   // sum in point order so that every run forms it the same way; consecutive points often share a
   // voxel, so the last key is remembered.
-  const bool track_blocks = params_.policy == Policy::kStable && params_.free_space;
   sums_.clear();
   VoxelKey last_key = ~VoxelKey{0};
   std::uint32_t last_voxel = kNoIndex;
@@ -131,7 +130,7 @@ void MapFusion::add_voxels(std::span<const Eigen::Vector3f> points, std::span<co
     if (key != last_key) {
       const int owns = ownership(cell);
       if (owns < 0) continue;  // another partition's
-      vi = index_.find(key);
+      vi = blocks_.voxel(cell);
       if (vi == kNoIndex) {
         if (voxels_.size() >= params_.max_voxels) {
           ++stats_.points_dropped;
@@ -140,8 +139,7 @@ void MapFusion::add_voxels(std::span<const Eigen::Vector3f> points, std::span<co
         vi = static_cast<std::uint32_t>(voxels_.size());
         voxels_.push_back(Voxel{p, 0, 0, 0, 0, 0, 0, 0, {}, owns == 1,
                                 (static_cast<std::uint64_t>(scan_number_) << 32) | static_cast<std::uint64_t>(i)});
-        index_.insert(key, vi);
-        if (track_blocks) blocks_.set(cell);
+        blocks_.set(cell, vi);
       }
       last_key = key;
       last_voxel = vi;
@@ -231,7 +229,7 @@ bool MapFusion::next_to_a_hit(Voxel& v, const Eigen::Vector3i& cell) {
     for (int dy = -1; dy <= 1; ++dy) {
       for (int dz = -1; dz <= 1; ++dz) {
         if (dx == 0 && dy == 0 && dz == 0) continue;
-        const std::uint32_t n = index_.find(pack_key(cell.x() + dx, cell.y() + dy, cell.z() + dz));
+        const std::uint32_t n = blocks_.voxel(Eigen::Vector3i(cell.x() + dx, cell.y() + dy, cell.z() + dz));
         if (n != kNoIndex && voxels_[n].last_hit_scan == scan_number_) {
           v.last_near_scan = scan_number_;
           return true;
@@ -345,7 +343,7 @@ void MapFusion::cast_ray(const Eigen::Vector3f& o, const Eigen::Vector3f& p) {
     if (OccupancyBlocks::test(*bits, cell)) {
       const VoxelKey key = key_of(cell);
       if (key == end_key) return;
-      const std::uint32_t vi = index_.find(key);
+      const std::uint32_t vi = blocks_.voxel(*bits, cell);
       if (vi != kNoIndex) {
         Voxel& v = voxels_[vi];
         if (v.last_hit_scan != scan_number_ && v.last_free_scan != scan_number_ &&
@@ -397,8 +395,9 @@ std::vector<MapPoint> MapFusion::output() const {
 bool MapFusion::keeps(const Eigen::Vector3f& p) const {
   if (!acceptable_point(p)) return false;
   if (params_.policy == Policy::kStitch && inv_voxel_ == 0.0f) return true;
-  const VoxelKey key = key_of(cell_of(p, inv_voxel_));
-  const std::uint32_t i = index_.find(key);
+  const Eigen::Vector3i cell = cell_of(p, inv_voxel_);
+  const VoxelKey key = key_of(cell);
+  const std::uint32_t i = params_.policy == Policy::kStitch ? index_.find(key) : blocks_.voxel(cell);
   if (i == kNoIndex) return false;
   if (params_.policy != Policy::kStable) return true;
   const Voxel& v = voxels_[i];
@@ -419,7 +418,7 @@ bool MapFusion::keeps(const Eigen::Vector3f& p) const {
 
 std::optional<MapPoint> MapFusion::voxel_at(const Eigen::Vector3f& p) const {
   if (params_.policy == Policy::kStitch || !acceptable_point(p)) return std::nullopt;
-  const std::uint32_t i = index_.find(key_of(cell_of(p, inv_voxel_)));
+  const std::uint32_t i = blocks_.voxel(cell_of(p, inv_voxel_));
   if (i == kNoIndex) return std::nullopt;
   const Voxel& v = voxels_[i];
   return MapPoint{v.c, v.points, v.scans, view_direction(v.view), v.first_seen,

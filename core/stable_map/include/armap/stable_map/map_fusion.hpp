@@ -163,9 +163,9 @@ class MapFusion {
   FusionStats stats_;
   std::uint32_t scan_number_ = 0;
   std::vector<Voxel> voxels_;
-  VoxelIndex index_;
+  VoxelIndex index_;                                         // kStitch: the voxels that hold a stitched point
   std::vector<Eigen::Vector3f> stitched_;                    // kStitch
-  OccupancyBlocks blocks_;                                   // kStable with free space: which voxels exist
+  OccupancyBlocks blocks_;                                   // the other policies: which voxels exist, and their index
   std::vector<ScanSum> sums_;                                // per voxel hit by the scan being added
   mutable VoxelIndex supported_;                             // keeps(): low-count voxels output() keeps
   mutable std::uint32_t supported_scan_ = 0;                 // the scan number supported_ was built at (0: never)

@@ -3,9 +3,15 @@
 // of looking up each of its up to 22 voxels in the voxel index, and inside a block it tests a bit
 // before paying for a lookup. Most of a ray crosses air, so this is where its time went
 // (README.md: the measured cost before and after).
+//
+// Each block also keeps the dense indices of its voxels, in bit order, so the blocks are the voxel
+// index too: a lookup is one hash probe per 8^3 block (a table ~500x smaller than one per voxel,
+// which mostly stays in cache) and a popcount, and a ray that already holds its block's bits pays
+// only the popcount.
 #pragma once
 
 #include <array>
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -31,19 +37,40 @@ class OccupancyBlocks {
     return (bits[i >> 6] >> (i & 63u)) & 1u;
   }
 
-  // Marks the voxel `cell` as existing.
-  void set(const Eigen::Vector3i& cell);
+  static unsigned bit_of(const Eigen::Vector3i& cell) {
+    return static_cast<unsigned>(cell.x() & (kSide - 1)) | (static_cast<unsigned>(cell.y() & (kSide - 1)) << 3) |
+           (static_cast<unsigned>(cell.z() & (kSide - 1)) << 6);
+  }
+
+  // Marks the voxel `cell` as existing with dense index `voxel` (the cell must be new).
+  void set(const Eigen::Vector3i& cell, std::uint32_t voxel);
   // The bits of block `block` (block_of's coordinates), or nullptr when none of its voxels exists.
   const Bits* find(const Eigen::Vector3i& block) const {
     const std::uint32_t i = index_.find(key_of(block));
     return i == kNoIndex ? nullptr : &bits_[i];
   }
+  // The dense index of voxel `cell`, or kNoIndex: with `bits` = find(block_of(cell)) already in
+  // hand (a ray's current block), or looked up.
+  std::uint32_t voxel(const Bits& bits, const Eigen::Vector3i& cell) const {
+    const unsigned i = bit_of(cell);
+    const unsigned word = i >> 6;
+    const std::uint64_t below = bits[word] & ((std::uint64_t{1} << (i & 63u)) - 1u);
+    if (!((bits[word] >> (i & 63u)) & 1u)) return kNoIndex;
+    unsigned rank = static_cast<unsigned>(std::popcount(below));
+    for (unsigned w = 0; w < word; ++w) rank += static_cast<unsigned>(std::popcount(bits[w]));
+    return voxels_[static_cast<std::size_t>(&bits - bits_.data())][rank];
+  }
+  std::uint32_t voxel(const Eigen::Vector3i& cell) const {
+    const Bits* bits = find(block_of(cell));
+    return bits == nullptr ? kNoIndex : voxel(*bits, cell);
+  }
   std::size_t blocks() const { return bits_.size(); }
-  std::size_t bytes() const { return bits_.capacity() * sizeof(Bits) + index_.bytes(); }
+  std::size_t bytes() const;
 
  private:
   VoxelIndex index_;
   std::vector<Bits> bits_;
+  std::vector<std::vector<std::uint32_t>> voxels_;  // per block, its voxels' dense indices in bit order
 };
 
 }  // namespace armap::stable_map
