@@ -1,7 +1,7 @@
 // armap-map: the offline AR mapping of a capture bundle (docs/mapping.md).
 //   armap-map BUNDLE [--rig FILE] -o DIR [options]
 // Odometry at full quality, submaps, verified loop closures, the global optimisation with the
-// tilted lidar's mount, the stable voxel map; writes DIR/map.ply, map.pcd, trajectory.tum,
+// tilted lidar's mount, the IMU's mount against the lidars, the stable voxel map; writes DIR/map.ply, map.pcd, trajectory.tum,
 // loops.json, mounts.yaml, mount_rig_fragment.yaml, topview.png and summary.json, shows progress
 // per stage and ends with a summary table.
 #include <cstdio>
@@ -77,6 +77,14 @@ void declare_options(CLI::App& app, Options& o) {
          },
          "the odometry edges' translation sigma per metre walked (rotation: a tenth of it in rad)")
       ->default_str("0.01");
+  app.add_option_function<std::string>(
+         "--plane-pairs",
+         [&m](const std::string& v) {
+           if (v != "all" && v != "loops") throw CLI::ValidationError("--plane-pairs", "expected all or loops, got " + v);
+           m.global.planes.consecutive_pairs = v == "all";
+         },
+         "point-to-plane terms between consecutive submaps and loop pairs (all, the paper's) or loop pairs only")
+      ->default_str("all");
   tools::add_real_option(app, "--loop-information-scale", m.loops.information_scale,
                          "a loop edge's information is this times GICP's J^T W J (core/loop/README.md \"Information\")",
                          {1e-6, 1.0, false, false, "a scale between 1e-6 and 1"});

@@ -138,7 +138,7 @@ class Optimiser {
                                                                std::to_string(e.newer)));
     }
     std::set<std::pair<std::size_t, std::size_t>> seen;
-    for (std::size_t i = 1; i < submaps.size(); ++i) {
+    for (std::size_t i = 1; p.planes.consecutive_pairs && i < submaps.size(); ++i) {
       if (seen.insert({i - 1, i}).second) pairs_.push_back({i - 1, i});
     }
     for (const LoopEdge& e : loops) {

@@ -88,7 +88,9 @@ TEST_F(RoomWithBox, SearchOnThreadsGivesTheOneThreadResultExactly) {
   });
   const RegistrationResult b = threaded.align(map, scan.edges_map, scan.planars_map, perturbed(truth));
   EXPECT_GT(calls, 0u);
-  EXPECT_EQ(std::memcmp(&a.T_map_base, &b.T_map_base, sizeof(Pose3d)), 0);
+  // Exactly equal doubles (not memcmp: Pose3d has padding).
+  EXPECT_TRUE(a.T_map_base.rotation().coeffs() == b.T_map_base.rotation().coeffs());
+  EXPECT_TRUE(a.T_map_base.translation() == b.T_map_base.translation());
   EXPECT_EQ(a.iterations, b.iterations);
   EXPECT_EQ(a.planar_matches, b.planar_matches);
   EXPECT_EQ(a.edge_matches, b.edge_matches);

@@ -46,6 +46,8 @@ struct PlaneTermParams {
   // Cauchy at this distance: a point that far off a plane weighs half; the pose graph leaves the
   // submaps a few cm apart, so a scale of sigma_m would ignore most of a pair before its first step.
   double robust_scale_m = 0.05;
+  // Point-to-plane terms between consecutive submaps too (the paper's), or between loop pairs only.
+  bool consecutive_pairs = true;
 };
 
 struct MountParams {
