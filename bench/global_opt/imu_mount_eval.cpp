@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <string>
 #include <vector>
 
@@ -39,7 +40,7 @@ void print_pose(const char* what, const Pose3d& C) {
 }
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   if (argc < 3) {
     std::fprintf(stderr, "usage: %s BUNDLE TRAJECTORY.tum [--rotation-window S] [--translation-window S] [--prior-translation M]\n", argv[0]);
     return 2;
@@ -93,4 +94,13 @@ int main(int argc, char** argv) {
   std::printf("ATE: as given %.3f cm, corrected %.3f cm, with the true correction %.3f cm\n", ate_cm(est, ref),
               ate_cm(corrected(est, m->correction), ref), ate_cm(corrected(est, C_true), ref));
   return 0;
+}
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "imu_mount_eval: %s\n", e.what());
+    return 1;
+  }
 }

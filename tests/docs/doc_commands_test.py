@@ -148,9 +148,10 @@ COMMANDS = {
     "scripts/mapping-compare.sh /tmp/office1 /tmp/office1-cmp": ("bench", "{source}/scripts/mapping-compare.sh"),
     # core/global_opt/README.md "The IMU mount": the estimate on a trajectory in the rig's base
     "build/tools/armap-map /tmp/office1 -o /tmp/office1-rig --no-imu-mount":
-        ("run", "{build}/tools/armap-map {work}/mapping-office -o {work}/mapping-office-rig --no-imu-mount --quiet"),
+        ("run", "{build}/tools/armap-sim --scene office --seed 1 --duration 8 --map-spacing 0.2 --out {work}/imu-office "
+                "--quiet && {build}/tools/armap-map {work}/imu-office -o {work}/imu-office-rig --no-imu-mount --quiet"),
     "build/bench/global_opt/imu_mount_eval /tmp/office1 /tmp/office1-rig/trajectory.tum":
-        ("run", "{build}/bench/global_opt/imu_mount_eval {work}/mapping-office {work}/mapping-office-rig/trajectory.tum"),
+        ("run", "{build}/bench/global_opt/imu_mount_eval {work}/imu-office {work}/imu-office-rig/trajectory.tum"),
     "evo_ape tum REF.tum EST.tum -a -r trans_part": ("evo", "evo_ape tum {ref} {est} -a -r trans_part"),
     "evo_ape tum REF.tum EST.tum -as -r angle_deg": ("evo", "evo_ape tum {ref} {est} -as -r angle_deg"),
     "evo_rpe tum REF.tum EST.tum -a --delta 10 --delta_unit f --all_pairs -r trans_part":
