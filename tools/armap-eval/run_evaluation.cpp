@@ -10,6 +10,8 @@
 
 #include "armap/config/mounts_file.hpp"
 #include "armap/config/rig_config.hpp"
+#include "armap/mapping/image_poses_file.hpp"
+#include "armap/config/rig_config.hpp"
 #include "armap/eval/association.hpp"
 #include "armap/eval/map_accuracy.hpp"
 #include "armap/eval/trajectory.hpp"
@@ -209,6 +211,44 @@ nlohmann::json evaluate_ghosts(const std::string& map_path, const std::string& g
           {"sa_da", "skipped: SA and DA need the stitched scans before fusion, which DIR does not hold"}};
 }
 
+// The images piece: each lens pose of image_poses.json, moved onto the truth by the trajectory's
+// alignment, against the true base pose at its shutter times the lens's true mount
+// (extrinsics.yaml, by lens index): what an AR app placing content through these images would
+// be off by.
+nlohmann::json evaluate_images(const std::string& poses_path, const std::string& truth_path,
+                               const std::string& extrinsics_path, const Pose3d& T_gt_est, std::string& table) {
+  std::ifstream f(poses_path);
+  nlohmann::json document;
+  try {
+    f >> document;
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(poses_path + ": not JSON: " + e.what());
+  }
+  const std::vector<mapping::LensPose> poses = mapping::parse_image_poses(document, poses_path);
+  const config::RigConfig truth_rig = config::load_rig_config(extrinsics_path);
+  const std::vector<eval::StampedPose> gt = eval::load_tum_trajectory(truth_path);
+  std::vector<double> t_err, r_err;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const mapping::LensPose& p = poses[i];
+    const std::string what = poses_path + ": images[" + std::to_string(i) + "]";
+    if (p.lens < 0 || static_cast<std::size_t>(p.lens) >= truth_rig.camera.lenses.size()) {
+      throw std::runtime_error(what + ": lens " + std::to_string(p.lens) + " is not in " + extrinsics_path);
+    }
+    const Pose3d truth = truth_at(gt, tst_to_seconds(p.tst_us), what) *
+                         truth_rig.camera.lenses[static_cast<std::size_t>(p.lens)].T_base_cam;
+    const Pose3d est = T_gt_est * p.T_map_cam;
+    t_err.push_back((est.translation() - truth.translation()).norm());
+    r_err.push_back(rotation_angle_between(est.rotation(), truth.rotation()) * 180.0 / std::numbers::pi);
+  }
+  const eval::ErrorStats t = eval::error_stats(t_err), rot = eval::error_stats(r_err);
+  table += line("%-22s %zu lens poses: translation mean %.1f median %.1f max %.1f mm, rotation mean %.3f max %.3f deg\n",
+                "images", poses.size(), 1000 * t.mean, 1000 * t.median, 1000 * t.max, rot.mean, rot.max);
+  return {{"file", poses_path},
+          {"lens_poses", poses.size()},
+          {"translation_m", {{"mean", t.mean}, {"median", t.median}, {"rmse", t.rmse}, {"max", t.max}}},
+          {"rotation_deg", {{"mean", rot.mean}, {"median", rot.median}, {"rmse", rot.rmse}, {"max", rot.max}}}};
+}
+
 }  // namespace
 
 void evaluate_run_pieces(const RunEvalRequest& r, nlohmann::json& json, std::string& table,
@@ -264,6 +304,18 @@ void evaluate_run_pieces(const RunEvalRequest& r, nlohmann::json& json, std::str
     }
   } else {
     skipped["mounts"] = "no " + mounts;
+  }
+
+  const std::string images = path_in(r.run_dir, "image_poses.json");
+  if (fs::is_regular_file(images)) {
+    const std::string extrinsics = path_in(truth, "extrinsics.yaml");
+    if (fs::is_regular_file(extrinsics)) {
+      json["images"] = evaluate_images(images, path_in(truth, "trajectory.tum"), extrinsics, r.T_gt_est, table);
+    } else {
+      skipped["images"] = "no ground truth " + extrinsics + " to measure " + images + " against";
+    }
+  } else {
+    skipped["images"] = "no " + images;
   }
 
   const std::string loops = path_in(r.run_dir, "loops.json");

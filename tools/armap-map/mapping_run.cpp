@@ -28,6 +28,8 @@
 #include "armap/loop/candidate.hpp"
 #include "armap/loop/loops_json.hpp"
 #include "armap/loop/pairwise_consistency.hpp"
+#include "armap/mapping/image_poses_file.hpp"
+#include "armap/mapping/lens_poses.hpp"
 #include "armap/mapping/mount_uncertainty.hpp"
 #include "armap/mapping/top_view_picture.hpp"
 #include "armap/submap/loop_candidates.hpp"
@@ -82,7 +84,7 @@ void MappingRun::run() {
   std::filesystem::create_directories(options_.out_dir);
   // A folder that held an earlier run: its products go first, so nothing stale passes for this run's.
   for (const char* name : {"map.ply", "map.pcd", "trajectory.tum", "summary.json", "topview.png", "loops.json",
-                           "mounts.yaml", "mount_rig_fragment.yaml", kSpoolFile}) {
+                           "mounts.yaml", "mount_rig_fragment.yaml", "image_poses.json", kSpoolFile}) {
     std::filesystem::remove(out(name));
   }
   try {
@@ -95,6 +97,7 @@ void MappingRun::run() {
     final_poses_ = mapping::scan_poses_from_submaps(submaps_, T_map_submap_, odometry_poses_);
     imu_mount_stage();
     write_mount_files();
+    image_stage();
     map_stage();
     write_outputs();
   } catch (...) {
@@ -143,6 +146,7 @@ void MappingRun::odometry_stage() {
   odometry.front_end().odometry().set_range_runner(search_threads.range_runner());
   const config::RigConfig& rig = odometry.input().rig();
   report_.rig_lidars = rig.lidars.size();
+  camera_ = rig.camera;
   for (const auto& lidar : rig.lidars) lidar_in_base_.push_back(lidar.T_base_lidar.translation());
   io::ScanSpoolWriter spool(out(kSpoolFile));
   SweepQueue<SweepForSubmaps> queue(kQueuedSweeps);
@@ -230,9 +234,10 @@ void MappingRun::odometry_stage() {
           progress_.update(kOdometryShare * fraction, "odometry", static_cast<double>(stamps_.size()), "sweeps",
                            detail);
         },
-        [&](const ImuSample& s) {
-          if (options_.imu_mount) imu_.push_back(s);
-        });
+        InputObservers{[&](const ImuSample& s) {
+                         if (options_.imu_mount) imu_.push_back(s);
+                       },
+                       [&](const CaptureEvent& c) { captures_.push_back(c); }});
     release_held();  // never decided (a short walk): the rig's mount throughout
   } catch (const SubmapThreadStopped&) {
     // submap_error holds why.
@@ -459,6 +464,23 @@ void MappingRun::write_mount_files() {
                                                                       : "global optimisation"));
   report_.outputs.push_back("mounts.yaml");
   report_.outputs.push_back("mount_rig_fragment.yaml");
+}
+
+// The lens poses of every capture, on the trajectory in the IMU's frame (the frame the rig's lens
+// mounts are given in). A bundle without captures writes none.
+void MappingRun::image_stage() {
+  clock_.start("images");
+  report_.captures = captures_.size();
+  if (captures_.empty()) return;
+  std::vector<Pose3d> T_map_base;
+  T_map_base.reserve(final_poses_.size());
+  for (const Pose3d& T : final_poses_) T_map_base.push_back(T * base_correction_);
+  const mapping::LensPoses poses = mapping::lens_poses(stamps_, T_map_base, captures_, camera_);
+  report_.image_poses = poses.poses.size();
+  report_.captures_skipped = poses.skipped;
+  if (!poses.skipped.empty()) add_flag("captures_without_pose");
+  io::write_file_durably(out("image_poses.json"), mapping::image_poses_document(poses).dump(2) + "\n");
+  report_.outputs.push_back("image_poses.json");
 }
 
 stable_map::RangeRunner MappingRun::on_every_core() const {

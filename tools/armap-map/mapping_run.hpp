@@ -7,6 +7,7 @@
 //   imu mount  where the IMU (the base frame) sits against the horizontal lidar, from the gyro and
 //              accelerometer along the optimised trajectory (core/global_opt imu_mount); the
 //              trajectory and both lidars' mounts are then given in the IMU's frame
+//   images     every capture's lens poses at its shutter (core/mapping lens_poses): image_poses.json
 //   map        every sweep from the spool at its final pose into the stable map (core/stable_map),
 //              with its rays' origins for the free-space evidence; normals and counts
 //   outputs    map.ply, map.pcd, trajectory.tum, topview.png, summary.json
@@ -83,6 +84,8 @@ struct MappingReport {
   std::optional<global_opt::ImuMountEstimate> imu_mount;
   bool imu_mount_applied = false;
   std::string imu_mount_why;
+  std::size_t captures = 0, image_poses = 0;
+  std::vector<std::string> captures_skipped;  // why a capture got no lens pose
   global_opt::SolveStats pose_graph;
   std::vector<global_opt::SolveStats> point_to_plane;
   std::size_t map_points = 0, map_points_without_normal = 0;
@@ -114,6 +117,7 @@ class MappingRun {
   void optimise_stage();
   void imu_mount_stage();
   void write_mount_files();
+  void image_stage();
   void map_stage();
   // Splits [0, n) into chunks for the core libraries' RangeRunner seams, run on workers_ threads.
   stable_map::RangeRunner on_every_core() const;
@@ -142,6 +146,8 @@ class MappingRun {
   Pose3d T_base_reference_;
   std::vector<stable_map::MapPoint> map_;
   std::vector<ImuSample> imu_;              // every IMU sample the odometry was given, for the IMU's mount
+  std::vector<CaptureEvent> captures_;      // the bundle's captures, for the lens poses
+  config::CameraConfig camera_;             // the rig's camera: the lens mounts
   Pose3d base_correction_;                  // C: the IMU's frame in the trajectory's base (identity unless applied)
 };
 

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "armap/config/mounts_file.hpp"
+#include "armap/mapping/image_poses_file.hpp"
 #include "armap/config/rig_config.hpp"
 #include "armap/eval/map_accuracy.hpp"
 #include "armap/io/ply.hpp"
@@ -273,6 +274,39 @@ TEST(EvalRunTool, MapMountsAndLoopsAgainstTheTruth) {
   EXPECT_DOUBLE_EQ(j["loops"]["recall"].get<double>(), 0.5);
   EXPECT_EQ(j["loops"]["wrong_accepted"][0]["index"].get<int>(), 1);
   EXPECT_NE(r.output.find("precision 0.500"), std::string::npos) << r.output;
+}
+
+// The lens poses: image_poses.json in the estimate's map frame, one lens 1 cm off its true pose
+// and one rotated 0.2 deg: the alignment brings the rest onto the truth exactly.
+TEST(EvalRunTool, LensPosesAgainstTheTruth) {
+  RunFixture f;
+  const std::string source = std::getenv("ARMAP_SOURCE_DIR");
+  const config::RigConfig rig = config::load_rig_config(source + "/firmware_config/rig.yaml");
+  fs::copy_file(source + "/firmware_config/rig.yaml", f.bundle + "/ground_truth/extrinsics.yaml");
+  mapping::LensPoses poses;
+  for (std::size_t i : {1000u, 3000u, 5000u}) {
+    for (int k = 0; k < 4; ++k) {
+      Pose3d T = f.T_est_gt * f.truth_at(i) * rig.camera.lenses[static_cast<std::size_t>(k)].T_base_cam;
+      if (i == 3000 && k == 1) T = Pose3d(T.rotation(), T.translation() + Eigen::Vector3d(0.01, 0, 0));
+      if (i == 5000 && k == 2) T = T * Pose3d(so3_exp(Eigen::Vector3d(0, 0, 0.2 * std::numbers::pi / 180)), Eigen::Vector3d::Zero());
+      poses.poses.push_back({static_cast<std::uint32_t>(i), k, rig.camera.lenses[static_cast<std::size_t>(k)].id,
+                             seconds_to_tst(f.truth[i].t_s), "", T});
+    }
+  }
+  std::ofstream(f.run + "/image_poses.json") << mapping::image_poses_document(poses).dump();
+  auto r = run_eval(f.bundle + " " + f.run + " --no-map");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json j = read_json(f.run + "/eval.json");
+  EXPECT_EQ(j["images"]["lens_poses"].get<int>(), 12);
+  EXPECT_NEAR(j["images"]["translation_m"]["max"].get<double>(), 0.01, 1e-5);
+  EXPECT_NEAR(j["images"]["rotation_deg"]["max"].get<double>(), 0.2, 1e-4);
+  EXPECT_LT(j["images"]["translation_m"]["median"].get<double>(), 1e-5);
+  // A lens the true rig does not have is an error naming the entry.
+  poses.poses[0].lens = 7;
+  std::ofstream(f.run + "/image_poses.json") << mapping::image_poses_document(poses).dump();
+  r = run_eval(f.bundle + " " + f.run + " --no-map");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("images[0]: lens 7 is not in"), std::string::npos) << r.output;
 }
 
 // A bundle simulated with --no-map: the trajectory is measured, the map said to be unmeasured

@@ -117,7 +117,7 @@ TEST(MapE2e, CleanWalkWithoutALoopWritesEveryProduct) {
     stages.push_back(s["name"]);
     EXPECT_GE(s["wall_s"].get<double>(), 0.0);
   }
-  EXPECT_EQ(stages, (std::vector<std::string>{"odometry", "loops", "optimise", "imu_mount", "map", "outputs"}));
+  EXPECT_EQ(stages, (std::vector<std::string>{"odometry", "loops", "optimise", "imu_mount", "images", "map", "outputs"}));
   // The IMU against the horizontal lidar: estimated over the whole walk, applied, and written as
   // the horizontal lidar's mount beside the tilted one's.
   const nlohmann::json& imu = r.summary["imu_mount"];
@@ -126,6 +126,10 @@ TEST(MapE2e, CleanWalkWithoutALoopWritesEveryProduct) {
   const std::string mounts = armap::test::read_text((r.out / "mounts.yaml").string());
   EXPECT_NE(mounts.find("id: lidar_h"), std::string::npos) << mounts;
   EXPECT_NE(mounts.find("id: lidar_t"), std::string::npos) << mounts;
+  // Every capture (at the walk's stops, inside the trajectory) gets its four lens poses.
+  const std::size_t captures = r.summary["images"]["captures"];
+  EXPECT_EQ(r.summary["images"]["image_poses"].get<std::size_t>(), 4 * captures) << r.summary["images"];
+  EXPECT_EQ(fs::exists(r.out / "image_poses.json"), captures > 0);
   EXPECT_GT(r.summary["peak_rss_mb"].get<double>(), 10.0);
   EXPECT_FALSE(fs::exists(r.out / "sweeps.spool"));  // the scratch file is gone
 }

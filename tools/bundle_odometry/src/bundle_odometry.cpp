@@ -19,8 +19,7 @@ BundleOdometry::BundleOdometry(BundleOdometryOptions options)
 }
 
 std::uint64_t BundleOdometry::run(const std::function<void(odometry::OdometryResult&)>& on_sweep,
-                                  const std::function<void(double)>& progress,
-                                  const std::function<void(const ImuSample&)>& on_imu) {
+                                  const std::function<void(double)>& progress, const InputObservers& observers) {
   odometry::OdometryResult result;
   std::uint64_t sweeps = 0;
   auto drain = [&] {
@@ -41,8 +40,10 @@ std::uint64_t BundleOdometry::run(const std::function<void(odometry::OdometryRes
     if (event.kind == Kind::kScan) {
       front_.add_scan(std::move(event.scan));
     } else if (event.kind == Kind::kImu) {
-      if (on_imu && options_.params.use_imu) on_imu(event.imu);
+      if (observers.imu && options_.params.use_imu) observers.imu(event.imu);
       front_.add_imu(event.imu);
+    } else if (event.kind == Kind::kCapture && observers.capture) {
+      observers.capture(event.capture);
     }
     if (drain() && progress) progress(reader_.progress());
   }

@@ -11,9 +11,17 @@
 #include "armap/odometry/odometry_front_end.hpp"
 #include "armap/odometry/odometry_result.hpp"
 #include "armap/tools/stage_timer.hpp"
+#include "armap/types/capture_event.hpp"
 #include "armap/types/imu_sample.hpp"
 
 namespace armap::tools {
+
+// What a tool keeps of the input besides the sweeps (armap-map: the IMU samples for the IMU's
+// mount, the captures for the lens poses); empty members are not called.
+struct InputObservers {
+  std::function<void(const ImuSample&)> imu;       // every sample the odometry is given
+  std::function<void(const CaptureEvent&)> capture;
+};
 
 struct BundleOdometryOptions {
   std::string input;                          // a bundle folder or a pcap of one lidar
@@ -27,11 +35,10 @@ class BundleOdometry {
   explicit BundleOdometry(BundleOdometryOptions options);
 
   // Every sweep, in order, to on_sweep (which may move from it); then `progress` with the share
-  // of the input read so far; every IMU sample the odometry is given also to on_imu (armap-map
-  // keeps them for the IMU's mount). Returns the number of sweeps.
+  // of the input read so far; the IMU samples and captures also to `observers`. Returns the
+  // number of sweeps.
   std::uint64_t run(const std::function<void(odometry::OdometryResult&)>& on_sweep,
-                    const std::function<void(double fraction)>& progress = {},
-                    const std::function<void(const ImuSample&)>& on_imu = {});
+                    const std::function<void(double fraction)>& progress = {}, const InputObservers& observers = {});
 
   const bundle_input::SensorInput& input() const { return reader_; }
   odometry::OdometryFrontEnd& front_end() { return front_; }
