@@ -68,6 +68,18 @@ nlohmann::json evaluate_mounts(const std::string& mounts_path, const std::string
   return {{"file", mounts_path}, {"lidars", lidars}};
 }
 
+// A JSON file, or std::runtime_error "PATH: not JSON: ...".
+nlohmann::json read_json_file(const std::string& path) {
+  std::ifstream f(path);
+  nlohmann::json j;
+  try {
+    f >> j;
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(path + ": not JSON: " + e.what());
+  }
+  return j;
+}
+
 Pose3d truth_at(const std::vector<eval::StampedPose>& gt, double t_s, const std::string& what) {
   const eval::StampedPose probe{t_s, Pose3d::identity()};
   const std::vector<eval::PosePair> pair = eval::associate(std::span(&probe, 1), gt, 0.02);
@@ -93,13 +105,7 @@ std::array<double, 4> numbers(const nlohmann::json& j, std::size_t n, const std:
 // the truth it is the overlap there); a wrong registration, or a candidate without signals, counts
 // as a true revisit, missed: what cannot be measured is not let off.
 nlohmann::json evaluate_loops(const std::string& loops_path, const std::string& truth_path, std::string& table) {
-  std::ifstream f(loops_path);
-  nlohmann::json loops;
-  try {
-    f >> loops;
-  } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(loops_path + ": not JSON: " + e.what());
-  }
+  nlohmann::json loops = read_json_file(loops_path);
   // armap-map writes core/loop's document ({"format": "armap-loops", "candidates": [...]}); a bare
   // array of candidates is read too.
   if (loops.is_object() && loops.contains("candidates")) loops = nlohmann::json(loops["candidates"]);
@@ -217,13 +223,7 @@ nlohmann::json evaluate_ghosts(const std::string& map_path, const std::string& g
 // be off by.
 nlohmann::json evaluate_images(const std::string& poses_path, const std::string& truth_path,
                                const std::string& extrinsics_path, const Pose3d& T_gt_est, std::string& table) {
-  std::ifstream f(poses_path);
-  nlohmann::json document;
-  try {
-    f >> document;
-  } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(poses_path + ": not JSON: " + e.what());
-  }
+  const nlohmann::json document = read_json_file(poses_path);
   const std::vector<mapping::LensPose> poses = mapping::parse_image_poses(document, poses_path);
   const config::RigConfig truth_rig = config::load_rig_config(extrinsics_path);
   const std::vector<eval::StampedPose> gt = eval::load_tum_trajectory(truth_path);
