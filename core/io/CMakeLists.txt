@@ -31,5 +31,6 @@ armap_library(armap_io
     src/kitti_rings.cpp
     src/png_writer.cpp
     src/scan_spool.cpp
+    src/colmap_text.cpp
   DEPS armap_core Eigen3::Eigen
   PRIVATE_DEPS liblzf::liblzf PNG::PNG)

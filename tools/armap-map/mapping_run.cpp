@@ -22,6 +22,7 @@
 #include "armap/global_opt/imu_mount.hpp"
 #include "armap/global_opt/mount_report.hpp"
 #include "armap/gicp/prepared_cloud.hpp"
+#include "armap/io/colmap_text.hpp"
 #include "armap/io/durable_file.hpp"
 #include "armap/io/pcd.hpp"
 #include "armap/io/png.hpp"
@@ -87,6 +88,7 @@ void MappingRun::run() {
                            "mounts.yaml", "mount_rig_fragment.yaml", "image_poses.json", kSpoolFile}) {
     std::filesystem::remove(out(name));
   }
+  std::filesystem::remove_all(out("colmap"));
   try {
     odometry_stage();
     if (report_.sweeps == 0) {
@@ -477,10 +479,31 @@ void MappingRun::image_stage() {
   for (const Pose3d& T : final_poses_) T_map_base.push_back(T * base_correction_);
   const mapping::LensPoses poses = mapping::lens_poses(stamps_, T_map_base, captures_, camera_);
   report_.image_poses = poses.poses.size();
+  lens_poses_ = poses.poses;
   report_.captures_skipped = poses.skipped;
   if (!poses.skipped.empty()) add_flag("captures_without_pose");
   io::write_file_durably(out("image_poses.json"), mapping::image_poses_document(poses).dump(2) + "\n");
   report_.outputs.push_back("image_poses.json");
+}
+
+// The lens poses and the map as a COLMAP text model (colmap/): one OPENCV_FISHEYE camera per lens
+// (the rig's Kannala-Brandt intrinsics are OpenCV's fisheye model), each lens image named
+// <capture id>/lens<k>.jpg as under the bundle's camera/ folder, world-to-camera poses.
+void MappingRun::write_colmap_model(const std::vector<Eigen::Vector3f>& points) {
+  std::vector<io::ColmapCamera> cameras;
+  for (std::size_t k = 0; k < camera_.lenses.size(); ++k) {
+    const config::LensConfig& l = camera_.lenses[k];
+    const config::KannalaBrandt& i = l.intrinsics;
+    cameras.push_back({static_cast<std::uint32_t>(k + 1), "OPENCV_FISHEYE", l.width, l.height,
+                       {i.fx, i.fy, i.cx, i.cy, i.k1, i.k2, i.k3, i.k4}});
+  }
+  std::vector<io::ColmapImage> images;
+  for (const mapping::LensPose& p : lens_poses_) {
+    images.push_back({static_cast<std::uint32_t>(images.size() + 1), p.T_map_cam.inverse(),
+                      static_cast<std::uint32_t>(p.lens + 1),
+                      std::to_string(p.capture_id) + "/lens" + std::to_string(p.lens) + ".jpg"});
+  }
+  io::write_colmap_text(out("colmap"), cameras, images, points);
 }
 
 stable_map::RangeRunner MappingRun::on_every_core() const {
@@ -573,9 +596,12 @@ void MappingRun::write_outputs() {
     if (!r.accepted()) continue;
     loop_segments.emplace_back(T_map_submap_[r.candidate.older].translation(), T_map_submap_[r.candidate.newer].translation());
   }
-  // The files are independent: the PCD's compression, the PLY and the picture on every core.
-  parallel_for(3, workers_, [&](std::size_t k, unsigned) {
-    if (k == 0) {
+  // The files are independent: the PCD's compression, the PLY, the picture and the COLMAP model on
+  // every core.
+  parallel_for(4, workers_, [&](std::size_t k, unsigned) {
+    if (k == 3) {
+      if (!lens_poses_.empty()) write_colmap_model(cloud.points);
+    } else if (k == 0) {
       io::write_pcd(out("map.pcd"), cloud, io::PcdFormat::kBinaryCompressed);
     } else if (k == 1) {
       io::write_ply(out("map.ply"), cloud);
@@ -585,6 +611,7 @@ void MappingRun::write_outputs() {
       io::write_png(out("topview.png"), picture.width(), picture.height(), picture.pixels());
     }
   });
+  if (!lens_poses_.empty()) report_.outputs.emplace_back("colmap/");
   for (const char* name : {"map.ply", "map.pcd", "trajectory.tum", "topview.png", "summary.json"}) {
     report_.outputs.emplace_back(name);
   }

@@ -10,7 +10,8 @@
 //   images     every capture's lens poses at its shutter (core/mapping lens_poses): image_poses.json
 //   map        every sweep from the spool at its final pose into the stable map (core/stable_map),
 //              with its rays' origins for the free-space evidence; normals and counts
-//   outputs    map.ply, map.pcd, trajectory.tum, topview.png, summary.json
+//   outputs    map.ply, map.pcd, trajectory.tum, topview.png, summary.json; colmap/ (the lens poses and
+//              the map as a COLMAP text model) when there are lens poses
 // The front end (main.cpp) owns the arguments, the progress display and the printed table.
 #pragma once
 
@@ -28,6 +29,7 @@
 #include "armap/global_opt/global_optimizer.hpp"
 #include "armap/global_opt/imu_mount.hpp"
 #include "armap/loop/verifier.hpp"
+#include "armap/mapping/lens_poses.hpp"
 #include "armap/mapping/map_cloud.hpp"
 #include "armap/odometry/odometry_params.hpp"
 #include "armap/odometry/odometry_result.hpp"
@@ -118,6 +120,7 @@ class MappingRun {
   void imu_mount_stage();
   void write_mount_files();
   void image_stage();
+  void write_colmap_model(const std::vector<Eigen::Vector3f>& points);
   void map_stage();
   // Splits [0, n) into chunks for the core libraries' RangeRunner seams, run on workers_ threads.
   stable_map::RangeRunner on_every_core() const;
@@ -148,6 +151,7 @@ class MappingRun {
   std::vector<ImuSample> imu_;              // every IMU sample the odometry was given, for the IMU's mount
   std::vector<CaptureEvent> captures_;      // the bundle's captures, for the lens poses
   config::CameraConfig camera_;             // the rig's camera: the lens mounts
+  std::vector<mapping::LensPose> lens_poses_;  // image_stage's, for the COLMAP model
   Pose3d base_correction_;                  // C: the IMU's frame in the trajectory's base (identity unless applied)
 };
 

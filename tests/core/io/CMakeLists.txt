@@ -10,3 +10,4 @@ armap_test(test_io_pcd SOURCES pcd_test.cpp DEPS armap_test_support armap_io lib
 armap_test(test_io_kitti_bin SOURCES kitti_bin_test.cpp DEPS armap_test_support armap_io)
 armap_test(test_io_png SOURCES png_test.cpp DEPS armap_test_support armap_io PNG::PNG)
 armap_test(test_io_scan_spool SOURCES scan_spool_test.cpp DEPS armap_test_support armap_io)
+armap_test(test_io_colmap_text SOURCES colmap_text_test.cpp DEPS armap_io armap_test_support)

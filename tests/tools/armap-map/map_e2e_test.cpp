@@ -12,6 +12,7 @@
 #include "armap/eval/association.hpp"
 #include "armap/eval/ate.hpp"
 #include "armap/eval/trajectory.hpp"
+#include "armap/io/colmap_text.hpp"
 #include "armap/io/pcap_reader.hpp"
 #include "armap/io/pcap_writer.hpp"
 #include "armap/io/pcd.hpp"
@@ -130,6 +131,18 @@ TEST(MapE2e, CleanWalkWithoutALoopWritesEveryProduct) {
   const std::size_t captures = r.summary["images"]["captures"];
   EXPECT_EQ(r.summary["images"]["image_poses"].get<std::size_t>(), 4 * captures) << r.summary["images"];
   EXPECT_EQ(fs::exists(r.out / "image_poses.json"), captures > 0);
+  if (captures > 0) {
+    // The same poses as a COLMAP text model: world-to-camera, one OPENCV_FISHEYE camera a lens.
+    const nlohmann::json poses = nlohmann::json::parse(armap::test::read_text((r.out / "image_poses.json").string()));
+    const auto images = armap::io::read_colmap_images((r.out / "colmap/images.txt").string());
+    const auto cameras = armap::io::read_colmap_cameras((r.out / "colmap/cameras.txt").string());
+    ASSERT_EQ(images.size(), 4 * captures);
+    EXPECT_EQ(cameras.size(), 4u);
+    EXPECT_EQ(cameras[0].model, "OPENCV_FISHEYE");
+    const auto& t = poses["images"][0]["T_map_cam"]["t"];
+    const Eigen::Vector3d centre = images[0].T_cam_world.inverse().translation();
+    EXPECT_LT((centre - Eigen::Vector3d(t[0], t[1], t[2])).norm(), 1e-9);
+  }
   EXPECT_GT(r.summary["peak_rss_mb"].get<double>(), 10.0);
   EXPECT_FALSE(fs::exists(r.out / "sweeps.spool"));  // the scratch file is gone
 }
