@@ -16,12 +16,6 @@ struct Sample {
   Eigen::Vector3d gyro, accel;
 };
 
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
-
 // The trajectory, interpolated between its stamps (slerp, linear position).
 class Track {
  public:
@@ -110,7 +104,6 @@ RotationSolution solve_rotation(const std::vector<RotationWindow>& windows, cons
                                 const ImuMountParams& params, double overlap, const std::array<bool, 3>& held = {}) {
   RotationSolution sol;
   double sigma = 1e-3;  // rad; replaced by the residual RMS after the first iteration
-  std::vector<Eigen::Vector3d> phi_gyro(windows.size());
   Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
   for (int iteration = 0; iteration < 8; ++iteration) {
     H.setZero();
@@ -130,7 +123,7 @@ RotationSolution solve_rotation(const std::vector<RotationWindow>& windows, cons
         continue;
       }
       Eigen::Matrix<double, 3, 6> J;
-      J << skew(v), (windows[w].t1 - windows[w].t0) * Eigen::Matrix3d::Identity();
+      J << so3_hat(v), (windows[w].t1 - windows[w].t0) * Eigen::Matrix3d::Identity();
       H += J.transpose() * J / (sigma * sigma);
       g += J.transpose() * e / (sigma * sigma);
       sum_sq += e.squaredNorm();

@@ -11,12 +11,6 @@ namespace {
 // Blocks of the error state.
 constexpr int kRot = 0, kPos = 3, kVel = 6, kGyroBias = 9, kAccelBias = 12;
 
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
-
 struct ImuValues {
   Eigen::Vector3d gyro, accel;
 };
@@ -93,7 +87,7 @@ void MotionFilter::step_imu(const Eigen::Vector3d& gyro, const Eigen::Vector3d& 
   Matrix15d F = Matrix15d::Identity();
   F.block<3, 3>(kRot, kGyroBias) = -R * dt_s;
   F.block<3, 3>(kPos, kVel) = Eigen::Matrix3d::Identity() * dt_s;
-  F.block<3, 3>(kVel, kRot) = -skew(R * f) * dt_s;
+  F.block<3, 3>(kVel, kRot) = -so3_hat(R * f) * dt_s;
   F.block<3, 3>(kVel, kAccelBias) = -R * dt_s;
   const auto sq = [](double x) { return x * x; };
   Vector15d q = Vector15d::Zero();

@@ -51,6 +51,13 @@ Pose3d interpolate(const Pose3d& a, const Pose3d& b, double s);
 Eigen::Quaterniond so3_exp(const Eigen::Vector3d& omega);
 Eigen::Vector3d so3_log(const Eigen::Quaterniond& q);
 
+// The cross-product matrix: so3_hat(v) * w = v x w.
+inline Eigen::Matrix3d so3_hat(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
 // Angle of the relative rotation between a and b, radians, in [0, pi].
 double rotation_angle_between(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b);
 
