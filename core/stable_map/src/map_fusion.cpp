@@ -340,18 +340,15 @@ void MapFusion::cast_ray(const Eigen::Vector3f& o, const Eigen::Vector3f& p) {
       continue;
     }
     ++stats_.ray_steps;
-    if (OccupancyBlocks::test(*bits, cell)) {
-      const VoxelKey key = key_of(cell);
-      if (key == end_key) return;
-      const std::uint32_t vi = blocks_.voxel(*bits, cell);
-      if (vi != kNoIndex) {
-        Voxel& v = voxels_[vi];
-        if (v.last_hit_scan != scan_number_ && v.last_free_scan != scan_number_ &&
-            (radius2 == 0.0f || Eigen::Vector3f(v.c - o).cross(dir).squaredNorm() <= radius2) &&
-            (!params_.free_inflate || !next_to_a_hit(v, cell))) {
-          v.last_free_scan = scan_number_;
-          ++v.free_since_hit;
-        }
+    const unsigned bit = OccupancyBlocks::bit_of(cell);
+    if (OccupancyBlocks::test(*bits, bit)) {
+      if (key_of(cell) == end_key) return;
+      Voxel& v = voxels_[blocks_.voxel_of_set_bit(*bits, bit)];
+      if (v.last_hit_scan != scan_number_ && v.last_free_scan != scan_number_ &&
+          (radius2 == 0.0f || Eigen::Vector3f(v.c - o).cross(dir).squaredNorm() <= radius2) &&
+          (!params_.free_inflate || !next_to_a_hit(v, cell))) {
+        v.last_free_scan = scan_number_;
+        ++v.free_since_hit;
       }
     }
     int a = 0;

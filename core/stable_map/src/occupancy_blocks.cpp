@@ -12,13 +12,10 @@ void OccupancyBlocks::set(const Eigen::Vector3i& cell, std::uint32_t voxel) {
     index_.insert(key, b);
   }
   Bits& bits = bits_[b];
-  const unsigned i = bit_of(cell);
-  const unsigned word = i >> 6;
-  unsigned rank = static_cast<unsigned>(std::popcount(bits[word] & ((std::uint64_t{1} << (i & 63u)) - 1u)));
-  for (unsigned w = 0; w < word; ++w) rank += static_cast<unsigned>(std::popcount(bits[w]));
-  bits[word] |= std::uint64_t{1} << (i & 63u);
+  const unsigned bit = bit_of(cell);
   std::vector<std::uint32_t>& list = voxels_[b];
-  list.insert(list.begin() + static_cast<std::ptrdiff_t>(rank), voxel);
+  list.insert(list.begin() + static_cast<std::ptrdiff_t>(rank(bits, bit)), voxel);
+  bits[bit >> 6] |= std::uint64_t{1} << (bit & 63u);
 }
 
 std::size_t OccupancyBlocks::bytes() const {

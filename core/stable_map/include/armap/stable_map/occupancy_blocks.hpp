@@ -31,15 +31,18 @@ class OccupancyBlocks {
   static Eigen::Vector3i block_of(const Eigen::Vector3i& cell) {
     return {cell.x() >> kShift, cell.y() >> kShift, cell.z() >> kShift};  // floor division (C++20 shifts)
   }
-  static bool test(const Bits& bits, const Eigen::Vector3i& cell) {
-    const unsigned i = static_cast<unsigned>(cell.x() & (kSide - 1)) | (static_cast<unsigned>(cell.y() & (kSide - 1)) << 3) |
-                       (static_cast<unsigned>(cell.z() & (kSide - 1)) << 6);
-    return (bits[i >> 6] >> (i & 63u)) & 1u;
-  }
-
+  // The bit of `cell` in its block's Bits.
   static unsigned bit_of(const Eigen::Vector3i& cell) {
     return static_cast<unsigned>(cell.x() & (kSide - 1)) | (static_cast<unsigned>(cell.y() & (kSide - 1)) << 3) |
            (static_cast<unsigned>(cell.z() & (kSide - 1)) << 6);
+  }
+  static bool test(const Bits& bits, unsigned bit) { return (bits[bit >> 6] >> (bit & 63u)) & 1u; }
+  static bool test(const Bits& bits, const Eigen::Vector3i& cell) { return test(bits, bit_of(cell)); }
+  // How many bits below `bit` are set: the position of that voxel in its block's index list.
+  static unsigned rank(const Bits& bits, unsigned bit) {
+    unsigned r = static_cast<unsigned>(std::popcount(bits[bit >> 6] & ((std::uint64_t{1} << (bit & 63u)) - 1u)));
+    for (unsigned w = 0; w < (bit >> 6); ++w) r += static_cast<unsigned>(std::popcount(bits[w]));
+    return r;
   }
 
   // Marks the voxel `cell` as existing with dense index `voxel` (the cell must be new).
@@ -52,13 +55,12 @@ class OccupancyBlocks {
   // The dense index of voxel `cell`, or kNoIndex: with `bits` = find(block_of(cell)) already in
   // hand (a ray's current block), or looked up.
   std::uint32_t voxel(const Bits& bits, const Eigen::Vector3i& cell) const {
-    const unsigned i = bit_of(cell);
-    const unsigned word = i >> 6;
-    const std::uint64_t below = bits[word] & ((std::uint64_t{1} << (i & 63u)) - 1u);
-    if (!((bits[word] >> (i & 63u)) & 1u)) return kNoIndex;
-    unsigned rank = static_cast<unsigned>(std::popcount(below));
-    for (unsigned w = 0; w < word; ++w) rank += static_cast<unsigned>(std::popcount(bits[w]));
-    return voxels_[static_cast<std::size_t>(&bits - bits_.data())][rank];
+    const unsigned bit = bit_of(cell);
+    return test(bits, bit) ? voxel_of_set_bit(bits, bit) : kNoIndex;
+  }
+  // The same for a bit the caller has tested set (a ray walking its block).
+  std::uint32_t voxel_of_set_bit(const Bits& bits, unsigned bit) const {
+    return voxels_[static_cast<std::size_t>(&bits - bits_.data())][rank(bits, bit)];
   }
   std::uint32_t voxel(const Eigen::Vector3i& cell) const {
     const Bits* bits = find(block_of(cell));
