@@ -1,9 +1,10 @@
 // armap-map: the offline AR mapping of a capture bundle (docs/mapping.md).
 //   armap-map BUNDLE [--rig FILE] -o DIR [options]
 // Odometry at full quality, submaps, verified loop closures, the global optimisation with the
-// tilted lidar's mount, the IMU's mount against the lidars, the stable voxel map; writes DIR/map.ply, map.pcd, trajectory.tum,
-// loops.json, mounts.yaml, mount_rig_fragment.yaml, topview.png and summary.json, shows progress
-// per stage and ends with a summary table.
+// tilted lidar's mount, the IMU's mount against the lidars, the lens poses, the stable voxel map;
+// writes DIR/map.ply, map.pcd, trajectory.tum, loops.json, mounts.yaml, mount_rig_fragment.yaml,
+// image_poses.json, colmap/, topview.png and summary.json, shows progress per stage and ends with
+// a summary table.
 #include <cstdio>
 #include <string>
 

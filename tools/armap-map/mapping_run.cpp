@@ -2,17 +2,18 @@
 
 #include <algorithm>
 #include <array>
-#include <cmath>
 #include <atomic>
 #include <bit>
 #include <chrono>
 #include <cinttypes>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <functional>
 #include <map>
 #include <memory>
+#include <numbers>
 #include <optional>
 #include <stdexcept>
 #include <thread>
@@ -418,7 +419,7 @@ void MappingRun::imu_mount_stage() {
   if (C.translation().norm() > 3.0 * p.prior_translation_sigma_m || angle > 3.0 * p.prior_rotation_sigma_rad) {
     char buf[200];
     std::snprintf(buf, sizeof buf, "the estimate (%.1f mm, %.2f deg) is beyond 3 sigma of the mounting tolerance: the rig's mount is kept",
-                  1e3 * C.translation().norm(), angle * 180.0 / 3.14159265358979323846);
+                  1e3 * C.translation().norm(), angle * 180.0 / std::numbers::pi);
     report_.imu_mount_why = buf;
     add_flag("imu_mount_rejected");
     return;
@@ -445,7 +446,7 @@ void MappingRun::write_mount_files() {
       const Eigen::Vector3d axis = Eigen::Vector3d::Unit(k);
       const double from_rotation = (m.sigma_rotation_rad.cwiseProduct(axis.cross(lever).cwiseAbs())).norm();
       st[static_cast<std::size_t>(k)] = std::hypot(m.sigma_translation_m(k), from_rotation);
-      sr[static_cast<std::size_t>(k)] = m.sigma_rotation_rad(k) * 180.0 / 3.14159265358979323846;
+      sr[static_cast<std::size_t>(k)] = m.sigma_rotation_rad(k) * 180.0 / std::numbers::pi;
     }
     reference.sigma_translation_m = st;
     reference.sigma_rpy_deg = sr;
@@ -468,22 +469,28 @@ void MappingRun::write_mount_files() {
   report_.outputs.push_back("mount_rig_fragment.yaml");
 }
 
+// Every sweep's pose with the IMU as its base (the identity correction when none was applied): what
+// trajectory.tum, the top view and the lens poses give; the map and its rays keep final_poses_.
+std::vector<Pose3d> MappingRun::poses_in_imu_frame() const {
+  std::vector<Pose3d> poses;
+  poses.reserve(final_poses_.size());
+  for (const Pose3d& T : final_poses_) poses.push_back(T * base_correction_);
+  return poses;
+}
+
 // The lens poses of every capture, on the trajectory in the IMU's frame (the frame the rig's lens
 // mounts are given in). A bundle without captures writes none.
 void MappingRun::image_stage() {
   clock_.start("images");
   report_.captures = captures_.size();
   if (captures_.empty()) return;
-  std::vector<Pose3d> T_map_base;
-  T_map_base.reserve(final_poses_.size());
-  for (const Pose3d& T : final_poses_) T_map_base.push_back(T * base_correction_);
-  const mapping::LensPoses poses = mapping::lens_poses(stamps_, T_map_base, captures_, camera_);
+  mapping::LensPoses poses = mapping::lens_poses(stamps_, poses_in_imu_frame(), captures_, camera_);
   report_.image_poses = poses.poses.size();
-  lens_poses_ = poses.poses;
   report_.captures_skipped = poses.skipped;
   if (!poses.skipped.empty()) add_flag("captures_without_pose");
   io::write_file_durably(out("image_poses.json"), mapping::image_poses_document(poses).dump(2) + "\n");
   report_.outputs.push_back("image_poses.json");
+  lens_poses_ = std::move(poses.poses);
 }
 
 // The lens poses and the map as a COLMAP text model (colmap/): one OPENCV_FISHEYE camera per lens
@@ -578,19 +585,17 @@ void MappingRun::map_stage() {
 
 void MappingRun::write_outputs() {
   clock_.start("outputs");
+  const std::vector<Pose3d> poses = poses_in_imu_frame();
   std::vector<Eigen::Vector3d> path;
-  path.reserve(final_poses_.size());
-  for (const Pose3d& T : final_poses_) path.push_back((T * base_correction_).translation());
+  path.reserve(poses.size());
+  for (const Pose3d& T : poses) path.push_back(T.translation());
   mapping::MapCloudStats cloud_stats;
   const io::PointCloud cloud = mapping::map_cloud(map_, options_.normals, &cloud_stats, on_every_core());
   report_.map_points = cloud_stats.points;
   report_.map_points_without_normal = cloud_stats.without_normal;
   std::vector<io::TumPose> trajectory;
-  trajectory.reserve(final_poses_.size());
-  for (std::size_t i = 0; i < final_poses_.size(); ++i) {
-    // In the IMU's base frame: the map and the rays stay in the frame the sweeps were fused in.
-    trajectory.push_back({tst_to_seconds(stamps_[i]), final_poses_[i] * base_correction_});
-  }
+  trajectory.reserve(poses.size());
+  for (std::size_t i = 0; i < poses.size(); ++i) trajectory.push_back({tst_to_seconds(stamps_[i]), poses[i]});
   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> loop_segments;
   for (const loop::LoopResult& r : loops_) {
     if (!r.accepted()) continue;

@@ -92,8 +92,8 @@ struct MappingReport {
   std::vector<global_opt::SolveStats> point_to_plane;
   std::size_t map_points = 0, map_points_without_normal = 0;
   std::size_t fused_points = 0, rays_cast = 0;
-  std::size_t map_points_by_support = 0;
-  double support_s = 0;  // wall seconds of the map stage spent merging the partitions and deciding the support  // seen by tau scans or fewer, output for their surface support
+  std::size_t map_points_by_support = 0;  // seen by tau scans or fewer, output for their surface support
+  double support_s = 0;  // wall seconds of the map stage spent merging the partitions and deciding the support
   std::uint64_t spool_bytes = 0;
   std::size_t held_sweeps = 0;  // most sweeps held while the odometry decided the mount
   std::string spool_damage;
@@ -120,6 +120,7 @@ class MappingRun {
   void imu_mount_stage();
   void write_mount_files();
   void image_stage();
+  std::vector<Pose3d> poses_in_imu_frame() const;
   void write_colmap_model(const std::vector<Eigen::Vector3f>& points);
   void map_stage();
   // Splits [0, n) into chunks for the core libraries' RangeRunner seams, run on workers_ threads.
