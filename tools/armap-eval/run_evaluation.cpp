@@ -10,12 +10,11 @@
 
 #include "armap/config/mounts_file.hpp"
 #include "armap/config/rig_config.hpp"
-#include "armap/mapping/image_poses_file.hpp"
-#include "armap/config/rig_config.hpp"
 #include "armap/eval/association.hpp"
 #include "armap/eval/map_accuracy.hpp"
 #include "armap/eval/trajectory.hpp"
 #include "armap/io/ply.hpp"
+#include "armap/mapping/image_poses_file.hpp"
 #include "armap/stable_map/map_eval.hpp"
 #include "map_evaluation.hpp"
 #include "report.hpp"

@@ -14,11 +14,11 @@
 #include <nlohmann/json.hpp>
 
 #include "armap/config/mounts_file.hpp"
-#include "armap/mapping/image_poses_file.hpp"
 #include "armap/config/rig_config.hpp"
 #include "armap/eval/map_accuracy.hpp"
 #include "armap/io/ply.hpp"
 #include "armap/io/tum.hpp"
+#include "armap/mapping/image_poses_file.hpp"
 #include "armap/test/file_bytes.hpp"
 #include "armap/test/run_command.hpp"
 #include "armap/test/scratch_dir.hpp"
