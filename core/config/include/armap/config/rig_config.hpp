@@ -14,6 +14,7 @@
 #include <string_view>
 #include <vector>
 
+#include "armap/types/kannala_brandt.hpp"
 #include "armap/types/pose.hpp"
 
 namespace armap::config {
@@ -66,10 +67,7 @@ struct ImuConfig {
   Pose3d T_base_imu;
 };
 
-struct KannalaBrandt {
-  double fx = 0, fy = 0, cx = 0, cy = 0;
-  double k1 = 0, k2 = 0, k3 = 0, k4 = 0;
-};
+using armap::KannalaBrandt;  // types/kannala_brandt.hpp: the model's parameters and its projection
 
 struct LensConfig {
   std::string id;  // "cam0"
