@@ -7,6 +7,7 @@ armap_library(armap_stable_map
     src/map_fusion.cpp
     src/map_normals.cpp
     src/surface_support.cpp
+    src/walk_floor.cpp
     src/map_eval.cpp
   DEPS armap_core Eigen3::Eigen
   PRIVATE_DEPS nlohmann_json::nlohmann_json)

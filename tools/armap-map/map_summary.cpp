@@ -78,6 +78,13 @@ nlohmann::json summary_json(const MappingReport& r, bool complete, const std::st
               {"without_normal", r.map_points_without_normal},
               {"by_surface_support", r.map_points_by_support},
               {"merge_and_support_s", r.support_s},
+              {"surface_support",
+               {{"candidates", r.support.candidates},
+                {"kept", r.support.kept},
+                {"kept_above_people", r.support.kept_above_people},
+                {"walk_stations", r.support.walk_stations},
+                {"floor_stations", r.support.floor_stations},
+                {"sensor_height_above_floor_m", r.support.sensor_height_m}}},
               {"fused_points", r.fused_points},
               {"rays_cast", r.rays_cast}};
   nlohmann::json stages = nlohmann::json::array();
@@ -134,6 +141,10 @@ void print_summary_table(std::FILE* out, const MappingReport& r, const std::stri
   }
   std::fprintf(out, "map         %zu points (%zu without a normal, %zu by surface support: %.1f s) from %zu fused points, %zu rays\n",
                r.map_points, r.map_points_without_normal, r.map_points_by_support, r.support_s, r.fused_points, r.rays_cast);
+  if (r.support.walk_stations > 0) {
+    std::fprintf(out, "floor       found under %zu of %zu stations of the walk, the sensor %.2f m above it (%zu kept above people)\n",
+                 r.support.floor_stations, r.support.walk_stations, r.support.sensor_height_m, r.support.kept_above_people);
+  }
   std::fprintf(out, "%-11s %9s %9s %10s\n", "stage", "wall s", "cpu s", "peak MB");
   double wall = 0, cpu = 0;
   for (const StageTime& s : r.stages) {

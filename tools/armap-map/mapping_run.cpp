@@ -575,9 +575,10 @@ void MappingRun::map_stage() {
   // Every partition is fed every point and casts every ray: any one of them counts them all.
   report_.fused_points = fusions.front().stats().points_in;
   report_.rays_cast = fusions.front().stats().rays_cast;
+  const std::vector<Eigen::Vector3f> walk(fusions.front().walk().begin(), fusions.front().walk().end());
   fusions.clear();  // the voxels are in the outputs now: their memory goes before the merge needs its own
   // The surface support's verdicts are independent within a pass: chunks of the map on every core.
-  map_ = stable_map::merge_partitions(outputs, options_.fusion, on_every_core());  // and the surface support
+  map_ = stable_map::merge_partitions(outputs, options_.fusion, walk, on_every_core(), &report_.support);
   report_.support_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - support_start).count();
   report_.map_points_by_support = static_cast<std::size_t>(
       std::count_if(map_.begin(), map_.end(), [](const stable_map::MapPoint& p) { return p.low_count; }));

@@ -94,6 +94,7 @@ struct MappingReport {
   std::size_t fused_points = 0, rays_cast = 0;
   std::size_t map_points_by_support = 0;  // seen by tau scans or fewer, output for their surface support
   double support_s = 0;  // wall seconds of the map stage spent merging the partitions and deciding the support
+  stable_map::SupportReport support;  // what the surface support did, and the floor it found under the walk
   std::uint64_t spool_bytes = 0;
   std::size_t held_sweeps = 0;  // most sweeps held while the odometry decided the mount
   std::string spool_damage;

@@ -51,6 +51,8 @@ void validate(const FusionParams& p) {
   require(p.support_min_span_scans <= 1'000'000, "support_min_span_scans", "0 (never) .. 1000000");
   require(std::isfinite(p.support_level_deg) && p.support_level_deg >= 0.0 && p.support_level_deg < 90.0,
           "support_level_deg", "0 (none) .. 90 deg");
+  require(std::isfinite(p.support_people_height_m) && p.support_people_height_m >= 0.0 && p.support_people_height_m <= 100.0,
+          "support_people_height_m", "0 (off) .. 100 m");
   require(p.support_min_voxels >= 3, "support_min_voxels", ">= 3 (a plane)");
   require(std::isfinite(p.support_max_thickness_m) && p.support_max_thickness_m > 0.0 && p.support_max_thickness_m <= 1.0,
           "support_max_thickness_m", "0..1 m");
@@ -82,12 +84,28 @@ void MapFusion::add_scan(std::span<const Eigen::Vector3f> points, std::span<cons
   ++scan_number_;
   ++stats_.scans;
   stats_.points_in += points.size();
+  record_walk(origins);
   if (params_.policy == Policy::kStitch) {
     add_stitch(points);
     return;
   }
   add_voxels(points, origins);
   if (params_.policy == Policy::kStable && params_.free_space && !origins.empty()) cast_rays(points, origins);
+}
+
+// The sweep's mean origin, from at most 64 of its origins evenly spread (per-point origins move
+// by centimetres within a sweep; the floor under the walk needs no more).
+void MapFusion::record_walk(std::span<const Eigen::Vector3f> origins) {
+  if (origins.empty()) return;
+  const std::size_t step = std::max<std::size_t>(1, origins.size() / 64);
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < origins.size(); i += step) {
+    if (!origins[i].allFinite()) continue;
+    sum += origins[i].cast<double>();
+    ++n;
+  }
+  if (n > 0) walk_.push_back((sum / static_cast<double>(n)).cast<float>());
 }
 
 void MapFusion::add_stitch(std::span<const Eigen::Vector3f> points) {
@@ -197,7 +215,8 @@ int MapFusion::ownership(const Eigen::Vector3i& cell) const {
 }
 
 std::vector<MapPoint> merge_partitions(std::span<const std::vector<MapPoint>> outputs, const FusionParams& params,
-                                       const RangeRunner& run) {
+                                       std::span<const Eigen::Vector3f> walk, const RangeRunner& run,
+                                       SupportReport* report) {
   std::size_t total = 0;
   for (const auto& o : outputs) total += o.size();
   // Each partition's output is already in first_seen order, and first_seen is unique per voxel:
@@ -216,7 +235,10 @@ std::vector<MapPoint> merge_partitions(std::span<const std::vector<MapPoint>> ou
       merged.swap(both);
     }
   }
-  if (surface_support_on(params)) keep_supported(merged, params, run);
+  if (surface_support_on(params)) {
+    const SupportReport r = keep_supported(merged, params, walk, run);
+    if (report != nullptr) *report = r;
+  }
   return merged;
 }
 
@@ -385,7 +407,7 @@ std::vector<MapPoint> MapFusion::output() const {
     out.push_back({v.c, v.points, v.scans, view_direction(v.view), v.first_seen, low_count, v.last_hit_scan});
   }
   // One instance decides here; partitions leave it to merge_partitions, which sees every neighbour.
-  if (support && params_.partitions == 1) keep_supported(out, params_);
+  if (support && params_.partitions == 1) support_report_ = keep_supported(out, params_, walk_);
   return out;
 }
 

@@ -4,10 +4,12 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <optional>
 
 #include <Eigen/Eigenvalues>
 
 #include "armap/stable_map/voxel_index.hpp"
+#include "armap/stable_map/walk_floor.hpp"
 #include "point_buckets.hpp"
 
 namespace armap::stable_map {
@@ -36,10 +38,16 @@ Plane support_plane(const Eigen::Vector3f& c, const std::vector<Eigen::Vector3d>
   return params.support_level_deg > 0.0 && std::abs(normal.z()) >= level_cos ? Plane::kLevel : Plane::kOther;
 }
 
-// A plane supports when it is level (people are upright: nothing of them is a level plane) or its
-// voxels were hit over at least support_min_span_scans scans.
-bool supports(Plane plane, std::uint32_t span_scans, const FusionParams& params) {
-  return plane == Plane::kLevel || (plane == Plane::kOther && span_scans >= params.support_min_span_scans);
+// How a plane supports: level (people are upright: nothing of them is a level plane), high
+// (above people's height over the floor under the walk), or with its voxels hit over at least
+// support_min_span_scans scans.
+enum class Support { kNone, kLevel, kHigh, kSeenAgain };
+
+Support support_of(Plane plane, std::uint32_t span_scans, bool high, const FusionParams& params) {
+  if (plane == Plane::kLevel) return Support::kLevel;
+  if (plane != Plane::kOther) return Support::kNone;
+  if (span_scans >= params.support_min_span_scans) return Support::kSeenAgain;
+  return high ? Support::kHigh : Support::kNone;
 }
 
 std::uint32_t first_scan(const MapPoint& p) { return static_cast<std::uint32_t>(p.first_seen >> 32); }
@@ -93,18 +101,33 @@ class Neighbourhoods {
 
 }  // namespace
 
-void keep_supported(std::vector<MapPoint>& map, const FusionParams& params, const RangeRunner& run) {
+SupportReport keep_supported(std::vector<MapPoint>& map, const FusionParams& params, std::span<const Eigen::Vector3f> walk,
+                             const RangeRunner& run) {
   const auto inv_voxel = static_cast<float>(1.0 / params.voxel_m);
   const auto r = static_cast<int>(params.support_radius_voxels);
   const Neighbourhoods near(map, inv_voxel);
+  SupportReport report;
+  const bool height_rule = params.support_people_height_m > 0.0 && !walk.empty();
+  const WalkFloor floor = height_rule ? WalkFloor(walk, map, params.voxel_m) : WalkFloor();
+  report.walk_stations = floor.stations();
+  report.floor_stations = floor.stations_with_floor();
+  report.sensor_height_m = floor.median_sensor_height_m();
+  const auto people_height = static_cast<float>(params.support_people_height_m);
+  const auto high = [&](const Eigen::Vector3f& p) {
+    if (!height_rule) return false;
+    const std::optional<float> h = floor.height_above_floor(p);
+    return h && *h > people_height;
+  };
   // supported[i]: point i is output and supports others (output for its count, or supported in an
   // earlier pass). Each pass asks only the previous passes' verdicts, so the result does not
   // depend on the order (or the threads) the points are visited in. A later pass asks again only
   // the candidates near a point the previous pass supported (the others' inputs did not change).
-  std::vector<char> supported(map.size()), ask(map.size()), newly(map.size());
+  // newly[i]: 1 + the Support that kept point i in this pass (0: none).
+  std::vector<char> supported(map.size()), ask(map.size()), newly(map.size()), by_height(map.size());
   for (std::size_t i = 0; i < map.size(); ++i) {
     supported[i] = !map[i].low_count;
     ask[i] = map[i].low_count;
+    report.candidates += map[i].low_count ? 1 : 0;
   }
   const auto decide = [&](std::size_t begin, std::size_t end) {
     std::vector<Eigen::Vector3d> trusted, all;
@@ -124,8 +147,16 @@ void keep_supported(std::vector<MapPoint>& map, const FusionParams& params, cons
           trusted_span.add(map[n]);
         }
       });
-      newly[i] = supports(support_plane(map[i].p, trusted, params), trusted_span.scans(), params) ||
-                 (all.size() > trusted.size() && supports(support_plane(map[i].p, all, params), all_span.scans(), params));
+      // The height is asked once, and only of a point whose planes need it.
+      std::optional<bool> is_high;
+      const auto verdict = [&](const std::vector<Eigen::Vector3d>& support, const Span& span) {
+        const Plane plane = support_plane(map[i].p, support, params);
+        if (plane == Plane::kOther && span.scans() < params.support_min_span_scans && !is_high) is_high = high(map[i].p);
+        return support_of(plane, span.scans(), is_high.value_or(false), params);
+      };
+      Support s = verdict(trusted, trusted_span);
+      if (s == Support::kNone && all.size() > trusted.size()) s = verdict(all, all_span);
+      newly[i] = s == Support::kNone ? 0 : static_cast<char>(1 + static_cast<int>(s));
     }
   };
   for (std::uint32_t pass = 0; pass < params.support_passes; ++pass) {
@@ -139,6 +170,7 @@ void keep_supported(std::vector<MapPoint>& map, const FusionParams& params, cons
     for (std::size_t i = 0; i < map.size(); ++i) {
       if (!newly[i]) continue;
       supported[i] = 1;
+      by_height[i] = newly[i] == static_cast<char>(1 + static_cast<int>(Support::kHigh));
       any = true;
     }
     if (!any) break;
@@ -148,9 +180,15 @@ void keep_supported(std::vector<MapPoint>& map, const FusionParams& params, cons
   }
   std::size_t kept = 0;
   for (std::size_t i = 0; i < map.size(); ++i) {
-    if (supported[i]) map[kept++] = map[i];
+    if (!supported[i]) continue;
+    if (map[i].low_count) {
+      ++report.kept;
+      report.kept_above_people += by_height[i] ? 1 : 0;
+    }
+    map[kept++] = map[i];
   }
   map.resize(kept);
+  return report;
 }
 
 }  // namespace armap::stable_map

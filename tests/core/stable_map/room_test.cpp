@@ -225,6 +225,7 @@ TEST(StableMapRoom, PartitionsMergeIntoTheOneInstanceMap) {
     const auto expected = one.output();
     for (std::uint32_t parts : {2u, 3u}) {
       std::vector<std::vector<MapPoint>> outputs;
+      std::vector<Eigen::Vector3f> walk;
       for (std::uint32_t i = 0; i < parts; ++i) {
         FusionParams q = p;
         q.partitions = parts;
@@ -233,8 +234,9 @@ TEST(StableMapRoom, PartitionsMergeIntoTheOneInstanceMap) {
         for (int k = 0; k < kScans; ++k) part.add_scan(sc.scans[k], sc.origins[k]);
         outputs.push_back(part.output());
         EXPECT_LT(outputs.back().size(), expected.size());
+        walk.assign(part.walk().begin(), part.walk().end());  // every partition saw every sweep
       }
-      const auto merged = merge_partitions(outputs, p);
+      const auto merged = merge_partitions(outputs, p, walk);
       ASSERT_EQ(merged.size(), expected.size()) << parts << " partitions";
       for (std::size_t i = 0; i < merged.size(); ++i) {
         ASSERT_EQ(merged[i].p, expected[i].p) << i;

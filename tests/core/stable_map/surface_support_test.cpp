@@ -152,12 +152,56 @@ TEST(SurfaceSupport, ALowCountPlaneSeenAgainAndAgainSupportsItself) {
   }
 }
 
+// Nothing of a person is more than people's height above the floor they walk on: a wall's band
+// glimpsed in a moment (a few scans) is kept 2.6 m above the floor under the walk, dropped 1.2 m
+// above it (it could be a person walking by), and dropped without a walk or with the rule off.
+TEST(SurfaceSupport, AGlimpsedPlaneAbovePeopleNeedsNoSpan) {
+  std::vector<MapPoint> floor;
+  std::uint64_t order = 0;
+  for (int i = 0; i < 80; ++i) {  // a counted floor 4 m x 2 m at z = 0
+    for (int j = 0; j < 40; ++j) floor.push_back(counted(V(0.025f + 0.05f * i, -0.975f + 0.05f * j, 0.0f), order++));
+  }
+  std::vector<Eigen::Vector3f> walk;
+  for (int k = 0; k <= 30; ++k) walk.emplace_back(0.13f * static_cast<float>(k), 0.0f, 1.8f);
+  const auto band = [&](float z) {  // 10 x 6 low-count voxels of a wall at x = 6, seen within 2 scans
+    std::vector<MapPoint> map = floor;
+    for (int i = 0; i < 10; ++i) {
+      for (int j = 0; j < 6; ++j) {
+        MapPoint m = low(V(6.01f, -0.225f + 0.05f * i, z + 0.025f + 0.05f * j), (std::uint64_t{200} << 32) | order++);
+        m.last_scan = 201;
+        map.push_back(m);
+      }
+    }
+    return map;
+  };
+  FusionParams p = support_params();
+  p.support_min_span_scans = 10;
+  for (const float z : {2.6f, 1.2f}) {
+    std::vector<MapPoint> map = band(z);
+    const SupportReport r = keep_supported(map, p, walk);
+    EXPECT_EQ(r.candidates, 60u);
+    EXPECT_EQ(r.floor_stations, r.walk_stations);
+    EXPECT_NEAR(r.sensor_height_m, 1.8, 0.001);
+    EXPECT_EQ(r.kept, z > 2.2f ? 60u : 0u) << "band at " << z << " m";
+    EXPECT_EQ(r.kept_above_people, r.kept);
+    EXPECT_EQ(map.size(), floor.size() + r.kept);
+  }
+  std::vector<MapPoint> map = band(2.6f);
+  EXPECT_EQ(keep_supported(map, p).kept, 0u);  // no walk: no floor to be above
+  p.support_people_height_m = 0.0;
+  map = band(2.6f);
+  EXPECT_EQ(keep_supported(map, p, walk).kept, 0u);  // the rule off
+}
+
 TEST(SurfaceSupport, BadParametersNameTheField) {
   FusionParams p;
   p.support_radius_voxels = 9;
   EXPECT_THROW(validate(p), std::invalid_argument);
   p = FusionParams{};
   p.support_min_voxels = 2;
+  EXPECT_THROW(validate(p), std::invalid_argument);
+  p = FusionParams{};
+  p.support_people_height_m = -1.0;
   EXPECT_THROW(validate(p), std::invalid_argument);
   p = FusionParams{};
   p.support_max_offset_m = 0.0;

@@ -61,6 +61,9 @@ struct FusionParams {
   double support_max_offset_m = 0.02;       // the voxel's centroid to that plane
   std::uint32_t support_min_span_scans = 10;  // 1 s of 10 Hz sweeps: a person at 1 m/s crosses 0.35 m + 0.5 m in 0.85 s
   double support_level_deg = 15.0;  // a plane this close to level needs no span: people are upright (0: every plane needs it)
+  // Nor does a plane more than this above the floor under the walk (walk_floor.hpp): people are
+  // at most ~2 m tall (0: off).
+  double support_people_height_m = 2.2;
   std::uint32_t support_passes = 3;         // > 1: voxels supported in a pass support others in the next
 };
 
@@ -79,14 +82,27 @@ struct MapPoint {
   std::uint32_t last_scan = 0;  // scan number of its last hit (first_seen >> 32: of its first)
 };
 
+// What the surface support did (keep_supported): for summaries and field checks.
+struct SupportReport {
+  std::size_t candidates = 0;        // low-count voxels asked
+  std::size_t kept = 0;              // of them, supported
+  std::size_t kept_above_people = 0;  // of those, by the height rule alone
+  std::size_t walk_stations = 0;     // stations of the walk (WalkFloor) ...
+  std::size_t floor_stations = 0;    // ... under which a floor was found
+  double sensor_height_m = 0.0;      // the sensor's median height above that floor (0: none found)
+};
+
 // The outputs of the partitions of one fusion (FusionParams::partitions), merged into the order one
 // instance would have output them (by first_seen). With surface support, a partition's output also
 // holds its low-count voxels (their support may lie in another partition) and the merge keeps the
-// supported ones (keep_supported, on the whole map).
-// `run` (optional) spreads the support's work over the caller's threads (surface_support.hpp).
+// supported ones (keep_supported, on the whole map, with the sensor's walk: MapFusion::walk() of
+// any partition, as every one sees every sweep).
+// `run` (optional) spreads the support's work over the caller's threads (surface_support.hpp);
+// `report` (optional) receives what the support did.
 using RangeRunner = armap::RangeRunner;
 std::vector<MapPoint> merge_partitions(std::span<const std::vector<MapPoint>> outputs, const FusionParams& params,
-                                       const RangeRunner& run = {});
+                                       std::span<const Eigen::Vector3f> walk = {}, const RangeRunner& run = {},
+                                       SupportReport* report = nullptr);
 
 struct FusionStats {
   std::size_t scans = 0;
@@ -121,6 +137,12 @@ class MapFusion {
   // no point fell in it (or for kStitch). For diagnostics: why a point was not kept.
   std::optional<MapPoint> voxel_at(const Eigen::Vector3f& p) const;
 
+  // The sensor's position at each sweep that gave origins (their mean), in order: where the
+  // operator walked, for the surface support's floor (walk_floor.hpp).
+  std::span<const Eigen::Vector3f> walk() const { return walk_; }
+  // What output()'s surface support did (one instance; partitions: merge_partitions' report).
+  const SupportReport& support_report() const { return support_report_; }
+
   const FusionParams& params() const { return params_; }
   const FusionStats& stats() const { return stats_; }
   std::size_t voxels() const { return voxels_.size(); }
@@ -148,6 +170,7 @@ class MapFusion {
   };
   bool alive(const Voxel& v) const;   // hit, and not cleared by free space since
   bool counted(const Voxel& v) const; // alive and seen by more than tau (the paper's rule)
+  void record_walk(std::span<const Eigen::Vector3f> origins);
   void add_stitch(std::span<const Eigen::Vector3f> points);
   void add_voxels(std::span<const Eigen::Vector3f> points, std::span<const Eigen::Vector3f> origins);
   void cast_rays(std::span<const Eigen::Vector3f> points, std::span<const Eigen::Vector3f> origins);
@@ -169,6 +192,8 @@ class MapFusion {
   std::vector<ScanSum> sums_;                                // per voxel hit by the scan being added
   mutable VoxelIndex supported_;                             // keeps(): low-count voxels output() keeps
   mutable std::uint32_t supported_scan_ = 0;                 // the scan number supported_ was built at (0: never)
+  std::vector<Eigen::Vector3f> walk_;                        // walk()
+  mutable SupportReport support_report_;                     // support_report()
 };
 
 }  // namespace armap::stable_map
