@@ -26,6 +26,7 @@ pkg_check_modules(PCAP REQUIRED IMPORTED_TARGET libpcap)
 find_package(embree 3 REQUIRED)
 find_package(liblzf REQUIRED)  # PCL's binary_compressed PCD (core/io)
 find_package(Ceres 2 REQUIRED)  # the global optimisation (core/global_opt)
+find_package(Open3D REQUIRED)  # Poisson surface reconstruction of the map (core/mesh, poisson_mesh.cpp only)
 find_package(PNG REQUIRED)  # libpng: the maps' and charts' PNG pictures (core/io png.hpp)
 find_package(CycloneDDS 0.10 REQUIRED)  # the daemon <-> pad messages (proto/, daemon/dds)
 

@@ -15,4 +15,5 @@ add_subdirectory(loop)          # armap_loop: loop-closure registration, verific
 add_subdirectory(stable_map)    # armap_stable_map: map fusion (stitch, LOAM eq. 8, stable map eq. 9-10) and its evaluation
 add_subdirectory(global_opt)      # armap_global_opt: pose graph + point-to-plane + mount estimation in Ceres (paper eq. 5-7)
 add_subdirectory(render)        # armap_render: top views, histograms, colour maps (the PNG pictures)
+add_subdirectory(mesh)          # armap_mesh: Poisson mesh (Open3D), its trimming and PLY, Embree rays, depth maps
 add_subdirectory(mapping)       # armap_mapping: sweep poses from optimised submaps, ray origins, the map cloud

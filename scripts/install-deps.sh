@@ -13,6 +13,7 @@ packages=(
   libspdlog-dev libsystemd-dev  # armapd's logging and sd_notify (daemon/runtime)
   libpcl-dev    # PCL's GICP beside ours in bench/gicp (found there only); the mapping's PCL stages
   libceres-dev  # the offline mapping's pose graph and mount estimation (issue 10)
+  libopen3d-dev # the map's Poisson mesh (core/mesh)
   cyclonedds-dev cyclonedds-tools  # the daemon <-> pad DDS messages; -tools has idlc (proto/)
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev

@@ -14,7 +14,7 @@ add_subdirectory(daemon)  # before tools/: defines armap_dds_test, which tools/a
 add_subdirectory(tools)
 add_subdirectory(interop)
 add_subdirectory(docs)
-foreach(_armap_dir core/clock core/features core/registration core/gicp core/odometry core/eval core/submap core/loop core/stable_map core/global_opt core/render core/mapping drivers/bundle_input tools/armap-odom real)
+foreach(_armap_dir core/clock core/features core/registration core/gicp core/odometry core/eval core/submap core/loop core/stable_map core/global_opt core/render core/mesh core/mapping drivers/bundle_input tools/armap-odom real)
   add_subdirectory(${_armap_dir})
 endforeach()
 add_subdirectory(hil)

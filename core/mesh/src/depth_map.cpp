@@ -1,0 +1,37 @@
+#include "armap/mesh/depth_map.hpp"
+
+#include <cmath>
+#include <span>
+#include <string>
+
+namespace armap::mesh {
+
+DepthImage render_depth(const MeshRayCaster& caster, const FisheyeModel& lens, int width, int height,
+                        const Pose3d& T_world_lens) {
+  if (width <= 0 || height <= 0) {
+    throw MeshError("render_depth: image size " + std::to_string(width) + " x " + std::to_string(height));
+  }
+  DepthImage out{width, height, std::vector<std::uint16_t>(static_cast<std::size_t>(width) * static_cast<std::size_t>(height), 0)};
+  const Eigen::Matrix3f R = T_world_lens.rotation().toRotationMatrix().cast<float>();
+  const Eigen::Vector3f origin = T_world_lens.translation().cast<float>();
+  const float nan = std::nanf("");
+  // A row at a time: its rays are one origin and neighbouring directions, 16 to an Embree packet.
+  std::vector<Eigen::Vector3f> dirs(static_cast<std::size_t>(width));
+  std::vector<float> range(static_cast<std::size_t>(width));
+  for (int v = 0; v < height; ++v) {
+    for (int u = 0; u < width; ++u) {
+      const std::optional<Eigen::Vector3d> ray = lens.unproject(Eigen::Vector2d(u, v));
+      dirs[static_cast<std::size_t>(u)] = ray ? Eigen::Vector3f(R * ray->cast<float>()) : Eigen::Vector3f::Constant(nan);
+    }
+    caster.ranges(origin, dirs, kDepthMaxM, range);
+    std::uint16_t* row = out.mm.data() + static_cast<std::size_t>(v) * static_cast<std::size_t>(width);
+    for (int u = 0; u < width; ++u) {
+      const float r = range[static_cast<std::size_t>(u)];
+      const long mm = std::lround(static_cast<double>(r) * 1000.0);
+      row[u] = r > 0.0f && mm <= 65535 ? static_cast<std::uint16_t>(mm) : std::uint16_t{0};
+    }
+  }
+  return out;
+}
+
+}  // namespace armap::mesh
