@@ -28,6 +28,7 @@ find_package(liblzf REQUIRED)  # PCL's binary_compressed PCD (core/io)
 find_package(Ceres 2 REQUIRED)  # the global optimisation (core/global_opt)
 find_package(Open3D REQUIRED)  # Poisson surface reconstruction of the map (core/mesh, poisson_mesh.cpp only)
 find_package(PNG REQUIRED)  # libpng: the maps' and charts' PNG pictures (core/io png.hpp)
+find_package(JPEG REQUIRED)  # libjpeg-turbo: the camera's lens images (core/io jpeg.hpp)
 find_package(CycloneDDS 0.10 REQUIRED)  # the daemon <-> pad messages (proto/, daemon/dds)
 
 add_subdirectory(core)

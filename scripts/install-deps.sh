@@ -10,6 +10,7 @@ packages=(
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libpcap-dev libembree-dev libusb-1.0-0-dev
   libcli11-dev  # the tools' command lines (tools/common)
   libpng-dev    # PNG pictures: the mapper's topview.png, the evaluator's error maps and histograms (core/io)
+  libjpeg62-turbo-dev  # the lens images, camera/<id>/lens<k>.jpg (core/io jpeg.hpp)
   libspdlog-dev libsystemd-dev  # armapd's logging and sd_notify (daemon/runtime)
   libpcl-dev    # PCL's GICP beside ours in bench/gicp (found there only); the mapping's PCL stages
   libceres-dev  # the offline mapping's pose graph and mount estimation (issue 10)

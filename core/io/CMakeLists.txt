@@ -1,7 +1,8 @@
 # armap_io: the file formats of a capture bundle and of the mapper's products (capture-bundle.md):
 # pcap + Ethernet/IPv4/UDP frames, candump logs, raw Xbus streams, TUM trajectories, PLY, PCD.
 # liblzf (Debian's liblzf-dev, found in the top CMakeLists.txt) packs and expands PCL's binary_compressed PCD;
-# libpng (libpng-dev) encodes the PNG pictures.
+# libpng (libpng-dev) encodes the PNG pictures and reads and writes 16-bit depth images; libjpeg-turbo
+# (libjpeg62-turbo-dev) the lens images.
 armap_library(armap_io
   SOURCES
     src/io_error.cpp
@@ -30,7 +31,10 @@ armap_library(armap_io
     src/kitti_bin.cpp
     src/kitti_rings.cpp
     src/png_writer.cpp
+    src/png_reader.cpp
+    src/jpeg_writer.cpp
+    src/jpeg_reader.cpp
     src/scan_spool.cpp
     src/colmap_text.cpp
   DEPS armap_core Eigen3::Eigen
-  PRIVATE_DEPS liblzf::liblzf PNG::PNG)
+  PRIVATE_DEPS liblzf::liblzf PNG::PNG JPEG::JPEG)
