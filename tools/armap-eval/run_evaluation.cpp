@@ -293,6 +293,29 @@ void evaluate_run_pieces(const RunEvalRequest& r, nlohmann::json& json, std::str
     skipped["ghosts"] = "no " + map_ply;
   }
 
+  // The mesh's vertices measured as a map is (mesh.ply's vertex element; the faces are skipped):
+  // how far the surface Poisson made is from the true one, and how much of the seen surface it covers.
+  const std::string mesh_ply = path_in(r.run_dir, "mesh.ply");
+  if (r.skip_map) {
+    skipped["mesh"] = "--no-map";
+  } else if (!fs::is_regular_file(mesh_ply)) {
+    skipped["mesh"] = "no " + mesh_ply;
+  } else if (!fs::is_regular_file(path_in(truth, "map.ply"))) {
+    skipped["mesh"] = "no ground truth " + path_in(truth, "map.ply") + " to measure " + mesh_ply + " against";
+  } else {
+    MapEvalRequest m;
+    m.gt_path = path_in(truth, "map.ply");
+    m.est_path = mesh_ply;
+    m.T_gt_est_initial = r.T_gt_est;
+    m.align = r.align_map;
+    m.out_dir = path_in(r.run_dir, "mesh_eval");
+    fs::create_directories(m.out_dir);
+    table += "mesh: its vertices against the truth (pictures in mesh_eval/)\n";
+    MapEvalOutcome out = evaluate_map_files(m, progress, 0.8, 0.85);
+    json["mesh"] = out.json;
+    table += out.table;
+  }
+
   const std::string mounts = path_in(r.run_dir, "mounts.yaml");
   if (fs::is_regular_file(mounts)) {
     const std::string extrinsics = path_in(truth, "extrinsics.yaml");

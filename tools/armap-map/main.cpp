@@ -96,6 +96,13 @@ void declare_options(CLI::App& app, Options& o) {
   tools::add_real_option(app, "--imu-window", m.imu_mount_params.translation_window_s,
                          "half-width of the IMU mount's second differences, s (core/global_opt/README.md \"IMU mount\")",
                          {0.2, 5.0, false, false, "seconds between 0.2 and 5"});
+  app.add_flag_callback("--no-mesh", [&m] { m.mesh = false; }, "no mesh.ply and no depth maps (core/mesh)");
+  tools::add_uint_option(
+      app, "--mesh-depth", [&m](std::uint64_t v) { m.poisson.depth = static_cast<int>(v); }, "0",
+      "Poisson octree depth (0: the smallest with 6 cm cells over the map, at most 10)", {0, 14, "0 .. 14"});
+  tools::add_real_option(app, "--mesh-trim", m.poisson.max_distance_m,
+                         "mesh triangles with a corner farther than this from every map point are dropped, m (0: none)",
+                         {0.0, 10.0, false, false, "metres between 0 and 10"});
   app.add_flag("--keep-spool", m.keep_spool, "keep DIR/sweeps.spool, the de-skewed sweeps");
   app.add_flag("--allow-nominal-angles", m.sensors.allow_nominal_angles,
                "decode before the first DIFOP with the rig's nominal angles (warned)");

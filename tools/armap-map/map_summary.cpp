@@ -87,6 +87,26 @@ nlohmann::json summary_json(const MappingReport& r, bool complete, const std::st
                 {"sensor_height_above_floor_m", r.support.sensor_height_m}}},
               {"fused_points", r.fused_points},
               {"rays_cast", r.rays_cast}};
+  nlohmann::json mesh = {{"written", r.mesh.has_value()}};
+  if (r.mesh) {
+    mesh.update({{"file", "mesh.ply"},
+                 {"vertices", r.mesh_vertices},
+                 {"triangles", r.mesh_triangles},
+                 {"poisson_depth", r.mesh->depth},
+                 {"poisson_cell_m", r.mesh->cell_m},
+                 {"triangles_solved", r.mesh->triangles_solved},
+                 {"triangles_dropped_low_density", r.mesh->triangles_low_density},
+                 {"triangles_dropped_far_from_map", r.mesh->triangles_far},
+                 {"solve_s", r.mesh->solve_s},
+                 {"trim_s", r.mesh->trim_s}});
+  } else {
+    mesh["why"] = r.mesh_why;
+  }
+  j["mesh"] = mesh;
+  j["depth_maps"] = {{"lens_images", r.lens_images},
+                     {"written", r.depth_maps},
+                     {"convention", "ray range: millimetres from the lens's projection centre along the pixel's ray, 0 = none"},
+                     {"skipped", r.depth_skipped}};
   nlohmann::json stages = nlohmann::json::array();
   for (const StageTime& s : r.stages) {
     stages.push_back({{"name", s.name}, {"wall_s", s.wall_s}, {"cpu_s", s.cpu_s}, {"peak_rss_mb", s.peak_rss_mb}});
@@ -141,6 +161,16 @@ void print_summary_table(std::FILE* out, const MappingReport& r, const std::stri
   }
   std::fprintf(out, "map         %zu points (%zu without a normal, %zu by surface support: %.1f s) from %zu fused points, %zu rays\n",
                r.map_points, r.map_points_without_normal, r.map_points_by_support, r.support_s, r.fused_points, r.rays_cast);
+  if (r.mesh) {
+    std::fprintf(out, "mesh        %zu triangles (Poisson depth %d, %.3f m cells; %zu dropped far from the map)\n", r.mesh_triangles,
+                 r.mesh->depth, r.mesh->cell_m, r.mesh->triangles_far);
+  } else if (!r.mesh_why.empty()) {
+    std::fprintf(out, "mesh        none: %s\n", r.mesh_why.c_str());
+  }
+  if (r.lens_images > 0 || !r.depth_skipped.empty()) {
+    std::fprintf(out, "depth maps  %zu of %zu lens images%s\n", r.depth_maps, r.lens_images,
+                 r.depth_skipped.empty() ? "" : (" (" + std::to_string(r.depth_skipped.size()) + " skipped: summary.json)").c_str());
+  }
   if (r.support.walk_stations > 0) {
     std::fprintf(out, "floor       found under %zu of %zu stations of the walk, the sensor %.2f m above it (%zu kept above people)\n",
                  r.support.floor_stations, r.support.walk_stations, r.support.sensor_height_m, r.support.kept_above_people);

@@ -31,6 +31,9 @@
 #include "armap/loop/loops_json.hpp"
 #include "armap/loop/pairwise_consistency.hpp"
 #include "armap/mapping/image_poses_file.hpp"
+#include "armap/mapping/lens_depth_maps.hpp"
+#include "armap/mesh/depth_map.hpp"
+#include "armap/mesh/mesh_raycaster.hpp"
 #include "armap/mapping/lens_poses.hpp"
 #include "armap/mapping/mount_uncertainty.hpp"
 #include "armap/mapping/top_view_picture.hpp"
@@ -86,10 +89,12 @@ void MappingRun::run() {
   std::filesystem::create_directories(options_.out_dir);
   // A folder that held an earlier run: its products go first, so nothing stale passes for this run's.
   for (const char* name : {"map.ply", "map.pcd", "trajectory.tum", "summary.json", "topview.png", "loops.json",
-                           "mounts.yaml", "mount_rig_fragment.yaml", "image_poses.json", kSpoolFile}) {
+                           "mounts.yaml", "mount_rig_fragment.yaml", "image_poses.json", "mesh.ply", kSpoolFile}) {
     std::filesystem::remove(out(name));
   }
   std::filesystem::remove_all(out("colmap"));
+  std::filesystem::remove_all(out("depth"));
+  std::filesystem::remove_all(out("images"));
   try {
     odometry_stage();
     if (report_.sweeps == 0) {
@@ -513,6 +518,83 @@ void MappingRun::write_colmap_model(const std::vector<Eigen::Vector3f>& points) 
   io::write_colmap_text(out("colmap"), cameras, images, points);
 }
 
+// mesh.ply: the map's points and normals through Poisson, trimmed (core/mesh). A map Poisson cannot
+// mesh (too few points) is flagged, and the rest of the AR Map is still written.
+void MappingRun::mesh_stage(const io::PointCloud& cloud) {
+  clock_.start("mesh");
+  if (!options_.mesh) return;
+  mesh::PoissonParams params = options_.poisson;
+  params.threads = static_cast<int>(workers_);
+  mesh::PoissonReport r;
+  try {
+    mesh_ = mesh::poisson_mesh(cloud.points, cloud.normals, params, &r);
+  } catch (const mesh::MeshError& e) {
+    report_.mesh_why = e.what();
+    add_flag("no_mesh");
+    return;
+  }
+  report_.mesh = r;
+  report_.mesh_vertices = mesh_.vertices.size();
+  report_.mesh_triangles = mesh_.triangles.size();
+  mesh::write_mesh_ply(out("mesh.ply"), mesh_);
+  report_.outputs.emplace_back("mesh.ply");
+}
+
+// depth/<capture id>/lens<k>.png for every lens image with a pose, at the image's own size, and the
+// image itself under images/ (the AR Map is one folder a person can carry away).
+void MappingRun::depth_stage() {
+  clock_.start("depth_maps");
+  if (lens_poses_.empty()) return;
+  struct Job {
+    const mapping::LensPose* pose;
+    KannalaBrandt lens;
+    int width, height;
+    std::string name;  // <capture id>/lens<k>
+  };
+  std::vector<Job> jobs;
+  bool unusable = false;  // an image the capture lists that gave no depth map (missing, corrupt, a crop)
+  for (const mapping::LensPose& p : lens_poses_) {
+    const std::string name = std::to_string(p.capture_id) + "/lens" + std::to_string(p.lens);
+    if (p.file.empty()) {
+      report_.depth_skipped.push_back(name + ": the capture lists no image for this lens");
+      continue;
+    }
+    ++report_.lens_images;
+    const std::string image = options_.bundle + "/" + p.file;
+    const auto size = mapping::jpeg_file_size(image);
+    if (!size) {
+      report_.depth_skipped.push_back(name + ": " + p.file + " is missing or not a readable JPEG");
+      unusable = true;
+      continue;
+    }
+    const config::LensConfig& rig_lens = camera_.lenses[static_cast<std::size_t>(p.lens)];
+    const auto lens = mapping::lens_at_size(rig_lens, size->first, size->second);
+    if (!lens) {
+      report_.depth_skipped.push_back(name + ": the image is " + std::to_string(size->first) + " x " + std::to_string(size->second) +
+                                      ", not the rig's " + std::to_string(rig_lens.width) + " x " +
+                                      std::to_string(rig_lens.height) + " scaled");
+      unusable = true;
+      continue;
+    }
+    std::filesystem::create_directories(out("images/" + std::to_string(p.capture_id)));
+    std::filesystem::copy_file(image, out("images/" + name + ".jpg"), std::filesystem::copy_options::overwrite_existing);
+    jobs.push_back({&p, *lens, size->first, size->second, name});
+  }
+  if (unusable) add_flag("lens_images_without_depth");
+  if (report_.lens_images > 0) report_.outputs.emplace_back("images/");
+  if (mesh_.triangles.empty() || jobs.empty()) return;
+  const mesh::MeshRayCaster caster(mesh_);
+  for (const Job& j : jobs) std::filesystem::create_directories(out("depth/" + std::to_string(j.pose->capture_id)));
+  // One lens image a core: the caster is read-only once built.
+  parallel_for(jobs.size(), workers_, [&](std::size_t i, unsigned) {
+    const Job& j = jobs[i];
+    const mesh::DepthImage d = mesh::render_depth(caster, FisheyeModel(j.lens), j.width, j.height, j.pose->T_map_cam);
+    io::write_png_gray16(out("depth/" + j.name + ".png"), d.width, d.height, d.mm, 1);
+  });
+  report_.depth_maps = jobs.size();
+  report_.outputs.emplace_back("depth/");
+}
+
 stable_map::RangeRunner MappingRun::on_every_core() const {
   return [workers = workers_](std::size_t n, const std::function<void(std::size_t, std::size_t)>& f) {
     constexpr std::size_t kChunk = 1 << 16;
@@ -621,6 +703,8 @@ void MappingRun::write_outputs() {
   for (const char* name : {"map.ply", "map.pcd", "trajectory.tum", "topview.png", "summary.json"}) {
     report_.outputs.emplace_back(name);
   }
+  mesh_stage(cloud);
+  depth_stage();
   progress_.update(1.0, "outputs", 1, "files");
   clock_.stop();
   report_.stages = clock_.stages();

@@ -27,6 +27,8 @@
 #include "armap/bundle_input/sensor_input.hpp"
 #include "armap/global_opt/edges.hpp"
 #include "armap/global_opt/global_optimizer.hpp"
+#include "armap/io/point_cloud.hpp"
+#include "armap/mesh/poisson_mesh.hpp"
 #include "armap/global_opt/imu_mount.hpp"
 #include "armap/loop/verifier.hpp"
 #include "armap/mapping/lens_poses.hpp"
@@ -60,6 +62,8 @@ struct MappingOptions {
   global_opt::OdometryEdgeParams odometry_edges;  // the odometry edges' sigma per metre walked
   bool imu_mount = true;  // estimate the IMU's mount against the horizontal lidar and apply it
   global_opt::ImuMountParams imu_mount_params;
+  bool mesh = true;         // mesh.ply from the map, and the lens images' depth maps from it
+  mesh::PoissonParams poisson;
   bool keep_spool = false;  // keep DIR/sweeps.spool (the de-skewed sweeps) after the run
   unsigned threads = 0;     // for the loops, the map and the outputs; 0: one per core
 };
@@ -103,6 +107,12 @@ struct MappingReport {
   std::vector<StageTime> stages;
   double peak_rss_mb = 0;
   std::vector<std::string> outputs;  // files written, relative to the output folder
+  // The mesh (absent: mesh_why says why) and the depth maps.
+  std::optional<mesh::PoissonReport> mesh;
+  std::size_t mesh_vertices = 0, mesh_triangles = 0;
+  std::string mesh_why;
+  std::size_t depth_maps = 0, lens_images = 0;
+  std::vector<std::string> depth_skipped;  // one sentence per lens image without a depth map
 };
 
 class MappingRun {
@@ -127,6 +137,8 @@ class MappingRun {
   // Splits [0, n) into chunks for the core libraries' RangeRunner seams, run on workers_ threads.
   stable_map::RangeRunner on_every_core() const;
   void write_outputs();
+  void mesh_stage(const io::PointCloud& cloud);
+  void depth_stage();
   std::string out(const std::string& name) const { return options_.out_dir + "/" + name; }
   void add_flag(const std::string& flag);
 
@@ -155,6 +167,7 @@ class MappingRun {
   config::CameraConfig camera_;             // the rig's camera: the lens mounts
   std::vector<mapping::LensPose> lens_poses_;  // image_stage's, for the COLMAP model
   Pose3d base_correction_;                  // C: the IMU's frame in the trajectory's base (identity unless applied)
+  mesh::TriangleMesh mesh_;                 // mesh_stage's, for the depth maps
 };
 
 }  // namespace armap::tools

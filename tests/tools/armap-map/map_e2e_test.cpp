@@ -111,6 +111,12 @@ TEST(MapE2e, CleanWalkWithoutALoopWritesEveryProduct) {
   EXPECT_NE(header.find("DATA binary_compressed"), std::string::npos) << header;
   const armap::io::PointCloud pcd = armap::io::read_pcd((r.out / "map.pcd").string());
   EXPECT_EQ(pcd.size(), ply.size());
+  // The mesh: written, its vertices on the map's surface (within the trim's reach of a map point).
+  ASSERT_TRUE(r.summary["mesh"]["written"].get<bool>()) << r.summary["mesh"];
+  const armap::io::PointCloud mesh = armap::io::read_ply((r.out / "mesh.ply").string());
+  EXPECT_EQ(mesh.size(), r.summary["mesh"]["vertices"].get<std::size_t>());
+  EXPECT_GT(r.summary["mesh"]["triangles"].get<std::size_t>(), mesh.size());
+  EXPECT_NE(armap::test::read_text((r.out / "mesh.ply").string()).substr(0, 400).find("element face"), std::string::npos);
   EXPECT_EQ(pcd.observations, ply.observations);
 
   std::vector<std::string> stages;
@@ -118,7 +124,8 @@ TEST(MapE2e, CleanWalkWithoutALoopWritesEveryProduct) {
     stages.push_back(s["name"]);
     EXPECT_GE(s["wall_s"].get<double>(), 0.0);
   }
-  EXPECT_EQ(stages, (std::vector<std::string>{"odometry", "loops", "optimise", "imu_mount", "images", "map", "outputs"}));
+  EXPECT_EQ(stages, (std::vector<std::string>{"odometry", "loops", "optimise", "imu_mount", "images", "map", "outputs",
+                                             "mesh", "depth_maps"}));
   // The IMU against the horizontal lidar: estimated over the whole walk, applied, and written as
   // the horizontal lidar's mount beside the tilted one's.
   const nlohmann::json& imu = r.summary["imu_mount"];
