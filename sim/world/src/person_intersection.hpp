@@ -80,6 +80,11 @@ struct RaySegment2d {
     return z_lo <= c.height_m && lo.x() <= c.reach_max.x() && hi.x() >= c.reach_min.x() && lo.y() <= c.reach_max.y() &&
            hi.y() >= c.reach_min.y();
   }
+  // The same against where the person stands now (a circle of radius_m round centre).
+  bool may_reach_at(const Eigen::Vector2d& centre, double radius_m) const {
+    return lo.x() <= centre.x() + radius_m && hi.x() >= centre.x() - radius_m && lo.y() <= centre.y() + radius_m &&
+           hi.y() >= centre.y() - radius_m;
+  }
 };
 
 }  // namespace armap::sim

@@ -24,6 +24,7 @@ struct TrianglePlane {
   Eigen::Vector3d normal;  // unit, outward (counter-clockwise winding)
   double offset;           // normal . p for p on the plane
   double reflectivity;
+  std::uint16_t material;  // index into Scene::materials
 };
 
 // The per-thread memory of the motion piece each person is on, so a ray usually needs two
@@ -102,6 +103,8 @@ struct RayCaster::Impl {
     hit.normal = denom > 0.0 ? Eigen::Vector3d(-pl.normal) : pl.normal;
     hit.reflectivity = pl.reflectivity;
     hit.dynamic = false;
+    hit.material = pl.material;
+    hit.person = -1;
     return true;
   }
 
@@ -127,7 +130,9 @@ struct RayCaster::Impl {
       if (!(t_s >= pc.t_begin_s && t_s < pc.t_end_s)) pc = people->piece(i, t_s);
       double range_m = 0.0;
       Eigen::Vector3d normal;
-      if (cyl.intersect(pc.at(t_s), origin, unit_dir, best_m, range_m, normal)) {
+      const Eigen::Vector2d centre = pc.at(t_s);
+      if (!seg.may_reach_at(centre, cyl.radius_m)) continue;  // not where the person is now
+      if (cyl.intersect(centre, origin, unit_dir, best_m, range_m, normal)) {
         best_m = range_m;
         best_person = static_cast<int>(i);
         best_normal = normal;
@@ -138,6 +143,8 @@ struct RayCaster::Impl {
     hit.normal = best_normal;
     hit.reflectivity = people->spec(static_cast<std::size_t>(best_person)).reflectivity;
     hit.dynamic = true;
+    hit.material = 0;
+    hit.person = best_person;
     return true;
   }
 
@@ -178,9 +185,9 @@ void RayCaster::build_geometry(Impl& m, const Scene& scene) {
     Eigen::Vector3d n = (b - a).cross(c - a);
     const double len = n.norm();
     n = len > 0.0 ? Eigen::Vector3d(n / len) : Eigen::Vector3d::UnitZ();
-    const std::size_t mat = i < mesh.triangle_material.size() ? mesh.triangle_material[i] : 0;
+    const std::uint16_t mat = i < mesh.triangle_material.size() ? mesh.triangle_material[i] : std::uint16_t{0};
     const double refl = mat < scene.materials.size() ? scene.materials[mat].reflectivity : 50.0;
-    m.planes.push_back({n, n.dot((a + b + c) / 3.0), refl});
+    m.planes.push_back({n, n.dot((a + b + c) / 3.0), refl, mat});
   }
   std::vector<unsigned> triangles;
   for (const Eigen::Vector3i& t : mesh.triangles)

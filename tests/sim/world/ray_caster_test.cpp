@@ -161,6 +161,25 @@ TEST(RayCaster, CylinderMatchesFacetedPrismAndCircle) {
   EXPECT_EQ(hits, 3000);
 }
 
+TEST(RayCaster, StaticHitsNameTheirMaterialAndNoPerson) {
+  // Two slabs of two materials side by side: each hit names the one it landed on (the camera
+  // textures surfaces by it), and its reflectivity is that material's.
+  World w(test::write_temp_scene(
+      "two_materials", "name: t\nmaterials:\n  - {name: a, reflectivity: 10}\n  - {name: b, reflectivity: 70}\n"
+                       "geometry:\n"
+                       "  - slab: {min: [-5, -5], max: [0, 5], z_m: [-0.2, 0.0], material: a}\n"
+                       "  - slab: {min: [0, -5], max: [5, 5], z_m: [-0.2, 0.0], material: b}\n"
+                       "route:\n  loop_back_to_start: false\n  waypoints: [[0, 0], [1, 0]]\n"));
+  for (double x : {-3.0, -0.5, 0.5, 3.0}) {
+    RayHit hit;
+    ASSERT_TRUE(w.caster.cast(Eigen::Vector3d(x, 0.3, 1.5), -Eigen::Vector3d::UnitZ(), 10.0, 0.0, hit)) << x;
+    EXPECT_EQ(hit.material, x < 0 ? 0 : 1) << x;
+    EXPECT_DOUBLE_EQ(hit.reflectivity, x < 0 ? 10.0 : 70.0) << x;
+    EXPECT_EQ(hit.person, -1);
+    EXPECT_FALSE(hit.dynamic);
+  }
+}
+
 TEST(RayCaster, WalkingPersonMatchesAnalyticCylinder) {
   // A person walking +x from (5, 0) at 1 m/s, 0.25 m radius, 1.7 m tall; nothing else.
   World w(test::write_temp_scene(
@@ -210,6 +229,7 @@ TEST(RayCaster, WalkingPersonMatchesAnalyticCylinder) {
     EXPECT_NEAR(hit.range_m, expected, 1e-9) << i;
     EXPECT_NEAR((hit.normal - n_exp).norm(), 0.0, 1e-9);
     EXPECT_DOUBLE_EQ(hit.reflectivity, 17.0);
+    EXPECT_EQ(hit.person, 0);
     (n_exp.z() > 0.5 ? top : side) += 1;
   }
   EXPECT_GT(side, 500);

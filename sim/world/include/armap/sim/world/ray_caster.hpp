@@ -17,6 +17,8 @@ struct RayHit {
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // unit, facing the ray
   double reflectivity = 0.0;                         // of the material hit
   bool dynamic = false;                              // hit a person
+  std::uint16_t material = 0;                        // static hit: index into Scene::materials
+  std::int32_t person = -1;                          // dynamic hit: index into the PeopleModel, else -1
 };
 
 class RayCaster {
