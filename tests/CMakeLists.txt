@@ -10,6 +10,7 @@ add_subdirectory(systemd)
 add_subdirectory(fuzz)
 add_subdirectory(sim/world)
 add_subdirectory(sim/sensors)
+add_subdirectory(sim/camera)
 add_subdirectory(daemon)  # before tools/: defines armap_dds_test, which tools/armap-pad uses
 add_subdirectory(tools)
 add_subdirectory(interop)
