@@ -27,6 +27,8 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen  # Fast DDS reads the daemon's state (tests/interop/fastdds)
   iproute2 util-linux  # ip and unshare: the DDS and HIL tests' private network namespaces (tests/daemon, tests/hil)
   python3-yaml  # the HIL tests derive desk rigs from a bundle's rig (tests/hil)
+  # OpenCV's ORB and essential matrix on the simulator's lens images (tests/sim/camera, found there only)
+  libopencv-features2d-dev libopencv-imgcodecs-dev libopencv-imgproc-dev libopencv-calib3d-dev
   # docs figures only (scripts/plot_topview.py); no build or test needs them
   python3-numpy python3-matplotlib
 )

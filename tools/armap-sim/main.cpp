@@ -1,6 +1,6 @@
 // armap-sim: writes a capture bundle of a synthetic scan, with ground truth.
 //   armap-sim --scene NAME --seed N --duration S --out DIR [--rig FILE] [--no-map] [--map-spacing M]
-//             [--json] [--quiet]
+//             [--no-images] [--image-scale S] [--threads N] [--json] [--quiet]
 #include <cstdio>
 #include <limits>
 #include <string>
@@ -13,6 +13,7 @@
 #include "armap/tools/number_options.hpp"
 #include "armap/tools/progress.hpp"
 #include "armap/tools/tool_cli.hpp"
+#include "row_threads.hpp"
 
 namespace {
 
@@ -34,17 +35,20 @@ void print_summary(const ScanSimulationSummary& s, const std::string& out) {
               static_cast<unsigned long long>(s.imu_skips));
   std::printf("can         %llu frames logged, %llu lost on the way\n",
               static_cast<unsigned long long>(s.can_frames_logged), static_cast<unsigned long long>(s.can_frames_lost));
-  std::printf("captures    %llu\n", static_cast<unsigned long long>(s.captures));
+  std::printf("captures    %llu, %llu lens images (JPEG %.1f MiB, depth PNG %.1f MiB)\n",
+              static_cast<unsigned long long>(s.captures), static_cast<unsigned long long>(s.images),
+              static_cast<double>(s.image_bytes) / mib, static_cast<double>(s.depth_bytes) / mib);
   std::printf("truth       %llu poses, %llu map points (%llu seen by the walk)\n",
               static_cast<unsigned long long>(s.gt_poses), static_cast<unsigned long long>(s.gt_map_points),
               static_cast<unsigned long long>(s.gt_visible_points));
   std::printf("sizes       lidar.pcap %.1f MiB, imu.xbus %.2f MiB, can.log %.2f MiB, map.ply %.1f MiB\n",
               static_cast<double>(s.lidar_pcap_bytes) / mib, static_cast<double>(s.imu_bytes) / mib,
               static_cast<double>(s.can_log_bytes) / mib, static_cast<double>(s.map_bytes) / mib);
-  std::printf("time        %.2f s total: setup %.2f, imu+can %.2f, lidars %.2f (%.1f M rays/s), truth %.2f\n",
-              s.seconds_total, s.seconds_world_setup, s.seconds_imu_can, s.seconds_lidar,
-              s.seconds_lidar > 0 ? static_cast<double>(s.rays_cast) / s.seconds_lidar * 1e-6 : 0.0,
-              s.seconds_ground_truth);
+  std::printf(
+      "time        %.2f s total: setup %.2f, imu+can %.2f, lidars %.2f (%.1f M rays/s), camera %.2f, truth %.2f\n",
+      s.seconds_total, s.seconds_world_setup, s.seconds_imu_can, s.seconds_lidar,
+      s.seconds_lidar > 0 ? static_cast<double>(s.rays_cast) / s.seconds_lidar * 1e-6 : 0.0, s.seconds_camera,
+      s.seconds_ground_truth);
   std::printf("speed       %.1fx real time\n", s.duration_s / s.seconds_total);
 }
 
@@ -60,6 +64,7 @@ nlohmann::json summary_json(const ScanSimulationSummary& s, const std::string& o
   j["imu"] = {{"messages", s.imu_messages}, {"repeats", s.imu_repeats}, {"skips", s.imu_skips}};
   j["can"] = {{"frames_logged", s.can_frames_logged}, {"frames_lost", s.can_frames_lost}};
   j["captures"] = s.captures;
+  j["images"] = {{"lens_images", s.images}, {"jpeg_bytes", s.image_bytes}, {"depth_bytes", s.depth_bytes}};
   j["ground_truth"] = {{"poses", s.gt_poses}, {"map_points", s.gt_map_points}, {"visible_map_points", s.gt_visible_points}};
   j["bytes"] = {{"lidar_pcap", s.lidar_pcap_bytes},
                 {"imu_xbus", s.imu_bytes},
@@ -70,6 +75,7 @@ nlohmann::json summary_json(const ScanSimulationSummary& s, const std::string& o
                   {"world_setup", s.seconds_world_setup},
                   {"imu_can", s.seconds_imu_can},
                   {"lidars", s.seconds_lidar},
+                  {"camera", s.seconds_camera},
                   {"ground_truth", s.seconds_ground_truth}};
   return j;
 }
@@ -78,6 +84,7 @@ nlohmann::json summary_json(const ScanSimulationSummary& s, const std::string& o
 std::string flag_of(const std::string& field) {
   if (field == "duration_s") return "--duration";
   if (field == "map_spacing_m") return "--map-spacing";
+  if (field == "image_scale") return "--image-scale";
   return "--" + field;
 }
 
@@ -86,7 +93,8 @@ std::string flag_of(const std::string& field) {
 int main(int argc, char** argv) {
   tools::ToolCli cli("armap-sim", "Writes a capture bundle of a synthetic scan, with ground truth (ground_truth/).");
   armap::sim::ScanSimulationOptions opt;
-  bool no_map = false, json = false, quiet = false;
+  bool no_map = false, no_images = false, json = false, quiet = false;
+  unsigned threads = armap::tools::usable_cpus();
   CLI::App& app = cli.app();
   app.add_option("--scene", opt.scene, "office | campus | outdoor, or the path of a scene file")->capture_default_str();
   tools::add_uint_option(app, "--seed", opt.seed, "random seed; the same seed gives the same bundle byte for byte",
@@ -106,11 +114,23 @@ int main(int argc, char** argv) {
   tools::add_real_option(app, "--mount-sigma-deg", opt.lidar_mount_sigma_deg,
                          "spread of the lidars' true mounting rotation about the nominal one, per axis, deg",
                          {0.0, 2.0, false, false, "a mounting tolerance, not a rebuilt rig"});
+  app.add_flag("--no-images", no_images,
+               "no lens images: captures are written as no_images, without ground_truth/depth/ and lens_poses.json");
+  tools::add_real_option(app, "--image-scale", opt.image_scale,
+                         "lens images at this fraction of the rig's lens size (width, height, fx, fy, cx, cy "
+                         "scaled; 1 = the rig's 2304 x 3840)",
+                         {0.0, 1.0, true, false, "a fraction of the lens's own size"});
+  tools::add_uint_option(app, "--threads", threads,
+                         "threads rendering the lens images (default: the CPUs this process may use); the bundle "
+                         "is the same byte for byte whatever the count",
+                         {1, 256, "one thread at least, 256 at most"});
   app.add_flag("--json", json, "print the summary as one JSON document on stdout");
   app.add_flag("--quiet", quiet, "no progress on stderr");
 
   return cli.run(argc, argv, [&] {
     opt.write_map = !no_map;
+    opt.write_images = !no_images;
+    opt.camera_runner = armap::tools::row_threads(threads);
     tools::ProgressReporter progress(cli.tool(), quiet);
     opt.progress = [&progress](const armap::sim::ScanProgress& p) {
       progress.update(p.run_fraction, p.stage, p.amount, p.unit);

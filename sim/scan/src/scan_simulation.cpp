@@ -17,6 +17,7 @@
 #include "armap/bundle/bundle_writer.hpp"
 #include "armap/config/rig_config.hpp"
 #include "armap/config/shipped_files.hpp"
+#include "armap/io/durable_file.hpp"
 #include "armap/io/ply.hpp"
 #include "armap/io/tum.hpp"
 #include "armap/io/udp_frame.hpp"
@@ -32,6 +33,8 @@
 #include "armap/sim/scan/session_imu.hpp"
 #include "armap/sim/world/surface_sampler.hpp"
 #include "armap/sim/sensors/time_server_simulator.hpp"
+#include "armap/sim/camera/scene_shader.hpp"
+#include "capture_camera.hpp"
 #include "hit_voxels.hpp"
 #include "true_rig.hpp"
 
@@ -45,6 +48,7 @@ constexpr double kGtTrajectoryHz = 200.0;
 constexpr double kDynamicTrackHz = 10.0;
 constexpr const char* kGtSimulation = "ground_truth/simulation.json";
 constexpr const char* kGtVisibleMap = "ground_truth/visible_map.ply";
+constexpr const char* kGtLensPoses = "ground_truth/lens_poses.json";
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
@@ -189,19 +193,21 @@ constexpr double kImuCanCostPerSimS = 0.001;
 constexpr double kLidarCostPerSimS = 0.3;
 constexpr double kTruthCostPerSimS = 0.001;
 constexpr double kMapCostPerSample = 4e-7;
+constexpr double kImageCostPerPixel = 1.5e-7;  // render + JPEG + depth PNG, one core
 
-enum class Stage : int { kWorld, kImuCan, kLidars, kTruth, kMap, kCount };
-constexpr const char* kStageNames[] = {"world", "imu+can", "lidars", "ground truth", "map"};
+enum class Stage : int { kWorld, kImuCan, kLidars, kCamera, kTruth, kMap, kCount };
+constexpr const char* kStageNames[] = {"world", "imu+can", "lidars", "camera", "ground truth", "map"};
 
 // Turns "stage k, this far" into the share of the whole run, from the stage costs.
 class RunProgress {
  public:
-  RunProgress(const ScanSimulationOptions& opt, double map_samples) : callback_(opt.progress) {
+  RunProgress(const ScanSimulationOptions& opt, double map_samples, double image_pixels) : callback_(opt.progress) {
     cost_[0] = kSetupCostS;
     cost_[1] = kImuCanCostPerSimS * opt.duration_s;
     cost_[2] = kLidarCostPerSimS * opt.duration_s;
-    cost_[3] = kTruthCostPerSimS * opt.duration_s;
-    cost_[4] = kMapCostPerSample * map_samples;
+    cost_[3] = kImageCostPerPixel * image_pixels;
+    cost_[4] = kTruthCostPerSimS * opt.duration_s;
+    cost_[5] = kMapCostPerSample * map_samples;
     for (double c : cost_) total_ += c;
   }
 
@@ -219,6 +225,83 @@ class RunProgress {
   std::array<double, static_cast<std::size_t>(Stage::kCount)> cost_{};
   double total_ = 0.0;
 };
+
+// The operator presses "capture" about a second after coming to a halt, if the stop is long enough
+// for the four exposures.
+std::vector<CaptureRequest> capture_requests(const OperatorTrajectory& trajectory, double duration_s, TstUs tst0) {
+  std::vector<CaptureRequest> requests;
+  std::uint32_t next_capture_id = 1;
+  for (const StopInterval& stop : trajectory.stops()) {
+    const double t_press = stop.t_begin_s + 0.8;
+    if (stop.t_end_s - stop.t_begin_s < 1.5 || t_press >= duration_s - 0.1) continue;
+    CaptureRequest r;
+    r.capture_id = static_cast<std::uint8_t>(next_capture_id++ & 0xFF);
+    r.trigger_tst_us = tst0 + seconds_to_tst(t_press);
+    r.lens_mask = 0x0F;
+    requests.push_back(r);
+  }
+  return requests;
+}
+
+void check_image_scale(const config::RigConfig& rig, double scale) {
+  try {
+    for (const config::LensConfig& lens : rig.camera.lenses) scaled_lens(lens, scale);
+  } catch (const std::invalid_argument& e) {
+    throw ScanOptionError("image_scale", e.what());
+  }
+}
+
+// The pixels the camera stage will render: the stage's share of the progress bar.
+double image_pixels(const config::RigConfig& rig, const std::vector<CaptureRequest>& requests, double scale) {
+  double per_capture = 0.0;
+  for (const config::LensConfig& lens : rig.camera.lenses) per_capture += lens.width * scale * lens.height * scale;
+  return per_capture * static_cast<double>(requests.size());
+}
+
+struct CameraStage {
+  const ScanSimulationOptions& opt;
+  const RayCaster& caster;
+  const Scene& scene;
+  const PeopleModel& people;
+  const config::CameraConfig& true_camera;
+  const OperatorTrajectory& trajectory;
+  TstUs tst0;
+  Pose3d T_map_world;
+};
+
+// Every capture's lens images at its shutter instant (unless the options skip them), then its line
+// in camera/captures.jsonl, written once its files exist (as the recorder does), and
+// ground_truth/lens_poses.json.
+void write_captures(const CameraStage& c, std::vector<CaptureEvent>& captures, bundle::BundleWriter& writer,
+                    const RunProgress& progress, ScanSimulationSummary& sum) {
+  if (!c.opt.write_images) {
+    for (const CaptureEvent& e : captures) writer.write_capture(e);
+    sum.captures = captures.size();
+    progress.report(Stage::kCamera, 1.0, 0.0, "images");
+    return;
+  }
+  const SceneShader shader(c.scene, c.people, c.opt.seed);
+  CaptureCamera camera(c.caster, shader, c.true_camera, c.opt.image_scale, c.opt.out_dir, c.opt.camera_runner);
+  // The light differs a little from one capture to the next (clouds, lamps): +-12 %.
+  Random light(c.opt.seed, "camera-exposure");
+  for (std::size_t i = 0; i < captures.size(); ++i) {
+    CaptureEvent& e = captures[i];
+    const double t_s = tst_to_seconds(e.tst_us - c.tst0);  // simulation seconds
+    camera.shoot(e, c.trajectory.pose(t_s), t_s, light.uniform(0.88, 1.12), c.T_map_world);
+    writer.write_capture(e);
+    progress.report(Stage::kCamera, static_cast<double>(i + 1) / static_cast<double>(captures.size()),
+                    static_cast<double>(camera.shots().size()), "images");
+  }
+  progress.report(Stage::kCamera, 1.0, static_cast<double>(camera.shots().size()), "images");
+  sum.captures = captures.size();
+  sum.images = camera.shots().size();
+  sum.image_bytes = camera.jpeg_bytes();
+  sum.depth_bytes = camera.depth_bytes();
+  const fs::path poses = fs::path(c.opt.out_dir) / kGtLensPoses;
+  fs::create_directories(poses.parent_path());
+  io::write_file_durably(poses.string(), lens_poses_json(camera.shots(), c.opt.image_scale));
+  writer.register_file(kGtLensPoses, camera.shots().size());
+}
 
 }  // namespace
 
@@ -244,7 +327,7 @@ ScanSimulationSummary run_scan_simulation(const ScanSimulationOptions& opt) {
   const double map_area_m2 = opt.write_map ? sampled_surface_area_m2(scene) : 0.0;
   if (opt.write_map) check_map_spacing(scene.name, map_area_m2, opt.map_spacing_m);
   const double expected_map_samples = opt.write_map ? map_area_m2 / (opt.map_spacing_m * opt.map_spacing_m) : 0.0;
-  const RunProgress progress(opt, expected_map_samples);
+  if (opt.write_images) check_image_scale(rig, opt.image_scale);
   const PeopleModel people(scene.people);
   const RayCaster caster(scene, people);
   const OperatorTrajectory trajectory(scene, opt.seed, opt.duration_s);
@@ -257,6 +340,9 @@ ScanSimulationSummary run_scan_simulation(const ScanSimulationOptions& opt) {
   const TstUs tst_end = tst0 + seconds_to_tst(opt.duration_s);
   sum.tst_origin_us = tst0;
   const Pose3d T_map_world = map_from_world(trajectory);
+  const std::vector<CaptureRequest> requests = capture_requests(trajectory, opt.duration_s, tst0);
+  const RunProgress progress(opt, expected_map_samples,
+                             opt.write_images ? image_pixels(rig, requests, opt.image_scale) : 0.0);
   sum.seconds_world_setup = seconds_since(t_start);
   progress.report(Stage::kWorld, 1.0, 1.0, "scene");
 
@@ -266,6 +352,7 @@ ScanSimulationSummary run_scan_simulation(const ScanSimulationOptions& opt) {
   wopt.rig_source = rig_path;
   wopt.extra["producer"] = "armap-sim";
   wopt.extra["simulation"] = {{"scene", scene.name}, {"seed", opt.seed}, {"duration_s", opt.duration_s}};
+  if (opt.write_images) wopt.extra["simulation"]["image_scale"] = opt.image_scale;
   bundle::BundleWriter writer(opt.out_dir, wopt);
 
   Random host_rng(opt.seed, "host-clock");
@@ -276,19 +363,6 @@ ScanSimulationSummary run_scan_simulation(const ScanSimulationOptions& opt) {
 
   // --- time server, captures, IMU --------------------------------------------------------------
   const auto t_imu = Clock::now();
-  std::vector<CaptureRequest> requests;
-  std::uint32_t next_capture_id = 1;
-  for (const StopInterval& stop : trajectory.stops()) {
-    // The operator presses "capture" about a second after coming to a halt, if the stop is long
-    // enough for the four exposures.
-    const double t_press = stop.t_begin_s + 0.8;
-    if (stop.t_end_s - stop.t_begin_s < 1.5 || t_press >= opt.duration_s - 0.1) continue;
-    CaptureRequest r;
-    r.capture_id = static_cast<std::uint8_t>(next_capture_id++ & 0xFF);
-    r.trigger_tst_us = tst0 + seconds_to_tst(t_press);
-    r.lens_mask = 0x0F;
-    requests.push_back(r);
-  }
   TimeServerSimConfig ts_cfg;
   ts_cfg.id_pps = rig.time_server.ids.pps;
   ts_cfg.id_imu_pulse = rig.time_server.ids.imu_pulse;
@@ -343,14 +417,14 @@ ScanSimulationSummary run_scan_simulation(const ScanSimulationOptions& opt) {
   sum.imu_repeats = imu.repeats();
   sum.imu_skips = imu.skips();
 
+  std::vector<CaptureEvent> captures;
   for (std::size_t i = 0; i < requests.size() && i < ts.cam_fired_tst_us.size(); ++i) {
     CaptureEvent e;
     e.capture_id = requests[i].capture_id;
-    e.tst_us = ts.cam_fired_tst_us[i];
+    e.tst_us = ts.cam_fired_tst_us[i];  // the shutter instant, as TS_CAM_FIRED reports it
     e.lens_mask = requests[i].lens_mask;
-    e.status = CaptureStatus::kNoImages;  // the shutter fired; lens images are not rendered (yet)
-    writer.write_capture(e);
-    ++sum.captures;
+    e.status = CaptureStatus::kNoImages;  // until the camera stage renders its images
+    captures.push_back(e);
   }
   sum.seconds_imu_can = seconds_since(t_imu);
   progress.report(Stage::kImuCan, 1.0, opt.duration_s, "sim-s");
@@ -398,6 +472,12 @@ ScanSimulationSummary run_scan_simulation(const ScanSimulationOptions& opt) {
   }
   for (const auto& lidar : lidars) sum.rays_cast += lidar.rays_cast();
   sum.seconds_lidar = seconds_since(t_lidar);
+
+  // --- camera ----------------------------------------------------------------------------------
+  const auto t_camera = Clock::now();
+  const CameraStage camera{opt, caster, scene, people, truth.camera, trajectory, tst0, T_map_world};
+  write_captures(camera, captures, writer, progress, sum);
+  sum.seconds_camera = seconds_since(t_camera);
 
   // --- ground truth ----------------------------------------------------------------------------
   const auto t_gt = Clock::now();

@@ -13,7 +13,8 @@
 
 namespace armap::test {
 
-// The options of `duration_s` of the office scene (no ground-truth map) into `out_dir`.
+// The options of `duration_s` of the office scene (no ground-truth map, no lens images: these
+// bundles are for the streams) into `out_dir`.
 inline sim::ScanSimulationOptions office_options(const std::string& out_dir, std::uint64_t seed, double duration_s) {
   sim::ScanSimulationOptions o;
   o.scene = "office";
@@ -21,6 +22,7 @@ inline sim::ScanSimulationOptions office_options(const std::string& out_dir, std
   o.duration_s = duration_s;
   o.out_dir = out_dir;
   o.write_map = false;
+  o.write_images = false;
   return o;
 }
 
