@@ -13,5 +13,6 @@ armap_library(armap_eval
     src/odometry_map.cpp
     src/map_accuracy.cpp
     src/visible_surface.cpp
+    src/depth_accuracy.cpp
   DEPS armap_core armap_gicp Eigen3::Eigen
   PRIVATE_DEPS armap_io)

@@ -11,7 +11,9 @@
 #include "armap/eval/association.hpp"
 #include "armap/eval/ate.hpp"
 #include "armap/eval/rpe.hpp"
+#include "armap/io/durable_file.hpp"
 #include "armap/io/tum.hpp"
+#include "armap/mapping/report_page.hpp"
 #include "armap/tools/number_options.hpp"
 #include "armap/tools/tool_cli.hpp"
 #include "armap/tools/progress.hpp"
@@ -73,6 +75,26 @@ void write_aligned(const std::string& path, const std::vector<eval::StampedPose>
   armap::io::write_tum(path, out);
 }
 
+// An AR Map folder's report.html again, now with the evaluation (armap-map wrote it without one).
+// A folder armap-map did not write (an armap-odom run: no armap.json) gets none.
+void write_report_page(const std::string& dir, const std::string& table) {
+  const fs::path index = fs::path(dir) / "armap.json";
+  if (!fs::is_regular_file(index)) return;
+  const auto read = [](const fs::path& p) {
+    std::ifstream in(p);
+    return in ? nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false) : nlohmann::json();
+  };
+  armap::mapping::ReportPage page;
+  page.ar_map = read(index);
+  page.summary = read(fs::path(dir) / "summary.json");
+  page.title = "AR Map of " + fs::path(page.ar_map.value("bundle", std::string(dir))).filename().string();
+  page.evaluation = table;
+  for (const char* picture : {"error_topview.png", "error_histogram.png", "mesh_eval/error_topview.png"}) {
+    if (fs::is_regular_file(fs::path(dir) / picture)) page.evaluation_pictures.emplace_back(picture);
+  }
+  armap::io::write_file_durably((fs::path(dir) / "report.html").string(), armap::mapping::report_html(page));
+}
+
 ExitCode run(const Options& o) {
   std::string ref_path = o.ref_path, est_path = o.est_path, json_path = o.json_path;
   const std::string& aligned_path = o.aligned_path;
@@ -121,6 +143,7 @@ ExitCode run(const Options& o) {
 
   std::fputs(armap::tools::format_table(r).c_str(), stdout);
   nlohmann::json doc = armap::tools::to_json(r);
+  std::string run_table;
   if (!o.bundle_dir.empty()) {
     // The rest of the run: the map, ghosts, mounts and loops, each where DIR has it.
     armap::tools::RunEvalRequest run_request;
@@ -129,11 +152,10 @@ ExitCode run(const Options& o) {
     run_request.T_gt_est = r.ate.alignment.T;
     run_request.align_map = o.map_icp;
     run_request.skip_map = o.no_map;
-    std::string table;
     tools::ProgressReporter progress("armap-eval", o.quiet);
-    armap::tools::evaluate_run_pieces(run_request, doc, table, progress);
+    armap::tools::evaluate_run_pieces(run_request, doc, run_table, progress);
     progress.finish();
-    std::fputs(table.c_str(), stdout);
+    std::fputs(run_table.c_str(), stdout);
   }
   if (!json_path.empty()) {
     std::ofstream f(json_path, std::ios::trunc);
@@ -142,6 +164,7 @@ ExitCode run(const Options& o) {
     if (!f) throw std::runtime_error("cannot write " + json_path);
   }
   if (!aligned_path.empty()) write_aligned(aligned_path, est, r.ate.alignment);
+  if (!o.bundle_dir.empty()) write_report_page(o.odom_dir, armap::tools::format_table(r) + run_table);
   return ExitCode::kOk;
 }
 

@@ -1,5 +1,6 @@
 #include "run_evaluation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
@@ -11,9 +12,11 @@
 #include "armap/config/mounts_file.hpp"
 #include "armap/config/rig_config.hpp"
 #include "armap/eval/association.hpp"
+#include "armap/eval/depth_accuracy.hpp"
 #include "armap/eval/map_accuracy.hpp"
 #include "armap/eval/trajectory.hpp"
 #include "armap/io/ply.hpp"
+#include "armap/io/png.hpp"
 #include "armap/mapping/image_poses_file.hpp"
 #include "armap/stable_map/map_eval.hpp"
 #include "map_evaluation.hpp"
@@ -248,6 +251,49 @@ nlohmann::json evaluate_images(const std::string& poses_path, const std::string&
           {"rotation_deg", {{"mean", rot.mean}, {"median", rot.median}, {"rmse", rot.rmse}, {"max", rot.max}}}};
 }
 
+// Every depth map under depth_dir against the file of the same relative name under truth_dir
+// (<capture id>/lens<k>.png), pooled; a map without a true one is listed, not measured.
+nlohmann::json evaluate_depth_maps(const std::string& depth_dir, const std::string& truth_dir, std::string& table) {
+  std::vector<fs::path> files;
+  for (const auto& e : fs::recursive_directory_iterator(depth_dir)) {
+    if (e.is_regular_file() && e.path().extension() == ".png") files.push_back(fs::relative(e.path(), depth_dir));
+  }
+  std::sort(files.begin(), files.end());
+  eval::DepthAccuracyPool pool;
+  nlohmann::json without_truth = nlohmann::json::array();
+  for (const fs::path& rel : files) {
+    const fs::path true_file = fs::path(truth_dir) / rel;
+    if (!fs::is_regular_file(true_file)) {
+      without_truth.push_back(rel.string());
+      continue;
+    }
+    const io::Gray16Image est = io::read_png_gray16((fs::path(depth_dir) / rel).string());
+    const io::Gray16Image gt = io::read_png_gray16(true_file.string());
+    if (est.width != gt.width || est.height != gt.height) {
+      throw std::runtime_error((fs::path(depth_dir) / rel).string() + " is " + std::to_string(est.width) + " x " +
+                               std::to_string(est.height) + ", its truth " + true_file.string() + " " +
+                               std::to_string(gt.width) + " x " + std::to_string(gt.height));
+    }
+    pool.add(est.values, gt.values);
+  }
+  const eval::DepthAccuracy a = pool.total();
+  table += line("%-22s %zu maps: |error| mean %.1f median %.1f mm, %.1f %% within 5 cm, %.1f %% within 10 cm; "
+                "%.2f %% invented, %.1f %% of the truth missing\n",
+                "depth", pool.images(), 1000 * a.mean_abs_m, 1000 * a.median_abs_m, 100 * a.share_within_5cm(),
+                100 * a.share_within_10cm(), 100 * a.share_invented(), 100 * a.share_missing());
+  return {{"maps", pool.images()},
+          {"without_truth", without_truth},
+          {"convention", "ray range, mm, 0 = none"},
+          {"pixels", a.pixels},
+          {"pixels_with_true_depth", a.truth_pixels},
+          {"pixels_compared", a.both},
+          {"abs_error_m", {{"mean", a.mean_abs_m}, {"median", a.median_abs_m}}},
+          {"share_within_5cm", a.share_within_5cm()},
+          {"share_within_10cm", a.share_within_10cm()},
+          {"share_invented", a.share_invented()},
+          {"share_of_truth_missing", a.share_missing()}};
+}
+
 }  // namespace
 
 void evaluate_run_pieces(const RunEvalRequest& r, nlohmann::json& json, std::string& table,
@@ -338,6 +384,16 @@ void evaluate_run_pieces(const RunEvalRequest& r, nlohmann::json& json, std::str
     }
   } else {
     skipped["images"] = "no " + images;
+  }
+
+  const std::string depth_dir = path_in(r.run_dir, "depth");
+  if (!fs::is_directory(depth_dir)) {
+    skipped["depth"] = "no " + depth_dir;
+  } else if (!fs::is_directory(path_in(truth, "depth"))) {
+    skipped["depth"] = "no ground truth " + path_in(truth, "depth") + " to measure " + depth_dir + " against";
+  } else {
+    progress.update(0.9, "depth maps", 0, "images");
+    json["depth"] = evaluate_depth_maps(depth_dir, path_in(truth, "depth"), table);
   }
 
   const std::string loops = path_in(r.run_dir, "loops.json");

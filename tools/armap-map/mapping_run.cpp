@@ -30,7 +30,10 @@
 #include "armap/loop/candidate.hpp"
 #include "armap/loop/loops_json.hpp"
 #include "armap/loop/pairwise_consistency.hpp"
+#include "armap/mapping/depth_preview.hpp"
 #include "armap/mapping/image_poses_file.hpp"
+#include "armap/mapping/report_page.hpp"
+#include "armap/tools/build_version.hpp"
 #include "armap/mapping/lens_depth_maps.hpp"
 #include "armap/mesh/depth_map.hpp"
 #include "armap/mesh/mesh_raycaster.hpp"
@@ -89,11 +92,13 @@ void MappingRun::run() {
   std::filesystem::create_directories(options_.out_dir);
   // A folder that held an earlier run: its products go first, so nothing stale passes for this run's.
   for (const char* name : {"map.ply", "map.pcd", "trajectory.tum", "summary.json", "topview.png", "loops.json",
-                           "mounts.yaml", "mount_rig_fragment.yaml", "image_poses.json", "mesh.ply", kSpoolFile}) {
+                           "mounts.yaml", "mount_rig_fragment.yaml", "image_poses.json", "mesh.ply", "armap.json",
+                           "rig.yaml", "report.html", kSpoolFile}) {
     std::filesystem::remove(out(name));
   }
   std::filesystem::remove_all(out("colmap"));
   std::filesystem::remove_all(out("depth"));
+  std::filesystem::remove_all(out("depth_preview"));
   std::filesystem::remove_all(out("images"));
   try {
     odometry_stage();
@@ -155,6 +160,7 @@ void MappingRun::odometry_stage() {
   const config::RigConfig& rig = odometry.input().rig();
   report_.rig_lidars = rig.lidars.size();
   camera_ = rig.camera;
+  rig_yaml_ = config::emit_rig_yaml(rig);
   for (const auto& lidar : rig.lidars) lidar_in_base_.push_back(lidar.T_base_lidar.translation());
   io::ScanSpoolWriter spool(out(kSpoolFile));
   SweepQueue<SweepForSubmaps> queue(kQueuedSweeps);
@@ -552,6 +558,8 @@ void MappingRun::depth_stage() {
     std::string name;  // <capture id>/lens<k>
   };
   std::vector<Job> jobs;
+  std::vector<std::size_t> job_image;  // each job's entry in ar_images_
+  for (const mapping::LensPose& p : lens_poses_) ar_images_.push_back({&p, "", ""});
   bool unusable = false;  // an image the capture lists that gave no depth map (missing, corrupt, a crop)
   for (const mapping::LensPose& p : lens_poses_) {
     const std::string name = std::to_string(p.capture_id) + "/lens" + std::to_string(p.lens);
@@ -578,21 +586,75 @@ void MappingRun::depth_stage() {
     }
     std::filesystem::create_directories(out("images/" + std::to_string(p.capture_id)));
     std::filesystem::copy_file(image, out("images/" + name + ".jpg"), std::filesystem::copy_options::overwrite_existing);
+    ar_images_[static_cast<std::size_t>(&p - lens_poses_.data())].image = "images/" + name + ".jpg";
+    job_image.push_back(static_cast<std::size_t>(&p - lens_poses_.data()));
     jobs.push_back({&p, *lens, size->first, size->second, name});
   }
   if (unusable) add_flag("lens_images_without_depth");
   if (report_.lens_images > 0) report_.outputs.emplace_back("images/");
   if (mesh_.triangles.empty() || jobs.empty()) return;
   const mesh::MeshRayCaster caster(mesh_);
-  for (const Job& j : jobs) std::filesystem::create_directories(out("depth/" + std::to_string(j.pose->capture_id)));
+  for (const Job& j : jobs) {
+    std::filesystem::create_directories(out("depth/" + std::to_string(j.pose->capture_id)));
+    std::filesystem::create_directories(out("depth_preview/" + std::to_string(j.pose->capture_id)));
+  }
   // One lens image a core: the caster is read-only once built.
   parallel_for(jobs.size(), workers_, [&](std::size_t i, unsigned) {
     const Job& j = jobs[i];
     const mesh::DepthImage d = mesh::render_depth(caster, FisheyeModel(j.lens), j.width, j.height, j.pose->T_map_cam);
     io::write_png_gray16(out("depth/" + j.name + ".png"), d.width, d.height, d.mm, 1);
+    const render::Image preview = mapping::depth_preview(d.mm, d.width, d.height, std::max(1, d.width / 480));
+    io::write_png(out("depth_preview/" + j.name + ".png"), preview.width(), preview.height(), preview.pixels());
   });
   report_.depth_maps = jobs.size();
+  for (std::size_t i = 0; i < jobs.size(); ++i) ar_images_[job_image[i]].depth = "depth/" + jobs[i].name + ".png";
   report_.outputs.emplace_back("depth/");
+  report_.outputs.emplace_back("depth_preview/");
+}
+
+// rig.yaml (the rig the run read) and armap.json, the AR Map's index of every file written.
+void MappingRun::write_ar_map_index() {
+  io::write_file_durably(out("rig.yaml"), rig_yaml_);
+  report_.outputs.emplace_back("rig.yaml");
+  report_.outputs.emplace_back("armap.json");
+  report_.outputs.emplace_back("report.html");
+  static const std::map<std::string, std::string> kWhat = {
+      {"map.ply", "the point-cloud map: float x y z, nx ny nz, uint32 observations"},
+      {"map.pcd", "the same map, PCD binary_compressed"},
+      {"mesh.ply", "the map's surface, Poisson, trimmed where the walk saw nothing"},
+      {"trajectory.tum", "every sweep's pose T_map_base, TUM format (TST seconds)"},
+      {"image_poses.json", "every capture's lens poses at its shutter"},
+      {"images/", "the lens images, <capture id>/lens<k>.jpg"},
+      {"depth/", "each lens image's depth map, <capture id>/lens<k>.png, 16-bit mm ray range"},
+      {"colmap/", "COLMAP text model: cameras.txt (OPENCV_FISHEYE), images.txt, points3D.txt"},
+      {"loops.json", "every loop candidate with its signals and verdict"},
+      {"mounts.yaml", "both lidars' mounts in the IMU's frame with their uncertainty"},
+      {"mount_rig_fragment.yaml", "the corrected lidar mounts, to paste into the rig file"},
+      {"topview.png", "the map from above with the walk and the accepted loops"},
+      {"summary.json", "the run: stages, figures, flags"},
+      {"rig.yaml", "the rig file the run used (before the mount corrections)"},
+      {"depth_preview/", "pictures of the depth maps for report.html (8-bit colour)"},
+      {"report.html", "the page to open first: top view, run, captures with their depth maps, every file"},
+      {"armap.json", "this index"}};
+  mapping::ArMapIndex index;
+  index.version = tools::version_line("armap-map");
+  index.bundle = options_.bundle;
+  index.rig = "rig.yaml";
+  for (const std::string& name : report_.outputs) {
+    const auto it = kWhat.find(name);
+    index.files.push_back({name, it == kWhat.end() ? "" : it->second});
+  }
+  index.images = ar_images_;
+  const nlohmann::json document = mapping::ar_map_document(index);
+  io::write_file_durably(out("armap.json"), document.dump(2) + "\n");
+  // The page without an evaluation (armap-eval rewrites it with one); the summary as it stands.
+  mapping::ReportPage page;
+  page.title = "AR Map of " + std::filesystem::path(options_.bundle).filename().string();
+  page.ar_map = document;
+  MappingReport so_far = report_;
+  so_far.stages = clock_.stages();
+  page.summary = summary_json(so_far, /*complete=*/true);
+  io::write_file_durably(out("report.html"), mapping::report_html(page));
 }
 
 stable_map::RangeRunner MappingRun::on_every_core() const {
@@ -705,6 +767,7 @@ void MappingRun::write_outputs() {
   }
   mesh_stage(cloud);
   depth_stage();
+  write_ar_map_index();
   progress_.update(1.0, "outputs", 1, "files");
   clock_.stop();
   report_.stages = clock_.stages();

@@ -28,6 +28,7 @@
 #include "armap/global_opt/edges.hpp"
 #include "armap/global_opt/global_optimizer.hpp"
 #include "armap/io/point_cloud.hpp"
+#include "armap/mapping/ar_map_index.hpp"
 #include "armap/mesh/poisson_mesh.hpp"
 #include "armap/global_opt/imu_mount.hpp"
 #include "armap/loop/verifier.hpp"
@@ -139,6 +140,7 @@ class MappingRun {
   void write_outputs();
   void mesh_stage(const io::PointCloud& cloud);
   void depth_stage();
+  void write_ar_map_index();
   std::string out(const std::string& name) const { return options_.out_dir + "/" + name; }
   void add_flag(const std::string& flag);
 
@@ -168,6 +170,8 @@ class MappingRun {
   std::vector<mapping::LensPose> lens_poses_;  // image_stage's, for the COLMAP model
   Pose3d base_correction_;                  // C: the IMU's frame in the trajectory's base (identity unless applied)
   mesh::TriangleMesh mesh_;                 // mesh_stage's, for the depth maps
+  std::vector<mapping::ArMapImage> ar_images_;  // depth_stage's: each lens pose's image and depth map
+  std::string rig_yaml_;                    // the rig the run used, written as rig.yaml
 };
 
 }  // namespace armap::tools

@@ -8,3 +8,4 @@ armap_test(test_eval_trajectory_file SOURCES trajectory_file_test.cpp DEPS armap
 armap_test(test_eval_map_sharpness SOURCES map_sharpness_test.cpp DEPS armap_eval)
 armap_test(test_eval_map_accuracy SOURCES map_accuracy_test.cpp DEPS armap_eval)
 armap_test(test_eval_visible_surface SOURCES visible_surface_test.cpp DEPS armap_eval)
+armap_test(test_eval_depth_accuracy SOURCES depth_accuracy_test.cpp DEPS armap_eval)

@@ -1,3 +1,4 @@
 armap_test(test_mapping SOURCES mapping_test.cpp DEPS armap_mapping)
 armap_test(test_mapping_lens_poses SOURCES lens_poses_test.cpp DEPS armap_mapping)
 armap_test(test_mapping_lens_depth_maps SOURCES lens_depth_maps_test.cpp DEPS armap_mapping)
+armap_test(test_mapping_report_page SOURCES report_page_test.cpp DEPS armap_mapping)

@@ -1,6 +1,7 @@
 // armap-map as a user runs it, on simulated bundles: what a clean run writes, and what each bad
 // input of issue 10 gives: a clear message, a result where one is possible, flagged in
 // summary.json, never a crash.
+#include <algorithm>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -56,10 +57,12 @@ struct MapRun {
   nlohmann::json summary;
 };
 
-MapRun map(const fs::path& bundle, const std::string& name) {
+// The mesh (Poisson: tens of seconds on these walks) only where a test asks for it.
+MapRun map(const fs::path& bundle, const std::string& name, const std::string& options = "--no-mesh") {
   MapRun r;
   r.out = work_dir() / ("map_" + name);
-  r.command = run_command(std::string(ARMAP_MAP_EXE) + " " + bundle.string() + " -o " + r.out.string() + " --quiet 2>&1");
+  r.command = run_command(std::string(ARMAP_MAP_EXE) + " " + bundle.string() + " -o " + r.out.string() + " " + options +
+                          " --quiet 2>&1");
   if (fs::exists(r.out / "summary.json")) {
     r.summary = nlohmann::json::parse(armap::test::read_text((r.out / "summary.json").string()));
   }
@@ -82,7 +85,7 @@ double ate_rmse(const fs::path& bundle, const MapRun& r) {
 // 25 s of the office close no loop (its first revisit is at ~55 s): the walk without a loop is
 // mapped all the same, flagged no_loop, with the mount estimated from consecutive submaps.
 TEST(MapE2e, CleanWalkWithoutALoopWritesEveryProduct) {
-  const MapRun r = map(office(), "clean");
+  const MapRun r = map(office(), "clean", "");
   ASSERT_EQ(r.command.exit_code, 0) << r.command.output;
   EXPECT_TRUE(r.summary["complete"].get<bool>());
   EXPECT_EQ(r.summary["tool"], "armap-map");
@@ -117,6 +120,20 @@ TEST(MapE2e, CleanWalkWithoutALoopWritesEveryProduct) {
   EXPECT_EQ(mesh.size(), r.summary["mesh"]["vertices"].get<std::size_t>());
   EXPECT_GT(r.summary["mesh"]["triangles"].get<std::size_t>(), mesh.size());
   EXPECT_NE(armap::test::read_text((r.out / "mesh.ply").string()).substr(0, 400).find("element face"), std::string::npos);
+  // The AR Map's index lists every file written, and each is there; the page links them.
+  const nlohmann::json index = nlohmann::json::parse(armap::test::read_text((r.out / "armap.json").string()));
+  EXPECT_EQ(index["format"], "armap-ar-map");
+  std::vector<std::string> listed;
+  for (const auto& f : index["files"]) {
+    listed.push_back(f["path"]);
+    EXPECT_TRUE(fs::exists(r.out / listed.back())) << listed.back();
+  }
+  for (const char* name : {"map.ply", "mesh.ply", "trajectory.tum", "rig.yaml", "report.html", "summary.json"}) {
+    EXPECT_NE(std::find(listed.begin(), listed.end(), name), listed.end()) << name;
+  }
+  const std::string page = armap::test::read_text((r.out / "report.html").string());
+  EXPECT_EQ(page.rfind("<!DOCTYPE html>", 0), 0u);
+  EXPECT_NE(page.find("href=\"mesh.ply\""), std::string::npos);
   EXPECT_EQ(pcd.observations, ply.observations);
 
   std::vector<std::string> stages;
