@@ -18,6 +18,7 @@ packages=(
   cyclonedds-dev cyclonedds-tools  # the daemon <-> pad DDS messages; -tools has idlc (proto/)
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  colmap        # the COLMAP export read by COLMAP itself (tests/tools/armap-map/ar_map_browser_test.sh)
   chromium      # report.html rendered in a real headless browser (tests/tools/armap-map/ar_map_browser_test.sh)
   libsqlite3-dev  # robosense foreign-lidar test reads the Helios-16P ROS 2 bag
   liblzf-dev      # PCL's binary_compressed PCD

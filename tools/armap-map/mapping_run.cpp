@@ -511,8 +511,22 @@ void MappingRun::write_colmap_model(const std::vector<Eigen::Vector3f>& points) 
   std::vector<io::ColmapCamera> cameras;
   for (std::size_t k = 0; k < camera_.lenses.size(); ++k) {
     const config::LensConfig& l = camera_.lenses[k];
-    const config::KannalaBrandt& i = l.intrinsics;
-    cameras.push_back({static_cast<std::uint32_t>(k + 1), "OPENCV_FISHEYE", l.width, l.height,
+    // The camera at the size its images have (a still smaller than the sensor, the simulator's
+    // --image-scale): the first readable image of the lens says; none: the rig's size.
+    int width = l.width, height = l.height;
+    KannalaBrandt i = l.intrinsics;
+    for (const mapping::LensPose& p : lens_poses_) {
+      if (p.lens != static_cast<int>(k) || p.file.empty()) continue;
+      const auto size = mapping::jpeg_file_size(options_.bundle + "/" + p.file);
+      if (!size) continue;
+      if (const auto scaled = mapping::lens_at_size(l, size->first, size->second)) {
+        width = size->first;
+        height = size->second;
+        i = *scaled;
+      }
+      break;
+    }
+    cameras.push_back({static_cast<std::uint32_t>(k + 1), "OPENCV_FISHEYE", width, height,
                        {i.fx, i.fy, i.cx, i.cy, i.k1, i.k2, i.k3, i.k4}});
   }
   std::vector<io::ColmapImage> images;
