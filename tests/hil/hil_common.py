@@ -112,29 +112,3 @@ def wait_for(predicate, timeout_s, what):
 def manifest(bundle):
     with open(os.path.join(bundle, "manifest.json")) as f:
         return json.load(f)
-
-
-# The smallest file every JPEG sniffer takes for one: SOI, a JFIF APP0 segment, EOI.
-TINY_JPEG = bytes.fromhex("FFD8FFE000104A46494600010100000100010000FFD9")
-
-
-def add_capture_images(bundle, lenses=4):
-    """Gives every capture of a simulated bundle (status no_images) a tiny JPEG per lens, so a
-    replay can serve images to the daemon's camera. Returns the number of captures."""
-    path = os.path.join(bundle, "camera", "captures.jsonl")
-    lines = []
-    with open(path) as f:
-        for line in f:
-            c = json.loads(line)
-            c["files"] = []
-            for k in range(lenses):
-                rel = f"camera/{c['capture_id']}/lens{k}.jpg"
-                os.makedirs(os.path.dirname(os.path.join(bundle, rel)), exist_ok=True)
-                with open(os.path.join(bundle, rel), "wb") as img:
-                    img.write(TINY_JPEG + bytes([k]) * 64)
-                c["files"].append(rel)
-            c["status"] = "ok"
-            lines.append(json.dumps(c))
-    with open(path, "w") as f:
-        f.write("\n".join(lines) + "\n")
-    return len(lines)

@@ -2,21 +2,25 @@
 """The operator's pad against the real daemon, three processes (issue 9, end-to-end test 2):
 armap-replay plays a simulated bundle into armapd (started by the replay), and armap-pad, in a
 third process, sees the daemon's state, health and poses, and takes a capture whose result comes
-back with its TST, pose and lens statuses and lands in the recording. Run inside a private network
+back with its TST, pose and lens statuses and lands in the recording with the very bytes of the lens
+images the simulator rendered for the bundle's first capture. Run inside a private network
 namespace (tests/daemon/run_in_netns.sh); the rig's addresses go on its loopback so all three share it."""
 import json
 import os
 import subprocess
 import time
 
-from hil_common import (add_capture_images, add_rig_addresses, check, cleanup, derive_rig, manifest, run, scratch,
-                        simulate, tool, wait_for)
+from hil_common import (add_rig_addresses, check, cleanup, derive_rig, manifest, run, scratch, simulate, tool,
+                        wait_for)
 
 work = scratch("hil-pad")
 replay = None
 try:
     bundle = simulate(os.path.join(work, "office"), seed=13, duration_s=14)
-    check(add_capture_images(bundle) > 0, "the source bundle has captures with images")
+    with open(os.path.join(bundle, "camera", "captures.jsonl")) as f:
+        simulated = [json.loads(line) for line in f]
+    check(len(simulated) > 0 and simulated[0]["status"] == "ok" and len(simulated[0]["files"]) == 4,
+          "the simulated bundle has captures with their four lens images")
     add_rig_addresses(derive_rig(bundle, work))
     # Fast DDS discovers by multicast on its defaults: allow it on this namespace's loopback.
     run(["ip", "link", "set", "lo", "multicast", "on"])
@@ -63,6 +67,17 @@ try:
     check(len(captures) == 1 and captures[0]["status"] == "ok" and len(captures[0]["files"]) == 4,
           f"the capture is in the recording with its four images ({captures})")
     check(all(os.path.getsize(os.path.join(rec, p)) > 0 for p in captures[0]["files"]), "its images are on disk")
+
+    def image_bytes(bundle_dir, rel):
+        with open(os.path.join(bundle_dir, rel), "rb") as img:
+            return img.read()
+
+    # The replay serves the bundle's first capture for the daemon's first trigger: the recorder
+    # stored what the simulator rendered, byte for byte (under the daemon's capture id).
+    check([os.path.basename(p) for p in captures[0]["files"]] == [os.path.basename(p) for p in simulated[0]["files"]],
+          "the recording names the same lens images")
+    check(all(image_bytes(rec, r) == image_bytes(bundle, s) for r, s in zip(captures[0]["files"], simulated[0]["files"])),
+          "the recorded lens images are the simulator's, byte for byte")
     check(captures[0]["tst_us"] > 0, "the capture has its shutter TST")
     check(manifest(rec)["closing_state"] == "clean", "the recording is closed clean")
 finally:

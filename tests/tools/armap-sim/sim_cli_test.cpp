@@ -1,6 +1,7 @@
 // armap-sim's command line: --opt=value, its numeric ranges (a seed is a uint64, the map spacing
-// has a lower bound from the scene's area), --json, its exit statuses, and its progress both in a
-// log (plain lines) and on a terminal (a bar that runs to the end, through the ground-truth map).
+// has a lower bound from the scene's area, the image scale is a fraction of the lens, a size that
+// rounds to no pixel is refused), --json, its exit statuses, and its progress both in a log (plain
+// lines) and on a terminal (a bar that runs to the end, through the ground-truth map).
 #include <chrono>
 #include <filesystem>
 #include <string>
@@ -65,6 +66,15 @@ TEST_F(SimCli, TinyMapSpacingIsRefusedWithTheSceneBoundAtOnce) {
   expect_usage_error({"--map-spacing", "0"}, "--map-spacing: 0 is out of range: expected 0 < x <= 1");
 }
 
+TEST_F(SimCli, ImageScaleIsAFractionOfTheLensThatLeavesPixels) {
+  expect_usage_error({"--image-scale", "0"}, "--image-scale: 0 is out of range: expected 0 < x <= 1");
+  expect_usage_error({"--image-scale", "1.5"}, "--image-scale: 1.5 is out of range: expected 0 < x <= 1");
+  expect_usage_error({"--image-scale", "nan"}, "--image-scale: nan is not a finite number");
+  expect_usage_error({"--image-scale", "1e-5", "--duration", "5"},
+                     "--image-scale: image scale 0.000010 leaves lens cam0 without pixels");
+  expect_usage_error({"--threads", "0"}, "--threads: 0 is out of range: expected 1 .. 256");
+}
+
 TEST_F(SimCli, UnknownSceneIsAUsageErrorListingTheBuiltInOnes) {
   expect_usage_error({"--scene", "moon"}, "--scene: unknown scene 'moon' (built-in: campus, corridor_l, corridor_narrow, corridor_ring, "
                      "office, outdoor");
@@ -90,6 +100,26 @@ TEST_F(SimCli, BothOptionSpellingsAndJsonOnStdout) {
   EXPECT_EQ(j["ground_truth"]["map_points"].get<std::uint64_t>(), 0u);
   EXPECT_EQ(j["bytes"]["lidar_pcap"].get<std::uint64_t>(), fs::file_size(fs::path(out) / "lidar.pcap"));
   EXPECT_GT(j["seconds"]["total"].get<double>(), 0.0);
+  // Four lens images a capture (this seed's walk stops for its first within 2 s).
+  EXPECT_EQ(j["images"]["lens_images"].get<std::uint64_t>(), 4 * j["captures"].get<std::uint64_t>());
+  EXPECT_GE(j["seconds"]["camera"].get<double>(), 0.0);
+}
+
+TEST_F(SimCli, TheJsonCountsTheLensImagesAndTheirBytes) {
+  const std::string out = dir_.path("images");
+  const SplitResult r = sim({"--duration", "5.5", "--out", out, "--no-map", "--image-scale", "0.1", "--json", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["captures"].get<std::uint64_t>(), 1u);
+  EXPECT_EQ(j["images"]["lens_images"].get<std::uint64_t>(), 4u);
+  std::uint64_t jpeg = 0, depth = 0;
+  for (int k = 0; k < 4; ++k) {
+    jpeg += fs::file_size(fs::path(out) / ("camera/1/lens" + std::to_string(k) + ".jpg"));
+    depth += fs::file_size(fs::path(out) / ("ground_truth/depth/1/lens" + std::to_string(k) + ".png"));
+  }
+  EXPECT_EQ(j["images"]["jpeg_bytes"].get<std::uint64_t>(), jpeg);
+  EXPECT_EQ(j["images"]["depth_bytes"].get<std::uint64_t>(), depth);
+  EXPECT_GT(j["seconds"]["camera"].get<double>(), 0.0);
 }
 
 TEST_F(SimCli, FailuresExitOne) {
