@@ -9,6 +9,7 @@ armap_fuzz_target(fuzz_pcap_reader SOURCES pcap_reader_fuzz.cpp DEPS armap_io CO
 armap_fuzz_target(fuzz_candump SOURCES candump_fuzz.cpp DEPS armap_io CORPUS ${_fuzz_corpus}/candump)
 armap_fuzz_target(fuzz_xbus_framer SOURCES xbus_framer_fuzz.cpp DEPS armap_io CORPUS ${_fuzz_corpus}/xbus_framer)
 armap_fuzz_target(fuzz_cloud_reader SOURCES cloud_reader_fuzz.cpp DEPS armap_io CORPUS ${_fuzz_corpus}/cloud_reader)
+armap_fuzz_target(fuzz_image_reader SOURCES image_reader_fuzz.cpp DEPS armap_io CORPUS ${_fuzz_corpus}/image_reader)
 
 # Decoders of the drivers layer.
 armap_fuzz_target(fuzz_mtdata2 SOURCES mtdata2_fuzz.cpp DEPS armap_drivers_xsens armap_io

@@ -13,7 +13,10 @@ Seeds come only from data the repository may hold (tests/fuzz/README.md):
   - cloud_reader: 6-point clouds laid out as armap writes them (PCD binary and ascii, PLY binary
                  and ascii, stamp comment, float32 t), the old double-t layout, and the PCD as
                  PCL's binary_compressed (made with pcl_convert_pcd_ascii_binary when installed);
-                 byte 0 even = PCD, odd = PLY.
+                 byte 0 even = PCD, odd = PLY;
+  - image_reader: the simulated bundle's first lens image and a depth map (simulate it with
+                 --image-scale 0.02: 46 x 77 pixels), and cut-off copies; byte 0 even = JPEG,
+                 odd = 16-bit PNG.
 The RS-16 washing-house capture has no licence: none of its bytes may be committed.
 
 usage: make_seed_corpora.py SIM_BUNDLE_DIR XSENS_EINRIDE_DIR OUT_CORPUS_DIR
@@ -68,8 +71,17 @@ def write(path, data):
 def main():
     sim, xsens, out = sys.argv[1:4]
     cloud_seeds(out)
-    for t in ("pcap_reader", "candump", "xbus_framer", "mtdata2", "rs16", "ts_codec"):
+    for t in ("pcap_reader", "candump", "xbus_framer", "mtdata2", "rs16", "ts_codec", "image_reader"):
         os.makedirs(os.path.join(out, t), exist_ok=True)
+
+    with open(os.path.join(sim, "camera", "1", "lens0.jpg"), "rb") as f:
+        jpeg = f.read()
+    with open(os.path.join(sim, "ground_truth", "depth", "1", "lens1.png"), "rb") as f:
+        png = f.read()
+    write(os.path.join(out, "image_reader", "seed-lens.jpg"), b"\x00" + jpeg)
+    write(os.path.join(out, "image_reader", "seed-lens-cut.jpg"), b"\x00" + jpeg[:len(jpeg) * 2 // 3])
+    write(os.path.join(out, "image_reader", "seed-depth.png"), b"\x01" + png)
+    write(os.path.join(out, "image_reader", "seed-depth-cut.png"), b"\x01" + png[:len(png) * 2 // 3])
 
     header, msop = pcap_frames(os.path.join(sim, "lidar.pcap"), 2, lambda p: p in (6699, 6700))
     _, difop = pcap_frames(os.path.join(sim, "lidar.pcap"), 1, lambda p: p in (7788, 7789))
