@@ -50,6 +50,7 @@ COMMANDS = {
     # README.md: benchmarks
     "build/bench/raycast_bench": ("bench", "{build}/bench/raycast_bench"),
     "build/bench/lidar_sim_bench": ("bench", "{build}/bench/lidar_sim_bench"),
+    "build/bench/camera/camera_render_bench": ("bench", "{build}/bench/camera/camera_render_bench"),
     "bench/sim_speed.sh build 60": ("bench", "{source}/bench/sim_speed.sh"),
     "build/bench/drivers/robosense_bench": ("bench", "{build}/bench/drivers/robosense_bench"),
     "build/bench/drivers/xsens_bench": ("bench", "{build}/bench/drivers/xsens_bench"),

@@ -1,7 +1,7 @@
 // Value noise: seeded random values on a unit lattice, blended smoothly between lattice points, and
 // its sum over octaves. The building block of every procedural texture (surface_texture.hpp). The
-// per-pixel functions are inline: every texture calls them with constant wavelengths, which the
-// compiler folds (a full-size lens image calls them ~50 million times).
+// per-pixel functions are in this header so the compiler may inline them where the textures call
+// them (a full-size lens image calls them ~50 million times).
 #pragma once
 
 #include <algorithm>
