@@ -612,10 +612,27 @@ void MappingRun::depth_stage() {
     std::filesystem::create_directories(out("depth/" + std::to_string(j.pose->capture_id)));
     std::filesystem::create_directories(out("depth_preview/" + std::to_string(j.pose->capture_id)));
   }
-  // One lens image a core: the caster is read-only once built.
+  // Each lens's rays once for all its captures (the unprojection is most of a map's time), then one
+  // lens image a core: the caster and the rays are read-only once built.
+  std::vector<std::size_t> rays_of(jobs.size());
+  std::vector<std::size_t> first_job;  // the job whose lens and size each ray table is for
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    std::size_t k = 0;
+    while (k < first_job.size() && !(jobs[first_job[k]].pose->lens == jobs[i].pose->lens &&
+                                     jobs[first_job[k]].width == jobs[i].width && jobs[first_job[k]].height == jobs[i].height)) {
+      ++k;
+    }
+    if (k == first_job.size()) first_job.push_back(i);
+    rays_of[i] = k;
+  }
+  std::vector<std::optional<mesh::LensRays>> rays(first_job.size());
+  parallel_for(first_job.size(), workers_, [&](std::size_t k, unsigned) {
+    const Job& j = jobs[first_job[k]];
+    rays[k].emplace(FisheyeModel(j.lens), j.width, j.height);
+  });
   parallel_for(jobs.size(), workers_, [&](std::size_t i, unsigned) {
     const Job& j = jobs[i];
-    const mesh::DepthImage d = mesh::render_depth(caster, FisheyeModel(j.lens), j.width, j.height, j.pose->T_map_cam);
+    const mesh::DepthImage d = mesh::render_depth(caster, *rays[rays_of[i]], j.pose->T_map_cam);
     io::write_png_gray16(out("depth/" + j.name + ".png"), d.width, d.height, d.mm, 1);
     const render::Image preview = mapping::depth_preview(d.mm, d.width, d.height, std::max(1, d.width / 480));
     io::write_png(out("depth_preview/" + j.name + ".png"), preview.width(), preview.height(), preview.pixels());
