@@ -63,7 +63,7 @@ void BM_RenderLens(benchmark::State& state) {
   const LensRays& rays = rays_at(scale_of(state));
   LensImage img;
   for (auto _ : state) {
-    img = render_lens(o.caster, rays, o.shader, o.shot);
+    render_lens_into(o.caster, rays, o.shader, o.shot, img);  // buffers reused, as armap-sim does
     benchmark::DoNotOptimize(img.rgb.data());
   }
   state.counters["Mpixels"] = static_cast<double>(rays.width()) * rays.height() * 1e-6;

@@ -52,12 +52,18 @@ std::uint16_t range_to_mm(double range_m) {
 
 LensImage render_lens(const RayCaster& caster, const LensRays& rays, const SceneShader& shader, const LensShot& shot,
                       const RangeRunner& runner) {
-  const int w = rays.width(), h = rays.height();
   LensImage img;
+  render_lens_into(caster, rays, shader, shot, img, runner);
+  return img;
+}
+
+void render_lens_into(const RayCaster& caster, const LensRays& rays, const SceneShader& shader, const LensShot& shot,
+                      LensImage& img, const RangeRunner& runner) {
+  const int w = rays.width(), h = rays.height();
   img.width = w;
   img.height = h;
-  img.rgb.assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3, 0);
-  img.range_mm.assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), 0);
+  img.rgb.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3);
+  img.range_mm.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
   const Eigen::Matrix3d R = shot.T_world_lens.rotation_matrix();
   const Eigen::Vector3d origin = shot.T_world_lens.translation();
   const double pixel_angle = rays.pixel_angle_rad();
@@ -75,7 +81,11 @@ LensImage render_lens(const RayCaster& caster, const LensRays& rays, const Scene
         for (int v = v0; v < std::min(v0 + kTile, h); ++v) {
           for (int u = u0; u < std::min(u0 + kTile, w); ++u) {
             const std::size_t i = static_cast<std::size_t>(v) * static_cast<std::size_t>(w) + static_cast<std::size_t>(u);
-            if (!rays.valid(i)) continue;
+            if (!rays.valid(i)) {  // outside the field of view: black, no depth
+              img.rgb[3 * i] = img.rgb[3 * i + 1] = img.rgb[3 * i + 2] = 0;
+              img.range_mm[i] = 0;
+              continue;
+            }
             t.dirs[n] = (R * rays.ray(i).cast<double>()).normalized();
             t.pixel[n++] = i;
           }
@@ -86,6 +96,7 @@ LensImage render_lens(const RayCaster& caster, const LensRays& rays, const Scene
           std::uint8_t* px = &img.rgb[t.pixel[k] * 3];
           if (t.got[k] == 0) {
             put_rgb(px, shader.sky(t.dirs[k]), exposure);
+            img.range_mm[t.pixel[k]] = 0;
             continue;
           }
           ++hits;
@@ -108,7 +119,6 @@ LensImage render_lens(const RayCaster& caster, const LensRays& rays, const Scene
   }
   img.rays = rays.valid_count();
   img.hits = hit_count.load();
-  return img;
 }
 
 }  // namespace armap::sim

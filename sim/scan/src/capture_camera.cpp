@@ -49,7 +49,8 @@ void CaptureCamera::shoot(CaptureEvent& capture, const Pose3d& T_world_base, dou
     if ((capture.lens_mask & (1u << k)) == 0) continue;
     const config::LensConfig& lens = lenses_[k];
     const Pose3d T_world_lens = T_world_base * lens.T_base_cam;
-    const LensImage img = render_lens(caster_, rays_for(lens), shader_, {T_world_lens, t_s, exposure}, runner_);
+    render_lens_into(caster_, rays_for(lens), shader_, {T_world_lens, t_s, exposure}, image_, runner_);
+    const LensImage& img = image_;
     LensShotRecord rec;
     rec.capture_id = capture.capture_id;
     rec.tst_us = capture.tst_us;

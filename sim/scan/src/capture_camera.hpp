@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "armap/config/rig_config.hpp"
+#include "armap/sim/camera/lens_renderer.hpp"
 #include "armap/sim/camera/lens_rays.hpp"
 #include "armap/sim/camera/scene_shader.hpp"
 #include "armap/sim/world/ray_caster.hpp"
@@ -60,6 +61,7 @@ class CaptureCamera {
   RangeRunner runner_;
   // One ray table per distinct lens model (the four lenses of the nominal rig share one).
   std::vector<std::pair<config::LensConfig, std::unique_ptr<LensRays>>> tables_;
+  LensImage image_;  // reused lens after lens
   std::vector<LensShotRecord> shots_;
   std::uint64_t jpeg_bytes_ = 0, depth_bytes_ = 0;
 };

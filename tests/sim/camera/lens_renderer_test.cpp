@@ -206,6 +206,14 @@ TEST(LensRenderer, TheImageIsTheSameOnOneThreadOrSeveralAndTheExposureScalesIt) 
   EXPECT_TRUE(one.rgb == pieces.rgb);
   EXPECT_TRUE(one.range_mm == pieces.range_mm);
   EXPECT_EQ(one.hits, pieces.hits);
+  // Into a buffer that held something else, outside the field of view too: every pixel is
+  // written again.
+  LensImage reused = render_lens(w.caster, rays, w.shader, {lens_looking_along_x({0.5, 0.3, 2.0}), 0.0, 1.3});
+  std::fill(reused.rgb.begin(), reused.rgb.end(), std::uint8_t{0xAB});
+  std::fill(reused.range_mm.begin(), reused.range_mm.end(), std::uint16_t{0xABCD});
+  render_lens_into(w.caster, rays, w.shader, {T, 0.0, 1.0}, reused);
+  EXPECT_TRUE(reused.rgb == one.rgb);
+  EXPECT_TRUE(reused.range_mm == one.range_mm);
   const LensImage darker = render_lens(w.caster, rays, w.shader, {T, 0.0, 0.8});
   EXPECT_TRUE(one.range_mm == darker.range_mm);
   double sum_one = 0, sum_dark = 0;

@@ -41,5 +41,9 @@ std::uint16_t range_to_mm(double range_m);
 // thread); the image is the same either way.
 LensImage render_lens(const RayCaster& caster, const LensRays& rays, const SceneShader& shader, const LensShot& shot,
                       const RangeRunner& runner = {});
+// The same into `out`, whose buffers are reused (every pixel is written): a caller rendering image
+// after image of one size touches no new memory.
+void render_lens_into(const RayCaster& caster, const LensRays& rays, const SceneShader& shader, const LensShot& shot,
+                      LensImage& out, const RangeRunner& runner = {});
 
 }  // namespace armap::sim
