@@ -33,12 +33,12 @@ std::string rig_path() {
   return (fs::path(src ? src : ".") / "firmware_config" / "rig.yaml").string();
 }
 
-// armap-sim --scene office --duration 10, once.
+// armap-sim --scene office --duration 10 without map or lens images (its captures are no_images), once.
 const fs::path& clean() {
   static const fs::path dir = [] {
     const fs::path out = work() / "clean";
     const CommandResult r = run_command(std::string(ARMAP_SIM_EXE) + " --scene office --seed 7 --duration 10 --out " +
-                                        out.string() + " --quiet --no-map");
+                                        out.string() + " --quiet --no-map --no-images");
     EXPECT_EQ(r.exit_code, 0) << r.output;
     return out;
   }();

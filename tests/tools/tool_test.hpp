@@ -52,8 +52,9 @@ inline SplitResult run_tool(const char* exe, const std::vector<std::string>& arg
   return run_command_split(shell_words(words), scratch);
 }
 
-// A test suite whose tests share one simulated bundle (office, no map) of kSeconds with kSeed,
-// made once in a scratch folder that goes with the suite.
+// A test suite whose tests share one simulated bundle (office, no map, no lens images: these
+// suites test the streams) of kSeconds with kSeed, made once in a scratch folder that goes with
+// the suite.
 template <int kSeconds, int kSeed>
 class BundleSuite : public ::testing::Test {
  protected:
@@ -62,7 +63,7 @@ class BundleSuite : public ::testing::Test {
     bundle_ = dir_->path("b");
     const CommandResult r =
         run_command(shell_words({ARMAP_SIM_EXE, "--duration", std::to_string(kSeconds), "--seed",
-                                 std::to_string(kSeed), "--out", bundle_, "--no-map", "--quiet"}));
+                                 std::to_string(kSeed), "--out", bundle_, "--no-map", "--no-images", "--quiet"}));
     ASSERT_EQ(r.exit_code, 0) << r.output;
   }
   static void TearDownTestSuite() {
