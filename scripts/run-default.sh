@@ -4,8 +4,9 @@
 # armap-replay (UDP from the lidars' addresses, the MTi-3 on a pseudo-terminal, the time server's
 # frames), which records it; then the offline odometry on that recording, and both trajectories,
 # the daemon's online one and the offline one, evaluated against the ground truth side by side;
-# last the offline mapping of the recording (armap-map: loops, global optimisation with the tilted
-# lidar's mount, the stable map) evaluated against the ground truth, and where its pictures are.
+# last the AR Map of the recording (armap-map: loops, global optimisation with the mounts, the
+# stable map, the mesh, a depth map per lens image, armap.json) evaluated against the ground truth
+# (armap-eval, which writes the evaluation into report.html), and where report.html is.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build_dir=${ARMAP_BUILD_DIR:-$here/build}
@@ -55,6 +56,8 @@ echo "== the map (armap-map on the recording): $map"
 echo
 "$tools/armap-eval" "$out" "$map" --json "$map/eval.json"
 echo
+echo "report:          $map/report.html (open it first)"
 echo "top view:        $map/topview.png"
 echo "map error view:  $map/error_topview.png"
-echo "map:             $map/map.ply (and map.pcd), trajectory $map/trajectory.tum"
+echo "map:             $map/map.ply (and map.pcd), mesh $map/mesh.ply, trajectory $map/trajectory.tum"
+echo "AR Map index:    $map/armap.json (images/, depth/, colmap/)"

@@ -1,9 +1,9 @@
 // armap-map as a user runs it, on simulated bundles: what a clean run writes, and what each bad
 // input of issue 10 gives: a clear message, a result where one is possible, flagged in
 // summary.json, never a crash.
-#include <algorithm>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -131,6 +131,10 @@ TEST(MapE2e, CleanWalkWithoutALoopWritesEveryProduct) {
   for (const char* name : {"map.ply", "mesh.ply", "trajectory.tum", "rig.yaml", "report.html", "summary.json"}) {
     EXPECT_NE(std::find(listed.begin(), listed.end(), name), listed.end()) << name;
   }
+  // Two captures of four lenses: a depth map per lens image, at the image's size.
+  EXPECT_EQ(r.summary["depth_maps"]["written"].get<int>(), 8) << r.summary["depth_maps"];
+  EXPECT_TRUE(fs::exists(r.out / "depth/1/lens0.png"));
+  EXPECT_TRUE(fs::exists(r.out / "images/1/lens0.jpg"));
   const std::string page = armap::test::read_text((r.out / "report.html").string());
   EXPECT_EQ(page.rfind("<!DOCTYPE html>", 0), 0u);
   EXPECT_NE(page.find("href=\"mesh.ply\""), std::string::npos);
@@ -183,6 +187,28 @@ TEST(MapE2e, TruncatedTailMapsWhatIsThereAndSaysSo) {
   EXPECT_TRUE(dropped) << r.summary["notices"];
   EXPECT_GT(r.summary["sweeps"]["count"].get<int>(), 100);
   EXPECT_LT(r.summary["sweeps"]["count"].get<int>(), 150);
+}
+
+// A lens image cut to garbage and another gone (a card error, a copy that failed): the other six
+// get their depth maps, the two are named with the reason, the run is flagged, nothing crashes.
+TEST(MapE2e, BadLensImagesAreSkippedAndNamed) {
+  const fs::path bundle = copy_of_office("bad_images");
+  {
+    std::ofstream garbage(bundle / "camera/1/lens0.jpg", std::ios::binary | std::ios::trunc);
+    garbage << "not a jpeg at all";
+  }
+  fs::remove(bundle / "camera/2/lens3.jpg");
+  const MapRun r = map(bundle, "bad_images", "");
+  ASSERT_EQ(r.command.exit_code, 0) << r.command.output;
+  EXPECT_TRUE(has_flag(r, "lens_images_without_depth")) << r.summary["flags"];
+  const nlohmann::json& depth = r.summary["depth_maps"];
+  EXPECT_EQ(depth["written"].get<int>(), 6) << depth;
+  ASSERT_EQ(depth["skipped"].size(), 2u) << depth;
+  EXPECT_NE(depth["skipped"][0].get<std::string>().find("camera/1/lens0.jpg"), std::string::npos) << depth;
+  EXPECT_NE(depth["skipped"][1].get<std::string>().find("camera/2/lens3.jpg"), std::string::npos) << depth;
+  EXPECT_FALSE(fs::exists(r.out / "depth/1/lens0.png"));
+  EXPECT_TRUE(fs::exists(r.out / "depth/1/lens1.png"));
+  EXPECT_TRUE(fs::exists(r.out / "report.html"));
 }
 
 // The tilted lidar silent for 4 s in the middle of the walk (its MSOP port, 6700 in the rig file,
