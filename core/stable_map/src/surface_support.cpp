@@ -122,7 +122,7 @@ SupportReport keep_supported(std::vector<MapPoint>& map, const FusionParams& par
   // earlier pass). Each pass asks only the previous passes' verdicts, so the result does not
   // depend on the order (or the threads) the points are visited in. A later pass asks again only
   // the candidates near a point the previous pass supported (the others' inputs did not change).
-  // newly[i]: 1 + the Support that kept point i in this pass (0: none).
+  // newly[i]: the Support that kept point i in this pass (kNone, 0: none).
   std::vector<char> supported(map.size()), ask(map.size()), newly(map.size()), by_height(map.size());
   for (std::size_t i = 0; i < map.size(); ++i) {
     supported[i] = !map[i].low_count;
@@ -156,7 +156,7 @@ SupportReport keep_supported(std::vector<MapPoint>& map, const FusionParams& par
       };
       Support s = verdict(trusted, trusted_span);
       if (s == Support::kNone && all.size() > trusted.size()) s = verdict(all, all_span);
-      newly[i] = s == Support::kNone ? 0 : static_cast<char>(1 + static_cast<int>(s));
+      newly[i] = static_cast<char>(s);
     }
   };
   for (std::uint32_t pass = 0; pass < params.support_passes; ++pass) {
@@ -170,7 +170,7 @@ SupportReport keep_supported(std::vector<MapPoint>& map, const FusionParams& par
     for (std::size_t i = 0; i < map.size(); ++i) {
       if (!newly[i]) continue;
       supported[i] = 1;
-      by_height[i] = newly[i] == static_cast<char>(1 + static_cast<int>(Support::kHigh));
+      by_height[i] = newly[i] == static_cast<char>(Support::kHigh);
       any = true;
     }
     if (!any) break;
