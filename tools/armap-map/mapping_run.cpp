@@ -25,6 +25,7 @@
 #include "armap/gicp/prepared_cloud.hpp"
 #include "armap/io/colmap_text.hpp"
 #include "armap/io/durable_file.hpp"
+#include "armap/io/io_error.hpp"
 #include "armap/io/pcd.hpp"
 #include "armap/io/png.hpp"
 #include "armap/loop/candidate.hpp"
@@ -502,6 +503,15 @@ void MappingRun::image_stage() {
   io::write_file_durably(out("image_poses.json"), mapping::image_poses_document(poses).dump(2) + "\n");
   report_.outputs.push_back("image_poses.json");
   lens_poses_ = std::move(poses.poses);
+  lens_images_.resize(lens_poses_.size());
+  for (std::size_t i = 0; i < lens_poses_.size(); ++i) {
+    if (lens_poses_[i].file.empty()) continue;
+    try {
+      lens_images_[i].size = io::read_jpeg_size(options_.bundle + "/" + lens_poses_[i].file);
+    } catch (const io::IoError& e) {
+      lens_images_[i].why_not = e.what();
+    }
+  }
 }
 
 // The lens poses and the map as a COLMAP text model (colmap/): one OPENCV_FISHEYE camera per lens
@@ -515,13 +525,12 @@ void MappingRun::write_colmap_model(const std::vector<Eigen::Vector3f>& points) 
     // --image-scale): the first readable image of the lens says; none: the rig's size.
     int width = l.width, height = l.height;
     KannalaBrandt i = l.intrinsics;
-    for (const mapping::LensPose& p : lens_poses_) {
-      if (p.lens != static_cast<int>(k) || p.file.empty()) continue;
-      const auto size = mapping::jpeg_file_size(options_.bundle + "/" + p.file);
-      if (!size) continue;
-      if (const auto scaled = mapping::lens_at_size(l, size->first, size->second)) {
-        width = size->first;
-        height = size->second;
+    for (std::size_t j = 0; j < lens_poses_.size(); ++j) {
+      const std::optional<io::JpegSize>& size = lens_images_[j].size;
+      if (lens_poses_[j].lens != static_cast<int>(k) || !size) continue;
+      if (const auto scaled = mapping::lens_at_size(l, size->width, size->height)) {
+        width = size->width;
+        height = size->height;
         i = *scaled;
       }
       break;
@@ -567,42 +576,43 @@ void MappingRun::depth_stage() {
   if (lens_poses_.empty()) return;
   struct Job {
     const mapping::LensPose* pose;
+    std::size_t index;  // in lens_poses_ and ar_images_
     KannalaBrandt lens;
     int width, height;
     std::string name;  // <capture id>/lens<k>
   };
   std::vector<Job> jobs;
-  std::vector<std::size_t> job_image;  // each job's entry in ar_images_
   for (const mapping::LensPose& p : lens_poses_) ar_images_.push_back({&p, "", ""});
   bool unusable = false;  // an image the capture lists that gave no depth map (missing, corrupt, a crop)
-  for (const mapping::LensPose& p : lens_poses_) {
+  for (std::size_t i = 0; i < lens_poses_.size(); ++i) {
+    const mapping::LensPose& p = lens_poses_[i];
     const std::string name = std::to_string(p.capture_id) + "/lens" + std::to_string(p.lens);
     if (p.file.empty()) {
       report_.depth_skipped.push_back(name + ": the capture lists no image for this lens");
       continue;
     }
     ++report_.lens_images;
-    const std::string image = options_.bundle + "/" + p.file;
-    const auto size = mapping::jpeg_file_size(image);
+    const std::optional<io::JpegSize>& size = lens_images_[i].size;
     if (!size) {
-      report_.depth_skipped.push_back(name + ": " + p.file + " is missing or not a readable JPEG");
+      report_.depth_skipped.push_back(name + ": " + p.file + " is missing or not a readable JPEG (" +
+                                      lens_images_[i].why_not + ")");
       unusable = true;
       continue;
     }
     const config::LensConfig& rig_lens = camera_.lenses[static_cast<std::size_t>(p.lens)];
-    const auto lens = mapping::lens_at_size(rig_lens, size->first, size->second);
+    const auto lens = mapping::lens_at_size(rig_lens, size->width, size->height);
     if (!lens) {
-      report_.depth_skipped.push_back(name + ": the image is " + std::to_string(size->first) + " x " + std::to_string(size->second) +
-                                      ", not the rig's " + std::to_string(rig_lens.width) + " x " +
-                                      std::to_string(rig_lens.height) + " scaled");
+      report_.depth_skipped.push_back(name + ": the image is " + std::to_string(size->width) + " x " +
+                                      std::to_string(size->height) + ", not the rig's " + std::to_string(rig_lens.width) +
+                                      " x " + std::to_string(rig_lens.height) + " scaled");
       unusable = true;
       continue;
     }
     std::filesystem::create_directories(out("images/" + std::to_string(p.capture_id)));
-    std::filesystem::copy_file(image, out("images/" + name + ".jpg"), std::filesystem::copy_options::overwrite_existing);
-    ar_images_[static_cast<std::size_t>(&p - lens_poses_.data())].image = "images/" + name + ".jpg";
-    job_image.push_back(static_cast<std::size_t>(&p - lens_poses_.data()));
-    jobs.push_back({&p, *lens, size->first, size->second, name});
+    std::filesystem::copy_file(options_.bundle + "/" + p.file, out("images/" + name + ".jpg"),
+                               std::filesystem::copy_options::overwrite_existing);
+    ar_images_[i].image = "images/" + name + ".jpg";
+    jobs.push_back({&p, i, *lens, size->width, size->height, name});
   }
   if (unusable) add_flag("lens_images_without_depth");
   if (report_.lens_images > 0) report_.outputs.emplace_back("images/");
@@ -638,7 +648,7 @@ void MappingRun::depth_stage() {
     io::write_png(out("depth_preview/" + j.name + ".png"), preview.width(), preview.height(), preview.pixels());
   });
   report_.depth_maps = jobs.size();
-  for (std::size_t i = 0; i < jobs.size(); ++i) ar_images_[job_image[i]].depth = "depth/" + jobs[i].name + ".png";
+  for (const Job& j : jobs) ar_images_[j.index].depth = "depth/" + j.name + ".png";
   report_.outputs.emplace_back("depth/");
   report_.outputs.emplace_back("depth_preview/");
 }

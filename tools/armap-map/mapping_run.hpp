@@ -27,6 +27,7 @@
 #include "armap/bundle_input/sensor_input.hpp"
 #include "armap/global_opt/edges.hpp"
 #include "armap/global_opt/global_optimizer.hpp"
+#include "armap/io/jpeg.hpp"
 #include "armap/io/point_cloud.hpp"
 #include "armap/mapping/ar_map_index.hpp"
 #include "armap/mesh/poisson_mesh.hpp"
@@ -168,6 +169,13 @@ class MappingRun {
   std::vector<CaptureEvent> captures_;      // the bundle's captures, for the lens poses
   config::CameraConfig camera_;             // the rig's camera: the lens mounts
   std::vector<mapping::LensPose> lens_poses_;  // image_stage's, for the COLMAP model
+  // Each lens pose's image as its JPEG headers say (image_stage reads them once, for the COLMAP
+  // cameras and the depth maps): its size, or why there is none.
+  struct LensImage {
+    std::optional<io::JpegSize> size;
+    std::string why_not;  // empty when the capture lists no image for the lens
+  };
+  std::vector<LensImage> lens_images_;
   Pose3d base_correction_;                  // C: the IMU's frame in the trajectory's base (identity unless applied)
   mesh::TriangleMesh mesh_;                 // mesh_stage's, for the depth maps
   std::vector<mapping::ArMapImage> ar_images_;  // depth_stage's: each lens pose's image and depth map

@@ -68,16 +68,37 @@ const char* read_pixels(JpegDecodeState& s, std::uint8_t* rgb) {
   return "";
 }
 
-}  // namespace
-
-RgbImage decode_jpeg(std::span<const std::uint8_t> bytes, const std::string& source) {
+// The start of image, then the headers up to the first scan, each failure an IoError naming source.
+void open_headers(JpegDecodeState& s, std::span<const std::uint8_t> bytes, const std::string& source) {
   if (bytes.size() < 3 || bytes[0] != 0xFF || bytes[1] != 0xD8 || bytes[2] != 0xFF) {
     throw IoError(source, "is not a JPEG (no FF D8 FF start of image)");
   }
-  JpegDecodeState s;
   if (const std::string failure = read_header(s, bytes.data(), bytes.size()); !failure.empty()) {
     throw IoError(source, "libjpeg: " + failure);
   }
+}
+
+std::vector<std::uint8_t> read_whole(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path, std::string("cannot open: ") + std::strerror(errno));
+  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw IoError(path, "read failed");
+  return bytes;
+}
+
+}  // namespace
+
+JpegSize jpeg_size(std::span<const std::uint8_t> bytes, const std::string& source) {
+  JpegDecodeState s;
+  open_headers(s, bytes, source);
+  return {static_cast<int>(s.cinfo.image_width), static_cast<int>(s.cinfo.image_height)};
+}
+
+JpegSize read_jpeg_size(const std::string& path) { return jpeg_size(read_whole(path), path); }
+
+RgbImage decode_jpeg(std::span<const std::uint8_t> bytes, const std::string& source) {
+  JpegDecodeState s;
+  open_headers(s, bytes, source);
   const J_COLOR_SPACE space = s.cinfo.jpeg_color_space;
   if (space != JCS_GRAYSCALE && space != JCS_RGB && space != JCS_YCbCr) {
     throw IoError(source, "colour space " + std::to_string(static_cast<int>(space)) +
@@ -100,12 +121,6 @@ RgbImage decode_jpeg(std::span<const std::uint8_t> bytes, const std::string& sou
   return image;
 }
 
-RgbImage read_jpeg(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(path, std::string("cannot open: ") + std::strerror(errno));
-  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw IoError(path, "read failed");
-  return decode_jpeg(bytes, path);
-}
+RgbImage read_jpeg(const std::string& path) { return decode_jpeg(read_whole(path), path); }
 
 }  // namespace armap::io

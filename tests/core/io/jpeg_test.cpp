@@ -123,6 +123,27 @@ TEST(Jpeg, TheReaderRefusesForeignCutAndDamagedFiles) {
   EXPECT_GT(refused, 100u);
 }
 
+// The size from the headers alone: what write_jpeg wrote; a file cut before its first scan, a
+// foreign one or a missing one is an IoError naming it.
+TEST(Jpeg, TheSizeComesFromTheHeadersAndBadFilesAreNamed) {
+  TempDir dir;
+  const std::string good = dir.path("lens0.jpg");
+  write_jpeg(good, 121, 77, smooth(121, 77), 90);
+  const JpegSize size = read_jpeg_size(good);
+  EXPECT_EQ(size.width, 121);
+  EXPECT_EQ(size.height, 77);
+  const std::vector<std::uint8_t> bytes = test::read_file(good);
+  const auto size_error = [](std::span<const std::uint8_t> b) {
+    return io_error_of([&](const std::string& name) { jpeg_size(b, name); }, "cut.jpg");
+  };
+  for (const std::size_t cut : {std::size_t{0}, std::size_t{2}, std::size_t{20}, std::size_t{150}}) {
+    EXPECT_EQ(size_error(std::span<const std::uint8_t>(bytes).first(cut)).rfind("cut.jpg: ", 0), 0u) << "cut at " << cut;
+  }
+  EXPECT_NE(size_error(std::vector<std::uint8_t>(64, 0x5A)).find("is not a JPEG"), std::string::npos);
+  const std::string missing = dir.path("missing.jpg");
+  EXPECT_EQ(io_error_of([](const std::string& p) { read_jpeg_size(p); }, missing).rfind(missing + ": cannot open", 0), 0u);
+}
+
 TEST(Jpeg, TheReaderRefusesAFrameOfTooManyPixels) {
   // SOI, then a baseline frame header (SOF0) declaring 65000 x 65000 pixels, 3 components.
   const std::vector<std::uint8_t> bytes = {0xFF, 0xD8, 0xFF, 0xC0, 0x00, 0x11, 0x08, 0xFD, 0xE8, 0xFD, 0xE8,

@@ -32,6 +32,14 @@ RgbImage decode_jpeg(std::span<const std::uint8_t> bytes, const std::string& sou
 // decode_jpeg of a whole file; IoError also when it cannot be read.
 RgbImage read_jpeg(const std::string& path);
 
+// The image's size from its headers alone (what a depth map or a camera model of the image needs),
+// with decode_jpeg's checks up to the frame header: IoError naming `source` otherwise.
+struct JpegSize {
+  int width = 0, height = 0;
+};
+JpegSize jpeg_size(std::span<const std::uint8_t> bytes, const std::string& source);
+JpegSize read_jpeg_size(const std::string& path);
+
 inline constexpr int kMaxJpegSide = 65500;  // the format's own limit
 inline constexpr std::size_t kMaxJpegPixels = std::size_t{1} << 26;  // 64 M pixels (192 MB of RGB)
 inline constexpr int kMaxJpegScans = 256;  // libjpeg-turbo's advice against progressive-scan floods
