@@ -14,15 +14,16 @@ namespace {
 
 constexpr float kStationCellM = 2.0f;  // the stations' lookup grid: a few stations a cell
 
-Eigen::Vector3i station_cell(const Eigen::Vector3f& p) {
-  return (p / kStationCellM).array().floor().cast<int>();
-}
+Eigen::Vector3i station_cell(const Eigen::Vector3f& p) { return cell_of(p, 1.0f / kStationCellM); }
 
+// The voxel grid's cell of p in x and y, one column over every height.
 Eigen::Vector3i column_cell(const Eigen::Vector3f& p, float cell) {
-  return Eigen::Vector3i(static_cast<int>(std::floor(p.x() / cell)), static_cast<int>(std::floor(p.y() / cell)), 0);
+  Eigen::Vector3i c = cell_of(p, 1.0f / cell);
+  c.z() = 0;
+  return c;
 }
 
-// Every walk_spacing metres of walk (the first position, then each one that far from the last kept).
+// Every `spacing` metres of walk (the first position, then each one that far from the last kept).
 std::vector<Eigen::Vector3f> thin_walk(std::span<const Eigen::Vector3f> walk, double spacing) {
   std::vector<Eigen::Vector3f> kept;
   for (const Eigen::Vector3f& p : walk) {
