@@ -2,7 +2,7 @@
 # The README's main job on the built-in default: a simulated 60 s scan of the office (a capture
 # bundle with ground truth, validated against the bundle spec), replayed through armapd by
 # armap-replay (UDP from the lidars' addresses, the MTi-3 on a pseudo-terminal, the time server's
-# frames), which records it; then the offline odometry on that recording, and both trajectories,
+# frames; pressing capture where the simulated operator did), which records it; then the offline odometry on that recording, and both trajectories,
 # the daemon's online one and the offline one, evaluated against the ground truth side by side;
 # last the AR Map of the recording (armap-map: loops, global optimisation with the mounts, the
 # stable map, the mesh, a depth map per lens image, armap.json) evaluated against the ground truth
@@ -26,8 +26,10 @@ rm -rf "$out" "$recorded" "$odom" "$map"
 
 # The daemon and the replay talk over the rig's addresses (192.168.1.x) and DDS: both run in a
 # private network namespace so nothing reaches this machine's network. armap-replay makes one
-# itself where it may; elsewhere it says why and uses the loopback.
-"$tools/armap-replay" "$out" --with-daemon --record "$recorded" --daemon "$tools/armapd"
+# itself where it may; elsewhere it says why and uses the loopback. It also plays the operator:
+# where the simulated operator pressed "capture", it presses it over DDS as the pad does, so the
+# recording has the captures (the bundle's lens images, at its instants) that the AR Map needs.
+"$tools/armap-replay" "$out" --with-daemon --record "$recorded" --daemon "$tools/armapd" --press-captures
 "$tools/armap-bundle" check "$recorded"
 
 "$tools/armap-odom" "$recorded" -o "$odom"

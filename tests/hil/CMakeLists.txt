@@ -21,3 +21,6 @@ armap_hil_test(hil_pad_session pad_session_test.py)
 add_test(NAME hil_slow_disk COMMAND ${PROJECT_SOURCE_DIR}/tests/daemon/run_in_netns.sh unshare -m --propagation private
          /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/slow_disk_test.py)
 set_tests_properties(hil_slow_disk PROPERTIES LABELS "hil;e2e" TIMEOUT 900 ENVIRONMENT "${_hil_env}" SKIP_RETURN_CODE 77)
+# armap-replay --press-captures: every recorded capture request pressed over DDS, the recording
+# gets the bundle's captures (ids, TSTs, image bytes).
+armap_hil_test(hil_press_captures press_captures_test.py)

@@ -1,21 +1,25 @@
 // armap-replay: a capture bundle played into a running daemon through its real interfaces (HIL).
 //   armap-replay BUNDLE [--rig FILE] [--speed X|max] [--json]                  into a running daemon
 //   armap-replay BUNDLE --with-daemon --record DIR [--daemon PATH] [--rig FILE]  starts armapd, checks its recording
+//   ... --press-captures                          and presses capture over DDS where the bundle's operator did
 // The library (drivers/replay) does the work; this is the command line, the progress and the output.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "armap/bundle/bundle_reader.hpp"
 #include "armap/replay/replay_rig.hpp"
 #include "armap/replay/replay_run.hpp"
 #include "armap/tools/json_output.hpp"
 #include "armap/tools/number_options.hpp"
 #include "armap/tools/progress.hpp"
 #include "armap/tools/tool_cli.hpp"
+#include "capture_presser.hpp"
 #include "replay_report.hpp"
 
 namespace {
@@ -32,6 +36,8 @@ struct Options {
   std::string emit_rig;
   double imu_timeout_s = 15, ready_timeout_s = 20, stop_timeout_s = 20, settle_s = 1;
   bool json = false, quiet = false;
+  bool press_captures = false;
+  double press_timeout_s = 10;
 };
 
 std::chrono::milliseconds to_ms(double s) { return std::chrono::milliseconds(std::llround(s * 1000)); }
@@ -89,12 +95,36 @@ ExitCode run(Options& o) {
     progress.update(p.fraction, "replay", static_cast<double>(p.lidar_datagrams + p.imu_messages + p.can_frames),
                     "records", detail);
   };
+  std::optional<tools::replay_press::CapturePresser> presser;
+  if (o.press_captures) {
+    if (o.run.speed.max) throw tools::UsageError("--press-captures needs a paced replay (--speed X, not max)");
+    armap::bundle::BundleOpenOptions captures_only;
+    captures_only.streams = armap::bundle::kCapturesStream;
+    captures_only.rig_path = o.run.rig_path;
+    std::vector<armap::CaptureEvent> recorded = armap::bundle::BundleReader(o.run.bundle_dir, captures_only).captures();
+    // A press's answer comes after the daemon's whole capture (trigger, images): scaled to the pace.
+    const auto press_timeout = to_ms(o.press_timeout_s);
+    o.run.make_operator = [&presser, recorded, press_timeout](const armap::config::RigConfig& rig) {
+      presser.emplace(rig, recorded, press_timeout);
+      return &*presser;
+    };
+    o.run.operator_timeout = press_timeout + std::chrono::seconds(2);
+  }
   const replay::ReplayRunResult result = replay::run_replay(o.run);
   progress.finish();
+  const std::vector<tools::replay_press::Press> presses =
+      presser ? presser->presses() : std::vector<tools::replay_press::Press>{};
+  const bool presses_ok = tools::replay_press::all_ok(presses);
   if (o.json) {
-    tools::print_json(tools::replay_report::to_json(result));
+    nlohmann::json j = tools::replay_report::to_json(result);
+    if (o.press_captures) {
+      j["presses"] = tools::replay_press::to_json(presses);
+      j["ok"] = j["ok"].get<bool>() && presses_ok;
+    }
+    tools::print_json(j);
   } else {
     tools::replay_report::print_text(result);
+    if (o.press_captures) tools::replay_press::print_text(presses);
   }
   if (!result.refusal.empty()) {
     tools::print_error(kTool, "refused: " + result.refusal);
@@ -105,7 +135,8 @@ ExitCode run(Options& o) {
   if (result.recording && !result.recording->ok()) {
     tools::print_error(kTool, "not everything sent was recorded: " + result.recording->first_failure());
   }
-  return result.ok() ? ExitCode::kOk : ExitCode::kFailure;
+  if (!presses_ok) tools::print_error(kTool, "not every capture press was taken with all its lenses (see presses)");
+  return result.ok() && presses_ok ? ExitCode::kOk : ExitCode::kFailure;
 }
 
 }  // namespace
@@ -157,6 +188,16 @@ int main(int argc, char** argv) {
   with->needs(record);
   record->needs(with);
   emit->excludes(with);
+  CLI::Option* press =
+      app.add_flag("--press-captures", o.press_captures,
+                   "play the operator: press capture over DDS (as armap-pad does) at each capture request the bundle "
+                   "recorded, so the recording gets the bundle's captures at their instants; fails unless every "
+                   "press is taken with all its lenses");
+  tools::add_real_option(app, "--press-timeout", o.press_timeout_s,
+                         "seconds a press waits for the daemon's answer (discovery, trigger, the images)",
+                         {0.1, 600.0, false, false, "a capture takes well under a second"})
+      ->capture_default_str()
+      ->needs(press);
   app.add_flag("--json", o.json, "print one JSON document on stdout instead of the text");
   app.add_flag("--quiet", o.quiet, "no progress on stderr");
   return cli.run(argc, argv, [&] { return run(o); });

@@ -58,9 +58,11 @@ void print_summary(const ReplaySummary& s) {
   } else {
     std::printf("imu        not configured by the daemon: none of %" PRIu64 " messages sent\n", s.imu.messages_not_sent);
   }
-  std::printf("can        %" PRIu64 " frames, %" PRIu64 " retries (receiver full), %" PRIu64
-              " host frames in can.log not replayed\n",
-              s.can.frames_sent, s.can.send_retries, s.can.host_frames_skipped);
+  std::printf("can        %" PRIu64 " frames, %" PRIu64 " retries (receiver full); not replayed from can.log: %" PRIu64
+              " host frames (%" PRIu64 " capture requests due for the operator), %" PRIu64
+              " recorded TS_CAM_FIRED (triggers are answered live)\n",
+              s.can.frames_sent, s.can.send_retries, s.can.host_frames_skipped, s.can.captures_due,
+              s.can.recorded_fired_skipped);
   std::printf("camera     %" PRIu64 " triggers, %" PRIu64 " answered, %" PRIu64 " images staged", s.camera.triggers,
               s.camera.answered, s.camera.images_staged);
   if (!s.camera.capture_ids.empty()) {
@@ -133,6 +135,8 @@ nlohmann::json to_json(const replay::ReplayRunResult& r) {
     j["can"] = {{"frames", s.can.frames_sent},
                 {"retries", s.can.send_retries},
                 {"host_frames_skipped", s.can.host_frames_skipped},
+                {"recorded_fired_skipped", s.can.recorded_fired_skipped},
+                {"captures_due", s.can.captures_due},
                 {"unusable_records", s.can.unusable_records},
                 {"frames_received_other", s.can.frames_received_other}};
     j["camera"] = {{"triggers", s.camera.triggers},

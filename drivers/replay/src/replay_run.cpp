@@ -62,12 +62,13 @@ ReplayRunResult into_running_daemon(const ReplayRunOptions& options) {
   s.imu_configure_timeout = options.imu_configure_timeout;
   s.progress = options.progress;
   ReplaySession session(s);
+  if (options.make_operator) session.set_operator(options.make_operator(target));
   if (!session.wait_for_imu_configuration()) {
     detail::tell(result, options, detail::imu_never_configured(target, options));
   }
   result.summary = session.play();
   // The emulator's pty goes with the session: the daemon reads the last messages first.
-  if (!result.summary->aborted) session.serve(options.settle);
+  if (!result.summary->aborted) detail::finish_session(session, result, options);
   return result;
 }
 
@@ -78,6 +79,15 @@ std::string imu_never_configured(const config::RigConfig& rig, const ReplayRunOp
   return "the daemon never configured the IMU (no GoToMeasurement on " + rig.imu.device + " within " +
          std::to_string(options.imu_configure_timeout.count() / 1000) +
          " s): replaying the lidars and CAN without IMU messages";
+}
+
+void finish_session(ReplaySession& session, ReplayRunResult& result, const ReplayRunOptions& options) {
+  if (!session.serve_while_operator_busy(options.operator_timeout)) {
+    tell(result, options,
+         "the last capture press had no answer within " + std::to_string(options.operator_timeout.count() / 1000) +
+             " s of the last record: stopping anyway");
+  }
+  session.serve(options.settle);
 }
 }  // namespace detail
 

@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 #include <utility>
@@ -325,6 +326,7 @@ ReplaySummary ReplaySession::play() {
   auto play_one = [&](const bundle::BundleRecord& r) {
     int route = -1;
     detail::TimeServerAction action;
+    std::optional<timeserver::CamTriggerCommand> recorded_trigger;  // due for the operator
     switch (r.kind) {
       case bundle::StreamKind::kLidar:
         route = routes_->route(r.lidar.lidar_index, r.lidar.is_difop);
@@ -339,8 +341,16 @@ ReplaySummary ReplaySession::play() {
           ++summary_.can.unusable_records;
           return;
         }
+        const timeserver::TsDecodeResult decoded = timeserver::decode_ts_frame(can.frame, bundle_ids);
         if (can.direction == timeserver::CanDirection::kHostToTs) {
           ++summary_.can.host_frames_skipped;  // the daemon under test sends its own triggers
+          const auto* trigger = decoded.ok() ? std::get_if<timeserver::CamTriggerCommand>(&decoded.message) : nullptr;
+          if (operator_ == nullptr || trigger == nullptr) return;
+          recorded_trigger = *trigger;
+          break;  // paced like any record, then handed to the operator
+        }
+        if (decoded.ok() && std::holds_alternative<timeserver::CamFiredEvent>(decoded.message)) {
+          ++summary_.can.recorded_fired_skipped;
           return;
         }
         action.frame = can.frame;
@@ -364,6 +374,11 @@ ReplaySummary ReplaySession::play() {
     }
     last_sent_host_ns_ = std::max(last_sent_host_ns_, r.host_ns);
     report_progress(false);
+    if (recorded_trigger) {
+      ++summary_.can.captures_due;
+      operator_->capture_due({r.host_ns, recorded_trigger->capture_id, recorded_trigger->lens_mask});
+      return;
+    }
     if (r.kind != bundle::StreamKind::kLidar) {
       action.due = due;
       action.host_ns = r.host_ns;
@@ -431,5 +446,13 @@ void ReplaySession::finish_imu_stats() {
 }
 
 void ReplaySession::serve(std::chrono::milliseconds duration) { wait_until(Clock::now() + duration); }
+
+bool ReplaySession::serve_while_operator_busy(std::chrono::milliseconds limit) {
+  const auto deadline = Clock::now() + limit;
+  while (operator_ != nullptr && operator_->busy()) {
+    if (Clock::now() >= deadline || !wait_until(Clock::now() + std::chrono::milliseconds(5))) return false;
+  }
+  return true;
+}
 
 }  // namespace armap::replay

@@ -176,8 +176,10 @@ ReplayRunResult replay_with_daemon(const ReplayRunOptions& options) {
     if (!session.wait_for_imu_configuration() && !daemon.poll_exit()) {
       tell(result, options, imu_never_configured(daemon_rig_config, options));
     }
+    // In this namespace, with the daemon's DDS up (READY=1 comes after its participant).
+    if (options.make_operator) session.set_operator(options.make_operator(daemon_rig_config));
     result.summary = session.play();
-    if (!result.summary->aborted) session.serve(options.settle);
+    if (!result.summary->aborted) finish_session(session, result, options);
   }
   const bool died_early = out.ready && daemon.poll_exit().has_value();
   stop(daemon, notify, options, out);

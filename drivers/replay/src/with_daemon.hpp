@@ -14,6 +14,10 @@ inline void tell(ReplayRunResult& result, const ReplayRunOptions& options, const
   if (options.note) options.note(note);
 }
 
+// After the last record: answers triggers while the operator's last press waits for its answer,
+// then for the settle time, so the daemon drains before it is stopped.
+void finish_session(ReplaySession& session, ReplayRunResult& result, const ReplayRunOptions& options);
+
 // The note for a daemon that never took the emulator to measurement.
 std::string imu_never_configured(const config::RigConfig& rig, const ReplayRunOptions& options);
 

@@ -62,7 +62,11 @@ TEST_F(ReplayCli, IntoARunningDaemonEveryStreamIsPlayed) {
   EXPECT_EQ(j["imu"]["messages"], played.files.at(bundle::kImuXbus).records);
   EXPECT_EQ(recorded.files.at(bundle::kImuXbus).bytes, played.files.at(bundle::kImuXbus).bytes);
   const std::uint64_t host_frames = j["can"]["host_frames_skipped"].get<std::uint64_t>();
-  EXPECT_EQ(j["can"]["frames"].get<std::uint64_t>() + host_frames, played.files.at(bundle::kCanLog).records);
+  const std::uint64_t recorded_fired = j["can"]["recorded_fired_skipped"].get<std::uint64_t>();
+  EXPECT_EQ(j["can"]["frames"].get<std::uint64_t>() + host_frames + recorded_fired,
+            played.files.at(bundle::kCanLog).records);
+  EXPECT_EQ(recorded_fired, host_frames) << "every recorded trigger was answered by one TS_CAM_FIRED";
+  EXPECT_EQ(j["can"]["captures_due"], 0) << "nobody plays the operator without --press-captures";
   EXPECT_EQ(recorded.files.at(bundle::kCanLog).records, j["can"]["frames"].get<std::uint64_t>());
 }
 

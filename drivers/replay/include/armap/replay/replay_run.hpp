@@ -20,6 +20,7 @@
 
 #include "armap/config/rig_config.hpp"
 #include "armap/replay/recording_check.hpp"
+#include "armap/replay/replay_operator.hpp"
 #include "armap/replay/replay_session.hpp"
 #include "armap/replay/replay_speed.hpp"
 #include "armap/replay/replay_summary.hpp"
@@ -49,6 +50,13 @@ struct ReplayRunOptions {
   // After the last record (before SIGTERM, or the end): the daemon drains its sockets and reads
   // the pty before it goes away; triggers are still answered.
   std::chrono::milliseconds settle{1000};
+
+  // The operator who presses capture at the bundle's recorded capture requests
+  // (replay_operator.hpp), made once the daemon is up, inside the network namespace the run chose,
+  // from the daemon's rig (its DDS domain, interface and name). Owned by the caller, alive until
+  // run_replay returns. Empty: the recorded requests are skipped.
+  std::function<ReplayOperator*(const config::RigConfig& daemon_rig)> make_operator;
+  std::chrono::milliseconds operator_timeout{15000};  // after the last record: the last press's answer
 
   std::function<void(const std::string&)> note;  // what the run decided, as it decides it
   std::function<void(const ReplayProgress&)> progress;

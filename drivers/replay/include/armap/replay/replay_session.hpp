@@ -30,6 +30,7 @@
 #include "armap/config/rig_config.hpp"
 #include "armap/replay/imu_stream.hpp"
 #include "armap/replay/lidar_routes.hpp"
+#include "armap/replay/replay_operator.hpp"
 #include "armap/replay/replay_speed.hpp"
 #include "armap/replay/replay_summary.hpp"
 
@@ -83,6 +84,12 @@ class ReplaySession {
   ReplaySummary play();
   // Keeps answering triggers for `duration` (before a daemon is stopped, so it can drain).
   void serve(std::chrono::milliseconds duration);
+  // Keeps answering triggers while the operator is busy, at most `limit`; false when it still was.
+  bool serve_while_operator_busy(std::chrono::milliseconds limit);
+
+  // Who is told when the bundle's recorded capture requests come due (replay_operator.hpp); null:
+  // nobody, they are skipped. Set before play(); not owned.
+  void set_operator(ReplayOperator* op) { operator_ = op; }
 
   const SentLog& sent() const { return sent_; }
 
@@ -109,6 +116,7 @@ class ReplaySession {
   std::unique_ptr<Devices> devices_;
   SentLog sent_;
   ReplaySummary summary_;
+  ReplayOperator* operator_ = nullptr;
   std::chrono::steady_clock::time_point created_;
   bool imu_waited_ = false;
   std::uint64_t go_to_measurement_at_start_ = 0;

@@ -29,6 +29,10 @@ struct ImuReplayStats {
 struct CanReplayStats {
   std::uint64_t frames_sent = 0;           // ts->host frames of can.log, played
   std::uint64_t host_frames_skipped = 0;   // HOST_CAM_TRIGGER in can.log: the daemon sends its own
+  // TS_CAM_FIRED in can.log: they answered the recorded triggers, which are not sent; the replay
+  // answers the daemon's own triggers live instead (a recorded one would reach it as a stray).
+  std::uint64_t recorded_fired_skipped = 0;
+  std::uint64_t captures_due = 0;          // recorded HOST_CAM_TRIGGERs handed to the operator
   std::uint64_t unusable_records = 0;      // log lines that are no classic CAN frame
   std::uint64_t send_retries = 0;          // kWouldBlock answers retried (the receiver's queue was full)
   std::uint64_t frames_received_other = 0; // frames from the daemon that are no HOST_CAM_TRIGGER
