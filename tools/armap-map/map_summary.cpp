@@ -74,6 +74,7 @@ nlohmann::json summary_json(const MappingReport& r, bool complete, const std::st
   }
   j["imu_mount"] = imu;
   j["images"] = {{"captures", r.captures}, {"image_poses", r.image_poses}, {"skipped", r.captures_skipped}};
+  if (!r.images_why.empty()) j["images"]["why_none"] = r.images_why;
   j["map"] = {{"points", r.map_points},
               {"without_normal", r.map_points_without_normal},
               {"by_surface_support", r.map_points_by_support},
@@ -159,6 +160,7 @@ void print_summary_table(std::FILE* out, const MappingReport& r, const std::stri
     std::fprintf(out, "images      %zu lens poses of %zu captures%s\n", r.image_poses, r.captures,
                  r.captures_skipped.empty() ? "" : (" (" + std::to_string(r.captures_skipped.size()) + " skipped: summary.json)").c_str());
   }
+  if (!r.images_why.empty()) std::fprintf(out, "images      none: %s\n", r.images_why.c_str());
   std::fprintf(out, "map         %zu points (%zu without a normal, %zu by surface support: %.1f s) from %zu fused points, %zu rays\n",
                r.map_points, r.map_points_without_normal, r.map_points_by_support, r.support_s, r.fused_points, r.rays_cast);
   if (r.mesh) {

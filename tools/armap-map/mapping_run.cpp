@@ -495,7 +495,12 @@ std::vector<Pose3d> MappingRun::poses_in_imu_frame() const {
 void MappingRun::image_stage() {
   clock_.start("images");
   report_.captures = captures_.size();
-  if (captures_.empty()) return;
+  if (captures_.empty()) {
+    report_.images_why = "the bundle has no captures (camera/captures.jsonl is missing or empty): no lens images, "
+                         "no depth maps";
+    add_flag("no_captures");
+    return;
+  }
   mapping::LensPoses poses = mapping::lens_poses(stamps_, poses_in_imu_frame(), captures_, camera_);
   report_.image_poses = poses.poses.size();
   report_.captures_skipped = poses.skipped;
@@ -615,6 +620,10 @@ void MappingRun::depth_stage() {
     jobs.push_back({&p, i, *lens, size->width, size->height, name});
   }
   if (unusable) add_flag("lens_images_without_depth");
+  if (report_.lens_images == 0) {
+    report_.images_why = "none of the " + std::to_string(captures_.size()) +
+                         " captures lists a lens image (their status: no_images, lens_failed or timeout): no depth maps";
+  }
   if (report_.lens_images > 0) report_.outputs.emplace_back("images/");
   if (mesh_.triangles.empty() || jobs.empty()) return;
   const mesh::MeshRayCaster caster(mesh_);

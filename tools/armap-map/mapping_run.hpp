@@ -94,6 +94,7 @@ struct MappingReport {
   std::string imu_mount_why;
   std::size_t captures = 0, image_poses = 0;
   std::vector<std::string> captures_skipped;  // why a capture got no lens pose
+  std::string images_why;  // why the AR Map has no lens images at all (no captures, none with images)
   global_opt::SolveStats pose_graph;
   std::vector<global_opt::SolveStats> point_to_plane;
   std::size_t map_points = 0, map_points_without_normal = 0;

@@ -37,6 +37,10 @@ void run_section(std::string& h, const nlohmann::json& s) {
     row("flags", flags.empty() ? "none" : flags);
   }
   if (s.contains("wall_s") && s["wall_s"].is_number()) row("wall time", fixed(s["wall_s"].get<double>(), 1) + " s");
+  // Why the page shows no lens images, where it shows none.
+  if (s.contains("images") && s["images"].is_object() && s["images"].contains("why_none")) {
+    row("lens images", str(s["images"], "why_none"));
+  }
   h += "</table>\n";
   if (s.contains("stages") && s["stages"].is_array()) {
     h += "<table><tr><th>stage</th><th>wall s</th><th>cpu s</th><th>peak MB</th></tr>\n";

@@ -51,6 +51,12 @@ TEST(ReportPage, EscapesTextAndLinksEveryFile) {
   EXPECT_NE(h.find("no_loop"), std::string::npos);
   EXPECT_NE(h.find("data-images-loaded"), std::string::npos);
   EXPECT_EQ(h.find("http"), std::string::npos);  // nothing fetched from the network
+  // A run without lens images says why, in the run's table.
+  ReportPage none;
+  none.summary = {{"complete", true}, {"images", {{"captures", 0}, {"why_none", "the bundle has no captures"}}}};
+  const std::string empty = report_html(none);
+  EXPECT_NE(empty.find("<th>lens images</th><td>the bundle has no captures</td>"), std::string::npos) << empty;
+  EXPECT_EQ(empty.find("Captures: lens images"), std::string::npos);
   // No summary, no index: still a page, with the top view.
   const std::string bare = report_html(ReportPage{});
   EXPECT_NE(bare.find("topview.png"), std::string::npos);

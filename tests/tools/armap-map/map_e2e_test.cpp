@@ -211,6 +211,59 @@ TEST(MapE2e, BadLensImagesAreSkippedAndNamed) {
   EXPECT_TRUE(fs::exists(r.out / "report.html"));
 }
 
+// A bundle recorded without a capture (the operator never pressed it, or the camera folder was not
+// copied): the map, the mesh's place in the run and the index are still written, the run says why
+// the AR Map has no images.
+TEST(MapE2e, ABundleWithoutCapturesIsMappedAndSaysSo) {
+  const fs::path bundle = copy_of_office("no_captures");
+  fs::remove_all(bundle / "camera");
+  const MapRun r = map(bundle, "no_captures");
+  ASSERT_EQ(r.command.exit_code, 0) << r.command.output;
+  EXPECT_TRUE(r.summary["complete"].get<bool>());
+  EXPECT_TRUE(has_flag(r, "no_captures")) << r.summary["flags"];
+  EXPECT_EQ(r.summary["images"]["captures"].get<int>(), 0);
+  EXPECT_NE(r.summary["images"]["why_none"].get<std::string>().find("no captures"), std::string::npos)
+      << r.summary["images"];
+  EXPECT_NE(r.command.output.find("images      none: the bundle has no captures"), std::string::npos)
+      << r.command.output;
+  for (const char* name : {"map.ply", "map.pcd", "trajectory.tum", "armap.json", "report.html", "summary.json"}) {
+    EXPECT_TRUE(fs::exists(r.out / name)) << name;
+  }
+  EXPECT_FALSE(fs::exists(r.out / "depth"));
+  EXPECT_FALSE(fs::exists(r.out / "colmap")) << "a COLMAP model without images is no model a localiser can use";
+  const nlohmann::json index = nlohmann::json::parse(armap::test::read_text((r.out / "armap.json").string()));
+  EXPECT_TRUE(index["images"].empty()) << index["images"];
+}
+
+// A capture whose shutter is after the walk's last sweep (a clock that stepped, a capture logged
+// as the lidars were unplugged): it gets no pose and is named; the other captures keep theirs.
+TEST(MapE2e, ACaptureOutsideTheWalkIsSkippedAndNamed) {
+  const fs::path bundle = copy_of_office("late_capture");
+  const fs::path log = bundle / "camera/captures.jsonl";
+  std::string lines = armap::test::read_text(log.string());
+  const nlohmann::json first = nlohmann::json::parse(lines.substr(0, lines.find('\n')));
+  nlohmann::json late = first;
+  late["capture_id"] = 77;
+  late["tst_us"] = first["tst_us"].get<std::int64_t>() + 3'600'000'000LL;  // an hour later
+  late["files"] = nlohmann::json::array();
+  late["status"] = "no_images";
+  {
+    std::ofstream f(log, std::ios::app);
+    f << late.dump() << "\n";
+  }
+  const MapRun r = map(bundle, "late_capture");
+  ASSERT_EQ(r.command.exit_code, 0) << r.command.output;
+  EXPECT_TRUE(has_flag(r, "captures_without_pose")) << r.summary["flags"];
+  const nlohmann::json& images = r.summary["images"];
+  ASSERT_EQ(images["skipped"].size(), 1u) << images;
+  const std::string why = images["skipped"][0];
+  EXPECT_NE(why.find("capture 77"), std::string::npos) << why;
+  EXPECT_NE(why.find("outside the trajectory's time span"), std::string::npos) << why;
+  const std::size_t captures = images["captures"];
+  EXPECT_EQ(images["image_poses"].get<std::size_t>(), 4 * (captures - 1)) << images;
+  EXPECT_TRUE(fs::exists(r.out / "images/1/lens0.jpg"));
+}
+
 // The tilted lidar silent for 4 s in the middle of the walk (its MSOP port, 6700 in the rig file,
 // cut from lidar.pcap, as a pulled cable would): mapped on the other lidar meanwhile, flagged.
 TEST(MapE2e, ALidarSilentForAStretchIsMappedAndFlagged) {
