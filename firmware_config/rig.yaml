@@ -119,6 +119,7 @@ daemon:
   status_rate_hz: 5
   watchdog_period_ms: 2500
   # dds_interface: lo             # pin DDS to one interface (a desk); unset: Cyclone picks
+  # dds_security: /etc/armap/dds/daemon  # DDS Security on: the daemon's folder of scripts/dds-security/make-certs.sh
   lock_memory: true               # mlockall: no page fault on the receive path
   fsync_period_ms: 1000           # at most this much of the recording is lost to a power cut
   min_free_disk_mb: 2048          # the bundle is closed cleanly below this

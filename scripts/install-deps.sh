@@ -16,6 +16,7 @@ packages=(
   libceres-dev  # the offline mapping's pose graph and mount estimation (issue 10)
   libopen3d-dev # the map's Poisson mesh (core/mesh)
   cyclonedds-dev cyclonedds-tools  # the daemon <-> pad DDS messages; -tools has idlc (proto/)
+  libssl-dev openssl  # DDS Security: the files checked before Cyclone's plugins (daemon/dds), the CAs made (scripts/dds-security)
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   colmap        # the COLMAP export read by COLMAP itself (tests/tools/armap-map/ar_map_browser_test.sh)

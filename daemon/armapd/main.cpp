@@ -12,6 +12,7 @@
 #include <spdlog/spdlog.h>
 
 #include "armap/config/rig_config.hpp"
+#include "armap/daemon/dds/security.hpp"
 #include "armap/config/shipped_files.hpp"
 #include "armap/daemon/logging.hpp"
 #include "armap/daemon/rate_limited_logger.hpp"
@@ -100,6 +101,17 @@ int main(int argc, char** argv) {
     daemon::init_logging(log_options);
     if (rig_path.empty()) rig_path = config::default_rig_path();
     const config::RigConfig rig = config::load_rig_config(rig_path);
+    // Security on and a file wrong: refused here, by name, before any sensor is opened.
+    if (!no_dds && !rig.daemon.dds_security.empty()) {
+      try {
+        daemon::dds::check_security_files(daemon::dds::SecurityFiles::in_folder(rig.daemon.dds_security));
+      } catch (const daemon::dds::SecurityError& e) {
+        throw std::runtime_error(rig_path + ": daemon.dds_security: " + e.what() +
+                                 " (DDS Security is on: armapd does not start without its files; "
+                                 "scripts/dds-security/make-certs.sh makes them)");
+      }
+      spdlog::info("DDS Security on: {}", rig.daemon.dds_security);
+    }
     const sigset_t stop_signals = block_stop_signals();
     spdlog::info("{} with rig {} ({})", tools::version_line("armapd"), rig.rig_name, rig_path);
 

@@ -63,9 +63,21 @@ endfunction()
 # Units without DDS traffic.
 armap_test(test_dds_fields SOURCES fields_test.cpp DEPS armap_daemon_dds LABELS dds)
 armap_test(test_dds_command_ledger SOURCES command_ledger_test.cpp DEPS armap_daemon_dds LABELS dds)
+armap_test(test_dds_security_monitor SOURCES security_monitor_test.cpp DEPS armap_daemon_dds LABELS dds)
 # The wrapper and the bridge against Cyclone, in one process.
 armap_dds_test(test_dds_wrapper SOURCES dds_wrapper_test.cpp DEPS armap_daemon_dds)
 armap_dds_test(test_dds_bridge SOURCES dds_bridge_test.cpp DEPS armap_daemon_dds)
+
+# dds_intruder: a participant that tries what DDS Security must stop (dds_security_test.py).
+add_executable(dds_intruder dds_intruder.cpp)
+target_link_libraries(dds_intruder PRIVATE armap_warnings armap_daemon_dds armap_tool_common nlohmann_json::nlohmann_json)
+
+# DDS Security against the real armapd (scripts/dds-security/make-certs.sh, the pad, the viewer,
+# three intruders), in a network namespace of its own.
+add_test(NAME dds_security COMMAND ${PROJECT_SOURCE_DIR}/tests/daemon/run_in_netns.sh /usr/bin/python3
+         ${CMAKE_CURRENT_SOURCE_DIR}/dds_security_test.py)
+set_tests_properties(dds_security PROPERTIES LABELS "dds;e2e" TIMEOUT 300
+  ENVIRONMENT "ARMAP_SOURCE_DIR=${PROJECT_SOURCE_DIR};ARMAP_BINARY_DIR=${PROJECT_BINARY_DIR}")
 
 # dds_fake_daemon: armapd's DDS side without sensors, for the pad, RTT and interop tests.
 add_executable(dds_fake_daemon dds_fake_daemon.cpp fake_rig.cpp)

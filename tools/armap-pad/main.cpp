@@ -45,6 +45,9 @@ int main(int argc, char** argv) {
         return armap::daemon::dds::valid_interface_name(name) ? std::string() : "not a network interface name: " + name;
       });
   app.add_option("--rig-name", connection.rig_name, "the rig to talk to (default: the one daemon there is)");
+  app.add_option("--security", connection.security,
+                 "DDS Security: this pad's folder from scripts/dds-security/make-certs.sh (pad/, or viewer/ to only "
+                 "watch); needed when the daemon's rig has daemon.dds_security");
 
   pad::WatchOptions watch;
   CLI::App* watch_cmd = app.add_subcommand("watch", "live view of the daemon (the default): health, guidance, pose, coverage");

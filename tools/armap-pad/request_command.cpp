@@ -31,7 +31,7 @@ std::string describe_result(const dds::CommandResultData& r, const std::string& 
 }
 
 ExitCode run_request(const PadConnection& connection, const RequestOptions& options) {
-  dds::PadClient client(connection.domain, connection.interface, connection.rig_name);
+  dds::PadClient client = connection.client(true);
   dds::CommandRequest request{options.request_id, options.kind, options.argument};
   const auto timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(
       std::chrono::duration<double>(options.timeout_s));

@@ -12,7 +12,7 @@
 namespace armap::tools::pad {
 
 ExitCode run_state(const PadConnection& connection, bool json, double timeout_s) {
-  daemon::dds::PadClient client(connection.domain, connection.interface, connection.rig_name);
+  daemon::dds::PadClient client = connection.client(false);
   const auto state = client.wait_for_state(
       std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(timeout_s)));
   if (!state) {

@@ -57,7 +57,7 @@ std::vector<dds::Sample<armap_msg_DaemonState>> absorb(dds::PadClient& client, W
 }  // namespace
 
 ExitCode run_watch(const PadConnection& connection, const WatchOptions& options) {
-  dds::PadClient client(connection.domain, connection.interface, connection.rig_name);
+  dds::PadClient client = connection.client(false);
   const bool screen = !options.force_lines && ::isatty(STDOUT_FILENO) == 1;
   struct sigaction action {};
   action.sa_handler = on_interrupt;

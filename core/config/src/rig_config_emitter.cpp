@@ -158,6 +158,7 @@ void write_daemon(Writer& w, const DaemonConfig& c) {
   w.key(2, "status_rate_hz", format_double(c.status_rate_hz));
   w.key(2, "watchdog_period_ms", std::to_string(c.watchdog_period_ms));
   if (!c.dds_interface.empty()) w.key(2, "dds_interface", format_string(c.dds_interface));
+  if (!c.dds_security.empty()) w.key(2, "dds_security", format_string(c.dds_security));
   w.key(2, "lock_memory", c.lock_memory ? "true" : "false");
   w.key(2, "fsync_period_ms", std::to_string(c.fsync_period_ms));
   w.key(2, "min_free_disk_mb", std::to_string(c.min_free_disk_mb));

@@ -381,6 +381,7 @@ DaemonConfig read_daemon(const NodeReader& node) {
     status_rate.expect(c.status_rate_hz > 0.0, "a rate in Hz in (0, 100]");
     c.watchdog_period_ms = static_cast<int>(m.required("watchdog_period_ms").as_int(1, 3'600'000));
     if (const NodeReader n = m.optional("dds_interface"); n.present()) c.dds_interface = n.as_string();
+    if (const NodeReader n = m.optional("dds_security"); n.present()) c.dds_security = n.as_string();  // non-empty
     if (const NodeReader n = m.optional("lock_memory"); n.present()) c.lock_memory = n.as_bool();
     // 0 would fsync after every batch; an hour is the most a field session would risk.
     if (const NodeReader n = m.optional("fsync_period_ms"); n.present()) {

@@ -21,9 +21,10 @@ std::string checked_rig_name(const std::string& rig_name) {
 
 }  // namespace
 
-DdsBridge::DdsBridge(std::uint32_t domain_id, const std::string& interface, const std::string& rig_name)
+DdsBridge::DdsBridge(std::uint32_t domain_id, const std::string& interface, const std::string& rig_name,
+                     const SecurityFiles* security)
     : rig_name_(checked_rig_name(rig_name)),
-      participant_(domain_id, interface),
+      participant_(domain_id, interface, checked(security)),
       state_writer_(Topic<armap_msg_DaemonState>(participant_, kStateTopic), state_qos()),
       pose_writer_(Topic<armap_msg_PoseSample>(participant_, kPoseTopic), stream_qos(kPoseDepth)),
       preview_writer_(Topic<armap_msg_MapPreview>(participant_, kMapPreviewTopic), stream_qos(kPreviewDepth)),

@@ -29,15 +29,18 @@ std::string seconds_text(std::chrono::nanoseconds d) {
 
 }  // namespace
 
-PadClient::PadClient(std::uint32_t domain_id, const std::string& interface, const std::string& rig_name)
+PadClient::PadClient(std::uint32_t domain_id, const std::string& interface, const std::string& rig_name,
+                     PadOptions options)
     : rig_name_(rig_name),
-      participant_(domain_id, interface),
+      participant_(domain_id, interface, checked(options.security)),
       state_reader_(Topic<armap_msg_DaemonState>(participant_, kStateTopic), state_qos()),
       pose_reader_(Topic<armap_msg_PoseSample>(participant_, kPoseTopic), stream_qos(kPoseDepth)),
       preview_reader_(Topic<armap_msg_MapPreview>(participant_, kMapPreviewTopic), stream_qos(kPreviewDepth)),
-      command_writer_(Topic<armap_msg_Command>(participant_, kCommandTopic), command_qos()),
-      result_reader_(Topic<armap_msg_CommandResult>(participant_, kCommandResultTopic), command_qos()),
       data_waitset_(participant_) {
+  if (options.commands) {
+    command_writer_.emplace(Topic<armap_msg_Command>(participant_, kCommandTopic), command_qos());
+    result_reader_.emplace(Topic<armap_msg_CommandResult>(participant_, kCommandResultTopic), command_qos());
+  }
   armap_msg_RigName probe{};
   set_string(probe, rig_name, "rig name");
   data_waitset_.attach(state_reader_);
@@ -135,6 +138,7 @@ std::optional<std::string> PadClient::target_rig(Clock::time_point deadline, std
 }
 
 CommandOutcome PadClient::request(CommandRequest request, std::chrono::nanoseconds timeout) {
+  if (!command_writer_) throw std::logic_error("PadClient::request on a client made without commands");
   const Clock::time_point deadline = Clock::now() + timeout;
   if (request.request_id == 0) request.request_id = fresh_request_id();
   CommandOutcome outcome;
@@ -146,29 +150,29 @@ CommandOutcome PadClient::request(CommandRequest request, std::chrono::nanosecon
   outcome.rig_name = *rig;
   const Sample<armap_msg_Command> message = to_message(request, *rig);
 
-  if (!command_writer_.wait_for_readers(1, until(deadline))) {
+  if (!command_writer_->wait_for_readers(1, until(deadline))) {
     outcome.status = CommandOutcome::Status::kNoDaemon;
     outcome.detail = "the daemon of rig '" + *rig + "' publishes its state but takes no commands (no reader of " +
-                     command_writer_.topic().name() + ")";
+                     command_writer_->topic().name() + ")";
     return outcome;
   }
-  if (!result_reader_.wait_for_writers(1, until(deadline))) {
+  if (!result_reader_->wait_for_writers(1, until(deadline))) {
     outcome.status = CommandOutcome::Status::kNoDaemon;
     outcome.detail = "the daemon of rig '" + *rig + "' answers no commands (no writer of " +
-                     result_reader_.topic().name() + ")";
+                     result_reader_->topic().name() + ")";
     return outcome;
   }
 
   std::vector<Sample<armap_msg_CommandResult>> results;
   int sends = 0;
   while (Clock::now() < deadline) {
-    command_writer_.write(*message);
+    command_writer_->write(*message);
     ++sends;
     const Clock::time_point resend = std::min(deadline, Clock::now() + kResendInterval);
     while (Clock::now() < resend) {
-      result_reader_.wait_for_data(until(resend));
+      result_reader_->wait_for_data(until(resend));
       results.clear();
-      while (result_reader_.take(results) > 0) {
+      while (result_reader_->take(results) > 0) {
       }
       for (const Sample<armap_msg_CommandResult>& r : results) {
         if (r->request_id != request.request_id || get_string(r->rig_name) != *rig) continue;  // another pad's

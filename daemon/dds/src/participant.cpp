@@ -1,5 +1,6 @@
 #include "armap/daemon/dds/participant.hpp"
 
+#include <memory>
 #include <stdexcept>
 
 #include "armap/daemon/dds/dds_error.hpp"
@@ -16,7 +17,7 @@ bool valid_interface_name(std::string_view name) {
   return true;
 }
 
-std::string cyclone_config(std::string_view interface) {
+std::string cyclone_config(std::string_view interface, bool trace_discovery) {
   if (!valid_interface_name(interface)) {
     throw std::invalid_argument("not a network interface name: '" + std::string(interface) + "'");
   }
@@ -33,17 +34,20 @@ std::string cyclone_config(std::string_view interface) {
         "<Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery>";
   }
   general += "</General>";
+  // Discovery's trace, for the security monitor's sink (security_monitor.hpp): where Cyclone says
+  // which remote participants and endpoints security did not allow.
+  if (trace_discovery) general += "<Tracing><Category>discovery</Category></Tracing>";
   return "<CycloneDDS><Domain id=\"any\">" + general + discovery + "</Domain></CycloneDDS>";
 }
 
-Participant::Participant(std::uint32_t domain_id, const std::string& interface)
-    : domain_id_(domain_id), interface_(interface) {
+Participant::Participant(std::uint32_t domain_id, const std::string& interface, const SecurityFiles* security)
+    : domain_id_(domain_id), interface_(interface), secure_(security != nullptr) {
   if (domain_id > kMaxDomainId) {
     throw std::invalid_argument("DDS domain id " + std::to_string(domain_id) + " is above " +
                                 std::to_string(kMaxDomainId));
   }
   if (!interface.empty()) {
-    const std::string config = cyclone_config(interface);
+    const std::string config = cyclone_config(interface, security != nullptr);
     const dds_entity_t domain = dds_create_domain(domain_id, config.c_str());
     if (domain == DDS_RETCODE_PRECONDITION_NOT_MET) {
       throw DdsError("dds_create_domain",
@@ -53,8 +57,16 @@ Participant::Participant(std::uint32_t domain_id, const std::string& interface)
     }
     domain_ = Entity(check(domain, "dds_create_domain", "domain " + std::to_string(domain_id) + " on " + interface));
   }
-  participant_ = Entity(check(dds_create_participant(domain_id, nullptr, nullptr), "dds_create_participant",
-                              "domain " + std::to_string(domain_id)));
+  if (security == nullptr) {
+    participant_ = Entity(check(dds_create_participant(domain_id, nullptr, nullptr), "dds_create_participant",
+                                "domain " + std::to_string(domain_id)));
+    return;
+  }
+  const std::unique_ptr<dds_qos_t, decltype(&dds_delete_qos)> qos(dds_create_qos(), &dds_delete_qos);
+  set_security_qos(qos.get(), *security);
+  participant_ = Entity(check(dds_create_participant(domain_id, qos.get(), nullptr), "dds_create_participant",
+                              "domain " + std::to_string(domain_id) + " with DDS Security (" + security->certificate +
+                                  ")"));
 }
 
 }  // namespace armap::daemon::dds

@@ -4,11 +4,13 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
 #include "armap/daemon/dds/dds_bridge.hpp"
 #include "armap/daemon/dds/fields.hpp"
+#include "armap/daemon/dds/security_monitor.hpp"
 #include "armap/daemon/host_clock.hpp"
 #include "armap/io/tum.hpp"
 #include "armap/odometry/odometry_result.hpp"
@@ -101,8 +103,13 @@ DdsStage::DdsStage(const config::RigConfig& rig, DdsStageOptions options, Daemon
                    SessionControl& session)
     : rig_(rig), options_(std::move(options)), rings_(rings), health_(health), session_(session) {
   if (options_.enabled) {
+    const std::optional<dds::SecurityFiles> security =
+        rig.daemon.dds_security.empty() ? std::nullopt
+                                        : std::optional(dds::SecurityFiles::in_folder(rig.daemon.dds_security));
+    if (security) dds::SecurityMonitor::instance().install();  // before the participant: its first refusals count
     bridge_ = std::make_unique<dds::DdsBridge>(static_cast<std::uint32_t>(rig.daemon.dds_domain_id),
-                                               rig.daemon.dds_interface, rig.rig_name);
+                                               rig.daemon.dds_interface, rig.rig_name,
+                                               security ? &*security : nullptr);
   }
   if (!options_.pose_log.empty()) {
     // Often inside the --record folder, which the recorder creates a moment later.
@@ -343,6 +350,7 @@ void DdsStage::run(const std::atomic<bool>& stop) {
     take_session_answers();
     take_capture_outcomes(now);
     publish_state(now);
+    if (!rig_.daemon.dds_security.empty()) log_security();
     // Poses come at 10 Hz and commands wake the wait: 10 ms keeps pose latency low at no cost.
     if (bridge_) {
       bridge_->wait_for_commands(std::chrono::milliseconds(10));
@@ -355,6 +363,18 @@ void DdsStage::run(const std::atomic<bool>& stop) {
   take_capture_outcomes(realtime_ns() + kCapturePoseWaitNs);
   publish_state(realtime_ns() + static_cast<HostNs>(1e9));
   if (pose_log_) pose_log_->sync();
+  if (!rig_.daemon.dds_security.empty()) {
+    log_security();
+    rings_.dds_notices.post(NoticeLevel::kInfo, "summary: DDS Security refused %llu participant(s)",
+                            static_cast<unsigned long long>(dds::SecurityMonitor::instance().refused_participants()));
+  }
+}
+
+// What the security monitor saw since the last call, into the log (from this thread, not Cyclone's).
+void DdsStage::log_security() {
+  std::vector<std::string> lines;
+  dds::SecurityMonitor::instance().take_lines(lines);
+  for (const std::string& line : lines) rings_.dds_notices.post(NoticeLevel::kWarning, "%s", line.c_str());
 }
 
 }  // namespace armap::daemon

@@ -142,6 +142,18 @@ TEST(RigConfigErrors, EmptyValueIsNotAValue) {
             at(line_of(m.text, "rpm:\n")) + "lidars[0].rpm: expected one of 300, 600, 1200, got an empty value");
 }
 
+TEST(RigConfigErrors, SecurityFolderMustBeNamed) {
+  const Mutation m = mutate("  lock_memory: true ", "  dds_security: \"\"\n  lock_memory: true ");
+  EXPECT_EQ(m.error, at(line_of(m.text, "dds_security: \"\"")) +
+                         "daemon.dds_security: expected a non-empty string, got the quoted string \"\"");
+  const RigConfig on = parse_rig_config(replace_once(real_rig_text(), "  lock_memory: true ",
+                                                     "  dds_security: /etc/armap/dds/daemon\n  lock_memory: true "),
+                                        "rig.yaml");
+  EXPECT_EQ(on.daemon.dds_security, "/etc/armap/dds/daemon");
+  EXPECT_EQ(parse_rig_config(emit_rig_yaml(on), "emitted").daemon.dds_security, "/etc/armap/dds/daemon");
+  EXPECT_TRUE(parse_rig_config(real_rig_text(), "rig.yaml").daemon.dds_security.empty());
+}
+
 // ---- wrong types --------------------------------------------------------------------------------
 
 TEST(RigConfigErrors, StringForInteger) {

@@ -138,6 +138,9 @@ struct DaemonConfig {
   int watchdog_period_ms = 2500;
   // Optional keys (rig files older than the daemon load with these defaults):
   std::string dds_interface;          // network interface DDS uses ("lo" on a desk); empty: Cyclone's choice
+  // DDS Security on: the daemon's folder made by scripts/dds-security/make-certs.sh (its identity
+  // and permissions CAs, governance, certificate, key and permissions); empty: off.
+  std::string dds_security;
   bool lock_memory = true;            // mlockall at start
   int fsync_period_ms = 1000;         // the recorder's fsync cadence: at most this much is lost to a power cut
   std::int64_t min_free_disk_mb = 1024;  // below this the bundle is closed cleanly, before the disk is full

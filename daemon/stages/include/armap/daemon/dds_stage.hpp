@@ -74,6 +74,7 @@ class DdsStage {
   void answer_capture(const PendingCapture& pending, const std::optional<Pose3d>& pose);
   void publish_state(HostNs now);
   void answer(const dds::CommandResultData& result);
+  void log_security();
 
   config::RigConfig rig_;
   DdsStageOptions options_;

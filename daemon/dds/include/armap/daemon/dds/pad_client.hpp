@@ -36,13 +36,24 @@ struct CommandOutcome {
   std::string detail;    // for kNoDaemon and kTimedOut: a sentence for the operator
 };
 
+struct PadOptions {
+  // DDS Security's files of this pad (security.hpp): the pad's for commands, the viewer's to only
+  // read; null: no security (a secure daemon's domain then ignores this client altogether).
+  const SecurityFiles* security = nullptr;
+  // false: no command writer nor result reader (armap-pad state and watch): a viewer's
+  // permissions allow neither, and a client that only reads should not hold them.
+  bool commands = true;
+};
+
 class PadClient {
  public:
   static constexpr std::chrono::milliseconds kResendInterval{1000};
 
   // rig_name: the daemon to talk to; empty = whichever one is there (a command is refused when
-  // several are). Throws std::invalid_argument, DdsError.
-  PadClient(std::uint32_t domain_id, const std::string& interface, const std::string& rig_name);
+  // several are). Throws std::invalid_argument, DdsError (a writer the permissions do not allow:
+  // "Not Allowed By Security"), SecurityError (a bad security file, named).
+  PadClient(std::uint32_t domain_id, const std::string& interface, const std::string& rig_name,
+            PadOptions options = {});
 
   // The newest state of the rig not taken yet, waiting up to timeout for one; nullopt on
   // timeout. On a fresh client that is the daemon's latest: the state is transient-local, and a
@@ -51,7 +62,8 @@ class PadClient {
 
   // Sends request (to rig_name, or to the one daemon there is) and waits up to timeout for its
   // result. request.request_id 0 is replaced by fresh_request_id(). Throws std::runtime_error when
-  // no rig was named and several daemons answer, std::length_error for an argument too long.
+  // no rig was named and several daemons answer, std::length_error for an argument too long,
+  // std::logic_error on a client made without commands.
   CommandOutcome request(CommandRequest request, std::chrono::nanoseconds timeout);
 
   // What arrived for the rig (any rig when none was named), appended; return how many.
@@ -80,8 +92,8 @@ class PadClient {
   Reader<armap_msg_DaemonState> state_reader_;
   Reader<armap_msg_PoseSample> pose_reader_;
   Reader<armap_msg_MapPreview> preview_reader_;
-  Writer<armap_msg_Command> command_writer_;
-  Reader<armap_msg_CommandResult> result_reader_;
+  std::optional<Writer<armap_msg_Command>> command_writer_;      // PadOptions::commands
+  std::optional<Reader<armap_msg_CommandResult>> result_reader_;
   WaitSet data_waitset_;
   std::vector<std::string> rigs_seen_;  // rigs whose state this client has taken
 };

@@ -14,6 +14,7 @@
 #include <string_view>
 
 #include "armap/daemon/dds/entity.hpp"
+#include "armap/daemon/dds/security.hpp"
 
 namespace armap::daemon::dds {
 
@@ -26,23 +27,29 @@ inline constexpr std::uint32_t kMaxDomainId = 230;
 bool valid_interface_name(std::string_view name);
 
 // The Cyclone XML configuration that pins a domain to `interface` (valid_interface_name, else
-// std::invalid_argument).
-std::string cyclone_config(std::string_view interface);
+// std::invalid_argument); trace_discovery: with discovery's trace on (for SecurityMonitor).
+std::string cyclone_config(std::string_view interface, bool trace_discovery = false);
 
 class Participant {
  public:
   // domain_id: 0..kMaxDomainId; interface: empty = Cyclone's default (CYCLONEDDS_URI or its own
   // choice), else the one interface to use. Throws std::invalid_argument for a bad id or name,
   // DdsError when Cyclone refuses.
-  explicit Participant(std::uint32_t domain_id, const std::string& interface = "");
+  // security: DDS Security's files for this participant (security.hpp), handed to Cyclone as they
+  // are (PadClient and DdsBridge check them first, for a message that names the file; the tests'
+  // intruders do not); null: no security.
+  explicit Participant(std::uint32_t domain_id, const std::string& interface = "",
+                       const SecurityFiles* security = nullptr);
 
   dds_entity_t handle() const { return participant_.handle(); }
   std::uint32_t domain_id() const { return domain_id_; }
   const std::string& interface() const { return interface_; }
+  bool secure() const { return secure_; }
 
  private:
   std::uint32_t domain_id_;
   std::string interface_;
+  bool secure_ = false;
   Entity domain_;  // only when pinned; declared first so the participant goes before it
   Entity participant_;
 };
