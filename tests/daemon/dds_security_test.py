@@ -8,6 +8,7 @@ or expired, naming it. Run inside a private network namespace (tests/daemon/run_
 import json
 import os
 import shutil
+import socket
 import subprocess
 import sys
 import tempfile
@@ -92,6 +93,28 @@ try:
           "the pad with its certificate reads the daemon's state")
     start = pad("start", "--name", "secure", security=os.path.join(certs, "pad"))
     check(start.returncode == 0 and "start ok" in start.stdout, "the pad's command is taken: " + start.stdout.strip())
+    # Commands cross the loopback encrypted: a sniffer on lo (AF_PACKET, in this namespace) sees the
+    # RTPS traffic but not the name a second start carries (refused while recording, so the name
+    # never reaches the state, which is signed, not encrypted).
+    marker = "armap-secret-session-7c1d"
+    sniffer = socket.socket(socket.AF_PACKET, socket.SOCK_RAW, socket.ntohs(0x0003))
+    sniffer.setsockopt(socket.SOL_SOCKET, getattr(socket, "SO_RCVBUFFORCE", 33), 64 << 20)  # Linux: 33
+    sniffer.bind(("lo", 0))
+    sniffer.setblocking(False)
+    again = pad("start", "--name", marker, security=os.path.join(certs, "pad"))
+    frames = []
+    while True:
+        try:
+            frames.append(sniffer.recv(65536))
+        except BlockingIOError:
+            break
+    sniffer.close()
+    rtps = sum(b"RTPS" in f for f in frames)
+    check(again.returncode == 1 and "refused" in again.stderr, "a second start is refused: " + again.stderr.strip())
+    check(rtps > 20, f"the sniffer saw the DDS traffic of that exchange ({rtps} RTPS frames)")
+    check(not any(marker.encode() in f for f in frames), "the command's content is not on the wire in clear")
+    check(any(b"backpack-01" in f for f in frames),
+          "while the state, signed and not encrypted, is: the sniffer does see payloads in clear")
     stop = pad("stop", security=os.path.join(certs, "pad"))
     check(stop.returncode == 0 and "stop ok" in stop.stdout, "and the next one")
 
