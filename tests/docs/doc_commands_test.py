@@ -52,6 +52,7 @@ COMMANDS = {
     "build/bench/lidar_sim_bench": ("bench", "{build}/bench/lidar_sim_bench"),
     "build/bench/camera/camera_render_bench": ("bench", "{build}/bench/camera/camera_render_bench"),
     "bench/sim_speed.sh build 60": ("bench", "{source}/bench/sim_speed.sh"),
+    "bench/mesh/ar_map_stages.sh build 60": ("bench", "{source}/bench/mesh/ar_map_stages.sh"),
     "build/bench/drivers/robosense_bench": ("bench", "{build}/bench/drivers/robosense_bench"),
     "build/bench/drivers/xsens_bench": ("bench", "{build}/bench/drivers/xsens_bench"),
     "build/bench/drivers/timeserver_bench": ("bench", "{build}/bench/drivers/timeserver_bench"),

@@ -103,6 +103,8 @@ void declare_options(CLI::App& app, Options& o) {
   tools::add_real_option(app, "--mesh-trim", m.poisson.max_distance_m,
                          "mesh triangles with a corner farther than this from every map point are dropped, m (0: none)",
                          {0.0, 10.0, false, false, "metres between 0 and 10"});
+  app.add_flag("--mesh-linear-fit,!--no-mesh-linear-fit", m.poisson.linear_fit,
+               "Poisson's iso-vertices interpolated along each edge, or at its middle (core/mesh)");
   app.add_flag("--keep-spool", m.keep_spool, "keep DIR/sweeps.spool, the de-skewed sweeps");
   app.add_flag("--allow-nominal-angles", m.sensors.allow_nominal_angles,
                "decode before the first DIFOP with the rig's nominal angles (warned)");

@@ -59,7 +59,7 @@ TriangleMesh poisson_mesh(std::span<const Eigen::Vector3f> points, std::span<con
   r.cell_m = extent / std::ldexp(1.0, r.depth);
   auto start = std::chrono::steady_clock::now();
   auto [solved, density] = open3d::geometry::TriangleMesh::CreateFromPointCloudPoisson(
-      cloud, static_cast<std::size_t>(r.depth), 0.0f, 1.1f, false, params.threads);
+      cloud, static_cast<std::size_t>(r.depth), 0.0f, 1.1f, params.linear_fit, params.threads);
   r.solve_s = seconds_since(start);
   if (!solved || solved->vertices_.empty() || solved->triangles_.empty()) throw MeshError("Poisson returned no surface");
   r.vertices_solved = solved->vertices_.size();

@@ -23,6 +23,9 @@ struct PoissonParams {
   double max_distance_m = 0.10;   // a triangle corner farther than this from every map point drops the triangle (0: no trim)
   int threads = 1;                // the solver's threads (core/ stays single-threaded unless the caller asks)
   std::size_t min_points = 100;   // fewer points: MeshError, no mesh
+  // Iso-vertices placed by linear interpolation of the implicit function along each edge, not at
+  // the edge's middle (Open3D's linear_fit; docs/mapping.md "Depth maps" has the measurement).
+  bool linear_fit = true;
 };
 
 struct PoissonReport {
