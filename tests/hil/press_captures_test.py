@@ -53,5 +53,28 @@ try:
               all(image_bytes(rec, a) == image_bytes(bundle, b) for a, b in zip(r["files"], s["files"])),
               f"capture {r['capture_id']}: the recorded lens images are the simulator's, byte for byte")
     check(manifest(rec)["closing_state"] == "clean", "the recording is closed clean")
+
+    # The same through a daemon with DDS Security on: the presses go with the pad's certificate.
+    import yaml
+    rig_text = manifest(bundle)["rig_yaml"]
+    secure_rig = yaml.safe_load(rig_text)
+    domain = secure_rig["daemon"]["dds_domain_id"]
+    certs = os.path.join(work, "certs")
+    run([os.path.join(os.environ["ARMAP_SOURCE_DIR"], "scripts", "dds-security", "make-certs.sh"), certs,
+         "--domain", str(domain), "--rig", secure_rig["rig_name"]])
+    secure_rig["daemon"]["dds_security"] = os.path.join(certs, "daemon")
+    rig_path = os.path.join(work, "secure-rig.yaml")
+    with open(rig_path, "w") as f:
+        yaml.safe_dump(secure_rig, f, sort_keys=False)
+    secure_rec = os.path.join(work, "secure-rec")
+    out = run([tool("armap-replay"), bundle, "--rig", rig_path, "--with-daemon", "--record", secure_rec, "--quiet",
+               "--json", "--press-captures", "--press-security", os.path.join(certs, "pad"), "--daemon",
+               tool("armapd")], check=False)
+    report = json.loads(out.stdout)
+    with open(os.path.join(secure_rec, "camera", "captures.jsonl")) as f:
+        secure_captures = [json.loads(line) for line in f]
+    check(out.returncode == 0 and report["ok"] and len(secure_captures) == len(simulated) and
+          all(c["status"] == "ok" for c in secure_captures),
+          f"with DDS Security on, every press is taken too ({len(secure_captures)} captures)")
 finally:
     cleanup(work)

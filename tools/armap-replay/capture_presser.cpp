@@ -15,10 +15,18 @@ std::optional<double> Press::tst_offset_ms() const {
   return static_cast<double>(result.tst_us - static_cast<std::int64_t>(recorded->tst_us)) * 1e-3;
 }
 
+namespace {
+std::optional<daemon::dds::SecurityFiles> files_in(const std::string& folder) {
+  if (folder.empty()) return std::nullopt;
+  return daemon::dds::SecurityFiles::in_folder(folder);
+}
+}  // namespace
+
 CapturePresser::CapturePresser(const config::RigConfig& daemon_rig, std::vector<CaptureEvent> recorded,
-                               std::chrono::milliseconds press_timeout)
-    : client_(static_cast<std::uint32_t>(daemon_rig.daemon.dds_domain_id), daemon_rig.daemon.dds_interface,
-              daemon_rig.rig_name),
+                               std::chrono::milliseconds press_timeout, const std::string& security)
+    : security_(files_in(security)),
+      client_(static_cast<std::uint32_t>(daemon_rig.daemon.dds_domain_id), daemon_rig.daemon.dds_interface,
+              daemon_rig.rig_name, {security_ ? &*security_ : nullptr, true}),
       recorded_(std::move(recorded)),
       press_timeout_(press_timeout),
       thread_([this] { run(); }) {}

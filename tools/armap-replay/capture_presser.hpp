@@ -40,9 +40,10 @@ struct Press {
 
 class CapturePresser final : public replay::ReplayOperator {
  public:
-  // recorded: the bundle's captures, in order. Throws what PadClient throws.
+  // recorded: the bundle's captures, in order; security: the pad's DDS Security folder (make-certs.sh's
+  // pad/) for a rig with daemon.dds_security, empty for none. Throws what PadClient throws.
   CapturePresser(const config::RigConfig& daemon_rig, std::vector<CaptureEvent> recorded,
-                 std::chrono::milliseconds press_timeout);
+                 std::chrono::milliseconds press_timeout, const std::string& security = {});
   ~CapturePresser() override;
   CapturePresser(const CapturePresser&) = delete;
   CapturePresser& operator=(const CapturePresser&) = delete;
@@ -57,6 +58,7 @@ class CapturePresser final : public replay::ReplayOperator {
   void run();
   std::optional<CaptureEvent> recorded_for(std::uint8_t low_id);
 
+  std::optional<daemon::dds::SecurityFiles> security_;  // before client_: it is made with them
   daemon::dds::PadClient client_;
   std::vector<CaptureEvent> recorded_;
   std::size_t next_recorded_ = 0;

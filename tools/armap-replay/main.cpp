@@ -38,6 +38,7 @@ struct Options {
   bool json = false, quiet = false;
   bool press_captures = false;
   double press_timeout_s = 10;
+  std::string press_security;
 };
 
 std::chrono::milliseconds to_ms(double s) { return std::chrono::milliseconds(std::llround(s * 1000)); }
@@ -104,8 +105,9 @@ ExitCode run(Options& o) {
     std::vector<armap::CaptureEvent> recorded = armap::bundle::BundleReader(o.run.bundle_dir, captures_only).captures();
     // A press's answer comes after the daemon's whole capture (trigger, images): scaled to the pace.
     const auto press_timeout = to_ms(o.press_timeout_s);
-    o.run.make_operator = [&presser, recorded, press_timeout](const armap::config::RigConfig& rig) {
-      presser.emplace(rig, recorded, press_timeout);
+    o.run.make_operator = [&presser, recorded, press_timeout, security = o.press_security](
+                              const armap::config::RigConfig& rig) {
+      presser.emplace(rig, recorded, press_timeout, security);
       return &*presser;
     };
     o.run.operator_timeout = press_timeout + std::chrono::seconds(2);
@@ -193,6 +195,10 @@ int main(int argc, char** argv) {
                    "play the operator: press capture over DDS (as armap-pad does) at each capture request the bundle "
                    "recorded, so the recording gets the bundle's captures at their instants; fails unless every "
                    "press is taken with all its lenses");
+  app.add_option("--press-security", o.press_security,
+                 "the pad's DDS Security folder (scripts/dds-security/make-certs.sh's pad/) when the daemon's rig has "
+                 "daemon.dds_security")
+      ->needs(press);
   tools::add_real_option(app, "--press-timeout", o.press_timeout_s,
                          "seconds a press waits for the daemon's answer (discovery, trigger, the images)",
                          {0.1, 600.0, false, false, "a capture takes well under a second"})
