@@ -62,19 +62,19 @@ int run(const Options& o) {
   std::uint64_t states = 0, poses = 0, results = 0, commands_sent = 0;
   std::uint32_t command_readers = 0;
   if (participant) {
-    dds::Participant& p = *participant;
+    dds::Participant& part = *participant;
     auto state = attempt<dds::Reader<armap_msg_DaemonState>>(report, "state_reader", [&] {
-      return dds::Reader<armap_msg_DaemonState>(dds::Topic<armap_msg_DaemonState>(p, dds::kStateTopic), dds::state_qos());
+      return dds::Reader<armap_msg_DaemonState>(dds::Topic<armap_msg_DaemonState>(part, dds::kStateTopic), dds::state_qos());
     });
     auto pose = attempt<dds::Reader<armap_msg_PoseSample>>(report, "pose_reader", [&] {
-      return dds::Reader<armap_msg_PoseSample>(dds::Topic<armap_msg_PoseSample>(p, dds::kPoseTopic), dds::stream_qos(8));
+      return dds::Reader<armap_msg_PoseSample>(dds::Topic<armap_msg_PoseSample>(part, dds::kPoseTopic), dds::stream_qos(8));
     });
     auto result = attempt<dds::Reader<armap_msg_CommandResult>>(report, "result_reader", [&] {
-      return dds::Reader<armap_msg_CommandResult>(dds::Topic<armap_msg_CommandResult>(p, dds::kCommandResultTopic),
+      return dds::Reader<armap_msg_CommandResult>(dds::Topic<armap_msg_CommandResult>(part, dds::kCommandResultTopic),
                                                   dds::command_qos());
     });
     auto command = attempt<dds::Writer<armap_msg_Command>>(report, "command_writer", [&] {
-      return dds::Writer<armap_msg_Command>(dds::Topic<armap_msg_Command>(p, dds::kCommandTopic), dds::command_qos());
+      return dds::Writer<armap_msg_Command>(dds::Topic<armap_msg_Command>(part, dds::kCommandTopic), dds::command_qos());
     });
     const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.duration_s));
     std::uint64_t request = 0x1A7B;
