@@ -79,16 +79,25 @@ std::map<std::uint16_t, std::vector<std::vector<std::uint8_t>>> bundle_payloads(
   return out;
 }
 
-std::vector<struct can_frame> bundle_ts_frames(const std::string& bundle, const config::RigConfig& rig) {
+// The ts->host frames of can.log the replay plays: all but the recorded TS_CAM_FIRED (they answered
+// the recorded triggers, which are not sent; the replay answers the daemon's own ones live).
+std::vector<struct can_frame> bundle_ts_frames(const std::string& bundle, const config::RigConfig& rig,
+                                               std::size_t& recorded_fired) {
   io::CandumpReader r(bundle + "/can.log");
   io::CanLogRecord rec;
   std::vector<struct can_frame> out;
+  recorded_fired = 0;
   while (r.next(rec)) {
     timeserver::LoggedCanFrame f;
-    if (timeserver::from_can_log_record(rec, rig.time_server.ids, f, nullptr) &&
-        f.direction == timeserver::CanDirection::kTsToHost) {
-      out.push_back(f.frame);
+    if (!timeserver::from_can_log_record(rec, rig.time_server.ids, f, nullptr) ||
+        f.direction != timeserver::CanDirection::kTsToHost) {
+      continue;
     }
+    if ((f.frame.can_id & CAN_SFF_MASK) == rig.time_server.ids.cam_fired) {
+      ++recorded_fired;
+      continue;
+    }
+    out.push_back(f.frame);
   }
   return out;
 }
@@ -142,7 +151,9 @@ TEST_F(ReplayLoopback, EveryPayloadImuByteAndCanFrameArrivesAt4xAndTheTriggerIsA
   const std::vector<struct can_frame>& got = daemon.can_frames;
   const std::uint16_t fired_id = rig.time_server.ids.cam_fired;
   std::size_t answers = 0;
-  const std::vector<struct can_frame> bundle_frames = bundle_ts_frames(bundle_, bundle_rig);
+  std::size_t recorded_fired = 0;
+  const std::vector<struct can_frame> bundle_frames = bundle_ts_frames(bundle_, bundle_rig, recorded_fired);
+  EXPECT_EQ(s.can.recorded_fired_skipped, recorded_fired);
   ASSERT_EQ(got.size(), bundle_frames.size() + 1);
   std::size_t j = 0;
   for (std::size_t i = 0; i < got.size(); ++i) {
