@@ -12,8 +12,8 @@
 #include <spdlog/spdlog.h>
 
 #include "armap/config/rig_config.hpp"
-#include "armap/daemon/dds/security.hpp"
 #include "armap/config/shipped_files.hpp"
+#include "armap/daemon/dds/security.hpp"
 #include "armap/daemon/logging.hpp"
 #include "armap/daemon/rate_limited_logger.hpp"
 #include "armap/daemon/recorder_stage.hpp"

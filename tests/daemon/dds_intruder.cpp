@@ -50,11 +50,9 @@ std::optional<T> attempt(nlohmann::json& report, const char* what, Make make) {
 
 int run(const Options& o) {
   nlohmann::json report;
-  const std::optional<dds::SecurityFiles> files =
-      o.security.empty() ? std::nullopt : std::optional(dds::SecurityFiles::in_folder(o.security));
   std::optional<dds::Participant> participant;
   try {
-    participant.emplace(o.domain, o.interface, files ? &*files : nullptr);
+    participant.emplace(o.domain, o.interface, dds::security_files_in(o.security));
     report["participant"] = "created";
   } catch (const std::exception& e) {
     report["participant"] = std::string("refused: ") + e.what();

@@ -3,7 +3,6 @@
 #pragma once
 
 #include <cstdint>
-#include <optional>
 #include <string>
 
 #include "armap/daemon/dds/pad_client.hpp"
@@ -18,9 +17,7 @@ struct PadConnection {
 
   // The client for a subcommand: `commands` false for those that only read (state, watch).
   daemon::dds::PadClient client(bool commands) const {
-    const std::optional<daemon::dds::SecurityFiles> files =
-        security.empty() ? std::nullopt : std::optional(daemon::dds::SecurityFiles::in_folder(security));
-    return daemon::dds::PadClient(domain, interface, rig_name, {files ? &*files : nullptr, commands});
+    return daemon::dds::PadClient(domain, interface, rig_name, {daemon::dds::security_files_in(security), commands});
   }
 };
 

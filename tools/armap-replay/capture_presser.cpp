@@ -10,23 +10,22 @@ namespace armap::tools::replay_press {
 namespace dds = daemon::dds;
 using Clock = std::chrono::steady_clock;
 
+std::size_t Press::lenses_ok() const {
+  return static_cast<std::size_t>(
+      std::count_if(result.lenses.begin(), result.lenses.end(), [](const dds::LensResult& l) { return l.ok; }));
+}
+
+bool Press::taken() const { return ok && !result.lenses.empty() && lenses_ok() == result.lenses.size(); }
+
 std::optional<double> Press::tst_offset_ms() const {
   if (!ok || !recorded) return std::nullopt;
   return static_cast<double>(result.tst_us - static_cast<std::int64_t>(recorded->tst_us)) * 1e-3;
 }
 
-namespace {
-std::optional<daemon::dds::SecurityFiles> files_in(const std::string& folder) {
-  if (folder.empty()) return std::nullopt;
-  return daemon::dds::SecurityFiles::in_folder(folder);
-}
-}  // namespace
-
 CapturePresser::CapturePresser(const config::RigConfig& daemon_rig, std::vector<CaptureEvent> recorded,
                                std::chrono::milliseconds press_timeout, const std::string& security)
-    : security_(files_in(security)),
-      client_(static_cast<std::uint32_t>(daemon_rig.daemon.dds_domain_id), daemon_rig.daemon.dds_interface,
-              daemon_rig.rig_name, {security_ ? &*security_ : nullptr, true}),
+    : client_(static_cast<std::uint32_t>(daemon_rig.daemon.dds_domain_id), daemon_rig.daemon.dds_interface,
+              daemon_rig.rig_name, {dds::security_files_in(security), true}),
       recorded_(std::move(recorded)),
       press_timeout_(press_timeout),
       thread_([this] { run(); }) {}
@@ -93,8 +92,6 @@ void CapturePresser::run() {
         press.ok = outcome.result->ok;
         press.reason = outcome.result->reason;
         press.result = outcome.result->capture;
-        press.lenses_ok = static_cast<int>(std::count_if(press.result.lenses.begin(), press.result.lenses.end(),
-                                                         [](const dds::LensResult& l) { return l.ok; }));
       } else {
         press.reason = outcome.detail;
       }
@@ -108,9 +105,7 @@ void CapturePresser::run() {
 }
 
 bool all_ok(const std::vector<Press>& presses) {
-  return std::all_of(presses.begin(), presses.end(), [](const Press& p) {
-    return p.ok && !p.result.lenses.empty() && p.lenses_ok == static_cast<int>(p.result.lenses.size());
-  });
+  return std::all_of(presses.begin(), presses.end(), [](const Press& p) { return p.taken(); });
 }
 
 void print_text(const std::vector<Press>& presses) {
@@ -125,10 +120,10 @@ void print_text(const std::vector<Press>& presses) {
               "within %.1f ms, answers within %.0f ms\n",
               presses.size(), ok, worst_offset, worst_trip);
   for (const Press& p : presses) {
-    if (p.ok && p.lenses_ok == static_cast<int>(p.result.lenses.size())) continue;
+    if (p.taken()) continue;
     std::printf("           capture press for recorded capture %s: %s\n",
                 p.recorded ? std::to_string(p.recorded->capture_id).c_str() : "?",
-                p.ok ? (std::to_string(p.lenses_ok) + " of " + std::to_string(p.result.lenses.size()) + " lenses ok")
+                p.ok ? (std::to_string(p.lenses_ok()) + " of " + std::to_string(p.result.lenses.size()) + " lenses ok")
                            .c_str()
                      : (p.answered ? "refused: " + p.reason : p.reason).c_str());
   }
@@ -144,7 +139,7 @@ nlohmann::json to_json(const std::vector<Press>& presses) {
     if (p.ok) {
       j["capture_id"] = p.result.capture_id;
       j["tst_us"] = p.result.tst_us;
-      j["lenses_ok"] = p.lenses_ok;
+      j["lenses_ok"] = p.lenses_ok();
       j["lenses"] = p.result.lenses.size();
     }
     if (const auto off = p.tst_offset_ms()) j["tst_offset_ms"] = *off;

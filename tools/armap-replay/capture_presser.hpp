@@ -33,7 +33,9 @@ struct Press {
   std::string reason;                    // refusal, no daemon, no answer
   daemon::dds::CaptureResult result;     // the daemon's capture when ok
   double round_trip_ms = 0;              // press to answer
-  int lenses_ok = 0;
+  std::size_t lenses_ok() const;         // of result.lenses
+  // Taken: answered ok, with every lens the daemon fired ok.
+  bool taken() const;
   // The daemon's TST minus the recorded one: what the press's DDS path and trigger cost.
   std::optional<double> tst_offset_ms() const;
 };
@@ -58,7 +60,6 @@ class CapturePresser final : public replay::ReplayOperator {
   void run();
   std::optional<CaptureEvent> recorded_for(std::uint8_t low_id);
 
-  std::optional<daemon::dds::SecurityFiles> security_;  // before client_: it is made with them
   daemon::dds::PadClient client_;
   std::vector<CaptureEvent> recorded_;
   std::size_t next_recorded_ = 0;
@@ -72,7 +73,7 @@ class CapturePresser final : public replay::ReplayOperator {
   std::thread thread_;
 };
 
-// All presses pressed and answered ok with every lens of their trigger.
+// Every press taken().
 bool all_ok(const std::vector<Press>& presses);
 void print_text(const std::vector<Press>& presses);
 nlohmann::json to_json(const std::vector<Press>& presses);

@@ -103,7 +103,8 @@ ExitCode run(Options& o) {
     captures_only.streams = armap::bundle::kCapturesStream;
     captures_only.rig_path = o.run.rig_path;
     std::vector<armap::CaptureEvent> recorded = armap::bundle::BundleReader(o.run.bundle_dir, captures_only).captures();
-    // A press's answer comes after the daemon's whole capture (trigger, images): scaled to the pace.
+    // A press's answer comes after the daemon's whole capture (trigger, images); after the last
+    // record the replay waits for it a little longer than a press waits.
     const auto press_timeout = to_ms(o.press_timeout_s);
     o.run.make_operator = [&presser, recorded, press_timeout, security = o.press_security](
                               const armap::config::RigConfig& rig) {

@@ -22,7 +22,7 @@ std::string checked_rig_name(const std::string& rig_name) {
 }  // namespace
 
 DdsBridge::DdsBridge(std::uint32_t domain_id, const std::string& interface, const std::string& rig_name,
-                     const SecurityFiles* security)
+                     const std::optional<SecurityFiles>& security)
     : rig_name_(checked_rig_name(rig_name)),
       participant_(domain_id, interface, checked(security)),
       state_writer_(Topic<armap_msg_DaemonState>(participant_, kStateTopic), state_qos()),

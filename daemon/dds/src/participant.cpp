@@ -40,14 +40,15 @@ std::string cyclone_config(std::string_view interface, bool trace_discovery) {
   return "<CycloneDDS><Domain id=\"any\">" + general + discovery + "</Domain></CycloneDDS>";
 }
 
-Participant::Participant(std::uint32_t domain_id, const std::string& interface, const SecurityFiles* security)
-    : domain_id_(domain_id), interface_(interface), secure_(security != nullptr) {
+Participant::Participant(std::uint32_t domain_id, const std::string& interface,
+                         const std::optional<SecurityFiles>& security)
+    : domain_id_(domain_id), interface_(interface) {
   if (domain_id > kMaxDomainId) {
     throw std::invalid_argument("DDS domain id " + std::to_string(domain_id) + " is above " +
                                 std::to_string(kMaxDomainId));
   }
   if (!interface.empty()) {
-    const std::string config = cyclone_config(interface, security != nullptr);
+    const std::string config = cyclone_config(interface, security.has_value());
     const dds_entity_t domain = dds_create_domain(domain_id, config.c_str());
     if (domain == DDS_RETCODE_PRECONDITION_NOT_MET) {
       throw DdsError("dds_create_domain",
@@ -57,7 +58,7 @@ Participant::Participant(std::uint32_t domain_id, const std::string& interface, 
     }
     domain_ = Entity(check(domain, "dds_create_domain", "domain " + std::to_string(domain_id) + " on " + interface));
   }
-  if (security == nullptr) {
+  if (!security) {
     participant_ = Entity(check(dds_create_participant(domain_id, nullptr, nullptr), "dds_create_participant",
                                 "domain " + std::to_string(domain_id)));
     return;

@@ -13,7 +13,6 @@
 #include <filesystem>
 #include <memory>
 
-
 #ifndef ARMAP_DDS_SECURITY_PLUGIN_DIR
 #error "ARMAP_DDS_SECURITY_PLUGIN_DIR: the folder of libdds_security_auth.so (daemon/dds/CMakeLists.txt finds it)"
 #endif
@@ -140,8 +139,13 @@ void check_security_files(const SecurityFiles& f) {
   check_signed(f.permissions, "permissions", permissions_ca.get(), f.permissions_ca);
 }
 
-const SecurityFiles* checked(const SecurityFiles* files) {
-  if (files != nullptr) check_security_files(*files);
+std::optional<SecurityFiles> security_files_in(const std::string& folder) {
+  if (folder.empty()) return std::nullopt;
+  return SecurityFiles::in_folder(folder);
+}
+
+const std::optional<SecurityFiles>& checked(const std::optional<SecurityFiles>& files) {
+  if (files) check_security_files(*files);
   return files;
 }
 

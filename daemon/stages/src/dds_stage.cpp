@@ -103,13 +103,10 @@ DdsStage::DdsStage(const config::RigConfig& rig, DdsStageOptions options, Daemon
                    SessionControl& session)
     : rig_(rig), options_(std::move(options)), rings_(rings), health_(health), session_(session) {
   if (options_.enabled) {
-    const std::optional<dds::SecurityFiles> security =
-        rig.daemon.dds_security.empty() ? std::nullopt
-                                        : std::optional(dds::SecurityFiles::in_folder(rig.daemon.dds_security));
+    const std::optional<dds::SecurityFiles> security = dds::security_files_in(rig.daemon.dds_security);
     if (security) dds::SecurityMonitor::instance().install();  // before the participant: its first refusals count
     bridge_ = std::make_unique<dds::DdsBridge>(static_cast<std::uint32_t>(rig.daemon.dds_domain_id),
-                                               rig.daemon.dds_interface, rig.rig_name,
-                                               security ? &*security : nullptr);
+                                               rig.daemon.dds_interface, rig.rig_name, security);
   }
   if (!options_.pose_log.empty()) {
     // Often inside the --record folder, which the recorder creates a moment later.

@@ -29,10 +29,10 @@ class DdsBridge {
  public:
   // domain_id: 0..kMaxDomainId; interface: empty = Cyclone's choice, "lo" on a test host, the
   // pad's WiFi interface on the rig; rig_name: the rig file's rig_name (at most 32 bytes), the key
-  // of every sample and the address of commands; security: the daemon's DDS Security files, null
-  // for none. Throws std::invalid_argument, DdsError, SecurityError.
+  // of every sample and the address of commands; security: the daemon's DDS Security files, none
+  // for no security. Throws std::invalid_argument, DdsError, SecurityError.
   DdsBridge(std::uint32_t domain_id, const std::string& interface, const std::string& rig_name,
-            const SecurityFiles* security = nullptr);
+            const std::optional<SecurityFiles>& security = std::nullopt);
 
   const std::string& rig_name() const { return rig_name_; }
 

@@ -38,8 +38,8 @@ struct CommandOutcome {
 
 struct PadOptions {
   // DDS Security's files of this pad (security.hpp): the pad's for commands, the viewer's to only
-  // read; null: no security (a secure daemon's domain then ignores this client altogether).
-  const SecurityFiles* security = nullptr;
+  // read; none: no security (a secure daemon's domain then ignores this client altogether).
+  std::optional<SecurityFiles> security;
   // false: no command writer nor result reader (armap-pad state and watch): a viewer's
   // permissions allow neither, and a client that only reads should not hold them.
   bool commands = true;

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -37,19 +38,17 @@ class Participant {
   // DdsError when Cyclone refuses.
   // security: DDS Security's files for this participant (security.hpp), handed to Cyclone as they
   // are (PadClient and DdsBridge check them first, for a message that names the file; the tests'
-  // intruders do not); null: no security.
+  // intruders do not); none: no security.
   explicit Participant(std::uint32_t domain_id, const std::string& interface = "",
-                       const SecurityFiles* security = nullptr);
+                       const std::optional<SecurityFiles>& security = std::nullopt);
 
   dds_entity_t handle() const { return participant_.handle(); }
   std::uint32_t domain_id() const { return domain_id_; }
   const std::string& interface() const { return interface_; }
-  bool secure() const { return secure_; }
 
  private:
   std::uint32_t domain_id_;
   std::string interface_;
-  bool secure_ = false;
   Entity domain_;  // only when pinned; declared first so the participant goes before it
   Entity participant_;
 };

@@ -8,6 +8,7 @@
 // a key of another certificate).
 #pragma once
 
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -22,6 +23,9 @@ struct SecurityFiles {
   static SecurityFiles in_folder(const std::string& dir);
 };
 
+// A rig's or a command line's folder option: its files, none for an empty one (security off).
+std::optional<SecurityFiles> security_files_in(const std::string& folder);
+
 class SecurityError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
@@ -33,8 +37,8 @@ class SecurityError : public std::runtime_error {
 // is not S/MIME signed by the permissions CA.
 void check_security_files(const SecurityFiles& files);
 
-// `files` after check_security_files (null stays null): for a constructor's initialiser list.
-const SecurityFiles* checked(const SecurityFiles* files);
+// `files` after check_security_files (none stays none): for a constructor's initialiser list.
+const std::optional<SecurityFiles>& checked(const std::optional<SecurityFiles>& files);
 
 // Cyclone's security properties on a participant's QoS: the three plugins (from the folder this
 // build found them in, ARMAP_DDS_SECURITY_PLUGIN_DIR) and the six files as file: URIs (absolute).
