@@ -22,6 +22,7 @@
 #include "armap/replay/time_server_end.hpp"
 #include "armap/timeserver/can_log_frames.hpp"
 #include "armap/timeserver/ts_codec.hpp"
+#include "armap/timeserver/ts_frame_kind.hpp"
 #include "armap/xsens/emulator/mti3_emulator.hpp"
 #include "armap/xsens/message_ids.hpp"
 #include "time_server_queue.hpp"
@@ -341,15 +342,18 @@ ReplaySummary ReplaySession::play() {
           ++summary_.can.unusable_records;
           return;
         }
-        const timeserver::TsDecodeResult decoded = timeserver::decode_ts_frame(can.frame, bundle_ids);
+        // Only the camera's frames are decoded; the others go out as they were.
+        const std::optional<timeserver::TsFrameKind> kind =
+            timeserver::frame_kind_of(can.frame.can_id & CAN_SFF_MASK, bundle_ids);
         if (can.direction == timeserver::CanDirection::kHostToTs) {
           ++summary_.can.host_frames_skipped;  // the daemon under test sends its own triggers
-          const auto* trigger = decoded.ok() ? std::get_if<timeserver::CamTriggerCommand>(&decoded.message) : nullptr;
-          if (operator_ == nullptr || trigger == nullptr) return;
-          recorded_trigger = *trigger;
+          if (operator_ == nullptr || kind != timeserver::TsFrameKind::kCamTrigger) return;
+          const timeserver::TsDecodeResult decoded = timeserver::decode_ts_frame(can.frame, bundle_ids);
+          if (!decoded.ok()) return;
+          recorded_trigger = std::get<timeserver::CamTriggerCommand>(decoded.message);
           break;  // paced like any record, then handed to the operator
         }
-        if (decoded.ok() && std::holds_alternative<timeserver::CamFiredEvent>(decoded.message)) {
+        if (kind == timeserver::TsFrameKind::kCamFired && timeserver::decode_ts_frame(can.frame, bundle_ids).ok()) {
           ++summary_.can.recorded_fired_skipped;
           return;
         }
