@@ -106,6 +106,21 @@ sign() {  # in.xml out.p7s
 make_ca identity_ca "/CN=armap identity CA $rig/O=armap"
 make_ca permissions_ca "/CN=armap permissions CA $rig/O=armap"
 
+# One topic rule of the governance: access-controlled both ways, data and metadata protected so.
+topic_rule() {  # expression protection_kind
+  cat <<XML
+        <topic_rule>
+          <topic_expression>$1</topic_expression>
+          <enable_discovery_protection>true</enable_discovery_protection>
+          <enable_liveliness_protection>true</enable_liveliness_protection>
+          <enable_read_access_control>true</enable_read_access_control>
+          <enable_write_access_control>true</enable_write_access_control>
+          <metadata_protection_kind>$2</metadata_protection_kind>
+          <data_protection_kind>$2</data_protection_kind>
+        </topic_rule>
+XML
+}
+
 # Commands and their results: only who may, encrypted. State, poses, previews: signed, readable
 # by the roles granted them.
 cat > "$tmp/governance.xml" <<XML
@@ -121,24 +136,8 @@ cat > "$tmp/governance.xml" <<XML
       <liveliness_protection_kind>SIGN</liveliness_protection_kind>
       <rtps_protection_kind>SIGN</rtps_protection_kind>
       <topic_access_rules>
-        <topic_rule>
-          <topic_expression>armap/command*</topic_expression>
-          <enable_discovery_protection>true</enable_discovery_protection>
-          <enable_liveliness_protection>true</enable_liveliness_protection>
-          <enable_read_access_control>true</enable_read_access_control>
-          <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>ENCRYPT</metadata_protection_kind>
-          <data_protection_kind>ENCRYPT</data_protection_kind>
-        </topic_rule>
-        <topic_rule>
-          <topic_expression>*</topic_expression>
-          <enable_discovery_protection>true</enable_discovery_protection>
-          <enable_liveliness_protection>true</enable_liveliness_protection>
-          <enable_read_access_control>true</enable_read_access_control>
-          <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>SIGN</metadata_protection_kind>
-          <data_protection_kind>SIGN</data_protection_kind>
-        </topic_rule>
+$(topic_rule 'armap/command*' ENCRYPT)
+$(topic_rule '*' SIGN)
       </topic_access_rules>
     </domain_rule>
   </domain_access_rules>
@@ -148,13 +147,13 @@ sign "$tmp/governance.xml" "$ca/governance.p7s"
 
 state_topics="armap/state armap/pose armap/map_preview"
 declare -A subject
-make_role() {  # role cn publish subscribe
+make_role() {  # role cn (what the role may publish and read is its grant's, below)
   make_identity "$out/$1" "/CN=$2/O=armap" "$ca/identity_ca.pem" "$ca/identity_ca.key"
   subject[$1]=$(subject_of "$out/$1/cert.pem")
 }
-make_role daemon "armapd $rig" "$state_topics armap/command_result" "armap/command"
-make_role pad "armap-pad $rig" "armap/command" "$state_topics armap/command_result"
-make_role viewer "armap-viewer $rig" "" "$state_topics"
+make_role daemon "armapd $rig"
+make_role pad "armap-pad $rig"
+make_role viewer "armap-viewer $rig"
 
 {
   echo '<?xml version="1.0" encoding="UTF-8"?>'

@@ -14,49 +14,25 @@ import sys
 import tempfile
 import time
 
-import yaml
-
 SOURCE = os.environ["ARMAP_SOURCE_DIR"]
 BUILD = os.environ["ARMAP_BINARY_DIR"]
-ARMAPD = os.path.join(BUILD, "tools", "armapd")
-PAD = os.path.join(BUILD, "tools", "armap-pad")
+sys.path.insert(0, os.path.join(SOURCE, "tests", "hil"))
+from hil_common import add_rig_addresses, check, derive_rig_from_text, run, tool  # noqa: E402
+
+ARMAPD = tool("armapd")
+PAD = tool("armap-pad")
 INTRUDER = os.path.join(BUILD, "tests", "daemon", "dds_intruder")
 DOMAIN = 41
 
 
-def check(condition, message):
-    if not condition:
-        raise SystemExit("FAILED: " + message)
-    print("ok:", message, flush=True)
-
-
-def run(args, timeout=120):
-    print("+", " ".join(args), flush=True)
-    return subprocess.run(args, capture_output=True, text=True, timeout=timeout)
-
-
 def write_rig(work, security_dir, name="rig.yaml"):
+    """The shipped rig for a desk run, on the loopback's DDS domain DOMAIN, security from `security_dir`."""
     with open(os.path.join(SOURCE, "firmware_config", "rig.yaml")) as f:
-        rig = yaml.safe_load(f)
-    rig["imu"]["device"] = os.path.join(work, "armap-imu")
-    rig["time_server"]["transport"] = "unix"
-    rig["time_server"]["unix_address"] = f"@armap-can-sec-{os.getpid()}"
-    rig["time_server"]["unix_peer_address"] = f"@armap-ts-sec-{os.getpid()}"
-    rig["camera"]["backend"] = "directory"
-    rig["camera"]["directory"] = os.path.join(work, "stage")
-    rig["daemon"]["bundle_root"] = os.path.join(work, "scans")
-    rig["daemon"]["dds_domain_id"] = DOMAIN
-    rig["daemon"]["dds_interface"] = "lo"
-    rig["daemon"]["dds_security"] = security_dir
-    rig["daemon"]["lock_memory"] = False
-    os.makedirs(rig["camera"]["directory"], exist_ok=True)
-    os.makedirs(rig["daemon"]["bundle_root"], exist_ok=True)
-    path = os.path.join(work, name)
-    with open(path, "w") as f:
-        yaml.safe_dump(rig, f, sort_keys=False)
-    for lidar in rig["lidars"]:
-        for ip in (lidar["lidar_ip"], lidar["host_ip"]):
-            subprocess.run(["ip", "addr", "add", ip + "/32", "dev", "lo"], capture_output=True)
+        text = f.read()
+    path = derive_rig_from_text(text, work, name, **{"daemon.dds_domain_id": DOMAIN, "daemon.dds_interface": "lo",
+                                                     "daemon.dds_security": security_dir,
+                                                     "daemon.lock_memory": False})
+    add_rig_addresses(path)
     return path
 
 
@@ -64,14 +40,14 @@ def pad(*args, security=None, timeout=60):
     cmd = [PAD, "--interface", "lo", "--domain", str(DOMAIN)]
     if security:
         cmd += ["--security", security]
-    return run(cmd + list(args), timeout=timeout)
+    return run(cmd + list(args), timeout=timeout, check=False)
 
 
 def intrude(security=None):
     cmd = [INTRUDER, "--interface", "lo", "--domain", str(DOMAIN), "--duration-s", "4"]
     if security:
         cmd += ["--security", security]
-    r = run(cmd)
+    r = run(cmd, timeout=120, check=False)
     print(r.stdout.strip(), r.stderr.strip()[-600:])
     return json.loads(r.stdout.strip().splitlines()[-1])
 
@@ -81,7 +57,7 @@ daemon = None
 try:
     certs = os.path.join(work, "certs")
     r = run([os.path.join(SOURCE, "scripts", "dds-security", "make-certs.sh"), certs, "--domain", str(DOMAIN),
-             "--test-intruders"])
+             "--test-intruders"], check=False)
     check(r.returncode == 0, "make-certs.sh makes the CAs and the participants' folders: " + r.stdout.strip())
     rig = write_rig(work, os.path.join(certs, "daemon"))
     log_path = os.path.join(work, "armapd.log")
@@ -164,12 +140,12 @@ try:
     broken = os.path.join(work, "broken")
     shutil.copytree(os.path.join(certs, "daemon"), broken)
     os.remove(os.path.join(broken, "key.pem"))
-    r = run([ARMAPD, "--rig", write_rig(work, broken, "rig-broken.yaml")], timeout=30)
+    r = run([ARMAPD, "--rig", write_rig(work, broken, "rig-broken.yaml")], timeout=30, check=False)
     check(r.returncode != 0 and "daemon.dds_security" in r.stderr and "key.pem: no such file" in r.stderr,
           "a missing key: armapd does not start: " + r.stderr.strip()[-300:])
     expired_daemon = os.path.join(work, "expired-daemon")
     shutil.copytree(os.path.join(certs, "expired_pad"), expired_daemon)
-    r = run([ARMAPD, "--rig", write_rig(work, expired_daemon, "rig-expired.yaml")], timeout=30)
+    r = run([ARMAPD, "--rig", write_rig(work, expired_daemon, "rig-expired.yaml")], timeout=30, check=False)
     check(r.returncode != 0 and "expired on" in r.stderr, "an expired certificate: armapd does not start: " +
           r.stderr.strip()[-300:])
 finally:

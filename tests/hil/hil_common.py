@@ -58,12 +58,17 @@ def cleanup(path):
 
 
 def derive_rig(bundle, work, name="rig.yaml", **changes):
-    """The bundle's rig with what a desk run needs: the IMU at a pty path in `work`, the time server
+    """The bundle's rig with what a desk run needs (derive_rig_from_text). Returns the file's path."""
+    with open(os.path.join(bundle, "manifest.json")) as f:
+        return derive_rig_from_text(json.load(f)["rig_yaml"], work, name, **changes)
+
+
+def derive_rig_from_text(rig_yaml, work, name="rig.yaml", **changes):
+    """A rig file's text with what a desk run needs: the IMU at a pty path in `work`, the time server
     on UNIX datagram sockets unique to this run, the camera from a staging folder, bundles under
     work/scans. `changes` override dotted keys ("imu.device": "/x"). Returns the file's path."""
     import yaml
-    with open(os.path.join(bundle, "manifest.json")) as f:
-        rig = yaml.safe_load(json.load(f)["rig_yaml"])
+    rig = yaml.safe_load(rig_yaml)
     tag = f"{os.getpid()}-{os.path.basename(work)}"
     rig["imu"]["device"] = os.path.join(work, "armap-imu")
     rig["time_server"]["transport"] = "unix"
