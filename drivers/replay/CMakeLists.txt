@@ -17,6 +17,9 @@ armap_library(armap_replay
     src/network_namespace.cpp
     src/replay_rig.cpp
     src/time_server_queue.cpp
+    src/fault_spec.cpp
+    src/fault_plan.cpp
+    src/sent_log_files.cpp
     src/replay_session.cpp
     src/recording_check.cpp
     src/check_lidar_recording.cpp
@@ -26,4 +29,4 @@ armap_library(armap_replay
     src/daemon_process.cpp
     src/replay_run.cpp
     src/with_daemon.cpp
-  DEPS armap_bundle armap_config armap_io armap_drivers_net armap_drivers_timeserver armap_xsens_emulator)
+  DEPS armap_bundle armap_config armap_io armap_drivers_net armap_drivers_robosense armap_drivers_timeserver armap_xsens_emulator)

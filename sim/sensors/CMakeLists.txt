@@ -13,4 +13,4 @@ armap_library(armap_sim_sensors
     src/can_bit_timing.cpp
     src/time_server_simulator.cpp
     src/host_clock_model.cpp
-  DEPS armap_core armap_io armap_sim_common armap_sim_world)
+  DEPS armap_core armap_io armap_sim_common armap_sim_world armap_drivers_robosense)

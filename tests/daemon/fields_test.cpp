@@ -147,7 +147,7 @@ TEST(DdsFields, EnumeratorsHaveTheirIdlNames) {
   set_enum_value(newer, 9);  // a newer daemon's state
   EXPECT_EQ(session_state_name(newer), "UNKNOWN(9)");
   EXPECT_EQ(enum_value(newer), 9U);
-  for (int f = armap_msg_GUIDANCE_WALKING_TOO_FAST; f <= armap_msg_GUIDANCE_TIME_SERVER_SILENT; ++f) {
+  for (int f = armap_msg_GUIDANCE_WALKING_TOO_FAST; f <= armap_msg_GUIDANCE_CAPTURE_FAILED; ++f) {
     const auto flag = static_cast<armap_msg_GuidanceFlag>(f);
     EXPECT_EQ(guidance_flag_from_name(guidance_flag_name(flag)), flag);
   }

@@ -148,5 +148,84 @@ TEST(HealthSnapshot, RatesAreCountsOverTheTimeBetweenSnapshots) {
   EXPECT_DOUBLE_EQ(b.pulses_per_s, 100.0);
 }
 
+// The flag's reason, or "(not raised)".
+std::string reason_of(const std::vector<GuidanceItem>& g, GuidanceFlag f) {
+  for (const GuidanceItem& i : g) {
+    if (i.flag == f) return i.reason;
+  }
+  return "(not raised)";
+}
+
+// Counters that grow on a fault raise their flag at once and hold it kRecentS after they last grew.
+TEST(Guidance, FaultCountersHoldTheirFlagForTheRecentWindow) {
+  GuidanceTracker t;
+  const HostNs s0 = 1'000'000'000;
+  constexpr HostNs kTick = 200'000'000;  // the DDS loop's states, 5 a second
+  HealthSnapshot s = healthy(s0);
+  EXPECT_TRUE(t.update(s, nullptr, 1024).empty());
+  for (int k = 1; k <= 5; ++k) {  // a second of losses and duplicates on lidar_h
+    s = healthy(s0 + k * kTick);
+    s.lidars[0].lost_packets = 10U * static_cast<unsigned>(k);
+    s.lidars[0].duplicate_packets = 1;
+    const std::vector<GuidanceItem> g = t.update(s, nullptr, 1024);
+    const std::string reason = reason_of(g, GuidanceFlag::kLidarPackets);
+    EXPECT_NE(reason.find("lidar lidar_h: "), std::string::npos) << reason;
+    EXPECT_NE(reason.find(" lost, 1 duplicated datagrams in the last 2 s"), std::string::npos) << reason;
+    for (const GuidanceItem& i : g) {
+      if (i.flag == GuidanceFlag::kLidarPackets) {
+        EXPECT_EQ(i.since_host_ns, s0 + kTick);
+      }
+    }
+  }
+  // The counters stop growing at 1.0 s: the flag holds until 2 s later, then clears.
+  HealthSnapshot last = s;
+  for (int k = 6; k <= 20; ++k) {
+    last.host_ns = s0 + k * kTick;
+    const bool held = has(t.update(last, nullptr, 1024), GuidanceFlag::kLidarPackets);
+    EXPECT_EQ(held, k * kTick < 5 * kTick + 2'000'000'000) << k;
+  }
+}
+
+TEST(Guidance, ForeignSendersLineNoiseAndLostTimeFramesAreNamed) {
+  GuidanceTracker t;
+  HealthSnapshot s = healthy(1'000'000'000);
+  t.update(s, nullptr, 1024);
+  s.host_ns += 300'000'000;
+  s.unknown_sender = 1;
+  s.unknown_sender_ip = "10.0.0.9";
+  s.imu_garbage_bytes = 64;
+  s.imu_bad_checksums = 1;
+  s.lost_pulses = 10;
+  s.lost_pps = 1;
+  const std::vector<GuidanceItem> g = t.update(s, nullptr, 1024);
+  EXPECT_NE(reason_of(g, GuidanceFlag::kLidarPackets).find("1 datagram on the lidar ports from 10.0.0.9"), std::string::npos);
+  EXPECT_NE(reason_of(g, GuidanceFlag::kImuLineErrors).find("64 garbage bytes, 1 message with a bad checksum"),
+            std::string::npos)
+      << reason_of(g, GuidanceFlag::kImuLineErrors);
+  EXPECT_NE(reason_of(g, GuidanceFlag::kTimeFramesLost).find("1 PPS, 10 IMU pulse frames lost"), std::string::npos)
+      << reason_of(g, GuidanceFlag::kTimeFramesLost);
+}
+
+TEST(Guidance, ARebootAnOverduePpsAndAFailedCapture) {
+  GuidanceTracker t;
+  HealthSnapshot s = healthy(1'000'000'000);
+  t.update(s, nullptr, 1024);
+  s.host_ns += 300'000'000;
+  s.imu_wake_ups = 1;
+  s.pps_silent_s = 1.7;
+  s.capture_failure = "capture 3: lens 2: no image";
+  s.capture_failure_age_s = 0.2;
+  std::vector<GuidanceItem> g = t.update(s, nullptr, 1024);
+  EXPECT_NE(reason_of(g, GuidanceFlag::kImuLineErrors).find("IMU rebooted"), std::string::npos);
+  EXPECT_NE(reason_of(g, GuidanceFlag::kTimeFramesLost).find("no PPS frame for 1.7 s"), std::string::npos);
+  EXPECT_FALSE(has(g, GuidanceFlag::kTimeServerSilent));  // not yet: 2.5 s
+  EXPECT_NE(reason_of(g, GuidanceFlag::kCaptureFailed).find("capture 3: lens 2: no image"), std::string::npos);
+  s.capture_failure_age_s = kCaptureFailureShownS + 0.1;
+  s.pps_silent_s = 0.3;
+  s.host_ns += 2'500'000'000;
+  g = t.update(s, nullptr, 1024);
+  EXPECT_TRUE(g.empty()) << g.size();
+}
+
 }  // namespace
 }  // namespace armap::daemon

@@ -31,9 +31,9 @@ def scratch(prefix):
     return tempfile.mkdtemp(prefix=prefix + "-")
 
 
-def simulate(out, seed, duration_s, scene="office"):
+def simulate(out, seed, duration_s, scene="office", extra=()):
     run([tool("armap-sim"), "--scene", scene, "--seed", str(seed), "--duration", str(duration_s),
-         "--out", out, "--no-map", "--quiet"])
+         "--out", out, "--no-map", "--quiet", *extra])
     return out
 
 

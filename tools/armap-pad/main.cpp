@@ -54,6 +54,8 @@ int main(int argc, char** argv) {
   tools::add_real_option(*watch_cmd, "--duration-s", watch.duration_s, "stop after this long (0: at Ctrl-C)",
                          {0.0, 86400.0, false, false, "a duration"});
   watch_cmd->add_flag("--lines", watch.force_lines, "one line per state sample even on a terminal");
+  watch_cmd->add_flag("--jsonl", watch.json_lines,
+                      "one JSON object per state sample (as `state --json` prints, with received_host_ns), for scripts");
 
   pad::RequestOptions start, stop, capture;
   start.kind = CommandKind::kStartSession;

@@ -1,6 +1,7 @@
 #include "watch_command.hpp"
 
 #include <signal.h>
+#include <time.h>
 #include <sys/ioctl.h>
 #include <unistd.h>
 
@@ -12,6 +13,7 @@
 
 #include "armap/daemon/dds/fields.hpp"
 #include "armap/daemon/dds/pad_client.hpp"
+#include "state_json.hpp"
 #include "watch_view.hpp"
 
 namespace armap::tools::pad {
@@ -25,19 +27,30 @@ std::atomic<bool> g_interrupted{false};
 
 void on_interrupt(int) { g_interrupted = true; }
 
+std::int64_t realtime_ns() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
 constexpr std::chrono::milliseconds kRedrawPeriod{200};
 constexpr double kSilentAfterS = 3.0;
 
 // Folds the poses and previews that arrived into the model and returns the states (line mode
 // prints each; the screen shows the newest).
 std::vector<dds::Sample<armap_msg_DaemonState>> absorb(dds::PadClient& client, WatchModel& m,
-                                                       Clock::time_point& state_at) {
+                                                       Clock::time_point& state_at, bool json_lines) {
   std::vector<dds::Sample<armap_msg_DaemonState>> states;
   client.take_states(states);
   if (!states.empty()) state_at = Clock::now();
   std::vector<dds::Sample<armap_msg_PoseSample>> poses;
   client.take_poses(poses);
   for (const auto& p : poses) {
+    if (json_lines) {  // the pose's health and latency, for scripts that follow them (the soak)
+      const nlohmann::json j = {{"pose", {{"sweep", p->sweep}, {"tst_us", p->tst_us}, {"latency_ms", p->latency_ms}}},
+                                {"received_host_ns", realtime_ns()}};
+      std::printf("%s\n", j.dump().c_str());
+    }
     m.sketch.add_position(p->position[0], p->position[1]);
     m.pose = *p;
     ++m.poses;
@@ -58,7 +71,7 @@ std::vector<dds::Sample<armap_msg_DaemonState>> absorb(dds::PadClient& client, W
 
 ExitCode run_watch(const PadConnection& connection, const WatchOptions& options) {
   dds::PadClient client = connection.client(false);
-  const bool screen = !options.force_lines && ::isatty(STDOUT_FILENO) == 1;
+  const bool screen = !options.force_lines && !options.json_lines && ::isatty(STDOUT_FILENO) == 1;
   struct sigaction action {};
   action.sa_handler = on_interrupt;
   ::sigaction(SIGINT, &action, nullptr);
@@ -74,16 +87,28 @@ ExitCode run_watch(const PadConnection& connection, const WatchOptions& options)
   if (screen) std::fputs("\x1b[?25l", stdout);  // hide the cursor while redrawing
   while (!g_interrupted && (options.duration_s <= 0 || Clock::now() < end)) {
     client.wait_for_data(screen ? std::max(Clock::duration::zero(), next_redraw - Clock::now()) : kRedrawPeriod);
-    std::vector<dds::Sample<armap_msg_DaemonState>> states = absorb(client, model, state_at);
+    std::vector<dds::Sample<armap_msg_DaemonState>> states = absorb(client, model, state_at, options.json_lines);
     if (!screen) {
-      for (const auto& s : states) std::printf("%s\n", state_line(*s).c_str());
+      for (const auto& s : states) {
+        if (options.json_lines) {
+          nlohmann::json j = state_json(*s);
+          j["received_host_ns"] = realtime_ns();
+          std::printf("%s\n", j.dump().c_str());
+        } else {
+          std::printf("%s\n", state_line(*s).c_str());
+        }
+      }
     }
     if (!states.empty()) model.state = std::move(states.back());
     model.state_age_s = std::chrono::duration<double>(Clock::now() - state_at).count();
     if (!screen) {
       if (!states.empty()) silence_reported = false;
       if (model.state && model.state_age_s > kSilentAfterS && !silence_reported) {
-        std::printf("no state for %.0f s (daemon gone or link down?)\n", model.state_age_s);
+        if (options.json_lines) {
+          std::printf("{\"no_state_for_s\": %.1f}\n", model.state_age_s);
+        } else {
+          std::printf("no state for %.0f s (daemon gone or link down?)\n", model.state_age_s);
+        }
         silence_reported = true;
       }
       std::fflush(stdout);

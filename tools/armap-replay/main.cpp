@@ -2,6 +2,7 @@
 //   armap-replay BUNDLE [--rig FILE] [--speed X|max] [--json]                  into a running daemon
 //   armap-replay BUNDLE --with-daemon --record DIR [--daemon PATH] [--rig FILE]  starts armapd, checks its recording
 //   ... --press-captures                          and presses capture over DDS where the bundle's operator did
+//   ... --fault KIND@TIME[:ARGS] / --faults FILE  injects field faults (drivers/replay/fault_spec.hpp)
 // The library (drivers/replay) does the work; this is the command line, the progress and the output.
 #include <chrono>
 #include <cmath>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "armap/bundle/bundle_reader.hpp"
+#include "armap/replay/fault_spec.hpp"
 #include "armap/replay/replay_rig.hpp"
 #include "armap/replay/replay_run.hpp"
 #include "armap/tools/json_output.hpp"
@@ -39,6 +41,7 @@ struct Options {
   bool press_captures = false;
   double press_timeout_s = 10;
   std::string press_security;
+  std::vector<std::string> fault_texts, fault_files;
 };
 
 std::chrono::milliseconds to_ms(double s) { return std::chrono::milliseconds(std::llround(s * 1000)); }
@@ -79,8 +82,25 @@ ExitCode emit_rig(const Options& o) {
   return ExitCode::kOk;
 }
 
+// --fault and --faults: every specification parsed before anything runs, so a typo is a usage
+// error naming it (and the file's line), not a replay that silently lacks a fault.
+std::vector<replay::Fault> parse_faults(const Options& o) {
+  std::vector<replay::Fault> faults;
+  try {
+    for (const std::string& file : o.fault_files) {
+      for (replay::Fault& f : replay::load_fault_file(file)) faults.push_back(std::move(f));
+    }
+    for (const std::string& text : o.fault_texts) faults.push_back(replay::parse_fault(text));
+  } catch (const replay::FaultSpecError& e) {
+    throw tools::UsageError(e.what());
+  }
+  replay::sort_faults(faults);
+  return faults;
+}
+
 ExitCode run(Options& o) {
   if (!o.emit_rig.empty()) return emit_rig(o);
+  o.run.faults = parse_faults(o);
   if (o.run.with_daemon) check_record_dir(o.run.record_dir);
   o.run.imu_configure_timeout = to_ms(o.imu_timeout_s);
   o.run.ready_timeout = to_ms(o.ready_timeout_s);
@@ -205,6 +225,17 @@ int main(int argc, char** argv) {
                          {0.1, 600.0, false, false, "a capture takes well under a second"})
       ->capture_default_str()
       ->needs(press);
+  app.add_option("--fault", o.fault_texts,
+                 "inject a fault: KIND@TIME[:KEY=VALUE,...], TIME in recorded seconds from the first record; "
+                 "repeatable. Kinds (with their defaults):\n" + replay::fault_kinds_help())
+      ->allow_extra_args(false);
+  app.add_option("--faults", o.fault_files, "a file of fault specifications, one per line, # comments; repeatable")
+      ->check(CLI::ExistingFile);
+  app.add_option("--fault-seed", o.run.fault_seed, "seed of the faults' random bytes (damaged datagrams, line noise)")
+      ->capture_default_str();
+  app.add_option("--sent-log", o.run.sent_log_dir,
+                 "keep what was actually sent in DIR (sent-lidar.pcap, sent-can.log, sent-imu.xbus); --with-daemon "
+                 "otherwise keeps them only for its check");
   app.add_flag("--json", o.json, "print one JSON document on stdout instead of the text");
   app.add_flag("--quiet", o.quiet, "no progress on stderr");
   return cli.run(argc, argv, [&] { return run(o); });

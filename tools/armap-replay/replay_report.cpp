@@ -86,8 +86,40 @@ void print_summary(const ReplaySummary& s) {
 
 }  // namespace
 
+namespace {
+
+nlohmann::json fault_json(const replay::FaultTimeline& t) {
+  nlohmann::json j = {{"spec", t.fault.text},           {"kind", replay::to_string(t.fault.kind)},
+                      {"device", replay::device_of(t.fault.kind)}, {"at_s", t.fault.at_s},
+                      {"for_s", t.fault.for_s},        {"began", t.began},
+                      {"ended", t.ended},              {"items", t.items},
+                      {"effect", t.effect}};
+  if (t.began) {
+    j["began_recorded_s"] = t.began_recorded_s;
+    j["began_host_ns"] = t.began_host_ns;
+  }
+  if (t.ended) {
+    j["ended_recorded_s"] = t.ended_recorded_s;
+    j["ended_host_ns"] = t.ended_host_ns;
+  }
+  return j;
+}
+
+void print_faults(const std::vector<replay::FaultTimeline>& faults) {
+  bool first = true;
+  for (const replay::FaultTimeline& t : faults) {
+    char when[64] = "never began";
+    if (t.began) std::snprintf(when, sizeof when, "%.2f-%.2f s", t.began_recorded_s, t.ended ? t.ended_recorded_s : -1.0);
+    std::printf("%-10s %-32s %s: %s\n", first ? "faults" : "", t.fault.text.c_str(), when, t.effect.c_str());
+    first = false;
+  }
+}
+
+}  // namespace
+
 void print_text(const replay::ReplayRunResult& r) {
   if (r.summary) print_summary(*r.summary);
+  print_faults(r.faults);
   if (r.summary) std::printf("network    %s\n", replay::to_string(r.network));
   if (r.daemon && !r.daemon->command.empty()) {
     const replay::DaemonOutcome& d = *r.daemon;
@@ -115,6 +147,8 @@ nlohmann::json to_json(const replay::ReplayRunResult& r) {
   j["network"] = replay::to_string(r.network);
   j["notes"] = r.notes;
   if (!r.refusal.empty()) j["refusal"] = r.refusal;
+  j["faults"] = nlohmann::json::array();
+  for (const replay::FaultTimeline& t : r.faults) j["faults"].push_back(fault_json(t));
   if (r.summary) {
     const ReplaySummary& s = *r.summary;
     j["bundle"] = s.bundle;
@@ -152,6 +186,9 @@ nlohmann::json to_json(const replay::ReplayRunResult& r) {
                        {"can", lateness_json(s.lateness.can)}};
     }
     j["dropped_tails"] = s.dropped_tails;
+    j["faults_effect"] = {{"lidar_datagrams_dropped", s.lidar_datagrams_dropped_by_faults},
+                          {"can_frames_dropped", s.can_frames_dropped_by_faults},
+                          {"triggers_unanswered", s.triggers_unanswered_by_faults}};
     j["warnings"] = s.warnings;
     j["aborted"] = s.aborted;
     if (s.aborted) j["abort_reason"] = s.abort_reason;

@@ -124,12 +124,24 @@ int main(int argc, char** argv) {
                          "threads rendering the lens images (default: the CPUs this process may use); the bundle "
                          "is the same byte for byte whatever the count",
                          {1, 256, "one thread at least, 256 at most"});
+  // The field's small faults the simulator puts in every bundle (a real line and bus have them);
+  // tests that inject faults of their own turn them off to see only theirs.
+  unsigned corrupt_imu = static_cast<unsigned>(opt.imu_corrupt_messages);
+  tools::add_uint_option(app, "--imu-corrupt-messages", corrupt_imu,
+                         "IMU messages sent with a bad checksum (line noise), at random pulses",
+                         {0, 1000000, "a count of messages"})
+      ->capture_default_str();
+  tools::add_real_option(app, "--can-loss", opt.can_loss_probability,
+                         "probability that a time-server frame is lost on the bus before the host logs it",
+                         {0.0, 0.5, false, false, "a probability; half the frames lost is no bus"})
+      ->capture_default_str();
   app.add_flag("--json", json, "print the summary as one JSON document on stdout");
   app.add_flag("--quiet", quiet, "no progress on stderr");
 
   return cli.run(argc, argv, [&] {
     opt.write_map = !no_map;
     opt.write_images = !no_images;
+    opt.imu_corrupt_messages = static_cast<int>(corrupt_imu);
     opt.camera_runner = armap::tools::row_threads(threads);
     tools::ProgressReporter progress(cli.tool(), quiet);
     opt.progress = [&progress](const armap::sim::ScanProgress& p) {

@@ -17,10 +17,11 @@ std::string name_of(const E& field, const std::array<const char*, N>& names) {
   return "UNKNOWN(" + std::to_string(i) + ")";
 }
 
-constexpr std::array<const char*, 10> kGuidanceNames = {
+constexpr std::array<const char*, 14> kGuidanceNames = {
     "WALKING_TOO_FAST", "LIDAR_SILENT", "LIDAR_UNSYNCED",  "IMU_GONE", "DEGENERATE_STRETCH",
-    "NOT_COVERED_BY_TILTED", "DISK_LOW", "DISK_TOO_SLOW", "DROPS", "TIME_SERVER_SILENT"};
-static_assert(armap_msg_GUIDANCE_TIME_SERVER_SILENT == kGuidanceNames.size() - 1, "a guidance flag without a name");
+    "NOT_COVERED_BY_TILTED", "DISK_LOW", "DISK_TOO_SLOW", "DROPS", "TIME_SERVER_SILENT",
+    "LIDAR_PACKETS", "IMU_LINE_ERRORS", "TIME_FRAMES_LOST", "CAPTURE_FAILED"};
+static_assert(armap_msg_GUIDANCE_CAPTURE_FAILED == kGuidanceNames.size() - 1, "a guidance flag without a name");
 
 }  // namespace
 

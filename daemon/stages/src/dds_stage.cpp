@@ -82,6 +82,14 @@ armap_msg_GuidanceFlag to_message(GuidanceFlag f) {
       return armap_msg_GUIDANCE_DISK_TOO_SLOW;
     case GuidanceFlag::kTimeServerSilent:
       return armap_msg_GUIDANCE_TIME_SERVER_SILENT;
+    case GuidanceFlag::kLidarPackets:
+      return armap_msg_GUIDANCE_LIDAR_PACKETS;
+    case GuidanceFlag::kImuLineErrors:
+      return armap_msg_GUIDANCE_IMU_LINE_ERRORS;
+    case GuidanceFlag::kTimeFramesLost:
+      return armap_msg_GUIDANCE_TIME_FRAMES_LOST;
+    case GuidanceFlag::kCaptureFailed:
+      return armap_msg_GUIDANCE_CAPTURE_FAILED;
     case GuidanceFlag::kDrops:
       break;
   }
@@ -224,6 +232,25 @@ void DdsStage::take_session_answers() {
   }
 }
 
+namespace {
+
+// "capture 4: lens 2: no image within 2.0 s" for a capture that failed, in whole or in a lens; empty
+// when it succeeded with every lens it asked for.
+std::string capture_failure_text(const camera::CaptureResult& r) {
+  std::string lenses;
+  for (std::size_t k = 0; k < r.lenses.size(); ++k) {
+    if (((r.requested_mask >> k) & 1U) == 0 || r.lenses[k].ok) continue;
+    lenses += (lenses.empty() ? "" : "; ") + std::string("lens ") + std::to_string(k) + ": " + r.lenses[k].why;
+  }
+  if (r.event.status == CaptureStatus::kOk && lenses.empty()) return {};
+  std::string text = "capture " + std::to_string(r.event.capture_id) + ": ";
+  if (r.event.status != CaptureStatus::kOk) text += r.why.empty() ? std::string(to_string(r.event.status)) : r.why;
+  if (!lenses.empty()) text += (r.event.status != CaptureStatus::kOk ? "; " : "") + lenses;
+  return text;
+}
+
+}  // namespace
+
 void DdsStage::answer_capture(const PendingCapture& pending, const std::optional<Pose3d>& pose) {
   const camera::CaptureResult& r = pending.outcome.result;
   dds::CommandResultData result;
@@ -250,6 +277,8 @@ void DdsStage::answer_capture(const PendingCapture& pending, const std::optional
 
 void DdsStage::take_capture_outcomes(HostNs now) {
   while (CaptureOutcome* c = rings_.captures_to_dds.front()) {
+    capture_failure_ = capture_failure_text(c->result);
+    capture_failure_ns_ = now;
     pending_captures_.push_back({std::move(*c), now});
     rings_.captures_to_dds.pop();
   }
@@ -273,6 +302,10 @@ void DdsStage::publish_state(HostNs now) {
   const double live_backlog = static_cast<double>(recorder_backlog_permille(rings_)) / 1000.0;
   s.backlog_fraction = std::max(s.backlog_fraction, live_backlog);
   if (s.recorder == RecorderState::kRecording && live_backlog > 0.5) s.disk_slow = true;
+  if (!capture_failure_.empty()) {
+    s.capture_failure = capture_failure_;
+    s.capture_failure_age_s = static_cast<double>(now - capture_failure_ns_) * 1e-9;
+  }
   std::vector<GuidanceItem> guidance = guidance_.update(s, previous_ ? &*previous_ : nullptr, rig_.daemon.min_free_disk_mb);
   std::vector<GuidanceFlag> flags;
   for (const GuidanceItem& g : guidance) flags.push_back(g.flag);

@@ -1,7 +1,9 @@
 #include "armap/daemon/health_snapshot.hpp"
 
 #include <algorithm>
+#include <cstring>
 
+#include "armap/io/udp_frame.hpp"
 #include "armap/timeserver/ts_messages.hpp"
 
 namespace armap::daemon {
@@ -34,6 +36,9 @@ HealthSnapshot take_snapshot(const DaemonHealth& h, const config::RigConfig& rig
     l.pipeline_drops = read(r.pipeline_drops);
     l.recorder_drops = read(r.recorder_drops);
     l.lost_packets = read(h.pipeline.lost_packets[i]);
+    l.bad_packets = read(h.pipeline.bad_packets[i]);
+    l.duplicate_packets = read(h.pipeline.duplicate_packets[i]);
+    l.reordered_packets = read(h.pipeline.reordered_packets[i]);
     l.scans = read(h.pipeline.scans[i]);
     l.packets_per_s = prev && i < prev->lidars.size() ? rate(l.datagrams, prev->lidars[i].datagrams, dt) : 0.0;
     l.silent_s = age_s(read(r.last_host_ns), now_ns);
@@ -42,6 +47,12 @@ HealthSnapshot take_snapshot(const DaemonHealth& h, const config::RigConfig& rig
     s.lidars.push_back(std::move(l));
   }
   s.unknown_sender = read(h.receive.unknown_sender);
+  if (s.unknown_sender > 0) {
+    const auto ip = static_cast<std::uint32_t>(read(h.receive.last_unknown_ip));
+    io::Ipv4Address a{};
+    std::memcpy(a.data(), &ip, 4);
+    s.unknown_sender_ip = io::format_ipv4(a);
+  }
 
   s.imu_state = static_cast<ImuLinkState>(h.imu.state.load(std::memory_order_relaxed));
   const std::uint64_t samples = read(h.imu.samples);
@@ -51,6 +62,9 @@ HealthSnapshot take_snapshot(const DaemonHealth& h, const config::RigConfig& rig
   s.imu_drops = read(h.imu.pipeline_drops) + read(h.imu.recorder_drops);
   s.imu_configure_failures = read(h.imu.configure_failures);
   s.imu_garbage_bytes = read(h.imu.garbage_bytes);
+  s.imu_bad_checksums = read(h.imu.bad_checksums);
+  s.imu_wake_ups = read(h.imu.wake_ups);
+  s.imu_disconnects = read(h.imu.disconnects);
   s.imu_stamp_uncertainty_us = static_cast<double>(read(h.pipeline.imu_stamp_uncertainty_ns)) / 1000.0;
 
   const TimeServerHealth& t = h.time_server;
@@ -69,6 +83,8 @@ HealthSnapshot take_snapshot(const DaemonHealth& h, const config::RigConfig& rig
   s.can_transport_errors = read(t.transport_errors);
   s.captures_ok = read(t.captures_ok);
   s.captures_failed = read(t.captures_failed);
+  s.lost_pps = read(t.lost_pps);
+  s.lost_pulses = read(t.lost_pulses);
 
   const PipelineHealth& p = h.pipeline;
   s.sweeps = read(p.sweeps);

@@ -76,6 +76,7 @@ void ImuStage::on_event(const xsens::SessionEvent& e) {
     case SessionEventKind::kDataResumed:
       break;
   }
+  if (e.kind == SessionEventKind::kWakeUp) bump(health_.imu.wake_ups);
   if (e.kind == SessionEventKind::kNoData) health_.imu.state.store(static_cast<int>(ImuLinkState::kGone));
   if (e.kind == SessionEventKind::kDataResumed) health_.imu.state.store(static_cast<int>(ImuLinkState::kMeasuring));
   const std::string_view kind = xsens::session_event_kind_name(e.kind);
@@ -86,7 +87,10 @@ void ImuStage::run(const std::atomic<bool>& stop) {
   while (!stop.load(std::memory_order_relaxed)) {
     bump(health_.imu.heartbeat);
     session_->run_once(std::chrono::milliseconds(50));
-    health_.imu.garbage_bytes.store(session_->stats().framer_garbage_bytes, std::memory_order_relaxed);
+    const xsens::SessionStats& st = session_->stats();
+    health_.imu.garbage_bytes.store(st.framer_garbage_bytes, std::memory_order_relaxed);
+    health_.imu.bad_checksums.store(st.framer_bad_checksums, std::memory_order_relaxed);
+    health_.imu.disconnects.store(st.disconnects, std::memory_order_relaxed);
   }
 }
 

@@ -65,6 +65,9 @@ void LidarReceiveStage::handle(const net::Datagram& d) {
   // (a second unit on the wrong IP, a stray sender) and is counted, not decoded or recorded.
   if (b.lidar_index < 0 || lidar >= lidar_ip_.size() || d.src.ip != lidar_ip_[lidar]) {
     bump(health_.receive.unknown_sender);
+    std::uint32_t ip = 0;
+    std::memcpy(&ip, d.src.ip.data(), 4);
+    health_.receive.last_unknown_ip.store(ip, std::memory_order_relaxed);
     return;
   }
   LidarReceiveHealth& h = health_.receive.lidars[lidar];

@@ -70,7 +70,15 @@ void PipelineStage::on_datagram(const LidarDatagramItem& item) {
   one_datagram_.commit(1);
   newest_datagram_host_ns_ = item.host_ns;
   const int lidar = router_.route(one_datagram_[0]).lidar;
-  if (lidar >= 0) take_scans(static_cast<std::size_t>(lidar), item.host_ns);
+  if (lidar < 0) return;
+  const auto l = static_cast<std::size_t>(lidar);
+  const robosense::Rs16Counters& c = router_.stream(l).counters();
+  PipelineHealth& h = health_.pipeline;
+  h.lost_packets[l].store(c.lost_packets, std::memory_order_relaxed);  // per datagram: the pad hears of a loss at once
+  h.bad_packets[l].store(c.msop_rejected_total() + c.difop_rejected_total(), std::memory_order_relaxed);
+  h.duplicate_packets[l].store(c.duplicate_packets, std::memory_order_relaxed);
+  h.reordered_packets[l].store(c.reordered_packets, std::memory_order_relaxed);
+  take_scans(l, item.host_ns);
 }
 
 void PipelineStage::take_scans(std::size_t lidar, HostNs host_ns) {
@@ -80,7 +88,6 @@ void PipelineStage::take_scans(std::size_t lidar, HostNs host_ns) {
     if (!stream.take_scan(scan_, &info)) break;
     scan_.lidar_id = static_cast<std::uint8_t>(lidar);
     bump(health_.pipeline.scans[lidar]);
-    bump(health_.pipeline.lost_packets[lidar], scan_.lost_packets);
     // The header clock against the time server's, at this datagram's receive time.
     const timeserver::PpsAnchor& a = stamper_.anchor();
     const bool have_timeline = a.host_ns != 0;

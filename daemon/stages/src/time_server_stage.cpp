@@ -2,6 +2,7 @@
 
 #include <poll.h>
 
+#include <cmath>
 #include <variant>
 #include <vector>
 
@@ -112,10 +113,25 @@ void TimeServerStage::handle(const timeserver::ReceivedCanFrame& f) {
   if (const auto* pps = std::get_if<timeserver::PpsEvent>(&d.message)) {
     bump(h.pps);
     h.last_pps_host_ns.store(static_cast<std::uint64_t>(f.host_ns), std::memory_order_relaxed);
+    // Whole seconds skipped since the previous PPS are frames lost (a step back or a jump of
+    // more than a minute is a restarted board, not loss).
+    if (last_pps_tst_us_ != 0) {
+      const double skipped = std::round(static_cast<double>(pps->tst_us - last_pps_tst_us_) * 1e-6) - 1.0;
+      if (skipped >= 1.0 && skipped < 60.0) bump(h.lost_pps, static_cast<std::uint64_t>(skipped));
+    }
+    last_pps_tst_us_ = pps->tst_us;
     resolver_.on_pps(*pps, f.host_ns);
   } else if (const auto* pulse = std::get_if<timeserver::ImuPulseEvent>(&d.message)) {
     bump(h.pulses);
     h.last_pulse_host_ns.store(static_cast<std::uint64_t>(f.host_ns), std::memory_order_relaxed);
+    // The sequence wraps at 2^32: unsigned difference. More than 10 s of pulses skipped is a
+    // restarted board, not loss.
+    if (have_pulse_seq_) {
+      const std::uint32_t skipped = pulse->sequence - last_pulse_seq_ - 1U;
+      if (skipped > 0 && skipped < 1000) bump(h.lost_pulses, skipped);
+    }
+    have_pulse_seq_ = true;
+    last_pulse_seq_ = pulse->sequence;
     resolver_.on_imu_pulse(*pulse, f.host_ns);
   } else if (const auto* fired = std::get_if<timeserver::CamFiredEvent>(&d.message)) {
     capture_->on_cam_fired(*fired, f.host_ns, monotonic_ns());

@@ -1,5 +1,6 @@
 #include "armap/replay/capture_stager.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <utility>
 
@@ -24,7 +25,7 @@ int lens_of_image_path(const std::string& path) {
 CaptureStager::CaptureStager(std::string bundle_dir, std::vector<CaptureEvent> captures, std::string staging_dir)
     : bundle_dir_(std::move(bundle_dir)), captures_(std::move(captures)), staging_dir_(std::move(staging_dir)) {}
 
-StagedCapture CaptureStager::stage(std::uint32_t capture_id) {
+StagedCapture CaptureStager::stage(std::uint32_t capture_id, const std::vector<int>& withheld) {
   StagedCapture out;
   out.capture_id = capture_id;
   if (captures_.empty()) return out;
@@ -39,6 +40,10 @@ StagedCapture CaptureStager::stage(std::uint32_t capture_id) {
     std::error_code ec;
     if (lens_of_image_path(file) < 0 || !fs::is_regular_file(from, ec)) {
       out.missing.push_back(file);
+      continue;
+    }
+    if (std::find(withheld.begin(), withheld.end(), lens_of_image_path(file)) != withheld.end()) {
+      ++out.withheld;
       continue;
     }
     const fs::path to = target_dir / fs::path(file).filename();

@@ -1,6 +1,7 @@
 // IMU: the emulator's bytes from the answer to the recording's first logged pulse on, against the
 // start of the recording's imu.xbus.
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <optional>
 #include <span>
@@ -41,13 +42,107 @@ std::size_t common_prefix(std::span<const std::uint8_t> a, std::span<const std::
   return static_cast<std::size_t>(ia - a.begin());
 }
 
-}  // namespace
+// Writes this close before a line cut (unplug, mute, reboot) may have died in the pty unread.
+constexpr auto kLineCutGrace = std::chrono::milliseconds(250);
 
-StreamCheck check_imu_recording(const RecordingCheckInput& in) {
+bool just_before_a_cut(const SentLog& sent, std::chrono::steady_clock::time_point at) {
+  return std::any_of(sent.imu_line_cuts.begin(), sent.imu_line_cuts.end(),
+                     [&](auto cut) { return at <= cut && cut - at < kLineCutGrace; });
+}
+
+// Whether `recorded` begins with `write`, whole or from one of its preambles on (a recorder that
+// starts at a message); the length matched, 0 when it does not.
+std::size_t starts_with_write(std::span<const std::uint8_t> recorded, std::span<const std::uint8_t> write) {
+  for (std::size_t from = 0; from < write.size(); ++from) {
+    if (from > 0 && write[from] != 0xFA) continue;
+    const auto tail = write.subspan(from);
+    if (common_prefix(tail, recorded) == tail.size()) return tail.size();
+  }
+  return 0;
+}
+
+// Under IMU faults (line noise, damaged messages, unplug, mute, reboot) the emulator's writes are
+// no longer the stream's chunks, and the daemon re-configures in between: each write it made in
+// measurement state is looked for in the recording, in order, from where the previous one was
+// found (at most 64 KiB ahead: what lies between is extra, e.g. a WakeUp the daemon read while
+// measuring). A write missing within 250 ms before a line cut died in the line: counted apart.
+StreamCheck check_imu_writes(const RecordingCheckInput& in, const std::vector<std::uint8_t>& recorded,
+                             const std::string& path) {
   StreamCheck c;
   c.stream = "imu";
   c.unit = "bytes";
   const SentLog& sent = *in.sent;
+  const std::vector<xsens::emulator::MeasurementWrite>& w = sent.imu_writes;
+  const std::span<const std::uint8_t> rec(recorded);
+  std::size_t first = 0, pos = 0;
+  constexpr std::size_t kStartSearch = 2000;
+  for (; first < std::min(w.size(), kStartSearch); ++first) {
+    pos = starts_with_write(rec, w[first].bytes);
+    if (pos > 0) break;
+  }
+  if (pos == 0) {
+    c.ok = w.empty();
+    if (!w.empty()) c.first_missing = path + " begins with none of the emulator's first " + std::to_string(first) + " writes";
+    c.note = w.empty() ? "no IMU byte was sent in measurement state" : "";
+    return c;
+  }
+  c.sent = c.found = pos;
+  std::uint64_t lost_in_line = 0, while_configuring = 0;
+  constexpr std::size_t kAhead = 64 * 1024;
+  for (std::size_t j = first + 1; j < w.size(); ++j) {
+    const std::vector<std::uint8_t>& b = w[j].bytes;
+    c.sent += b.size();
+    const auto window_end = rec.begin() + static_cast<std::ptrdiff_t>(std::min(rec.size(), pos + kAhead + b.size()));
+    const auto at = std::search(rec.begin() + static_cast<std::ptrdiff_t>(pos), window_end, b.begin(), b.end());
+    if (at != window_end) {
+      const auto q = static_cast<std::size_t>(at - rec.begin());
+      c.extra += q - pos;
+      pos = q + b.size();
+      c.found += b.size();
+      continue;
+    }
+    if (!w[j].requested) {
+      // The emulator's power-up fallback into measurement (after a replug or reboot nobody
+      // answered in time): the daemon reads these while it configures the device and drops them
+      // by design (it records the measurement it configured), so they are not a recording's duty.
+      while_configuring += b.size();
+      c.found += b.size();
+      continue;
+    }
+    if (just_before_a_cut(sent, w[j].at)) {
+      lost_in_line += b.size();
+      c.found += b.size();  // accounted for: it never reached the host
+      continue;
+    }
+    c.missing += b.size();
+    if (c.first_missing.empty()) {
+      c.first_missing = "write " + std::to_string(j - first + 1) + " of " + std::to_string(w.size() - first) + " (" +
+                        std::to_string(b.size()) + " bytes) is not in " + path + " after offset " + std::to_string(pos);
+    }
+  }
+  c.extra += recorded.size() - pos;
+  c.ok = c.missing == 0;
+  c.note = "compared write by write (IMU faults)";
+  if (first > 0) c.note += "; " + std::to_string(first) + " writes before the recording began are not compared";
+  if (lost_in_line > 0) c.note += "; " + std::to_string(lost_in_line) + " bytes written just before a line cut died in the line";
+  if (while_configuring > 0) {
+    c.note += "; " + std::to_string(while_configuring) +
+              " bytes of the device's power-up measurement came while the daemon configured it (read, not recorded)";
+  }
+  return c;
+}
+
+}  // namespace
+
+StreamCheck check_imu_recording(const RecordingCheckInput& in) {
+  const SentLog& sent = *in.sent;
+  if (sent.imu_faulted) {
+    const std::string path = (fs::path(in.record_dir) / bundle::kImuXbus).string();
+    return check_imu_writes(in, read_whole_file(path), path);
+  }
+  StreamCheck c;
+  c.stream = "imu";
+  c.unit = "bytes";
   const ImuStream& imu = *in.imu;
   const std::size_t n = std::min<std::size_t>(sent.imu_messages_written, imu.messages());
   if (n == 0) {

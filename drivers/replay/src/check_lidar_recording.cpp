@@ -1,5 +1,8 @@
-// Lidar: per socket, the payloads sent against the recording's datagrams with the same four-tuple.
+// Lidar: per socket, the payloads sent (the sent log's) against the recording's datagrams with the
+// same four-tuple.
+#include <algorithm>
 #include <cstdio>
+#include <stdexcept>
 #include <filesystem>
 #include <vector>
 
@@ -7,6 +10,7 @@
 #include "armap/io/dropped_tail.hpp"
 #include "armap/io/pcap_reader.hpp"
 #include "armap/io/udp_frame.hpp"
+#include "armap/replay/sent_log_files.hpp"
 #include "in_order_match.hpp"
 #include "recording_checks.hpp"
 
@@ -51,37 +55,37 @@ class RecordedDatagrams {
   std::string first_elsewhere_;
 };
 
-StreamCheck check_socket(const RecordingCheckInput& in, std::size_t s, const std::string& recorded_path) {
+StreamCheck check_socket(const RecordingCheckInput& in, std::size_t s, const std::string& sent_path,
+                         const std::string& recorded_path) {
   const LidarSocketRoute& route = in.routes->sockets()[s];
   StreamCheck c;
   c.stream = route.label;
   c.unit = "datagrams";
   c.sent = in.sent->lidar_datagrams[s];
-  bundle::BundleOpenOptions o = in.bundle_options;
-  o.streams = bundle::kLidarStream;
-  bundle::BundleReader bundle(in.bundle_dir, o);
+  // What left the replayer, after every fault, from the sent log (the same four-tuple filter).
+  RecordedDatagrams sent(sent_path, route);
   RecordedDatagrams recorded(recorded_path, route);
   InOrderMatch<Payload> match([&recorded](Payload& p) { return recorded.next(p); });
-  bundle::BundleRecord rec;
   Payload want;
   std::uint64_t k = 0;
-  while (k < c.sent && bundle.next(rec)) {
-    if (in.routes->route(rec.lidar.lidar_index, rec.lidar.is_difop) != static_cast<int>(s)) continue;
+  while (k < c.sent && sent.next(want)) {
     ++k;
-    want.assign(rec.lidar.udp.payload.begin(), rec.lidar.udp.payload.end());
     if (match.find(want)) {
       ++c.found;
       continue;
     }
     ++c.missing;
     if (c.first_missing.empty()) {
-      char when[32];
-      std::snprintf(when, sizeof when, "%.6f", static_cast<double>(rec.host_ns) * 1e-9);
-      c.first_missing = "datagram " + std::to_string(k) + " of " + std::to_string(c.sent) + " (" +
+      c.first_missing = "datagram " + std::to_string(k) + " of " + std::to_string(c.sent) + " sent (" +
                         io::format_endpoint(route.src) + " -> " + io::format_endpoint(route.dst) + ", " +
-                        std::to_string(want.size()) + " bytes, bundle host time " + when + " s) is not in " +
-                        recorded_path;
+                        std::to_string(want.size()) + " bytes, record " + std::to_string(k) + " of that socket in " +
+                        sent_path + ") is not in " + recorded_path;
     }
+  }
+  if (k < c.sent) {
+    c.missing += c.sent - k;
+    c.first_missing = sent_path + " holds " + std::to_string(k) + " of the " + std::to_string(c.sent) +
+                      " datagrams sent from " + route.label;
   }
   c.extra = match.finish();
   c.ok = c.missing == 0;
@@ -95,12 +99,39 @@ StreamCheck check_socket(const RecordingCheckInput& in, std::size_t s, const std
   return c;
 }
 
+// Datagrams from a foreign sender (lidar_foreign): the daemon records only its lidars', so none
+// is expected in the recording; how many it holds anyway is the note.
+StreamCheck check_foreign(const RecordingCheckInput& in, const std::string& recorded_path) {
+  StreamCheck c;
+  c.stream = "lidar ports, foreign senders";
+  c.unit = "datagrams";
+  c.sent = in.sent->foreign_datagrams;
+  io::PcapReader reader(recorded_path);
+  io::PcapRecord record;
+  io::UdpView v;
+  std::uint64_t recorded = 0;
+  while (reader.next(record)) {
+    if (!io::parse_udp_frame(record.data, reader.linktype(), v, nullptr)) continue;
+    const bool known = std::any_of(in.routes->sockets().begin(), in.routes->sockets().end(),
+                                   [&](const LidarSocketRoute& r) { return r.src == v.src; });
+    if (!known) ++recorded;
+  }
+  c.found = c.sent;  // not a recording duty: found means "accounted for"
+  c.note = std::to_string(recorded) + " recorded (armapd records only its rig's lidars' addresses)";
+  return c;
+}
+
 }  // namespace
 
 std::vector<StreamCheck> check_lidar_recording(const RecordingCheckInput& in) {
+  if (in.sent->files_dir.empty()) {
+    throw std::runtime_error("the replay kept no sent log (ReplaySessionOptions::sent_log_dir): nothing to check against");
+  }
+  const std::string sent_path = (fs::path(in.sent->files_dir) / kSentLidarPcap).string();
   const std::string path = (fs::path(in.record_dir) / bundle::kLidarPcap).string();
   std::vector<StreamCheck> out;
-  for (std::size_t s = 0; s < in.routes->sockets().size(); ++s) out.push_back(check_socket(in, s, path));
+  for (std::size_t s = 0; s < in.routes->sockets().size(); ++s) out.push_back(check_socket(in, s, sent_path, path));
+  if (in.sent->foreign_datagrams > 0) out.push_back(check_foreign(in, path));
   return out;
 }
 

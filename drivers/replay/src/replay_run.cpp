@@ -61,6 +61,9 @@ ReplayRunResult into_running_daemon(const ReplayRunOptions& options) {
   s.speed = options.speed;
   s.imu_configure_timeout = options.imu_configure_timeout;
   s.progress = options.progress;
+  s.faults = options.faults;
+  s.fault_seed = options.fault_seed;
+  s.sent_log_dir = options.sent_log_dir;
   ReplaySession session(s);
   if (options.make_operator) session.set_operator(options.make_operator(target));
   if (!session.wait_for_imu_configuration()) {
@@ -69,6 +72,7 @@ ReplayRunResult into_running_daemon(const ReplayRunOptions& options) {
   result.summary = session.play();
   // The emulator's pty goes with the session: the daemon reads the last messages first.
   if (!result.summary->aborted) detail::finish_session(session, result, options);
+  result.faults = session.fault_timeline();
   return result;
 }
 
@@ -88,6 +92,7 @@ void finish_session(ReplaySession& session, ReplayRunResult& result, const Repla
              " s of the last record: stopping anyway");
   }
   session.serve(options.settle);
+  session.write_sent_log();
 }
 }  // namespace detail
 

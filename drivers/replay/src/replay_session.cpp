@@ -1,7 +1,12 @@
 #include "armap/replay/replay_session.hpp"
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
 #include <poll.h>
 #include <sys/prctl.h>
+#include <sys/socket.h>
+#include <time.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
@@ -19,6 +24,7 @@
 #include "armap/replay/capture_stager.hpp"
 #include "armap/replay/lidar_sender.hpp"
 #include "armap/replay/replay_schedule.hpp"
+#include "armap/replay/sent_log_files.hpp"
 #include "armap/replay/time_server_end.hpp"
 #include "armap/timeserver/can_log_frames.hpp"
 #include "armap/timeserver/ts_codec.hpp"
@@ -66,6 +72,27 @@ HostNs bundle_end_host_ns(const bundle::BundleReader& reader) {
   io::CanLogRecord r;
   while (can.next(r)) end = r.host_ns;
   return end;
+}
+
+HostNs realtime_ns() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<HostNs>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+// The foreign device's socket (lidar_foreign): its own address, any port.
+int open_foreign_sender(const std::string& from) {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  if (fd < 0) throw std::system_error(errno, std::generic_category(), "socket for the foreign sender " + from);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  ::inet_pton(AF_INET, from.c_str(), &a.sin_addr);
+  if (::bind(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0) {
+    const int e = errno;
+    ::close(fd);
+    throw std::system_error(e, std::generic_category(), "bind the foreign sender to " + from + " (lidar_foreign from=)");
+  }
+  return fd;
 }
 
 std::string rig_can_end(const config::RigConfig& rig) {
@@ -134,9 +161,115 @@ ReplaySession::ReplaySession(ReplaySessionOptions options)
   }
   summary_.imu.bytes_not_played = imu_.bytes_after_last_message;
   sent_.lidar_datagrams.assign(routes_->sockets().size(), 0);
+  if (!options_.faults.empty()) {
+    faults_ = std::make_unique<FaultPlan>(options_.faults, *routes_, options_.fault_seed);
+    if (const auto from = faults_->foreign_source()) foreign_fd_ = open_foreign_sender(*from);
+  }
+  if (!options_.sent_log_dir.empty()) {
+    sent_files_ = std::make_unique<SentLogFiles>(options_.sent_log_dir);
+    sent_.files_dir = options_.sent_log_dir;
+  }
 }
 
-ReplaySession::~ReplaySession() = default;
+ReplaySession::~ReplaySession() {
+  if (foreign_fd_ >= 0) ::close(foreign_fd_);
+}
+
+std::vector<FaultTimeline> ReplaySession::fault_timeline() const {
+  return faults_ ? faults_->timeline() : std::vector<FaultTimeline>{};
+}
+
+bool ReplaySession::send_lidar(std::size_t route, std::span<const std::uint8_t> payload, bool foreign) {
+  const LidarSocketRoute& s = routes_->sockets()[route];
+  int err = 0;
+  io::UdpEndpoint src = s.src;
+  if (foreign) {
+    sockaddr_in to{};
+    to.sin_family = AF_INET;
+    to.sin_port = htons(s.dst.port);
+    std::memcpy(&to.sin_addr.s_addr, s.dst.ip.data(), 4);
+    sockaddr_in me{};
+    socklen_t len = sizeof me;
+    ::getsockname(foreign_fd_, reinterpret_cast<sockaddr*>(&me), &len);
+    std::memcpy(src.ip.data(), &me.sin_addr.s_addr, 4);
+    src.port = ntohs(me.sin_port);
+    if (::sendto(foreign_fd_, payload.data(), payload.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to) < 0) {
+      err = errno;
+    }
+  } else {
+    err = devices_->lidar.send(route, payload);
+  }
+  if (err != 0) {
+    abort("sending " + (foreign ? std::string("foreign datagram to ") : s.label + " ") + io::format_endpoint(src) +
+          " -> " + io::format_endpoint(s.dst) + " failed: " + std::strerror(err));
+    return false;
+  }
+  if (sent_files_) sent_files_->lidar(src, s.dst, payload);
+  if (foreign) {
+    ++sent_.foreign_datagrams;
+  } else {
+    ++sent_.lidar_datagrams[route];
+  }
+  return true;
+}
+
+void ReplaySession::stamp_fault_edges() {
+  const HostNs now = realtime_ns();
+  const std::vector<FaultTimeline>& t = faults_->timeline();
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (t[i].began && t[i].began_host_ns == 0) faults_->stamp_began(i, now);
+    if (t[i].ended && t[i].ended_host_ns == 0) faults_->stamp_ended(i, now);
+  }
+}
+
+void ReplaySession::do_device_action(const DueAction& a) {
+  Mti3Emulator& emu = devices_->emulator;
+  if (a.action != DeviceAction::kCanGone && a.action != DeviceAction::kCanBack) sent_.imu_faulted = true;
+  switch (a.action) {
+    case DeviceAction::kImuGarbage:
+      emu.inject(a.bytes);
+      break;
+    case DeviceAction::kImuBadChecksum:
+      emu.corrupt_next_checksums(a.count);
+      break;
+    case DeviceAction::kImuUnplug:
+      sent_.imu_line_cuts.push_back(Clock::now());
+      emu.unplug();
+      break;
+    case DeviceAction::kImuReplug:
+      emu.replug();
+      break;
+    case DeviceAction::kImuMute:
+      sent_.imu_line_cuts.push_back(Clock::now());
+      emu.set_muted(true);
+      break;
+    case DeviceAction::kImuUnmute:
+      emu.set_muted(false);
+      break;
+    case DeviceAction::kImuReboot:
+      sent_.imu_line_cuts.push_back(Clock::now());
+      emu.reboot();
+      break;
+    case DeviceAction::kCanGone:
+      can_gone_ = true;
+      break;
+    case DeviceAction::kCanBack:
+      can_gone_ = false;
+      break;
+  }
+}
+
+bool ReplaySession::run_faults(double t_s) {
+  if (!faults_) return true;
+  for (const DueAction& a : faults_->actions_due(t_s)) do_device_action(a);
+  outgoing_.clear();
+  faults_->foreign_due(t_s, outgoing_);
+  for (const OutgoingDatagram& d : outgoing_) {
+    if (!send_lidar(d.route, d.payload, true)) return false;
+  }
+  stamp_fault_edges();
+  return true;
+}
 
 const config::RigConfig& ReplaySession::bundle_rig() const { return reader_->rig(); }
 
@@ -215,6 +348,10 @@ void ReplaySession::serve_triggers() {
         ++summary_.can.frames_received_other;
         continue;
       }
+      if (can_gone_) {
+        ++summary_.triggers_unanswered_by_faults;  // the bus is gone: the trigger reaches nobody
+        continue;
+      }
       answer_trigger(trigger->capture_id, trigger->lens_mask);
     }
     if (n < frames.size()) return;
@@ -226,9 +363,17 @@ void ReplaySession::answer_trigger(std::uint8_t low_id, std::uint8_t lens_mask) 
   ++cam.triggers;
   const std::uint32_t id = devices_->capture_ids.full_id(low_id);
   cam.capture_ids.push_back(id);
+  CameraFaultDecision fault;
+  if (faults_) {
+    fault = faults_->on_trigger(recorded_s(last_sent_host_ns_));
+    stamp_fault_edges();
+  }
+  std::vector<int> withheld;
+  if (fault.missing_lens) withheld.push_back(*fault.missing_lens);
+  if (fault.no_images || fault.no_answer) withheld = {0, 1, 2, 3};
   // The images first: the daemon fetches them as soon as it reads the answer.
   try {
-    const StagedCapture staged = devices_->stager.stage(id);
+    const StagedCapture staged = devices_->stager.stage(id, withheld);
     cam.images_staged += staged.images;
     if (staged.images == 0) ++cam.triggers_without_images;
     for (const std::string& f : staged.missing) {
@@ -238,6 +383,10 @@ void ReplaySession::answer_trigger(std::uint8_t low_id, std::uint8_t lens_mask) 
   } catch (const std::exception& e) {
     ++cam.triggers_without_images;
     summary_.warnings.push_back("capture " + std::to_string(id) + ": staging its images failed: " + e.what());
+  }
+  if (fault.no_answer) {
+    ++summary_.triggers_unanswered_by_faults;
+    return;
   }
   timeserver::CamFiredEvent fired;
   fired.capture_id = low_id;
@@ -269,6 +418,7 @@ void ReplaySession::on_time_server_sent(const detail::TimeServerAction& a, Clock
     return;
   }
   sent_.can_frames.push_back(a.frame);
+  sent_.can_sent_ns.push_back(realtime_ns());
   if (a.answer) {
     ++summary_.camera.answered;  // its lateness is the daemon's wait, not the schedule's
     return;
@@ -378,10 +528,21 @@ ReplaySummary ReplaySession::play() {
     }
     last_sent_host_ns_ = std::max(last_sent_host_ns_, r.host_ns);
     report_progress(false);
+    const double t_s = recorded_s(r.host_ns);
+    if (!run_faults(t_s)) return;
     if (recorded_trigger) {
       ++summary_.can.captures_due;
       operator_->capture_due({r.host_ns, recorded_trigger->capture_id, recorded_trigger->lens_mask});
       return;
+    }
+    if (r.kind == bundle::StreamKind::kCan && faults_ != nullptr) {
+      const std::optional<timeserver::TsFrameKind> kind =
+          timeserver::frame_kind_of(action.frame.can_id & CAN_SFF_MASK, bundle_ids);
+      if (kind && faults_->drop_time_server_frame(t_s, *kind)) {
+        ++summary_.can_frames_dropped_by_faults;
+        stamp_fault_edges();
+        return;
+      }
     }
     if (r.kind != bundle::StreamKind::kLidar) {
       action.due = due;
@@ -390,14 +551,19 @@ ReplaySummary ReplaySession::play() {
       flush_time_server();  // lateness is counted when it goes out
       return;
     }
-    const int err = devices_->lidar.send(static_cast<std::size_t>(route), r.lidar.udp.payload);
-    if (err != 0) {
-      const LidarSocketRoute& s = routes_->sockets()[static_cast<std::size_t>(route)];
-      abort("sending " + s.label + " " + io::format_endpoint(s.src) + " -> " + io::format_endpoint(s.dst) +
-            " failed: " + std::strerror(err));
-      return;
+    const auto lidar_route = static_cast<std::size_t>(route);
+    if (faults_ == nullptr) {
+      // Without faults the bundle's bytes go out as they are (no copy on the hot path).
+      if (!send_lidar(lidar_route, r.lidar.udp.payload, false)) return;
+    } else {
+      outgoing_.clear();
+      faults_->on_lidar_datagram(t_s, lidar_route, r.lidar.udp.payload, outgoing_);
+      if (outgoing_.empty()) ++summary_.lidar_datagrams_dropped_by_faults;
+      for (const OutgoingDatagram& d : outgoing_) {
+        if (!send_lidar(d.route, d.payload, false)) return;
+      }
+      stamp_fault_edges();
     }
-    ++sent_.lidar_datagrams[static_cast<std::size_t>(route)];
     if (!options_.speed.max) {
       summary_.lateness.lidar.add(late);
       summary_.lateness.all.add(late);
@@ -411,6 +577,12 @@ ReplaySummary ReplaySession::play() {
   while (have && !summary_.aborted) {
     play_one(rec);
     have = reader_->next(rec);
+  }
+  // Faults still holding end with the bundle (the IMU plugged back in, the bus back), so the
+  // daemon is stopped on a whole rig.
+  if (faults_) {
+    for (const DueAction& a : faults_->finish(recorded_s(last_sent_host_ns_))) do_device_action(a);
+    stamp_fault_edges();
   }
   // What the time server still holds goes out as the daemon takes it (or the give-up aborts).
   while (!devices_->time_server->empty() && wait_until(Clock::now() + kCanRetryPause)) {
@@ -435,6 +607,7 @@ void ReplaySession::finish_imu_stats() {
   sent_.imu_reconfigured = summary_.imu.configured && emu.requests(xsens::mid::kGoToMeasurement) != go_to_measurement_at_start_;
   s.reconfigured = sent_.imu_reconfigured;
   s.messages_sent = sent_.imu_messages_written;
+  sent_.imu_writes = emu.measurement_log();
   s.messages_not_sent = imu_.messages() - std::min<std::uint64_t>(imu_.messages(), s.messages_sent);
   s.bytes_sent = emu.measurement_bytes().size();
   const std::uint64_t expected = s.messages_sent == 0 ? 0 : imu_.chunk_end[s.messages_sent - 1];
@@ -447,6 +620,12 @@ void ReplaySession::finish_imu_stats() {
     summary_.warnings.emplace_back(
         "the daemon configured the IMU again during the replay: messages answer later pulses than recorded");
   }
+}
+
+void ReplaySession::write_sent_log() {
+  if (!sent_files_) return;
+  sent_.imu_writes = devices_->emulator.measurement_log();
+  sent_files_->finish(sent_.can_frames, sent_.can_sent_ns, sent_.imu_writes);
 }
 
 void ReplaySession::serve(std::chrono::milliseconds duration) { wait_until(Clock::now() + duration); }

@@ -158,6 +158,9 @@ ReplayRunResult replay_with_daemon(const ReplayRunOptions& options) {
   s.speed = options.speed;
   s.imu_configure_timeout = options.imu_configure_timeout;
   s.progress = options.progress;
+  s.faults = options.faults;
+  s.fault_seed = options.fault_seed;
+  s.sent_log_dir = options.sent_log_dir.empty() ? (run.path() / "sent").string() : options.sent_log_dir;
   DaemonProcess* running = nullptr;
   s.keep_going = [&running] { return running == nullptr || !running->poll_exit(); };
   ReplaySession session(s);  // the pty link and the CAN end exist before the daemon looks for them
@@ -180,6 +183,7 @@ ReplayRunResult replay_with_daemon(const ReplayRunOptions& options) {
     if (options.make_operator) session.set_operator(options.make_operator(daemon_rig_config));
     result.summary = session.play();
     if (!result.summary->aborted) finish_session(session, result, options);
+    result.faults = session.fault_timeline();
   }
   const bool died_early = out.ready && daemon.poll_exit().has_value();
   stop(daemon, notify, options, out);

@@ -36,6 +36,20 @@ bool parse_rs_timestamp(const std::uint8_t* bytes, RsTimestamp& out) {
   return true;
 }
 
+std::array<std::uint8_t, 10> encode_rs_timestamp(TstUs tst_us) {
+  const UtcDateTime utc = utc_from_tst(tst_us);
+  std::array<std::uint8_t, 10> out{};
+  out[0] = static_cast<std::uint8_t>(utc.year - 2000);
+  out[1] = static_cast<std::uint8_t>(utc.month);
+  out[2] = static_cast<std::uint8_t>(utc.day);
+  out[3] = static_cast<std::uint8_t>(utc.hour);
+  out[4] = static_cast<std::uint8_t>(utc.minute);
+  out[5] = static_cast<std::uint8_t>(utc.second);
+  io::store_be16(&out[6], static_cast<std::uint16_t>(utc.microsecond / 1000));
+  io::store_be16(&out[8], static_cast<std::uint16_t>(utc.microsecond % 1000));
+  return out;
+}
+
 double parse_rs_temperature_c(const std::uint8_t* bytes) {
   const int low5 = bytes[0] >> 3;
   const int high7 = bytes[1] & 0x7F;

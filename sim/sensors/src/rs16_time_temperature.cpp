@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "armap/io/byte_order.hpp"
+#include "armap/robosense/rs_timestamp.hpp"
 #include "armap/sim/sensors/rs16_packet_encoder.hpp"
 
 namespace armap::sim {
@@ -18,19 +19,7 @@ std::array<std::uint8_t, 2> encode_rs16_temperature(double temperature_c) {
   return out;
 }
 
-std::array<std::uint8_t, 10> encode_rs16_time(TstUs tst_us) {
-  // UTC via the exact civil-date conversion, never mktime (rs_driver issue #29, sensors.md §1.6).
-  const UtcDateTime utc = utc_from_tst(tst_us);
-  std::array<std::uint8_t, 10> out{};
-  out[0] = static_cast<std::uint8_t>(utc.year - 2000);
-  out[1] = static_cast<std::uint8_t>(utc.month);
-  out[2] = static_cast<std::uint8_t>(utc.day);
-  out[3] = static_cast<std::uint8_t>(utc.hour);
-  out[4] = static_cast<std::uint8_t>(utc.minute);
-  out[5] = static_cast<std::uint8_t>(utc.second);
-  io::store_be16(&out[6], static_cast<std::uint16_t>(utc.microsecond / 1000));
-  io::store_be16(&out[8], static_cast<std::uint16_t>(utc.microsecond % 1000));
-  return out;
-}
+// The wire format is the driver's (one encoder beside its parser, so the two cannot drift).
+std::array<std::uint8_t, 10> encode_rs16_time(TstUs tst_us) { return robosense::encode_rs_timestamp(tst_us); }
 
 }  // namespace armap::sim

@@ -14,3 +14,4 @@ armap_test(drivers_replay_loopback_test SOURCES replay_loopback_test.cpp
 armap_test(drivers_replay_time_server_queue_test SOURCES time_server_queue_test.cpp DEPS armap_replay armap_test_support
   LABELS replay)
 target_include_directories(drivers_replay_time_server_queue_test PRIVATE ${PROJECT_SOURCE_DIR}/drivers/replay/src)
+armap_test(drivers_replay_fault_plan_test SOURCES fault_plan_test.cpp DEPS armap_replay armap_test_support LABELS replay)

@@ -117,12 +117,14 @@ TEST_F(ReplayLoopback, EveryPayloadImuByteAndCanFrameArrivesAt4xAndTheTriggerIsA
   o.target_rig = rig;
   o.speed = ReplaySpeed::times(4);
   o.imu_configure_timeout = std::chrono::seconds(20);
+  o.sent_log_dir = run.path("sent");
   ReplaySession session(o);
   test::DaemonStandIn daemon(rig, run.path("rec"), 2, 1);
   daemon.staging_dir = rig.camera.directory;
   ASSERT_TRUE(session.wait_for_imu_configuration()) << "a real Mti3Session configures the emulator";
   const ReplaySummary s = session.play();
   session.serve(std::chrono::milliseconds(500));
+  session.write_sent_log();
   daemon.stop();
   ASSERT_FALSE(s.aborted) << s.abort_reason;
   EXPECT_NEAR(s.wall_s, s.recorded_s / 4, 0.25) << "4x";

@@ -99,6 +99,29 @@ void Mti3Emulator::schedule_pulses(std::vector<Clock::time_point> times) {
 void Mti3Emulator::unplug() { do_op(Op::kUnplug); }
 void Mti3Emulator::replug() { do_op(Op::kReplug); }
 void Mti3Emulator::reboot() { do_op(Op::kReboot); }
+void Mti3Emulator::inject(std::vector<std::uint8_t> bytes) {
+  {
+    std::lock_guard lock(mutex_);
+    injections_.push_back(std::move(bytes));
+  }
+  do_op(Op::kInject);
+}
+void Mti3Emulator::corrupt_next_checksums(std::uint64_t count) {
+  std::lock_guard lock(mutex_);
+  corrupt_checksums_ += count;
+}
+void Mti3Emulator::set_muted(bool muted) {
+  std::lock_guard lock(mutex_);
+  muted_ = muted;
+}
+std::vector<MeasurementWrite> Mti3Emulator::measurement_log() const {
+  std::lock_guard lock(mutex_);
+  return measurement_log_;
+}
+std::uint64_t Mti3Emulator::messages_muted() const {
+  std::lock_guard lock(mutex_);
+  return messages_muted_;
+}
 
 void Mti3Emulator::do_op(Op op) {
   std::unique_lock lock(mutex_);
@@ -158,7 +181,7 @@ void Mti3Emulator::plug_in() {
   // Power-up: WakeUp, then measurement with the stored configuration unless WakeUpAck comes.
   state_ = EmulatorState::kWaking;
   wake_deadline_ = Clock::now() + options_.wake_up_window;
-  if (options_.answers) {
+  if (options_.answers && !muted_) {
     const auto wake = io::xbus_encode(mid::kWakeUp, {});
     write_bytes(wake, false);
   }
@@ -175,11 +198,19 @@ void Mti3Emulator::run() {
         pty_.reset();
         state_ = EmulatorState::kUnplugged;
       }
-      if (op == Op::kReplug) plug_in();
+      if (op == Op::kReplug) {
+        ++plugs_;
+        plug_in();
+      }
+      if (op == Op::kInject && !injections_.empty()) {
+        const std::vector<std::uint8_t> noise = std::move(injections_.front());
+        injections_.pop_front();
+        if (!muted_) write_bytes(noise, state_ == EmulatorState::kMeasurement);
+      }
       if (op == Op::kReboot && pty_) {
         state_ = EmulatorState::kWaking;
         wake_deadline_ = Clock::now() + options_.wake_up_window;
-        if (options_.answers) write_bytes(io::xbus_encode(mid::kWakeUp, {}), state_ == EmulatorState::kMeasurement);
+        if (options_.answers && !muted_) write_bytes(io::xbus_encode(mid::kWakeUp, {}), state_ == EmulatorState::kMeasurement);
       }
       ++ops_done_;
       op_done_.notify_all();
@@ -215,6 +246,7 @@ Mti3Emulator::Clock::time_point Mti3Emulator::next_timer() const {
 void Mti3Emulator::run_timers(Clock::time_point now) {
   if (state_ == EmulatorState::kWaking && now >= wake_deadline_) {
     state_ = EmulatorState::kMeasurement;  // nobody answered WakeUp: measure with what is stored
+    measurement_requested_ = false;
     measurement_bytes_.clear();
     next_generated_ = now;
   }
@@ -245,7 +277,7 @@ void Mti3Emulator::handle_input() {
 
 void Mti3Emulator::handle_request(const io::XbusMessage& m) {
   ++requests_[m.mid];
-  if (!options_.answers) return;
+  if (!options_.answers || muted_) return;
   if (options_.error_for_mid && *options_.error_for_mid == m.mid) {
     reply_error(options_.error_code);
     return;
@@ -329,6 +361,7 @@ void Mti3Emulator::handle_request(const io::XbusMessage& m) {
     case mid::kGoToMeasurement:
       reply(mid::kGoToMeasurementAck, {});
       state_ = EmulatorState::kMeasurement;
+      measurement_requested_ = true;
       measurement_bytes_.clear();
       next_generated_ = Clock::now();
       return;
@@ -361,7 +394,19 @@ void Mti3Emulator::send_pulse() {
     return;
   }
   if (next_chunk_ >= stream_chunks_.size()) return;
-  write_bytes(stream_chunks_[next_chunk_++], true);
+  if (muted_) {
+    ++next_chunk_;  // the device is dead to the world: this pulse's message never exists
+    ++messages_muted_;
+    return;
+  }
+  if (corrupt_checksums_ > 0 && !stream_chunks_[next_chunk_].empty()) {
+    --corrupt_checksums_;
+    std::vector<std::uint8_t> bad = stream_chunks_[next_chunk_++];
+    bad.back() = static_cast<std::uint8_t>(bad.back() + 1);  // Xbus: the last byte is the checksum
+    write_bytes(bad, true);
+  } else {
+    write_bytes(stream_chunks_[next_chunk_++], true);
+  }
   ++messages_sent_;
 }
 
@@ -412,9 +457,13 @@ void Mti3Emulator::write_bytes(std::span<const std::uint8_t> bytes, bool measure
       break;  // full (nobody reading): a UART drops what no one takes
     }
   }
-  if (measurement)
-    measurement_bytes_.insert(measurement_bytes_.end(), bytes.begin(),
-                              bytes.begin() + static_cast<std::ptrdiff_t>(done));
+  if (measurement) {
+    measurement_bytes_.insert(measurement_bytes_.end(), bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(done));
+    if (done > 0) {
+      measurement_log_.push_back({std::vector<std::uint8_t>(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(done)),
+                                  Clock::now(), plugs_, measurement_requested_});
+    }
+  }
 }
 
 }  // namespace armap::xsens::emulator

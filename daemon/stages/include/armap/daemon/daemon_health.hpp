@@ -34,6 +34,7 @@ struct LidarReceiveHealth {
 struct ReceiveHealth {
   std::array<LidarReceiveHealth, kMaxLidars> lidars;
   std::atomic<std::uint64_t> unknown_sender{0};  // a datagram on a rig port from no rig lidar
+  std::atomic<std::uint64_t> last_unknown_ip{0};  // that sender's IPv4, network order in the low 32 bits
   std::atomic<std::uint64_t> heartbeat{0};
 };
 
@@ -45,6 +46,9 @@ struct ImuHealth {
   std::atomic<std::uint64_t> pipeline_drops{0}, recorder_drops{0};
   std::atomic<std::uint64_t> configure_failures{0};  // attempts that ended without measurement
   std::atomic<std::uint64_t> garbage_bytes{0};       // the Xbus framer skipped them (line noise)
+  std::atomic<std::uint64_t> bad_checksums{0};       // messages the framer refused for their checksum
+  std::atomic<std::uint64_t> wake_ups{0};            // WakeUp from the device: it (re)booted
+  std::atomic<std::uint64_t> disconnects{0};         // the serial line hung up (unplugged)
   std::atomic<std::uint64_t> last_sample_host_ns{0};
   std::atomic<std::uint64_t> heartbeat{0};
 };
@@ -56,6 +60,9 @@ struct TimeServerHealth {
   std::atomic<std::uint64_t> last_pps_host_ns{0}, last_pulse_host_ns{0};
   std::atomic<std::uint64_t> captures_ok{0}, captures_failed{0}, stray_fired{0};
   std::atomic<std::uint64_t> transport_errors{0};
+  // Frames the timeline says never came: TS_PPS whose TST skips whole seconds, TS_IMU_PULSE whose
+  // sequence skips numbers (rig.md: frames can be lost; the timeline carries on over them).
+  std::atomic<std::uint64_t> lost_pps{0}, lost_pulses{0};
   std::atomic<std::uint64_t> transport_reopens{0};  // the transport closed and opened again (gone, or silent)
   std::atomic<std::uint64_t> heartbeat{0};
 };
@@ -67,6 +74,11 @@ struct PipelineHealth {
   std::atomic<std::uint64_t> sweeps{0}, degenerate{0}, degraded{0}, lost{0};
   std::array<std::atomic<std::uint64_t>, kMaxLidars> scans{};
   std::array<std::atomic<std::uint64_t>, kMaxLidars> lost_packets{};
+  // The decoder's view of each lidar's datagrams (robosense::Rs16Counters): refused as damaged
+  // (bad magic, tail, header), arrived twice, put back in counter order.
+  std::array<std::atomic<std::uint64_t>, kMaxLidars> bad_packets{};
+  std::array<std::atomic<std::uint64_t>, kMaxLidars> duplicate_packets{};
+  std::array<std::atomic<std::uint64_t>, kMaxLidars> reordered_packets{};
   std::array<std::atomic<int>, kMaxLidars> lidar_sync{};
   std::array<std::atomic<std::uint64_t>, kMaxLidars> restamped_scans{};  // stamped from host time (unsynced)
   std::atomic<std::uint64_t> imu_stamped{0}, imu_unpaired{0};

@@ -92,6 +92,9 @@ class DdsStage {
   HostNs started_ns_ = 0, next_state_ns_ = 0;
   std::atomic<std::uint64_t> heartbeat_{0};
   LatencyHistogram receive_to_pose_, measured_to_pose_;
+  // The latest failed capture, for CAPTURE_FAILED (cleared by a capture that succeeds).
+  std::string capture_failure_;
+  HostNs capture_failure_ns_ = 0;
 };
 
 }  // namespace armap::daemon

@@ -15,6 +15,7 @@ namespace armap::daemon {
 struct LidarSnapshot {
   std::string id;
   std::uint64_t datagrams = 0, lost_packets = 0, scans = 0;
+  std::uint64_t bad_packets = 0, duplicate_packets = 0, reordered_packets = 0;
   std::uint64_t kernel_drops = 0, pipeline_drops = 0, recorder_drops = 0;
   double packets_per_s = 0;
   double silent_s = -1;  // since the last datagram; -1: none yet
@@ -26,11 +27,13 @@ struct HealthSnapshot {
   double uptime_s = 0;
   std::vector<LidarSnapshot> lidars;
   std::uint64_t unknown_sender = 0;
+  std::string unknown_sender_ip;  // the latest one's address, dotted
   // IMU
   ImuLinkState imu_state = ImuLinkState::kOpening;
   double imu_samples_per_s = 0;
   double imu_silent_s = -1;
   std::uint64_t imu_drops = 0, imu_configure_failures = 0, imu_garbage_bytes = 0;
+  std::uint64_t imu_bad_checksums = 0, imu_wake_ups = 0, imu_disconnects = 0;
   double imu_stamp_uncertainty_us = 0;
   // time server
   bool pps_seen = false, holdover = false, gnss_locked = false, camera_ready = false;
@@ -39,6 +42,10 @@ struct HealthSnapshot {
   double pps_silent_s = -1;
   std::uint64_t can_drops = 0, can_decode_errors = 0, can_transport_errors = 0;
   std::uint64_t captures_ok = 0, captures_failed = 0;
+  std::uint64_t lost_pps = 0, lost_pulses = 0;
+  // Set by the DDS stage, which sees each capture's outcome: the latest failure and its age.
+  std::string capture_failure;
+  double capture_failure_age_s = -1;
   // odometry
   std::uint64_t sweeps = 0, degenerate = 0, degraded = 0, lost = 0;
   bool degenerate_now = false, walking_too_fast = false, tilted_missing = false;

@@ -65,6 +65,9 @@ class TimeServerStage {
   std::uint64_t last_transport_errors_ = 0;
   std::uint64_t closed_transport_errors_ = 0;  // of the transports closed by reopen_if_gone
   HostNs last_frame_mono_ns_ = 0;  // or of the last (re)open
+  TstUs last_pps_tst_us_ = 0;      // of the previous TS_PPS, for lost frames
+  std::uint32_t last_pulse_seq_ = 0;
+  bool have_pulse_seq_ = false;
   bool reopen_failing_ = false;    // said once until it opens again
   std::uint64_t frames_at_last_reopen_ = 0;
 };

@@ -25,6 +25,7 @@ struct StagedCapture {
   std::optional<std::uint32_t> recorded_id;     // the bundle's capture they come from (none: the bundle has none)
   std::uint32_t images = 0;                     // files staged
   std::vector<std::string> missing;             // files captures.jsonl lists that the bundle lacks
+  std::uint32_t withheld = 0;                   // images not staged on purpose (a camera fault)
 };
 
 class CaptureStager {
@@ -33,8 +34,10 @@ class CaptureStager {
   // still counted through.
   CaptureStager(std::string bundle_dir, std::vector<CaptureEvent> captures, std::string staging_dir);
 
-  // Throws std::filesystem::filesystem_error when a file cannot be written.
-  StagedCapture stage(std::uint32_t capture_id);
+  // Throws std::filesystem::filesystem_error when a file cannot be written. The lenses in
+  // `withheld` get no image (a failed lens, a capture that never delivers): the capture is used up
+  // all the same, as the camera's shot is.
+  StagedCapture stage(std::uint32_t capture_id, const std::vector<int>& withheld = {});
 
   bool can_stage() const { return !staging_dir_.empty(); }
   std::uint64_t images_staged() const { return images_staged_; }

@@ -58,6 +58,14 @@ struct ReplayRunOptions {
   std::function<ReplayOperator*(const config::RigConfig& daemon_rig)> make_operator;
   std::chrono::milliseconds operator_timeout{15000};  // after the last record: the last press's answer
 
+  // Faults injected while playing (fault_spec.hpp), and the seed of their random bytes.
+  std::vector<Fault> faults;
+  std::uint32_t fault_seed = 1;
+  // Where the bytes actually sent are kept (sent_log_files.hpp); empty: --with-daemon logs them in
+  // its private folder for the check and removes them with it, a replay into a running daemon
+  // does not log them.
+  std::string sent_log_dir;
+
   std::function<void(const std::string&)> note;  // what the run decided, as it decides it
   std::function<void(const ReplayProgress&)> progress;
 };
@@ -81,6 +89,7 @@ struct ReplayRunResult {
   std::optional<ReplaySummary> summary;
   std::optional<DaemonOutcome> daemon;
   std::optional<RecordingCheck> recording;
+  std::vector<FaultTimeline> faults;  // each injected fault: when it began and ended, what it did
 
   // Nothing refused or aborted, the daemon (if started) ran and exited 0, and its recording holds
   // everything sent.

@@ -28,6 +28,8 @@
 
 #include "armap/bundle/bundle_reader.hpp"
 #include "armap/config/rig_config.hpp"
+#include "armap/replay/fault_plan.hpp"
+#include "armap/replay/fault_spec.hpp"
 #include "armap/replay/imu_stream.hpp"
 #include "armap/replay/lidar_routes.hpp"
 #include "armap/replay/replay_operator.hpp"
@@ -58,6 +60,13 @@ struct ReplaySessionOptions {
   // A CAN frame the daemon's end refuses this long (its queue stays full, or nobody is bound
   // there) aborts the replay: the daemon has stopped reading.
   std::chrono::milliseconds can_give_up{2000};
+  // Faults to inject (fault_spec.hpp), at recorded times from the first record; their random bytes
+  // come from fault_seed.
+  std::vector<Fault> faults;
+  std::uint32_t fault_seed = 1;
+  // Where the bytes actually sent are logged (sent_log_files.hpp): the recording check reads them.
+  // Empty: not logged (and the recording cannot be checked).
+  std::string sent_log_dir;
   std::function<bool()> keep_going;                     // polled every 50 ms; false aborts (the daemon died)
   std::function<void(const ReplayProgress&)> progress;  // at most every 100 ms
 };
@@ -92,6 +101,11 @@ class ReplaySession {
   void set_operator(ReplayOperator* op) { operator_ = op; }
 
   const SentLog& sent() const { return sent_; }
+  // Writes the sent log's files (sent_log_dir) and takes the emulator's last writes into sent():
+  // after the last answer, before the recording is checked.
+  void write_sent_log();
+  // Each fault's timeline (empty without faults): when it began and ended, what it did.
+  std::vector<FaultTimeline> fault_timeline() const;
 
  private:
   struct Devices;
@@ -107,6 +121,14 @@ class ReplaySession {
   void abort(const std::string& reason);
   void report_progress(bool force);
   void finish_imu_stats();
+  // Sends one lidar datagram from its route's socket (or, foreign, from the fault's sender) and
+  // logs it; false when the replay must stop.
+  bool send_lidar(std::size_t route, std::span<const std::uint8_t> payload, bool foreign);
+  // Faults due by recorded time t_s: device steps (IMU, CAN) and foreign datagrams.
+  bool run_faults(double t_s);
+  void do_device_action(const DueAction& a);
+  void stamp_fault_edges();
+  double recorded_s(HostNs host_ns) const { return static_cast<double>(host_ns - origin_host_ns_) * 1e-9; }
 
   ReplaySessionOptions options_;
   bundle::BundleOpenOptions open_options_;
@@ -115,6 +137,11 @@ class ReplaySession {
   ImuStream imu_;
   std::unique_ptr<Devices> devices_;
   SentLog sent_;
+  std::unique_ptr<FaultPlan> faults_;
+  std::unique_ptr<class SentLogFiles> sent_files_;
+  int foreign_fd_ = -1;
+  bool can_gone_ = false;  // a can_gone fault holds: nothing crosses the bus either way
+  std::vector<OutgoingDatagram> outgoing_;
   ReplaySummary summary_;
   ReplayOperator* operator_ = nullptr;
   std::chrono::steady_clock::time_point created_;

@@ -13,6 +13,7 @@
 #include "armap/replay/lidar_routes.hpp"
 #include "armap/replay/lidar_sender.hpp"
 #include "armap/replay/replay_speed.hpp"
+#include "armap/xsens/emulator/mti3_emulator.hpp"
 
 namespace armap::replay {
 
@@ -67,6 +68,9 @@ struct ReplaySummary {
   std::vector<std::string> warnings;
   bool aborted = false;
   std::string abort_reason;
+  std::uint64_t lidar_datagrams_dropped_by_faults = 0;  // routed, not sent (loss, silence)
+  std::uint64_t can_frames_dropped_by_faults = 0;       // ts->host frames lost (pps/pulse loss, can gone)
+  std::uint64_t triggers_unanswered_by_faults = 0;      // no_fired, or a trigger on a gone bus
 };
 
 // Every item sent, in send order, for the recording check.
@@ -76,11 +80,21 @@ struct SentPulse {
 };
 
 struct SentLog {
-  std::vector<std::uint64_t> lidar_datagrams;  // by route: the first N routed records of the bundle
+  std::vector<std::uint64_t> lidar_datagrams;  // by route: datagrams sent from it (after faults)
+  std::uint64_t foreign_datagrams = 0;         // lidar_foreign faults: from an address of no lidar
+  std::string files_dir;                       // sent-lidar.pcap and the others (sent_log_files.hpp); empty: none
   std::vector<struct can_frame> can_frames;    // every ts->host frame: can.log's and the TS_CAM_FIRED answers
+  std::vector<std::int64_t> can_sent_ns;       // CLOCK_REALTIME of each, at the send
   std::vector<SentPulse> imu_pulses;           // one per emulator pulse(): pulse k sent chunk k
   std::uint64_t imu_messages_written = 0;      // chunks the emulator wrote (== pulses unless reconfigured)
   bool imu_reconfigured = false;
+  // Every write of the emulator in measurement state, as it went out (garbage and damaged
+  // messages included), and when it went out.
+  std::vector<xsens::emulator::MeasurementWrite> imu_writes;
+  // Writes within this of an unplug, a mute or a reboot may have died in the line (the pty
+  // discards what the host had not read when the master closes): not counted missing.
+  std::vector<std::chrono::steady_clock::time_point> imu_line_cuts;
+  bool imu_faulted = false;  // an IMU fault changed what the emulator wrote: compared write by write
 };
 
 }  // namespace armap::replay

@@ -58,6 +58,17 @@ struct Mti3EmulatorOptions {
 
 enum class EmulatorState : std::uint8_t { kUnplugged, kWaking, kConfig, kMeasurement };
 
+// One write on the line in measurement state (a message with what stood before it, or injected
+// noise), as it went out: what a host reading the line gets, for checking its recording.
+struct MeasurementWrite {
+  std::vector<std::uint8_t> bytes;
+  std::chrono::steady_clock::time_point at;
+  std::uint64_t plug = 0;  // how many times the line was plugged in before (0: the first pty)
+  // In a measurement a host asked for (GoToMeasurement acknowledged), not the power-up fallback
+  // into measurement that nobody answered: a host still configuring reads those and drops them.
+  bool requested = true;
+};
+
 class Mti3Emulator {
  public:
   using Clock = std::chrono::steady_clock;
@@ -82,6 +93,13 @@ class Mti3Emulator {
   void unplug();
   void replug();
   void reboot();
+  // Line noise now: these bytes on the line (in measurement state they are logged as a write).
+  void inject(std::vector<std::uint8_t> bytes);
+  // The next `count` messages go out with their checksum byte wrong.
+  void corrupt_next_checksums(std::uint64_t count);
+  // A device that stops answering: nothing on the line (its pulses' messages are lost, requests
+  // unanswered) until unmuted.
+  void set_muted(bool muted);
 
   EmulatorState state() const;
   std::string slave_path() const;
@@ -92,11 +110,14 @@ class Mti3Emulator {
   std::size_t stream_messages_left() const;
   // Every byte written in measurement state since the last GoToMeasurement was acknowledged.
   std::vector<std::uint8_t> measurement_bytes() const;
+  // Every write in measurement state since the emulator was made, across replugs and reboots.
+  std::vector<MeasurementWrite> measurement_log() const;
+  std::uint64_t messages_muted() const;  // pulses whose message a muted device did not send
   // Waits until `pred(*this)` holds or `timeout` passes; polls every millisecond.
   bool wait_for(const std::function<bool(const Mti3Emulator&)>& pred, std::chrono::milliseconds timeout) const;
 
  private:
-  enum class Op : std::uint8_t { kUnplug, kReplug, kReboot, kStop };
+  enum class Op : std::uint8_t { kUnplug, kReplug, kReboot, kInject, kStop };
 
   void run();
   void do_op(Op op);
@@ -135,6 +156,13 @@ class Mti3Emulator {
   std::vector<std::vector<std::uint8_t>> stream_chunks_;
   std::size_t next_chunk_ = 0;
   std::vector<std::uint8_t> measurement_bytes_;
+  std::vector<MeasurementWrite> measurement_log_;
+  std::deque<std::vector<std::uint8_t>> injections_;
+  std::uint64_t corrupt_checksums_ = 0;
+  bool muted_ = false;
+  bool measurement_requested_ = false;  // the current measurement state came from GoToMeasurement
+  std::uint64_t messages_muted_ = 0;
+  std::uint64_t plugs_ = 0;
   std::uint64_t messages_sent_ = 0;
   Mtdata2Values generated_;
   std::mt19937 rng_;
