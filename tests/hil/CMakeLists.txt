@@ -24,3 +24,11 @@ set_tests_properties(hil_slow_disk PROPERTIES LABELS "hil;e2e" TIMEOUT 900 ENVIR
 # armap-replay --press-captures: every recorded capture request pressed over DDS, the recording
 # gets the bundle's captures (ids, TSTs, image bytes).
 armap_hil_test(hil_press_captures press_captures_test.py)
+# Field faults injected through the replay (issue 12), one ctest case per kind: the daemon runs on,
+# the pad shows the fault with its reason within 1 s of it being detectable and clears it, and the
+# recording holds every byte that reached the host (tests/hil/fault_injection_test.py, docs/faults.md).
+foreach(_fault lidar_loss lidar_reorder lidar_duplicate lidar_corrupt_magic lidar_corrupt_tail lidar_corrupt_random
+        lidar_foreign lidar_silent lidar_clock_step lidar_unsynced imu_garbage imu_bad_checksum imu_unplug imu_mute
+        imu_reboot pps_loss pulse_loss pps_stop can_gone lens_fail capture_timeout no_fired)
+  armap_hil_test(hil_fault_${_fault} fault_injection_test.py ${_fault})
+endforeach()

@@ -45,7 +45,9 @@ CASES = {
     "imu_unplug": ("for=2", "IMU_GONE", 1.0, 8.0, False),
     "imu_mute": ("for=2", "IMU_GONE", 1.5, 8.0, False),
     "imu_reboot": ("", "IMU_LINE_ERRORS", 1.5, 4.0, False),
-    "pps_loss": ("count=1", "TIME_FRAMES_LOST", 2.5, 3.0, False),
+    # A lost PPS is overdue 1.5 s after the previous one (shown then) and counted when the next one
+    # comes a second later: the flag holds 2 s after that.
+    "pps_loss": ("count=1", "TIME_FRAMES_LOST", 1.5, 3.5, False),
     "pulse_loss": ("count=10", "TIME_FRAMES_LOST", 1.0, 3.0, False),
     "pps_stop": ("for=5", "TIME_SERVER_SILENT", 3.5, 1.5, False),
     "can_gone": ("for=4", "TIME_SERVER_SILENT", 3.5, 2.5, False),
@@ -71,7 +73,8 @@ def main():
     case = sys.argv[1]
     check(case in CASES, f"{case} is a fault case ({', '.join(CASES)})")
     args, flag, show_within_s, clear_within_s, needs_captures = CASES[case]
-    duration = 26 if case == "lidar_silent" else 16
+    # The fault at 5 s, its flag gone a few seconds after it ends; a capture's failure is shown 10 s.
+    duration = 22 if case == "lidar_silent" else 13 if needs_captures else 12
     work = scratch("hil-fault-" + case)
     watcher = None
     try:

@@ -234,8 +234,9 @@ void DdsStage::take_session_answers() {
 
 namespace {
 
-// "capture 4: lens 2: no image within 2.0 s" for a capture that failed, in whole or in a lens; empty
-// when it succeeded with every lens it asked for.
+// "capture 4: lens 2: no image ..." for a capture that failed, in whole or in a lens; empty when it
+// succeeded with every lens it asked for. The sequence's own sentence when it wrote one (it names
+// the lenses), else each failed lens with its reason.
 std::string capture_failure_text(const camera::CaptureResult& r) {
   std::string lenses;
   for (std::size_t k = 0; k < r.lenses.size(); ++k) {
@@ -243,10 +244,8 @@ std::string capture_failure_text(const camera::CaptureResult& r) {
     lenses += (lenses.empty() ? "" : "; ") + std::string("lens ") + std::to_string(k) + ": " + r.lenses[k].why;
   }
   if (r.event.status == CaptureStatus::kOk && lenses.empty()) return {};
-  std::string text = "capture " + std::to_string(r.event.capture_id) + ": ";
-  if (r.event.status != CaptureStatus::kOk) text += r.why.empty() ? std::string(to_string(r.event.status)) : r.why;
-  if (!lenses.empty()) text += (r.event.status != CaptureStatus::kOk ? "; " : "") + lenses;
-  return text;
+  const std::string why = !r.why.empty() ? r.why : !lenses.empty() ? lenses : std::string(to_string(r.event.status));
+  return "capture " + std::to_string(r.event.capture_id) + ": " + why;
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <utility>
 
 #include "armap/robosense/rs16_protocol.hpp"
@@ -17,7 +18,15 @@ constexpr TstUs kFreeRunningEpochUs = 1'483'228'800'000'000;  // 2017-01-01T00:0
 bool is_lidar(FaultKind k) { return std::string_view(device_of(k)) == "lidar"; }
 bool is_camera(FaultKind k) { return std::string_view(device_of(k)) == "camera"; }
 
-std::string count_sentence(std::uint64_t n, const char* what) { return std::to_string(n) + " " + what; }
+// "1 datagram dropped", "12 datagrams dropped": `what` is written for many; its first word loses
+// its plural s for one.
+std::string count_sentence(std::uint64_t n, const std::string& what) {
+  std::string text = what;
+  const std::size_t space = text.find(' ');
+  const std::size_t end = space == std::string::npos ? text.size() : space;
+  if (n == 1 && end > 0 && text[end - 1] == 's') text.erase(end - 1, 1);
+  return std::to_string(n) + " " + text;
+}
 
 }  // namespace
 
@@ -412,14 +421,14 @@ std::vector<DueAction> FaultPlan::finish(double t_s) {
         t.effect = count_sentence(t.items, "datagrams damaged") + " (" + t.fault.how + ")";
         break;
       case FaultKind::kLidarForeign:
-        t.effect = count_sentence(t.items, "foreign datagrams sent from ") + t.fault.from;
+        t.effect = count_sentence(t.items, "datagrams sent from ") + t.fault.from + " (a foreign sender)";
         break;
       case FaultKind::kLidarClockStep:
       case FaultKind::kLidarUnsynced:
         t.effect = count_sentence(t.items, "datagrams with the header clock changed");
         break;
       case FaultKind::kImuGarbage:
-        t.effect = count_sentence(t.items, "random bytes written on the line");
+        t.effect = count_sentence(t.items, "bytes of noise written on the line");
         break;
       case FaultKind::kImuBadChecksum:
         t.effect = count_sentence(t.items, "messages with a wrong checksum");
@@ -428,10 +437,30 @@ std::vector<DueAction> FaultPlan::finish(double t_s) {
       case FaultKind::kPulseLoss:
       case FaultKind::kPpsStop:
       case FaultKind::kCanGone:
-        t.effect = count_sentence(t.items, "CAN frames lost");
+        t.effect = count_sentence(t.items, "frames lost on the CAN bus");
+        break;
+      case FaultKind::kImuUnplug: {
+        char text[96];
+        std::snprintf(text, sizeof text, "the pty gone for %.1f s, then a new one at the same link",
+                      t.ended_recorded_s - t.began_recorded_s);
+        t.effect = text;
+        break;
+      }
+      case FaultKind::kImuMute: {
+        char text[96];
+        std::snprintf(text, sizeof text, "nothing on the line for %.1f s", t.ended_recorded_s - t.began_recorded_s);
+        t.effect = text;
+        break;
+      }
+      case FaultKind::kImuReboot:
+        t.effect = "WakeUp on the line, the power-up sequence";
         break;
       default:
-        if (t.effect.empty()) t.effect = t.began ? "done" : "never happened (no record or trigger after its time)";
+        break;
+    }
+    if (!t.began) t.effect = "never happened (no record or trigger after its time)";
+    if (t.effect.empty()) {
+      t.effect = "done";
     }
   }
   return out;

@@ -135,6 +135,10 @@ TEST_F(PlanFixture, LossDropsBurstsOnlyOfItsLidarInItsWindow) {
   EXPECT_DOUBLE_EQ(t.ended_recorded_s, 2.0);
   EXPECT_EQ(t.items, 12u);
   EXPECT_EQ(t.effect, "12 datagrams dropped");
+  FaultPlan one = plan({"pps_loss@0"});
+  EXPECT_TRUE(one.drop_time_server_frame(0.5, TsFrameKind::kPps));
+  one.finish(1.0);
+  EXPECT_EQ(one.timeline()[0].effect, "1 frame lost on the CAN bus");
 }
 
 TEST_F(PlanFixture, ReorderSwapsPairsAndLosesNothing) {

@@ -66,6 +66,48 @@ TEST_F(ReplayWithDaemon, AtFourXTheJsonHasEveryStreamAndTheScheduleKeptUp) {
   EXPECT_EQ(captures.captures[0].status, CaptureStatus::kLensFailed) << "no images: the daemon's lenses fail";
 }
 
+// Faults from a file: each listed with when it began and ended and what it did; the daemon's
+// recording is checked against what was really sent (fewer datagrams, the IMU's extra bytes).
+TEST_F(ReplayWithDaemon, FaultsFromAFileAreInjectedReportedAndTheRecordingCheckedAgainstWhatWasSent) {
+  const std::string faults = dir_->path("faults.txt");
+  write_text(faults, "# a bad minute\nlidar_loss@1:for=1,lidar=lidar_t  # the cable\nimu_garbage@2:bytes=100\n");
+  const std::string rec = dir_->path("rec-faults");
+  const std::string sent = dir_->path("sent");
+  const SplitResult r = with_fake_daemon(bundle_, rec, {"--speed", "4", "--json", "--faults", faults, "--sent-log", sent});
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["faults"].size(), 2u) << j["faults"].dump();
+  EXPECT_EQ(j["faults"][0]["kind"], "lidar_loss");
+  EXPECT_TRUE(j["faults"][0]["began"].get<bool>() && j["faults"][0]["ended"].get<bool>());
+  EXPECT_DOUBLE_EQ(j["faults"][0]["began_recorded_s"].get<double>(), 1.0);
+  EXPECT_GT(j["faults"][0]["items"].get<std::uint64_t>(), 100u);
+  EXPECT_GT(j["faults"][0]["ended_host_ns"].get<std::int64_t>(), j["faults"][0]["began_host_ns"].get<std::int64_t>());
+  EXPECT_EQ(j["faults"][1]["effect"], "100 bytes of noise written on the line");
+  EXPECT_EQ(j["faults_effect"]["lidar_datagrams_dropped"], j["faults"][0]["items"]);
+  EXPECT_TRUE(j["recording"]["ok"].get<bool>()) << j["recording"].dump();
+  for (const nlohmann::json& s : j["recording"]["streams"]) {
+    EXPECT_EQ(s["found"], s["sent"]) << s.dump();
+  }
+  const bundle::Manifest played = manifest_of(bundle_), recorded = manifest_of(rec);
+  EXPECT_EQ(recorded.files.at(bundle::kLidarPcap).records + j["faults"][0]["items"].get<std::uint64_t>(),
+            played.files.at(bundle::kLidarPcap).records);
+  for (const char* f : {"sent-lidar.pcap", "sent-can.log", "sent-imu.xbus"}) {
+    EXPECT_TRUE(fs::exists(fs::path(sent) / f)) << f;
+  }
+  EXPECT_EQ(fs::file_size(fs::path(sent) / "sent-imu.xbus"), recorded.files.at(bundle::kImuXbus).bytes);
+}
+
+TEST_F(ReplayWithDaemon, AFaultFileWithAnErrorIsAUsageErrorNamingItsLine) {
+  const std::string faults = dir_->path("bad-faults.txt");
+  write_text(faults, "lidar_loss@1\nlidar_loss@2:burst=0\n");
+  const SplitResult r = with_fake_daemon(bundle_, dir_->path("rec-bad"), {"--faults", faults});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, faults + ":2: fault `lidar_loss@2:burst=0`: `burst` must be a number in [1, ")) << r.err;
+  const SplitResult lidar = with_fake_daemon(bundle_, dir_->path("rec-bad2"), {"--fault", "lidar_silent@1:lidar=top"});
+  EXPECT_EQ(lidar.exit_code, 1) << lidar.err;
+  EXPECT_TRUE(contains(lidar.err, "no lidar `top` (it has lidar_h, lidar_t)")) << lidar.err;
+}
+
 TEST_F(ReplayWithDaemon, ADatagramTheDaemonDidNotRecordFailsTheRunNamingIt) {
   const std::string rec = dir_->path("rec-drop");
   const SplitResult r = with_fake_daemon(bundle_, rec, {"--speed", "4", "--daemon-arg=--drop-datagram=5"});
