@@ -32,3 +32,6 @@ foreach(_fault lidar_loss lidar_reorder lidar_duplicate lidar_corrupt_magic lida
         imu_reboot pps_loss pulse_loss pps_stop can_gone lens_fail capture_timeout no_fired)
   armap_hil_test(hil_fault_${_fault} fault_injection_test.py ${_fault})
 endforeach()
+# systemd's watchdog in practice: the pipeline thread frozen (ptrace), the keep-alives stop, the
+# watchdog kills the daemon, the restart recovers the bundle.
+armap_hil_test(hil_watchdog watchdog_test.py)
