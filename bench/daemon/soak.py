@@ -154,6 +154,14 @@ last_ns = poses[-1]["received_host_ns"] if poses else 0
 five_min_wall_ns = 300e9 / args.speed
 first5 = [p["pose"]["latency_ms"] for p in poses if p["received_host_ns"] <= first_ns + five_min_wall_ns]
 last5 = [p["pose"]["latency_ms"] for p in poses if p["received_host_ns"] >= last_ns - five_min_wall_ns]
+# The same away from the faults: an IMU outage makes the front end wait for IMU coverage of a sweep
+# (its timeout), which is the fault's cost, not the daemon ageing.
+first5_clear = [p["pose"]["latency_ms"] for p in poses
+                if p["received_host_ns"] <= first_ns + five_min_wall_ns and not in_fault(p["received_host_ns"])]
+last5_clear = [p["pose"]["latency_ms"] for p in poses
+               if p["received_host_ns"] >= last_ns - five_min_wall_ns and not in_fault(p["received_host_ns"])]
+with open(os.path.join(work, "samples.json"), "w") as f:
+    json.dump({"rss_fds_threads": samples, "faults": report["faults"]}, f)
 figures = {
     "simulated_minutes": args.minutes, "speed": args.speed, "wall_s": round(wall, 1),
     "faults": len(report["faults"]), "replay_ok": report["ok"],
@@ -168,7 +176,9 @@ figures = {
                 "slope_per_h": slope_per_hour([(s[0], s[3]) for s in samples])},
     "drops_outside_faults": drops_outside,
     "pose_latency_ms": {"first5_p50": quantile(first5, 0.5), "first5_p99": quantile(first5, 0.99),
-                        "last5_p50": quantile(last5, 0.5), "last5_p99": quantile(last5, 0.99), "poses": len(poses)},
+                        "last5_p50": quantile(last5, 0.5), "last5_p99": quantile(last5, 0.99), "poses": len(poses),
+                        "first5_p99_outside_faults": quantile(first5_clear, 0.99),
+                        "last5_p99_outside_faults": quantile(last5_clear, 0.99)},
 }
 print(json.dumps(figures, indent=1))
 if args.json:

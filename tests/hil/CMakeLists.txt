@@ -35,3 +35,8 @@ endforeach()
 # systemd's watchdog in practice: the pipeline thread frozen (ptrace), the keep-alives stop, the
 # watchdog kills the daemon, the restart recovers the bundle.
 armap_hil_test(hil_watchdog watchdog_test.py)
+# SIGKILL while the recorder is inside fsync (on a slow disk, so that it is), three times: each next
+# start recovers the bundle (77: skipped where the kernel has no loop devices or blkio throttle).
+add_test(NAME hil_fsync_kill COMMAND ${PROJECT_SOURCE_DIR}/tests/daemon/run_in_netns.sh unshare -m --propagation private
+         /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fsync_kill_test.py)
+set_tests_properties(hil_fsync_kill PROPERTIES LABELS "hil;e2e" TIMEOUT 900 ENVIRONMENT "${_hil_env}" SKIP_RETURN_CODE 77)

@@ -117,3 +117,56 @@ def wait_for(predicate, timeout_s, what):
 def manifest(bundle):
     with open(os.path.join(bundle, "manifest.json")) as f:
         return json.load(f)
+
+
+class SlowDisk:
+    """A real disk that can be made slow: an ext4 image on a loop device mounted at `path` (in the
+    mount namespace the test runs in: ctest's `unshare -m`), and a cgroup v1 blkio write throttle on
+    that device for the processes put in it (`preexec_fn=disk.enter`). `available()` is False (with
+    `why`) where the kernel has no loop devices or no blkio throttle; the test then exits 77."""
+
+    BLKIO = "/sys/fs/cgroup/blkio"
+
+    def __init__(self, work, size_mb=400):
+        self.work, self.size_mb = work, size_mb
+        self.path = os.path.join(work, "slow")
+        self.loop = None
+        self.cgroup = os.path.join(self.BLKIO, f"armap-slow-{os.getpid()}")
+        self.why = ""
+
+    def available(self):
+        if not os.path.exists(os.path.join(self.BLKIO, "blkio.throttle.write_bps_device")):
+            self.why = f"no cgroup v1 blkio write throttle at {self.BLKIO}: a slow disk cannot be made here"
+            return False
+        image = os.path.join(self.work, "slow.img")
+        with open(image, "wb") as f:
+            f.truncate(self.size_mb << 20)
+        run(["mkfs.ext4", "-q", image])
+        p = run(["losetup", "-f", "--show", image], check=False)
+        if p.returncode != 0:
+            self.why = f"no loop device ({p.stderr.strip()}): a slow disk cannot be made here"
+            return False
+        self.loop = p.stdout.strip()
+        os.makedirs(self.path)
+        run(["mount", self.loop, self.path])
+        rdev = os.stat(self.loop).st_rdev
+        self.device = f"{os.major(rdev)}:{os.minor(rdev)}"
+        os.makedirs(self.cgroup)
+        return True
+
+    def throttle(self, bytes_per_s):
+        """Writes to the disk from the cgroup at most this fast; 0: unthrottled."""
+        with open(os.path.join(self.cgroup, "blkio.throttle.write_bps_device"), "w") as f:
+            f.write(f"{self.device} {bytes_per_s}\n")
+
+    def enter(self):
+        """preexec_fn: the child joins the throttled cgroup."""
+        with open(os.path.join(self.cgroup, "cgroup.procs"), "w") as f:
+            f.write(str(os.getpid()))
+
+    def remove(self):
+        subprocess.run(["umount", self.path], capture_output=True)
+        if self.loop:
+            subprocess.run(["losetup", "-d", self.loop], capture_output=True)
+        if os.path.isdir(self.cgroup):
+            os.rmdir(self.cgroup)

@@ -15,38 +15,17 @@ import subprocess
 import sys
 import time
 
-from hil_common import add_rig_addresses, check, cleanup, derive_rig, manifest, run, scratch, simulate, tool, wait_for
-
-BLKIO = "/sys/fs/cgroup/blkio"
-if not os.path.exists(os.path.join(BLKIO, "blkio.throttle.write_bps_device")):
-    print(f"slow_disk_test: no cgroup v1 blkio write throttle at {BLKIO}: a slow disk cannot be made here")
-    sys.exit(77)
+from hil_common import SlowDisk, add_rig_addresses, check, cleanup, derive_rig, manifest, run, scratch, simulate, tool
 
 work = scratch("hil-slow-disk")
-slow = os.path.join(work, "slow")
-image = os.path.join(work, "slow.img")
-cgroup = os.path.join(BLKIO, f"armap-slow-{os.getpid()}")
-loop = None
+disk = SlowDisk(work)
 procs = []
 try:
-    with open(image, "wb") as f:
-        f.truncate(400 << 20)
-    run(["mkfs.ext4", "-q", image])
-    p = run(["losetup", "-f", "--show", image], check=False)
-    if p.returncode != 0:
-        print(f"slow_disk_test: no loop device ({p.stderr.strip()}): a slow disk cannot be made here")
+    if not disk.available():
+        print("slow_disk_test: " + disk.why)
         sys.exit(77)
-    loop = p.stdout.strip()
-    os.makedirs(slow)
-    run(["mount", loop, slow])
-    rdev = os.stat(loop).st_rdev
-    device = f"{os.major(rdev)}:{os.minor(rdev)}"
-    os.makedirs(cgroup)
-
-    def throttle(bytes_per_s):
-        with open(os.path.join(cgroup, "blkio.throttle.write_bps_device"), "w") as f:
-            f.write(f"{device} {bytes_per_s}\n")
-
+    slow = disk.path
+    throttle = disk.throttle
     throttle(400_000)
     bundle = simulate(os.path.join(work, "office"), seed=16, duration_s=30)
     rig = derive_rig(bundle, work, **{"daemon.bundle_root": slow, "daemon.min_free_disk_mb": 50})
@@ -56,12 +35,8 @@ try:
     rec = os.path.join(slow, "session")
     log = open(os.path.join(work, "armapd.log"), "w+")
 
-    def into_cgroup():
-        with open(os.path.join(cgroup, "cgroup.procs"), "w") as f:
-            f.write(str(os.getpid()))
-
     daemon = subprocess.Popen([tool("armapd"), "--rig", rig, "--record", rec], stdout=log, stderr=subprocess.STDOUT,
-                              preexec_fn=into_cgroup)
+                              preexec_fn=disk.enter)
     procs.append(daemon)
     replay = subprocess.Popen([tool("armap-replay"), bundle, "--rig", rig, "--quiet"], stdout=subprocess.DEVNULL,
                               stderr=subprocess.DEVNULL)
@@ -102,9 +77,5 @@ finally:
         if p.poll() is None:
             p.kill()
             p.wait()
-    subprocess.run(["umount", slow], capture_output=True)
-    if loop:
-        subprocess.run(["losetup", "-d", loop], capture_output=True)
-    if os.path.isdir(cgroup):
-        os.rmdir(cgroup)
+    disk.remove()
     cleanup(work)

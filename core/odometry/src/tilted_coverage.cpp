@@ -22,7 +22,7 @@ void TiltedCoverage::add_sweep(const Scan& deskewed_base, const Pose3d& T_map_ba
   for (const LidarPoint& p : deskewed_base.points) {
     if (p.lidar_id != tilted_) continue;
     if (seen_++ % static_cast<std::uint64_t>(params_.keep_every) != 0) continue;
-    const Eigen::Vector3d q(p.x, p.y, p.z);
+    const Eigen::Vector3d q(static_cast<double>(p.x), static_cast<double>(p.y), static_cast<double>(p.z));
     const double range_sq = q.squaredNorm();
     if (!std::isfinite(range_sq) || range_sq > max_range_sq) continue;
     const Eigen::Vector3d m = r * q + t;

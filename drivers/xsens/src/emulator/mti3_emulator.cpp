@@ -388,7 +388,16 @@ void Mti3Emulator::reply_error(std::uint8_t code) {
 }
 
 void Mti3Emulator::send_pulse() {
-  if (state_ != EmulatorState::kMeasurement) return;  // SendLatest only answers in measurement
+  if (state_ != EmulatorState::kMeasurement) {
+    // SendLatest only answers in measurement. A device unplugged, rebooting or being configured
+    // again after the stream began still lives in the present: that instant's sample never
+    // exists, so the recorded stream moves on with the pulses instead of coming back stale.
+    if (stream_begun_ && next_chunk_ < stream_chunks_.size()) {
+      ++next_chunk_;
+      ++messages_muted_;
+    }
+    return;
+  }
   if (stream_chunks_.empty()) {
     send_generated();
     return;
@@ -399,6 +408,7 @@ void Mti3Emulator::send_pulse() {
     ++messages_muted_;
     return;
   }
+  stream_begun_ = true;
   if (corrupt_checksums_ > 0 && !stream_chunks_[next_chunk_].empty()) {
     --corrupt_checksums_;
     std::vector<std::uint8_t> bad = stream_chunks_[next_chunk_++];

@@ -112,7 +112,9 @@ class Mti3Emulator {
   std::vector<std::uint8_t> measurement_bytes() const;
   // Every write in measurement state since the emulator was made, across replugs and reboots.
   std::vector<MeasurementWrite> measurement_log() const;
-  std::uint64_t messages_muted() const;  // pulses whose message a muted device did not send
+  // Pulses whose recorded message was never sent: muted, or (after the stream began) unplugged,
+  // rebooting or being configured again. The stream stays in step with the pulses.
+  std::uint64_t messages_muted() const;
   // Waits until `pred(*this)` holds or `timeout` passes; polls every millisecond.
   bool wait_for(const std::function<bool(const Mti3Emulator&)>& pred, std::chrono::milliseconds timeout) const;
 
@@ -162,6 +164,7 @@ class Mti3Emulator {
   bool muted_ = false;
   bool measurement_requested_ = false;  // the current measurement state came from GoToMeasurement
   std::uint64_t messages_muted_ = 0;
+  bool stream_begun_ = false;  // a recorded message has been sent in measurement
   std::uint64_t plugs_ = 0;
   std::uint64_t messages_sent_ = 0;
   Mtdata2Values generated_;
