@@ -44,6 +44,7 @@ COMMANDS = {
     # README.md: set up, standard tools
     "./scripts/run-default.sh": ("ci", "its steps are the sim/check/odom/eval commands run below"),
     "./scripts/test.sh": ("ci", ".ci/run"),
+    "scripts/sanitizers.sh": ("ci", "scripts/test.sh runs it after the main tests"),
     "capinfos out/office-seed1/lidar.pcap": ("run", "capinfos {bundle}/lidar.pcap"),
     "tshark -r out/office-seed1/lidar.pcap -c 5": ("run", "tshark -r {bundle}/lidar.pcap -c 5"),
     "log2asc -I out/office-seed1/can.log can0 | head": ("run", "log2asc -I {bundle}/can.log can0 | head"),

@@ -220,8 +220,10 @@ TEST(ScanAssembler, DroppedWhenNotTaken) {
   ScanAssembler a(ScanAssemblerConfig{0, 0.0, 600});
   Rotor r;
   for (int i = 0; i < 75 * 7; ++i) {
+    // The packet views the bytes: they must outlive it (ASan found a temporary here).
+    const std::vector<std::uint8_t> bytes = r.next();
     MsopPacket p;
-    ASSERT_TRUE(d.inspect(r.next(), p).ok());
+    ASSERT_TRUE(d.inspect(bytes, p).ok());
     a.push(d, p, {});
   }
   EXPECT_EQ(a.ready(), ScanAssembler::kMaxReady);
