@@ -9,7 +9,7 @@ Reported:
     latency_ms);
   - the replay's verdict: the daemon ran and exited 0, everything sent was recorded.
 Run it in a network namespace of its own (tests/daemon/run_in_netns.sh), e.g.
-    tests/daemon/run_in_netns.sh /usr/bin/python3 bench/daemon/soak.py --minutes 30 --speed 5
+    tests/daemon/run_in_netns.sh /usr/bin/python3 bench/daemon/soak.py --minutes 30 --speed 4
 usage: soak.py [--build DIR] [--minutes M] [--speed X] [--faults N] [--seed S] [--keep DIR] [--json FILE]"""
 import argparse
 import json
@@ -27,7 +27,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
 ap.add_argument("--build", default=os.path.join(os.path.dirname(__file__), "..", "..", "build"))
 ap.add_argument("--minutes", type=float, default=30.0, help="simulated minutes of office walk")
-ap.add_argument("--speed", type=float, default=5.0, help="replay speed (the highest zero-drop one: docs/daemon.md)")
+ap.add_argument("--speed", type=float, default=4.0, help="replay speed (the highest zero-drop one with faults: docs/faults.md)")
 ap.add_argument("--faults", type=int, default=24, help="faults at random times")
 ap.add_argument("--seed", type=int, default=22)
 ap.add_argument("--keep", help="keep the bundle, recording and logs in this folder")

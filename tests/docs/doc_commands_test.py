@@ -95,7 +95,7 @@ COMMANDS = {
     "armap-replay BUNDLE --with-daemon --record DIR --fault KIND@TIME[:KEY=VALUE,...] [--fault ...]":
         ("ctest", "hil_fault_lidar_loss"),
     "armap-replay BUNDLE --with-daemon --record DIR --faults FILE": ("ctest", "test_tools_armap_replay_with_daemon"),
-    "tests/daemon/run_in_netns.sh /usr/bin/python3 bench/daemon/soak.py --minutes 30 --speed 5":
+    "tests/daemon/run_in_netns.sh /usr/bin/python3 bench/daemon/soak.py --minutes 30 --speed 4":
         ("bench", "{source}/bench/daemon/soak.py"),
     "bench/daemon/daemon_replay_bench.py --speeds 1,5,6":
         ("bench", "{source}/bench/daemon/daemon_replay_bench.py"),
