@@ -13,23 +13,13 @@ import subprocess
 import sys
 import time
 
-from hil_common import SlowDisk, add_rig_addresses, check, cleanup, derive_rig, manifest, run, scratch, simulate, tool
+from hil_common import (SlowDisk, add_rig_addresses, check, cleanup, derive_rig, manifest, run, scratch, simulate,
+                        thread_id, tool)
 
 SYS_FSYNC, SYS_FDATASYNC = 74, 75  # x86_64
 if os.uname().machine != "x86_64":
     print(f"fsync_kill_test: the system call numbers here are x86_64's, not {os.uname().machine}'s")
     sys.exit(77)
-
-
-def thread_id(pid, name):
-    for tid in os.listdir(f"/proc/{pid}/task"):
-        try:
-            with open(f"/proc/{pid}/task/{tid}/comm") as f:
-                if f.read().strip() == name:
-                    return int(tid)
-        except FileNotFoundError:
-            pass
-    return None
 
 
 def current_syscall(pid, tid):

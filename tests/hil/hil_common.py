@@ -114,6 +114,18 @@ def wait_for(predicate, timeout_s, what):
     raise SystemExit("FAILED: timed out waiting for " + what)
 
 
+def thread_id(pid, name):
+    """The id of the thread of process `pid` named `name` (pthread_setname_np), or None."""
+    for tid in os.listdir(f"/proc/{pid}/task"):
+        try:
+            with open(f"/proc/{pid}/task/{tid}/comm") as f:
+                if f.read().strip() == name:
+                    return int(tid)
+        except FileNotFoundError:  # the thread ended while we looked
+            pass
+    return None
+
+
 def manifest(bundle):
     with open(os.path.join(bundle, "manifest.json")) as f:
         return json.load(f)

@@ -21,7 +21,7 @@ import subprocess
 import sys
 import time
 
-from hil_common import add_rig_addresses, check, cleanup, derive_rig, manifest, run, scratch, simulate, tool
+from hil_common import add_rig_addresses, check, cleanup, derive_rig, manifest, run, scratch, simulate, thread_id, tool
 
 sys.path.insert(0, os.path.join(os.environ["ARMAP_SOURCE_DIR"], "tests", "daemon"))
 from fake_notify_manager import bind_socket, receive_all  # noqa: E402
@@ -33,14 +33,6 @@ PTRACE_DETACH, PTRACE_SEIZE, PTRACE_INTERRUPT = 17, 0x4206, 0x4207
 WALL = 0x40000000  # __WALL: wait for a thread of another process that this one traces
 libc = ctypes.CDLL(None, use_errno=True)
 libc.ptrace.argtypes = [ctypes.c_long, ctypes.c_long, ctypes.c_void_p, ctypes.c_void_p]
-
-
-def thread_id(pid, name):
-    for tid in os.listdir(f"/proc/{pid}/task"):
-        with open(f"/proc/{pid}/task/{tid}/comm") as f:
-            if f.read().strip() == name:
-                return int(tid)
-    return None
 
 
 def ptrace(request, tid):

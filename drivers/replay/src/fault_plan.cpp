@@ -18,6 +18,21 @@ constexpr TstUs kFreeRunningEpochUs = 1'483'228'800'000'000;  // 2017-01-01T00:0
 bool is_lidar(FaultKind k) { return std::string_view(device_of(k)) == "lidar"; }
 bool is_camera(FaultKind k) { return std::string_view(device_of(k)) == "camera"; }
 
+// The step that ends a lasting device fault (the IMU plugged back in, unmuted; the bus back), or
+// none for faults that end by themselves. One table for the fault's end and for the replay's end.
+std::optional<DeviceAction> undo_of(FaultKind k) {
+  switch (k) {
+    case FaultKind::kImuUnplug:
+      return DeviceAction::kImuReplug;
+    case FaultKind::kImuMute:
+      return DeviceAction::kImuUnmute;
+    case FaultKind::kCanGone:
+      return DeviceAction::kCanBack;
+    default:
+      return std::nullopt;
+  }
+}
+
 // "1 datagram dropped", "12 datagrams dropped": `what` is written for many; its first word loses
 // its plural s for one.
 std::string count_sentence(std::uint64_t n, const std::string& what) {
@@ -353,22 +368,9 @@ std::vector<DueAction> FaultPlan::actions_due(double t_s) {
         out.push_back(a);
       }
     }
-    if (edges_done_begin_[i] && !edges_done_end_[i] && has_duration(f.kind) && t_s >= f.end_s()) {
-      bool acts = true;
-      switch (f.kind) {
-        case FaultKind::kImuUnplug:
-          a.action = DeviceAction::kImuReplug;
-          break;
-        case FaultKind::kImuMute:
-          a.action = DeviceAction::kImuUnmute;
-          break;
-        case FaultKind::kCanGone:
-          a.action = DeviceAction::kCanBack;
-          break;
-        default:
-          acts = false;
-      }
-      if (acts) {
+    if (edges_done_begin_[i] && !edges_done_end_[i] && t_s >= f.end_s()) {
+      if (const std::optional<DeviceAction> undo = undo_of(f.kind)) {
+        a.action = *undo;
         edges_done_end_[i] = true;
         mark_ended(i, f.end_s());
         out.push_back(a);
@@ -384,21 +386,11 @@ std::vector<DueAction> FaultPlan::finish(double t_s) {
   for (std::size_t i = 0; i < timeline_.size(); ++i) {
     FaultTimeline& t = timeline_[i];
     if (!edges_done_begin_[i] || edges_done_end_[i]) continue;
+    const std::optional<DeviceAction> undo = undo_of(t.fault.kind);
+    if (!undo) continue;
     DueAction a;
     a.fault = i;
-    switch (t.fault.kind) {
-      case FaultKind::kImuUnplug:
-        a.action = DeviceAction::kImuReplug;
-        break;
-      case FaultKind::kImuMute:
-        a.action = DeviceAction::kImuUnmute;
-        break;
-      case FaultKind::kCanGone:
-        a.action = DeviceAction::kCanBack;
-        break;
-      default:
-        continue;
-    }
+    a.action = *undo;
     edges_done_end_[i] = true;
     mark_ended(i, t_s);
     out.push_back(a);
