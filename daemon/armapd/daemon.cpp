@@ -3,6 +3,7 @@
 #include <sys/resource.h>
 
 #include <chrono>
+#include <stdexcept>
 #include <thread>
 
 #include "armap/daemon/host_clock.hpp"
@@ -68,7 +69,11 @@ void Daemon::start(const std::function<void(NoticeLevel, const std::string&)>& l
   const config::DaemonThreads& t = rig_.daemon.threads;
   if (!options_.record_dir.empty()) {
     if (!options_.pose_log.empty()) recorder_->register_extra_file("online_trajectory.tum");
-    session_.request({SessionRequest::Kind::kStart, 0, "", options_.record_dir});
+    // Open before any thread runs: whatever arrives once the inputs start is recorded (a request
+    // taken by the recorder thread later lost the first datagrams to a fast sender), and a
+    // folder that cannot be a bundle stops the daemon here, by name, instead of a quiet idle.
+    const SessionAnswer a = recorder_->start_before_run(options_.record_dir);
+    if (!a.ok) throw std::runtime_error("--record " + options_.record_dir + ": " + a.reason);
   }
   // Consumers first, so nothing waits in a ring for a thread not yet started.
   recorder_thread_ = start_thread("recorder", t.recorder, [this] { recorder_->run(stop_recorder_); }, log);

@@ -7,6 +7,9 @@
 
 #include <chrono>
 #include <cstring>
+#include <fstream>
+#include <functional>
+#include <iterator>
 #include <thread>
 
 #include "armap/bundle/bundle_reader.hpp"
@@ -29,11 +32,13 @@ config::RigConfig test_rig(const std::string& root) {
 }
 
 struct Harness {
-  explicit Harness(const config::RigConfig& r) : rig(r), rings(RingSizes{}) {
+  explicit Harness(const config::RigConfig& r, std::function<void(RecorderStage&)> before_run = {})
+      : rig(r), rings(RingSizes{}) {
     RecorderOptions o;
     o.software_version = "recorder_stage_test";
     o.rig_yaml = config::emit_rig_yaml(rig);
     stage = std::make_unique<RecorderStage>(rig, o, rings, health, control, recording);
+    if (before_run) before_run(*stage);
     thread = std::thread([this] { stage->run(stop); });
   }
   ~Harness() {
@@ -171,6 +176,38 @@ TEST(RecorderStage, SecondStartIsRefusedAndStopWithoutSessionSaysSo) {
   const SessionAnswer again = h.wait_answer();
   EXPECT_FALSE(again.ok);
   EXPECT_NE(again.reason.find("already recording"), std::string::npos) << again.reason;
+}
+
+TEST(RecorderStage, AFolderHoldingOtherFilesIsRefusedAndLeftAsItWas) {
+  test::ScratchDir scratch("recorder_stage");
+  const std::string taken = scratch.path() + "/taken";
+  std::filesystem::create_directories(taken);
+  std::ofstream(taken + "/notes.txt") << "not a bundle\n";
+  Harness h(test_rig(scratch.path()));
+  h.control.request({SessionRequest::Kind::kStart, 1, "", taken});
+  const SessionAnswer a = h.wait_answer();
+  EXPECT_FALSE(a.ok);
+  EXPECT_NE(a.reason.find("holds notes.txt"), std::string::npos) << a.reason;
+  EXPECT_FALSE(h.recording.load());
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(taken), std::filesystem::directory_iterator()), 1);
+}
+
+TEST(RecorderStage, SessionOpenedBeforeTheThreadRunsRecordsFromItsFirstItemAndKeepsItsOwnFiles) {
+  test::ScratchDir scratch("recorder_stage");
+  const std::string dir = scratch.path() + "/first";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/online_trajectory.tum") << "";  // the pose log, opened before the session
+  SessionAnswer opened;
+  Harness h(test_rig(scratch.path()), [&](RecorderStage& stage) {
+    stage.register_extra_file("online_trajectory.tum");
+    opened = stage.start_before_run(dir);
+  });
+  ASSERT_TRUE(opened.ok) << opened.reason;
+  EXPECT_TRUE(h.recording.load());  // an input that starts now records its first item
+  EXPECT_TRUE(std::filesystem::exists(dir + "/manifest.json"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/online_trajectory.tum"));
+  h.control.request({SessionRequest::Kind::kStop, 2, "", ""});
+  EXPECT_TRUE(h.wait_answer().ok);
 }
 
 TEST(RecorderStage, InterruptedBundlesAreRecoveredAtStart) {

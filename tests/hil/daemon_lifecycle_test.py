@@ -6,6 +6,7 @@
     complete record, marked `recovered`, with what was received before the last fsync in it;
   - a second armapd on the same ports is refused, naming the port;
   - a rig file with an error is refused with file:line: key;
+  - --record into a folder that is not empty is refused at the start, naming the folder;
   - an IMU that never answers its configuration: the daemon retries, says so, and keeps recording
     the lidars;
   - a CAN transport that is gone mid-session (the UNIX socket's file removed, as a USB CAN adapter
@@ -114,6 +115,18 @@ try:
     print(p.stderr)
     check(p.returncode == 1 and "bad.yaml:" in p.stderr and "msop_port" in p.stderr,
           "a rig file error is refused with file:line: key")
+
+    # --record into a folder that cannot be a bundle: refused at the start, naming the folder,
+    # not a daemon that runs on idle while the operator believes it records.
+    taken = os.path.join(work, "taken")
+    os.makedirs(taken)
+    with open(os.path.join(taken, "notes.txt"), "w") as f:
+        f.write("not a bundle\n")
+    p = run([tool("armapd"), "--rig", rig, "--no-dds", "--record", taken], check=False, timeout=30)
+    print(p.stderr)
+    check(p.returncode == 1 and f"--record {taken}:" in p.stderr and "cannot start a bundle" in p.stderr,
+          "--record into a folder with files in it is refused, naming the folder")
+    check(os.listdir(taken) == ["notes.txt"], "the refused folder is left as it was")
 
     # An IMU that never answers: retried, reported, lidars still recorded.
     silent_rig = derive_rig(bundle, work, name="silent.yaml", **{"imu.device": os.path.join(work, "silent-imu")})

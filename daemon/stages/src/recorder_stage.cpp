@@ -102,15 +102,26 @@ void RecorderStage::fail(const std::string& why) {
   health_.recorder.state.store(static_cast<int>(RecorderState::kError));
 }
 
-void RecorderStage::start(const SessionRequest& r) {
+std::string RecorderStage::why_not_a_session_folder(const std::string& dir) const {
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) return {};
+  if (!fs::is_directory(dir, ec)) return "is a file, not a folder";
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    // The daemon's own files of this session (the pose log opens before the session starts).
+    if (std::find(extra_files_.begin(), extra_files_.end(), name) == extra_files_.end()) return "holds " + name;
+  }
+  return {};
+}
+
+SessionAnswer RecorderStage::start(const SessionRequest& r) {
   SessionAnswer a;
   a.request_id = r.request_id;
   a.kind = SessionRequest::Kind::kStart;
   if (writer_) {
     a.reason = "a session is already recording into " + writer_->dir();
     a.bundle_dir = writer_->dir();
-    control_.answer(a);
-    return;
+    return a;
   }
   const HostNs now = realtime_ns();
   const std::string dir = !r.dir.empty() ? r.dir : (fs::path(rig_.daemon.bundle_root) /
@@ -123,11 +134,15 @@ void RecorderStage::start(const SessionRequest& r) {
                ", under the rig's limit (daemon.min_free_disk_mb = " + std::to_string(rig_.daemon.min_free_disk_mb) +
                ")";
     health_.recorder.disk_low.store(1);
-    control_.answer(a);
-    return;
+    return a;
   }
   try {
     std::error_code ec;
+    if (const std::string other = why_not_a_session_folder(dir); !other.empty()) {
+      // Never mix a session's files with someone else's (or an older bundle's).
+      a.reason = "cannot start a bundle: " + dir + " " + other + " (a session's folder must be new or empty)";
+      return a;
+    }
     if (fs::is_directory(dir, ec) && fs::is_empty(dir, ec)) fs::remove(dir, ec);  // --record into an empty folder
     bundle::BundleWriterOptions o;
     o.software_version = options_.software_version;
@@ -136,8 +151,7 @@ void RecorderStage::start(const SessionRequest& r) {
     writer_ = std::make_unique<bundle::BundleWriter>(dir, o);
   } catch (const std::exception& e) {
     a.reason = std::string("cannot start a bundle: ") + e.what();
-    control_.answer(a);
-    return;
+    return a;
   }
   first_pulse_host_ns_.reset();
   imu_started_ = false;
@@ -153,7 +167,11 @@ void RecorderStage::start(const SessionRequest& r) {
   rings_.recorder_notices.post(NoticeLevel::kInfo, "recording into %s", dir.c_str());
   a.ok = true;
   a.bundle_dir = dir;
-  control_.answer(a);
+  return a;
+}
+
+SessionAnswer RecorderStage::start_before_run(const std::string& dir) {
+  return start({SessionRequest::Kind::kStart, 0, "", dir});
 }
 
 void RecorderStage::stop_session(std::uint64_t request_id, const std::string& why) {
@@ -199,7 +217,7 @@ void RecorderStage::stop_session(std::uint64_t request_id, const std::string& wh
 void RecorderStage::handle_requests() {
   while (auto r = control_.take_request()) {
     if (r->kind == SessionRequest::Kind::kStart) {
-      start(*r);
+      control_.answer(start(*r));
     } else {
       stop_session(r->request_id, "stop requested");
     }

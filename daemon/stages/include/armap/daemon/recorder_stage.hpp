@@ -44,10 +44,17 @@ class RecorderStage {
   // An extra file the daemon writes into the open bundle (online_trajectory.tum), listed in the
   // manifest at close. Thread-safe enough: called before the session starts.
   void register_extra_file(const std::string& relative_path) { extra_files_.push_back(relative_path); }
+  // Opens a session on the calling thread before run() starts (armapd --record): the bundle is open
+  // before any input thread exists, so the first datagram, message and frame received are recorded.
+  // A session started by a request instead opens when the recorder thread takes it.
+  SessionAnswer start_before_run(const std::string& dir);
 
  private:
   void handle_requests();
-  void start(const SessionRequest& r);
+  SessionAnswer start(const SessionRequest& r);
+  // Why `dir` cannot take a new session ("holds notes.txt": an entry that is not one of this
+  // session's own files); empty when it is missing, empty, or holds only the session's own files.
+  std::string why_not_a_session_folder(const std::string& dir) const;
   void stop_session(std::uint64_t request_id, const std::string& why);
   std::size_t drain(std::size_t max_items);
   void write_lidar(const LidarDatagramItem& item);
