@@ -23,11 +23,13 @@ Eigen::Vector3i column_cell(const Eigen::Vector3f& p, float cell) {
   return c;
 }
 
-// Every `spacing` metres of walk (the first position, then each one that far from the last kept).
+// Every `spacing` metres of walk (the first position, then each one that far from the last kept),
+// positions the maps would not accept left out.
 std::vector<Eigen::Vector3f> thin_walk(std::span<const Eigen::Vector3f> walk, double spacing) {
   std::vector<Eigen::Vector3f> kept;
   for (const Eigen::Vector3f& p : walk) {
-    if (!p.allFinite()) continue;
+    // Outside the maps' coordinate range a position has no cell (a float that large has no int).
+    if (!acceptable_point(p)) continue;
     if (kept.empty() || static_cast<double>((p - kept.back()).norm()) >= spacing) kept.push_back(p);
   }
   return kept;
@@ -114,6 +116,10 @@ std::size_t WalkFloor::nearest_station(const Eigen::Vector3f& p) const {
       best = i;
     }
   };
+  if (!acceptable_point(p)) {  // beyond the grid's range (no cell): every station is a candidate
+    for (std::size_t i = 0; i < station_.size(); ++i) offer(static_cast<std::uint32_t>(i));
+    return best;
+  }
   const Eigen::Vector3i c = station_cell(p);
   for (int x = c.x() - 1; x <= c.x() + 1; ++x) {
     for (int y = c.y() - 1; y <= c.y() + 1; ++y) {

@@ -42,6 +42,8 @@ TEST(WalkFloor, FindsTheFloorUnderEveryStationAndTheSensorsHeight) {
   ASSERT_TRUE(floor.height_above_floor(V(4.2f, 0.5f, 2.5f)));
   EXPECT_NEAR(*floor.height_above_floor(V(4.2f, 0.5f, 2.5f)), 2.488f, 0.002f);  // the floor, not the table
   EXPECT_NEAR(*floor.height_above_floor(V(30.0f, 5.0f, 3.0f)), 2.988f, 0.002f);  // far away: the nearest station
+  // Beyond the maps' range (no cell to look up: UBSan checks the cast): still the nearest station.
+  EXPECT_NEAR(*floor.height_above_floor(V(1e30f, 0.0f, 3.0f)), 2.988f, 0.002f);
 }
 
 TEST(WalkFloor, AStairsFloorIsCarriedAlong) {
@@ -69,6 +71,8 @@ TEST(WalkFloor, NoWellSeenFloorNoHeight) {
   const float nan = std::nanf("");
   const std::vector<V> bad = {V(nan, 0.0f, 1.8f), V(0.0f, nan, 1.8f)};
   EXPECT_EQ(WalkFloor(bad, map, 0.05).stations(), 0u);  // non-finite positions are no stations
+  const std::vector<V> huge = {V(1e30f, 0.0f, 1.8f), V(0.0f, -6000.0f, 1.8f)};
+  EXPECT_EQ(WalkFloor(huge, map, 0.05).stations(), 0u);  // nor are those beyond the maps' range (UBSan)
   EXPECT_EQ(WalkFloor({}, map, 0.05).stations(), 0u);
   std::vector<MapPoint> good;
   add_floor(good, -1.0f, 11.0f, 0.0f);

@@ -19,6 +19,15 @@
 
 #include "armapPubSubTypes.h"
 
+// Under ASan (scripts/sanitizers.sh) one check is off in this program, and only here: Debian's
+// libfastrtps 2.9 allocates a StatisticsReaderImpl (64 bytes) and frees it, inside the library,
+// through RTPSReader's sized delete of 56 bytes when the participant deletes its entities; ASan's
+// new/delete interceptors see that mismatch though neither call is ours (the known Fast DDS / ROS 2
+// report, ros2/rclcpp#2220, whose CI sets the same option). Every other check stays on, and the
+// rest of the suite keeps new_delete_type_mismatch on.
+extern "C" const char* __asan_default_options();  // NOLINT(bugprone-reserved-identifier)
+extern "C" const char* __asan_default_options() { return "new_delete_type_mismatch=0"; }
+
 namespace {
 
 namespace fdds = eprosima::fastdds::dds;
