@@ -31,9 +31,13 @@ add_test(NAME daemon_fake_notify_manager_test
 set_tests_properties(daemon_fake_notify_manager_test PROPERTIES LABELS "daemon" TIMEOUT 180)
 
 # The stages in-process (daemon/stages): the pipeline on a simulated bundle against the offline
-# odometry, with allocations counted per datagram.
-armap_test(daemon_pipeline_stage_test SOURCES pipeline_stage_test.cpp
-  DEPS armap_daemon_stages armap_sim_scan armap_test_support armap_test_counting_allocator LABELS daemon TIMEOUT 600)
+# odometry, with allocations counted per datagram. Not in a TSan build: TSan's runtime defines the
+# global operator new that the counting allocator replaces (and single-threaded, the test has
+# nothing for TSan; scripts/sanitizers.sh runs armapd itself under TSan instead).
+if(NOT ARMAP_SANITIZER MATCHES "thread")
+  armap_test(daemon_pipeline_stage_test SOURCES pipeline_stage_test.cpp
+    DEPS armap_daemon_stages armap_sim_scan armap_test_support armap_test_counting_allocator LABELS daemon TIMEOUT 600)
+endif()
 armap_test(daemon_recorder_stage_test SOURCES recorder_stage_test.cpp
   DEPS armap_daemon_stages armap_test_support LABELS daemon)
 armap_test(daemon_guidance_test SOURCES guidance_test.cpp DEPS armap_daemon_stages LABELS daemon)

@@ -71,8 +71,14 @@ struct PipelineRun {
 // Lets a test change a datagram's bytes before the pipeline sees them (lidar index, payload).
 using DatagramEdit = std::function<void(int, std::span<std::uint8_t>)>;
 
+// Datagrams received in [from_ns, to_ns) after the first record never reach the stage (the receive
+// thread drops them when the pipeline's ring is full: a pipeline that fell behind).
+struct DroppedSpan {
+  HostNs from_ns = 0, to_ns = 0;
+};
+
 PipelineRun run_pipeline(const Fixture& f, DaemonHealth& health, DaemonRings& rings, const DatagramEdit& edit = {},
-                         HostNs max_span_ns = 0) {
+                         HostNs max_span_ns = 0, DroppedSpan dropped = {}) {
   const std::vector<net::UdpBinding> bindings = net::lidar_bindings(f.rig);
   PipelineStage stage(f.rig, bindings, rings, health);
   bundle::BundleReader reader(f.dir);
@@ -96,6 +102,7 @@ PipelineRun run_pipeline(const Fixture& f, DaemonHealth& health, DaemonRings& ri
     bool is_datagram = false;
     if (r.kind == bundle::StreamKind::kLidar) {
       if (r.lidar.lidar_index < 0) continue;
+      if (r.host_ns - first_ns >= dropped.from_ns && r.host_ns - first_ns < dropped.to_ns) continue;
       const int b = binding_of(bindings, r.lidar.lidar_index, r.lidar.udp.dst.port);
       if (b < 0) throw std::runtime_error("a datagram to no rig port");
       rings.lidar_to_pipeline.try_emplace_with([&](LidarDatagramItem& item) {
@@ -260,6 +267,28 @@ TEST(PipelineStage, UnsyncedLidarIsFlaggedAndStampedFromReceiveTime) {
   EXPECT_NE(notices[0].find("lidar lidar_t: header clock"), std::string::npos) << notices[0];
   EXPECT_GT(run.poses.size(), 150U);
   EXPECT_EQ(health.pipeline.lost.load(), 0U);
+}
+
+// A pipeline that fell behind loses datagrams at the ring (the receive thread drops them): the
+// first datagram after the gap closes the rotation before it, which ended a second earlier. That
+// is no clock off by a second: no lidar is called unsynced, no scan restamped, and the poses stay
+// in time order (online_trajectory.tum is read by evo and armap-eval). Found under ASan, where
+// an instrumented armapd falls behind on two cores.
+TEST(PipelineStage, DatagramsLostWhileBehindAreNoClockError) {
+  const Fixture& f = office();
+  DaemonHealth health;
+  DaemonRings rings(RingSizes{});
+  const PipelineRun run = run_pipeline(f, health, rings, {}, 12'000'000'000, {5'000'000'000, 6'000'000'000});
+  for (std::size_t lidar = 0; lidar < 2; ++lidar) {
+    EXPECT_EQ(health.pipeline.lidar_sync[lidar].load(), static_cast<int>(LidarSyncState::kSynced)) << lidar;
+    EXPECT_EQ(health.pipeline.restamped_scans[lidar].load(), 0U) << lidar;
+  }
+  ASSERT_GT(run.poses.size(), 80U);
+  for (std::size_t i = 1; i < run.poses.size(); ++i) EXPECT_GT(run.poses[i].tst_us, run.poses[i - 1].tst_us) << i;
+  while (Notice* n = rings.pipeline_notices.front()) {
+    EXPECT_EQ(std::string(n->text.data()).find("header clock"), std::string::npos) << n->text.data();
+    rings.pipeline_notices.pop();
+  }
 }
 
 // NOT_COVERED_BY_TILTED from coverage, not only from a missing lidar: the floor around the operator

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "armap/daemon/host_clock.hpp"
+#include "armap/robosense/rs_timestamp.hpp"
 
 namespace armap::daemon {
 namespace {
@@ -43,7 +44,9 @@ PipelineStage::PipelineStage(const config::RigConfig& rig, std::span<const net::
         return p;
       }()),
       front_end_(rig),
-      warned_unsynced_(rig.lidars.size(), false) {
+      warned_unsynced_(rig.lidars.size(), false),
+      header_offset_us_(rig.lidars.size()),
+      msop_accepted_seen_(rig.lidars.size(), 0) {
   front_end_.odometry().set_mount_solve_runner(&mount_solver_);
   if (const int tilted = tilted_lidar_index(rig); tilted >= 0) tilted_coverage_.emplace(static_cast<std::uint8_t>(tilted));
   // rig.md: ~750.8 packets/s of 384 returns at 600 rpm, twice that in dual-return mode; 10 %
@@ -78,29 +81,44 @@ void PipelineStage::on_datagram(const LidarDatagramItem& item) {
   h.bad_packets[l].store(c.msop_rejected_total() + c.difop_rejected_total(), std::memory_order_relaxed);
   h.duplicate_packets[l].store(c.duplicate_packets, std::memory_order_relaxed);
   h.reordered_packets[l].store(c.reordered_packets, std::memory_order_relaxed);
-  take_scans(l, item.host_ns);
+  if (c.msop_accepted != msop_accepted_seen_[l]) {  // this datagram: an MSOP packet the decoder took
+    msop_accepted_seen_[l] = c.msop_accepted;
+    note_header_clock(l, item);
+  }
+  take_scans(l);
 }
 
-void PipelineStage::take_scans(std::size_t lidar, HostNs host_ns) {
+void PipelineStage::note_header_clock(std::size_t lidar, const LidarDatagramItem& item) {
+  // The header clock against the time server's, per packet: its header time against the TST of its
+  // receive time (the packet's own age, ~1 ms, is far inside the tolerance). Per packet, not per
+  // scan: a scan is closed by a later packet (the reorder window, a gap of datagrams dropped while
+  // the pipeline was behind), whose receive time says nothing about when that scan ended.
+  robosense::RsTimestamp header;
+  if (stamper_.anchor().host_ns == 0 || !robosense::parse_rs_timestamp(item.bytes.data() + 20, header)) return;
+  header_offset_us_[lidar] = header.tst_us - tst_at(item.host_ns);
+}
+
+TstUs PipelineStage::tst_at(HostNs host_ns) const {
+  // The model takes out the host's drift and the frames' jitter; before its first second, the
+  // newest time-server frame and the host time since (also while the model restarts after a step).
+  const timeserver::PpsAnchor& a = stamper_.anchor();
+  return host_tst_.settled() ? host_tst_.to_tst(host_ns) : a.tst_us() + (host_ns - a.host_ns) / 1000;
+}
+
+void PipelineStage::take_scans(std::size_t lidar) {
   robosense::Rs16Stream& stream = router_.stream(lidar);
   while (stream.scans_ready() > 0) {
     robosense::ScanInfo info;
     if (!stream.take_scan(scan_, &info)) break;
     scan_.lidar_id = static_cast<std::uint8_t>(lidar);
     bump(health_.pipeline.scans[lidar]);
-    // The header clock against the time server's, at this datagram's receive time.
-    const timeserver::PpsAnchor& a = stamper_.anchor();
-    const bool have_timeline = a.host_ns != 0;
+    const bool have_timeline = stamper_.anchor().host_ns != 0;
     const robosense::LidarClockStatus clock = stream.clock_status();
     LidarSyncState sync = LidarSyncState::kUnknown;
     if (clock.state == robosense::LidarClockState::kNotSynced) sync = LidarSyncState::kUnsynced;
-    if (have_timeline) {
-      // The scan ended about when this datagram arrived; its stamp is its start, a rotation earlier.
-      // The model takes out the host's drift and the frames' jitter; before its first second, the
-      // newest time-server frame and the host time since (also while the model restarts after a step).
-      const TstUs tst_now = host_tst_.settled() ? host_tst_.to_tst(host_ns) : a.tst_us() + (host_ns - a.host_ns) / 1000;
-      const TstUs expected_start = tst_now - odometry::rotation_period_us(rig_);
-      const double off_s = static_cast<double>(scan_.stamp_tst_us - expected_start) * 1e-6;
+    if (have_timeline && header_offset_us_[lidar]) {
+      const TstUs off_us = *header_offset_us_[lidar];
+      const double off_s = static_cast<double>(off_us) * 1e-6;
       if (std::abs(off_s) > options_.unsynced_after_s) {
         sync = LidarSyncState::kUnsynced;
         if (!warned_unsynced_[lidar]) {
@@ -110,8 +128,9 @@ void PipelineStage::take_scans(std::size_t lidar, HostNs host_ns) {
                                        rig_.lidars[lidar].id.c_str(), off_s);
           warned_unsynced_[lidar] = true;
         }
-        // Fallback: the receive time on the TST timeline. Coarser (host jitter, ms), but one clock.
-        scan_.stamp_tst_us = expected_start;
+        // Fallback: the receive times on the TST timeline (the scan moved by its packets' offset).
+        // Coarser (host jitter, ms), but one clock.
+        scan_.stamp_tst_us -= off_us;
         bump(health_.pipeline.restamped_scans[lidar]);
       } else if (sync != LidarSyncState::kUnsynced) {
         sync = LidarSyncState::kSynced;

@@ -12,6 +12,7 @@
 #include <array>
 #include <atomic>
 #include <deque>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -83,6 +84,8 @@ class DdsStage {
   SessionControl& session_;
   std::unique_ptr<dds::DdsBridge> bridge_;
   std::unique_ptr<io::TumWriter> pose_log_;  // TST seconds, T_map_base
+  TstUs last_logged_pose_tst_us_ = std::numeric_limits<TstUs>::min();
+  std::uint64_t poses_not_logged_ = 0;  // not after the last logged: left out of the TUM file
   PoseHistory poses_;
   std::deque<PendingCapture> pending_captures_;
   GuidanceTracker guidance_;

@@ -67,7 +67,10 @@ class PipelineStage {
   void on_datagram(const LidarDatagramItem& item);
   void on_can(const CanFrameItem& item);
   void on_imu(const ImuSampleItem& item);
-  void take_scans(std::size_t lidar, HostNs host_ns);
+  void take_scans(std::size_t lidar);
+  // The lidar's header clock against the time server's, from an MSOP packet the decoder accepted.
+  void note_header_clock(std::size_t lidar, const LidarDatagramItem& item);
+  TstUs tst_at(HostNs host_ns) const;  // a host time on the time server's timeline
   void poll_odometry();
   void publish(const odometry::OdometryResult& r);
 
@@ -90,6 +93,8 @@ class PipelineStage {
   std::uint64_t sweeps_ = 0;
   HostNs newest_datagram_host_ns_ = 0;
   std::vector<bool> warned_unsynced_;
+  std::vector<std::optional<TstUs>> header_offset_us_;  // per lidar: newest packet's header - TST of receipt
+  std::vector<std::uint64_t> msop_accepted_seen_;        // per lidar: Rs16Counters::msop_accepted so far
   bool have_previous_pose_ = false;
   TstUs previous_tst_us_ = 0;
   double previous_yaw_ = 0;
