@@ -102,8 +102,10 @@ TEST(RecorderStage, RecordsEverythingFromTheFirstPulseOn) {
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
   const can_frame pps = timeserver::encode_ts_frame(timeserver::PpsEvent{1'700'000'000'000'000}, ids);
   const can_frame pulse = timeserver::encode_ts_frame(timeserver::ImuPulseEvent{41, 10'000}, ids);
-  ASSERT_TRUE(h.rings.can_to_recorder.try_push(can_item(pps, t0)));
+  // Handed over out of order (a frame the time-server thread sent is logged at its send, one
+  // received just before it at the next read): can.log must still be in host-time order.
   ASSERT_TRUE(h.rings.can_to_recorder.try_push(can_item(pulse, t0 + 10'000'000)));
+  ASSERT_TRUE(h.rings.can_to_recorder.try_push(can_item(pps, t0)));
   std::vector<std::vector<std::uint8_t>> sent;
   for (int k = 0; k < 300; ++k) {
     std::vector<std::uint8_t> bytes(1248);
@@ -146,7 +148,10 @@ TEST(RecorderStage, RecordsEverythingFromTheFirstPulseOn) {
       EXPECT_EQ(r.lidar.lidar_index, 0);
       ++lidar;
     }
-    if (r.kind == bundle::StreamKind::kCan) ++can;
+    if (r.kind == bundle::StreamKind::kCan) {
+      EXPECT_EQ(r.host_ns, can == 0 ? t0 : t0 + 10'000'000) << "can.log frame " << can;
+      ++can;
+    }
   }
   EXPECT_EQ(lidar, sent.size());
   EXPECT_EQ(can, 2U);

@@ -1,8 +1,9 @@
 # HIL tests (label `hil`): armap-replay, armapd and armap-pad as real processes in a private
-# network namespace (tests/daemon/run_in_netns.sh), on simulated bundles.
+# network namespace with pseudo-terminals of their own (tests/daemon/run_in_netns.sh --private-pts),
+# on simulated bundles.
 set(_hil_env "ARMAP_BINARY_DIR=${PROJECT_BINARY_DIR};ARMAP_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 function(armap_hil_test name script)
-  add_test(NAME ${name} COMMAND ${PROJECT_SOURCE_DIR}/tests/daemon/run_in_netns.sh /usr/bin/python3
+  add_test(NAME ${name} COMMAND ${PROJECT_SOURCE_DIR}/tests/daemon/run_in_netns.sh --private-pts /usr/bin/python3
            ${CMAKE_CURRENT_SOURCE_DIR}/${script} ${ARGN})
   set_tests_properties(${name} PROPERTIES LABELS "hil;e2e" TIMEOUT 900 ENVIRONMENT "${_hil_env}")
 endfunction()
@@ -12,13 +13,13 @@ armap_hil_test(hil_daemon_lifecycle daemon_lifecycle_test.py)
 armap_hil_test(hil_pad pad_test.py)
 armap_hil_test(hil_notify notify_test.py)
 # The disk is a tmpfs mounted in a mount namespace of the test's own.
-add_test(NAME hil_full_disk COMMAND ${PROJECT_SOURCE_DIR}/tests/daemon/run_in_netns.sh unshare -m --propagation private
+add_test(NAME hil_full_disk COMMAND ${PROJECT_SOURCE_DIR}/tests/daemon/run_in_netns.sh --private-pts unshare -m --propagation private
          /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/full_disk_test.py)
 set_tests_properties(hil_full_disk PROPERTIES LABELS "hil;e2e" TIMEOUT 900 ENVIRONMENT "${_hil_env}")
 armap_hil_test(hil_pad_session pad_session_test.py)
 # A real slow disk: a loop device in the test's own mount namespace, blkio-throttled (77: skipped
 # where the kernel has neither).
-add_test(NAME hil_slow_disk COMMAND ${PROJECT_SOURCE_DIR}/tests/daemon/run_in_netns.sh unshare -m --propagation private
+add_test(NAME hil_slow_disk COMMAND ${PROJECT_SOURCE_DIR}/tests/daemon/run_in_netns.sh --private-pts unshare -m --propagation private
          /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/slow_disk_test.py)
 set_tests_properties(hil_slow_disk PROPERTIES LABELS "hil;e2e" TIMEOUT 900 ENVIRONMENT "${_hil_env}" SKIP_RETURN_CODE 77)
 # armap-replay --press-captures: every recorded capture request pressed over DDS, the recording
@@ -37,6 +38,6 @@ endforeach()
 armap_hil_test(hil_watchdog watchdog_test.py)
 # SIGKILL while the recorder is inside fsync (on a slow disk, so that it is), three times: each next
 # start recovers the bundle (77: skipped where the kernel has no loop devices or blkio throttle).
-add_test(NAME hil_fsync_kill COMMAND ${PROJECT_SOURCE_DIR}/tests/daemon/run_in_netns.sh unshare -m --propagation private
+add_test(NAME hil_fsync_kill COMMAND ${PROJECT_SOURCE_DIR}/tests/daemon/run_in_netns.sh --private-pts unshare -m --propagation private
          /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fsync_kill_test.py)
 set_tests_properties(hil_fsync_kill PROPERTIES LABELS "hil;e2e" TIMEOUT 900 ENVIRONMENT "${_hil_env}" SKIP_RETURN_CODE 77)

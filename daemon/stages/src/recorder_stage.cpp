@@ -190,6 +190,12 @@ void RecorderStage::stop_session(std::uint64_t request_id, const std::string& wh
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
   while (drain(1 << 20) > 0) {
   }
+  // The CAN frames held for ordering go first: the first pulse among them lets the IMU bytes that
+  // wait for it into imu.xbus, which the second drain writes.
+  can_order_.flush([this](const CanFrameItem& item) { write_can(item); });
+  while (drain(1 << 20) > 0) {
+  }
+  can_order_.flush([this](const CanFrameItem& item) { write_can(item); });
   lidar_order_.flush([this](const LidarDatagramItem& item) { write_lidar(item); });
   const std::string dir = writer_->dir();
   try {
@@ -293,7 +299,7 @@ std::size_t RecorderStage::drain(std::size_t max_items) {
   for (; n < max_items; ++n) {
     CanFrameItem* c = rings_.can_to_recorder.front();
     if (!c) break;
-    write_can(*c);
+    can_order_.add(*c, [this](const CanFrameItem& item) { write_can(item); });
     rings_.can_to_recorder.pop();
   }
   for (; n < max_items; ++n) {

@@ -1,10 +1,12 @@
-// Puts lidar datagrams back in kernel-receive-time order before they go into lidar.pcap.
+// Puts items (lidar datagrams, CAN frames) back in host-time order before they go into the bundle.
 //
 // The receive thread reads the lidars' sockets in turns (recvmmsg per socket), so a run of one
-// lidar's datagrams can reach the ring after later ones of the other lidar; readers and
-// `armap-bundle check` want lidar.pcap in time order (capture-bundle.md: one clock for all
-// streams). Datagrams are held until they are `window_ns` older than the newest one seen, then
-// released oldest first. Storage is allocated once; a full window releases its oldest early.
+// lidar's datagrams can reach the ring after later ones of the other lidar; the time-server
+// thread logs a frame it sends at the send and a frame received just before at its read, later.
+// Readers and `armap-bundle check` want lidar.pcap and can.log in time order (capture-bundle.md:
+// one clock for all streams). Items are held until they are `window_ns` older than the newest one
+// seen, then released oldest first. Storage is allocated once; a full window releases its oldest
+// early. Item: anything with a `HostNs host_ns`.
 #pragma once
 
 #include <algorithm>
@@ -15,19 +17,20 @@
 
 namespace armap::daemon {
 
+template <class Item>
 class ReceiveOrderWindow {
  public:
-  // 50 ms: one poll turn of the receive thread is microseconds, a preempted one a few ms; 75
-  // datagrams of both lidars. Held datagrams cost 1.5 KB each.
+  // 50 ms: one poll turn of a reading thread is microseconds, a preempted one a few ms; 75
+  // datagrams of both lidars (held datagrams cost 1.5 KB each), a dozen CAN frames.
   explicit ReceiveOrderWindow(HostNs window_ns = 50'000'000, std::size_t capacity = 1024)
       : window_ns_(window_ns), items_(capacity), order_(capacity) {
     order_.clear();
     for (std::size_t i = capacity; i-- > 0;) free_.push_back(i);
   }
 
-  // Copies the item in; calls release(item) for every datagram now old enough (oldest first).
+  // Copies the item in; calls release(item) for every item now old enough (oldest first).
   template <class Release>
-  void add(const LidarDatagramItem& item, Release&& release) {
+  void add(const Item& item, Release&& release) {
     if (free_.empty()) release_oldest(release);
     const std::size_t slot = free_.back();
     free_.pop_back();
@@ -56,7 +59,7 @@ class ReceiveOrderWindow {
   }
 
   HostNs window_ns_;
-  std::vector<LidarDatagramItem> items_;
+  std::vector<Item> items_;
   std::vector<std::size_t> order_;  // slots by host time
   std::vector<std::size_t> free_;
   HostNs newest_ns_ = 0;

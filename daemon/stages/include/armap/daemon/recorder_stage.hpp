@@ -72,7 +72,8 @@ class RecorderStage {
   std::atomic<bool>& recording_;
   std::unique_ptr<bundle::BundleWriter> writer_;
   std::vector<std::string> extra_files_;
-  ReceiveOrderWindow lidar_order_;   // lidar.pcap in receive-time order
+  ReceiveOrderWindow<LidarDatagramItem> lidar_order_;  // lidar.pcap in receive-time order
+  ReceiveOrderWindow<CanFrameItem> can_order_{50'000'000, 256};  // can.log in host-time order
   std::vector<std::uint8_t> frame_;  // an Ethernet frame being built (reused)
   std::uint16_t ip_id_ = 0;
   std::optional<HostNs> first_pulse_host_ns_;
