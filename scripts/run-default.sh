@@ -7,28 +7,21 @@
 # last the AR Map of the recording (armap-map: loops, global optimisation with the mounts, the
 # stable map, the mesh, a depth map per lens image, armap.json) evaluated against the ground truth
 # (armap-eval, which writes the evaluation into report.html), and where report.html is.
-#
-# Knobs (environment): ARMAP_BUILD_DIR (default build/), ARMAP_OUT (default out/office-seed1),
-# ARMAP_DURATION (seconds of walk, default 60), ARMAP_NO_SETUP=1 (use ARMAP_BUILD_DIR's tools as
-# they are: no install, no build; scripts/sanitizers.sh runs the job so on its instrumented build).
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 build_dir=${ARMAP_BUILD_DIR:-$here/build}
 out=${ARMAP_OUT:-$here/out/office-seed1}
-duration=${ARMAP_DURATION:-60}
 recorded=${out}-recorded
 odom=${out}-recorded-odom
 map=${out}-recorded-map
 
-if [[ -z ${ARMAP_NO_SETUP:-} ]]; then
-  "$here/scripts/install-deps.sh"
-  ARMAP_BUILD_DIR=$build_dir "$here/scripts/build.sh"
-fi
+"$here/scripts/install-deps.sh"
+ARMAP_BUILD_DIR=$build_dir "$here/scripts/build.sh"
 tools=$build_dir/tools
 
 # Bundles are never rewritten: this script owns its output folders and starts them afresh.
 rm -rf "$out" "$recorded" "$odom" "$map"
-"$tools/armap-sim" --scene office --seed 1 --duration "$duration" --out "$out"
+"$tools/armap-sim" --scene office --seed 1 --duration 60 --out "$out"
 "$tools/armap-bundle" check "$out"
 
 # The daemon and the replay talk over the rig's addresses (192.168.1.x) and DDS: both run in a

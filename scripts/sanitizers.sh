@@ -47,7 +47,6 @@ asan_exclude='^(daemon_pipeline_stage_test|test_eval_map_sharpness|test_loop_ver
 # time the pipeline (instrumented it runs 5-15x slower, falls behind real time and drops; a sweep can
 # take over 5 s, so the watchdog and the 1 s flag deadlines are the main build's to check).
 # (daemon_pipeline_stage_test is not built under TSan: tests/daemon/CMakeLists.txt says why.)
-tsan_folders=(tests/daemon)
 tsan_hil='^(hil_daemon_lifecycle|hil_pad_session|hil_full_disk|hil_fault_imu_unplug|hil_fault_can_gone)$'
 
 configure() {  # DIR SANITIZER
@@ -57,23 +56,6 @@ configure() {  # DIR SANITIZER
   local flags="-O1 -gline-tables-only"
   CC=clang CXX=clang++ cmake -S "$here" -B "$1" -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="$flags" \
     -DCMAKE_C_FLAGS_DEBUG="$flags" -DARMAP_SANITIZER="$2" -DARMAP_BUILD_BENCH=OFF -DARMAP_WERROR=OFF >/dev/null
-}
-
-build() {  # DIR FOLDER... -- TARGET...
-  local dir=$1 targets=()
-  shift
-  for t in "$@"; do
-    if [[ -d $here/$t ]]; then targets+=("$t/all"); else targets+=("$t"); fi
-  done
-  cmake --build "$dir" -j "$jobs" --target "${targets[@]}"
-}
-
-unit_tests() {  # DIR EXCLUDE FOLDER...
-  local dir=$1 exclude=$2
-  shift 2
-  for t in "$@"; do
-    ctest --test-dir "$dir/$t" --output-on-failure -j "$jobs" -LE 'e2e|hil' -E "$exclude"
-  done
 }
 
 # The walks, short, through every tool instrumented: a 12 s office walk simulated, replayed into
@@ -111,10 +93,10 @@ if [[ $which == asan || $which == all ]]; then
   asan_walk
 fi
 if [[ $which == tsan || $which == all ]]; then
-  echo "== TSan: ${tsan_folders[*]}, then armapd in the HIL cases"
+  echo "== TSan: tests/daemon, then armapd in the HIL cases"
   configure "$tsan_dir" thread
-  build "$tsan_dir" "${tsan_folders[@]}" armapd
-  unit_tests "$tsan_dir" '^$' "${tsan_folders[@]}"
+  cmake --build "$tsan_dir" -j "$jobs" --target tests/daemon/all armapd
+  ctest --test-dir "$tsan_dir/tests/daemon" --output-on-failure -j "$jobs" -LE 'e2e|hil'
   # The main build's replay, pad and simulator around the instrumented daemon (hil_common.tool).
   ARMAP_DAEMON=$tsan_dir/tools/armapd ctest --test-dir "$main_dir" --output-on-failure -j "$((2 * jobs))" -R "$tsan_hil"
 fi

@@ -12,8 +12,8 @@ BIN = os.path.join(os.environ.get("ARMAP_BINARY_DIR", "build"), "tools")
 def tool(name):
     # ARMAP_DAEMON names another armapd (scripts/sanitizers.sh: the TSan build's, with the other
     # tools from the build under test), so one instrumented daemon runs the same cases.
-    path = os.environ.get("ARMAP_DAEMON") if name == "armapd" and os.environ.get("ARMAP_DAEMON") else \
-        os.path.join(BIN, name)
+    other = os.environ.get("ARMAP_DAEMON") if name == "armapd" else None
+    path = other or os.path.join(BIN, name)
     if not os.path.exists(path):
         sys.exit(f"{name} not built: {path}")
     return path

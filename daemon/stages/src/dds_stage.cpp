@@ -127,24 +127,28 @@ DdsStage::DdsStage(const config::RigConfig& rig, DdsStageOptions options, Daemon
 
 DdsStage::~DdsStage() = default;
 
+void DdsStage::log_pose(const PoseItem& p) {
+  if (p.tst_us <= last_logged_pose_tst_us_) {
+    // TUM readers (evo, armap-eval) need increasing times: a pose not after the last one logged
+    // (a lidar's clock restamped while it resyncs) stays out of the file, said once.
+    if (poses_not_logged_++ == 0) {
+      rings_.dds_notices.post(NoticeLevel::kWarning,
+                              "pose log: a pose at TST %.6f s is not after the last logged (%.6f s): left out of %s "
+                              "(the file's times must increase); further ones are counted at the end",
+                              static_cast<double>(p.tst_us) * 1e-6,
+                              static_cast<double>(last_logged_pose_tst_us_) * 1e-6, options_.pose_log.c_str());
+    }
+    return;
+  }
+  pose_log_->write({static_cast<double>(p.tst_us) * 1e-6, Pose3d(p.orientation, p.position)});
+  pose_log_->flush();
+  last_logged_pose_tst_us_ = p.tst_us;
+}
+
 void DdsStage::take_poses() {
   while (PoseItem* p = rings_.poses.front()) {
     poses_.add(*p);
-    if (pose_log_ && p->tst_us <= last_logged_pose_tst_us_) {
-      // TUM readers (evo, armap-eval) need increasing times: a pose not after the last one logged
-      // (a lidar's clock restamped while it resyncs) stays out of the file, said once.
-      if (poses_not_logged_++ == 0) {
-        rings_.dds_notices.post(NoticeLevel::kWarning,
-                                "pose log: a pose at TST %.6f s is not after the last logged (%.6f s): left out of %s "
-                                "(the file's times must increase); further ones are counted at the end",
-                                static_cast<double>(p->tst_us) * 1e-6,
-                                static_cast<double>(last_logged_pose_tst_us_) * 1e-6, options_.pose_log.c_str());
-      }
-    } else if (pose_log_) {
-      pose_log_->write({static_cast<double>(p->tst_us) * 1e-6, Pose3d(p->orientation, p->position)});
-      pose_log_->flush();
-      last_logged_pose_tst_us_ = p->tst_us;
-    }
+    if (pose_log_) log_pose(*p);
     if (bridge_) {
       auto m = bridge_->new_pose();
       armap_msg_PoseSample& s = m.get();

@@ -67,6 +67,7 @@ class DdsStage {
     HostNs received_ns = 0;
   };
   void take_poses();
+  void log_pose(const PoseItem& p);  // into --pose-log, in increasing time only
   void take_previews();
   void take_commands();
   void handle(const dds::CommandRequest& request);
